@@ -1,0 +1,20 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# hexplorer_test(<name> SOURCES <files…> [LIBS <targets…>] LABELS <labels…>)
+# One executable per test file; ctest sees each TEST() through gtest_discover_tests.
+function(hexplorer_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  hexplorer_warnings(${name})
+  target_link_libraries(${name} PRIVATE hexplorer::hexplorer GTest::gtest_main GTest::gmock ${T_LIBS})
+  target_compile_definitions(${name} PRIVATE
+    HEXPLORER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HEXPLORER_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+endfunction()
+
+add_subdirectory(kinematics)
+add_subdirectory(model)
+add_subdirectory(gait)
+add_subdirectory(install)
