@@ -42,7 +42,6 @@ install(DIRECTORY include/hexplorer DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # Compiled parts; each adds one exported target hexplorer::<name>.
 add_subdirectory(src)
 
-install(FILES models/hexplorer.urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/hexplorer/models)
 
 if(HEXPLORER_BUILD_APPS)
   add_subdirectory(apps)

@@ -13,9 +13,9 @@ namespace hexplorer::test {
 
 inline LegGeometry nominal_geometry() {
   LegGeometry g;
-  g.R1 = 0.220; g.R2 = 0.277; g.R3 = 0.068; g.R4 = 0.162; g.R5 = 0.196; g.R6 = 0.036;
+  g.R1 = 0.222; g.R2 = 0.276; g.R3 = 0.075; g.R4 = 0.157; g.R5 = 0.183; g.R6 = 0.053;
   g.R7 = -0.109;
-  g.L1_min = 0.060; g.L1_max = 0.103; g.L2_min = 0.051; g.L2_max = 0.094;
+  g.L1_min = 0.059; g.L1_max = 0.102; g.L2_min = 0.048; g.L2_max = 0.091;
   g.theta3_min = -kPi<double> / 6; g.theta3_max = kPi<double> / 6;
   assemble_home(g);
   return g;

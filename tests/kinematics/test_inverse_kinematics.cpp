@@ -55,7 +55,9 @@ TEST(InverseKinematics, RandomReachablePointsRoundTrip) {
     st.natural = n;
     st.valid = true;
     ASSERT_TRUE(forward_kinematics(g, q, st).converged());
-    EXPECT_LT((st.p_LegFoot - p).norm(), 1e-9);
+    EXPECT_LT((st.p_LegFoot - p).norm(), 1e-9)
+        << "p " << p.transpose() << " fk " << st.p_LegFoot.transpose() << " q " << q.L1 << " "
+        << q.L2 << " nat " << n.vc << " " << n.ve << " " << n.wc << " " << n.we;
   }
   EXPECT_GT(ok, 500);
 }
@@ -70,11 +72,22 @@ TEST(InverseKinematics, UnreachableTargetsReturnAnErrorAndNoNaN) {
             IkStatus::kInvalidInput);
   EXPECT_EQ(q.L1, 1.0);  // untouched
   EXPECT_EQ(q.L2, 2.0);
-  // Reachable by the linkage but beyond the screws' travel: limits reported, values kept.
+  // Reachable by the linkage on the robot's branch but beyond the screws' travel: the
+  // corners of the branch's (θ1, θ2) box lie outside the (curved) image of the joint box.
+  int outside = 0;
+  for (double t1 : {g.theta1_lo, g.theta1_hi})
+    for (double t2 : {g.theta2_lo, g.theta2_hi}) {
+      const Eigen::Vector3d p = foot_from_modelling(g, ModellingCoords{t1, t2, 0.0});
+      const IkStatus s = inverse_kinematics(g, p, q);
+      if (s != IkStatus::kOutsideLimits) continue;
+      ++outside;
+      EXPECT_TRUE(std::isfinite(q.L1) && std::isfinite(q.L2));  // values kept
+      EXPECT_FALSE(within_limits(g, q));
+    }
+  EXPECT_GE(outside, 1);
+  // Above the workspace: only another assembly of the closure has these lengths.
   EXPECT_EQ(inverse_kinematics(g, Eigen::Vector3d(0.10, -0.185, 0.0), q),
-            IkStatus::kOutsideLimits);
-  EXPECT_TRUE(std::isfinite(q.L1) && std::isfinite(q.L2));
-  EXPECT_FALSE(within_limits(g, q));
+            IkStatus::kUnreachable);
   // Beyond the hip range.
   EXPECT_EQ(inverse_kinematics(g, Eigen::Vector3d(0.0, -0.24, 0.12), q),
             IkStatus::kOutsideLimits);

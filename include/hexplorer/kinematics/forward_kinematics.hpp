@@ -147,12 +147,12 @@ FkResultTpl<S> solve_natural(const LegGeometryTpl<S>& g, S L1, S L2, NaturalCoor
     // p⊥ = (−pw, pv), q⊥ = (−qw, qv)
     const S d_pp = -dv * pw + dw * pv, d_qp = -dv * qw + dw * qv;
     const S n_pp = -nv * pw + nw * pv, n_qp = -nv * qw + nw * qv;
-    // d·(c0 + s p⊥ − e0 − t q⊥) = −φ3/2 ; n·(c0 + s p⊥ + e0 + t q⊥) = −φ0
-    const S b1 = S(-0.5) * phi3 - (dv * (c0v - e0v) + dw * (c0w - e0w));
-    const S b2 = -phi0 - (nv * (c0v + e0v) + nw * (c0w + e0w));
     // [d_pp  −d_qp] [s]   [b1]
     // [n_pp   n_qp] [t] = [b2]
     const S det = d_pp * n_qp + d_qp * n_pp;
+    // d·(c0 + s p⊥ − e0 − t q⊥) = −φ3/2 ; n·(c0 + s p⊥ + e0 + t q⊥) = −φ0
+    const S b1 = S(-0.5) * phi3 - (dv * (c0v - e0v) + dw * (c0w - e0w));
+    const S b2 = -phi0 - (nv * (c0v + e0v) + nw * (c0w + e0w));
     // Relative singularity test: |det| against the product of the row/column scales.
     const double scale = (detail::abs_value(d_pp) + detail::abs_value(d_qp)) *
                          (detail::abs_value(n_pp) + detail::abs_value(n_qp));
@@ -224,12 +224,13 @@ FkResultTpl<S> forward_kinematics(const LegGeometryTpl<S>& g, const JointCoordsT
   return r;
 }
 
-/// Assembles the mechanism at screw lengths (L1, L2) without a warm start (not real-time:
-/// a bounded grid search over (θ1, θ2) then Newton).  Picks the assembly branch the
-/// robot is built in: screws rising from f and h to the coupler (w_c, w_e > 0), coupler
-/// within ±90° of horizontal, foot below it.  Returns false when no such assembly exists.
+/// Finds an assembly of the mechanism at screw lengths (L1, L2) with no prior solution
+/// (not real-time: a bounded grid search over (θ1, θ2), then Newton).  Picks the branch
+/// the robot is built in: screws rising from f and h to the coupler (w_c, w_e > 0),
+/// coupler within ±90° of horizontal.  Used once, for the home pose; false when no such
+/// assembly exists.
 template <typename S>
-bool assemble(const LegGeometryTpl<S>& g, S L1, S L2, NaturalCoordsTpl<S>& out) {
+bool assemble_by_search(const LegGeometryTpl<S>& g, S L1, S L2, NaturalCoordsTpl<S>& out) {
   using std::cos;
   using std::sin;
   constexpr int kGrid = 180;
@@ -261,14 +262,74 @@ bool assemble(const LegGeometryTpl<S>& g, S L1, S L2, NaturalCoordsTpl<S>& out) 
   return true;
 }
 
-/// Fills `g.home` (and `g.assembly_sign`) by assembling the mechanism at (L1_min, L2_min);
-/// false if it cannot.
+/// Assembles the mechanism at screw lengths (L1, L2) the way the robot gets there: by
+/// continuation from the home pose along the straight line in (L1, L2), in steps of at
+/// most 1 mm, each warm-started (not real-time: up to a few hundred Newton solves).  So
+/// the result is on the robot's own assembly branch, and false means the robot cannot
+/// reach those lengths without crossing a lock-up.  Needs `g.home` (assemble_home()).
+template <typename S>
+bool assemble(const LegGeometryTpl<S>& g, S L1, S L2, NaturalCoordsTpl<S>& out) {
+  if (g.assembly_sign == 0) return assemble_by_search(g, L1, L2, out);
+  using std::ceil;
+  using std::sqrt;
+  const double dL1 = value_of(L1 - g.L1_min), dL2 = value_of(L2 - g.L2_min);
+  const double span = std::sqrt(dL1 * dL1 + dL2 * dL2);
+  const int steps = 1 + static_cast<int>(std::ceil(span / 1e-3));
+  if (steps > 10000) return false;  // 10 m away from home: not a leg of this robot
+  NaturalCoordsTpl<S> x = g.home;
+  FkOptions o;
+  o.max_iterations = 20;
+  for (int k = 1; k <= steps; ++k) {
+    const S s = S(static_cast<double>(k) / steps);
+    const FkResultTpl<S> r =
+        solve_natural(g, g.L1_min + s * (L1 - g.L1_min), g.L2_min + s * (L2 - g.L2_min), x, o);
+    if (!r.converged()) return false;
+    if (value_of(actuation_determinant(g, x)) * g.assembly_sign <= 0.0) return false;
+  }
+  out = x;
+  return true;
+}
+
+/// Fills `g.home`, `g.assembly_sign` and the (θ1, θ2) ranges by assembling the mechanism
+/// at (L1_min, L2_min) and sweeping the joint box's edges; false if the mechanism cannot
+/// assemble at home or cannot traverse its whole screw range on one branch.
 template <typename S>
 bool assemble_home(LegGeometryTpl<S>& g) {
-  if (!assemble(g, g.L1_min, g.L2_min, g.home)) return false;
+  g.assembly_sign = 0;
+  if (!assemble_by_search(g, g.L1_min, g.L2_min, g.home)) return false;
   const double det = value_of(actuation_determinant(g, g.home));
   if (!(det != 0.0)) return false;  // home exactly at a lock-up
   g.assembly_sign = det > 0.0 ? 1 : -1;
+  // Sweep the edges of the joint box (0.5 mm steps, warm-started) for the range of
+  // (θ1, θ2) on this branch; the box maps one-to-one onto a region whose boundary is the
+  // image of the box's boundary, so the extremes lie there.  A step that fails to
+  // converge or crosses the fold means the robot cannot use its whole screw range.
+  const S corners[5][2] = {{g.L1_min, g.L2_min}, {g.L1_max, g.L2_min}, {g.L1_max, g.L2_max},
+                           {g.L1_min, g.L2_max}, {g.L1_min, g.L2_min}};
+  NaturalCoordsTpl<S> x = g.home;
+  ModellingCoordsTpl<S> m = modelling_from_natural(g, x, S(0));
+  g.theta1_lo = g.theta1_hi = m.theta1;
+  g.theta2_lo = g.theta2_hi = m.theta2;
+  FkOptions o;
+  o.max_iterations = 20;
+  for (int edge = 0; edge < 4; ++edge) {
+    const S a1 = corners[edge][0], a2 = corners[edge][1];
+    const S b1 = corners[edge + 1][0], b2 = corners[edge + 1][1];
+    const double len = std::abs(value_of(b1 - a1)) + std::abs(value_of(b2 - a2));
+    const int steps = 1 + static_cast<int>(std::ceil(len / 5e-4));
+    if (steps > 10000) return false;
+    for (int k = 1; k <= steps; ++k) {
+      const S s = S(static_cast<double>(k) / steps);
+      if (!solve_natural(g, a1 + s * (b1 - a1), a2 + s * (b2 - a2), x, o).converged())
+        return false;
+      if (value_of(actuation_determinant(g, x)) * g.assembly_sign <= 0.0) return false;
+      m = modelling_from_natural(g, x, S(0));
+      if (value_of(m.theta1) < value_of(g.theta1_lo)) g.theta1_lo = m.theta1;
+      if (value_of(m.theta1) > value_of(g.theta1_hi)) g.theta1_hi = m.theta1;
+      if (value_of(m.theta2) < value_of(g.theta2_lo)) g.theta2_lo = m.theta2;
+      if (value_of(m.theta2) > value_of(g.theta2_hi)) g.theta2_hi = m.theta2;
+    }
+  }
   return true;
 }
 

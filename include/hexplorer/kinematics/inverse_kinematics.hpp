@@ -72,11 +72,18 @@ IkStatus modelling_from_cartesian(const LegGeometryTpl<S>& g, const Vec3<S>& p_L
   const S gamma = atan2(h, r);  // = −atan2(R6 − y, r) of eqs. 4.15–4.16
   ModellingCoordsTpl<S> m;
   m.theta1 = acos(cosA) + gamma;                      // (4.15)
-  m.theta2 = S(0.5) * kPi<S> - acos(cosB) + gamma;    // (4.16)
+  m.theta2 = S(0.5 * kPi<double>) - acos(cosB) + gamma;    // (4.16)
   m.theta3 = theta3;                                  // (4.17)
-  // A pose on the other side of the lock-up fold has the same (θ1, θ2) but belongs to an
-  // assembly the robot cannot reach: reject it (see LegGeometryTpl::assembly_sign).
+  // Screw lengths in range do not make a pose the robot's: another assembly of the
+  // closure (beyond the lock-up fold, or with the coupler turned) can have them too.
+  // Reject poses outside the branch's (θ1, θ2) range or with the wrong sign of
+  // det ∂L/∂θ (see LegGeometryTpl::assembly_sign).
   if (g.assembly_sign != 0) {
+    const double t1 = value_of(m.theta1), t2 = value_of(m.theta2);
+    constexpr double slack = 1e-9;
+    if (t1 < value_of(g.theta1_lo) - slack || t1 > value_of(g.theta1_hi) + slack ||
+        t2 < value_of(g.theta2_lo) - slack || t2 > value_of(g.theta2_hi) + slack)
+      return IkStatus::kUnreachable;
     const double det = value_of(actuation_determinant(g, natural_from_modelling(g, m)));
     if (det * g.assembly_sign <= 0.0) return IkStatus::kUnreachable;
   }

@@ -39,6 +39,10 @@ struct LegGeometryTpl {
   /// vanishes, so a pose with the other sign is not reachable by the robot even if its
   /// screw lengths are in range.  Filled by `assemble_home()`.
   int assembly_sign = 0;
+  /// Range of the modelling angles θ1, θ2 [rad] over the joint box on that branch (the
+  /// image of the box's edges, swept by `assemble_home()`).  The screw lengths of a pose
+  /// outside it are those of another assembly.
+  S theta1_lo{}, theta1_hi{}, theta2_lo{}, theta2_hi{};
 
   /// The same geometry in another scalar type (e.g. float for a microcontroller,
   /// ceres::Jet for calibration).
@@ -51,6 +55,8 @@ struct LegGeometryTpl {
     g.theta3_min = T(theta3_min); g.theta3_max = T(theta3_max);
     g.home = {T(home.vc), T(home.ve), T(home.wc), T(home.we)};
     g.assembly_sign = assembly_sign;
+    g.theta1_lo = T(theta1_lo); g.theta1_hi = T(theta1_hi);
+    g.theta2_lo = T(theta2_lo); g.theta2_hi = T(theta2_hi);
     return g;
   }
 };

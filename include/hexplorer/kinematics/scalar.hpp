@@ -20,8 +20,10 @@ constexpr double value_of(S s) noexcept {
   return static_cast<double>(s);
 }
 
-/// The value of pi in the scalar type.
+/// The value of pi in an arithmetic type.  Generic code that may run on autodiff scalars
+/// (not constexpr-constructible) writes S(kPi<double>).
 template <typename S>
+  requires std::is_arithmetic_v<S>
 constexpr S kPi = S(3.14159265358979323846);
 
 /// Machine epsilon of the scalar's value type (double for autodiff scalars).

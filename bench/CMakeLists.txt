@@ -1,0 +1,16 @@
+# hexplorer-bench: speed targets as Google Benchmark programs (never as timed tests).
+find_package(benchmark REQUIRED)
+add_executable(hexplorer-bench bench_main.cpp bench_kinematics.cpp)
+hexplorer_warnings(hexplorer-bench)
+target_link_libraries(hexplorer-bench PRIVATE hexplorer::hexplorer benchmark::benchmark)
+target_include_directories(hexplorer-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)
+
+# KDL's serial-chain FK as a reference point, when Debian's liborocos-kdl-dev is present.
+find_package(orocos_kdl CONFIG QUIET)
+if(orocos_kdl_FOUND)
+  target_sources(hexplorer-bench PRIVATE bench_kdl.cpp)
+  target_include_directories(hexplorer-bench SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(hexplorer-bench PRIVATE ${orocos_kdl_LIBRARIES})
+  message(STATUS "hexplorer-bench: timing KDL ${orocos_kdl_VERSION} as a reference")
+endif()
+install(TARGETS hexplorer-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Installs the dependencies, builds, and runs every test suite:
+#   1. the Release build's full ctest run;
+#   2. a Debug build with AddressSanitizer + UndefinedBehaviorSanitizer running the unit tests.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+jobs=${HEXPLORER_JOBS:-2}
+"$root/scripts/install-deps.sh"
+"$root/scripts/build.sh" release
+ctest --test-dir "$root/build" -j "$jobs" --output-on-failure --timeout 900
+"$root/scripts/build.sh" asan
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir "$root/build-asan" -j "$jobs" -L unit -E InstallAndConsume \
+  --output-on-failure --timeout 900

@@ -1,0 +1,1 @@
+# Compiled parts; each adds one exported target.

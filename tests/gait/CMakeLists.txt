@@ -1,0 +1,1 @@
+# tests for gait are registered here

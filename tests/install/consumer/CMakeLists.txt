@@ -1,0 +1,11 @@
+# A robot binary's build, as a user writes it.
+cmake_minimum_required(VERSION 3.25)
+project(hexplorer_consumer LANGUAGES CXX)
+find_package(hexplorer CONFIG REQUIRED)
+add_executable(consumer main.cpp)
+target_compile_features(consumer PRIVATE cxx_std_20)
+target_link_libraries(consumer PRIVATE hexplorer::hexplorer)
+if(TARGET hexplorer::urdf)
+  target_link_libraries(consumer PRIVATE hexplorer::urdf)
+  target_compile_definitions(consumer PRIVATE CONSUMER_HAS_URDF=1)
+endif()
