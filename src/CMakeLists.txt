@@ -1,1 +1,5 @@
 # Compiled parts; each adds one exported target.
+add_subdirectory(kinematics)
+add_subdirectory(plot)
+add_subdirectory(hal)
+add_subdirectory(gait)

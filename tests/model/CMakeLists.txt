@@ -1,1 +1,5 @@
-# tests for model are registered here
+# Robot description (models/hexplorer.urdf) and its loader, hexplorer::urdf.
+# The test reads the extension's numbers itself with tinyxml2, independently of the loader.
+find_package(tinyxml2 REQUIRED)
+hexplorer_test(test_robot_description SOURCES test_robot_description.cpp
+  LIBS hexplorer::urdf tinyxml2::tinyxml2 LABELS unit)
