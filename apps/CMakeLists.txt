@@ -1,1 +1,3 @@
 # Apps
+add_subdirectory(hexplorer-kinematics)
+add_subdirectory(hexplorer-sim)

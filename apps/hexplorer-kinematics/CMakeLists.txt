@@ -1,0 +1,16 @@
+# hexplorer-kinematics: a leg's kinematics at the home pose, its workspace, and the
+# pictures of docs/geometry.md.
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(hexplorer-kinematics main.cpp)
+hexplorer_warnings(hexplorer-kinematics)
+target_link_libraries(hexplorer-kinematics PRIVATE hexplorer::kinematics hexplorer::plot
+                      CLI11::CLI11)
+target_compile_definitions(hexplorer-kinematics PRIVATE
+  HEXPLORER_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/hexplorer.urdf")
+# The URDF loader (hexplorer::urdf, src/hal/) when it is built; otherwise the app falls
+# back to the SPEC §4 study geometry (see study_geometry_fallback() in main.cpp).
+if(TARGET hexplorer::urdf)
+  target_link_libraries(hexplorer-kinematics PRIVATE hexplorer::urdf)
+  target_compile_definitions(hexplorer-kinematics PRIVATE HEXPLORER_HAVE_URDF=1)
+endif()
+install(TARGETS hexplorer-kinematics RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
