@@ -13,9 +13,13 @@ endif()
 option(HEXPLORER_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HEXPLORER_BUILD_BENCH "Build hexplorer-bench (Google Benchmark)" ON)
 option(HEXPLORER_BUILD_APPS "Build the apps" ON)
+option(BUILD_SHARED_LIBS "Build the compiled parts as shared libraries" ON)
 option(HEXPLORER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 include(GNUInstallDirs)
+# Installed binaries find the installed shared libraries.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 include(CMakePackageConfigHelpers)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(HexplorerWarnings)
@@ -41,6 +45,9 @@ install(DIRECTORY include/hexplorer DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # Compiled parts; each adds one exported target hexplorer::<name>.
 add_subdirectory(src)
+add_subdirectory(sim)
+
+install(FILES models/hexplorer.urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/hexplorer/models)
 
 
 if(HEXPLORER_BUILD_APPS)

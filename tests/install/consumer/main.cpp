@@ -12,10 +12,10 @@ int main(int argc, char** argv) {
   if (argc < 2) return 2;
   const auto loaded = hexplorer::load_robot_model(argv[1]);
   if (!loaded.ok()) {
-    std::fprintf(stderr, "%s\n", loaded.error().message().c_str());
+    std::fprintf(stderr, "%s\n", loaded.error.message().c_str());
     return 1;
   }
-  g = loaded.model().legs[0].geometry;
+  g = loaded.model->legs[0].geometry;
 #else
   (void)argc;
   (void)argv;

@@ -1,0 +1,161 @@
+#pragma once
+/// \file brain.hpp
+/// The brain's 10 Hz gait step (thesis §5.1, Fig. 5.1; SPEC §2): filter the supervisory
+/// input I(t), compute α (3.2) and β (3.12), broadcast {I, α, β, φ} to the legs, then take
+/// the maximum of the legs' phase estimates φ_i as the new kinematic phase.
+///
+/// Shaped f(const Model&, State&, inputs…): the same functions run in one process (the
+/// simulation) and across CAN (the brain board), where the broadcast and the estimates
+/// become frames.  Real-time safe: no allocation, no exceptions, loops over six legs.
+///
+/// Signed kinematic period (Orin, §3.2; option): when the filtered command turns against
+/// the reference command of the current cycle (the support-foot velocity field reverses),
+/// the gait keeps its α and leg sequence and runs φ backwards, so a back-and-forth command
+/// retraces the same footholds instead of stepping.  The reference is the last command
+/// that moved φ forward; the test is the sign of I·I_ref with yaw weighted by r_max².
+#include <array>
+#include <cstdint>
+
+#include "hexplorer/gait/butterworth.hpp"
+#include "hexplorer/gait/crab_angle.hpp"
+#include "hexplorer/gait/duty_factor.hpp"
+#include "hexplorer/gait/leg_numbering.hpp"
+#include "hexplorer/gait/support_velocity.hpp"
+
+namespace hexplorer::gait {
+
+/// Immutable brain parameters.
+template <typename S>
+struct BrainModelTpl {
+  ButterworthLowpass2<S> input_filter;  ///< 0.6 Hz at 10 Hz by default (§3.2, eq. 3.31)
+  S dt{0.1};                            ///< gait period [s] (10 Hz)
+  S u_max{0.05};                        ///< transfer-foot speed U_max [m/s] (§3.1.3)
+  S r_max{0.3};                         ///< largest foot radius from the body axis [m] (3.12)
+  S speed_deadband{1e-6};               ///< below this |v| [m/s] α is held (atan2 undefined)
+  bool signed_period = false;           ///< Orin's signed kinematic period (§3.2)
+  /// Smallest duty factor the brain lets through: commands that would give less are
+  /// scaled down (½, the tripod; 0 disables the guard).
+  S beta_min{0.5};
+};
+using BrainModel = BrainModelTpl<double>;
+
+/// Builds the brain model: the Butterworth input filter at `cutoff_hz` sampled at
+/// 1/dt (thesis: 0.6 Hz at 10 Hz).
+template <typename S>
+BrainModelTpl<S> make_brain_model(S dt, S u_max, S r_max, S cutoff_hz = S(0.6),
+                                  bool signed_period = false) {
+  BrainModelTpl<S> m;
+  m.dt = dt;
+  m.u_max = u_max;
+  m.r_max = r_max;
+  m.signed_period = signed_period;
+  m.input_filter = design_butterworth_lowpass(cutoff_hz, S(1) / dt);
+  return m;
+}
+
+/// What the brain broadcasts each gait tick (and what a CAN frame carries).
+template <typename S>
+struct GaitBroadcastTpl {
+  BodyInputsTpl<S> I{};    ///< filtered supervisory input, body frame
+  S alpha{};               ///< crab angle α [rad] (3.2)
+  S beta{1};               ///< duty factor β (3.12)
+  S phi{};                 ///< kinematic phase φ (cycles; unbounded, φ mod 1 is the phase)
+  S dt{0.1};               ///< gait period [s]
+  int direction = 1;       ///< +1, or −1 while a signed period runs the gait backwards
+  std::uint32_t tick = 0;  ///< gait tick counter
+};
+using GaitBroadcast = GaitBroadcastTpl<double>;
+
+/// Mutable brain state.
+template <typename S>
+struct BrainStateTpl {
+  ButterworthBank<S, 4> filter{};  ///< memory of the four input channels
+  BodyInputsTpl<S> filtered{};     ///< last filtered input
+  BodyInputsTpl<S> commanded{};    ///< what was broadcast: filtered, scaled so β ≥ β_min
+  S input_scale{1};                ///< the scale applied (1: none)
+  BodyInputsTpl<S> reference{};    ///< the command that last moved φ forward (signed mode)
+  S phi{};                         ///< kinematic phase φ
+  S alpha{};                       ///< last crab angle (held at standstill)
+  S beta{1};
+  int direction = 1;
+  std::uint32_t tick = 0;
+};
+using BrainState = BrainStateTpl<double>;
+
+/// Resets the brain at standstill with phase φ0 and the filter settled at `I0`.
+template <typename S>
+void brain_reset(const BrainModelTpl<S>& m, BrainStateTpl<S>& st, const BodyInputsTpl<S>& I0 = {},
+                 S phi0 = S(0)) {
+  st = BrainStateTpl<S>{};
+  const std::array<S, 4> x{I0.vx, I0.vz, I0.wy, I0.heave};
+  butterworth_reset(m.input_filter, st.filter, x);
+  st.filtered = I0;
+  st.commanded = I0;
+  st.phi = phi0;
+}
+
+/// The first half of a gait tick: filter the raw command, compute α and β, and return
+/// the broadcast.  `raw` is the supervisory input I(t) for this tick.
+template <typename S>
+GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
+                               const BodyInputsTpl<S>& raw) {
+  const std::array<S, 4> x{raw.vx, raw.vz, raw.wy, raw.heave};
+  const std::array<S, 4> y = butterworth_step(m.input_filter, st.filter, x);
+  st.filtered = BodyInputsTpl<S>{y[0], y[1], y[2], y[3]};
+  BodyInputsTpl<S> I = st.filtered;
+  // A statically stable wave gait needs β ≥ ½ (§3.1.1): scale the whole command down
+  // when eq. 3.12 would give less (the thesis does not guard this).
+  st.input_scale = S(1);
+  if (value_of(m.beta_min) > 0.0) {
+    st.input_scale = input_scale_for_duty_factor(I.vx, I.vz, I.wy, m.r_max, m.u_max, m.beta_min);
+    I.vx *= st.input_scale;
+    I.vz *= st.input_scale;
+    I.wy *= st.input_scale;
+  }
+  st.commanded = I;
+  int direction = 1;
+  if (m.signed_period) {
+    const S dot = I.vx * st.reference.vx + I.vz * st.reference.vz +
+                  I.wy * st.reference.wy * m.r_max * m.r_max;
+    if (value_of(dot) < 0.0) {
+      direction = -1;  // run the current cycle backwards: same α, reversed foot motion
+    } else if (value_of(I.vx * I.vx + I.vz * I.vz + I.wy * I.wy * m.r_max * m.r_max) > 0.0) {
+      st.reference = I;
+    }
+  }
+  // α from the command that defines the leg sequence: in a reversed cycle, the reference.
+  const BodyInputsTpl<S>& heading = direction > 0 ? I : st.reference;
+  st.alpha = crab_angle_or_hold(heading.vx, heading.vz, st.alpha, value_of(m.speed_deadband));
+  st.beta = duty_factor(I.vx, I.vz, I.wy, m.r_max, m.u_max);  // (3.12)
+  st.direction = direction;
+  GaitBroadcastTpl<S> b;
+  b.I = I;
+  b.alpha = st.alpha;
+  b.beta = st.beta;
+  b.phi = st.phi;
+  b.dt = m.dt;
+  b.direction = direction;
+  b.tick = st.tick++;
+  return b;
+}
+
+/// The second half of a gait tick (§5.1): the new kinematic phase is the maximum of the
+/// legs' estimates φ_i (the minimum when running backwards).  Legs that sent nothing this
+/// tick (`valid[i]` false: faulted or silent) are left out; with no estimate at all φ
+/// stays.  Returns the new φ.
+template <typename S>
+S brain_collect(BrainStateTpl<S>& st, const std::array<S, kNumGaitLegs>& phi_estimate,
+                const std::array<bool, kNumGaitLegs>& valid) {
+  bool any = false;
+  S best = st.phi;
+  for (int i = 0; i < kNumGaitLegs; ++i) {
+    if (!valid[i]) continue;
+    const double e = value_of(phi_estimate[i]);
+    if (!any || (st.direction > 0 ? e > value_of(best) : e < value_of(best))) best = phi_estimate[i];
+    any = true;
+  }
+  st.phi = best;
+  return st.phi;
+}
+
+}  // namespace hexplorer::gait

@@ -1,0 +1,300 @@
+#pragma once
+/// \file leg_gait.hpp
+/// A leg node's gait logic (thesis §3.1.5–3.1.6, §3.2, §5.1; SPEC §2):
+///  * `leg_gait_step` (10 Hz, on each broadcast): ψ_i(α, β) (3.18), φ_Li and the support/
+///    transfer state (3.20–3.23); a support leg computes its temporal kinematic margin t_Si
+///    (3.27) against the constrained working volume and its estimate φ_i = φ + Δt/τ_i
+///    (3.28–3.30), or, at the boundary, the phase that makes it a transfer leg; a transfer
+///    leg picks its foothold and sends φ_i = φ + ε (§5.1); an early touch-down at the end
+///    of transfer advances φ to the leg's touch-down (§3.2).
+///  * `leg_motion_command` (100 Hz, between broadcasts): a support foot's velocity in its
+///    leg frame (3.26) plus a height correction (§5.2.1); a transfer foot's position target
+///    in three stages (§5.2.2).
+/// Shaped f(const Model&, State&, inputs…) so the same code runs in the simulation and on
+/// a leg board.  Real-time safe: no allocation, no exceptions, bounded loops.
+#include <cstdint>
+
+#include "hexplorer/gait/brain.hpp"
+#include "hexplorer/gait/foothold.hpp"
+#include "hexplorer/gait/phase.hpp"
+#include "hexplorer/gait/relative_phase.hpp"
+#include "hexplorer/gait/support_velocity.hpp"
+#include "hexplorer/gait/temporal_margin.hpp"
+#include "hexplorer/gait/transfer_trajectory.hpp"
+#include "hexplorer/kinematics/workspace.hpp"
+
+namespace hexplorer::gait {
+
+inline constexpr int kWorkspaceVertices = 8;
+
+namespace detail_leg {
+/// The point of a convex polygon (counter-clockwise) closest to p: p itself inside.
+template <typename S, int N>
+Vec2<S> closest_in_polygon(const WorkspacePolygonTpl<S, N>& poly, const Vec2<S>& p) {
+  bool inside = true;
+  for (int k = 0; k < N; ++k) {
+    const Vec2<S> a = poly.vertex.col(k), b = poly.vertex.col((k + 1) % N);
+    const S cross = (b(0) - a(0)) * (p(1) - a(1)) - (b(1) - a(1)) * (p(0) - a(0));
+    if (value_of(cross) < 0.0) inside = false;
+  }
+  if (inside) return p;
+  Vec2<S> best = poly.vertex.col(0);
+  double best_d = 1e300;
+  for (int k = 0; k < N; ++k) {
+    const Vec2<S> a = poly.vertex.col(k), b = poly.vertex.col((k + 1) % N);
+    const Vec2<S> e = b - a;
+    S t = (p - a).dot(e) / e.squaredNorm();
+    if (value_of(t) < 0.0) t = S(0);
+    if (value_of(t) > 1.0) t = S(1);
+    const Vec2<S> q = a + t * e;
+    const double d = value_of((q - p).squaredNorm());
+    if (d < best_d) {
+      best_d = d;
+      best = q;
+    }
+  }
+  return best;
+}
+}  // namespace detail_leg
+
+/// Immutable gait parameters of one leg (built from the robot model by
+/// `make_leg_gait_model`, src/gait/).
+template <typename S>
+struct LegGaitModelTpl {
+  int index = 1;          ///< leg number 1..6
+  S delta{};              ///< δ_i [rad]
+  S rho{};                ///< ρ [m]
+  /// The constrained working volume: the linearized horizontal workspace at the support
+  /// height, scaled about its centre (§4.2.1; Lee and Orin's CWV).
+  WorkspacePolygonTpl<S, kWorkspaceVertices> cwv{};
+  Vec2<S> centre = Vec2<S>::Zero();  ///< workspace centre (x, z) [m]
+  S circle_radius{};                 ///< Yoneda's foothold circle radius [m]
+  S y_support{-0.245};               ///< support foot height in {L} [m]
+  S y_clear{-0.205};                 ///< transfer foot height in {L} [m]
+  MarginMethod margin = MarginMethod::kExact;
+  FootholdMethod foothold = FootholdMethod::kMargin;
+  TransferPlanTpl<S> transfer{};
+  S epsilon{0.005};        ///< a transfer leg's phase increment (§5.1)
+  S horizon{1000};         ///< cap on the temporal margin [s]
+  /// A foot this close to the CWV boundary counts as on it [m]: a foot put down on a
+  /// boundary foothold lands there only to the kinematics' accuracy (far below the
+  /// screw encoder's 1.1 µm count).
+  S boundary_tolerance{1e-6};
+  S height_gain{10.0};     ///< body-height loop gain (§5.2.1) [1/s]
+  S max_height_rate{0.05}; ///< its saturation [m/s] (U_max)
+  S touchdown_window{0.7}; ///< contact at φ_T beyond this is an early touch-down
+  /// The three-stage trajectory (§5.2.2) runs over φ_T ∈ [0, touchdown_phase]; the foot
+  /// then waits on its foothold, so it is down before its support phase begins and the
+  /// gait's 10 Hz phase steps never leave fewer feet on the ground than legs in support.
+  S touchdown_phase{0.9};
+};
+using LegGaitModel = LegGaitModelTpl<double>;
+
+/// Mutable gait state of one leg.
+template <typename S>
+struct LegGaitStateTpl {
+  LegPhaseState<S> phase{};      ///< φ_L, support flag, φ_S / φ_T at the last broadcast
+  S psi{};                       ///< ψ_i at the last broadcast
+  S beta{1};
+  S phi{};                       ///< φ of the last broadcast
+  S phi_rate{};                  ///< dφ/dt estimated from the last two broadcasts [1/s]
+  S phi_step{};                  ///< the last observed increment of φ between broadcasts
+  S since_broadcast{};           ///< time since the last broadcast [s]
+  BodyInputsTpl<S> I{};          ///< inputs of the last broadcast
+  int direction = 1;
+  Vec3<S> p_liftoff = Vec3<S>::Zero();  ///< foot at the last lift-off, {L}
+  Vec2<S> foothold = Vec2<S>::Zero();   ///< the current foothold (x, z), {L}
+  S t_S{};                       ///< last temporal kinematic margin [s]
+  S tau{};                       ///< last kinematic period estimate τ_i [s]
+  /// Transfer re-anchoring: at each broadcast the foot's offset from the nominal
+  /// three-stage target, blended out by touch-down, so that a jump of φ (another leg at
+  /// its boundary, a new foothold, a transfer entered mid-way) never makes the target jump.
+  Vec3<S> transfer_offset = Vec3<S>::Zero();
+  S phi_T_anchor{};              ///< φ_T at that broadcast
+  bool at_boundary = false;      ///< the support foot reached the CWV boundary
+  bool early_touchdown = false;  ///< contact came before the end of transfer
+  bool started = false;          ///< has seen a broadcast
+};
+using LegGaitState = LegGaitStateTpl<double>;
+
+/// What a leg sends back to the brain.
+template <typename S>
+struct LegGaitOutputTpl {
+  S phi_estimate{};  ///< φ_i
+  bool support = true;
+};
+using LegGaitOutput = LegGaitOutputTpl<double>;
+
+/// Resets a leg's gait state with its foot at p_LegFoot (e.g. after homing and standing).
+template <typename S>
+void leg_gait_reset(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S>& st, const Vec3<S>& p_LegFoot) {
+  st = LegGaitStateTpl<S>{};
+  st.p_liftoff = p_LegFoot;
+  st.foothold = m.centre;
+}
+
+/// The 10 Hz gait step of leg i on receipt of a broadcast (§5.1).  `p_LegFoot` is the
+/// foot from forward kinematics, `contact` the foot switch.
+template <typename S>
+LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S>& st,
+                                  const GaitBroadcastTpl<S>& b, const Vec3<S>& p_LegFoot,
+                                  bool contact) {
+  const bool was_support = st.started ? st.phase.support : true;
+  // dφ/dt for the 100 Hz extrapolation, from consecutive broadcasts.  A jump of φ (some
+  // leg at its boundary, an early touch-down) is not a rate: the increment used is capped
+  // at twice the previous increment plus 2ε, so a one-tick jump does not sweep a transfer
+  // target through in one tick, while a genuine speed-up (at most doubling per tick) passes.
+  if (st.started) {
+    const S step = b.phi - st.phi;
+    const S cap = S(2) * (value_of(st.phi_step) < 0.0 ? -st.phi_step : st.phi_step) +
+                  S(2) * m.epsilon;
+    S used = step;
+    if (value_of(used) > value_of(cap)) used = cap;
+    if (value_of(used) < -value_of(cap)) used = -cap;
+    st.phi_rate = used / b.dt;
+    st.phi_step = step;
+  }
+  st.started = true;
+  st.phi = b.phi;
+  st.beta = b.beta;
+  st.I = b.I;
+  st.direction = b.direction;
+  st.since_broadcast = S(0);
+  st.psi = relative_phase(b.alpha, b.beta, m.index);             // (3.18)
+  st.phase = calc_leg_phase_state(b.phi, st.psi, b.beta);        // (3.20–3.23)
+  if (was_support && !st.phase.support) st.p_liftoff = p_LegFoot;  // lift-off
+  st.at_boundary = false;
+  st.early_touchdown = false;
+
+  // The foot's motion relative to the leg under the broadcast inputs.  In a reversed cycle
+  // (signed period) the command itself points back, so the support feet retrace their
+  // paths; only the phase bookkeeping runs backwards.
+  const FootMotionTpl<S> motion = foot_motion(b.I, m.delta, m.rho);
+  const S sgn = S(b.direction);
+  LegGaitOutputTpl<S> out;
+  out.support = st.phase.support;
+  if (st.phase.support) {
+    const Vec2<S> p_xz(p_LegFoot(0), p_LegFoot(2));
+    const MarginResultTpl<S> mr =
+        temporal_margin(m.margin, motion, m.cwv, p_xz, m.horizon, value_of(m.boundary_tolerance));
+    st.t_S = mr.t;
+    // Remaining fraction of the support phase in the direction of travel.
+    const S remaining = b.direction > 0 ? S(1) - st.phase.phi_S : st.phase.phi_S;
+    // At the boundary now, or before the broadcast after next: the new φ reaches the legs
+    // one gait tick after this estimate, and the 100 Hz loop keeps moving the foot until
+    // then, so a leg that asks only once it is within one tick would overrun.
+    if (mr.outside || !(value_of(remaining) > 0.0) ||
+        (mr.bounded && value_of(mr.t) < value_of(S(2) * b.dt))) {
+      // §3.2: at the boundary early → advance φ until this leg becomes a transfer leg
+      // (backwards: until it has just touched down the other way round).
+      st.at_boundary = true;
+      // Past the switch by ε, so that the next broadcast's β and ψ_i (both move with the
+      // filtered command) cannot put the leg back into support.
+      const S to_switch = b.direction > 0 ? (b.beta - st.phase.phi_L) : -st.phase.phi_L;
+      out.phi_estimate = b.phi + to_switch + sgn * m.epsilon;
+      st.tau = S(0);
+    } else if (!mr.bounded) {
+      out.phi_estimate = b.phi;  // not moving toward any boundary: no advance requested
+      st.tau = m.horizon;
+    } else {
+      const S tau_S = mr.t / remaining;  // (3.28)
+      st.tau = tau_S / b.beta;           // (3.29)
+      out.phi_estimate = b.phi + sgn * b.dt / st.tau;
+    }
+  } else {
+    // Foothold (re)selected every tick from the current inputs (§3.1.6, §4.2.3).
+    st.foothold = select_foothold(m.foothold, m.margin, motion, m.cwv, m.centre,
+                                  m.circle_radius, m.horizon);
+    if (contact && value_of(st.phase.phi_T) > value_of(m.touchdown_window)) {
+      // §3.2: early touch-down → advance φ so that this leg is a support leg.
+      st.early_touchdown = true;
+      out.phi_estimate = b.phi + (S(1) - st.phase.phi_L) + S(1e-6);
+    } else {
+      out.phi_estimate = b.phi + sgn * m.epsilon;  // §5.1
+    }
+    const S y_support = m.y_support - b.I.heave, y_clear = m.y_clear - b.I.heave;
+    st.phi_T_anchor = trajectory_phase(m, st.phase.phi_T);
+    st.transfer_offset = p_LegFoot - transfer_target(m.transfer, st.phi_T_anchor, st.p_liftoff,
+                                                     st.foothold, y_support, y_clear);
+  }
+  return out;
+}
+
+/// What the 100 Hz loop asks of the joints.
+template <typename S>
+struct LegMotionCommandTpl {
+  bool support = true;
+  Vec3<S> v_LegFoot = Vec3<S>::Zero();  ///< support: foot velocity in {L} [m/s]
+  Vec3<S> p_target = Vec3<S>::Zero();   ///< transfer: foot target in {L} [m]
+  Vec3<S> v_target = Vec3<S>::Zero();   ///< transfer: its rate [m/s]
+  S phi_T{};                            ///< transfer phase used for the target
+};
+using LegMotionCommand = LegMotionCommandTpl<double>;
+
+/// The trajectory's own phase for transfer phase φ_T (see touchdown_phase).
+template <typename S>
+S trajectory_phase(const LegGaitModelTpl<S>& m, S phi_T) {
+  const S s = phi_T / m.touchdown_phase;
+  return value_of(s) < 1.0 ? s : S(1);
+}
+
+/// Transfer phase at time `t` after the last broadcast, extrapolated with the observed
+/// rate of φ (φ itself only changes at 10 Hz).
+template <typename S>
+S extrapolated_transfer_phase(const LegGaitStateTpl<S>& st, S t) {
+  const S phi = st.phi + st.phi_rate * t;
+  const S phi_L = leg_phase(phi, st.psi);
+  S phi_T = value_of(phi_L) > value_of(st.beta) ? transfer_phase(phi_L, st.beta) : S(1);
+  // Never run back past the broadcast's value, never beyond touch-down.
+  if (value_of(phi_T) < value_of(st.phase.phi_T)) phi_T = st.phase.phi_T;
+  if (value_of(phi_T) > 1.0) phi_T = S(1);
+  return phi_T;
+}
+
+/// The 100 Hz motion command of a leg, `t` seconds after the last broadcast, for its foot
+/// at p_LegFoot (from forward kinematics).
+template <typename S>
+LegMotionCommandTpl<S> leg_motion_command(const LegGaitModelTpl<S>& m, const LegGaitStateTpl<S>& st,
+                                          const Vec3<S>& p_LegFoot, S t) {
+  LegMotionCommandTpl<S> c;
+  c.support = st.phase.support;
+  const S y_support = m.y_support - st.I.heave;  // heave raises the body
+  if (c.support) {
+    c.v_LegFoot = support_foot_velocity(st.I, m.delta, m.rho, p_LegFoot);  // (3.26)
+    // §5.2.1: the body-height loop, as a vertical foot velocity.  Saturated at U_max so a
+    // leg that became a support leg before its foot reached the ground (φ jumped) lowers
+    // it at the transfer speed instead of slamming it down.
+    S vy = m.height_gain * (y_support - p_LegFoot(1));
+    if (value_of(vy) > value_of(m.max_height_rate)) vy = m.max_height_rate;
+    if (value_of(vy) < -value_of(m.max_height_rate)) vy = -m.max_height_rate;
+    c.v_LegFoot(1) += vy;
+    return c;
+  }
+  c.phi_T = extrapolated_transfer_phase(st, t);
+  const S phi_T = trajectory_phase(m, c.phi_T);
+  const S y_clear = m.y_clear - st.I.heave;
+  // Nominal target plus the broadcast's offset, blended out linearly in φ_T by touch-down.
+  const S span = S(1) - st.phi_T_anchor;
+  const S w = value_of(span) > 1e-9 ? (phi_T - st.phi_T_anchor) / span : S(1);
+  c.p_target = transfer_target(m.transfer, phi_T, st.p_liftoff, st.foothold, y_support, y_clear) +
+               st.transfer_offset * (S(1) - w);
+  // β changes move φ_T back and forth, so the anchored offset can point up while the
+  // nominal path is at the clearance height: never aim above it or below the ground.
+  if (value_of(c.p_target(1)) > value_of(y_clear)) c.p_target(1) = y_clear;
+  if (value_of(c.p_target(1)) < value_of(y_support)) c.p_target(1) = y_support;
+  // Likewise horizontally: keep it in the CWV (convex, and inside every slice between the
+  // support and clearance heights).
+  const Vec2<S> xz = detail_leg::closest_in_polygon(m.cwv, Vec2<S>(c.p_target(0), c.p_target(2)));
+  c.p_target(0) = xz(0);
+  c.p_target(2) = xz(1);
+  // d(trajectory phase)/dt = (dφ/dt)/((1 − β) touchdown_phase), zero once down
+  const S rate = value_of(st.beta) < 1.0 && value_of(phi_T) < 1.0
+                     ? st.phi_rate / ((S(1) - st.beta) * m.touchdown_phase)
+                     : S(0);
+  c.v_target = transfer_target_rate(m.transfer, phi_T, st.p_liftoff, st.foothold, y_support,
+                                    y_clear) * rate;
+  if (value_of(span) > 1e-9) c.v_target -= st.transfer_offset * (rate / span);
+  return c;
+}
+
+}  // namespace hexplorer::gait

@@ -1,0 +1,191 @@
+#include "kinematic_simulation.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "hexplorer/gait/stability_margin.hpp"
+
+namespace hexplorer::sim {
+
+namespace {
+/// A foot within this of the ground is in contact [m] (ideal joints land it exactly).
+constexpr double kContactTolerance = 1e-6;
+Eigen::Vector3d as_vec(const JointCoords& q) { return {q.L1, q.L2, q.theta3}; }
+JointCoords as_joint(const Eigen::Vector3d& v) { return {v(0), v(1), v(2)}; }
+}  // namespace
+
+bool KinematicSimulation::init(const RobotModel& robot, const KinematicSimulationConfig& config,
+                               std::string* why) {
+  robot_ = robot;
+  config_ = config;
+  if (!(config.control_rate > 0.0)) {
+    if (why) *why = "simulation: control_rate must be positive";
+    return false;
+  }
+  if (!gait::make_gait_models(robot, config.gait, models_, why)) return false;
+  const double ratio = config.control_rate / config.gait.gait_rate;
+  control_per_gait_ = static_cast<int>(std::lround(ratio));
+  if (control_per_gait_ < 1 || std::abs(ratio - control_per_gait_) > 1e-9) {
+    if (why) *why = "simulation: control_rate must be a whole multiple of the gait rate";
+    return false;
+  }
+  pose_ = BodyPose{};
+  pose_.height = -config.gait.y_support;
+  t_ = 0.0;
+  halt_ = Halt{};
+  gait::brain_reset(models_.brain, brain_);
+  phi0_ = brain_.phi;
+  double rf = 0.0;
+  for (int i = 0; i < 6; ++i) {
+    const LegModel& leg = robot_.legs[static_cast<std::size_t>(i)];
+    const gait::LegGaitModel& m = models_.legs[static_cast<std::size_t>(i)];
+    const Eigen::Vector3d p(m.centre(0), m.y_support, m.centre(1));
+    JointCoords q;
+    if (inverse_kinematics(leg.geometry, p, q) != IkStatus::kOk) {
+      if (why) *why = fmt::format("simulation: leg {}: the workspace centre is unreachable", leg.index);
+      return false;
+    }
+    NaturalCoords n;
+    if (!assemble(leg.geometry, q.L1, q.L2, n)) {
+      if (why) *why = fmt::format("simulation: leg {}: cannot assemble at the start pose", leg.index);
+      return false;
+    }
+    q_[static_cast<std::size_t>(i)] = q;
+    LegKinematicState& k = kin_[static_cast<std::size_t>(i)];
+    k.natural = n;
+    k.valid = true;
+    forward_kinematics(leg.geometry, q, k);
+    gait::leg_gait_reset(m, legs_[static_cast<std::size_t>(i)], k.p_LegFoot);
+    rf += std::hypot(robot_.rho + m.centre(0), m.centre(1)) / 6.0;
+  }
+  foothold_radius_ = rf;
+  fill_row();
+  return true;
+}
+
+void KinematicSimulation::stop(int leg, const std::string& reason) {
+  if (halt_.halted) return;
+  halt_.halted = true;
+  halt_.time = t_;
+  halt_.leg = leg;
+  halt_.reason = reason;
+}
+
+void KinematicSimulation::gait_tick(const gait::BodyInputs& raw,
+                                    const std::function<void(const TelemetryRow&)>& sink) {
+  if (halt_.halted) return;
+  const gait::GaitBroadcast b = gait::brain_step(models_.brain, brain_, raw);
+  std::array<double, 6> est{};
+  std::array<bool, 6> valid{};
+  for (int i = 0; i < 6; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    const Eigen::Vector3d foot_W = world_from_body(
+        pose_, body_from_leg(robot_.legs[k], robot_.rho, kin_[k].p_LegFoot));
+    const bool contact = foot_W.y() <= kContactTolerance;
+    const gait::LegGaitOutput o =
+        gait::leg_gait_step(models_.legs[k], legs_[k], b, kin_[k].p_LegFoot, contact);
+    est[k] = o.phi_estimate;
+    valid[k] = true;
+  }
+  gait::brain_collect(brain_, est, valid);
+  const double dt = models_.brain.dt / control_per_gait_;
+  for (int c = 0; c < control_per_gait_ && !halt_.halted; ++c) {
+    control_tick(c * dt, dt);
+    fill_row();
+    if (sink) sink(row_);
+  }
+}
+
+void KinematicSimulation::control_tick(double since, double dt) {
+  for (int i = 0; i < 6; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    const LegModel& leg = robot_.legs[k];
+    const LegGeometry& g = leg.geometry;
+    const gait::LegGaitModel& m = models_.legs[k];
+    const gait::LegGaitState& st = legs_[k];
+    if (st.phase.support) {
+      // RK4 on q̇ = J(q)⁻¹ v(p(q)) with the leg controller's law at every stage.
+      LegKinematicState ks = kin_[k];
+      bool ok = true;
+      auto rate = [&](const Eigen::Vector3d& q, double t_rel) -> Eigen::Vector3d {
+        if (!forward_kinematics(g, as_joint(q), ks).converged()) {
+          ok = false;
+          return Eigen::Vector3d::Zero();
+        }
+        const gait::LegMotionCommand cmd = gait::leg_motion_command(m, st, ks.p_LegFoot, t_rel);
+        Eigen::Vector3d qdot;
+        if (joint_velocities(g, ks, cmd.v_LegFoot, qdot) == JacobianStatus::kSingular) ok = false;
+        return qdot;
+      };
+      const Eigen::Vector3d q0 = as_vec(q_[k]);
+      const Eigen::Vector3d k1 = rate(q0, since);
+      const Eigen::Vector3d k2 = rate(q0 + 0.5 * dt * k1, since + 0.5 * dt);
+      const Eigen::Vector3d k3 = rate(q0 + 0.5 * dt * k2, since + 0.5 * dt);
+      const Eigen::Vector3d k4 = rate(q0 + dt * k3, since + dt);
+      if (!ok) {
+        stop(leg.index, fmt::format("leg {}: kinematics failed in support (FK or Jacobian)", leg.index));
+        return;
+      }
+      q_[k] = as_joint(q0 + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4));
+    } else {
+      const gait::LegMotionCommand cmd = gait::leg_motion_command(m, st, kin_[k].p_LegFoot, since + dt);
+      JointCoords q;
+      const IkStatus s = inverse_kinematics(g, cmd.p_target, q, q_[k].theta3);
+      if (s != IkStatus::kOk) {
+        stop(leg.index, fmt::format("leg {}: transfer target ({:.4f}, {:.4f}, {:.4f}) m unreachable",
+                                    leg.index, cmd.p_target.x(), cmd.p_target.y(), cmd.p_target.z()));
+        return;
+      }
+      q_[k] = q;
+    }
+    if (!within_limits(g, q_[k], 1e-6)) {
+      stop(leg.index, fmt::format("leg {}: joint limit (L1 {:.5f}, L2 {:.5f}, theta3 {:.4f})",
+                                  leg.index, q_[k].L1, q_[k].L2, q_[k].theta3));
+      return;
+    }
+    if (!forward_kinematics(g, q_[k], kin_[k]).converged()) {
+      stop(leg.index, fmt::format("leg {}: forward kinematics failed", leg.index));
+      return;
+    }
+  }
+  for (auto& l : legs_) l.since_broadcast += dt;
+  pose_ = integrate_body(pose_, brain_.commanded, dt);
+  t_ += dt;
+}
+
+void KinematicSimulation::fill_row() {
+  row_.t = t_;
+  row_.phi = brain_.phi;
+  row_.beta = brain_.beta;
+  row_.alpha = brain_.alpha;
+  row_.body_x = pose_.x;
+  row_.body_y = pose_.height;
+  row_.body_z = pose_.z;
+  row_.body_yaw = pose_.yaw;
+  row_.cmd_vx = brain_.commanded.vx;
+  row_.cmd_vz = brain_.commanded.vz;
+  row_.cmd_wy = brain_.commanded.wy;
+  std::array<gait::GroundPoint<double>, 6> feet{};
+  std::array<bool, 6> support{};
+  for (int i = 0; i < 6; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    LegTelemetry& l = row_.legs[k];
+    l.support = legs_[k].phase.support;
+    l.phase = legs_[k].phase.phi_L;
+    l.foot_W = world_from_body(pose_, body_from_leg(robot_.legs[k], robot_.rho, kin_[k].p_LegFoot));
+    l.contact = l.foot_W.y() <= kContactTolerance;
+    l.L1 = q_[k].L1;
+    l.L2 = q_[k].L2;
+    l.theta3 = q_[k].theta3;
+    feet[k] = gait::GroundPoint<double>(l.foot_W.x(), l.foot_W.z());
+    // The polygon of the feet on the ground: a support leg whose foot has not landed yet
+    // bears nothing, a transfer foot that has not lifted yet still does.
+    support[k] = l.contact;
+  }
+  const gait::SupportPolygon<double> poly = gait::support_polygon(feet, support);
+  row_.stability_margin = gait::stability_margin(
+      poly, gait::GroundPoint<double>(pose_.x, pose_.z), foothold_radius_);
+}
+
+}  // namespace hexplorer::sim

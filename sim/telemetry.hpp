@@ -1,0 +1,67 @@
+#pragma once
+/// \file telemetry.hpp
+/// The telemetry contract of SPEC §7: one CSV header line, one row per control tick, SI
+/// units, world frame {W} with thesis axes (y up).  Columns, in this order:
+///   t, phi, beta, alpha, body_x, body_y, body_z, body_yaw, stability_margin,
+///   cmd_vx, cmd_vz, cmd_wy,
+///   for i in 1..6: leg{i}_support, leg{i}_phase, foot{i}_x, foot{i}_y, foot{i}_z,
+///                  foot{i}_contact, leg{i}_L1, leg{i}_L2, leg{i}_theta3
+///   and, with a backend that drives motors (plant, Bullet, CAN), for i in 1..6:
+///                  leg{i}_pwm1, leg{i}_pwm2, leg{i}_pwm3, leg{i}_brake, leg{i}_fault.
+/// Fault codes (leg{i}_fault): 0 none; documented beside the backend that sets them.
+#include <array>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace hexplorer::sim {
+
+struct LegTelemetry {
+  bool support = true;
+  double phase = 0.0;                          ///< φ_Li
+  Eigen::Vector3d foot_W = Eigen::Vector3d::Zero();
+  bool contact = true;
+  double L1 = 0.0, L2 = 0.0, theta3 = 0.0;
+  std::array<double, 3> pwm{};                 ///< motor duties in [−1, 1]
+  bool brake = false;
+  int fault = 0;
+};
+
+struct TelemetryRow {
+  double t = 0.0, phi = 0.0, beta = 1.0, alpha = 0.0;
+  double body_x = 0.0, body_y = 0.0, body_z = 0.0, body_yaw = 0.0;
+  double stability_margin = 0.0;
+  double cmd_vx = 0.0, cmd_vz = 0.0, cmd_wy = 0.0;  ///< filtered command
+  std::array<LegTelemetry, 6> legs{};
+};
+
+/// The CSV header (no newline).
+std::string telemetry_header(bool with_motors);
+/// One CSV row (no newline).
+std::string telemetry_csv_row(const TelemetryRow& row, bool with_motors);
+
+/// Writes telemetry rows to `path` through a temporary file renamed on `close()`, so an
+/// interrupted run never leaves a file that looks complete.
+class TelemetryWriter {
+ public:
+  TelemetryWriter() = default;
+  ~TelemetryWriter();
+  TelemetryWriter(const TelemetryWriter&) = delete;
+  TelemetryWriter& operator=(const TelemetryWriter&) = delete;
+  /// Opens `path` (via `path.partial`); false with `why` on error.
+  bool open(const std::string& path, bool with_motors, std::string* why);
+  void write(const TelemetryRow& row);
+  /// Flushes and renames into place; false with `why` on an I/O error.
+  bool close(std::string* why);
+  bool is_open() const { return file_ != nullptr; }
+
+ private:
+  std::FILE* file_ = nullptr;
+  std::string path_, partial_;
+  bool with_motors_ = false;
+  bool failed_ = false;
+};
+
+}  // namespace hexplorer::sim
