@@ -1,8 +1,11 @@
 # hexplorer-bench: speed targets as Google Benchmark programs (never as timed tests).
 find_package(benchmark REQUIRED)
-add_executable(hexplorer-bench bench_main.cpp bench_kinematics.cpp)
+add_executable(hexplorer-bench bench_main.cpp bench_kinematics.cpp bench_gait.cpp)
 hexplorer_warnings(hexplorer-bench)
-target_link_libraries(hexplorer-bench PRIVATE hexplorer::hexplorer benchmark::benchmark)
+target_link_libraries(hexplorer-bench PRIVATE hexplorer::hexplorer hexplorer::gait hexplorer::urdf
+                      benchmark::benchmark)
+target_compile_definitions(hexplorer-bench PRIVATE
+  HEXPLORER_MODEL="${PROJECT_SOURCE_DIR}/models/hexplorer.urdf")
 target_include_directories(hexplorer-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)
 
 # KDL's serial-chain FK as a reference point, when Debian's liborocos-kdl-dev is present.

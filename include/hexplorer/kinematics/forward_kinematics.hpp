@@ -175,6 +175,8 @@ FkResultTpl<S> solve_natural(const LegGeometryTpl<S>& g, S L1, S L2, NaturalCoor
 template <typename S>
 struct LegKinematicStateTpl {
   NaturalCoordsTpl<S> natural{};   ///< last solution: the next warm start
+  NaturalCoordsTpl<S> previous{};  ///< the solution before it (for the extrapolated start)
+  bool has_previous = false;       ///< `previous` is the converged solve just before
   S theta3{};                      ///< hip angle of the last solve [rad]
   S cos_theta3{1}, sin_theta3{};   ///< its cosine and sine
   Vec3<S> p_LegFoot = Vec3<S>::Zero();  ///< foot in the leg frame [m]
@@ -188,6 +190,7 @@ template <typename S>
 void reset_to_home(const LegGeometryTpl<S>& g, LegKinematicStateTpl<S>& state) {
   state.natural = g.home;
   state.valid = false;
+  state.has_previous = false;
 }
 
 /// Forward kinematics: joint coordinates → foot in the leg frame.
@@ -199,8 +202,22 @@ template <typename S>
 FkResultTpl<S> forward_kinematics(const LegGeometryTpl<S>& g, const JointCoordsTpl<S>& q,
                                   LegKinematicStateTpl<S>& state,
                                   const FkOptions& options = {}) {
-  if (!state.valid) state.natural = g.home;
+  if (!state.valid) {
+    state.natural = g.home;
+    state.has_previous = false;
+  }
+  // Warm start.  After two consecutive converged solves the start is extrapolated
+  // linearly, 2 x_k − x_{k−1}: a leg controller samples smooth joint trajectories at
+  // 100 Hz, so the prediction misses by O(q̈ Δt²) instead of O(q̇ Δt) and one Newton step
+  // is enough where the plain previous solution needs two.  A sudden stop costs one
+  // extra step (the prediction overshoots by one sample's motion, well inside the basin).
   NaturalCoordsTpl<S> x = state.natural;
+  if (state.has_previous) {
+    x.vc = S(2) * state.natural.vc - state.previous.vc;
+    x.ve = S(2) * state.natural.ve - state.previous.ve;
+    x.wc = S(2) * state.natural.wc - state.previous.wc;
+    x.we = S(2) * state.natural.we - state.previous.we;
+  }
   FkResultTpl<S> r;
   if (!detail::finite_value(q.theta3)) {
     r.status = FkStatus::kInvalidInput;
@@ -210,10 +227,13 @@ FkResultTpl<S> forward_kinematics(const LegGeometryTpl<S>& g, const JointCoordsT
   state.last = r;
   if (!r.converged()) {
     state.valid = false;
+    state.has_previous = false;
     return r;
   }
   using std::cos;
   using std::sin;
+  state.previous = state.natural;
+  state.has_previous = state.valid;
   state.natural = x;
   state.theta3 = q.theta3;
   state.cos_theta3 = cos(q.theta3);

@@ -1,0 +1,28 @@
+#pragma once
+// The shipped robot and its gait models, for tests that run the gait steps directly.
+#include <stdexcept>
+#include <string>
+
+#include "hexplorer/io/gait_builder.hpp"
+#include "hexplorer/io/robot_description.hpp"
+#include "hexplorer/kinematics/kinematics.hpp"
+
+namespace hexplorer::test {
+
+inline const RobotModel& shipped_robot() {
+  static const RobotModel m = [] {
+    const LoadResult r = load_robot_model(std::string(HEXPLORER_SOURCE_DIR) + "/models/hexplorer.urdf");
+    if (!r) throw std::runtime_error(r.error.message());
+    return *r.model;
+  }();
+  return m;
+}
+
+inline gait::GaitModels shipped_gait(const gait::GaitConfig& c = {}) {
+  gait::GaitModels g;
+  std::string why;
+  if (!gait::make_gait_models(shipped_robot(), c, g, &why)) throw std::runtime_error(why);
+  return g;
+}
+
+}  // namespace hexplorer::test
