@@ -1,12 +1,18 @@
 #!/usr/bin/env bash
-# Installs the dependencies, builds, and runs the main job into out/.
-# Until the physics simulation exists, the main job is the kinematics demo: a leg's
-# FK/IK at the home pose and the workspace pictures.
+# Installs the dependencies, builds, and runs the main job into out/:
+#  - a 60 s scripted walk (forward, crab at several headings, turn in place, translation
+#    with rotation, an abrupt heading change) in the kinematic simulation: telemetry,
+#    report and plots;
+#  - a leg's FK/IK at the home pose and the workspace pictures.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/scripts/install-deps.sh"
 "$root/scripts/build.sh" release
-mkdir -p "$root/out"
+mkdir -p "$root/out/plots" "$root/out/kinematics"
+"$root/build/apps/hexplorer-sim/hexplorer-sim" --backend kinematic \
+  --model "$root/models/hexplorer.urdf" --commands "$root/examples/scripted_walk.csv" \
+  --duration 60 --telemetry "$root/out/telemetry.csv" --report "$root/out/report.json" \
+  --plots "$root/out/plots"
 "$root/build/apps/hexplorer-kinematics/hexplorer-kinematics" \
-  --model "$root/models/hexplorer.urdf" --out "$root/out"
+  --model "$root/models/hexplorer.urdf" --out "$root/out/kinematics"
 echo "main job: results in $root/out"

@@ -90,12 +90,15 @@ bool foot_in_leg_frame(const std::string& path, const std::vector<TelemetryRow>&
 bool body_path(const std::string& path, const std::vector<TelemetryRow>& rows, std::string* why) {
   plot::Figure fig(1000, 900);
   plot::Axes& ax = fig.axes();
-  ax.title("Body path with support polygons (red) and support feet").xlabel("x [m]").ylabel("z [m]");
+  // Seen from above (+y toward the viewer) z = x × y points down the page: plot −z upward.
+  ax.title("Body path seen from above, support polygons at six instants")
+      .xlabel("x [m]")
+      .ylabel("-z [m]");
   ax.equal_aspect(true);
   std::vector<double> bx, bz;
   for (const TelemetryRow& r : rows) {
     bx.push_back(r.body_x);
-    bz.push_back(r.body_z);
+    bz.push_back(-r.body_z);
   }
   const int n_snap = 6;
   for (int s = 0; s < n_snap && !rows.empty(); ++s) {
@@ -104,8 +107,8 @@ bool body_path(const std::string& path, const std::vector<TelemetryRow>& rows, s
     std::array<bool, 6> sup{};
     std::vector<double> fx, fz, tx, tz;
     for (std::size_t i = 0; i < 6; ++i) {
-      feet[i] = gait::GroundPoint<double>(r.legs[i].foot_W.x(), r.legs[i].foot_W.z());
-      sup[i] = r.legs[i].support;
+      feet[i] = gait::GroundPoint<double>(r.legs[i].foot_W.x(), -r.legs[i].foot_W.z());
+      sup[i] = r.legs[i].contact;
       (sup[i] ? fx : tx).push_back(feet[i](0));
       (sup[i] ? fz : tz).push_back(feet[i](1));
     }
@@ -120,12 +123,12 @@ bool body_path(const std::string& path, const std::vector<TelemetryRow>& rows, s
       ax.polygon(px, pz, {.fill = plot::with_alpha(plot::kRed, 0.10), .edge = plot::kRed,
                           .edge_width = 1.0, .label = first ? "support polygon" : ""});
     ax.points(fx, fz, {.color = plot::kRed, .marker = plot::Marker::kCircle, .size = 6,
-                       .label = first ? "support foot" : ""});
+                       .label = first ? "foot on the ground" : ""});
     ax.points(tx, tz, {.color = plot::kBlue, .marker = plot::Marker::kTriangle, .size = 6,
-                       .label = first ? "transfer foot" : ""});
-    ax.points({r.body_x}, {r.body_z}, {.color = plot::kBlack, .marker = plot::Marker::kCross, .size = 8,
+                       .label = first ? "foot in the air" : ""});
+    ax.points({r.body_x}, {-r.body_z}, {.color = plot::kBlack, .marker = plot::Marker::kCross, .size = 8,
                                        .label = first ? "body centre (COM)" : ""});
-    ax.text(r.body_x, r.body_z, fmt::format(" t={:.1f}s", r.t), {.size = 11});
+    ax.text(r.body_x, -r.body_z, fmt::format(" t={:.1f}s", r.t), {.size = 11});
   }
   ax.line(bx, bz, {.color = plot::kBlack, .width = 1.5, .label = "body path"});
   ax.legend(plot::LegendPosition::kTopLeft);

@@ -7,10 +7,5 @@ target_link_libraries(hexplorer-kinematics PRIVATE hexplorer::kinematics hexplor
                       CLI11::CLI11)
 target_compile_definitions(hexplorer-kinematics PRIVATE
   HEXPLORER_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/hexplorer.urdf")
-# The URDF loader (hexplorer::urdf, src/hal/) when it is built; otherwise the app falls
-# back to the SPEC §4 study geometry (see study_geometry_fallback() in main.cpp).
-if(TARGET hexplorer::urdf)
-  target_link_libraries(hexplorer-kinematics PRIVATE hexplorer::urdf)
-  target_compile_definitions(hexplorer-kinematics PRIVATE HEXPLORER_HAVE_URDF=1)
-endif()
+target_link_libraries(hexplorer-kinematics PRIVATE hexplorer::urdf)
 install(TARGETS hexplorer-kinematics RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -21,9 +21,7 @@
 #include "hexplorer/kinematics/kinematics.hpp"
 #include "hexplorer/kinematics/workspace.hpp"
 
-#ifdef HEXPLORER_HAVE_URDF
 #include "hexplorer/io/robot_description.hpp"
-#endif
 
 namespace {
 
@@ -34,20 +32,6 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 constexpr double kScrewMetresPerCount = 0.0011e-3;  // thesis §2.2.4: 0.0011 mm per count
 constexpr double kSpringTravel = 0.01;              // §4.2.1: the foot spring costs ≈ 1 cm
 constexpr double kPolygonScale = 0.8;               // CWV scale shown in the pictures
-
-// A built-in leg, TO BE REPLACED by the model: used with --builtin-geometry, and in place of
-// the model when the app is built without hexplorer::urdf.  The numbers are the nominal
-// leg of tests/kinematics/leg_fixture.hpp (the SPEC §4 study set sits 2 mm from a fold
-// of the assembly at its home pose; its L1 = L1max edge does not converge).
-LegGeometry builtin_geometry() {
-  LegGeometry g;
-  g.R1 = 0.222; g.R2 = 0.276; g.R3 = 0.075; g.R4 = 0.157; g.R5 = 0.183; g.R6 = 0.053;
-  g.R7 = -0.109;
-  g.L1_min = 0.059; g.L1_max = 0.102; g.L2_min = 0.048; g.L2_max = 0.091;
-  g.theta3_min = -std::numbers::pi / 6; g.theta3_max = std::numbers::pi / 6;
-  assemble_home(g);
-  return g;
-}
 
 std::string fmt(const char* f, double v) {
   char b[64];
@@ -63,13 +47,7 @@ struct Inputs {
   double home_theta3 = 0.0;
 };
 
-bool load(const std::string& model, int leg, bool study, Inputs& in, std::string& err) {
-  if (study) {
-    in.g = builtin_geometry();
-    in.source = "built-in nominal geometry (--builtin-geometry)";
-    return true;
-  }
-#ifdef HEXPLORER_HAVE_URDF
+bool load(const std::string& model, int leg, Inputs& in, std::string& err) {
   const LoadResult r = load_robot_model(model);
   if (!r) {
     err = r.error.message();
@@ -80,14 +58,6 @@ bool load(const std::string& model, int leg, bool study, Inputs& in, std::string
   in.home_theta3 = lm.home_theta3;
   in.source = model;
   return true;
-#else
-  (void)leg;
-  (void)err;
-  in.g = builtin_geometry();
-  in.source = "built-in nominal geometry (URDF loader not built; " + model +
-              " not read)";
-  return true;
-#endif
 }
 
 /// Replaces the text between the generated-section markers of a Markdown file.
@@ -284,20 +254,17 @@ int main(int argc, char** argv) {
   int leg = 1;
   std::string out_dir = ".";
   std::string doc;
-  bool study = false;
   app.add_option("--model", model, "robot description (URDF)")->capture_default_str();
   app.add_option("--leg", leg, "leg number 1..6")->check(CLI::Range(1, 6))->capture_default_str();
   app.add_option("--out", out_dir, "directory for the PNGs")->capture_default_str();
   app.add_option("--doc", doc,
                  "Markdown file whose generated section (between the BEGIN/END GENERATED "
                  "markers) is replaced by the numbers printed here");
-  app.add_flag("--builtin-geometry", study,
-               "use the built-in nominal leg instead of the model's (for comparison)");
   CLI11_PARSE(app, argc, argv);
 
   Inputs in;
   std::string err;
-  if (!load(model, leg, study, in, err)) {
+  if (!load(model, leg, in, err)) {
     std::cerr << "error: " << err << '\n';
     return 1;
   }

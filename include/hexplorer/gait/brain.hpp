@@ -36,6 +36,8 @@ struct BrainModelTpl {
   /// Smallest duty factor the brain lets through: commands that would give less are
   /// scaled down (½, the tripod; 0 disables the guard).
   S beta_min{0.5};
+  /// Fastest rise of β the brain lets through [1/s] (see brain_step).
+  S max_beta_rise{0.1};
 };
 using BrainModel = BrainModelTpl<double>;
 
@@ -126,7 +128,14 @@ GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
   // α from the command that defines the leg sequence: in a reversed cycle, the reference.
   const BodyInputsTpl<S>& heading = direction > 0 ? I : st.reference;
   st.alpha = crab_angle_or_hold(heading.vx, heading.vz, st.alpha, value_of(m.speed_deadband));
-  st.beta = duty_factor(I.vx, I.vz, I.wy, m.r_max, m.u_max);  // (3.12)
+  // (3.12), with its rises rate-limited: a rising β turns transfer legs into support legs
+  // (φ_L ≤ β), and one swept in high above the ground needs ≈ 1 s at U_max to land; the
+  // thesis's 0.6 Hz filter lets β rise by 0.1 in 0.3 s when a heading reversal passes
+  // through low speed (§3.2).  A β below eq. 3.12's only makes transfers slower than
+  // U_max requires, so falls pass at once.
+  const S beta_eq = duty_factor(I.vx, I.vz, I.wy, m.r_max, m.u_max);
+  const S beta_cap = st.tick == 0 ? beta_eq : st.beta + m.max_beta_rise * m.dt;
+  st.beta = value_of(beta_eq) < value_of(beta_cap) ? beta_eq : beta_cap;
   st.direction = direction;
   GaitBroadcastTpl<S> b;
   b.I = I;

@@ -114,6 +114,7 @@ struct LegGaitStateTpl {
   bool at_boundary = false;      ///< the support foot reached the CWV boundary
   bool early_touchdown = false;  ///< contact came before the end of transfer
   bool started = false;          ///< has seen a broadcast
+  bool started_beta = false;     ///< `beta` holds a broadcast's β
 };
 using LegGaitState = LegGaitStateTpl<double>;
 
@@ -156,6 +157,8 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
   }
   st.started = true;
   st.phi = b.phi;
+  const S beta_before = st.started_beta ? st.beta : b.beta;
+  st.started_beta = true;
   st.beta = b.beta;
   st.I = b.I;
   st.direction = b.direction;
@@ -188,10 +191,13 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
       // §3.2: at the boundary early → advance φ until this leg becomes a transfer leg
       // (backwards: until it has just touched down the other way round).
       st.at_boundary = true;
-      // Past the switch by ε, so that the next broadcast's β and ψ_i (both move with the
-      // filtered command) cannot put the leg back into support.
+      // Past the switch by ε plus one tick's drift of φ_L's bounds: β and ψ_i move with the
+      // filtered command (dψ_i/dβ reaches ≈ 1.5 by eq. 3.18), so a leg that asks for just
+      // enough while the command changes would find itself in support again.
       const S to_switch = b.direction > 0 ? (b.beta - st.phase.phi_L) : -st.phase.phi_L;
-      out.phi_estimate = b.phi + to_switch + sgn * m.epsilon;
+      const S d_beta = b.beta - beta_before;
+      const S drift = S(3) * (value_of(d_beta) < 0.0 ? -d_beta : d_beta);
+      out.phi_estimate = b.phi + to_switch + sgn * (m.epsilon + drift);
       st.tau = S(0);
     } else if (!mr.bounded) {
       out.phi_estimate = b.phi;  // not moving toward any boundary: no advance requested
