@@ -1,3 +1,4 @@
 # Apps
 add_subdirectory(hexplorer-kinematics)
 add_subdirectory(hexplorer-sim)
+add_subdirectory(hexplorer-tables)

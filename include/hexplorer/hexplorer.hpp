@@ -1,6 +1,22 @@
 #pragma once
 /// \file hexplorer.hpp
-/// Umbrella header of the header-only core (hexplorer::hexplorer): kinematics, gait,
-/// control laws and HAL interfaces.  Compiled parts (loaders, simulation, calibration)
-/// have their own headers under hexplorer/io/ and their own targets.
+/// Umbrella header of the header-only core (hexplorer::hexplorer): kinematics, workspace
+/// and gait.  Compiled parts (robot description loader, workspace builder, gait builder,
+/// plots, simulation) have their headers under hexplorer/io/ and their own targets.
 #include "hexplorer/kinematics/kinematics.hpp"
+#include "hexplorer/kinematics/workspace.hpp"
+
+#include "hexplorer/gait/brain.hpp"
+#include "hexplorer/gait/butterworth.hpp"
+#include "hexplorer/gait/crab_angle.hpp"
+#include "hexplorer/gait/duty_factor.hpp"
+#include "hexplorer/gait/foothold.hpp"
+#include "hexplorer/gait/leg_gait.hpp"
+#include "hexplorer/gait/leg_numbering.hpp"
+#include "hexplorer/gait/modulo.hpp"
+#include "hexplorer/gait/phase.hpp"
+#include "hexplorer/gait/relative_phase.hpp"
+#include "hexplorer/gait/stability_margin.hpp"
+#include "hexplorer/gait/support_velocity.hpp"
+#include "hexplorer/gait/temporal_margin.hpp"
+#include "hexplorer/gait/transfer_trajectory.hpp"

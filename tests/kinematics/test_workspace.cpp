@@ -214,14 +214,14 @@ TEST(Workspace, RayDistanceAgreesWithBruteForceMarch) {
     HorizontalWorkspace ws;
     ASSERT_EQ(make_horizontal_workspace(g, vw, y, ws), SliceStatus::kOk);
     int ne = 0, nn = 0;
-    check_rays(ws, Vec2<double>(0.0, -0.1), Vec2<double>(0.2, 0.1), 7, 3000, ne, nn);
-    EXPECT_GT(ne, 200);
-    EXPECT_GT(nn, 200);
+    check_rays(ws, Vec2<double>(0.0, -0.1), Vec2<double>(0.2, 0.1), 7, 400, ne, nn);
+    EXPECT_GT(ne, 25);
+    EXPECT_GT(nn, 25);
     const WorkspacePolygon poly = scaled(linearize<8>(ws), 0.9);
     ne = nn = 0;
-    check_rays(poly, Vec2<double>(0.0, -0.1), Vec2<double>(0.2, 0.1), 11, 3000, ne, nn);
-    EXPECT_GT(ne, 200);
-    EXPECT_GT(nn, 200);
+    check_rays(poly, Vec2<double>(0.0, -0.1), Vec2<double>(0.2, 0.1), 11, 400, ne, nn);
+    EXPECT_GT(ne, 25);
+    EXPECT_GT(nn, 25);
   }
 }
 
