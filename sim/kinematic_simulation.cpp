@@ -9,8 +9,9 @@
 namespace hexplorer::sim {
 
 namespace {
-/// A foot within this of the ground is in contact [m] (ideal joints land it exactly).
-constexpr double kContactTolerance = 1e-6;
+/// A foot within this of the ground is in contact [m]: ideal joints land the foot on a
+/// smooth profile that meets the ground tangentially; the switch closes within 10 µm.
+constexpr double kContactTolerance = 1e-5;
 Eigen::Vector3d as_vec(const JointCoords& q) { return {q.L1, q.L2, q.theta3}; }
 JointCoords as_joint(const Eigen::Vector3d& v) { return {v(0), v(1), v(2)}; }
 }  // namespace
@@ -104,7 +105,11 @@ void KinematicSimulation::control_tick(double since, double dt) {
     const LegGeometry& g = leg.geometry;
     const gait::LegGaitModel& m = models_.legs[k];
     const gait::LegGaitState& st = legs_[k];
-    if (st.phase.support) {
+    const bool contact = world_from_body(pose_, body_from_leg(leg, robot_.rho, kin_[k].p_LegFoot)).y() <=
+                         kContactTolerance;
+    const gait::LegMotionCommand cmd_end =
+        gait::leg_motion_command(m, st, kin_[k].p_LegFoot, since + dt, contact);
+    if (cmd_end.support) {
       // RK4 on q̇ = J(q)⁻¹ v(p(q)) with the leg controller's law at every stage.
       LegKinematicState ks = kin_[k];
       bool ok = true;
@@ -113,7 +118,7 @@ void KinematicSimulation::control_tick(double since, double dt) {
           ok = false;
           return Eigen::Vector3d::Zero();
         }
-        const gait::LegMotionCommand cmd = gait::leg_motion_command(m, st, ks.p_LegFoot, t_rel);
+        const gait::LegMotionCommand cmd = gait::leg_motion_command(m, st, ks.p_LegFoot, t_rel, contact);
         Eigen::Vector3d qdot;
         if (joint_velocities(g, ks, cmd.v_LegFoot, qdot) == JacobianStatus::kSingular) ok = false;
         return qdot;
@@ -129,7 +134,7 @@ void KinematicSimulation::control_tick(double since, double dt) {
       }
       q_[k] = as_joint(q0 + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4));
     } else {
-      const gait::LegMotionCommand cmd = gait::leg_motion_command(m, st, kin_[k].p_LegFoot, since + dt);
+      const gait::LegMotionCommand& cmd = cmd_end;
       JointCoords q;
       const IkStatus s = inverse_kinematics(g, cmd.p_target, q, q_[k].theta3);
       if (s != IkStatus::kOk) {

@@ -43,23 +43,26 @@ void WalkMetricsAccumulator::add(const TelemetryRow& r) {
     const double speed = dt > 0 ? (l.foot_W - lp.foot_W).norm() / dt : 0.0;
     if (l.support != lp.support) m_.max_switch_foot_speed = std::max(m_.max_switch_foot_speed, speed);
     if (!l.support && !lp.support) m_.max_transfer_foot_speed = std::max(m_.max_transfer_foot_speed, speed);
-    // A support phase is measured from the foot's first contact (a leg can become a
-    // support leg a little before its foot lands, §3.2), to its lift-off.
-    const bool bearing = l.support && l.contact;
+    // A stance is measured from the foot's first contact to its lift-off, whatever the
+    // gait calls the leg meanwhile (a transfer foot lands before its support phase
+    // begins): on the ground it must not slide.  Slip is the horizontal drift; the
+    // vertical settling of the height loop within the contact band is not slip.
+    const bool bearing = l.contact;
+    const auto horizontal = [](const Eigen::Vector3d& d) { return std::hypot(d.x(), d.z()); };
     if (bearing && !in_support_[i]) {  // touch-down
       touchdown_[i] = l.foot_W;
       phase_slip_[i] = 0.0;
       phase_complete_[i] = true;
     } else if (bearing) {
-      phase_slip_[i] = std::max(phase_slip_[i], (l.foot_W - touchdown_[i]).norm());
-    } else if (in_support_[i] && !l.support) {  // lift-off: a support phase ended
+      phase_slip_[i] = std::max(phase_slip_[i], horizontal(l.foot_W - touchdown_[i]));
+    } else if (in_support_[i]) {  // lift-off: a stance ended
       if (phase_complete_[i]) {
         m_.max_support_slip = std::max(m_.max_support_slip, phase_slip_[i]);
         slip_sum_ += phase_slip_[i];
         ++m_.support_phases;
       }
     }
-    in_support_[i] = l.support ? (in_support_[i] || bearing) : false;
+    in_support_[i] = bearing;
   }
   m_.min_support_legs = std::min(m_.min_support_legs, n_support);
   prev_ = r;

@@ -18,9 +18,9 @@ struct WalkMetrics {
   double mean_stability_margin = 0.0;
   double duration = 0.0;        ///< simulated time [s]
   // --- quality measures ---
-  double max_support_slip = 0.0;   ///< worst drift of a support foot within one support phase [m]
-  double mean_support_slip = 0.0;  ///< mean over support phases of each phase's drift [m]
-  int support_phases = 0;          ///< completed support phases
+  double max_support_slip = 0.0;   ///< worst horizontal drift of a foot in one stance [m]
+  double mean_support_slip = 0.0;  ///< mean over stances of each stance's drift [m]
+  int support_phases = 0;          ///< completed stances (first contact to lift-off)
   int min_support_legs = 6;        ///< fewest feet on the ground at any row
   std::array<double, 6> support_fraction{};  ///< fraction of rows each leg supported
   double max_switch_foot_speed = 0.0;  ///< foot speed in {W} at support↔transfer switches [m/s]
@@ -30,8 +30,7 @@ struct WalkMetrics {
 
 class WalkMetricsAccumulator {
  public:
-  /// Feed rows in time order.  Rows before `settle_time` count for nothing but the
-  /// reference (lets the command filter rise).
+  /// Feed rows in time order (the first row is the reference).
   void add(const TelemetryRow& row);
   WalkMetrics result() const;
 

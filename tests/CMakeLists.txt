@@ -7,6 +7,9 @@ function(hexplorer_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   hexplorer_warnings(${name})
+  # Tests that count allocations replace the global operator new/delete with malloc/free;
+  # GCC 12 at -O1+ then flags gtest's own new/delete pairs as mismatched (a false positive).
+  target_compile_options(${name} PRIVATE -Wno-mismatched-new-delete)
   target_link_libraries(${name} PRIVATE hexplorer::hexplorer GTest::gtest_main GTest::gmock ${T_LIBS})
   target_compile_definitions(${name} PRIVATE
     HEXPLORER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -19,4 +22,3 @@ add_subdirectory(model)
 add_subdirectory(gait)
 add_subdirectory(install)
 add_subdirectory(sim)
-add_subdirectory(control)

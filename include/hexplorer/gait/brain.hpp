@@ -20,6 +20,7 @@
 #include "hexplorer/gait/crab_angle.hpp"
 #include "hexplorer/gait/duty_factor.hpp"
 #include "hexplorer/gait/leg_numbering.hpp"
+#include "hexplorer/gait/modulo.hpp"
 #include "hexplorer/gait/support_velocity.hpp"
 
 namespace hexplorer::gait {
@@ -38,6 +39,8 @@ struct BrainModelTpl {
   S beta_min{0.5};
   /// Fastest rise of β the brain lets through [1/s] (see brain_step).
   S max_beta_rise{0.1};
+  /// Fastest change of α the brain lets through [rad/s] (see brain_step; 0 disables).
+  S max_alpha_rate{0.5};
 };
 using BrainModel = BrainModelTpl<double>;
 
@@ -127,7 +130,23 @@ GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
   }
   // α from the command that defines the leg sequence: in a reversed cycle, the reference.
   const BodyInputsTpl<S>& heading = direction > 0 ? I : st.reference;
-  st.alpha = crab_angle_or_hold(heading.vx, heading.vz, st.alpha, value_of(m.speed_deadband));
+  // α, rate-limited (§3.2): the Butterworth filter smooths v_x and v_z, but a heading
+  // reversal passes through low speed where atan2 swings fast (120° in ≈ 0.5 s for the
+  // thesis's 0.6 Hz filter), and ψ_i(α) with it: legs are thrown between support and
+  // transfer.  The leg sequence follows α at most `max_alpha_rate`; the support feet
+  // still follow the command itself (eq. 3.26), so only the sequencing lags.
+  const S alpha_target = crab_angle_or_hold(heading.vx, heading.vz, st.alpha, value_of(m.speed_deadband));
+  if (st.tick == 0 || !(value_of(m.max_alpha_rate) > 0.0)) {
+    st.alpha = alpha_target;
+  } else {
+    S d = alpha_target - st.alpha;  // shortest way round
+    if (value_of(d) > kPi<double>) d -= S(2 * kPi<double>);
+    if (value_of(d) < -kPi<double>) d += S(2 * kPi<double>);
+    const S step = m.max_alpha_rate * m.dt;
+    if (value_of(d) > value_of(step)) d = step;
+    if (value_of(d) < -value_of(step)) d = -step;
+    st.alpha = mod2pi(st.alpha + d);
+  }
   // (3.12), with its rises rate-limited: a rising β turns transfer legs into support legs
   // (φ_L ≤ β), and one swept in high above the ground needs ≈ 1 s at U_max to land; the
   // thesis's 0.6 Hz filter lets β rise by 0.1 in 0.3 s when a heading reversal passes

@@ -140,6 +140,7 @@ template <typename S>
 LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S>& st,
                                   const GaitBroadcastTpl<S>& b, const Vec3<S>& p_LegFoot,
                                   bool contact) {
+  const bool had_broadcast = st.started;
   const bool was_support = st.started ? st.phase.support : true;
   // dφ/dt for the 100 Hz extrapolation, from consecutive broadcasts.  A jump of φ (some
   // leg at its boundary, an early touch-down) is not a rate: the increment used is capped
@@ -164,7 +165,19 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
   st.direction = b.direction;
   st.since_broadcast = S(0);
   st.psi = relative_phase(b.alpha, b.beta, m.index);             // (3.18)
+  const S phi_L_before = st.phase.phi_L;
   st.phase = calc_leg_phase_state(b.phi, st.psi, b.beta);        // (3.20–3.23)
+  // ψ_i moves with α and β; when it moves faster than φ, a leg that has just touched
+  // down can see φ_L run backwards past 0 and wrap into late transfer.  It has not lifted
+  // off (that happens at φ_L = β, ahead of it): keep it a support leg at φ_S = 0 until
+  // φ_L comes round again.
+  if (had_broadcast && was_support && !st.phase.support &&
+      value_of(phase_difference(st.phase.phi_L, phi_L_before)) < 0.0) {
+    st.phase.support = true;
+    st.phase.phi_L = S(0);
+    st.phase.phi_S = S(0);
+    st.phase.phi_T = S(0);
+  }
   if (was_support && !st.phase.support) st.p_liftoff = p_LegFoot;  // lift-off
   st.at_boundary = false;
   st.early_touchdown = false;
@@ -229,7 +242,10 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
 /// What the 100 Hz loop asks of the joints.
 template <typename S>
 struct LegMotionCommandTpl {
+  /// Velocity-controlled: a support leg, or a transfer leg whose foot has touched down
+  /// (`planted`); otherwise position-controlled.
   bool support = true;
+  bool planted = false;
   Vec3<S> v_LegFoot = Vec3<S>::Zero();  ///< support: foot velocity in {L} [m/s]
   Vec3<S> p_target = Vec3<S>::Zero();   ///< transfer: foot target in {L} [m]
   Vec3<S> v_target = Vec3<S>::Zero();   ///< transfer: its rate [m/s]
@@ -261,10 +277,18 @@ S extrapolated_transfer_phase(const LegGaitStateTpl<S>& st, S t) {
 /// at p_LegFoot (from forward kinematics).
 template <typename S>
 LegMotionCommandTpl<S> leg_motion_command(const LegGaitModelTpl<S>& m, const LegGaitStateTpl<S>& st,
-                                          const Vec3<S>& p_LegFoot, S t) {
+                                          const Vec3<S>& p_LegFoot, S t, bool contact = false) {
   LegMotionCommandTpl<S> c;
   c.support = st.phase.support;
   const S y_support = m.y_support - st.I.heave;  // heave raises the body
+  // A transfer foot that has touched down at the end of its transfer (the foot switch, as
+  // on the robot) is planted: it moves as a support foot, so it does not slide on the
+  // ground while its early touch-down (§3.2) reaches the brain and back.
+  if (!c.support && contact &&
+      value_of(extrapolated_transfer_phase(st, t)) > value_of(m.touchdown_window)) {
+    c.support = true;
+    c.planted = true;
+  }
   if (c.support) {
     c.v_LegFoot = support_foot_velocity(st.I, m.delta, m.rho, p_LegFoot);  // (3.26)
     // §5.2.1: the body-height loop, as a vertical foot velocity.  Saturated at U_max so a
@@ -281,7 +305,9 @@ LegMotionCommandTpl<S> leg_motion_command(const LegGaitModelTpl<S>& m, const Leg
   const S y_clear = m.y_clear - st.I.heave;
   // Nominal target plus the broadcast's offset, blended out linearly in φ_T by touch-down.
   const S span = S(1) - st.phi_T_anchor;
-  const S w = value_of(span) > 1e-9 ? (phi_T - st.phi_T_anchor) / span : S(1);
+  // (No span left: a leg that entered transfer at its very end keeps its foot where it
+  // is until it touches down, instead of jumping to the foothold.)
+  const S w = value_of(span) > 1e-9 ? (phi_T - st.phi_T_anchor) / span : S(0);
   c.p_target = transfer_target(m.transfer, phi_T, st.p_liftoff, st.foothold, y_support, y_clear) +
                st.transfer_offset * (S(1) - w);
   // β changes move φ_T back and forth, so the anchored offset can point up while the
