@@ -31,3 +31,4 @@ find_dependency(tinyxml2)
 ")
 install(FILES ${PROJECT_BINARY_DIR}/hexplorerUrdfDeps.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hexplorer)
+add_subdirectory(plant)

@@ -1,0 +1,5 @@
+# The HAL (include/hexplorer/hal/) and its plant backend (hexplorer::plant, src/hal/plant/).
+hexplorer_test(test_hal_lifecycle SOURCES test_hal_lifecycle.cpp LABELS unit)
+hexplorer_test(test_plant SOURCES test_plant.cpp LIBS hexplorer::plant hexplorer::urdf LABELS unit)
+hexplorer_test(test_hal_plant_allocations SOURCES test_hal_plant_allocations.cpp
+  LIBS hexplorer::plant hexplorer::urdf LABELS unit)
