@@ -1,7 +1,7 @@
 #pragma once
 /// \file hexplorer.hpp
-/// Umbrella header of the header-only core (hexplorer::hexplorer): kinematics, workspace
-/// and gait.  Compiled parts (robot description loader, workspace builder, gait builder,
+/// Umbrella header of the header-only core (hexplorer::hexplorer): kinematics, workspace,
+/// gait, control laws and HAL interfaces.  Compiled parts (robot description loader, workspace builder, gait builder,
 /// plots, simulation) have their headers under hexplorer/io/ and their own targets.
 #include "hexplorer/kinematics/kinematics.hpp"
 #include "hexplorer/kinematics/workspace.hpp"
@@ -20,3 +20,11 @@
 #include "hexplorer/gait/support_velocity.hpp"
 #include "hexplorer/gait/temporal_margin.hpp"
 #include "hexplorer/gait/transfer_trajectory.hpp"
+
+#include "hexplorer/control/body_height.hpp"
+#include "hexplorer/control/feedforward_map.hpp"
+#include "hexplorer/control/position_pi.hpp"
+#include "hexplorer/control/velocity_estimator.hpp"
+#include "hexplorer/control/velocity_pi.hpp"
+
+#include "hexplorer/hal/hal.hpp"

@@ -1,0 +1,80 @@
+// 10,000 updates of every control law (velocity PI, both velocity estimators, position PI,
+// body height; double and float) allocate nothing: counted by replacing operator new.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "hexplorer/control/body_height.hpp"
+#include "hexplorer/control/position_pi.hpp"
+#include "hexplorer/control/velocity_estimator.hpp"
+#include "hexplorer/control/velocity_pi.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace hexplorer::control {
+namespace {
+
+template <typename S>
+S run(int ticks) {
+  VelocityPiModelTpl<S> vm;
+  vm.feedforward = make_linear_feedforward_map(S(0.1), S(0.3), S(0.1), S(0.3));
+  vm.kp = S(0.5);
+  vm.ki = S(2);
+  VelocityPiStateTpl<S> vs;
+  const DifferenceButterworthModelTpl<S> bm = make_difference_butterworth(S(6), S(100));
+  DifferenceButterworthStateTpl<S> bs;
+  const EdgeKalmanModelTpl<S> em = make_edge_kalman(S(0.0031), S(0.01), S(0.01));
+  EdgeKalmanStateTpl<S> es;
+  PositionPiModelTpl<S> pm;
+  pm.feedforward = vm.feedforward;
+  pm.v_max = S(0.25);
+  pm.a_max = S(1);
+  pm.tolerance = S(0.005);
+  pm.integral_band = S(0.05);
+  pm.integral_limit = S(0.05);
+  PositionPiStateTpl<S> ps;
+  const BodyHeightModelTpl<S> hm;
+  BodyHeightStateTpl<S> hs;
+  S theta(0), v(0), sink(0);
+  for (int k = 0; k < ticks; ++k) {
+    const S t = S(static_cast<float>(k)) * S(0.01);
+    const auto count = static_cast<std::int64_t>(std::floor(value_of(theta) / 0.0031));
+    const S v_fd = difference_butterworth_step(bm, bs, S(static_cast<float>(count)) * S(0.0031));
+    const S v_ek = edge_kalman_step(em, es, t, count);
+    const S target = (k / 500) % 2 == 0 ? S(0.4) : S(-0.4);
+    const PositionPiOutputTpl<S> po = position_pi_step(pm, ps, target, theta);
+    const VelocityPiOutputTpl<S> vo = velocity_pi_step(vm, vs, S(0.1), v_ek);
+    const S vy = body_height_step(hm, hs, S(-0.245), S(-0.245) + S(0.001) * po.pwm);
+    v = feedforward_velocity(vm.feedforward, po.pwm);
+    theta += v * S(0.01);
+    sink += v_fd + vo.pwm + vy;
+  }
+  return sink;
+}
+
+TEST(ControlAllocations, TenThousandUpdatesAllocateNothing) {
+  g_allocations = 0;
+  g_counting = true;
+  const double a = run<double>(10000);
+  const float b = run<float>(10000);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_TRUE(std::isfinite(a));
+  EXPECT_TRUE(std::isfinite(b));
+}
+
+}  // namespace
+}  // namespace hexplorer::control
