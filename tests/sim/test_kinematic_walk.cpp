@@ -391,8 +391,11 @@ double switch_speed(const SimRun& run, std::size_t begin, std::size_t end, int* 
 BodyInputs heading(double speed, double alpha) { return {speed * std::cos(alpha), speed * std::sin(alpha), 0.0, 0.0}; }
 
 // DISABLED: see the note above WalksAsCommanded.
-// DISABLED (stated reason): after the step the gait briefly has two feet down and
-// S_M −0.15 (legs thrown between support and transfer while ψ_i follows α); open.
+// DISABLED (stated reason): after the step, support feet whose footholds were chosen for
+// the old heading reach the CWV early, their boundary advances make φ race (≈ 1 cycle/s
+// for 0.6 s), transfers are compressed (feet lift at 0.8 m/s) and for a moment two feet
+// are down (S_M −0.18).  Needs a brain-side speed governor (scale the command when the
+// requested phase advance exceeds what U_max allows); open.
 TEST(KinematicWalk, DISABLED_HeadingStepPassesThroughTheFilter) {
   constexpr double t_step = 12.0, t_end = 40.0;  // ≥ 2 cycles at α = π/6 after settling
   const CommandFn cmd = [](double t) { return heading(0.02, t < t_step - 1e-9 ? kPi / 6 : 5 * kPi / 6); };

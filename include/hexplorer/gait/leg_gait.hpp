@@ -80,7 +80,7 @@ struct LegGaitModelTpl {
   /// boundary foothold lands there only to the kinematics' accuracy (far below the
   /// screw encoder's 1.1 µm count).
   S boundary_tolerance{1e-6};
-  S height_gain{10.0};     ///< body-height loop gain (§5.2.1) [1/s]
+  S height_gain{50.0};     ///< body-height loop gain (§5.2.1) [1/s] (stiff: ideal joints)
   S max_height_rate{0.05}; ///< its saturation [m/s] (U_max)
   S touchdown_window{0.7}; ///< contact at φ_T beyond this is an early touch-down
   /// The three-stage trajectory (§5.2.2) runs over φ_T ∈ [0, touchdown_phase]; the foot
@@ -284,8 +284,11 @@ LegMotionCommandTpl<S> leg_motion_command(const LegGaitModelTpl<S>& m, const Leg
   // A transfer foot that has touched down at the end of its transfer (the foot switch, as
   // on the robot) is planted: it moves as a support foot, so it does not slide on the
   // ground while its early touch-down (§3.2) reaches the brain and back.
-  if (!c.support && contact &&
-      value_of(extrapolated_transfer_phase(st, t)) > value_of(m.touchdown_window)) {
+  // Likewise a leg whose trajectory was already complete at the last broadcast (it
+  // entered transfer at its very end): it comes straight down, still over the ground.
+  if (!c.support && ((contact && value_of(extrapolated_transfer_phase(st, t)) >
+                                     value_of(m.touchdown_window)) ||
+                     !(value_of(st.phi_T_anchor) < 1.0))) {
     c.support = true;
     c.planted = true;
   }
