@@ -638,7 +638,14 @@ int main(int argc, char** argv) {
         }
       if (hit) affected += (affected.empty() ? "" : "; ") + std::string(kInputs[i].label);
     }
-    if (affected.empty()) affected = "no input";
+    if (affected.empty()) {
+      w("### Start-up drag\n\n");
+      w(fmt::format(
+          "No foot on the ground moves more than 5 mm in one control tick in any run (worst "
+          "{:.2f} mm, {}): the wrap-back of φ_L at start-up that used to drag a foot to its "
+          "foothold is handled (a support leg whose φ_L runs back past 0 stays in support).\n\n",
+          1e3 * worst, where));
+    } else {
     w("### Start-up artefact (a library bug, reported, not fixed here)\n\n");
     w(fmt::format(
         "While the filtered command rises from standing, β falls and ψ_i(β) (eq. 3.18) moves, "
@@ -653,6 +660,7 @@ int main(int argc, char** argv) {
         "on the 5-cycle totals (that needs the fix). In the other runs the largest move per "
         "tick of a foot on the ground is ≤ {:.1f} mm.\n\n",
         1e3 * worst, where, affected, 1e3 * others));
+    }
   }
 
   w("## Tables\n\n");
