@@ -11,6 +11,7 @@ function(hexplorer_test name)
   # GCC 12 at -O1+ then flags gtest's own new/delete pairs as mismatched (a false positive).
   target_compile_options(${name} PRIVATE -Wno-mismatched-new-delete)
   target_link_libraries(${name} PRIVATE hexplorer::hexplorer GTest::gtest_main GTest::gmock ${T_LIBS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(${name} PRIVATE
     HEXPLORER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HEXPLORER_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

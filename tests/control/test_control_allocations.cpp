@@ -10,19 +10,12 @@
 #include "hexplorer/control/position_pi.hpp"
 #include "hexplorer/control/velocity_estimator.hpp"
 #include "hexplorer/control/velocity_pi.hpp"
+#include "allocation_counter.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
+using hexplorer::test::g_allocations;
+using hexplorer::test::g_counting;
 
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
 
 namespace hexplorer::control {
 namespace {

@@ -15,18 +15,12 @@
 #include "hexplorer/gait/support_velocity.hpp"
 #include "hexplorer/gait/temporal_margin.hpp"
 #include "hexplorer/gait/transfer_trajectory.hpp"
+#include "allocation_counter.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
+using hexplorer::test::g_allocations;
+using hexplorer::test::g_counting;
 
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
 
 namespace {
 

@@ -12,24 +12,12 @@
 #include "hexplorer/hal/hal.hpp"
 #include "hexplorer/io/plant.hpp"
 #include "hexplorer/io/robot_description.hpp"
+#include "allocation_counter.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
+using hexplorer::test::g_allocations;
+using hexplorer::test::g_counting;
 
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-// GCC 12 at -O1 inlines these into the operator new above and flags malloc/free as a
-// new/delete mismatch; they are the matching pair here.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+
 
 namespace hexplorer {
 namespace {
