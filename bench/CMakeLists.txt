@@ -1,9 +1,10 @@
 # hexplorer-bench: speed targets as Google Benchmark programs (never as timed tests).
 find_package(benchmark REQUIRED)
-add_executable(hexplorer-bench bench_main.cpp bench_kinematics.cpp bench_gait.cpp)
+add_executable(hexplorer-bench bench_main.cpp bench_kinematics.cpp bench_gait.cpp bench_leg_node.cpp)
 hexplorer_warnings(hexplorer-bench)
 target_link_libraries(hexplorer-bench PRIVATE hexplorer::hexplorer hexplorer::gait hexplorer::urdf
                       benchmark::benchmark)
+target_link_libraries(hexplorer-bench PRIVATE hexplorer::plant)  # bench_leg_node.cpp
 target_compile_definitions(hexplorer-bench PRIVATE
   HEXPLORER_MODEL="${PROJECT_SOURCE_DIR}/models/hexplorer.urdf")
 target_include_directories(hexplorer-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)

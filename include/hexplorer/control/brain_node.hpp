@@ -1,0 +1,357 @@
+#pragma once
+/// \file brain_node.hpp
+/// The brain node: the robot's state machine (thesis §5.1, Fig. 5.1; SPEC §2, §6), ticked
+/// at the control rate (100 Hz) with a gait round every `control_per_gait` ticks (10 Hz).
+///
+///     IDLE --home--> HOMING (legs one at a time, §5.1) --all homed--> STANDING (all legs to
+///     the start pose) --all ready--> READY --walk--> WALKING
+///     any mode --a leg fault report, a silent leg, no answer--> HALTED (terminal)
+///
+/// A gait round n (one "gait cycle" here: the 10 Hz broadcast → collect iteration, NOT a
+/// kinematic cycle of φ, which lasts seconds to minutes at walking speeds):
+///   t_n            brain_step → broadcast {I, α, β, φ, tick n} to all legs;
+///   t_n + deadline the round closes: the estimates φ_i answering tick n that arrived
+///                  count (`brain_collect` with the valid mask: max φ_i); a leg without
+///                  one has missed the round.  The brain never waits past the deadline.
+/// A leg is SILENT when it missed `max_missed_rounds` (2) consecutive rounds: the brain
+/// halts at the deadline of the second, i.e. 2 rounds after the leg's last estimate at
+/// most: ≤ (max_missed_rounds − 1)·T + deadline after the first unanswered broadcast
+/// (150 ms with T = 100 ms, deadline 50 ms), ≤ max_missed_rounds·T + deadline (250 ms)
+/// after its last estimate.  One lost broadcast or estimate is tolerated (the leg
+/// extrapolates φ; the round takes the max of the others).
+///
+/// Safe halt: on a leg's fault report (FaultMsg, any mode), a silent leg, a leg that does
+/// not finish homing or standing in time, or a failed homing, the brain sends
+/// ModeChange{kHalt} to all legs at once and repeats it every `halt_resend` (a lost halt
+/// frame is not fatal; a walking leg also halts itself after `brain_timeout` without
+/// broadcasts).  Legs brake all three motors on receipt — the lead screws self-lock, so
+/// support feet hold.  Latency: the fault report is read on the next brain tick and the
+/// legs brake on their tick after that: ≤ 2 control periods (20 ms) after the faulting
+/// leg's tick.  `BrainNodeState::halt` names the leg, the reason and the joint.
+///
+/// Real-time safe: no allocation, no exceptions, no locks, bounded loops.
+#include <array>
+#include <cstdint>
+
+#include "hexplorer/control/messages.hpp"
+#include "hexplorer/control/transport.hpp"
+#include "hexplorer/gait/brain.hpp"
+#include "hexplorer/hal/clock.hpp"
+
+namespace hexplorer::control {
+
+enum class BrainMode : std::uint8_t { kIdle = 0, kHoming, kStanding, kReady, kWalking, kHalted };
+
+constexpr const char* to_string(BrainMode m) noexcept {
+  switch (m) {
+    case BrainMode::kIdle: return "idle";
+    case BrainMode::kHoming: return "homing";
+    case BrainMode::kStanding: return "standing";
+    case BrainMode::kReady: return "ready";
+    case BrainMode::kWalking: return "walking";
+    case BrainMode::kHalted: return "halted";
+  }
+  return "?";
+}
+
+struct BrainNodeConfig {
+  double control_dt = 0.01;      ///< brain tick [s]
+  int control_per_gait = 10;     ///< ticks per gait round (10 Hz)
+  double collect_deadline = 0.05;  ///< round closes this long after its broadcast [s]
+  int max_missed_rounds = 2;     ///< consecutive rounds without an estimate → silent
+  double homing_timeout = 60.0;  ///< one leg's homing [s]
+  double home_resend = 1.0;      ///< home command repeat while waiting [s]
+  double stand_timeout = 30.0;   ///< all legs to the start pose [s]
+  double halt_resend = 0.1;      ///< halt repeat [s]
+  double heartbeat_period = 0.1;
+};
+
+struct BrainNodeModel {
+  gait::BrainModel brain;
+  BrainNodeConfig config;
+};
+
+/// Why and when the robot halted.
+struct HaltReport {
+  bool halted = false;
+  int leg = 0;                          ///< 1..6 (0: none)
+  FaultReason reason = FaultReason::kNone;
+  std::uint8_t joint = kNoJoint;
+  double time = 0.0;                    ///< brain time of the halt [s]
+  double leg_time = 0.0;                ///< the leg's fault time, from its report [s]
+  double value = 0.0;                   ///< the leg's figure (FaultMsg::value)
+};
+
+struct BrainNodeState {
+  BrainMode mode = BrainMode::kIdle;
+  gait::BrainState gait{};
+  bool home_requested = false, walk_requested = false;
+  hal::Time now{};
+  bool started = false;
+  std::uint64_t ticks = 0;
+  // Homing / standing.
+  int homing_leg = 0;  ///< 1..6
+  hal::Time t_mode{}, t_leg{}, t_sent{};
+  std::array<bool, 6> homed{}, ready{};
+  std::array<HomeResultMsg, 6> home_results{};
+  // Gait rounds.
+  bool round_open = false;
+  std::uint32_t round_tick = 0;
+  hal::Time t_round{}, t_next_round{};
+  std::array<double, 6> estimate{};
+  std::array<bool, 6> got{};
+  std::array<int, 6> missed{};
+  std::uint64_t rounds = 0, estimates_missed = 0;
+  // Leg reports.
+  std::array<LegStateMsg, 6> leg_state{};
+  std::array<bool, 6> estop{};
+  std::array<hal::Time, 6> last_heard{};
+  HaltReport halt{};
+  hal::Time t_halt_sent{}, t_heartbeat{};
+  std::uint32_t heartbeat_counter = 0;
+};
+
+inline void brain_node_reset(const BrainNodeModel& m, BrainNodeState& st) noexcept {
+  st = BrainNodeState{};
+  gait::brain_reset(m.brain, st.gait);
+}
+/// The operator's requests (the thesis's GUI): home all legs; walk once ready.
+inline void brain_node_request_home(BrainNodeState& st) noexcept { st.home_requested = true; }
+inline void brain_node_request_walk(BrainNodeState& st) noexcept { st.walk_requested = true; }
+
+namespace detail_brain {
+
+inline double since(hal::Time a, hal::Time b) noexcept { return hal::to_seconds(b - a); }
+inline std::size_t slot(int leg) noexcept { return static_cast<std::size_t>(leg - 1); }
+
+inline void enter(BrainNodeState& st, BrainMode m) noexcept {
+  st.mode = m;
+  st.t_mode = st.now;
+}
+
+inline void send_halt(BrainNodeState& st, Transport& tx) noexcept {
+  ModeChangeMsg mc{};
+  mc.request = ModeRequest::kHalt;
+  mc.leg = static_cast<std::uint8_t>(st.halt.leg);
+  mc.reason = st.halt.reason;
+  send_message(tx, kBrainEndpoint, kAllLegs, mc);
+  st.t_halt_sent = st.now;
+}
+
+inline void halt(BrainNodeState& st, Transport& tx, int leg, FaultReason reason,
+                 std::uint8_t joint = kNoJoint, double leg_time = 0.0, double value = 0.0) noexcept {
+  if (st.mode == BrainMode::kHalted) return;
+  st.halt.halted = true;
+  st.halt.leg = leg;
+  st.halt.reason = reason;
+  st.halt.joint = joint;
+  st.halt.time = hal::to_seconds(st.now);
+  st.halt.leg_time = leg_time;
+  st.halt.value = value;
+  st.round_open = false;
+  enter(st, BrainMode::kHalted);
+  send_halt(st, tx);
+}
+
+inline void send_home(BrainNodeState& st, Transport& tx) noexcept {
+  HomeCommandMsg h{};
+  h.leg = static_cast<std::uint8_t>(st.homing_leg);
+  send_message(tx, kBrainEndpoint, leg_endpoint(st.homing_leg), h);
+  st.t_sent = st.now;
+}
+
+inline void send_stand(BrainNodeState& st, Transport& tx) noexcept {
+  ModeChangeMsg mc{};
+  mc.request = ModeRequest::kStand;
+  send_message(tx, kBrainEndpoint, kAllLegs, mc);
+  SendUpdateMsg su{};
+  su.tick = static_cast<std::uint32_t>(st.ticks);
+  send_message(tx, kBrainEndpoint, kAllLegs, su);
+  st.t_sent = st.now;
+}
+
+inline void close_round(BrainNodeState& st, Transport& tx, int max_missed) noexcept {
+  st.round_open = false;
+  ++st.rounds;
+  for (int i = 1; i <= 6; ++i) {
+    const std::size_t k = slot(i);
+    if (st.got[k]) {
+      st.missed[k] = 0;
+    } else {
+      ++st.missed[k];
+      ++st.estimates_missed;
+    }
+  }
+  gait::brain_collect(st.gait, st.estimate, st.got);
+  for (int i = 1; i <= 6; ++i)
+    if (st.missed[slot(i)] >= max_missed) {
+      halt(st, tx, i, FaultReason::kLegSilent);
+      return;
+    }
+}
+
+inline void drain(BrainNodeState& st, Transport& tx) noexcept {
+  constexpr int kMaxDrain = 64;  // bounded: ≥ 6 legs × the queue capacity
+  for (int k = 0; k < kMaxDrain; ++k) {
+    FaultMsg f{};
+    if (!receive_message(tx, kBrainEndpoint, f)) break;
+    if (f.leg >= 1 && f.leg <= 6) {
+      st.last_heard[slot(f.leg)] = st.now;
+      halt(st, tx, f.leg, f.reason, f.joint, f.time, f.value);
+    }
+  }
+  for (int k = 0; k < kMaxDrain; ++k) {
+    HomeResultMsg r{};
+    if (!receive_message(tx, kBrainEndpoint, r)) break;
+    if (r.leg < 1 || r.leg > 6) continue;
+    st.home_results[slot(r.leg)] = r;
+    if (st.mode != BrainMode::kHoming || r.leg != st.homing_leg) continue;
+    if (!r.ok) {
+      halt(st, tx, r.leg, r.reason, r.joint);
+      continue;
+    }
+    st.homed[slot(r.leg)] = true;
+  }
+  for (int k = 0; k < kMaxDrain; ++k) {
+    LegStateMsg s{};
+    if (!receive_message(tx, kBrainEndpoint, s)) break;
+    if (s.leg < 1 || s.leg > 6) continue;
+    st.leg_state[slot(s.leg)] = s;
+    st.last_heard[slot(s.leg)] = st.now;
+    if (s.mode == LegMode::kReady) st.ready[slot(s.leg)] = true;
+  }
+  for (int k = 0; k < kMaxDrain; ++k) {
+    PhaseEstimateMsg e{};
+    if (!receive_message(tx, kBrainEndpoint, e)) break;
+    if (e.leg < 1 || e.leg > 6) continue;
+    st.last_heard[slot(e.leg)] = st.now;
+    if (st.round_open && e.tick == st.round_tick) {  // a late answer to an old round: ignored
+      st.estimate[slot(e.leg)] = e.phi_estimate;
+      st.got[slot(e.leg)] = true;
+    }
+  }
+  for (int k = 0; k < kMaxDrain; ++k) {
+    EStopMsg e{};
+    if (!receive_message(tx, kBrainEndpoint, e)) break;
+    if (e.leg >= 1 && e.leg <= 6) st.estop[slot(e.leg)] = e.latched;
+  }
+  for (int k = 0; k < kMaxDrain; ++k) {
+    HeartbeatMsg h{};
+    if (!receive_message(tx, kBrainEndpoint, h)) break;
+    if (h.source >= 1 && h.source <= 6) st.last_heard[slot(h.source)] = st.now;
+  }
+}
+
+}  // namespace detail_brain
+
+/// One brain tick at `now` with the raw supervisory input `raw` (used at gait rounds).
+inline void brain_node_update(const BrainNodeModel& m, BrainNodeState& st, hal::Time now,
+                              const gait::BodyInputs& raw, Transport& tx) noexcept {
+  using namespace detail_brain;
+  const BrainNodeConfig& c = m.config;
+  if (!st.started) {
+    st.t_mode = now;
+    st.t_heartbeat = now;
+    st.started = true;
+  }
+  st.now = now;
+  ++st.ticks;
+  drain(st, tx);
+
+  switch (st.mode) {
+    case BrainMode::kIdle:
+      if (st.home_requested) {
+        enter(st, BrainMode::kHoming);
+        st.homing_leg = 1;
+        st.t_leg = now;
+        send_home(st, tx);
+      }
+      break;
+    case BrainMode::kHoming:
+      if (st.homed[slot(st.homing_leg)]) {
+        if (st.homing_leg == 6) {
+          enter(st, BrainMode::kStanding);
+          send_stand(st, tx);
+          break;
+        }
+        ++st.homing_leg;  // §5.1: one leg at a time
+        st.t_leg = now;
+        send_home(st, tx);
+      } else if (since(st.t_leg, now) > c.homing_timeout) {
+        halt(st, tx, st.homing_leg, FaultReason::kLegNoAnswer);
+      } else if (since(st.t_sent, now) >= c.home_resend) {
+        send_home(st, tx);  // idempotent on the leg: a lost command is not fatal
+      }
+      break;
+    case BrainMode::kStanding: {
+      bool all = true;
+      int first_missing = 0;
+      for (int i = 1; i <= 6; ++i)
+        if (!st.ready[slot(i)]) {
+          all = false;
+          if (first_missing == 0) first_missing = i;
+        }
+      if (all) {
+        enter(st, BrainMode::kReady);
+      } else if (since(st.t_mode, now) > c.stand_timeout) {
+        halt(st, tx, first_missing, FaultReason::kLegNoAnswer);
+      } else if (since(st.t_sent, now) >= c.control_dt * c.control_per_gait - 1e-9) {
+        send_stand(st, tx);
+      }
+      break;
+    }
+    case BrainMode::kReady:
+      if (st.walk_requested) {
+        enter(st, BrainMode::kWalking);
+        gait::brain_reset(m.brain, st.gait);
+        st.t_next_round = now;
+        st.missed = {};
+      }
+      break;
+    case BrainMode::kWalking:
+      break;
+    case BrainMode::kHalted:
+      if (since(st.t_halt_sent, now) >= c.halt_resend - 1e-9) send_halt(st, tx);
+      break;
+  }
+
+  if (st.mode == BrainMode::kWalking) {
+    if (st.round_open && since(st.t_round, now) >= c.collect_deadline - 1e-9)
+      close_round(st, tx, c.max_missed_rounds);
+    if (st.mode == BrainMode::kWalking && now >= st.t_next_round) {
+      if (st.round_open) close_round(st, tx, c.max_missed_rounds);  // deadline ≥ period
+      if (st.mode == BrainMode::kWalking) {
+        const gait::GaitBroadcast b = gait::brain_step(m.brain, st.gait, raw);
+        GaitBroadcastMsg g{};
+        g.vx = b.I.vx;
+        g.vz = b.I.vz;
+        g.wy = b.I.wy;
+        g.heave = b.I.heave;
+        g.alpha = b.alpha;
+        g.beta = b.beta;
+        g.phi = b.phi;
+        g.dt = b.dt;
+        g.direction = b.direction;
+        g.tick = b.tick;
+        send_message(tx, kBrainEndpoint, kAllLegs, g);
+        st.round_open = true;
+        st.round_tick = b.tick;
+        st.t_round = now;
+        st.got = {};
+        st.t_next_round += hal::from_seconds(c.control_dt * c.control_per_gait);
+      }
+    }
+  }
+
+  if (since(st.t_heartbeat, now) >= c.heartbeat_period - 1e-9) {
+    HeartbeatMsg h{};
+    h.counter = st.heartbeat_counter++;
+    h.source = kBrainEndpoint;
+    h.mode = static_cast<std::uint8_t>(st.mode);
+    h.fault = st.halt.reason;
+    send_message(tx, kBrainEndpoint, kAllLegs, h);
+    st.t_heartbeat = now;
+  }
+}
+
+}  // namespace hexplorer::control

@@ -1,0 +1,800 @@
+#pragma once
+/// \file leg_node.hpp
+/// The leg node: one leg's 100 Hz state machine (thesis §5.1, Fig. 5.1; SPEC §2, §6) on a
+/// `hal::LegHardwareComponent`, talking to the brain through a `Transport`.
+///
+///     UNHOMED --home cmd--> HOMING --ok--> HOMED --stand--> STANDING --arrived--> READY
+///                             |                                                   | 1st broadcast
+///                             +--fault--+                 HALTED <--halt-- WALKING <+
+///                                       v                   ^ (brain's order, or no broadcast
+///     any mode --fault--> FAULTED (brakes, reports, no more φ_i)   for brain_timeout)
+///
+/// Homing (§2.2.4), velocity-controlled at the homing speeds, each stage with a timeout:
+///  1. both screws retract until their under-travel switches (L = L_min);
+///  2. the hip retracts until its under-travel IR limit (θ3_min, the span check);
+///  3. the hip protracts until its over-travel IR limit, which defines θ3_max.
+/// The count at each switch is taken where the switch was crossed (the sampled count
+/// corrected by half a period of the estimated velocity).  A switch not reached within
+/// its stage's timeout is a fault (kHomingTimeout), never a hang; a measured hip span
+/// more than `hip_span_tolerance` off the model's is kHomingInconsistent.
+///
+/// Each tick: encoder counts → velocity estimates (edge-timing Kalman on all three joints,
+/// velocity_estimator.hpp) → joint coordinates (the homing offsets) → forward kinematics
+/// (warm start) → mode logic → PWM.  Walking: on each broadcast `leg_gait_step` and a
+/// phase estimate back; between broadcasts `leg_motion_command`:
+///  - support (or planted): v_LegFoot from eq. 3.26 plus the gait's body-height loop
+///    (§5.2.1, its vertical foot velocity) → joint velocities through the Jacobian
+///    (eq. 4.20) → velocity PI + feed-forward per joint;
+///  - transfer: the foot target → closed-form IK → position PI per joint.
+///
+/// Faults (reason codes in messages.hpp), each braking all three motors, stopping the
+/// phase estimates and reporting (FaultMsg, repeated every `fault_repeat`):
+///  - the E-stop latch set (outside the reset at the start of homing);
+///  - a limit switch: any in READY/WALKING; one newly reached while STANDING;
+///  - an encoder: since its last count change, with G = backlash + `encoder_margin_counts`
+///    counts (no edge is due before the motor has crossed the backlash gap — the hip
+///    encoder is on the axle — and a few cells) and P the open-loop travel the feed-forward
+///    map predicts for the PWM applied (signed, through a first-order motor lag τ_m): the motor was driven above the map's dead zone + `encoder_duty_margin` for
+///    more than `encoder_stall_time` with P > G, or P > `encoder_travel_factor` × G (this
+///    one catches a slow support hip, whose duty sits near the dead zone);
+///  - Newton not converging, a singular Jacobian, an unreachable IK target;
+///  - contact lost in support, only with `expect_ground_contact` (off on a stand: the legs
+///    "swim" and contact is never expected), for φ_S inside the contact window;
+///  - a HAL read/write failure.
+///
+/// Model apart from state (`LegNodeModel` immutable, `LegNodeState` mutable).
+/// `leg_node_update` is the pure step (sensors in, commands out, messages through the
+/// transport); `LegNode` wraps it with the HAL read/write.  Real-time safe: no allocation,
+/// no exceptions, no locks, bounded loops (message drains are bounded by the queue
+/// capacity).  `make_leg_node_model` runs at configuration and may allocate.
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "hexplorer/control/feedforward_map.hpp"
+#include "hexplorer/control/messages.hpp"
+#include "hexplorer/control/position_pi.hpp"
+#include "hexplorer/control/transport.hpp"
+#include "hexplorer/control/velocity_estimator.hpp"
+#include "hexplorer/control/velocity_pi.hpp"
+#include "hexplorer/gait/leg_gait.hpp"
+#include "hexplorer/hal/leg_hardware_component.hpp"
+#include "hexplorer/kinematics/forward_kinematics.hpp"
+#include "hexplorer/kinematics/inverse_kinematics.hpp"
+#include "hexplorer/kinematics/jacobian.hpp"
+#include "hexplorer/kinematics/robot_model.hpp"
+
+namespace hexplorer::control {
+
+/// What a user chooses for a leg node (the rest comes from the robot and gait models).
+struct LegNodeConfig {
+  double dt = 0.01;                  ///< control period [s] (100 Hz)
+  // Homing (§2.2.4).
+  double screw_home_speed = 0.005;   ///< [m/s]: 43 mm of travel in 8.6 s
+  double hip_home_speed = 0.1;       ///< [rad/s]: 60° in 10.5 s
+  double screw_home_timeout = 15.0;  ///< stage 1 [s]
+  double hip_home_timeout = 15.0;    ///< each of stages 2 and 3 [s]
+  double hip_span_tolerance = 0.05;  ///< |measured − model θ3 span| [rad]
+  // Encoder watch.
+  double encoder_duty_margin = 0.10;   ///< above the map's dead-zone edge [duty]
+  double encoder_stall_time = 0.15;    ///< [s]
+  double encoder_travel_factor = 1.5;  ///< × G, G = backlash + margin counts
+  std::array<double, 3> encoder_margin_counts{400.0, 400.0, 2.0};  ///< counts in G {L1, L2, hip} (screws: 0.44 mm, a few ticks at full speed)
+  bool encoder_watch = true;
+  // Contact.
+  bool expect_ground_contact = false;  ///< false on a stand ("swimming")
+  double contact_debounce = 0.05;      ///< [s]
+  double contact_window_lo = 0.15, contact_window_hi = 0.85;  ///< φ_S window
+  // Brain link.
+  double brain_timeout = 0.35;  ///< no broadcast this long while walking → halt [s]
+  double fault_repeat = 0.1;    ///< fault report repeat period [s]
+  double heartbeat_period = 0.1;
+  // Velocity PI (support and homing), {L1, L2, hip}.
+  std::array<double, 3> velocity_kp{10.0, 10.0, 1.0};   ///< [PWM per unit/s]
+  std::array<double, 3> velocity_ki{200.0, 200.0, 6.0}; ///< [PWM per unit]
+  std::array<double, 3> velocity_integral_limit{0.3, 0.3, 0.3};
+  // Position PI (standing, transfer).
+  double motor_tau = 0.05;  ///< upper bound of the drives' τ_m [s] (kp ≤ 1/(4 τ_m))
+  std::array<double, 3> position_v_max{0.02, 0.02, 0.25};  ///< [unit/s], capped at 0.9 × the map's full-PWM speed
+  std::array<double, 3> position_a_max{1.0, 1.0, 5.0};      ///< [unit/s²]: a moving transfer target is chased with a lag of v²/(2 a_max)
+  std::array<double, 3> position_tolerance{5e-6, 5e-6, 0.005};
+  std::array<double, 3> position_integral_band{5e-4, 5e-4, 0.02};
+  std::array<double, 3> position_integral_limit{2e-3, 2e-3, 0.03};
+  // Velocity estimators: accel PSD per joint.
+  std::array<double, 3> estimator_psd{7e-5, 7e-5, 0.01};
+  FkOptions fk{8, 1e-7};
+};
+
+/// Immutable model of one leg node.
+struct LegNodeModel {
+  int index = 1;                 ///< thesis leg number 1..6 (= transport endpoint)
+  LegGeometry geometry;
+  gait::LegGaitModel gait;
+  std::array<double, 3> resolution{};  ///< joint units per count {L1, L2, hip}
+  std::array<double, 3> backlash{};
+  std::array<VelocityPiModel, 3> velocity{};
+  std::array<PositionPiModel, 3> position{};
+  std::array<EdgeKalmanModel, 3> estimator{};
+  JointCoords q_start{};               ///< start pose: the CWV centre at the support height
+  Vec3<double> p_start = Vec3<double>::Zero();
+  LegNodeConfig config;
+};
+
+/// Builds the model of leg `leg` from the robot model, its gait model and its feed-forward
+/// maps.  False with the reason when a map, a gain or the start pose is invalid.
+inline bool make_leg_node_model(const LegModel& leg, const gait::LegGaitModel& gait_model,
+                                const LegFeedforward& ff, const LegNodeConfig& cfg,
+                                LegNodeModel& out, std::string* why) {
+  auto fail = [&](const std::string& e) {
+    if (why != nullptr) *why = "leg " + std::to_string(leg.index) + ": " + e;
+    return false;
+  };
+  LegNodeModel m;
+  m.index = leg.index;
+  m.geometry = leg.geometry;
+  m.gait = gait_model;
+  m.config = cfg;
+  const ActuatorModel* acts[3] = {&leg.screw1, &leg.screw2, &leg.hip};
+  for (std::size_t j = 0; j < 3; ++j) {
+    if (!(acts[j]->counts_per_unit > 0)) return fail("counts_per_unit must be positive");
+    m.resolution[j] = 1.0 / acts[j]->counts_per_unit;
+    m.backlash[j] = acts[j]->backlash;
+    VelocityPiModel& v = m.velocity[j];
+    v.feedforward = ff.joint[j];
+    v.kp = cfg.velocity_kp[j];
+    v.ki = cfg.velocity_ki[j];
+    v.integral_limit = cfg.velocity_integral_limit[j];
+    v.dt = cfg.dt;
+    std::string w;
+    if (!is_valid_velocity_pi(v, &w)) return fail(std::string(kJointNames[j]) + " velocity PI: " + w);
+    PositionPiModel& p = m.position[j];
+    p.feedforward = ff.joint[j];
+    p.motor_tau = cfg.motor_tau;
+    p.kp = 1.0 / (4.0 * cfg.motor_tau);
+    p.ki = 0.5 * p.kp * p.kp;
+    p.v_max = std::fmin(cfg.position_v_max[j], 0.9 * feedforward_max_speed(ff.joint[j]));
+    p.a_max = cfg.position_a_max[j];
+    p.tolerance = cfg.position_tolerance[j];
+    p.integral_band = cfg.position_integral_band[j];
+    p.integral_limit = cfg.position_integral_limit[j];
+    p.dt = cfg.dt;
+    if (!is_valid_position_pi(p, &w)) return fail(std::string(kJointNames[j]) + " position PI: " + w);
+    m.estimator[j] = make_edge_kalman(m.resolution[j], cfg.dt, cfg.estimator_psd[j]);
+  }
+  m.p_start = Vec3<double>(gait_model.centre(0), gait_model.y_support, gait_model.centre(1));
+  if (inverse_kinematics(m.geometry, m.p_start, m.q_start) != IkStatus::kOk)
+    return fail("the start pose (CWV centre at the support height) is not reachable");
+  out = m;
+  return true;
+}
+
+enum class HomingStage : std::uint8_t { kEStopReset, kScrews, kHipRetract, kHipProtract };
+
+/// Mutable state of one leg node.
+struct LegNodeState {
+  LegMode mode = LegMode::kUnhomed;
+  // The fault (kFaulted) or the reason of a halt (kHalted).
+  FaultReason fault = FaultReason::kNone;
+  std::uint8_t fault_joint = kNoJoint;
+  double fault_value = 0.0;
+  hal::Time fault_time{};
+  LegMode mode_at_fault = LegMode::kUnhomed;
+
+  hal::Time now{};
+  bool started = false;
+  hal::Time t_mode{};              ///< entry into the current mode
+  hal::Time t_stage{};             ///< entry into the current homing stage
+  hal::Time t_broadcast{};         ///< receipt of the last broadcast
+  hal::Time t_fault_sent{}, t_heartbeat{};
+
+  // Homing.
+  HomingStage stage = HomingStage::kEStopReset;
+  std::array<bool, 2> screw_done{};
+  std::array<double, 3> home_count{};  ///< count at the switch {L1, L2 under; hip over}
+  double hip_under_count = 0.0;
+  double homing_duration = 0.0;        ///< [s]
+  double hip_span = 0.0;               ///< measured [rad]
+  bool homed = false;
+
+  // Estimation and kinematics.
+  std::array<EdgeKalmanState, 3> estimator{};
+  std::array<double, 3> v_meas{};  ///< [unit/s]
+  JointCoords q{};
+  LegKinematicState kin{};
+
+  // Control.
+  std::array<VelocityPiState, 3> vpi{};
+  std::array<PositionPiState, 3> ppi{};
+  bool velocity_controlled = false;  ///< the last walking tick used velocity control
+  Vec3<double> qdot_ref = Vec3<double>::Zero();
+  JointCoords q_target{};
+
+  // Gait.
+  gait::LegGaitState gait{};
+  gait::LegMotionCommand motion{};
+  double phi_estimate = 0.0;
+  std::uint32_t last_tick = 0;
+  std::uint64_t broadcasts = 0, estimates_sent = 0;
+
+  // Encoder watch.
+  std::array<std::int32_t, 3> last_count{};
+  std::array<double, 3> driven_time{}, predicted_travel{}, predicted_speed{};
+  bool counts_primed = false;
+
+  double no_contact_time = 0.0;
+  std::uint8_t prev_switches = 0;
+  bool estop_seen = false;
+  hal::LegCommands commands{};  ///< what the last update returned
+  std::uint32_t heartbeat_counter = 0;
+  std::uint64_t ticks = 0;
+};
+
+namespace detail_node {
+
+inline double seconds_between(hal::Time a, hal::Time b) noexcept { return hal::to_seconds(b - a); }
+
+inline std::uint8_t switch_bits(const hal::LegSensors& s) noexcept {
+  std::uint8_t b = 0;
+  if (s.screw_under_travel[0]) b |= kSwitchL1Under;
+  if (s.screw_under_travel[1]) b |= kSwitchL2Under;
+  if (s.hip_under_travel) b |= kSwitchHipUnder;
+  if (s.hip_over_travel) b |= kSwitchHipOver;
+  if (s.estop_line) b |= kSwitchEStopLine;
+  if (s.estop_latched) b |= kSwitchEStopLatched;
+  if (s.foot_contact) b |= kSwitchContact;
+  return b;
+}
+
+/// The joint named by a limit-switch bit set (first of L1, L2, hip).
+inline std::uint8_t joint_of_switches(std::uint8_t bits) noexcept {
+  if (bits & kSwitchL1Under) return 0;
+  if (bits & kSwitchL2Under) return 1;
+  if (bits & (kSwitchHipUnder | kSwitchHipOver)) return 2;
+  return kNoJoint;
+}
+
+inline hal::LegCommands braked() noexcept {
+  hal::LegCommands c;
+  c.brake = true;
+  return c;
+}
+
+inline void send_fault(const LegNodeModel& m, const LegNodeState& st, Transport& tx) noexcept {
+  FaultMsg f{};
+  f.time = hal::to_seconds(st.fault_time);
+  f.value = st.fault_value;
+  f.leg = static_cast<std::uint8_t>(m.index);
+  f.reason = st.fault;
+  f.joint = st.fault_joint;
+  f.mode = st.mode_at_fault;
+  send_message(tx, leg_endpoint(m.index), kBrainEndpoint, f);
+}
+
+inline void send_home_result(const LegNodeModel& m, const LegNodeState& st, Transport& tx, bool ok) noexcept {
+  HomeResultMsg r{};
+  r.duration = st.homing_duration;
+  r.hip_span = st.hip_span;
+  for (std::size_t j = 0; j < 3; ++j) r.counts_at_home[j] = static_cast<std::int32_t>(std::lround(st.home_count[j]));
+  r.leg = static_cast<std::uint8_t>(m.index);
+  r.ok = ok;
+  r.reason = ok ? FaultReason::kNone : st.fault;
+  r.joint = ok ? kNoJoint : st.fault_joint;
+  send_message(tx, leg_endpoint(m.index), kBrainEndpoint, r);
+}
+
+inline void send_state(const LegNodeModel& m, const LegNodeState& st, const hal::LegSensors& s,
+                       std::uint32_t tick, Transport& tx) noexcept {
+  LegStateMsg r{};
+  const double nan = std::nan("");
+  r.L1 = st.homed ? st.q.L1 : nan;
+  r.L2 = st.homed ? st.q.L2 : nan;
+  r.theta3 = st.homed ? st.q.theta3 : nan;
+  r.x = st.kin.p_LegFoot(0);
+  r.y = st.kin.p_LegFoot(1);
+  r.z = st.kin.p_LegFoot(2);
+  r.phi_L = st.gait.phase.phi_L;
+  r.tick = tick;
+  r.leg = static_cast<std::uint8_t>(m.index);
+  r.mode = st.mode;
+  r.support = st.gait.phase.support;
+  r.switches = switch_bits(s);
+  r.fault = st.fault;
+  send_message(tx, leg_endpoint(m.index), kBrainEndpoint, r);
+}
+
+inline void enter(LegNodeState& st, LegMode mode) noexcept {
+  st.mode = mode;
+  st.t_mode = st.now;
+}
+
+}  // namespace detail_node
+
+/// Resets the node to power-on (UNHOMED, braked).
+inline void leg_node_reset(const LegNodeModel& m, LegNodeState& st) noexcept {
+  st = LegNodeState{};
+  reset_to_home(m.geometry, st.kin);
+  st.commands = detail_node::braked();
+}
+
+/// Faults the leg: brakes from this tick on, reports at once (and again every
+/// `fault_repeat`), stops the phase estimates.  A second fault does not overwrite the first.
+inline void leg_node_fault(const LegNodeModel& m, LegNodeState& st, Transport& tx, FaultReason reason,
+                           std::uint8_t joint = kNoJoint, double value = 0.0) noexcept {
+  if (st.mode == LegMode::kFaulted) return;
+  const bool homing = st.mode == LegMode::kHoming;
+  st.mode_at_fault = st.mode;
+  st.fault = reason;
+  st.fault_joint = joint;
+  st.fault_value = value;
+  st.fault_time = st.now;
+  detail_node::enter(st, LegMode::kFaulted);
+  st.commands = detail_node::braked();
+  if (homing) {
+    st.homing_duration = detail_node::seconds_between(st.t_stage, st.now);
+    detail_node::send_home_result(m, st, tx, false);
+  }
+  detail_node::send_fault(m, st, tx);
+  st.t_fault_sent = st.now;
+}
+
+namespace detail_node {
+
+inline void start_homing(const LegNodeModel& m, LegNodeState& st) noexcept {
+  enter(st, LegMode::kHoming);
+  st.stage = HomingStage::kEStopReset;
+  st.t_stage = st.now;
+  st.screw_done = {false, false};
+  st.homed = false;
+  for (auto& v : st.vpi) velocity_pi_reset(v);
+  (void)m;
+}
+
+inline void start_stage(LegNodeState& st, HomingStage s) noexcept {
+  st.stage = s;
+  st.t_stage = st.now;
+  for (auto& v : st.vpi) velocity_pi_reset(v);
+}
+
+/// The count where the switch was crossed: the sample corrected by half a period of motion.
+inline double crossing_count(const LegNodeModel& m, const LegNodeState& st, const hal::LegSensors& s,
+                             std::size_t j) noexcept {
+  return static_cast<double>(s.counts[j]) - st.v_meas[j] * 0.5 * m.config.dt / m.resolution[j];
+}
+
+inline void joints_from_counts(const LegNodeModel& m, LegNodeState& st, const hal::LegSensors& s) noexcept {
+  const LegGeometry& g = m.geometry;
+  st.q.L1 = g.L1_min + (static_cast<double>(s.counts[0]) - st.home_count[0]) * m.resolution[0];
+  st.q.L2 = g.L2_min + (static_cast<double>(s.counts[1]) - st.home_count[1]) * m.resolution[1];
+  st.q.theta3 = g.theta3_max + (static_cast<double>(s.counts[2]) - st.home_count[2]) * m.resolution[2];
+}
+
+/// Homing, one tick: returns the commands.
+inline hal::LegCommands homing_step(const LegNodeModel& m, LegNodeState& st, const hal::LegSensors& s,
+                                    Transport& tx) noexcept {
+  const LegNodeConfig& c = m.config;
+  hal::LegCommands cmd;
+  cmd.brake = false;
+  const double t_stage = seconds_between(st.t_stage, st.now);
+  switch (st.stage) {
+    case HomingStage::kEStopReset:
+      if (s.estop_latched) {
+        if (s.estop_line) {
+          leg_node_fault(m, st, tx, FaultReason::kEStopLatched);
+          return braked();
+        }
+        cmd = braked();
+        cmd.estop_reset = true;
+        if (t_stage > 0.1) {  // the latch did not clear
+          leg_node_fault(m, st, tx, FaultReason::kEStopLatched);
+          return braked();
+        }
+        return cmd;
+      }
+      start_stage(st, HomingStage::kScrews);
+      st.t_mode = st.now;
+      return braked();
+    case HomingStage::kScrews: {
+      for (std::size_t j = 0; j < 2; ++j) {
+        if (!st.screw_done[j] && s.screw_under_travel[j]) {
+          st.screw_done[j] = true;
+          st.home_count[j] = crossing_count(m, st, s, j);
+        }
+        if (!st.screw_done[j])
+          cmd.pwm[j] = velocity_pi_step(m.velocity[j], st.vpi[j], -c.screw_home_speed, st.v_meas[j]).pwm;
+      }
+      if (st.screw_done[0] && st.screw_done[1]) {
+        start_stage(st, HomingStage::kHipRetract);
+        return braked();
+      }
+      if (t_stage > c.screw_home_timeout) {
+        leg_node_fault(m, st, tx, FaultReason::kHomingTimeout, st.screw_done[0] ? 1 : 0, t_stage);
+        return braked();
+      }
+      return cmd;
+    }
+    case HomingStage::kHipRetract:
+      if (s.hip_under_travel) {
+        st.hip_under_count = crossing_count(m, st, s, 2);
+        start_stage(st, HomingStage::kHipProtract);
+        return braked();
+      }
+      if (t_stage > c.hip_home_timeout) {
+        leg_node_fault(m, st, tx, FaultReason::kHomingTimeout, 2, t_stage);
+        return braked();
+      }
+      cmd.pwm[2] = velocity_pi_step(m.velocity[2], st.vpi[2], -c.hip_home_speed, st.v_meas[2]).pwm;
+      return cmd;
+    case HomingStage::kHipProtract:
+      if (s.hip_over_travel) {
+        st.home_count[2] = crossing_count(m, st, s, 2);
+        st.hip_span = (st.home_count[2] - st.hip_under_count) * m.resolution[2];
+        st.homing_duration = seconds_between(st.t_mode, st.now);
+        const double span_model = m.geometry.theta3_max - m.geometry.theta3_min;
+        if (std::fabs(st.hip_span - span_model) > c.hip_span_tolerance) {
+          leg_node_fault(m, st, tx, FaultReason::kHomingInconsistent, 2, st.hip_span);
+          return braked();
+        }
+        st.homed = true;
+        joints_from_counts(m, st, s);
+        reset_to_home(m.geometry, st.kin);
+        forward_kinematics(m.geometry, st.q, st.kin, c.fk);
+        enter(st, LegMode::kHomed);
+        send_home_result(m, st, tx, true);
+        return braked();
+      }
+      if (t_stage > c.hip_home_timeout) {
+        leg_node_fault(m, st, tx, FaultReason::kHomingTimeout, 2, t_stage);
+        return braked();
+      }
+      cmd.pwm[2] = velocity_pi_step(m.velocity[2], st.vpi[2], c.hip_home_speed, st.v_meas[2]).pwm;
+      return cmd;
+  }
+  return braked();
+}
+
+inline void start_standing(const LegNodeModel& m, LegNodeState& st) noexcept {
+  enter(st, LegMode::kStanding);
+  position_pi_reset(st.ppi[0], st.q.L1);
+  position_pi_reset(st.ppi[1], st.q.L2);
+  position_pi_reset(st.ppi[2], st.q.theta3);
+  (void)m;
+}
+
+/// Position control of the three joints toward `target`; true when all have arrived.
+inline bool position_step(const LegNodeModel& m, LegNodeState& st, const JointCoords& target,
+                          hal::LegCommands& cmd) noexcept {
+  const double t[3] = {target.L1, target.L2, target.theta3};
+  const double q[3] = {st.q.L1, st.q.L2, st.q.theta3};
+  bool arrived = true;
+  for (std::size_t j = 0; j < 3; ++j) {
+    const PositionPiOutput o = position_pi_step(m.position[j], st.ppi[j], t[j], q[j]);
+    cmd.pwm[j] = o.pwm;
+    arrived = arrived && o.arrived;
+  }
+  return arrived;
+}
+
+inline void start_walking(const LegNodeModel& m, LegNodeState& st) noexcept {
+  enter(st, LegMode::kWalking);
+  gait::leg_gait_reset(m.gait, st.gait, st.kin.p_LegFoot);
+  st.velocity_controlled = false;
+  position_pi_reset(st.ppi[0], st.q.L1);
+  position_pi_reset(st.ppi[1], st.q.L2);
+  position_pi_reset(st.ppi[2], st.q.theta3);
+  st.no_contact_time = 0.0;
+}
+
+/// One walking control tick (support velocity control or transfer position control).
+inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, const hal::LegSensors& s,
+                                     double dt, Transport& tx) noexcept {
+  const double since = seconds_between(st.t_broadcast, st.now);
+  st.gait.since_broadcast = since;
+  const bool contact = s.foot_contact;
+  st.motion = gait::leg_motion_command(m.gait, st.gait, st.kin.p_LegFoot, since, contact);
+  hal::LegCommands cmd;
+  cmd.brake = false;
+  if (st.motion.support) {
+    if (!st.velocity_controlled)
+      for (auto& v : st.vpi) velocity_pi_reset(v);
+    st.velocity_controlled = true;
+    if (joint_velocities(m.geometry, st.kin, st.motion.v_LegFoot, st.qdot_ref) == JacobianStatus::kSingular) {
+      leg_node_fault(m, st, tx, FaultReason::kKinematics);
+      return braked();
+    }
+    for (std::size_t j = 0; j < 3; ++j)
+      cmd.pwm[j] = velocity_pi_step(m.velocity[j], st.vpi[j], st.qdot_ref(static_cast<Eigen::Index>(j)),
+                                    st.v_meas[j]).pwm;
+    // Contact: only where the gait expects the foot loaded.
+    const double phi_S = st.gait.phase.phi_S;
+    if (m.config.expect_ground_contact && !st.motion.planted && st.gait.phase.support &&
+        phi_S > m.config.contact_window_lo && phi_S < m.config.contact_window_hi && !contact) {
+      st.no_contact_time += dt;
+      if (st.no_contact_time > m.config.contact_debounce) {
+        leg_node_fault(m, st, tx, FaultReason::kContactLost, kNoJoint, st.no_contact_time);
+        return braked();
+      }
+    } else {
+      st.no_contact_time = 0.0;
+    }
+  } else {
+    if (st.velocity_controlled) {
+      position_pi_reset(st.ppi[0], st.q.L1);
+      position_pi_reset(st.ppi[1], st.q.L2);
+      position_pi_reset(st.ppi[2], st.q.theta3);
+    }
+    st.velocity_controlled = false;
+    st.no_contact_time = 0.0;
+    JointCoords qt = st.q_target;
+    const IkStatus ik = inverse_kinematics(m.geometry, st.motion.p_target, qt, st.q.theta3);
+    if (ik == IkStatus::kUnreachable || ik == IkStatus::kInvalidInput) {
+      leg_node_fault(m, st, tx, FaultReason::kKinematics);
+      return braked();
+    }
+    if (ik == IkStatus::kOutsideLimits) {  // a boundary target off by rounding: clamp
+      const LegGeometry& g = m.geometry;
+      qt.L1 = std::fmin(std::fmax(qt.L1, g.L1_min), g.L1_max);
+      qt.L2 = std::fmin(std::fmax(qt.L2, g.L2_min), g.L2_max);
+      qt.theta3 = std::fmin(std::fmax(qt.theta3, g.theta3_min), g.theta3_max);
+    }
+    st.q_target = qt;
+    position_step(m, st, qt, cmd);
+  }
+  return cmd;
+}
+
+/// Encoder watch over the period just ended (driven by the previous commands).
+inline void encoder_watch(const LegNodeModel& m, LegNodeState& st, const hal::LegSensors& s, double dt,
+                          Transport& tx) noexcept {
+  if (!st.counts_primed) {
+    st.last_count = s.counts;
+    st.counts_primed = true;
+    return;
+  }
+  const bool driven = !st.commands.brake && !s.estop_latched;
+  for (std::size_t j = 0; j < 3; ++j) {
+    if (s.counts[j] != st.last_count[j] || !driven) {
+      st.last_count[j] = s.counts[j];
+      st.driven_time[j] = 0.0;
+      st.predicted_travel[j] = 0.0;
+      if (!driven) st.predicted_speed[j] = 0.0;
+      continue;
+    }
+    const double u = st.commands.pwm[j];
+    const FeedforwardMap& ff = m.velocity[j].feedforward;
+    const double d0 = u >= 0.0 ? ff.forward.duty[0] : ff.reverse.duty[0];
+    if (std::fabs(u) >= d0 + m.config.encoder_duty_margin) st.driven_time[j] += dt;
+    // The predicted speed follows the map through the motor lag τ_m.
+    const double a = dt / (m.config.motor_tau + dt);
+    // Signed: a PWM that dithers across zero moves the joint back and forth in one cell.
+    st.predicted_speed[j] += a * (feedforward_velocity(ff, u) - st.predicted_speed[j]);
+    st.predicted_travel[j] += st.predicted_speed[j] * dt;
+    const double travel = std::fabs(st.predicted_travel[j]);
+    // No edge is due before the motor has crossed the backlash gap (the hip encoder is on
+    // the axle) and a few cells; then either rule fires.
+    const double gap = m.backlash[j] + m.config.encoder_margin_counts[j] * m.resolution[j];
+    const bool stalled = st.driven_time[j] > m.config.encoder_stall_time && travel > gap;
+    if (m.config.encoder_watch && (stalled || travel > m.config.encoder_travel_factor * gap)) {
+      leg_node_fault(m, st, tx, FaultReason::kEncoder, static_cast<std::uint8_t>(j),
+                     stalled ? st.driven_time[j] : travel);
+      return;
+    }
+  }
+}
+
+inline void handle_messages(const LegNodeModel& m, LegNodeState& st, const hal::LegSensors& s,
+                            Transport& tx, hal::LegCommands& extra) noexcept {
+  const Endpoint me = leg_endpoint(m.index);
+  constexpr int kMaxDrain = 16;  // ≥ the queue capacity: bounded
+  for (int k = 0; k < kMaxDrain; ++k) {
+    ModeChangeMsg mc{};
+    if (!receive_message(tx, me, mc)) break;
+    switch (mc.request) {
+      case ModeRequest::kHalt:
+        if (st.mode != LegMode::kFaulted && st.mode != LegMode::kHalted) {
+          st.fault = FaultReason::kNone;
+          enter(st, LegMode::kHalted);
+        }
+        break;
+      case ModeRequest::kStand:
+        if (st.mode == LegMode::kHomed) start_standing(m, st);
+        break;
+      case ModeRequest::kWalk:
+        break;  // the first broadcast starts the walk
+      case ModeRequest::kEStopReset:
+        extra.estop_reset = true;
+        break;
+    }
+  }
+  for (int k = 0; k < kMaxDrain; ++k) {
+    HomeCommandMsg hc{};
+    if (!receive_message(tx, me, hc)) break;
+    if (hc.leg != m.index) continue;
+    if (st.mode == LegMode::kUnhomed) start_homing(m, st);
+    else if (st.homed && st.mode != LegMode::kFaulted) send_home_result(m, st, tx, true);  // a repeat
+  }
+  for (int k = 0; k < kMaxDrain; ++k) {
+    SendUpdateMsg su{};
+    if (!receive_message(tx, me, su)) break;
+    send_state(m, st, s, su.tick, tx);
+  }
+  for (int k = 0; k < kMaxDrain; ++k) {
+    HeartbeatMsg h{};
+    if (!receive_message(tx, me, h)) break;  // the brain's: its liveness shows in the broadcasts
+  }
+  bool have = false;
+  GaitBroadcastMsg b{};
+  for (int k = 0; k < kMaxDrain; ++k) {
+    GaitBroadcastMsg x{};
+    if (!receive_message(tx, me, x)) break;
+    b = x;  // only the newest matters
+    have = true;
+  }
+  if (!have) return;
+  if (st.mode == LegMode::kReady) start_walking(m, st);
+  if (st.mode != LegMode::kWalking) return;
+  gait::GaitBroadcast gb;
+  gb.I = gait::BodyInputs{b.vx, b.vz, b.wy, b.heave};
+  gb.alpha = b.alpha;
+  gb.beta = b.beta;
+  gb.phi = b.phi;
+  gb.dt = b.dt;
+  gb.direction = b.direction;
+  gb.tick = b.tick;
+  const gait::LegGaitOutput o = gait::leg_gait_step(m.gait, st.gait, gb, st.kin.p_LegFoot, s.foot_contact);
+  st.t_broadcast = st.now;
+  st.phi_estimate = o.phi_estimate;
+  st.last_tick = b.tick;
+  ++st.broadcasts;
+  PhaseEstimateMsg e{};
+  e.phi_estimate = o.phi_estimate;
+  e.tick = b.tick;
+  e.leg = static_cast<std::uint8_t>(m.index);
+  e.support = o.support;
+  send_message(tx, me, kBrainEndpoint, e);
+  ++st.estimates_sent;
+}
+
+}  // namespace detail_node
+
+/// One control tick at `now` with the sensors just read: messages in, state machine, PWM
+/// out (returned; also kept in `st.commands`).  Real-time safe.
+inline hal::LegCommands leg_node_update(const LegNodeModel& m, LegNodeState& st, const hal::LegSensors& s,
+                                        hal::Time now, Transport& tx) noexcept {
+  using namespace detail_node;
+  const LegNodeConfig& c = m.config;
+  double dt = c.dt;
+  if (st.started) {
+    const double d = seconds_between(st.now, now);
+    if (d > 0.0 && std::isfinite(d)) dt = d;
+  } else {
+    st.t_mode = now;
+    st.t_heartbeat = now;
+  }
+  st.now = now;
+  st.started = true;
+  ++st.ticks;
+  const double t_s = hal::to_seconds(now);
+
+  // Encoder counts → velocity estimates (offset-free: they run before homing too).
+  for (std::size_t j = 0; j < 3; ++j)
+    st.v_meas[j] = edge_kalman_step(m.estimator[j], st.estimator[j], t_s, static_cast<std::int64_t>(s.counts[j]));
+
+  // The encoder watch judges the period just ended, driven by the previous commands.
+  if (st.mode != LegMode::kFaulted) encoder_watch(m, st, s, dt, tx);
+
+  // Joint coordinates and forward kinematics (warm start).
+  if (st.homed) {
+    joints_from_counts(m, st, s);
+    const FkResult fk = forward_kinematics(m.geometry, st.q, st.kin, c.fk);
+    if (!fk.converged() && (st.mode == LegMode::kStanding || st.mode == LegMode::kWalking ||
+                            st.mode == LegMode::kReady))
+      leg_node_fault(m, st, tx, FaultReason::kKinematics);
+  }
+
+  hal::LegCommands extra;  // flags requested by messages (E-stop reset)
+  extra.brake = true;
+  if (st.mode != LegMode::kFaulted) handle_messages(m, st, s, tx, extra);
+
+  // Safety checks.
+  const std::uint8_t sw = switch_bits(s);
+  const std::uint8_t limits = sw & (kSwitchL1Under | kSwitchL2Under | kSwitchHipUnder | kSwitchHipOver);
+  if (st.mode != LegMode::kFaulted) {
+    if (s.estop_latched && !st.estop_seen) {
+      EStopMsg e{};
+      e.leg = static_cast<std::uint8_t>(m.index);
+      e.line = s.estop_line;
+      e.latched = true;
+      send_message(tx, leg_endpoint(m.index), kBrainEndpoint, e);
+    }
+    const bool resetting = st.mode == LegMode::kHoming && st.stage == HomingStage::kEStopReset;
+    if (s.estop_latched && st.mode != LegMode::kUnhomed && !resetting)
+      leg_node_fault(m, st, tx, FaultReason::kEStopLatched);
+    else if ((st.mode == LegMode::kReady || st.mode == LegMode::kWalking) && limits != 0)
+      leg_node_fault(m, st, tx, FaultReason::kLimitSwitch, joint_of_switches(limits));
+    else if (st.mode == LegMode::kStanding && (limits & ~st.prev_switches) != 0)
+      leg_node_fault(m, st, tx, FaultReason::kLimitSwitch, joint_of_switches(limits & ~st.prev_switches));
+  }
+  st.estop_seen = s.estop_latched;
+  st.prev_switches = limits;
+
+  // Brain link: a walking leg with no broadcast for brain_timeout halts itself.
+  if (st.mode == LegMode::kWalking && seconds_between(st.t_broadcast, now) > c.brain_timeout) {
+    st.fault = FaultReason::kBrainSilent;
+    st.fault_time = now;
+    st.mode_at_fault = LegMode::kWalking;
+    enter(st, LegMode::kHalted);
+    send_fault(m, st, tx);
+  }
+
+  hal::LegCommands cmd = braked();
+  switch (st.mode) {
+    case LegMode::kHoming: cmd = homing_step(m, st, s, tx); break;
+    case LegMode::kStanding:
+      cmd.brake = false;
+      if (position_step(m, st, m.q_start, cmd)) {
+        enter(st, LegMode::kReady);
+        cmd = braked();
+        send_state(m, st, s, 0, tx);
+      }
+      break;
+    case LegMode::kWalking: cmd = walking_step(m, st, s, dt, tx); break;
+    default: break;  // unhomed, homed, ready, halted, faulted: braked
+  }
+  if (st.mode == LegMode::kFaulted || st.mode == LegMode::kHalted) cmd = braked();
+  if (extra.estop_reset) cmd.estop_reset = true;
+
+  // Reports.
+  if (st.mode == LegMode::kFaulted && seconds_between(st.t_fault_sent, now) >= c.fault_repeat - 1e-9) {
+    send_fault(m, st, tx);
+    st.t_fault_sent = now;
+  }
+  if (seconds_between(st.t_heartbeat, now) >= c.heartbeat_period - 1e-9) {
+    HeartbeatMsg h{};
+    h.counter = st.heartbeat_counter++;
+    h.source = leg_endpoint(m.index);
+    h.mode = static_cast<std::uint8_t>(st.mode);
+    h.fault = st.fault;
+    send_message(tx, leg_endpoint(m.index), kBrainEndpoint, h);
+    st.t_heartbeat = now;
+  }
+  st.commands = cmd;
+  return cmd;
+}
+
+/// A leg node on its hardware: read → `leg_node_update` → write, once per 100 Hz tick.
+/// The model, the hardware component and the transport must outlive it.
+class LegNode {
+ public:
+  LegNode(const LegNodeModel& model, hal::LegHardwareComponent& hardware, Transport& transport) noexcept
+      : model_(&model), hw_(&hardware), tx_(&transport) {
+    leg_node_reset(model, state_);
+  }
+
+  /// One cycle at `now` (`period` since the last).  A failed read or write faults the leg
+  /// (kHardware); the component's own error handling has braked the backend by then.
+  void tick(hal::Time now, hal::Duration period) noexcept {
+    if (hw_->read(now, period, sensors_) != hal::ReturnType::kOk) {
+      state_.now = now;
+      leg_node_fault(*model_, state_, *tx_, FaultReason::kHardware);
+      return;
+    }
+    const hal::LegCommands cmd = leg_node_update(*model_, state_, sensors_, now, *tx_);
+    if (hw_->write(now, period, cmd) != hal::ReturnType::kOk)
+      leg_node_fault(*model_, state_, *tx_, FaultReason::kHardware);
+  }
+
+  const LegNodeState& state() const noexcept { return state_; }
+  LegNodeState& state() noexcept { return state_; }
+  const LegNodeModel& model() const noexcept { return *model_; }
+  const hal::LegSensors& sensors() const noexcept { return sensors_; }
+
+ private:
+  const LegNodeModel* model_;
+  hal::LegHardwareComponent* hw_;
+  Transport* tx_;
+  LegNodeState state_{};
+  hal::LegSensors sensors_{};
+};
+
+}  // namespace hexplorer::control

@@ -1,0 +1,260 @@
+// The leg node on the plant backend (legs swimming): homing (§2.2.4) and its faults, the
+// node's position controllers over the full travel of each joint, its velocity
+// controllers' steady-state error, and no heap allocation over 10,000 ticks.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <new>
+
+#include "node_fixture.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace hexplorer::control {
+namespace {
+
+using test::Rig;
+
+/// Homes leg `index` alone (no brain): the home command through the transport.
+bool home_one(Rig& rig, int index, double seconds = 60.0) {
+  rig.brain_enabled = false;
+  HomeCommandMsg h{};
+  h.leg = static_cast<std::uint8_t>(index);
+  send_message(*rig.tx, kBrainEndpoint, leg_endpoint(index), h);
+  return rig.run_until([&] { return rig.leg(index).state().mode != LegMode::kHoming &&
+                                    rig.leg(index).state().mode != LegMode::kUnhomed; },
+                       seconds);
+}
+
+TEST(LegNode, EveryLegHomesAndItsJointCoordinatesMatchTheTruth) {
+  Rig rig;
+  std::string why;
+  ASSERT_TRUE(rig.init({}, {}, &why)) << why;
+  for (int i = 1; i <= 6; ++i) {
+    ASSERT_TRUE(home_one(rig, i)) << "leg " << i;
+    const LegNodeState& s = rig.leg(i).state();
+    ASSERT_EQ(s.mode, LegMode::kHomed) << "leg " << i << ": " << to_string(s.fault);
+    // Joint coordinates against the plant's truth (at rest on the switches).
+    const double eL1 = s.q.L1 - rig.plant->truth(i - 1, hal::Joint::kL1).position;
+    const double eL2 = s.q.L2 - rig.plant->truth(i - 1, hal::Joint::kL2).position;
+    const double e3 = s.q.theta3 - rig.plant->truth(i - 1, hal::Joint::kHip).position;
+    EXPECT_LT(std::fabs(eL1), 30e-6) << "leg " << i;
+    EXPECT_LT(std::fabs(eL2), 30e-6) << "leg " << i;
+    EXPECT_LT(std::fabs(e3), 0.0062) << "leg " << i;  // two hip counts
+    std::printf("leg %d homed in %.2f s: errors L1 %.1f um, L2 %.1f um, hip %.4f rad\n", i,
+                s.homing_duration, 1e6 * eL1, 1e6 * eL2, e3);
+  }
+}
+
+TEST(LegNode, StuckHipEncoderDuringHomingFaultsInsteadOfHanging) {
+  Rig rig;
+  std::string why;
+  ASSERT_TRUE(rig.init({}, {}, &why)) << why;
+  rig.plant->inject_encoder_stuck(2, hal::Joint::kHip, true);  // leg 3
+  ASSERT_TRUE(home_one(rig, 3));
+  const LegNodeState& s = rig.leg(3).state();
+  EXPECT_EQ(s.mode, LegMode::kFaulted);
+  EXPECT_EQ(s.fault, FaultReason::kEncoder);
+  EXPECT_EQ(s.fault_joint, 2);
+  EXPECT_EQ(s.mode_at_fault, LegMode::kHoming);
+  EXPECT_TRUE(rig.plant->brake_engaged(2));
+  HomeResultMsg r{};
+  ASSERT_TRUE(receive_message(*rig.tx, kBrainEndpoint, r));
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.reason, FaultReason::kEncoder);
+}
+
+TEST(LegNode, HipSwitchThatNeverTriggersIsATimeout) {
+  // A hip driven against a load it cannot overcome at the homing controller's duty, with
+  // the encoder watch off: only the stage timeout can end the homing — and does.
+  Rig rig;
+  std::string why;
+  LegNodeConfig lc;
+  lc.encoder_watch = false;
+  lc.hip_home_timeout = 3.0;
+  ASSERT_TRUE(rig.init({}, lc, &why)) << why;
+  rig.plant->set_joint_load(3, hal::Joint::kHip, 1e3);  // leg 4's hip pushed toward +
+  ASSERT_TRUE(home_one(rig, 4));
+  const LegNodeState& s = rig.leg(4).state();
+  EXPECT_EQ(s.mode, LegMode::kFaulted);
+  EXPECT_EQ(s.fault, FaultReason::kHomingTimeout);
+  EXPECT_EQ(s.fault_joint, 2);
+  EXPECT_GE(s.fault_value, 3.0);
+}
+
+/// Runs the node's position controller of joint `j` on leg `index` (homed) from where it
+/// is to `target`; returns {overshoot beyond the target in the direction of motion,
+/// settling time into ±band} in the node's encoder coordinates.
+struct StepResult {
+  double overshoot = 0.0, settle = -1.0, final_error = 0.0;
+};
+StepResult position_step(Rig& rig, int index, std::size_t j, double target, double band, double seconds) {
+  const std::size_t k = static_cast<std::size_t>(index - 1);
+  const LegNodeModel& m = rig.leg_models[k];
+  LegNodeState& st = rig.leg(index).state();
+  hal::LegHardwareComponent& hw = *rig.hw[k];
+  hal::LegSensors s;
+  hw.read(rig.t, Rig::kPeriod, s);
+  detail_node::joints_from_counts(m, st, s);
+  const double q0[3] = {st.q.L1, st.q.L2, st.q.theta3};
+  PositionPiState ps;
+  position_pi_reset(ps, q0[j]);
+  const double dir = target > q0[j] ? 1.0 : -1.0;
+  StepResult r;
+  double last_out = 0.0;
+  const int n = static_cast<int>(seconds / 0.01);
+  for (int i = 0; i < n; ++i) {
+    rig.t += Rig::kPeriod;
+    hw.read(rig.t, Rig::kPeriod, s);
+    detail_node::joints_from_counts(m, st, s);
+    const double q[3] = {st.q.L1, st.q.L2, st.q.theta3};
+    hal::LegCommands c;
+    c.brake = false;
+    c.pwm[j] = position_pi_step(m.position[j], ps, target, q[j]).pwm;
+    hw.write(rig.t, Rig::kPeriod, c);
+    // The encoder's view (the homing offset's own error, < 30 µm, is the homing test's).
+    hal::LegSensors after = rig.plant->sense(index - 1);
+    detail_node::joints_from_counts(m, st, after);
+    const double qa[3] = {st.q.L1, st.q.L2, st.q.theta3};
+    const double truth = qa[j];
+    r.overshoot = std::max(r.overshoot, dir * (truth - target));
+    if (std::fabs(truth - target) > band) last_out = (i + 1) * 0.01;
+    r.final_error = truth - target;
+  }
+  r.settle = last_out;
+  return r;
+}
+
+TEST(LegNode, PositionStepsAcrossTheFullTravelDoNotOvershoot) {
+  Rig rig;
+  std::string why;
+  ASSERT_TRUE(rig.init({}, {}, &why)) << why;
+  ASSERT_TRUE(home_one(rig, 2));
+  ASSERT_EQ(rig.leg(2).state().mode, LegMode::kHomed);
+  const LegGeometry& g = rig.leg_models[1].geometry;
+  const LegNodeModel& m = rig.leg_models[1];
+  struct Case { std::size_t j; double lo, hi; };
+  // Full travel, 1 mm / 0.02 rad inside the switches (a step onto a switch is a fault).
+  const Case cases[3] = {{0, g.L1_min + 0.001, g.L1_max - 0.001},
+                         {1, g.L2_min + 0.001, g.L2_max - 0.001},
+                         {2, g.theta3_min + 0.02, g.theta3_max - 0.02}};
+  for (const Case& c : cases) {
+    const double res = m.resolution[c.j];
+    const double band = m.position[c.j].tolerance + 2.0 * res + m.backlash[c.j];
+    for (double target : {c.lo, c.hi, c.lo}) {
+      const StepResult r = position_step(rig, 2, c.j, target, band, 8.0);
+      std::printf("%s -> %.4f: overshoot %.2g, settled within %.2g in %.2f s, final error %.2g\n",
+                  kJointNames[c.j], target, r.overshoot, band, r.settle, r.final_error);
+      // No overshoot beyond the arrival band (tolerance + 2 counts + backlash): the joint
+      // never passes the target by more than the coast after the controller has let go.
+      EXPECT_LE(r.overshoot, band) << kJointNames[c.j];
+      // Full travel (43 mm at ≤ 20 mm/s; 1 rad at ≤ 0.25 rad/s) settles within 6 s.
+      EXPECT_GE(r.settle, 0.0);
+      EXPECT_LE(r.settle, 6.0) << kJointNames[c.j];
+      EXPECT_LE(std::fabs(r.final_error), band) << kJointNames[c.j];
+    }
+  }
+}
+
+TEST(LegNode, VelocityStepsReachTheirSpeedWithSmallSteadyStateError) {
+  Rig rig;
+  std::string why;
+  ASSERT_TRUE(rig.init({}, {}, &why)) << why;
+  ASSERT_TRUE(home_one(rig, 1));
+  const std::size_t k = 0;
+  const LegNodeModel& m = rig.leg_models[k];
+  LegNodeState& st = rig.leg(1).state();
+  hal::LegHardwareComponent& hw = *rig.hw[k];
+  struct Case { std::size_t j; double v; double start; };
+  const LegGeometry& g = m.geometry;
+  const Case cases[] = {{0, 0.002, g.L1_min + 0.005}, {0, 0.005, g.L1_min + 0.005}, {0, 0.010, g.L1_min + 0.005},
+                        {0, -0.005, g.L1_max - 0.005},
+                        {2, 0.05, g.theta3_min + 0.05}, {2, 0.10, g.theta3_min + 0.05}, {2, 0.20, g.theta3_min + 0.05},
+                        {2, -0.10, g.theta3_max - 0.05}};
+  for (const Case& c : cases) {
+    const double start[3] = {c.j == 0 ? c.start : 0.5 * (g.L1_min + g.L1_max), 0.5 * (g.L2_min + g.L2_max),
+                             c.j == 2 ? c.start : 0.0};
+    for (std::size_t j = 0; j < 3; ++j) position_step(rig, 1, j, start[j], 1e9, 0.0);
+    // Move to the start by the position controller of the joint under test.
+    position_step(rig, 1, c.j, c.start, 1e9, 4.0);
+    VelocityPiState vs;
+    EdgeKalmanState es;
+    hal::LegSensors s;
+    const double T = 2.0;
+    double q_a = 0, q_b = 0;
+    for (int i = 0; i < static_cast<int>(T / 0.01); ++i) {
+      rig.t += Rig::kPeriod;
+      hw.read(rig.t, Rig::kPeriod, s);
+      const double v = edge_kalman_step(m.estimator[c.j], es, hal::to_seconds(rig.t),
+                                        static_cast<std::int64_t>(s.counts[c.j]));
+      hal::LegCommands cmd;
+      cmd.brake = false;
+      cmd.pwm[c.j] = velocity_pi_step(m.velocity[c.j], vs, c.v, v).pwm;
+      hw.write(rig.t, Rig::kPeriod, cmd);
+      const double truth = rig.plant->truth(0, static_cast<hal::Joint>(c.j)).position;
+      if (i == 99) q_a = truth;  // steady state: the last second
+      q_b = truth;
+    }
+    hal::LegCommands brake;
+    hw.write(rig.t, Rig::kPeriod, brake);
+    const double v_mean = (q_b - q_a) / 1.0;
+    const double err = v_mean - c.v;
+    const double bound = 0.05 * std::fabs(c.v) + (c.j == 2 ? 0.005 : 0.0001);
+    std::printf("%s step to %+.3f: mean speed over the 2nd second %+.4f (error %+.2g, bound %.2g)\n",
+                kJointNames[c.j], c.v, v_mean, err, bound);
+    EXPECT_LE(std::fabs(err), bound) << kJointNames[c.j] << " " << c.v;
+    (void)st;
+  }
+}
+
+TEST(LegNode, TenThousandTicksAllocateNothing) {
+  Rig rig;
+  std::string why;
+  ASSERT_TRUE(rig.init({}, {}, &why)) << why;
+  ASSERT_TRUE(test::bring_up_walking(rig, 0.01));
+  g_allocations = 0;
+  g_counting = true;
+  // 10,000 ticks of every leg node (walking — then halted once the plant walk degrades —
+  // with their plant HAL) and 10,000 brain ticks.
+  for (int k = 0; k < 10000; ++k) rig.step();
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  // And 10,000 support ticks of one walking leg alone (leg_node_update).
+  Rig rig2;
+  ASSERT_TRUE(rig2.init({}, {}, &why)) << why;
+  ASSERT_TRUE(test::bring_up_walking(rig2, 0.01));
+  rig2.run_until([&] { return rig2.leg(1).state().motion.support; }, 5.0);
+  LegNodeState st = rig2.leg(1).state();
+  hal::LegSensors s = rig2.leg(1).sensors();
+  LegNodeModel m = rig2.leg_models[0];
+  m.config.encoder_watch = false;
+  m.config.brain_timeout = 1e9;
+  g_allocations = 0;
+  g_counting = true;
+  hal::Time t = rig2.t;
+  for (int k = 0; k < 10000; ++k) {
+    t += Rig::kPeriod;
+    s.counts[0] += (k % 3) - 1;
+    leg_node_update(m, st, s, t, *rig2.tx);
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(st.mode, LegMode::kWalking);
+}
+
+}  // namespace
+}  // namespace hexplorer::control
