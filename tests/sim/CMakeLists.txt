@@ -1,2 +1,8 @@
 # Closed-loop tests of the simulation backends (label: sim).
 hexplorer_test(test_kinematic_walk SOURCES test_kinematic_walk.cpp LIBS hexplorer::sim hexplorer::urdf LABELS sim)
+hexplorer_test(test_plant_walk SOURCES test_plant_walk.cpp LIBS hexplorer::sim hexplorer::urdf hexplorer::plot LABELS sim)
+if(TARGET hexplorer-sim)
+  # The app checks of test_plant_walk run the real binary of this build.
+  add_dependencies(test_plant_walk hexplorer-sim)
+  target_compile_definitions(test_plant_walk PRIVATE HEXPLORER_SIM_APP="$<TARGET_FILE:hexplorer-sim>")
+endif()

@@ -1,0 +1,453 @@
+// The plant backend of the simulation (sim/plant_simulation.hpp): the brain and six leg
+// nodes on the plant's motor models, the body on a stand — the thesis's "swimming" (§5.4).
+//  (a) foot 1 in the leg-1 frame follows the kinematic simulation's trajectory (thesis
+//      Fig. 5.8, the real robot swimming, vs Fig. 5.9, the kinematic simulation) for the
+//      three commands of the issue; a PNG of both is written into the test's binary dir;
+//  (b) the thesis's failure: leg 5's hip encoder dies during support mid-walk → safe halt
+//      within 100 ms of the leg's detection, the halt names leg 5 and the encoder, every
+//      motor stays braked afterwards (telemetry), the app's report says so;
+//  (c) `--inject-fault` syntax errors, in the parser and through the app.
+//
+// Windows (see the report of the issue): the gait is asked for U_max = 2.5 cm/s (the
+// plant's screws reach ≈ 22 mm/s; at the thesis's 5 cm/s transfers fall short and the
+// phase runs away, §5.4) and the plant walk stays clean only ≈ 5–14 s before a leg meets
+// its workspace boundary early.  The comparison window is t ∈ [kT0, kT1] of the walk.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+
+#include "body_motion.hpp"
+#include "hexplorer/io/plot.hpp"
+#include "hexplorer/io/robot_description.hpp"
+#include "kinematic_simulation.hpp"
+#include "plant_simulation.hpp"
+
+namespace {
+
+using hexplorer::RobotModel;
+using hexplorer::gait::BodyInputs;
+using hexplorer::sim::PlantFault;
+using hexplorer::sim::PlantFaultKind;
+using hexplorer::sim::PlantSimulation;
+using hexplorer::sim::PlantSimulationConfig;
+using hexplorer::sim::TelemetryRow;
+namespace fs = std::filesystem;
+namespace control = hexplorer::control;
+
+constexpr double kUMax = 0.025;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+const RobotModel& robot() {
+  static const RobotModel model = [] {
+    const hexplorer::LoadResult r = hexplorer::load_robot_model(HEXPLORER_SOURCE_DIR "/models/hexplorer.urdf");
+    if (!r) {
+      std::fprintf(stderr, "cannot load the robot model: %s\n", r.error.message().c_str());
+      std::abort();
+    }
+    return *r.model;
+  }();
+  return model;
+}
+
+std::string fmt_name(const char* name) { return std::string("plant_swim_foot1_") + name + ".png"; }
+
+fs::path binary_dir();
+#ifdef HEXPLORER_SIM_APP
+std::string fmt_cmd(const fs::path& app, double t_inject, const fs::path& dir) {
+  char t[32];
+  std::snprintf(t, sizeof t, "%.2f", t_inject);
+  return app.string() + " --backend plant --vx 0.01 --duration " + std::to_string(t_inject + 3.0) + " --inject-fault " +
+         t + ":5:hip-encoder --telemetry " + (dir / "telemetry.csv").string() + " --report " +
+         (dir / "report.json").string() + " --quiet";
+}
+#endif
+
+fs::path binary_dir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::current_path() : exe.parent_path();
+}
+
+/// Foot 1 in the leg-1 frame from a telemetry row (any backend: undoes the body pose).
+Eigen::Vector3d foot1_leg_frame(const TelemetryRow& r) {
+  hexplorer::sim::BodyPose X;
+  X.x = r.body_x;
+  X.z = r.body_z;
+  X.yaw = r.body_yaw;
+  X.height = r.body_y;
+  return hexplorer::sim::leg_from_body(robot().legs[0], robot().rho,
+                                       hexplorer::sim::body_from_world(X, r.legs[0].foot_W));
+}
+
+struct Trace {
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> p;
+  std::vector<bool> support;
+};
+
+Trace kinematic_trace(const BodyInputs& cmd, double duration) {
+  RobotModel rm = robot();
+  rm.u_max = kUMax;  // the same gait as the plant run's
+  hexplorer::sim::KinematicSimulation sim;
+  std::string why;
+  Trace tr;
+  if (!sim.init(rm, {}, &why)) {
+    ADD_FAILURE() << why;
+    return tr;
+  }
+  const auto sink = [&](const TelemetryRow& r) {
+    tr.t.push_back(r.t);
+    tr.p.push_back(foot1_leg_frame(r));
+    tr.support.push_back(r.legs[0].support);
+  };
+  sink(sim.last_row());
+  while (sim.time() + 1e-9 < duration && !sim.halt().halted) sim.gait_tick(cmd, sink);
+  EXPECT_FALSE(sim.halt().halted) << sim.halt().reason;
+  return tr;
+}
+
+struct PlantRun {
+  Trace trace;
+  std::vector<TelemetryRow> rows;
+  double homing_time = 0, bring_up_time = 0;
+  hexplorer::sim::Halt halt;
+};
+
+PlantRun plant_trace(const BodyInputs& cmd, double duration) {
+  PlantSimulationConfig pc;
+  pc.homing_telemetry = false;
+  PlantSimulation sim;
+  std::string why;
+  PlantRun run;
+  if (!sim.init(robot(), pc, &why)) {
+    ADD_FAILURE() << why;
+    return run;
+  }
+  const auto sink = [&](const TelemetryRow& r) {
+    run.trace.t.push_back(r.t);
+    run.trace.p.push_back(foot1_leg_frame(r));
+    run.trace.support.push_back(r.legs[0].support);
+  };
+  EXPECT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  sink(sim.last_row());
+  while (sim.time() + 1e-9 < duration && !sim.halt().halted) sim.gait_tick(cmd, sink);
+  run.homing_time = sim.homing_time();
+  run.bring_up_time = sim.bring_up_time();
+  run.halt = sim.halt();
+  return run;
+}
+
+/// RMS of |p_plant(t) − p_kin(t − lag)| over plant times t ∈ [t0, t1] (rows at 100 Hz on
+/// both, t = 0 at the first broadcast), on the axes selected by `axes` (1 or 0 each).
+double rms_error(const Trace& plant, const Trace& kin, double t0, double t1, double lag,
+                 const Eigen::Vector3d& axes = Eigen::Vector3d::Ones()) {
+  double sum = 0;
+  int n = 0;
+  const long shift = std::lround(lag / 0.01);
+  for (std::size_t j = 0; j < plant.t.size(); ++j) {
+    if (plant.t[j] < t0 - 1e-9 || plant.t[j] > t1 + 1e-9) continue;
+    const long k = std::lround(plant.t[j] / 0.01) - shift;
+    if (k < 0 || k >= static_cast<long>(kin.t.size())) return kInf;
+    sum += (plant.p[j] - kin.p[static_cast<std::size_t>(k)]).cwiseProduct(axes).squaredNorm();
+    ++n;
+  }
+  return n > 0 ? std::sqrt(sum / n) : kInf;
+}
+
+/// The support strokes compared as shapes: over the rows of t ∈ [t0, t1] where BOTH feet
+/// are in support (maximal common runs of at least `min_len` s), the displacement of each
+/// foot from the start of the run; RMS of the difference (plant − kinematic) [m].
+struct StrokeError {
+  double rms = kInf;
+  double covered = 0.0;  ///< seconds of common support compared
+  int runs = 0;
+};
+StrokeError stroke_error(const Trace& plant, const Trace& kin, double t0, double t1, double min_len = 0.3) {
+  StrokeError out;
+  double sum = 0;
+  int n = 0;
+  const std::size_t m = std::min(plant.t.size(), kin.t.size());
+  std::size_t k = 0;
+  while (k < m) {
+    if (plant.t[k] < t0 - 1e-9 || plant.t[k] > t1 + 1e-9 || !plant.support[k] || !kin.support[k]) {
+      ++k;
+      continue;
+    }
+    std::size_t e = k;
+    while (e + 1 < m && plant.support[e + 1] && kin.support[e + 1] && plant.t[e + 1] <= t1 + 1e-9) ++e;
+    if (plant.t[e] - plant.t[k] >= min_len) {
+      for (std::size_t j = k; j <= e; ++j)
+        sum += ((plant.p[j] - plant.p[k]) - (kin.p[j] - kin.p[k])).squaredNorm();
+      n += static_cast<int>(e - k + 1);
+      out.covered += plant.t[e] - plant.t[k];
+      ++out.runs;
+    }
+    k = e + 1;
+  }
+  if (n > 0) out.rms = std::sqrt(sum / n);
+  return out;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ (a) swimming
+
+struct SwimCase {
+  const char* name;
+  BodyInputs cmd;
+};
+
+class Swimming : public ::testing::TestWithParam<SwimCase> {};
+
+// Window t ∈ [kT0, kT1] of the walk: from 0.5 s (the first broadcast's transients: the
+// legs leave the braked start pose) to 7 s — before the first plant run halts (ω_y = 0.15:
+// leg 4's hip reaches its limit at 7.7 s; the others at 10.8 s and 15.6 s).
+constexpr double kT0 = 0.5, kT1 = 7.0;
+// Tolerance of the stroke shapes: 2 mm ≈ twice the hip's backlash at the foot (0.01 rad at
+// ≈ 0.1 m, which the velocity loop on the axle encoder sees but cannot remove) plus a few
+// hip encoder counts (0.0031 rad ≈ 0.3 mm each).  Measured 0.2–1.3 mm.
+constexpr double kStrokeTolerance = 0.002;
+
+TEST_P(Swimming, FootOneFollowsTheKinematicTrajectory) {
+  const SwimCase& c = GetParam();
+  const double duration = 12.0;
+  const Trace kin = kinematic_trace(c.cmd, duration);
+  const PlantRun pr = plant_trace(c.cmd, duration);
+  ASSERT_FALSE(pr.trace.t.empty());
+  ASSERT_GT(pr.trace.t.back(), kT1) << "the plant walk halted inside the window: " << pr.halt.reason;
+  const StrokeError se = stroke_error(pr.trace, kin, kT0, kT1);
+  const double abs3d = rms_error(pr.trace, kin, kT0, kT1, 0.0);
+  const double abs_h = rms_error(pr.trace, kin, kT0, kT1, 0.0, {1, 0, 1});
+  double lift_plant = 0, lift_kin = 0;
+  for (std::size_t k = 0; k < pr.trace.t.size(); ++k)
+    if (pr.trace.t[k] >= kT0 && pr.trace.t[k] <= kT1) lift_plant = std::max(lift_plant, pr.trace.p[k].y() + 0.245);
+  for (std::size_t k = 0; k < kin.t.size(); ++k)
+    if (kin.t[k] >= kT0 && kin.t[k] <= kT1) lift_kin = std::max(lift_kin, kin.p[k].y() + 0.245);
+  std::printf("[%s] homing %.2f s (bring-up %.2f s); walk %s at %.2f s%s%s\n"
+              "  support strokes in [%.1f, %.1f] s: RMS %.3f mm over %.2f s of common support (%d runs)\n"
+              "  absolute (no alignment beyond t = 0 at the first broadcast): RMS 3D %.1f mm, horizontal %.1f mm;"
+              " highest lift plant %.1f mm vs kinematic %.1f mm\n",
+              c.name, pr.homing_time, pr.bring_up_time, pr.halt.halted ? "halted" : "still running",
+              pr.halt.halted ? pr.halt.time : pr.trace.t.back(), pr.halt.halted ? ": " : "", pr.halt.reason.c_str(),
+              kT0, kT1, 1e3 * se.rms, se.covered, se.runs, 1e3 * abs3d, 1e3 * abs_h, 1e3 * lift_plant, 1e3 * lift_kin);
+  EXPECT_GE(se.covered, 1.5) << "too little common support to compare";
+  EXPECT_LE(se.rms, kStrokeTolerance);
+
+  // The picture: both traces, x, y, z against t.
+  const fs::path png = binary_dir() / fmt_name(c.name);
+  hexplorer::plot::Figure fig(1100, 850, 3, 1);
+  const char* axis[3] = {"x [m]", "y [m]", "z [m]"};
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double> tk, vk, tp, vp;
+    for (std::size_t k = 0; k < kin.t.size(); ++k) {
+      tk.push_back(kin.t[k]);
+      vk.push_back(kin.p[k](a));
+    }
+    for (std::size_t k = 0; k < pr.trace.t.size(); ++k) {
+      tp.push_back(pr.trace.t[k]);
+      vp.push_back(pr.trace.p[k](a));
+    }
+    hexplorer::plot::Axes& ax = fig.axes(a);
+    if (a == 0) ax.title(std::string("Foot 1 in the leg-1 frame, swimming (") + c.name + "): kinematic vs plant");
+    ax.ylabel(axis[a]);
+    if (a == 2) ax.xlabel("t [s] (0 = first broadcast, after homing)");
+    ax.line(tk, vk, {.color = hexplorer::plot::kBlue, .label = "kinematic (Fig. 5.9)"});
+    ax.line(tp, vp, {.color = hexplorer::plot::kRed, .label = "plant, on a stand (Fig. 5.8)"});
+    ax.vline(kT0, {.color = hexplorer::plot::kGrey, .dash = hexplorer::plot::Dash::kDotted});
+    ax.vline(kT1, {.color = hexplorer::plot::kGrey, .dash = hexplorer::plot::Dash::kDotted});
+  }
+  std::string why;
+  ASSERT_TRUE(fig.save_png(png.string(), &why)) << why;
+  std::printf("  plot: %s\n", png.string().c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Plant, Swimming,
+    ::testing::Values(SwimCase{"vx", BodyInputs{0.01, 0.0, 0.0, 0.0}},
+                      SwimCase{"vx_vz", BodyInputs{-0.01, -0.01, 0.0, 0.0}},
+                      SwimCase{"wy", BodyInputs{0.0, 0.0, 0.15, 0.0}}),
+    [](const ::testing::TestParamInfo<SwimCase>& i) { return std::string(i.param.name); });
+
+// ------------------------------------------------------------------ (b) leg 5's hip encoder
+
+namespace {
+
+/// Path of the hexplorer-sim binary of this build tree (tests/sim → apps/hexplorer-sim).
+/// The hexplorer-sim binary of this build tree (a build dependency of this test when the
+/// apps are built; without them the app checks below are not compiled).
+#ifdef HEXPLORER_SIM_APP
+fs::path sim_app() { return fs::path(HEXPLORER_SIM_APP); }
+#endif
+
+#ifdef HEXPLORER_SIM_APP
+/// Runs a shell command; its exit status (−1 if it did not exit normally) and stderr+stdout.
+int run(const std::string& cmd, std::string& output) {
+  output.clear();
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return -1;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) output += buf;
+  const int st = pclose(p);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+#endif
+
+#ifdef HEXPLORER_SIM_APP
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+#endif
+
+}  // namespace
+
+TEST(PlantFault, LegFiveHipEncoderDiesInSupportSafeHaltWithin100ms) {
+  PlantSimulationConfig pc;
+  pc.homing_telemetry = false;
+  PlantSimulation sim;
+  std::string why;
+  ASSERT_TRUE(sim.init(robot(), pc, &why)) << why;
+  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  const BodyInputs cmd{0.01, 0.0, 0.0, 0.0};
+  std::vector<TelemetryRow> rows;
+  const auto sink = [&](const TelemetryRow& r) { rows.push_back(r); };
+  // Mid-walk (after 3 s), leg 5 well inside a support phase, as in the thesis.
+  while (sim.time() < 3.0 && !sim.halt().halted) sim.gait_tick(cmd, sink);
+  const auto in_support = [&] {
+    const control::LegNodeState& s = sim.leg(5).state();
+    return s.gait.phase.support && s.motion.support && s.gait.phase.phi_S > 0.1 && s.gait.phase.phi_S < 0.6;
+  };
+  while (!in_support() && sim.time() < 10.0 && !sim.halt().halted) sim.gait_tick(cmd, sink);
+  ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
+  ASSERT_TRUE(in_support()) << "leg 5 never in mid-support by 10 s";
+  const double t_inject = sim.time();
+  sim.inject(PlantFault{t_inject, 5, PlantFaultKind::kHipEncoder});
+  while (sim.time() < t_inject + 3.0) sim.gait_tick(cmd, sink);
+
+  const hexplorer::sim::Halt& h = sim.halt();
+  ASSERT_TRUE(h.halted);
+  EXPECT_EQ(h.leg, 5);
+  EXPECT_NE(h.reason.find("leg 5"), std::string::npos) << h.reason;
+  EXPECT_NE(h.reason.find("encoder"), std::string::npos) << h.reason;
+  EXPECT_NE(h.reason.find("hip"), std::string::npos) << h.reason;
+  EXPECT_EQ(sim.brain().halt.reason, control::FaultReason::kEncoder);
+  const double t_fault = sim.first_fault_time(), t_braked = sim.all_braked_time();
+  ASSERT_TRUE(std::isfinite(t_fault));
+  ASSERT_TRUE(std::isfinite(t_braked)) << "some motor still runs at the end";
+  EXPECT_LE(t_braked - t_fault, 0.100 + 1e-9);
+  EXPECT_LE(t_fault - t_inject, 1.0) << "the encoder fault took too long to detect";
+  // Telemetry: from the halt on, every motor braked in every row, leg 5 with code 3.
+  int after = 0;
+  for (const TelemetryRow& r : rows) {
+    if (r.t < t_braked - 1e-9) continue;
+    ++after;
+    for (int i = 0; i < 6; ++i) {
+      EXPECT_TRUE(r.legs[static_cast<std::size_t>(i)].brake) << "leg " << i + 1 << " at t = " << r.t;
+      EXPECT_EQ(r.legs[static_cast<std::size_t>(i)].pwm[2], 0.0);
+    }
+    EXPECT_EQ(r.legs[4].fault, static_cast<int>(control::FaultReason::kEncoder));
+  }
+  EXPECT_GT(after, 250);
+  std::printf("hip encoder of leg 5 frozen at t = %.2f s (phi_S in support); detected at %.2f s (+%.0f ms); brain "
+              "halted at %.2f s; all 18 motors braked at %.2f s = %.0f ms after the detection; reason: %s\n",
+              t_inject, t_fault, 1e3 * (t_fault - t_inject), h.time, t_braked, 1e3 * (t_braked - t_fault),
+              h.reason.c_str());
+
+#ifdef HEXPLORER_SIM_APP
+  // The same failure through the app (the simulation is deterministic for a seed).
+  const fs::path app = sim_app();
+  ASSERT_TRUE(fs::exists(app)) << app;
+  const fs::path dir = binary_dir() / "plant_fault_leg5";
+  fs::create_directories(dir);
+  std::string out;
+  const std::string cmdline = fmt_cmd(app, t_inject, dir);
+  const int rc = run(cmdline, out);
+  EXPECT_EQ(rc, 1) << cmdline << "\n" << out;
+  const std::string report = slurp(dir / "report.json");
+  EXPECT_NE(report.find("\"halted\": true"), std::string::npos) << report;
+  EXPECT_NE(report.find("\"halt_time\""), std::string::npos);
+  EXPECT_NE(report.find("leg 5: encoder"), std::string::npos) << report;
+  EXPECT_NE(report.find("joint hip"), std::string::npos) << report;
+  // The telemetry: header with the motor columns; the last row all braked.
+  std::ifstream tf(dir / "telemetry.csv");
+  std::string header, line, last;
+  std::getline(tf, header);
+  EXPECT_NE(header.find("leg6_fault"), std::string::npos);
+  while (std::getline(tf, line))
+    if (!line.empty()) last = line;
+  std::vector<std::string> cols;
+  std::stringstream ls(last);
+  for (std::string c; std::getline(ls, c, ',');) cols.push_back(c);
+  std::vector<std::string> names;
+  std::stringstream hs(header);
+  for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
+  ASSERT_EQ(cols.size(), names.size());
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (names[k].size() > 6 && names[k].compare(names[k].size() - 6, 6, "_brake") == 0) {
+      EXPECT_EQ(cols[k], "1") << names[k];
+    }
+  std::printf("app: %s\n", dir.string().c_str());
+#endif
+}
+
+// ------------------------------------------------------------------ (c) --inject-fault syntax
+
+TEST(PlantFault, InjectFaultSpecParses) {
+  PlantFault f;
+  std::string why;
+  ASSERT_TRUE(hexplorer::sim::parse_plant_fault("5.5:5:hip-encoder", f, &why)) << why;
+  EXPECT_DOUBLE_EQ(f.time, 5.5);
+  EXPECT_EQ(f.leg, 5);
+  EXPECT_EQ(f.kind, PlantFaultKind::kHipEncoder);
+  ASSERT_TRUE(hexplorer::sim::parse_plant_fault("0:1:silent", f, &why)) << why;
+  EXPECT_EQ(f.kind, PlantFaultKind::kSilent);
+  for (const char* k : {"screw-encoder", "l2-encoder", "estop", "estop-wire"})
+    EXPECT_TRUE(hexplorer::sim::parse_plant_fault(std::string("1:2:") + k, f, &why)) << k << ": " << why;
+}
+
+TEST(PlantFault, InjectFaultSyntaxErrorsAreClear) {
+  struct Case {
+    const char* spec;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"5:hip-encoder", "three fields"},    {"1:2:3:estop", "three fields"},
+      {":5:estop", "time T is missing"},    {"abc:5:estop", "not a number of seconds"},
+      {"-1:5:estop", "negative"},           {"nan:5:estop", "not a number of seconds"},
+      {"1::estop", "leg is missing"},       {"1:x:estop", "not a number"},
+      {"1:7:estop", "not in 1..6"},         {"1:0:estop", "not in 1..6"},
+      {"1:5:hip", "unknown kind 'hip'"},    {"1:5:", "unknown kind ''"},
+  };
+  for (const Case& c : cases) {
+    PlantFault f;
+    std::string why;
+    EXPECT_FALSE(hexplorer::sim::parse_plant_fault(c.spec, f, &why)) << c.spec;
+    EXPECT_NE(why.find(c.message), std::string::npos) << c.spec << " -> " << why;
+    EXPECT_NE(why.find("T:LEG:KIND"), std::string::npos) << why;
+  }
+#ifdef HEXPLORER_SIM_APP
+  // Through the app: exit code 2 and the message, before any simulation runs.
+  const fs::path app = sim_app();
+  ASSERT_TRUE(fs::exists(app)) << app;
+  std::string out;
+  EXPECT_EQ(run(app.string() + " --backend plant --duration 1 --inject-fault 1:9:estop", out), 2) << out;
+  EXPECT_NE(out.find("not in 1..6"), std::string::npos) << out;
+  EXPECT_EQ(run(app.string() + " --backend plant --duration 1 --inject-fault 1:5:wheel", out), 2) << out;
+  EXPECT_NE(out.find("unknown kind 'wheel'"), std::string::npos) << out;
+  EXPECT_EQ(run(app.string() + " --backend kinematic --duration 1 --inject-fault 1:5:estop", out), 2) << out;
+  EXPECT_NE(out.find("needs --backend plant"), std::string::npos) << out;
+#endif
+}
