@@ -1,0 +1,18 @@
+# hexplorer::can — the candump log reader and writer (include/hexplorer/can/candump_log.hpp).
+# The frame codec itself is header-only (include/hexplorer/can/protocol.hpp).
+add_library(hexplorer_can candump_log.cpp)  # SHARED or STATIC per BUILD_SHARED_LIBS
+add_library(hexplorer::can ALIAS hexplorer_can)
+set_target_properties(hexplorer_can PROPERTIES
+  EXPORT_NAME can
+  OUTPUT_NAME hexplorer_can
+  POSITION_INDEPENDENT_CODE ON
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+hexplorer_warnings(hexplorer_can)
+target_link_libraries(hexplorer_can PUBLIC hexplorer::hexplorer)
+
+install(TARGETS hexplorer_can EXPORT hexplorerTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/can/hexplorer.dbc DESTINATION ${CMAKE_INSTALL_DATADIR}/hexplorer/can)

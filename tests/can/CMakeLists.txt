@@ -1,0 +1,29 @@
+# tests for the CAN protocol (include/hexplorer/can/, src/can/, can/hexplorer.dbc)
+hexplorer_test(test_can_codec SOURCES test_can_codec.cpp LABELS unit)
+hexplorer_test(test_candump_log SOURCES test_candump_log.cpp LIBS hexplorer::can LABELS unit)
+
+# A real client checks the protocol: can_capture writes a candump log of our own frames and
+# what our decoder reads from them; check_with_cantools.py decodes the log with Python
+# cantools (installed from PyPI into its own virtualenv) and our DBC and compares.
+add_executable(can_capture can_capture.cpp)
+hexplorer_warnings(can_capture)
+target_link_libraries(can_capture PRIVATE hexplorer::hexplorer hexplorer::can)
+set(_capture ${CMAKE_CURRENT_BINARY_DIR}/capture.log)
+set(_expected ${CMAKE_CURRENT_BINARY_DIR}/capture.expected)
+add_test(NAME CanCaptureWrite COMMAND can_capture ${_capture} ${_expected})
+set_tests_properties(CanCaptureWrite PROPERTIES LABELS can FIXTURES_SETUP can_capture)
+
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME CanDbcCantoolsCrossCheck
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_with_cantools.py
+      --dbc ${PROJECT_SOURCE_DIR}/can/hexplorer.dbc --log ${_capture} --expected ${_expected}
+      --venv ${CMAKE_CURRENT_BINARY_DIR}/cantools-venv)
+else()
+  # never a silent skip: without Python the cross-check fails with a reason
+  add_test(NAME CanDbcCantoolsCrossCheck
+    COMMAND ${CMAKE_COMMAND} -E echo "FAIL: no Python 3 interpreter found for the cantools check")
+  set_tests_properties(CanDbcCantoolsCrossCheck PROPERTIES WILL_FAIL TRUE)
+endif()
+set_tests_properties(CanDbcCantoolsCrossCheck PROPERTIES
+  LABELS can FIXTURES_REQUIRED can_capture TIMEOUT 600)
