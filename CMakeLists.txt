@@ -47,6 +47,7 @@ install(DIRECTORY include/hexplorer DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # Compiled parts; each adds one exported target hexplorer::<name>.
 add_subdirectory(src)
 add_subdirectory(sim)
+add_subdirectory(calib)
 
 install(FILES models/hexplorer.urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/hexplorer/models)
 

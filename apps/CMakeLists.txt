@@ -2,3 +2,4 @@
 add_subdirectory(hexplorer-kinematics)
 add_subdirectory(hexplorer-sim)
 add_subdirectory(hexplorer-tables)
+add_subdirectory(hexplorer-calibrate)

@@ -1,0 +1,8 @@
+# hexplorer-calibrate: feed-forward PWM maps and leg geometry from robot logs (docs/calibration.md).
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(hexplorer-calibrate main.cpp)
+hexplorer_warnings(hexplorer-calibrate)
+target_link_libraries(hexplorer-calibrate PRIVATE hexplorer::calib hexplorer::urdf hexplorer::control CLI11::CLI11)
+target_compile_definitions(hexplorer-calibrate PRIVATE
+  HEXPLORER_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/hexplorer.urdf")
+install(TARGETS hexplorer-calibrate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,194 @@
+// hexplorer-calibrate: fits the feed-forward PWM→velocity maps and the leg geometry from
+// robot logs (docs/calibration.md).
+//
+//   hexplorer-calibrate pwm-map LOG... -o FILE [--model URDF] [--base FF.yaml] [--method trace|thesis]
+//   hexplorer-calibrate geometry LOG... --model URDF -o URDF [--fix R5,dtheta3] [--hold-unobservable]
+//
+// A summary table goes to stdout, a PNG of each fit next to the output (or into --plots DIR).
+// Bad input: a message on stderr ("file:line: reason"), exit status 1, and no output file.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "hexplorer/io/calib_geometry.hpp"
+#include "hexplorer/io/calib_logs.hpp"
+#include "hexplorer/io/calib_pwm.hpp"
+#include "hexplorer/io/calib_report.hpp"
+#include "hexplorer/io/feedforward_file.hpp"
+#include "hexplorer/io/robot_description.hpp"
+
+namespace fs = std::filesystem;
+using namespace hexplorer;
+
+namespace {
+
+int fail(const std::string& why) {
+  std::cerr << "hexplorer-calibrate: error: " << why << "\n";
+  return 1;
+}
+
+/// Writes `text` to `path` through a temporary file renamed into place (no partial output).
+bool write_atomically(const std::string& path, const std::string& text, std::string& why) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
+    if (!o) {
+      why = path + ": cannot open the file for writing";
+      return false;
+    }
+    o << text;
+    o.close();
+    if (!o) {
+      std::remove(tmp.c_str());
+      why = path + ": write failed";
+      return false;
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    why = path + ": " + ec.message();
+    return false;
+  }
+  return true;
+}
+
+std::string plot_path(const std::string& out, const std::string& dir, const std::string& suffix) {
+  const fs::path o(out);
+  const fs::path d = dir.empty() ? (o.has_parent_path() ? o.parent_path() : fs::path(".")) : fs::path(dir);
+  return (d / (o.stem().string() + "-" + suffix + ".png")).string();
+}
+
+bool read_file(const std::string& path, std::string& text) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return false;
+  std::ostringstream s;
+  s << f.rdbuf();
+  text = s.str();
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Hexplorer calibration: feed-forward PWM maps and leg geometry from robot logs"};
+  app.require_subcommand(1);
+
+  std::vector<std::string> logs;
+  std::string out, model_path = HEXPLORER_DEFAULT_MODEL, base, method = "trace", plots_dir;
+  int knots = 6;
+  bool no_plots = false, hold = false, quiet = false;
+  std::vector<std::string> fix;
+
+  auto* pwm = app.add_subcommand("pwm-map", "fit per-joint PWM->velocity maps from open-loop runs "
+                                            "(CSV t,leg,pwm,count,joint) and write the feed-forward YAML");
+  pwm->add_option("LOG", logs, "open-loop run logs (CSV)")->required()->check(CLI::ExistingFile);
+  pwm->add_option("-o,--output", out, "feed-forward file to write (YAML)")->required();
+  pwm->add_option("--model", model_path, "robot description (encoder resolutions, nominal speeds)")
+      ->check(CLI::ExistingFile);
+  pwm->add_option("--base", base, "feed-forward file whose maps are kept for joints not in the logs "
+                                  "(default: the model's nominal linear maps)")->check(CLI::ExistingFile);
+  pwm->add_option("--method", method, "trace (whole velocity trace, default) or thesis (5.2.1 mean velocity)")
+      ->check(CLI::IsMember({"trace", "thesis"}));
+  pwm->add_option("--knots", knots, "knots per branch, dead-zone edge included (2..16)")->check(CLI::Range(2, 16));
+
+  auto* geo = app.add_subcommand("geometry", "fit R1..R7 and encoder zero offsets per leg from geometry runs "
+                                             "(CSV t,leg,L1,L2,theta3,foot_x,foot_y,foot_z) and write the URDF");
+  geo->add_option("LOG", logs, "geometry run logs (CSV)")->required()->check(CLI::ExistingFile);
+  geo->add_option("--model", model_path, "robot description the logs were recorded with (the nominal)")
+      ->required()->check(CLI::ExistingFile);
+  geo->add_option("-o,--output", out, "updated robot description to write (URDF)")->required();
+  geo->add_option("--fix", fix, "parameters to hold at nominal (R1..R7, dL1, dL2, dtheta3)")->delimiter(',');
+  geo->add_flag("--hold-unobservable", hold, "hold parameters the log cannot observe instead of failing");
+
+  for (auto* sc : {pwm, geo}) {
+    sc->add_option("--plots", plots_dir, "directory for the PNGs (default: beside the output)");
+    sc->add_flag("--no-plots", no_plots, "write no PNGs");
+    sc->add_flag("-q,--quiet", quiet, "no summary table");
+  }
+  CLI11_PARSE(app, argc, argv);
+
+  const LoadResult loaded = load_robot_model(model_path);
+  if (!loaded) return fail(loaded.error.message());
+  const RobotModel& model = *loaded.model;
+
+  if (pwm->parsed()) {
+    std::vector<calib::JointRunSample> all;
+    for (const auto& l : logs) {
+      const calib::JointRunResult r = calib::read_joint_run_csv(l);
+      if (!r) return fail(r.error.message());
+      all.insert(all.end(), r.samples->begin(), r.samples->end());
+    }
+    calib::PwmFitOptions o;
+    o.method = method == "thesis" ? calib::PwmFitMethod::kThesis : calib::PwmFitMethod::kTrace;
+    o.knots = knots;
+    const calib::PwmFitResult fit = calib::fit_pwm_maps(model, all, o);
+    if (!fit.ok) return fail(fit.error);
+    control::RobotFeedforward ff = calib::nominal_feedforward(model);
+    if (!base.empty()) {
+      std::string why;
+      if (!control::load_feedforward_file(base, ff, &why)) return fail(why);
+    }
+    ff = calib::merge_fits(ff, fit.joints);
+    const std::string text = calib::format_feedforward_with_residuals(ff, fit.joints);
+    control::RobotFeedforward check{};
+    std::string why;
+    if (!control::parse_feedforward_yaml(text, out, check, &why))
+      return fail("internal: the feed-forward text does not re-load: " + why);
+    if (!quiet) std::cout << calib::pwm_summary(fit);
+    if (!write_atomically(out, text, why)) return fail(why);
+    if (!no_plots)
+      for (const auto& j : fit.joints) {
+        const std::string p = plot_path(out, plots_dir, "leg" + std::to_string(j.leg) + "-" +
+                                                            control::kJointNames[static_cast<std::size_t>(j.joint)]);
+        if (!calib::plot_pwm_fit(j, p, &why)) std::cerr << "hexplorer-calibrate: warning: " << p << ": " << why << "\n";
+      }
+    if (!quiet) std::cout << "wrote " << out << "\n";
+    return 0;
+  }
+
+  // geometry
+  std::vector<calib::GeometrySample> all;
+  for (const auto& l : logs) {
+    const calib::GeometryLogResult r = calib::read_geometry_csv(l);
+    if (!r) return fail(r.error.message());
+    all.insert(all.end(), r.samples->begin(), r.samples->end());
+  }
+  calib::GeometryFitOptions o;
+  o.hold_unobservable = hold;
+  for (const auto& f : fix) {
+    calib::GeometryParam p{};
+    if (!calib::geometry_param_from_name(f, p))
+      return fail("--fix: unknown parameter '" + f + "' (expected R1..R7, dL1, dL2, dtheta3)");
+    o.fixed.push_back(p);
+  }
+  const calib::GeometryFitResult fit = calib::fit_geometry(model, all, o);
+  if (!fit.ok) return fail(fit.error);
+  std::string xml;
+  if (!read_file(model_path, xml)) return fail(model_path + ": cannot read the file");
+  const WriteResult w = write_robot_model(fit.model, xml, out);
+  if (!w) return fail(w.error.message());
+  if (!quiet) std::cout << calib::geometry_summary(fit);
+  std::string why;
+  if (!write_atomically(out, *w.xml, why)) return fail(why);
+  if (!no_plots)
+    for (const auto& l : fit.legs) {
+      const std::string p = plot_path(out, plots_dir, "leg" + std::to_string(l.leg));
+      if (!calib::plot_geometry_fit(l, p, &why)) std::cerr << "hexplorer-calibrate: warning: " << p << ": " << why << "\n";
+    }
+  if (!quiet) {
+    for (const auto& l : fit.legs)
+      if (!l.held[static_cast<std::size_t>(calib::GeometryParam::kOffsetTheta3)])
+        std::cout << "note: leg " << l.leg << " hip offset " << l.after[9] * l.counts_per_unit[2]
+                  << " counts is not stored in the description (no field for it): apply it in homing\n";
+    std::cout << "wrote " << out << "\n";
+  }
+  return 0;
+}

@@ -1,0 +1,295 @@
+// CSV log readers and writers (include/hexplorer/io/calib_logs.hpp).
+#include "hexplorer/io/calib_logs.hpp"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <system_error>
+
+namespace hexplorer::calib {
+
+std::string LogError::message() const {
+  std::string m = file;
+  if (line > 0) {
+    m.push_back(':');
+    m.append(std::to_string(line));
+  }
+  m.append(": ");
+  m.append(reason);
+  return m;
+}
+
+const char* joint_log_name(control::Joint j) noexcept {
+  return control::kJointNames[static_cast<std::size_t>(j)];
+}
+
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string_view> split(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    out.push_back(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos
+                                                                          : comma - start)));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+bool parse_double(std::string_view s, double& v) {
+  if (s.empty()) return false;
+  if (s.front() == '+') s.remove_prefix(1);
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+bool parse_int(std::string_view s, std::int64_t& v) {
+  if (s.empty()) return false;
+  if (s.front() == '+') s.remove_prefix(1);
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+std::string shortest(double v) {
+  std::array<char, 32> buf{};
+  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return std::string(buf.data(), r.ptr);
+}
+
+/// A CSV table being read: the column index of each required name, then rows.
+class Reader {
+ public:
+  Reader(const std::string& text, const std::string& name) : in_(text), name_(name) {}
+
+  /// Reads the header; false with `err` set.
+  bool header(const std::vector<std::string>& required, LogError& err) {
+    std::string line;
+    while (std::getline(in_, line)) {
+      ++line_no_;
+      const std::string_view t = trim(line);
+      if (t.empty() || t.front() == '#') continue;
+      const auto cols = split(t);
+      std::map<std::string, int, std::less<>> seen;
+      for (std::size_t i = 0; i < cols.size(); ++i) {
+        if (cols[i].empty()) return fail(err, "header: column " + std::to_string(i + 1) + " has no name");
+        if (!seen.emplace(std::string(cols[i]), static_cast<int>(i)).second)
+          return fail(err, "header: column '" + std::string(cols[i]) + "' appears twice");
+      }
+      n_cols_ = cols.size();
+      std::string missing;
+      for (const auto& r : required) {
+        const auto it = seen.find(r);
+        if (it == seen.end()) {
+          missing += (missing.empty() ? "" : ", ") + r;
+          index_.push_back(-1);
+        } else {
+          index_.push_back(it->second);
+        }
+      }
+      if (!missing.empty()) {
+        std::string all;
+        for (const auto& r : required) all += (all.empty() ? "" : ",") + r;
+        return fail(err, "header: missing column" + std::string(missing.find(',') != std::string::npos ? "s " : " ") +
+                             missing + " (required: " + all + ")");
+      }
+      return true;
+    }
+    err = LogError{name_, 0, "empty log: no header line"};
+    return false;
+  }
+
+  /// Next data row's required fields; false at the end (err.reason empty) or on error.
+  bool row(std::vector<std::string_view>& fields, LogError& err) {
+    while (std::getline(in_, current_)) {
+      ++line_no_;
+      const std::string_view t = trim(current_);
+      if (t.empty() || t.front() == '#') continue;
+      const auto cols = split(t);
+      if (cols.size() != n_cols_)
+        return fail(err, "expected " + std::to_string(n_cols_) + " fields as in the header, got " +
+                             std::to_string(cols.size()));
+      fields.clear();
+      for (int i : index_) fields.push_back(cols[static_cast<std::size_t>(i)]);
+      return true;
+    }
+    err = LogError{};
+    return false;
+  }
+
+  bool fail(LogError& err, std::string reason) const {
+    err = LogError{name_, line_no_, std::move(reason)};
+    return false;
+  }
+  int line() const { return line_no_; }
+
+ private:
+  std::istringstream in_;
+  std::string name_;
+  std::string current_;
+  int line_no_ = 0;
+  std::size_t n_cols_ = 0;
+  std::vector<int> index_;
+};
+
+bool field_double(Reader& r, std::string_view s, const char* col, double& v, LogError& err) {
+  if (!parse_double(s, v))
+    return r.fail(err, std::string("field '") + col + "': not a number: '" + std::string(s) + "'");
+  if (!std::isfinite(v))
+    return r.fail(err, std::string("field '") + col + "': not finite: '" + std::string(s) + "'");
+  return true;
+}
+
+bool field_leg(Reader& r, std::string_view s, int& leg, LogError& err) {
+  std::int64_t v = 0;
+  if (!parse_int(s, v) || v < 1 || v > 6)
+    return r.fail(err, "field 'leg': unknown leg '" + std::string(s) + "' (legs are 1..6)");
+  leg = static_cast<int>(v);
+  return true;
+}
+
+bool read_text(const std::string& path, std::string& text, LogError& err) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) {
+    err = LogError{path, 0, "cannot open the file"};
+    return false;
+  }
+  std::ostringstream s;
+  s << f.rdbuf();
+  text = s.str();
+  return true;
+}
+
+}  // namespace
+
+JointRunResult parse_joint_run_csv(const std::string& text, const std::string& name) {
+  JointRunResult res;
+  Reader r(text, name);
+  if (!r.header({"t", "leg", "pwm", "count", "joint"}, res.error)) return res;
+  std::vector<JointRunSample> out;
+  std::map<std::pair<int, int>, double> last_t;
+  std::vector<std::string_view> f;
+  while (r.row(f, res.error)) {
+    JointRunSample s;
+    s.line = r.line();
+    if (!field_double(r, f[0], "t", s.t, res.error) || !field_leg(r, f[1], s.leg, res.error) ||
+        !field_double(r, f[2], "pwm", s.pwm, res.error))
+      return res;
+    if (s.pwm < -1.0 || s.pwm > 1.0) {
+      r.fail(res.error, "field 'pwm': duty " + std::string(f[2]) + " outside [-1, 1]");
+      return res;
+    }
+    if (!parse_int(f[3], s.count)) {
+      r.fail(res.error, "field 'count': not an integer encoder count: '" + std::string(f[3]) + "'");
+      return res;
+    }
+    bool known = false;
+    for (std::size_t j = 0; j < 3; ++j)
+      if (f[4] == control::kJointNames[j]) {
+        s.joint = static_cast<control::Joint>(j);
+        known = true;
+      }
+    if (!known) {
+      r.fail(res.error, "field 'joint': unknown joint '" + std::string(f[4]) + "' (expected L1, L2 or theta3)");
+      return res;
+    }
+    const auto key = std::make_pair(s.leg, static_cast<int>(s.joint));
+    const auto it = last_t.find(key);
+    if (it != last_t.end() && s.t < it->second) {
+      r.fail(res.error, "field 't': time goes backwards for leg " + std::to_string(s.leg) + " " +
+                            joint_log_name(s.joint) + " (" + shortest(s.t) + " after " + shortest(it->second) + ")");
+      return res;
+    }
+    last_t[key] = s.t;
+    out.push_back(s);
+  }
+  if (!res.error.reason.empty()) return res;
+  if (out.empty()) {
+    res.error = LogError{name, 0, "no data rows after the header"};
+    return res;
+  }
+  res.samples = std::move(out);
+  return res;
+}
+
+GeometryLogResult parse_geometry_csv(const std::string& text, const std::string& name) {
+  GeometryLogResult res;
+  Reader r(text, name);
+  static const std::vector<std::string> kCols{"t", "leg", "L1", "L2", "theta3", "foot_x", "foot_y", "foot_z"};
+  if (!r.header(kCols, res.error)) return res;
+  std::vector<GeometrySample> out;
+  std::vector<std::string_view> f;
+  while (r.row(f, res.error)) {
+    GeometrySample s;
+    s.line = r.line();
+    double v[8] = {};
+    for (std::size_t i = 0; i < kCols.size(); ++i) {
+      if (i == 1) {
+        if (!field_leg(r, f[1], s.leg, res.error)) return res;
+        continue;
+      }
+      if (!field_double(r, f[i], kCols[i].c_str(), v[i], res.error)) return res;
+    }
+    s.t = v[0];
+    s.L1 = v[2];
+    s.L2 = v[3];
+    s.theta3 = v[4];
+    s.p_LegFoot = Eigen::Vector3d(v[5], v[6], v[7]);
+    if (!(s.L1 > 0.0) || !(s.L2 > 0.0)) {
+      r.fail(res.error, "fields 'L1', 'L2': screw lengths must be positive (got " + shortest(s.L1) + ", " +
+                            shortest(s.L2) + "; they are in metres)");
+      return res;
+    }
+    out.push_back(s);
+  }
+  if (!res.error.reason.empty()) return res;
+  if (out.empty()) {
+    res.error = LogError{name, 0, "no data rows after the header"};
+    return res;
+  }
+  res.samples = std::move(out);
+  return res;
+}
+
+JointRunResult read_joint_run_csv(const std::string& path) {
+  JointRunResult res;
+  std::string text;
+  if (!read_text(path, text, res.error)) return res;
+  return parse_joint_run_csv(text, path);
+}
+
+GeometryLogResult read_geometry_csv(const std::string& path) {
+  GeometryLogResult res;
+  std::string text;
+  if (!read_text(path, text, res.error)) return res;
+  return parse_geometry_csv(text, path);
+}
+
+std::string format_joint_run_csv(const std::vector<JointRunSample>& samples) {
+  std::string s = "t,leg,joint,pwm,count\n";
+  for (const auto& x : samples)
+    s += shortest(x.t) + "," + std::to_string(x.leg) + "," + joint_log_name(x.joint) + "," + shortest(x.pwm) +
+         "," + std::to_string(x.count) + "\n";
+  return s;
+}
+
+std::string format_geometry_csv(const std::vector<GeometrySample>& samples) {
+  std::string s = "t,leg,L1,L2,theta3,foot_x,foot_y,foot_z\n";
+  for (const auto& x : samples)
+    s += shortest(x.t) + "," + std::to_string(x.leg) + "," + shortest(x.L1) + "," + shortest(x.L2) + "," +
+         shortest(x.theta3) + "," + shortest(x.p_LegFoot.x()) + "," + shortest(x.p_LegFoot.y()) + "," +
+         shortest(x.p_LegFoot.z()) + "\n";
+  return s;
+}
+
+}  // namespace hexplorer::calib

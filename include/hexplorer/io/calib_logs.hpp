@@ -1,0 +1,90 @@
+#pragma once
+/// \file calib_logs.hpp
+/// Readers (and writers) of the two CSV log forms the calibration fits (hexplorer::calib,
+/// calib/logs.cpp; docs/calibration.md).  Not real-time: these allocate and read files.
+///
+/// Both forms: one header line naming the columns, in any order (extra columns are
+/// ignored, a repeated or missing required column is an error), then one row per sample,
+/// comma-separated, with as many fields as the header.  Blank lines and lines starting with
+/// `#` are skipped.  Numbers are plain decimals (no locale, no thousands separators).
+///
+/// Open-loop joint runs (thesis §5.2.1), required columns `t,leg,pwm,count,joint`:
+///   t      time [s], non-decreasing within each (leg, joint) series
+///   leg    1..6 (the thesis's numbering)
+///   joint  `L1`, `L2` or `theta3` (as in the telemetry)
+///   pwm    the duty commanded at t, in [−1, 1]; it is applied from this row's t to the
+///          next row's (rows are read → write: `count` is read *before* `pwm` is applied)
+///   count  the raw encoder count (an integer, any zero)
+///
+/// Geometry runs, required columns `t,leg,L1,L2,theta3,foot_x,foot_y,foot_z`:
+///   L1, L2 [m], theta3 [rad]     the joint readings (the robot's homed encoder readings)
+///   foot_x, foot_y, foot_z [m]   the externally measured foot position in the leg frame
+///                                {L} (thesis axes: x radial, y up; touch probe or mocap)
+///
+/// Every error names the file and line: "run.csv:17: field 'leg': unknown leg '7' (legs
+/// are 1..6)".  No function here throws.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hexplorer/control/feedforward_map.hpp"
+
+namespace hexplorer::calib {
+
+/// Why a log was rejected: "file:line: reason" (line 0: the file as a whole).
+struct LogError {
+  std::string file;
+  int line = 0;
+  std::string reason;
+  std::string message() const;
+};
+
+/// One row of an open-loop joint run.
+struct JointRunSample {
+  double t = 0.0;            ///< [s]
+  int leg = 1;               ///< 1..6
+  control::Joint joint = control::Joint::kL1;
+  double pwm = 0.0;          ///< duty in [−1, 1]
+  std::int64_t count = 0;    ///< raw encoder count
+  int line = 0;              ///< source line (for messages)
+};
+
+/// One row of a geometry run.
+struct GeometrySample {
+  double t = 0.0;                                    ///< [s]
+  int leg = 1;                                       ///< 1..6
+  double L1 = 0.0, L2 = 0.0, theta3 = 0.0;           ///< joint readings [m, m, rad]
+  Eigen::Vector3d p_LegFoot = Eigen::Vector3d::Zero();  ///< measured foot in {L} [m]
+  int line = 0;                                      ///< source line (for messages)
+};
+
+template <typename Sample>
+struct LogResult {
+  std::optional<std::vector<Sample>> samples;  ///< set on success (in file order)
+  LogError error;                              ///< meaningful only when `samples` is empty
+  bool ok() const { return samples.has_value(); }
+  explicit operator bool() const { return ok(); }
+};
+using JointRunResult = LogResult<JointRunSample>;
+using GeometryLogResult = LogResult<GeometrySample>;
+
+/// Reads an open-loop joint run from `path` / from CSV text (`name` stands for the file).
+JointRunResult read_joint_run_csv(const std::string& path);
+JointRunResult parse_joint_run_csv(const std::string& text, const std::string& name);
+
+/// Reads a geometry run from `path` / from CSV text.
+GeometryLogResult read_geometry_csv(const std::string& path);
+GeometryLogResult parse_geometry_csv(const std::string& text, const std::string& name);
+
+/// CSV text of a log in the documented column order (shortest round-trip numbers), so
+/// write → parse reproduces the samples exactly.  Used by recorders and tests.
+std::string format_joint_run_csv(const std::vector<JointRunSample>& samples);
+std::string format_geometry_csv(const std::vector<GeometrySample>& samples);
+
+/// The joint's name in logs ("L1", "L2", "theta3").
+const char* joint_log_name(control::Joint j) noexcept;
+
+}  // namespace hexplorer::calib

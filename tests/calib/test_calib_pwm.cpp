@@ -1,0 +1,140 @@
+// PWM → velocity fit from open-loop runs recorded on the plant (include/hexplorer/io/plant.hpp:
+// dead band, direction asymmetry, Coulomb + viscous friction, first-order motor dynamics,
+// quantized encoders, hip backlash).  The Bullet simulation does not exist yet; the plant is
+// the recorder.  Truth: JointParams::steady_speed(u, unloaded).
+#include <chrono>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "calib_fixtures.hpp"
+#include "hexplorer/io/calib_pwm.hpp"
+#include "hexplorer/io/calib_report.hpp"
+#include "hexplorer/io/feedforward_file.hpp"
+
+using namespace hexplorer;
+using namespace calib_test;
+using control::Joint;
+
+namespace {
+
+struct Recorded {
+  RobotModel model;
+  std::unique_ptr<plant::Plant> plant;
+  std::vector<calib::JointRunSample> log;
+};
+
+const std::vector<double> kLevels{0.04, 0.08, 0.12, 0.16, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
+
+Recorded record(int slot, std::uint64_t seed) {
+  Recorded r;
+  r.model = load_nominal();
+  plant::PlantConfig cfg;
+  cfg.seed = seed;
+  cfg.initial_pose = plant::InitialPose::kMiddle;
+  std::string why;
+  r.plant = plant::Plant::create(r.model, cfg, &why);
+  if (!r.plant) throw std::runtime_error(why);
+  r.plant->set_on_stand();
+  for (Joint j : {Joint::kL1, Joint::kL2, Joint::kTheta3}) {
+    const bool hip = j == Joint::kTheta3;
+    auto l = record_open_loop(*r.plant, slot, j, kLevels, hip ? 0.25 : 0.010, 2.0);
+    r.log.insert(r.log.end(), l.begin(), l.end());
+  }
+  return r;
+}
+
+/// Max |map − truth| over u ∈ [−1, 1] as a fraction of the drive's max speed, and the
+/// dead-zone edge errors [duty].
+struct MapError {
+  double max_rel = 0, dead_fwd = 0, dead_rev = 0;
+};
+MapError map_error(const control::FeedforwardMap& m, const plant::JointParams& p) {
+  MapError e;
+  for (int i = -1000; i <= 1000; ++i) {
+    const double u = i / 1000.0;
+    e.max_rel = std::max(e.max_rel, std::abs(control::feedforward_velocity(m, u) - p.steady_speed(u, false)) / p.max_speed);
+  }
+  e.dead_fwd = m.forward.duty[0] - p.breakaway_duty(+1, false);
+  e.dead_rev = m.reverse.duty[0] - p.breakaway_duty(-1, false);
+  return e;
+}
+
+}  // namespace
+
+TEST(CalibPwm, RecoversThePlantMapBothMethods) {
+  const Recorded r = record(0, 21);
+  // Through the CSV form, as the app reads it.
+  const calib::JointRunResult parsed = calib::parse_joint_run_csv(calib::format_joint_run_csv(r.log), "run.csv");
+  ASSERT_TRUE(parsed.ok()) << parsed.error.message();
+  double worst[2] = {0, 0};
+  for (auto method : {calib::PwmFitMethod::kThesis, calib::PwmFitMethod::kTrace}) {
+    calib::PwmFitOptions o;
+    o.method = method;
+    const auto t0 = std::chrono::steady_clock::now();
+    const calib::PwmFitResult fit = calib::fit_pwm_maps(r.model, *parsed.samples, o);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_TRUE(fit.ok) << fit.error;
+    ASSERT_EQ(fit.joints.size(), 3u);
+    const int mi = method == calib::PwmFitMethod::kTrace ? 1 : 0;
+    std::printf("%s", calib::pwm_summary(fit).c_str());
+    for (const auto& j : fit.joints) {
+      const plant::JointParams& p = r.plant->params(0, static_cast<hal::Joint>(static_cast<int>(j.joint)));
+      const MapError e = map_error(j.map, p);
+      std::printf("%s %s: max |map - true| = %.2f %% of max speed; dead-zone edge error fwd %+.4f rev %+.4f duty; "
+                  "tau fit %.4f (plant %.4f nominal)\n",
+                  mi ? "trace " : "thesis", control::kJointNames[static_cast<std::size_t>(j.joint)], 100 * e.max_rel,
+                  e.dead_fwd, e.dead_rev, j.tau, p.tau);
+      worst[mi] = std::max(worst[mi], e.max_rel);
+      if (mi == 1) {
+        EXPECT_LT(e.max_rel, 0.02) << control::kJointNames[static_cast<std::size_t>(j.joint)];
+        EXPECT_LT(std::abs(e.dead_fwd), 0.02);
+        EXPECT_LT(std::abs(e.dead_rev), 0.02);
+      }
+      std::string why;
+      EXPECT_TRUE(control::is_valid_feedforward_map(j.map, &why)) << why;
+    }
+    std::printf("(%s fit of 3 joints: %.2f s)\n", mi ? "trace" : "thesis", secs);
+  }
+  EXPECT_LT(worst[1], worst[0]) << "the whole-trace method should beat the thesis's mean velocity";
+}
+
+TEST(CalibPwm, FeedforwardFileWithResidualsLoads) {
+  const Recorded r = record(3, 5);
+  const calib::PwmFitResult fit = calib::fit_pwm_maps(r.model, r.log);
+  ASSERT_TRUE(fit.ok) << fit.error;
+  const control::RobotFeedforward ff = calib::merge_fits(calib::nominal_feedforward(r.model), fit.joints);
+  const std::string text = calib::format_feedforward_with_residuals(ff, fit.joints);
+  EXPECT_NE(text.find("# residual rms"), std::string::npos);
+  EXPECT_NE(text.find("fitted (trace method"), std::string::npos);
+  control::RobotFeedforward back{};
+  std::string why;
+  ASSERT_TRUE(control::parse_feedforward_yaml(text, "ff.yaml", back, &why)) << why;
+  for (std::size_t j = 0; j < 3; ++j) {
+    const auto& a = back[3].joint[j].forward;
+    const auto& b = fit.joints[j].map.forward;
+    ASSERT_EQ(a.n, b.n);
+    for (std::size_t k = 0; k < a.n; ++k) EXPECT_EQ(a.speed[k], b.speed[k]);
+  }
+}
+
+TEST(CalibPwm, TooLittleExcitationAndDeadEncoder) {
+  RobotModel model = load_nominal();
+  std::vector<calib::JointRunSample> log;
+  // Only forward motion.
+  for (int i = 0; i < 300; ++i)
+    log.push_back({0.01 * i, 2, Joint::kL1, i < 100 ? 0.5 : (i < 200 ? 0.8 : 0.0), 100 * i, i + 2});
+  calib::PwmFitResult fit = calib::fit_pwm_maps(model, log);
+  EXPECT_FALSE(fit.ok);
+  EXPECT_EQ(fit.error,
+            "leg 2 L1: 0 segment(s) with the joint moving in reverse (PWM < 0), at least 2 needed: run it open "
+            "loop at several fixed PWM levels in both directions");
+  for (auto& s : log) s.count = 7;
+  fit = calib::fit_pwm_maps(model, log);
+  EXPECT_FALSE(fit.ok);
+  EXPECT_EQ(fit.error, "leg 2 L1: the encoder count never changes (300 rows from line 2): the joint did not move, "
+                       "or its encoder is dead");
+  calib::PwmFitOptions o;
+  o.knots = 17;
+  EXPECT_EQ(calib::fit_pwm_maps(model, log, o).error, "knots per branch must be in 2..16 (got 17)");
+}

@@ -1,0 +1,125 @@
+// hexplorer-calibrate end to end: logs written to CSV, the app run, its outputs loaded by the
+// library's own loaders; bad input gets a clear error, exit status 1 and no output file.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "calib_fixtures.hpp"
+#include "hexplorer/io/feedforward_file.hpp"
+
+namespace fs = std::filesystem;
+using namespace hexplorer;
+using namespace calib_test;
+
+namespace {
+
+fs::path temp_dir(const char* name) {
+  const fs::path d = fs::temp_directory_path() / (std::string("hexplorer-calib-") + name + "-" +
+                                                   std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+std::string read(const fs::path& p) {
+  std::ifstream f(p);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+/// Runs the app; returns the exit status, stdout+stderr in `out`.
+int run(const std::string& args, std::string& out, const fs::path& dir) {
+  const fs::path log = dir / "app.out";
+  const std::string cmd = std::string(HEXPLORER_CALIBRATE_EXE) + " " + args + " > " + log.string() + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  out = read(log);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+const std::string kModel = std::string(HEXPLORER_SOURCE_DIR) + "/models/hexplorer.urdf";
+
+}  // namespace
+
+TEST(CalibrateApp, GeometryEndToEnd) {
+  const fs::path d = temp_dir("geo");
+  const RobotModel nominal = load_nominal();
+  std::mt19937_64 rng(9);
+  const LegTruth t = perturb(nominal.legs[0], rng);
+  GeometryLogSpec spec;
+  spec.samples = 3000;
+  write(d / "geo.csv", calib::format_geometry_csv(geometry_log(nominal.legs[0], t, 1, rng, spec)));
+  std::string out;
+  ASSERT_EQ(run("geometry " + (d / "geo.csv").string() + " --model " + kModel + " -o " + (d / "cal.urdf").string(),
+                out, d), 0) << out;
+  EXPECT_NE(out.find("parameter       before        after"), std::string::npos) << out;
+  const LoadResult back = load_robot_model((d / "cal.urdf").string());
+  ASSERT_TRUE(back) << back.error.message();
+  EXPECT_NEAR(back.model->legs[0].geometry.R2, nominal.legs[0].geometry.R2 + t.dR[1], 0.1e-3);
+  EXPECT_EQ(back.model->legs[1].geometry.R2, nominal.legs[1].geometry.R2);
+  EXPECT_TRUE(fs::exists(d / "cal-leg1.png"));
+  fs::remove_all(d);
+}
+
+TEST(CalibrateApp, PwmMapEndToEnd) {
+  const fs::path d = temp_dir("pwm");
+  RobotModel model = load_nominal();
+  plant::PlantConfig cfg;
+  cfg.initial_pose = plant::InitialPose::kMiddle;
+  auto p = plant::Plant::create(model, cfg);
+  ASSERT_TRUE(p);
+  p->set_on_stand();
+  const auto log = record_open_loop(*p, 1, control::Joint::kL2, {0.1, 0.2, 0.4, 0.6, 0.8, 1.0}, 0.01, 2.0);
+  write(d / "run.csv", calib::format_joint_run_csv(log));
+  std::string out;
+  ASSERT_EQ(run("pwm-map " + (d / "run.csv").string() + " -o " + (d / "ff.yaml").string(), out, d), 0) << out;
+  EXPECT_NE(out.find("leg 2 L2 (trace)"), std::string::npos) << out;
+  control::RobotFeedforward ff{};
+  std::string why;
+  ASSERT_TRUE(control::load_feedforward_file((d / "ff.yaml").string(), ff, &why)) << why;
+  EXPECT_GT(ff[1].joint[1].forward.duty[0], 0.0);  // a dead zone was fitted
+  EXPECT_TRUE(fs::exists(d / "ff-leg2-L2.png"));
+  fs::remove_all(d);
+}
+
+TEST(CalibrateApp, BadInputClearErrorNoOutput) {
+  const fs::path d = temp_dir("bad");
+  write(d / "bad.csv", "t,leg,pwm,count,joint\n0,1,0.5,0,L1\n0.01,8,0.5,3,L1\n");
+  std::string out;
+  EXPECT_EQ(run("pwm-map " + (d / "bad.csv").string() + " -o " + (d / "ff.yaml").string(), out, d), 1);
+  EXPECT_NE(out.find((d / "bad.csv").string() + ":3: field 'leg': unknown leg '8' (legs are 1..6)"), std::string::npos)
+      << out;
+  EXPECT_FALSE(fs::exists(d / "ff.yaml"));
+
+  write(d / "geo.csv", "t,leg,L1,L2,theta3,foot_x\n");
+  EXPECT_EQ(run("geometry " + (d / "geo.csv").string() + " --model " + kModel + " -o " + (d / "o.urdf").string(), out,
+                d), 1);
+  EXPECT_NE(out.find("missing columns foot_y, foot_z"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(d / "o.urdf"));
+
+  // Too little excitation: L2 never moves.
+  const RobotModel nominal = load_nominal();
+  std::mt19937_64 rng(2);
+  const LegTruth t = perturb(nominal.legs[0], rng);
+  GeometryLogSpec spec;
+  spec.samples = 300;
+  spec.move_L2 = false;
+  write(d / "flat.csv", calib::format_geometry_csv(geometry_log(nominal.legs[0], t, 1, rng, spec)));
+  EXPECT_EQ(run("geometry " + (d / "flat.csv").string() + " --model " + kModel + " -o " + (d / "o.urdf").string(),
+                out, d), 1);
+  EXPECT_NE(out.find("too little excitation"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(d / "o.urdf"));
+  EXPECT_EQ(run("geometry " + (d / "flat.csv").string() + " --model " + kModel + " --fix R9 -o " +
+                (d / "o.urdf").string(), out, d), 1);
+  EXPECT_NE(out.find("--fix: unknown parameter 'R9'"), std::string::npos) << out;
+  fs::remove_all(d);
+}
