@@ -17,39 +17,6 @@ namespace {
 constexpr hal::Duration kPeriod = std::chrono::milliseconds(10);
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// One branch of a plant joint's open-loop PWM→velocity curve, unloaded (the legs swim):
-/// what a perfect open-loop sweep (§5.2.1) of the joint would measure, five knots.  The
-/// same derivation as the node tests' rig (tests/control/node_fixture.hpp): until the
-/// calibration issue writes measured maps, the feed-forward comes from the plant's own
-/// parameters.
-control::FeedforwardBranch plant_branch(const plant::JointParams& p, int dir) {
-  control::FeedforwardBranch b;
-  const double d0 = p.breakaway_duty(dir, false);
-  b.n = 1;
-  b.duty[0] = d0;
-  b.speed[0] = 0.0;
-  for (int k = 1; k <= 4; ++k) {
-    const double d = d0 + (1.0 - d0) * k / 4.0;
-    const double v = std::fabs(p.steady_speed(dir * d, false));
-    if (d > b.duty[b.n - 1] && v > b.speed[b.n - 1]) {
-      b.duty[b.n] = d;
-      b.speed[b.n] = v;
-      ++b.n;
-    }
-  }
-  return b;
-}
-
-control::LegFeedforward plant_feedforward(const plant::Plant& plant, int slot) {
-  control::LegFeedforward ff;
-  for (int j = 0; j < 3; ++j) {
-    const plant::JointParams& p = plant.params(slot, static_cast<hal::Joint>(j));
-    ff.joint[static_cast<std::size_t>(j)].forward = plant_branch(p, +1);
-    ff.joint[static_cast<std::size_t>(j)].reverse = plant_branch(p, -1);
-  }
-  return ff;
-}
-
 struct KindName {
   const char* name;
   PlantFaultKind kind;
@@ -134,7 +101,7 @@ bool PlantSimulation::init(const RobotModel& robot, const PlantSimulationConfig&
       if (why) *why = "plant simulation: leg slots are not in thesis order";
       return false;
     }
-    if (!control::make_leg_node_model(robot_.legs[k], gait_.legs[k], plant_feedforward(*plant_, i), config.leg,
+    if (!control::make_leg_node_model(robot_.legs[k], gait_.legs[k], plant::ideal_feedforward(*plant_, i), config.leg,
                                       leg_models_[k], why))
       return false;
     hw_[k] = std::make_unique<hal::LegHardwareComponent>(std::make_unique<plant::PlantLegHardware>(*plant_, i));

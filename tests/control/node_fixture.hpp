@@ -34,33 +34,9 @@ inline const RobotModel& shipped_robot() {
   return m;
 }
 
-/// One branch of the open-loop curve of a plant joint (direction +1 or −1).
-inline control::FeedforwardBranch plant_branch(const plant::JointParams& p, int dir, bool loaded) {
-  control::FeedforwardBranch b;
-  const double d0 = p.breakaway_duty(dir, loaded);
-  b.n = 1;
-  b.duty[0] = d0;
-  b.speed[0] = 0.0;
-  for (int k = 1; k <= 4; ++k) {
-    const double d = d0 + (1.0 - d0) * k / 4.0;
-    const double v = std::fabs(p.steady_speed(dir * d, loaded));
-    if (d > b.duty[b.n - 1] && v > b.speed[b.n - 1]) {
-      b.duty[b.n] = d;
-      b.speed[b.n] = v;
-      ++b.n;
-    }
-  }
-  return b;
-}
-
+/// The plant's own open-loop map (what a perfect sweep would measure).
 inline control::LegFeedforward plant_feedforward(const plant::Plant& plant, int slot, bool loaded = false) {
-  control::LegFeedforward ff;
-  for (int j = 0; j < 3; ++j) {
-    const plant::JointParams& p = plant.params(slot, static_cast<hal::Joint>(j));
-    ff.joint[static_cast<std::size_t>(j)].forward = plant_branch(p, +1, loaded);
-    ff.joint[static_cast<std::size_t>(j)].reverse = plant_branch(p, -1, loaded);
-  }
-  return ff;
+  return plant::ideal_feedforward(plant, slot, loaded);
 }
 
 struct Rig {

@@ -79,6 +79,7 @@
 #include <memory>
 #include <string>
 
+#include "hexplorer/control/feedforward_map.hpp"
 #include "hexplorer/hal/leg_hardware.hpp"
 #include "hexplorer/kinematics/robot_model.hpp"
 
@@ -291,5 +292,11 @@ class PlantLegHardware final : public hal::LegHardware {
   bool resync_ = true;
   std::array<char, 32> name_{};
 };
+
+/// The feed-forward map a perfect open-loop sweep (thesis §5.2.1) of leg `slot`'s joints
+/// would measure: per branch the breakaway duty and four steady speeds up to full duty, for
+/// the unloaded ("swimming") or loaded friction.  Until a calibration is measured
+/// (hexplorer-calibrate pwm-map), controllers driving the plant use this.
+control::LegFeedforward ideal_feedforward(const Plant& plant, int slot, bool loaded = false);
 
 }  // namespace hexplorer::plant

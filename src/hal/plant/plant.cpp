@@ -499,4 +499,34 @@ void PlantLegHardware::brake() noexcept {
   plant_->set_commands(leg_, c);
 }
 
+namespace {
+control::FeedforwardBranch sweep_branch(const JointParams& p, int dir, bool loaded) {
+  control::FeedforwardBranch b;
+  const double d0 = p.breakaway_duty(dir, loaded);
+  b.n = 1;
+  b.duty[0] = d0;
+  b.speed[0] = 0.0;
+  for (int k = 1; k <= 4; ++k) {
+    const double d = d0 + (1.0 - d0) * k / 4.0;
+    const double v = std::fabs(p.steady_speed(dir * d, loaded));
+    if (d > b.duty[b.n - 1] && v > b.speed[b.n - 1]) {
+      b.duty[b.n] = d;
+      b.speed[b.n] = v;
+      ++b.n;
+    }
+  }
+  return b;
+}
+}  // namespace
+
+control::LegFeedforward ideal_feedforward(const Plant& plant, int slot, bool loaded) {
+  control::LegFeedforward ff;
+  for (int j = 0; j < 3; ++j) {
+    const JointParams& p = plant.params(slot, static_cast<hal::Joint>(j));
+    ff.joint[static_cast<std::size_t>(j)].forward = sweep_branch(p, +1, loaded);
+    ff.joint[static_cast<std::size_t>(j)].reverse = sweep_branch(p, -1, loaded);
+  }
+  return ff;
+}
+
 }  // namespace hexplorer::plant
