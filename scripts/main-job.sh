@@ -2,7 +2,7 @@
 # Installs the dependencies, builds, and runs the main job into out/:
 #  - a 60 s scripted walk (forward, crab at several headings, turn in place, translation
 #    with rotation, an abrupt heading change) in the kinematic simulation: telemetry,
-#    report and plots;
+#    report, plots and the video out/walk.mp4 (1280x720, 30 fps, rendered off-screen);
 #  - a leg's FK/IK at the home pose and the workspace pictures.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -12,7 +12,7 @@ mkdir -p "$root/out/plots" "$root/out/kinematics"
 "$root/build/apps/hexplorer-sim/hexplorer-sim" --backend kinematic \
   --model "$root/models/hexplorer.urdf" --commands "$root/examples/scripted_walk.csv" \
   --duration 60 --telemetry "$root/out/telemetry.csv" --report "$root/out/report.json" \
-  --plots "$root/out/plots"
+  --plots "$root/out/plots" --video "$root/out/walk.mp4"
 "$root/build/apps/hexplorer-kinematics/hexplorer-kinematics" \
   --model "$root/models/hexplorer.urdf" --out "$root/out/kinematics"
 echo "main job: results in $root/out"

@@ -21,3 +21,4 @@ install(TARGETS hexplorer_sim EXPORT hexplorerTargets
 install(FILES body_motion.hpp command_schedule.hpp kinematic_simulation.hpp telemetry.hpp
               walk_metrics.hpp gait_plots.hpp plant_simulation.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hexplorer/sim)
+add_subdirectory(render)

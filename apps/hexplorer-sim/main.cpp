@@ -3,7 +3,13 @@
 // nodes on the plant's motor models, body on a stand: the thesis's "swimming", §5.4; the
 // legs are homed first, and the walk's time line starts after homing — see
 // sim/plant_simulation.hpp, which also lists the telemetry's fault codes).
+// `--video FILE.mp4` renders the walk off-screen (OSMesa, sim/render/) and encodes it H.264
+// (sim/video/): duration × fps frames, frame k showing the telemetry row nearest k/fps;
+// `--snapshot T:FILE.png` writes the frame at time T.
 #include <algorithm>
+#include <chrono>
+#include <climits>
+#include <cstdlib>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -20,6 +26,9 @@
 #include "hexplorer/io/robot_description.hpp"
 #include "kinematic_simulation.hpp"
 #include "plant_simulation.hpp"
+#include "render/renderer.hpp"
+#include "video/png_writer.hpp"
+#include "video/video_encoder.hpp"
 #include "walk_metrics.hpp"
 
 namespace {
@@ -47,6 +56,9 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   double u_max = 0.025, after_halt = 0.5;
   bool no_homing_telemetry = false;
+  std::string video_path, size_spec = "1280x720";
+  int fps = 30;
+  std::vector<std::string> snapshot_specs;
   app.add_option("--model", model_path, "robot description (URDF)")->check(CLI::ExistingFile);
   app.add_option("--backend", backend, "simulation backend")->check(CLI::IsMember({"kinematic", "plant"}));
   app.add_option("--vx", vx, "constant body velocity along x_B [m/s]");
@@ -78,6 +90,10 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--no-homing-telemetry", no_homing_telemetry,
                "plant: leave the bring-up rows (homing, standing; t < 0) out of the telemetry");
+  app.add_option("--video", video_path, "render the walk to an H.264 MP4 (OSMesa, off-screen)");
+  app.add_option("--size", size_spec, "video and snapshot size WxH (even numbers for the video)");
+  app.add_option("--fps", fps, "video frame rate")->check(CLI::Range(1, 240));
+  app.add_option("--snapshot", snapshot_specs, "T:FILE.png, the frame at time T [s] (repeatable)");
   for (auto* o : {app.get_option("--vx"), app.get_option("--vz"), app.get_option("--wy")})
     o->excludes(cmd_opt);
   CLI11_PARSE(app, argc, argv);
@@ -89,6 +105,32 @@ int main(int argc, char** argv) {
     faults.push_back(pf);
   }
   if (!faults.empty() && backend != "plant") return fail("--inject-fault needs --backend plant");
+  int width = 0, height = 0;
+  {
+    char tail = 0;
+    if (std::sscanf(size_spec.c_str(), "%dx%d%c", &width, &height, &tail) != 2 || width < 16 ||
+        height < 16 || width > 8192 || height > 8192)
+      return fail("--size wants WxH, 16..8192 each, e.g. 1280x720 (got " + size_spec + ")");
+    if (!video_path.empty() && (width % 2 != 0 || height % 2 != 0))
+      return fail("--size: the video needs an even width and height (H.264 4:2:0)");
+  }
+  struct Snapshot {
+    double t = 0.0;
+    std::string path;
+    bool done = false;
+  };
+  std::vector<Snapshot> snapshots;
+  for (const std::string& spec : snapshot_specs) {
+    const std::size_t colon = spec.find(':');
+    Snapshot sn;
+    char* end = nullptr;
+    if (colon != std::string::npos) sn.t = std::strtod(spec.c_str(), &end);
+    if (colon == std::string::npos || end != spec.c_str() + colon || colon + 1 >= spec.size() ||
+        !std::isfinite(sn.t) || sn.t < 0.0)
+      return fail("--snapshot wants T:FILE.png with T >= 0 seconds (got " + spec + ")");
+    sn.path = spec.substr(colon + 1);
+    snapshots.push_back(sn);
+  }
   if (duration <= 0.0 && cycles <= 0 && commands_path.empty())
     return fail("give --duration S, --cycles N, or --commands FILE (which ends at its last row)");
 
@@ -129,12 +171,71 @@ int main(int argc, char** argv) {
 
   sim::TelemetryWriter telemetry;
   if (!telemetry_path.empty() && !telemetry.open(telemetry_path, plant_backend, &why)) return fail(why);
+
+  // Video and snapshots: frame k shows the row nearest k/fps (rows come at the control rate).
+  const bool rendering = !video_path.empty() || !snapshots.empty();
+  render::Renderer renderer;
+  video::VideoEncoder encoder;
+  if (rendering) {
+    render::RenderOptions ro;
+    ro.width = width;
+    ro.height = height;
+    ro.title = fmt::format("Hexplorer  {} backend", backend);
+    if (!renderer.init(plant_backend ? plant.robot() : kinematic.robot(), ro, &why)) return fail(why);
+  }
+  if (!video_path.empty() && !encoder.open(video_path, width, height, fps, &why)) return fail(why);
+  const long n_frames = duration > 0.0 ? std::lround(duration * fps) : LONG_MAX;
+  long next_frame = 0;
+  std::string render_error;
+  double render_s = 0.0, encode_s = 0.0;
+  sim::TelemetryRow prev_row;
+  bool have_prev = false;
+  const auto command_text = [&](double t) {
+    const gait::BodyInputs c = schedule.at(t);
+    return fmt::format("vx {:+.3f} m/s  vz {:+.3f} m/s  \u03c9y {:+.3f} rad/s", c.vx, c.vz, c.wy);
+  };
+  const auto draw = [&](const sim::TelemetryRow& r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool ok = renderer.render(r, command_text(r.t), &why);
+    render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!ok) render_error = why;
+    return ok;
+  };
+  const auto emit_frame = [&](const sim::TelemetryRow& r) {
+    if (!draw(r)) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!encoder.write(renderer.frame(), &why)) render_error = why;
+    encode_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++next_frame;
+  };
+  const auto emit_snapshot = [&](Snapshot& sn, const sim::TelemetryRow& r) {
+    sn.done = true;
+    if (draw(r) && !video::write_png(sn.path, renderer.frame(), &why)) render_error = why;
+  };
+  // `last`: no row comes after r; frames and snapshots up to half a row period past it go.
+  const auto frame_sink = [&](const sim::TelemetryRow& r, bool last) {
+    if (!rendering || !render_error.empty()) return;
+    const auto nearest = [&](double tf) -> const sim::TelemetryRow& {
+      return have_prev && std::abs(prev_row.t - tf) <= std::abs(r.t - tf) ? prev_row : r;
+    };
+    const double slack = last ? 0.5 / fps : 0.0;
+    for (Snapshot& sn : snapshots)
+      if (!sn.done && r.t + 1e-9 + slack >= sn.t) emit_snapshot(sn, nearest(sn.t));
+    while (encoder.is_open() && render_error.empty() && next_frame < n_frames) {
+      const double tf = static_cast<double>(next_frame) / fps;
+      if (r.t + 1e-9 + slack < tf) break;
+      emit_frame(nearest(tf));
+    }
+    prev_row = r;
+    have_prev = true;
+  };
   std::vector<sim::TelemetryRow> rows;
   sim::WalkMetricsAccumulator metrics;
   bool metrics_started = false;
   const auto sink = [&](const sim::TelemetryRow& r) {
     if (telemetry.is_open()) telemetry.write(r);
     if (r.t < -1e-9) return;  // the plant's bring-up: not part of the walk
+    frame_sink(r, false);
     if (!metrics_started) {  // the walk's first row is the reference
       metrics_started = true;
       metrics.add(r);
@@ -179,6 +280,20 @@ int main(int argc, char** argv) {
     }
   }
   if (tty) std::fprintf(stderr, "\n");
+  if (rendering && have_prev) frame_sink(prev_row, true);
+  if (!render_error.empty()) return fail("video: " + render_error);
+  for (const Snapshot& sn : snapshots)
+    if (!sn.done) return fail(fmt::format("--snapshot at t = {} s: the run ended at t = {:.2f} s", sn.t, sim_time()));
+  if (encoder.is_open()) {
+    if (!encoder.close(&why)) return fail("video: " + why);
+    if (!quiet) {
+      const double nf = static_cast<double>(std::max(1L, next_frame));
+      std::fprintf(stderr, "video: %s, %ld frames %dx%d at %d fps (%s); per frame: render %.2f ms, encode %.2f ms; "
+                   "renderer %s\n", video_path.c_str(), next_frame, width, height, fps,
+                   encoder.encoder_name().c_str(), 1e3 * render_s / nf, 1e3 * encode_s / nf,
+                   renderer.gl_renderer().c_str());
+    }
+  }
   const sim::WalkMetrics m = metrics.result();
   const sim::Halt& h = sim_halt();
   if (!telemetry_path.empty() && !telemetry.close(&why)) return fail(why);

@@ -1,0 +1,618 @@
+// OSMesa off-screen renderer of the walking robot: see renderer.hpp.
+#include "render/renderer.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <cairo.h>
+
+#include "body_motion.hpp"
+#include "hexplorer/gait/stability_margin.hpp"
+#include "hexplorer/kinematics/forward_kinematics.hpp"
+
+namespace hexplorer::render {
+namespace {
+
+using Eigen::Vector3d;
+constexpr double kPi = std::numbers::pi;
+
+struct Rgb {
+  double r, g, b;
+};
+// Palette (thesis Fig. 4.6 in colour).
+constexpr Rgb kSky{0.80, 0.85, 0.91};
+constexpr Rgb kGround{0.90, 0.90, 0.87};
+constexpr Rgb kGridFine{0.78, 0.78, 0.76};
+constexpr Rgb kGridMetre{0.55, 0.55, 0.53};
+constexpr Rgb kRing{0.72, 0.74, 0.78};
+constexpr Rgb kBox{0.30, 0.33, 0.38};
+constexpr Rgb kBracket{0.50, 0.52, 0.55};
+constexpr Rgb kLink{0.20, 0.38, 0.70};
+constexpr Rgb kCoupler{0.12, 0.25, 0.50};
+constexpr Rgb kScrew{0.90, 0.68, 0.15};
+constexpr Rgb kSupportFoot{0.85, 0.10, 0.10};
+constexpr Rgb kTransferFoot{0.10, 0.45, 0.95};
+constexpr Rgb kPolygon{0.90, 0.20, 0.20};
+constexpr Rgb kCom{0.10, 0.10, 0.10};
+
+void vertex(const Vector3d& p) { glVertex3d(p.x(), p.y(), p.z()); }
+void normal(const Vector3d& n) { glNormal3d(n.x(), n.y(), n.z()); }
+
+/// Column-major 4×4 matrices for glLoadMatrixd / glMultMatrixd.
+using Mat4 = std::array<double, 16>;
+
+Mat4 perspective(double fov_y, double aspect, double znear, double zfar) {
+  const double f = 1.0 / std::tan(0.5 * fov_y);
+  Mat4 m{};
+  m[0] = f / aspect;
+  m[5] = f;
+  m[10] = (zfar + znear) / (znear - zfar);
+  m[11] = -1.0;
+  m[14] = 2.0 * zfar * znear / (znear - zfar);
+  return m;
+}
+
+Mat4 look_at(const Vector3d& eye, const Vector3d& center, const Vector3d& up) {
+  const Vector3d f = (center - eye).normalized();
+  const Vector3d s = f.cross(up).normalized();
+  const Vector3d u = s.cross(f);
+  Mat4 m{};
+  m[0] = s.x(); m[4] = s.y(); m[8] = s.z();
+  m[1] = u.x(); m[5] = u.y(); m[9] = u.z();
+  m[2] = -f.x(); m[6] = -f.y(); m[10] = -f.z();
+  m[12] = -s.dot(eye);
+  m[13] = -u.dot(eye);
+  m[14] = f.dot(eye);
+  m[15] = 1.0;
+  return m;
+}
+
+/// Projection of everything onto the plane y = y0 along the directional light `l`
+/// (towards the light): M = (P·L) I − L Pᵀ with P = (0, 1, 0, −y0), L = (l, 0).
+Mat4 shadow_matrix(const Vector3d& l, double y0) {
+  const std::array<double, 4> P{0.0, 1.0, 0.0, -y0};
+  const std::array<double, 4> L{l.x(), l.y(), l.z(), 0.0};
+  const double d = P[0] * L[0] + P[1] * L[1] + P[2] * L[2] + P[3] * L[3];
+  Mat4 m{};
+  for (int row = 0; row < 4; ++row)
+    for (int col = 0; col < 4; ++col)
+      m[static_cast<std::size_t>(col * 4 + row)] =
+          (row == col ? d : 0.0) - L[static_cast<std::size_t>(row)] * P[static_cast<std::size_t>(col)];
+  return m;
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  RobotModel robot;
+  RenderOptions opt;
+  OSMesaContext ctx = nullptr;
+  Image frame;
+  cairo_surface_t* surface = nullptr;
+  std::array<LegKinematicState, kNumLegs> kin{};
+  double last_t = -1e300;
+  bool shadow_pass = false;  // drawing the shadow: no colours or normals
+  std::string renderer, version;
+  struct LegPoints {
+    bool ok = false;  // forward kinematics converged: the mechanism is drawn
+    Vector3d f, h, pivot, c, e, m, foot, bracket_lo, bracket_hi, bracket_pivot;
+  };
+  std::array<LegPoints, kNumLegs> pts{};
+
+  /// Leg-plane points of every leg in {W}, from forward kinematics of the joint values.
+  void solve_legs(const sim::TelemetryRow& row) {
+    const sim::BodyPose X{row.body_x, row.body_z, row.body_yaw, row.body_y};
+    for (std::size_t k = 0; k < kNumLegs; ++k) {
+      const LegModel& leg = robot.legs[k];
+      const LegGeometry& g = leg.geometry;
+      const sim::LegTelemetry& lt = row.legs[k];
+      LegPoints& o = pts[k];
+      const JointCoords q{lt.L1, lt.L2, lt.theta3};
+      LegKinematicState& ks = kin[k];
+      FkResult r = forward_kinematics(g, q, ks);
+      if (!r.converged()) {
+        reset_to_home(g, ks);
+        r = forward_kinematics(g, q, ks);
+      }
+      o.ok = r.converged();
+      o.foot = lt.foot_W;
+      if (!o.ok) continue;
+      const NaturalCoords& n = ks.natural;
+      const double c3 = std::cos(lt.theta3), s3 = std::sin(lt.theta3);
+      const auto P = [&](double v, double w) {
+        return sim::world_from_body(X, sim::body_from_leg(leg, robot.rho, Vector3d(v * c3, w, -v * s3)));
+      };
+      o.f = P(g.R3, 0.0);
+      o.h = P(g.R4, 0.0);
+      o.pivot = P(g.R7, g.R6);
+      o.c = P(n.vc, n.wc);
+      o.e = P(n.ve, n.we);
+      o.m = P(0.5 * (n.vc + n.ve), 0.5 * (n.wc + n.we));
+      const Eigen::Vector2d vw = planar_foot_from_natural(g, n);
+      o.foot = P(vw(0), vw(1));
+      o.bracket_lo = P(std::min({g.R7, 0.0, g.R3}), 0.0);
+      o.bracket_hi = P(std::max({g.R3, g.R4, 0.0}) + 0.01, 0.0);
+      o.bracket_pivot = P(g.R7, 0.0);
+    }
+  }
+
+  ~Impl() {
+    if (surface) cairo_surface_destroy(surface);
+    if (ctx) OSMesaDestroyContext(ctx);
+  }
+
+  void color(const Rgb& c) const {
+    if (!shadow_pass) glColor3d(c.r, c.g, c.b);
+  }
+
+  void cylinder(const Vector3d& a, const Vector3d& b, double r, int slices = 14, bool caps = true) const {
+    const Vector3d axis = b - a;
+    const double len = axis.norm();
+    if (!(len > 1e-9)) return;
+    const Vector3d n = axis / len;
+    const Vector3d t = std::abs(n.x()) < 0.9 ? Vector3d::UnitX() : Vector3d::UnitY();
+    const Vector3d u = n.cross(t).normalized();
+    const Vector3d v = n.cross(u);
+    glBegin(GL_QUAD_STRIP);
+    for (int k = 0; k <= slices; ++k) {
+      const double ang = 2.0 * kPi * k / slices;
+      const Vector3d d = std::cos(ang) * u + std::sin(ang) * v;
+      normal(d);
+      vertex(a + r * d);
+      vertex(b + r * d);
+    }
+    glEnd();
+    if (!caps) return;
+    for (int end = 0; end < 2; ++end) {
+      const Vector3d c = end == 0 ? a : b;
+      const Vector3d nn = end == 0 ? Vector3d(-n) : n;
+      glBegin(GL_TRIANGLE_FAN);
+      normal(nn);
+      vertex(c);
+      for (int k = 0; k <= slices; ++k) {
+        const double ang = 2.0 * kPi * (end == 0 ? slices - k : k) / slices;
+        vertex(c + r * (std::cos(ang) * u + std::sin(ang) * v));
+      }
+      glEnd();
+    }
+  }
+
+  void sphere(const Vector3d& c, double r, int stacks = 10, int slices = 16) const {
+    for (int i = 0; i < stacks; ++i) {
+      const double a0 = kPi * (-0.5 + static_cast<double>(i) / stacks);
+      const double a1 = kPi * (-0.5 + static_cast<double>(i + 1) / stacks);
+      glBegin(GL_QUAD_STRIP);
+      for (int j = 0; j <= slices; ++j) {
+        const double b = 2.0 * kPi * j / slices;
+        const Vector3d n1(std::cos(a1) * std::cos(b), std::sin(a1), -std::cos(a1) * std::sin(b));
+        const Vector3d n0(std::cos(a0) * std::cos(b), std::sin(a0), -std::cos(a0) * std::sin(b));
+        normal(n1);
+        vertex(c + r * n1);
+        normal(n0);
+        vertex(c + r * n0);
+      }
+      glEnd();
+    }
+  }
+
+  /// A flat annulus of thickness `th` centred at height y of the body frame.
+  void ring(const sim::BodyPose& X, double y, double r_in, double r_out, double th) const {
+    constexpr int kSeg = 72;
+    const auto P = [&](double r, double a, double yy) {
+      return sim::world_from_body(X, Vector3d(r * std::cos(a), yy, -r * std::sin(a)));
+    };
+    const double y0 = y - 0.5 * th, y1 = y + 0.5 * th;
+    for (int face = 0; face < 4; ++face) {
+      glBegin(GL_QUAD_STRIP);
+      for (int k = 0; k <= kSeg; ++k) {
+        const double a = 2.0 * kPi * k / kSeg;
+        const Vector3d radial = sim::rotate_y(X.yaw, Vector3d(std::cos(a), 0.0, -std::sin(a)));
+        switch (face) {
+          case 0:  // top
+            normal(Vector3d::UnitY());
+            vertex(P(r_out, a, y1));
+            vertex(P(r_in, a, y1));
+            break;
+          case 1:  // bottom
+            normal(-Vector3d::UnitY());
+            vertex(P(r_in, a, y0));
+            vertex(P(r_out, a, y0));
+            break;
+          case 2:  // outer wall
+            normal(radial);
+            vertex(P(r_out, a, y0));
+            vertex(P(r_out, a, y1));
+            break;
+          default:  // inner wall
+            normal(-radial);
+            vertex(P(r_in, a, y1));
+            vertex(P(r_in, a, y0));
+            break;
+        }
+      }
+      glEnd();
+    }
+  }
+
+  void box(const sim::BodyPose& X, const Vector3d& half) const {
+    static constexpr int kFaces[6][4] = {{1, 3, 7, 5}, {0, 4, 6, 2}, {2, 6, 7, 3},
+                                         {0, 1, 5, 4}, {4, 5, 7, 6}, {0, 2, 3, 1}};
+    static constexpr double kNormals[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0},
+                                              {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    const auto corner = [&](int i) {
+      return sim::world_from_body(X, Vector3d((i & 1) ? half.x() : -half.x(),
+                                              (i & 2) ? half.y() : -half.y(),
+                                              (i & 4) ? half.z() : -half.z()));
+    };
+    glBegin(GL_QUADS);
+    for (int f = 0; f < 6; ++f) {
+      normal(sim::rotate_y(X.yaw, Vector3d(kNormals[f][0], kNormals[f][1], kNormals[f][2])));
+      for (int k = 0; k < 4; ++k) vertex(corner(kFaces[f][k]));
+    }
+    glEnd();
+  }
+
+  /// The robot: rings, electronics box, legs and feet.
+  void draw_robot(const sim::TelemetryRow& row) {
+    const sim::BodyPose X{row.body_x, row.body_z, row.body_yaw, row.body_y};
+    const double sep = robot.ring_separation;
+    const double r_out = robot.ring_radius;
+    const double r_in = std::max(0.5 * r_out, r_out - 0.05);
+    color(kRing);
+    ring(X, 0.5 * sep, r_in, r_out, 0.006);
+    ring(X, -0.5 * sep, r_in, r_out, 0.006);
+    color(kBox);
+    box(X, Vector3d(0.06, 0.025, 0.06));
+    for (std::size_t k = 0; k < kNumLegs; ++k) {
+      const LegModel& leg = robot.legs[k];
+      const sim::LegTelemetry& lt = row.legs[k];
+      const auto W = [&](const Vector3d& p_L) {
+        return sim::world_from_body(X, sim::body_from_leg(leg, robot.rho, p_L));
+      };
+      // Hip axle between the rings.
+      color(kBracket);
+      cylinder(W(Vector3d(0, -0.5 * sep - 0.01, 0)), W(Vector3d(0, 0.5 * sep + 0.01, 0)), 0.008);
+      const LegPoints& o = pts[k];
+      if (o.ok) {
+        // Bracket: along the leg plane's v axis through f and h, and up to the R1 pivot.
+        color(kBracket);
+        cylinder(o.bracket_lo, o.bracket_hi, 0.007);
+        cylinder(o.bracket_pivot, o.pivot, 0.006);
+        // R1 link pivot → m, coupler c–e, strut m → foot.
+        color(kLink);
+        cylinder(o.pivot, o.m, 0.007);
+        cylinder(o.m, o.foot, 0.007);
+        color(kCoupler);
+        cylinder(o.c, o.e, 0.008);
+        sphere(o.m, 0.010, 6, 10);
+        // Lead screws f–c and h–e: the motor housing at the fixed end, the screw beyond.
+        color(kScrew);
+        for (const auto& [a, b] : {std::pair{o.f, o.c}, std::pair{o.h, o.e}}) {
+          const Vector3d dir = (b - a).normalized();
+          cylinder(a, a + 0.05 * dir, 0.011);
+          cylinder(a, b, 0.004, 10, false);
+          sphere(a, 0.006, 5, 8);
+          sphere(b, 0.006, 5, 8);
+        }
+      }
+      const Vector3d foot = o.foot;
+      color(lt.support ? kSupportFoot : kTransferFoot);
+      sphere(foot + Vector3d(0, 0.016, 0), 0.016);
+    }
+  }
+
+  void draw_ground(const Vector3d& centre) const {
+    const double ext = 9.0;
+    const double cx = std::round(centre.x()), cz = std::round(centre.z());
+    glDisable(GL_LIGHTING);
+    color(kGround);
+    glBegin(GL_QUADS);
+    glVertex3d(cx - ext, 0.0, cz - ext);
+    glVertex3d(cx - ext, 0.0, cz + ext);
+    glVertex3d(cx + ext, 0.0, cz + ext);
+    glVertex3d(cx + ext, 0.0, cz - ext);
+    glEnd();
+    glDisable(GL_DEPTH_TEST);
+    const int fine = 40;  // ±4 m of 10 cm lines
+    for (int pass = 0; pass < 2; ++pass) {
+      glLineWidth(pass == 0 ? 1.0f : 2.0f);
+      color(pass == 0 ? kGridFine : kGridMetre);
+      glBegin(GL_LINES);
+      for (int i = -fine; i <= fine; ++i) {
+        if ((i % 10 == 0) != (pass == 1)) continue;
+        const double o = 0.1 * i;
+        glVertex3d(cx + o, 0.0, cz - 0.1 * fine);
+        glVertex3d(cx + o, 0.0, cz + 0.1 * fine);
+        glVertex3d(cx - 0.1 * fine, 0.0, cz + o);
+        glVertex3d(cx + 0.1 * fine, 0.0, cz + o);
+      }
+      glEnd();
+    }
+    glLineWidth(1.0f);
+  }
+
+  void draw_support_and_com(const sim::TelemetryRow& row) const {
+    std::array<gait::GroundPoint<double>, gait::kMaxSupportFeet> feet{};
+    std::array<bool, gait::kMaxSupportFeet> in{};
+    for (std::size_t k = 0; k < kNumLegs; ++k) {
+      feet[k] = gait::GroundPoint<double>(row.legs[k].foot_W.x(), row.legs[k].foot_W.z());
+      in[k] = row.legs[k].contact;
+    }
+    const gait::SupportPolygon<double> poly = gait::support_polygon(feet, in);
+    const double y = 0.001;
+    if (poly.size >= 3) {
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+      glColor4d(kPolygon.r, kPolygon.g, kPolygon.b, 0.22);
+      glBegin(GL_POLYGON);
+      for (std::size_t k = 0; k < poly.size; ++k) glVertex3d(poly.vertex[k](0), y, poly.vertex[k](1));
+      glEnd();
+      glDisable(GL_BLEND);
+    }
+    if (poly.size >= 2) {
+      glLineWidth(2.5f);
+      color(kPolygon);
+      glBegin(poly.size >= 3 ? GL_LINE_LOOP : GL_LINES);
+      for (std::size_t k = 0; k < poly.size; ++k) glVertex3d(poly.vertex[k](0), y, poly.vertex[k](1));
+      glEnd();
+    }
+    // Projected centre of mass: a disc with a cross, and the plumb line from the body.
+    const double cx = row.body_x, cz = row.body_z, rr = 0.018;
+    color(kCom);
+    glBegin(GL_TRIANGLE_FAN);
+    glVertex3d(cx, y, cz);
+    for (int k = 0; k <= 24; ++k) {
+      const double a = 2.0 * kPi * k / 24;
+      glVertex3d(cx + rr * std::cos(a), y, cz - rr * std::sin(a));
+    }
+    glEnd();
+    glLineWidth(2.0f);
+    glBegin(GL_LINES);
+    glVertex3d(cx - 2.2 * rr, y, cz);
+    glVertex3d(cx + 2.2 * rr, y, cz);
+    glVertex3d(cx, y, cz - 2.2 * rr);
+    glVertex3d(cx, y, cz + 2.2 * rr);
+    glEnd();
+    glLineWidth(1.0f);
+  }
+
+  void draw_overlay(const sim::TelemetryRow& row, const std::string& command) {
+    cairo_surface_mark_dirty(surface);
+    cairo_t* cr = cairo_create(surface);
+    const double fs = std::max(9.0, opt.height / 34.0);
+    cairo_select_font_face(cr, "DejaVu Sans Mono", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, fs);
+    char buf[256];
+    std::array<std::string, 4> lines;
+    std::size_t n = 0;
+    if (!opt.title.empty()) lines[n++] = opt.title;
+    std::snprintf(buf, sizeof buf, "t = %7.2f s", row.t);
+    lines[n++] = buf;
+    if (command.empty()) {
+      std::snprintf(buf, sizeof buf, "command  vx %+.3f m/s  vz %+.3f m/s  \u03c9y %+.3f rad/s",
+                    row.cmd_vx, row.cmd_vz, row.cmd_wy);
+      lines[n++] = buf;
+    } else {
+      lines[n++] = "command  " + command;
+    }
+    std::snprintf(buf, sizeof buf, "\u03b2 = %.3f   \u03b1 = %+6.1f\u00b0   S_M = %+.3f", row.beta,
+                  std::remainder(row.alpha, 2.0 * kPi) * 180.0 / kPi, row.stability_margin);  // (−180°, 180°]
+    lines[n++] = buf;
+    double wmax = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      cairo_text_extents_t ext;
+      cairo_text_extents(cr, lines[i].c_str(), &ext);
+      wmax = std::max(wmax, ext.x_advance);
+    }
+    const double pad = 0.5 * fs, lh = 1.35 * fs;
+    cairo_set_source_rgba(cr, 0.0, 0.0, 0.0, 0.55);
+    cairo_rectangle(cr, pad, pad, wmax + 2 * pad, static_cast<double>(n) * lh + pad);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 1.0, 1.0, 1.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      cairo_move_to(cr, 2 * pad, pad + (static_cast<double>(i) + 1.0) * lh - 0.25 * fs);
+      cairo_show_text(cr, lines[i].c_str());
+    }
+    // Legend, bottom left.
+    const double lx = pad, ly = opt.height - pad - 1.5 * lh;
+    const char* support = "support foot";
+    const char* transfer = "transfer foot";
+    const char* polygon = "support polygon";
+    const char* com = "projected COM";
+    cairo_text_extents_t e1, e2, e3, e4;
+    cairo_text_extents(cr, support, &e1);
+    cairo_text_extents(cr, transfer, &e2);
+    cairo_text_extents(cr, polygon, &e3);
+    cairo_text_extents(cr, com, &e4);
+    const double sw = 1.6 * fs;  // swatch and gap
+    const double total = 4 * sw + e1.x_advance + e2.x_advance + e3.x_advance + e4.x_advance + 3 * fs;
+    cairo_set_source_rgba(cr, 1.0, 1.0, 1.0, 0.7);
+    cairo_rectangle(cr, lx, ly, total + 2 * pad, 1.5 * lh);
+    cairo_fill(cr);
+    double x = lx + pad;
+    const double cy = ly + 0.75 * lh;
+    const auto label = [&](const char* s, const cairo_text_extents_t& e) {
+      cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+      cairo_move_to(cr, x, cy + 0.35 * fs);
+      cairo_show_text(cr, s);
+      x += e.x_advance + fs;
+    };
+    cairo_set_source_rgb(cr, kSupportFoot.r, kSupportFoot.g, kSupportFoot.b);
+    cairo_arc(cr, x + 0.5 * fs, cy, 0.4 * fs, 0, 2 * kPi);
+    cairo_fill(cr);
+    x += sw;
+    label(support, e1);
+    cairo_set_source_rgb(cr, kTransferFoot.r, kTransferFoot.g, kTransferFoot.b);
+    cairo_arc(cr, x + 0.5 * fs, cy, 0.4 * fs, 0, 2 * kPi);
+    cairo_fill(cr);
+    x += sw;
+    label(transfer, e2);
+    cairo_set_source_rgba(cr, kPolygon.r, kPolygon.g, kPolygon.b, 0.4);
+    cairo_rectangle(cr, x, cy - 0.4 * fs, fs, 0.8 * fs);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, kPolygon.r, kPolygon.g, kPolygon.b);
+    cairo_set_line_width(cr, 2.0);
+    cairo_stroke(cr);
+    x += sw;
+    label(polygon, e3);
+    cairo_set_source_rgb(cr, kCom.r, kCom.g, kCom.b);
+    cairo_arc(cr, x + 0.5 * fs, cy, 0.3 * fs, 0, 2 * kPi);
+    cairo_fill(cr);
+    x += sw;
+    label(com, e4);
+    cairo_destroy(cr);
+    cairo_surface_flush(surface);
+  }
+};
+
+Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
+Renderer::~Renderer() = default;
+
+const Image& Renderer::frame() const { return impl_->frame; }
+std::string Renderer::gl_renderer() const { return impl_->renderer; }
+std::string Renderer::gl_version() const { return impl_->version; }
+const RenderOptions& Renderer::options() const { return impl_->opt; }
+
+bool Renderer::init(const RobotModel& robot, const RenderOptions& options, std::string* why) {
+  const auto bad = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (options.width < 16 || options.height < 16 || options.width > 8192 || options.height > 8192)
+    return bad("render size out of range (16..8192)");
+  Impl& d = *impl_;
+  if (d.surface) cairo_surface_destroy(d.surface);
+  d.surface = nullptr;
+  if (d.ctx) OSMesaDestroyContext(d.ctx);
+  d.robot = robot;
+  d.opt = options;
+  // BGRA with a 24-bit depth and an 8-bit stencil buffer (the shadow is drawn once per
+  // pixel through the stencil).
+  d.ctx = OSMesaCreateContextExt(OSMESA_BGRA, 24, 8, 0, nullptr);
+  if (!d.ctx) return bad("OSMesaCreateContextExt failed");
+  d.frame.width = options.width;
+  d.frame.height = options.height;
+  d.frame.bgrx.assign(4 * static_cast<std::size_t>(options.width) * static_cast<std::size_t>(options.height), 0);
+  if (!OSMesaMakeCurrent(d.ctx, d.frame.bgrx.data(), GL_UNSIGNED_BYTE, options.width, options.height))
+    return bad("OSMesaMakeCurrent failed");
+  OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 of the buffer is the top of the picture
+  const auto str = [](GLenum e) {
+    const GLubyte* s = glGetString(e);
+    return s ? std::string(reinterpret_cast<const char*>(s)) : std::string();
+  };
+  d.renderer = str(GL_RENDERER);
+  d.version = str(GL_VERSION);
+  d.surface = cairo_image_surface_create_for_data(d.frame.bgrx.data(), CAIRO_FORMAT_RGB24, options.width,
+                                                  options.height, d.frame.stride());
+  if (cairo_surface_status(d.surface) != CAIRO_STATUS_SUCCESS) return bad("cairo surface failed");
+  for (std::size_t k = 0; k < kNumLegs; ++k) reset_to_home(robot.legs[k].geometry, d.kin[k]);
+  d.last_t = -1e300;
+  return true;
+}
+
+bool Renderer::render(const sim::TelemetryRow& row, const std::string& command, std::string* why) {
+  Impl& d = *impl_;
+  const auto bad = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!d.ctx) return bad("renderer not initialized");
+  if (!OSMesaMakeCurrent(d.ctx, d.frame.bgrx.data(), GL_UNSIGNED_BYTE, d.opt.width, d.opt.height))
+    return bad("OSMesaMakeCurrent failed");
+  OSMesaPixelStore(OSMESA_Y_UP, 0);
+  // A jump in time (a snapshot between video frames, a new run): cold-start the FK.
+  if (std::abs(row.t - d.last_t) > 0.2)
+    for (std::size_t k = 0; k < kNumLegs; ++k) reset_to_home(d.robot.legs[k].geometry, d.kin[k]);
+  d.last_t = row.t;
+  d.solve_legs(row);
+
+  glViewport(0, 0, d.opt.width, d.opt.height);
+  glClearColor(static_cast<GLfloat>(kSky.r), static_cast<GLfloat>(kSky.g), static_cast<GLfloat>(kSky.b), 1.0f);
+  glClearStencil(0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+
+  const double aspect = static_cast<double>(d.opt.width) / d.opt.height;
+  const Mat4 proj = perspective(d.opt.fov_y, aspect, 0.05, 40.0);
+  glMatrixMode(GL_PROJECTION);
+  glLoadMatrixd(proj.data());
+  const Vector3d target(row.body_x, 0.10, row.body_z);
+  const double ce = std::cos(d.opt.camera_elevation), se = std::sin(d.opt.camera_elevation);
+  const Vector3d eye = target + d.opt.camera_distance * Vector3d(ce * std::cos(d.opt.camera_azimuth), se,
+                                                                 -ce * std::sin(d.opt.camera_azimuth));
+  const Mat4 view = look_at(eye, target, Vector3d::UnitY());
+  glMatrixMode(GL_MODELVIEW);
+  glLoadMatrixd(view.data());
+
+  // Fog fades the far ground into the sky.
+  glEnable(GL_FOG);
+  const GLfloat fog[4] = {static_cast<GLfloat>(kSky.r), static_cast<GLfloat>(kSky.g),
+                          static_cast<GLfloat>(kSky.b), 1.0f};
+  glFogi(GL_FOG_MODE, GL_LINEAR);
+  glFogfv(GL_FOG_COLOR, fog);
+  glFogf(GL_FOG_START, 4.0f);
+  glFogf(GL_FOG_END, 10.0f);
+
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glShadeModel(GL_SMOOTH);
+  // No GL_LINE_SMOOTH: llvmpipe's antialiased lines cost ≈ 2 ms a 1280×720 frame.
+  d.shadow_pass = false;
+  d.draw_ground(target);
+
+  // Light: directional, from above, behind the camera's left shoulder.
+  const Vector3d light = Vector3d(0.35, 1.0, 0.45).normalized();
+  if (d.opt.shadows) {
+    glEnable(GL_STENCIL_TEST);
+    glStencilFunc(GL_EQUAL, 0, 0xff);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glColor4d(0.0, 0.0, 0.0, 0.22);
+    glPushMatrix();
+    const Mat4 sh = shadow_matrix(light, 0.0005);
+    glMultMatrixd(sh.data());
+    d.shadow_pass = true;
+    d.draw_robot(row);
+    d.shadow_pass = false;
+    glPopMatrix();
+    glDisable(GL_BLEND);
+    glDisable(GL_STENCIL_TEST);
+  }
+  d.draw_support_and_com(row);
+
+  // The robot, lit.
+  glEnable(GL_DEPTH_TEST);
+  glEnable(GL_LIGHTING);
+  glEnable(GL_LIGHT0);
+  glEnable(GL_COLOR_MATERIAL);
+  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);  // normals as given, either winding
+  const GLfloat pos[4] = {static_cast<GLfloat>(light.x()), static_cast<GLfloat>(light.y()),
+                          static_cast<GLfloat>(light.z()), 0.0f};
+  const GLfloat amb[4] = {0.38f, 0.38f, 0.40f, 1.0f}, dif[4] = {0.75f, 0.75f, 0.72f, 1.0f};
+  const GLfloat spec[4] = {0.35f, 0.35f, 0.35f, 1.0f}, black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+  glLightfv(GL_LIGHT0, GL_POSITION, pos);
+  glLightfv(GL_LIGHT0, GL_AMBIENT, amb);
+  glLightfv(GL_LIGHT0, GL_DIFFUSE, dif);
+  glLightfv(GL_LIGHT0, GL_SPECULAR, spec);
+  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, black);
+  glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, spec);
+  glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, 32.0f);
+  d.draw_robot(row);
+  glDisable(GL_LIGHTING);
+  glDisable(GL_FOG);
+  glFinish();
+  const GLenum err = glGetError();
+  if (err != GL_NO_ERROR) return bad("OpenGL error " + std::to_string(err));
+  if (d.opt.overlay) d.draw_overlay(row, command);
+  return true;
+}
+
+}  // namespace hexplorer::render

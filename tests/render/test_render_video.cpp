@@ -1,0 +1,346 @@
+// The off-screen renderer (sim/render/), the H.264/MP4 encoder and the PNG writer
+// (sim/video/), and hexplorer-sim's --video/--snapshot: a few seconds of the kinematic
+// walk at 320×240, read back with libavformat/libavcodec.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+}
+
+#include "hexplorer/io/robot_description.hpp"
+#include "kinematic_simulation.hpp"
+#include "render/renderer.hpp"
+#include "video/png_writer.hpp"
+#include "video/video_encoder.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using hexplorer::render::Image;
+using hexplorer::render::RenderOptions;
+using hexplorer::render::Renderer;
+using hexplorer::sim::TelemetryRow;
+
+constexpr int kW = 320, kH = 240, kFps = 30;
+constexpr double kSeconds = 3.0;
+
+const hexplorer::RobotModel& robot() {
+  static const hexplorer::RobotModel m = [] {
+    const hexplorer::LoadResult r = hexplorer::load_robot_model(HEXPLORER_SOURCE_DIR "/models/hexplorer.urdf");
+    if (!r) {
+      ADD_FAILURE() << r.error.message();
+      return hexplorer::RobotModel{};
+    }
+    return *r.model;
+  }();
+  return m;
+}
+
+/// Rows of a short walk (forward and turning), one per control tick, from t = 0.
+const std::vector<TelemetryRow>& walk() {
+  static const std::vector<TelemetryRow> rows = [] {
+    std::vector<TelemetryRow> out;
+    hexplorer::sim::KinematicSimulation sim;
+    std::string why;
+    if (!sim.init(robot(), hexplorer::sim::KinematicSimulationConfig{}, &why)) {
+      ADD_FAILURE() << why;
+      return out;
+    }
+    out.push_back(sim.last_row());
+    while (sim.time() + 1e-9 < kSeconds + 0.1 && !sim.halt().halted)
+      sim.gait_tick(hexplorer::gait::BodyInputs{0.02, 0.0, 0.1, 0.0},
+                    [&](const TelemetryRow& r) { out.push_back(r); });
+    return out;
+  }();
+  return rows;
+}
+
+const TelemetryRow& row_at(double t) {
+  const std::vector<TelemetryRow>& rows = walk();
+  std::size_t best = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    if (std::abs(rows[i].t - t) < std::abs(rows[best].t - t)) best = i;
+  return rows[best];
+}
+
+fs::path temp_path(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("hexplorer-render-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+/// Variance of the luma (Rec. 601) over the frame.
+double luma_variance(const Image& im) {
+  double s = 0, s2 = 0;
+  const double n = static_cast<double>(im.width) * im.height;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      const auto p = im.rgb(x, y);
+      const double l = 0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2];
+      s += l;
+      s2 += l * l;
+    }
+  return s2 / n - (s / n) * (s / n);
+}
+
+/// Pixels whose value differs in any channel.
+long changed_pixels(const Image& a, const Image& b) {
+  long n = 0;
+  for (std::size_t i = 0; i + 3 < a.bgrx.size(); i += 4)
+    if (a.bgrx[i] != b.bgrx[i] || a.bgrx[i + 1] != b.bgrx[i + 1] || a.bgrx[i + 2] != b.bgrx[i + 2]) ++n;
+  return n;
+}
+
+struct VideoProbe {
+  std::string error;
+  AVCodecID codec = AV_CODEC_ID_NONE;
+  int width = 0, height = 0;
+  long header_frames = 0;  ///< the stream's nb_frames (the mp4 sample count)
+  long packets = 0, decoded = 0;
+  double duration_s = 0.0;
+  std::vector<double> y_variance;   ///< per decoded frame
+  std::vector<double> y_mean_diff;  ///< per decoded frame: mean |ΔY| from the previous one
+};
+
+/// Reads `path` back with libavformat and decodes every frame with libavcodec.
+VideoProbe probe(const std::string& path) {
+  VideoProbe p;
+  AVFormatContext* fmt = nullptr;
+  if (avformat_open_input(&fmt, path.c_str(), nullptr, nullptr) < 0) {
+    p.error = "cannot open " + path;
+    return p;
+  }
+  if (avformat_find_stream_info(fmt, nullptr) < 0) p.error = "no stream info";
+  const int si = av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+  if (si < 0) {
+    p.error = "no video stream";
+    avformat_close_input(&fmt);
+    return p;
+  }
+  AVStream* st = fmt->streams[si];
+  p.codec = st->codecpar->codec_id;
+  p.width = st->codecpar->width;
+  p.height = st->codecpar->height;
+  p.header_frames = static_cast<long>(st->nb_frames);
+  p.duration_s = static_cast<double>(st->duration) * av_q2d(st->time_base);
+  const AVCodec* dec = avcodec_find_decoder(p.codec);
+  AVCodecContext* ctx = dec ? avcodec_alloc_context3(dec) : nullptr;
+  if (!ctx || avcodec_parameters_to_context(ctx, st->codecpar) < 0 || avcodec_open2(ctx, dec, nullptr) < 0) {
+    p.error = "cannot open the decoder";
+    avcodec_free_context(&ctx);
+    avformat_close_input(&fmt);
+    return p;
+  }
+  AVPacket* pkt = av_packet_alloc();
+  AVFrame* frame = av_frame_alloc();
+  std::vector<std::uint8_t> prev;
+  const auto take = [&] {
+    while (avcodec_receive_frame(ctx, frame) >= 0) {
+      ++p.decoded;
+      std::vector<std::uint8_t> y(static_cast<std::size_t>(frame->width) * static_cast<std::size_t>(frame->height));
+      double s = 0, s2 = 0, d = 0;
+      for (int r = 0; r < frame->height; ++r)
+        for (int c = 0; c < frame->width; ++c) {
+          const std::uint8_t v = frame->data[0][static_cast<std::ptrdiff_t>(r) * frame->linesize[0] + c];
+          const std::size_t k = static_cast<std::size_t>(r) * static_cast<std::size_t>(frame->width) +
+                                static_cast<std::size_t>(c);
+          y[k] = v;
+          s += v;
+          s2 += static_cast<double>(v) * v;
+          if (!prev.empty()) d += std::abs(static_cast<int>(v) - static_cast<int>(prev[k]));
+        }
+      const double n = static_cast<double>(y.size());
+      p.y_variance.push_back(s2 / n - (s / n) * (s / n));
+      p.y_mean_diff.push_back(prev.empty() ? 0.0 : d / n);
+      prev.swap(y);
+      av_frame_unref(frame);
+    }
+  };
+  while (av_read_frame(fmt, pkt) >= 0) {
+    if (pkt->stream_index == si) {
+      ++p.packets;
+      avcodec_send_packet(ctx, pkt);
+      take();
+    }
+    av_packet_unref(pkt);
+  }
+  avcodec_send_packet(ctx, nullptr);
+  take();
+  av_frame_free(&frame);
+  av_packet_free(&pkt);
+  avcodec_free_context(&ctx);
+  avformat_close_input(&fmt);
+  return p;
+}
+
+/// Width and height from a PNG's IHDR chunk (bytes 16..23, big-endian).
+bool png_size(const std::string& path, int& w, int& h) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char b[24] = {};
+  if (!in.read(reinterpret_cast<char*>(b), sizeof b)) return false;
+  static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  for (int i = 0; i < 8; ++i)
+    if (b[i] != sig[i]) return false;
+  w = (b[16] << 24) | (b[17] << 16) | (b[18] << 8) | b[19];
+  h = (b[20] << 24) | (b[21] << 16) | (b[22] << 8) | b[23];
+  return true;
+}
+
+RenderOptions small(bool overlay) {
+  RenderOptions o;
+  o.width = kW;
+  o.height = kH;
+  o.overlay = overlay;
+  return o;
+}
+
+TEST(RenderTest, FramesAreNotBlankDeterministicAndShowTheRobotMoving) {
+  ASSERT_GT(walk().size(), 200u);
+  Renderer r;
+  std::string why;
+  ASSERT_TRUE(r.init(robot(), small(false), &why)) << why;
+  std::printf("GL_RENDERER: %s; GL_VERSION: %s\n", r.gl_renderer().c_str(), r.gl_version().c_str());
+  EXPECT_FALSE(r.gl_renderer().empty());
+  ASSERT_TRUE(r.render(row_at(2.0), "", &why)) << why;
+  const Image a = r.frame();
+  ASSERT_EQ(a.width, kW);
+  ASSERT_EQ(a.height, kH);
+  EXPECT_GT(luma_variance(a), 100.0) << "a blank or nearly uniform frame";
+  // Same row again: the same picture (the FK warm start changes nothing visible).
+  ASSERT_TRUE(r.render(row_at(2.0), "", &why)) << why;
+  EXPECT_EQ(changed_pixels(a, r.frame()), 0);
+  // One video frame later the legs and the ground under the following camera have moved.
+  ASSERT_TRUE(r.render(row_at(2.0 + 1.0 / kFps), "", &why)) << why;
+  EXPECT_GT(changed_pixels(a, r.frame()), 100);
+  // The overlay adds text (bright and dark pixels) to the top left corner.
+  Renderer ro;
+  ASSERT_TRUE(ro.init(robot(), small(true), &why)) << why;
+  ASSERT_TRUE(ro.render(row_at(2.0), "", &why)) << why;
+  EXPECT_GT(changed_pixels(a, ro.frame()), 500);
+}
+
+TEST(RenderTest, RejectsBadSizes) {
+  Renderer r;
+  std::string why;
+  RenderOptions o;
+  o.width = 0;
+  EXPECT_FALSE(r.init(robot(), o, &why));
+  EXPECT_FALSE(why.empty());
+  const TelemetryRow row;
+  Renderer none;
+  EXPECT_FALSE(none.render(row, "", &why));
+}
+
+TEST(VideoTest, ExpectedFrameCountSizeCodecAndMotion) {
+  Renderer r;
+  std::string why;
+  ASSERT_TRUE(r.init(robot(), small(false), &why)) << why;  // no overlay: differences are motion
+  hexplorer::video::VideoEncoder enc;
+  const std::string path = temp_path("walk.mp4").string();
+  ASSERT_TRUE(enc.open(path, kW, kH, kFps, &why)) << why;
+  const int n = static_cast<int>(std::lround(kSeconds * kFps));
+  for (int k = 0; k < n; ++k) {
+    ASSERT_TRUE(r.render(row_at(static_cast<double>(k) / kFps), "", &why)) << why;
+    ASSERT_TRUE(enc.write(r.frame(), &why)) << why;
+  }
+  EXPECT_FALSE(fs::exists(path)) << "the file appears only on close";
+  ASSERT_TRUE(enc.close(&why)) << why;
+  EXPECT_EQ(enc.encoder_name(), "libx264");
+  ASSERT_TRUE(fs::exists(path));
+  EXPECT_FALSE(fs::exists(path + ".partial"));
+
+  const VideoProbe p = probe(path);
+  ASSERT_TRUE(p.error.empty()) << p.error;
+  EXPECT_EQ(p.codec, AV_CODEC_ID_H264);
+  EXPECT_EQ(p.width, kW);
+  EXPECT_EQ(p.height, kH);
+  EXPECT_EQ(p.header_frames, n);
+  EXPECT_EQ(p.packets, n);
+  EXPECT_EQ(p.decoded, n);
+  EXPECT_NEAR(p.duration_s, kSeconds, 0.5 / kFps);
+  ASSERT_EQ(p.y_variance.size(), static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) EXPECT_GT(p.y_variance[static_cast<std::size_t>(k)], 100.0) << "frame " << k;
+  // Consecutive frames differ wherever the robot moved between them (body or a foot by
+  // more than 1 mm; the filtered command starts from rest, so the first frames may not).
+  int moving = 0, still = 0;
+  for (int k = 1; k < n; ++k) {
+    const TelemetryRow& a = row_at(static_cast<double>(k - 1) / kFps);
+    const TelemetryRow& b = row_at(static_cast<double>(k) / kFps);
+    double motion = std::hypot(b.body_x - a.body_x, b.body_z - a.body_z);
+    for (std::size_t i = 0; i < 6; ++i) motion = std::max(motion, (b.legs[i].foot_W - a.legs[i].foot_W).norm());
+    if (motion < 1e-3) continue;
+    ++moving;
+    if (!(p.y_mean_diff[static_cast<std::size_t>(k)] > 0.05)) {
+      ++still;
+      ADD_FAILURE() << "frame " << k << " moved " << motion << " m, mean |dY| " << p.y_mean_diff[static_cast<std::size_t>(k)];
+    }
+  }
+  EXPECT_GT(moving, n / 2);
+  EXPECT_EQ(still, 0);
+  fs::remove(path);
+}
+
+TEST(VideoTest, RejectsOddSizesAndUnopenedWrites) {
+  hexplorer::video::VideoEncoder enc;
+  std::string why;
+  EXPECT_FALSE(enc.open(temp_path("odd.mp4").string(), 321, 240, 30, &why));
+  EXPECT_NE(why.find("even"), std::string::npos) << why;
+  EXPECT_FALSE(enc.is_open());
+  Image im;
+  EXPECT_FALSE(enc.write(im, &why));
+}
+
+TEST(SnapshotTest, PngHasTheFrameSize) {
+  Renderer r;
+  std::string why;
+  ASSERT_TRUE(r.init(robot(), small(true), &why)) << why;
+  ASSERT_TRUE(r.render(row_at(1.0), "", &why)) << why;
+  const std::string path = temp_path("snap.png").string();
+  ASSERT_TRUE(hexplorer::video::write_png(path, r.frame(), &why)) << why;
+  int w = 0, h = 0;
+  ASSERT_TRUE(png_size(path, w, h));
+  EXPECT_EQ(w, kW);
+  EXPECT_EQ(h, kH);
+  fs::remove(path);
+}
+
+#ifdef HEXPLORER_SIM_APP
+TEST(SnapshotTest, SimAppWritesVideoAndSnapshot) {
+  const std::string video = temp_path("app.mp4").string(), png = temp_path("app.png").string();
+  const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --backend kinematic --vx 0.02 --duration 2" +
+                          " --size 320x240 --fps 25 --video " + video + " --snapshot 1.5:" + png + " --quiet";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  int w = 0, h = 0;
+  ASSERT_TRUE(png_size(png, w, h));
+  EXPECT_EQ(w, 320);
+  EXPECT_EQ(h, 240);
+  const VideoProbe p = probe(video);
+  ASSERT_TRUE(p.error.empty()) << p.error;
+  EXPECT_EQ(p.codec, AV_CODEC_ID_H264);
+  EXPECT_EQ(p.width, 320);
+  EXPECT_EQ(p.height, 240);
+  EXPECT_EQ(p.decoded, 50);  // duration × fps
+  // A bad size and a snapshot after the end are refused.
+  EXPECT_NE(std::system((std::string(HEXPLORER_SIM_APP) + " --vx 0.02 --duration 1 --size 321x240 --video " +
+                         video + " --quiet 2>/dev/null").c_str()), 0);
+  EXPECT_NE(std::system((std::string(HEXPLORER_SIM_APP) + " --vx 0.02 --duration 1 --size 64x48 --snapshot 5:" +
+                         png + " --quiet 2>/dev/null").c_str()), 0);
+  fs::remove(video);
+  fs::remove(png);
+}
+#endif
+
+}  // namespace
