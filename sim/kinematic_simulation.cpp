@@ -65,6 +65,14 @@ bool KinematicSimulation::init(const RobotModel& robot, const KinematicSimulatio
   return true;
 }
 
+Eigen::Vector3d KinematicSimulation::foot_world(std::size_t k) const {
+  return world_from_body(pose_, body_from_leg(robot_.legs[k], robot_.rho, kin_[k].p_LegFoot));
+}
+
+bool KinematicSimulation::in_contact(std::size_t k) const {
+  return foot_world(k).y() <= kContactTolerance;
+}
+
 void KinematicSimulation::stop(int leg, const std::string& reason) {
   if (halt_.halted) return;
   halt_.halted = true;
@@ -81,9 +89,7 @@ void KinematicSimulation::gait_tick(const gait::BodyInputs& raw,
   std::array<bool, 6> valid{};
   for (int i = 0; i < 6; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
-    const Eigen::Vector3d foot_W = world_from_body(
-        pose_, body_from_leg(robot_.legs[k], robot_.rho, kin_[k].p_LegFoot));
-    const bool contact = foot_W.y() <= kContactTolerance;
+    const bool contact = in_contact(k);
     const gait::LegGaitOutput o =
         gait::leg_gait_step(models_.legs[k], legs_[k], b, kin_[k].p_LegFoot, contact);
     est[k] = o.phi_estimate;
@@ -105,8 +111,7 @@ void KinematicSimulation::control_tick(double since, double dt) {
     const LegGeometry& g = leg.geometry;
     const gait::LegGaitModel& m = models_.legs[k];
     const gait::LegGaitState& st = legs_[k];
-    const bool contact = world_from_body(pose_, body_from_leg(leg, robot_.rho, kin_[k].p_LegFoot)).y() <=
-                         kContactTolerance;
+    const bool contact = in_contact(k);
     const gait::LegMotionCommand cmd_end =
         gait::leg_motion_command(m, st, kin_[k].p_LegFoot, since + dt, contact);
     if (cmd_end.support) {
@@ -178,7 +183,7 @@ void KinematicSimulation::fill_row() {
     LegTelemetry& l = row_.legs[k];
     l.support = legs_[k].phase.support;
     l.phase = legs_[k].phase.phi_L;
-    l.foot_W = world_from_body(pose_, body_from_leg(robot_.legs[k], robot_.rho, kin_[k].p_LegFoot));
+    l.foot_W = foot_world(k);
     l.contact = l.foot_W.y() <= kContactTolerance;
     l.L1 = q_[k].L1;
     l.L2 = q_[k].L2;

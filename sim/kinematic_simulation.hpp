@@ -59,6 +59,10 @@ class KinematicSimulation {
   void control_tick(double t_since_broadcast, double dt);
   void fill_row();
   void stop(int leg, const std::string& reason);
+  /// Foot k in {W} from the last forward kinematics and the body pose.
+  Eigen::Vector3d foot_world(std::size_t k) const;
+  /// Whether foot k is on the ground (within the contact tolerance).
+  bool in_contact(std::size_t k) const;
 
   RobotModel robot_;
   KinematicSimulationConfig config_;

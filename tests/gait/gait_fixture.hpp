@@ -6,17 +6,9 @@
 #include "hexplorer/io/gait_builder.hpp"
 #include "hexplorer/io/robot_description.hpp"
 #include "hexplorer/kinematics/kinematics.hpp"
+#include "shipped_model.hpp"
 
 namespace hexplorer::test {
-
-inline const RobotModel& shipped_robot() {
-  static const RobotModel m = [] {
-    const LoadResult r = load_robot_model(std::string(HEXPLORER_SOURCE_DIR) + "/models/hexplorer.urdf");
-    if (!r) throw std::runtime_error(r.error.message());
-    return *r.model;
-  }();
-  return m;
-}
 
 inline gait::GaitModels shipped_gait(const gait::GaitConfig& c = {}) {
   gait::GaitModels g;

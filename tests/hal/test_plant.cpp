@@ -10,6 +10,7 @@
 #include "hexplorer/hal/hal.hpp"
 #include "hexplorer/io/plant.hpp"
 #include "hexplorer/io/robot_description.hpp"
+#include "shipped_model.hpp"
 
 namespace hexplorer::plant {
 namespace {
@@ -19,14 +20,7 @@ using hal::Joint;
 using hal::LegCommands;
 using hal::LegSensors;
 
-const RobotModel& shipped() {
-  static const RobotModel m = [] {
-    LoadResult r = load_robot_model(HEXPLORER_SOURCE_DIR "/models/hexplorer.urdf");
-    if (!r) ADD_FAILURE() << r.error.message();
-    return *r.model;
-  }();
-  return m;
-}
+const RobotModel& shipped() { return hexplorer::test::shipped_robot(); }
 
 std::unique_ptr<Plant> make_plant(PlantConfig c = {}, const RobotModel& m = shipped()) {
   std::string why;

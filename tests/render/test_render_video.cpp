@@ -25,6 +25,7 @@ extern "C" {
 #include "render/renderer.hpp"
 #include "video/png_writer.hpp"
 #include "video/video_encoder.hpp"
+#include "shipped_model.hpp"
 
 namespace {
 
@@ -37,17 +38,7 @@ using hexplorer::sim::TelemetryRow;
 constexpr int kW = 320, kH = 240, kFps = 30;
 constexpr double kSeconds = 3.0;
 
-const hexplorer::RobotModel& robot() {
-  static const hexplorer::RobotModel m = [] {
-    const hexplorer::LoadResult r = hexplorer::load_robot_model(HEXPLORER_SOURCE_DIR "/models/hexplorer.urdf");
-    if (!r) {
-      ADD_FAILURE() << r.error.message();
-      return hexplorer::RobotModel{};
-    }
-    return *r.model;
-  }();
-  return m;
-}
+const hexplorer::RobotModel& robot() { return hexplorer::test::shipped_robot(); }
 
 /// Rows of a short walk (forward and turning), one per control tick, from t = 0.
 const std::vector<TelemetryRow>& walk() {

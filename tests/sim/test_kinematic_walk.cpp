@@ -20,6 +20,7 @@
 #include "hexplorer/io/gait_builder.hpp"
 #include "hexplorer/io/robot_description.hpp"
 #include "kinematic_simulation.hpp"
+#include "shipped_model.hpp"
 #include "walk_metrics.hpp"
 
 namespace {
@@ -38,17 +39,7 @@ constexpr double kPi = std::numbers::pi;
 /// decays as exp(−ζ ω_c t) = exp(−2.67 t): 2e-5 of the step after 4 s, 2e-6 after 5 s.
 constexpr double kSettle = 5.0;
 
-const RobotModel& robot() {
-  static const RobotModel model = [] {
-    const hexplorer::LoadResult r = hexplorer::load_robot_model(HEXPLORER_SOURCE_DIR "/models/hexplorer.urdf");
-    if (!r) {
-      std::fprintf(stderr, "cannot load the robot model: %s\n", r.error.message().c_str());
-      std::abort();
-    }
-    return *r.model;
-  }();
-  return model;
-}
+const RobotModel& robot() { return hexplorer::test::shipped_robot(); }
 
 using CommandFn = std::function<BodyInputs(double t)>;
 

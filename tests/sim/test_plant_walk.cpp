@@ -32,6 +32,7 @@
 #include "hexplorer/io/robot_description.hpp"
 #include "kinematic_simulation.hpp"
 #include "plant_simulation.hpp"
+#include "shipped_model.hpp"
 
 namespace {
 
@@ -48,17 +49,7 @@ namespace control = hexplorer::control;
 constexpr double kUMax = 0.025;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-const RobotModel& robot() {
-  static const RobotModel model = [] {
-    const hexplorer::LoadResult r = hexplorer::load_robot_model(HEXPLORER_SOURCE_DIR "/models/hexplorer.urdf");
-    if (!r) {
-      std::fprintf(stderr, "cannot load the robot model: %s\n", r.error.message().c_str());
-      std::abort();
-    }
-    return *r.model;
-  }();
-  return model;
-}
+const RobotModel& robot() { return hexplorer::test::shipped_robot(); }
 
 std::string fmt_name(const char* name) { return std::string("plant_swim_foot1_") + name + ".png"; }
 
