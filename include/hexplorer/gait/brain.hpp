@@ -38,7 +38,7 @@ struct BrainModelTpl {
   /// scaled down (½, the tripod; 0 disables the guard).
   S beta_min{0.5};
   /// Fastest rise of β the brain lets through [1/s] (see brain_step).
-  S max_beta_rise{0.1};
+  S max_beta_rise{0.02};
   /// Fastest change of α the brain lets through [rad/s] (see brain_step; 0 disables).
   S max_alpha_rate{0.5};
 };
@@ -77,7 +77,7 @@ struct BrainStateTpl {
   ButterworthBank<S, 4> filter{};  ///< memory of the four input channels
   BodyInputsTpl<S> filtered{};     ///< last filtered input
   BodyInputsTpl<S> commanded{};    ///< what was broadcast: filtered, scaled so β ≥ β_min
-  S input_scale{1};                ///< the scale applied (1: none)
+  S input_scale{1};                ///< the β ≥ β_min scale applied (1: none)
   BodyInputsTpl<S> reference{};    ///< the command that last moved φ forward (signed mode)
   S phi{};                         ///< kinematic phase φ
   S alpha{};                       ///< last crab angle (held at standstill)
@@ -104,6 +104,11 @@ void brain_reset(const BrainModelTpl<S>& m, BrainStateTpl<S>& st, const BodyInpu
 template <typename S>
 GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
                                const BodyInputsTpl<S>& raw) {
+  // From standstill (nothing moved the body last tick) α and the heading are taken as they
+  // come: there is no sequence to keep and no support foot to carry along.
+  const bool from_rest =
+      st.tick == 0 || !(value_of(st.commanded.vx * st.commanded.vx + st.commanded.vz * st.commanded.vz) >
+                        value_of(m.speed_deadband * m.speed_deadband));
   const std::array<S, 4> x{raw.vx, raw.vz, raw.wy, raw.heave};
   const std::array<S, 4> y = butterworth_step(m.input_filter, st.filter, x);
   st.filtered = BodyInputsTpl<S>{y[0], y[1], y[2], y[3]};
@@ -116,6 +121,27 @@ GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
     I.vx *= st.input_scale;
     I.vz *= st.input_scale;
     I.wy *= st.input_scale;
+  }
+  // The heading of the body's translation turns at most `max_alpha_rate` (not with the
+  // signed period, whose reversals keep α and run φ backwards instead): see below.
+  {
+    using std::sqrt;
+    const S speed = sqrt(I.vx * I.vx + I.vz * I.vz);
+    if (!m.signed_period && !from_rest && value_of(m.max_alpha_rate) > 0.0 &&
+        value_of(speed) > value_of(m.speed_deadband)) {
+      const S target = crab_angle_or_hold(I.vx, I.vz, st.alpha, value_of(m.speed_deadband));
+      S d = target - st.alpha;  // shortest way round
+      if (value_of(d) > kPi<double>) d -= S(2 * kPi<double>);
+      if (value_of(d) < -kPi<double>) d += S(2 * kPi<double>);
+      const S step = m.max_alpha_rate * m.dt;
+      if (value_of(d) > value_of(step) || value_of(d) < -value_of(step)) {
+        using std::cos;
+        using std::sin;
+        const S heading = st.alpha + (value_of(d) > 0.0 ? step : -step);
+        I.vx = speed * cos(heading);
+        I.vz = speed * sin(heading);
+      }
+    }
   }
   st.commanded = I;
   int direction = 1;
@@ -133,10 +159,15 @@ GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
   // α, rate-limited (§3.2): the Butterworth filter smooths v_x and v_z, but a heading
   // reversal passes through low speed where atan2 swings fast (120° in ≈ 0.5 s for the
   // thesis's 0.6 Hz filter), and ψ_i(α) with it: legs are thrown between support and
-  // transfer.  The leg sequence follows α at most `max_alpha_rate`; the support feet
-  // still follow the command itself (eq. 3.26), so only the sequencing lags.
+  // transfer.  The leg sequence follows α at most `max_alpha_rate`.  The translation's
+  // heading is limited the same way above (not in the thesis), so the support feet move
+  // the way the sequence assumes: footholds placed for one heading that the body then
+  // leaves at 3.5 rad/s (the filter's speed through a 120° step) end up on the wrong side
+  // of their workspaces, and the phase races to lift them (measured: 0.13–0.29 cycles in a
+  // tick, two feet on the ground).  The body turns onto the new heading in a curve of the
+  // filtered speed instead of passing through the filter's slow diagonal.
   const S alpha_target = crab_angle_or_hold(heading.vx, heading.vz, st.alpha, value_of(m.speed_deadband));
-  if (st.tick == 0 || !(value_of(m.max_alpha_rate) > 0.0)) {
+  if (from_rest || !(value_of(m.max_alpha_rate) > 0.0)) {
     st.alpha = alpha_target;
   } else {
     S d = alpha_target - st.alpha;  // shortest way round
@@ -151,7 +182,10 @@ GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
   // (φ_L ≤ β), and one swept in high above the ground needs ≈ 1 s at U_max to land; the
   // thesis's 0.6 Hz filter lets β rise by 0.1 in 0.3 s when a heading reversal passes
   // through low speed (§3.2).  A β below eq. 3.12's only makes transfers slower than
-  // U_max requires, so falls pass at once.
+  // U_max requires, so falls pass at once.  0.02/s: even through the heading limiter a
+  // 120° step dips the filtered speed by a third for half a second, and at 0.1/s the β
+  // that followed moved a landing foot's φ_T from 0.69 to 0.96 in one tick: its trajectory
+  // ended 14 mm above the ground while its neighbours lifted (three feet down, S_M 0.02).
   const S beta_eq = duty_factor(I.vx, I.vz, I.wy, m.r_max, m.u_max);
   const S beta_cap = st.tick == 0 ? beta_eq : st.beta + m.max_beta_rise * m.dt;
   st.beta = value_of(beta_eq) < value_of(beta_cap) ? beta_eq : beta_cap;

@@ -12,6 +12,7 @@
 ///    in three stages (§5.2.2).
 /// Shaped f(const Model&, State&, inputs…) so the same code runs in the simulation and on
 /// a leg board.  Real-time safe: no allocation, no exceptions, bounded loops.
+#include <cmath>
 #include <cstdint>
 
 #include "hexplorer/gait/brain.hpp"
@@ -82,11 +83,18 @@ struct LegGaitModelTpl {
   S boundary_tolerance{1e-6};
   S height_gain{50.0};     ///< body-height loop gain (§5.2.1) [1/s] (stiff: ideal joints)
   S max_height_rate{0.05}; ///< its saturation [m/s] (U_max)
-  S touchdown_window{0.7}; ///< contact at φ_T beyond this is an early touch-down
+  S touchdown_window{0.7}; ///< contact at φ_T beyond this may be an early touch-down
+  /// ... if the foot is this far above the support height [m] (the ground is higher than
+  /// planned; 3 mm: above the foot spring's compression scatter, well below the 40 mm lift)
+  S early_touchdown_height{0.003};
   /// The three-stage trajectory (§5.2.2) runs over φ_T ∈ [0, touchdown_phase]; the foot
   /// then waits on its foothold, so it is down before its support phase begins and the
   /// gait's 10 Hz phase steps never leave fewer feet on the ground than legs in support.
   S touchdown_phase{0.9};
+  /// Footholds while the command turns (see leg_gait_step): the margin foothold is pulled
+  /// toward the workspace centre by κ = 1 / (1 + ω_turn T), ω_turn [rad/s] the rate at which
+  /// the support-foot velocity at the centre turns between broadcasts.  T [s]; 0 disables.
+  S foothold_turn_time{2.0};
 };
 using LegGaitModel = LegGaitModelTpl<double>;
 
@@ -103,6 +111,9 @@ struct LegGaitStateTpl {
   BodyInputsTpl<S> I{};          ///< inputs of the last broadcast
   int direction = 1;
   Vec3<S> p_liftoff = Vec3<S>::Zero();  ///< foot at the last lift-off, {L}
+  /// φ_T at that lift-off: lift-offs happen on 10 Hz broadcasts, a fraction of a tick past
+  /// φ_L = β, so the trajectory starts there (at rest) rather than part-way up its lift.
+  S phi_T_start{};
   Vec2<S> foothold = Vec2<S>::Zero();   ///< the current foothold (x, z), {L}
   S t_S{};                       ///< last temporal kinematic margin [s]
   S tau{};                       ///< last kinematic period estimate τ_i [s]
@@ -159,6 +170,7 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
   st.started = true;
   st.phi = b.phi;
   const S beta_before = st.started_beta ? st.beta : b.beta;
+  const BodyInputsTpl<S> I_before = st.started_beta ? st.I : b.I;
   st.started_beta = true;
   st.beta = b.beta;
   st.I = b.I;
@@ -178,7 +190,10 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
     st.phase.phi_S = S(0);
     st.phase.phi_T = S(0);
   }
-  if (was_support && !st.phase.support) st.p_liftoff = p_LegFoot;  // lift-off
+  if (was_support && !st.phase.support) {  // lift-off
+    st.p_liftoff = p_LegFoot;
+    st.phi_T_start = st.phase.phi_T;
+  }
   st.at_boundary = false;
   st.early_touchdown = false;
 
@@ -199,8 +214,10 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
     // At the boundary now, or before the broadcast after next: the new φ reaches the legs
     // one gait tick after this estimate, and the 100 Hz loop keeps moving the foot until
     // then, so a leg that asks only once it is within one tick would overrun.
-    if (mr.outside || !(value_of(remaining) > 0.0) ||
-        (mr.bounded && value_of(mr.t) < value_of(S(2) * b.dt))) {
+    // Whole gait ticks before the foot reaches the boundary: the lift-off must fall on a
+    // tick at which the foot is still inside, i.e. at most n = ⌊t_S/Δt⌋ ticks from now.
+    const double n_ticks = mr.bounded ? std::floor(value_of(mr.t) / value_of(b.dt)) : 0.0;
+    if (mr.outside || !(value_of(remaining) > 0.0) || (mr.bounded && n_ticks < 2.0)) {
       // §3.2: at the boundary early → advance φ until this leg becomes a transfer leg
       // (backwards: until it has just touched down the other way round).
       st.at_boundary = true;
@@ -210,29 +227,84 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
       const S to_switch = b.direction > 0 ? (b.beta - st.phase.phi_L) : -st.phase.phi_L;
       const S d_beta = b.beta - beta_before;
       const S drift = S(3) * (value_of(d_beta) < 0.0 ? -d_beta : d_beta);
-      out.phi_estimate = b.phi + to_switch + sgn * (m.epsilon + drift);
+      // A leg still a whole tick inside (n = 1, on schedule) needs no ε: it lifts off at
+      // the next broadcast, where it still is inside.
+      const S overshoot = n_ticks >= 1.0 && !mr.outside ? S(1e-9) : m.epsilon;
+      out.phi_estimate = b.phi + to_switch + sgn * (overshoot + drift);
       st.tau = S(0);
     } else if (!mr.bounded) {
       out.phi_estimate = b.phi;  // not moving toward any boundary: no advance requested
       st.tau = m.horizon;
     } else {
-      const S tau_S = mr.t / remaining;  // (3.28)
-      st.tau = tau_S / b.beta;           // (3.29)
+      // (3.28–3.29) with the margin rounded down to whole gait ticks: τ_i = n Δt / (remaining
+      // β).  The thesis's τ_i = t_S/(remaining β) brings the leg to its boundary between two
+      // ticks, so it must jump φ by up to a tick's phase at the last one (every leg's
+      // support and transfer lose that time); rounded, the leg's lift-off falls exactly on
+      // a tick, and while it limits the gait the rate stays constant (remaining and n fall
+      // together), which is what makes each leg's support *time* fraction β.
+      const S tau_S = S(n_ticks) * b.dt / remaining;  // (3.28)
+      st.tau = tau_S / b.beta;                        // (3.29)
       out.phi_estimate = b.phi + sgn * b.dt / st.tau;
     }
   } else {
     // Foothold (re)selected every tick from the current inputs (§3.1.6, §4.2.3).
     st.foothold = select_foothold(m.foothold, m.margin, motion, m.cwv, m.centre,
                                   m.circle_radius, m.horizon);
-    if (contact && value_of(st.phase.phi_T) > value_of(m.touchdown_window)) {
+    // While the command turns (a heading step through the filter, §3.2) a foothold chosen
+    // for the current direction is the worst one for the direction the foot will support
+    // in: the margin foothold sits on the boundary upstream of today's motion, which after a
+    // 120° turn is downstream.  Pull it toward the centre (half a stroke in any direction)
+    // by κ = 1/(1 + ω_turn T); in steady walking, rotation included, the velocity field in
+    // the leg frame does not turn (ω_turn = 0, κ = 1).
+    if (value_of(m.foothold_turn_time) > 0.0) {
+      using std::atan2;
+      const Vec2<S> v_now = foot_velocity_at(motion, m.centre);
+      const Vec2<S> v_then = foot_velocity_at(foot_motion(I_before, m.delta, m.rho), m.centre);
+      const S cross = v_now(0) * v_then(1) - v_now(1) * v_then(0);
+      const S dot = v_now.dot(v_then);
+      if (value_of(v_now.squaredNorm()) > 0.0 && value_of(v_then.squaredNorm()) > 0.0) {
+        S turn = atan2(cross, dot);
+        if (value_of(turn) < 0.0) turn = -turn;
+        const S kappa = S(1) / (S(1) + turn / b.dt * m.foothold_turn_time);
+        st.foothold = m.centre + kappa * (st.foothold - m.centre);
+      }
+    }
+    // Early means the ground came before the trajectory put the foot at support height:
+    // contact above it.  (A foot that is down on schedule — at touchdown_phase, or a little
+    // before it because the 100 Hz loop extrapolates φ — is not early; advancing φ then
+    // would skip up to a tenth of every transfer, for every leg, each cycle.)
+    const S y_ground = m.y_support - b.I.heave;
+    if (contact && value_of(st.phase.phi_T) > value_of(m.touchdown_window) &&
+        value_of(st.phase.phi_T) < value_of(m.touchdown_phase) &&
+        value_of(p_LegFoot(1)) > value_of(y_ground + m.early_touchdown_height)) {
       // §3.2: early touch-down → advance φ so that this leg is a support leg.
       st.early_touchdown = true;
       out.phi_estimate = b.phi + (S(1) - st.phase.phi_L) + S(1e-6);
     } else {
-      out.phi_estimate = b.phi + sgn * m.epsilon;  // §5.1
+      // §5.1 sends φ + ε.  Here also the rate its next support will need (the margin from
+      // its foothold over a whole support phase, in whole ticks as above): without it φ's
+      // rate is set only by the legs in support, so it changes within a cycle whenever the
+      // strokes differ (the margin foothold's do), and the legs supporting while it is slow
+      // support for longer than β of the time.  With it the brain's maximum is the rate of
+      // the cycle's tightest leg throughout.
+      S step = m.epsilon;
+      if (b.direction > 0 && !is_still(motion)) {
+        const Vec2<S> f = st.foothold;
+        const MarginResultTpl<S> next =
+            temporal_margin(m.margin, motion, m.cwv, f, m.horizon, value_of(m.boundary_tolerance));
+        const double n_next = std::floor(value_of(next.t) / value_of(b.dt));
+        if (next.bounded && !next.outside && n_next >= 1.0) {
+          // From touch-down (at touchdown_phase of the transfer, then planted, moving with
+          // the ground) to lift-off: β + (1 − touchdown_phase)(1 − β) of a cycle.
+          const S phase_on_ground = b.beta + (S(1) - m.touchdown_phase) * (S(1) - b.beta);
+          const S need = phase_on_ground / S(n_next);
+          if (value_of(need) > value_of(step)) step = need;
+        }
+      }
+      out.phi_estimate = b.phi + sgn * step;
     }
     const S y_support = m.y_support - b.I.heave, y_clear = m.y_clear - b.I.heave;
-    st.phi_T_anchor = trajectory_phase(m, st.phase.phi_T);
+    st.phi_T_anchor = trajectory_phase(m, st, st.phase.phi_T);
     st.transfer_offset = p_LegFoot - transfer_target(m.transfer, st.phi_T_anchor, st.p_liftoff,
                                                      st.foothold, y_support, y_clear);
   }
@@ -253,10 +325,21 @@ struct LegMotionCommandTpl {
 };
 using LegMotionCommand = LegMotionCommandTpl<double>;
 
-/// The trajectory's own phase for transfer phase φ_T (see touchdown_phase).
+/// The span of transfer phase the trajectory runs over: from the lift-off's φ_T to
+/// touchdown_phase (≤ 0: it entered transfer too late, the trajectory is complete).
 template <typename S>
-S trajectory_phase(const LegGaitModelTpl<S>& m, S phi_T) {
-  const S s = phi_T / m.touchdown_phase;
+S trajectory_span(const LegGaitModelTpl<S>& m, const LegGaitStateTpl<S>& st) {
+  return m.touchdown_phase - st.phi_T_start;
+}
+
+/// The trajectory's own phase ∈ [0, 1] for transfer phase φ_T (see touchdown_phase and
+/// LegGaitState::phi_T_start).
+template <typename S>
+S trajectory_phase(const LegGaitModelTpl<S>& m, const LegGaitStateTpl<S>& st, S phi_T) {
+  const S span = trajectory_span(m, st);
+  if (!(value_of(span) > 1e-9)) return S(1);
+  const S s = (phi_T - st.phi_T_start) / span;
+  if (value_of(s) < 0.0) return S(0);
   return value_of(s) < 1.0 ? s : S(1);
 }
 
@@ -304,7 +387,7 @@ LegMotionCommandTpl<S> leg_motion_command(const LegGaitModelTpl<S>& m, const Leg
     return c;
   }
   c.phi_T = extrapolated_transfer_phase(st, t);
-  const S phi_T = trajectory_phase(m, c.phi_T);
+  const S phi_T = trajectory_phase(m, st, c.phi_T);
   const S y_clear = m.y_clear - st.I.heave;
   // Nominal target plus the broadcast's offset, blended out linearly in φ_T by touch-down.
   const S span = S(1) - st.phi_T_anchor;
@@ -322,9 +405,10 @@ LegMotionCommandTpl<S> leg_motion_command(const LegGaitModelTpl<S>& m, const Leg
   const Vec2<S> xz = detail_leg::closest_in_polygon(m.cwv, Vec2<S>(c.p_target(0), c.p_target(2)));
   c.p_target(0) = xz(0);
   c.p_target(2) = xz(1);
-  // d(trajectory phase)/dt = (dφ/dt)/((1 − β) touchdown_phase), zero once down
-  const S rate = value_of(st.beta) < 1.0 && value_of(phi_T) < 1.0
-                     ? st.phi_rate / ((S(1) - st.beta) * m.touchdown_phase)
+  // d(trajectory phase)/dt = (dφ/dt)/((1 − β) span), zero once down
+  const S traj_span = trajectory_span(m, st);
+  const S rate = value_of(st.beta) < 1.0 && value_of(phi_T) < 1.0 && value_of(traj_span) > 1e-9
+                     ? st.phi_rate / ((S(1) - st.beta) * traj_span)
                      : S(0);
   c.v_target = transfer_target_rate(m.transfer, phi_T, st.p_liftoff, st.foothold, y_support,
                                     y_clear) * rate;
