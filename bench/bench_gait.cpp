@@ -47,7 +47,7 @@ void run_gait_tick(benchmark::State& state, gait::MarginMethod margin, gait::Foo
       est[i] = o.phi_estimate;
       valid[i] = true;
     }
-    gait::brain_collect(brain, est, valid);
+    gait::brain_collect(g.brain, brain, est, valid);
     benchmark::DoNotOptimize(brain.phi);
     // Move the feet outside the timed region so the legs keep switching.
     state.PauseTiming();

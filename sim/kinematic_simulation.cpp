@@ -95,7 +95,7 @@ void KinematicSimulation::gait_tick(const gait::BodyInputs& raw,
     est[k] = o.phi_estimate;
     valid[k] = true;
   }
-  gait::brain_collect(brain_, est, valid);
+  gait::brain_collect(models_.brain, brain_, est, valid);
   const double dt = models_.brain.dt / control_per_gait_;
   for (int c = 0; c < control_per_gait_ && !halt_.halted; ++c) {
     control_tick(c * dt, dt);

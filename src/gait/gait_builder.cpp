@@ -96,6 +96,7 @@ bool make_gait_models(const RobotModel& robot, const GaitConfig& c, GaitModels& 
   out.r_max = r_max;
   out.brain = make_brain_model(1.0 / c.gait_rate, robot.u_max, r_max, c.input_cutoff,
                                c.signed_period);
+  out.brain.min_phase_cap = 2.0 * c.epsilon;  // the transfer legs' ε must not read as a race
   return true;
 }
 

@@ -55,7 +55,7 @@ TEST(GaitTick, ThousandTicksAllocateNothing) {
           else feet[i] = cmd.p_target;
           sink += feet[i].sum();
         }
-        gait::brain_collect(brain, est, valid);
+        gait::brain_collect(g.brain, brain, est, valid);
       }
       g_counting = false;
       EXPECT_EQ(g_allocations.load(), 0) << gait::margin_method_name(margin) << " / "

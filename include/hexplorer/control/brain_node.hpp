@@ -170,7 +170,7 @@ inline void send_stand(BrainNodeState& st, Transport& tx) noexcept {
   st.t_sent = st.now;
 }
 
-inline void close_round(BrainNodeState& st, Transport& tx, int max_missed) noexcept {
+inline void close_round(const BrainNodeModel& m, BrainNodeState& st, Transport& tx, int max_missed) noexcept {
   st.round_open = false;
   ++st.rounds;
   for (int i = 1; i <= 6; ++i) {
@@ -182,7 +182,7 @@ inline void close_round(BrainNodeState& st, Transport& tx, int max_missed) noexc
       ++st.estimates_missed;
     }
   }
-  gait::brain_collect(st.gait, st.estimate, st.got);
+  gait::brain_collect(m.brain, st.gait, st.estimate, st.got);
   for (int i = 1; i <= 6; ++i)
     if (st.missed[slot(i)] >= max_missed) {
       halt(st, tx, i, FaultReason::kLegSilent);
@@ -317,9 +317,9 @@ inline void brain_node_update(const BrainNodeModel& m, BrainNodeState& st, hal::
 
   if (st.mode == BrainMode::kWalking) {
     if (st.round_open && since(st.t_round, now) >= c.collect_deadline - 1e-9)
-      close_round(st, tx, c.max_missed_rounds);
+      close_round(m, st, tx, c.max_missed_rounds);
     if (st.mode == BrainMode::kWalking && now >= st.t_next_round) {
-      if (st.round_open) close_round(st, tx, c.max_missed_rounds);  // deadline ≥ period
+      if (st.round_open) close_round(m, st, tx, c.max_missed_rounds);  // deadline ≥ period
       if (st.mode == BrainMode::kWalking) {
         const gait::GaitBroadcast b = gait::brain_step(m.brain, st.gait, raw);
         GaitBroadcastMsg g{};

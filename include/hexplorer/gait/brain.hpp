@@ -32,7 +32,14 @@ struct BrainModelTpl {
   S dt{0.1};                            ///< gait period [s] (10 Hz)
   S u_max{0.05};                        ///< transfer-foot speed U_max [m/s] (§3.1.3)
   S r_max{0.3};                         ///< largest foot radius from the body axis [m] (3.12)
-  S speed_deadband{1e-6};               ///< below this |v| [m/s] α is held (atan2 undefined)
+  /// Below this translation speed [m/s] α is held: atan2 of the input filter's decaying
+  /// residue after a stop (10⁻⁶ m/s after a few seconds) flips at random, and ψ_i(α) with
+  /// it.  0.5 mm/s: 1 % of U_max, a foot stroke's worth of travel per 100 s.
+  S speed_deadband{5e-4};
+  /// ... and while the translation is below this fraction of the yaw's foot speed |ω| r_max:
+  /// the filter overshoots a stop by ≈ 4 % backwards (0.8 mm/s after 2 cm/s), which in a
+  /// turn on the spot would swing α by π.
+  S heading_yaw_fraction{0.1};
   bool signed_period = false;           ///< Orin's signed kinematic period (§3.2)
   /// Smallest duty factor the brain lets through: commands that would give less are
   /// scaled down (½, the tripod; 0 disables the guard).
@@ -41,6 +48,15 @@ struct BrainModelTpl {
   S max_beta_rise{0.02};
   /// Fastest change of α the brain lets through [rad/s] (see brain_step; 0 disables).
   S max_alpha_rate{0.5};
+  /// Speed governor (see brain_collect): φ advances by at most this fraction of a
+  /// transfer phase per gait tick, Δφ ≤ f (1 − β), so no transfer is squeezed into fewer
+  /// than 1/f ticks (steady walking takes ≈ 10; 0 disables the governor).
+  S max_transfer_step{0.2};
+  /// ... but never less than this per tick (the builder: 2ε; near standstill the transfer
+  /// legs' ε alone moves φ and must not read as a race).
+  S min_phase_cap{0.01};
+  S governor_recovery{0.5};  ///< how fast the speed comes back once the legs keep up [1/s]
+  S governor_floor{0.2};     ///< the slowest the governor makes the body (fraction)
 };
 using BrainModel = BrainModelTpl<double>;
 
@@ -78,9 +94,12 @@ struct BrainStateTpl {
   BodyInputsTpl<S> filtered{};     ///< last filtered input
   BodyInputsTpl<S> commanded{};    ///< what was broadcast: filtered, scaled so β ≥ β_min
   S input_scale{1};                ///< the β ≥ β_min scale applied (1: none)
+  S governor_scale{1};             ///< the speed governor's scale (1: none; brain_collect)
   BodyInputsTpl<S> reference{};    ///< the command that last moved φ forward (signed mode)
   S phi{};                         ///< kinematic phase φ
   S alpha{};                       ///< last crab angle (held at standstill)
+  S heading{};                     ///< heading of the last translation that defined one
+  bool heading_valid = false;      ///< the last command's translation defined a heading
   S beta{1};
   int direction = 1;
   std::uint32_t tick = 0;
@@ -104,11 +123,12 @@ void brain_reset(const BrainModelTpl<S>& m, BrainStateTpl<S>& st, const BodyInpu
 template <typename S>
 GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
                                const BodyInputsTpl<S>& raw) {
-  // From standstill (nothing moved the body last tick) α and the heading are taken as they
-  // come: there is no sequence to keep and no support foot to carry along.
+  // From rest (nothing moved the body last tick) α is taken as it comes: there is no
+  // sequence to keep.
   const bool from_rest =
-      st.tick == 0 || !(value_of(st.commanded.vx * st.commanded.vx + st.commanded.vz * st.commanded.vz) >
-                        value_of(m.speed_deadband * m.speed_deadband));
+      st.tick == 0 ||
+      !(value_of(support_foot_speed_bound(st.commanded.vx, st.commanded.vz, st.commanded.wy, m.r_max)) >
+        value_of(m.speed_deadband));
   const std::array<S, 4> x{raw.vx, raw.vz, raw.wy, raw.heave};
   const std::array<S, 4> y = butterworth_step(m.input_filter, st.filter, x);
   st.filtered = BodyInputsTpl<S>{y[0], y[1], y[2], y[3]};
@@ -122,27 +142,38 @@ GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
     I.vz *= st.input_scale;
     I.wy *= st.input_scale;
   }
-  // The heading of the body's translation turns at most `max_alpha_rate` (not with the
-  // signed period, whose reversals keep α and run φ backwards instead): see below.
-  {
-    using std::sqrt;
-    const S speed = sqrt(I.vx * I.vx + I.vz * I.vz);
-    if (!m.signed_period && !from_rest && value_of(m.max_alpha_rate) > 0.0 &&
-        value_of(speed) > value_of(m.speed_deadband)) {
-      const S target = crab_angle_or_hold(I.vx, I.vz, st.alpha, value_of(m.speed_deadband));
-      S d = target - st.alpha;  // shortest way round
+  // The heading of the body's translation turns at most `max_alpha_rate` from the last
+  // one that defined a heading (not with the signed period, whose reversals keep α and run
+  // φ backwards instead): see the α comment below.
+  using std::sqrt;
+  const S speed = sqrt(I.vx * I.vx + I.vz * I.vz);
+  const double yaw_speed = value_of(I.wy) < 0.0 ? -value_of(I.wy) * value_of(m.r_max)
+                                                 : value_of(I.wy) * value_of(m.r_max);
+  const bool heading_valid = value_of(speed) > value_of(m.speed_deadband) &&
+                             value_of(speed) > value_of(m.heading_yaw_fraction) * yaw_speed;
+  if (heading_valid) {
+    S h = crab_angle(I.vx, I.vz);
+    if (!m.signed_period && st.heading_valid && value_of(m.max_alpha_rate) > 0.0) {
+      S d = h - st.heading;  // shortest way round
       if (value_of(d) > kPi<double>) d -= S(2 * kPi<double>);
       if (value_of(d) < -kPi<double>) d += S(2 * kPi<double>);
       const S step = m.max_alpha_rate * m.dt;
       if (value_of(d) > value_of(step) || value_of(d) < -value_of(step)) {
         using std::cos;
         using std::sin;
-        const S heading = st.alpha + (value_of(d) > 0.0 ? step : -step);
-        I.vx = speed * cos(heading);
-        I.vz = speed * sin(heading);
+        h = mod2pi(st.heading + (value_of(d) > 0.0 ? step : -step));
+        I.vx = speed * cos(h);
+        I.vz = speed * sin(h);
       }
     }
+    st.heading = h;
   }
+  st.heading_valid = heading_valid;
+  // The speed governor's scale from the last collect: when the legs asked φ to run faster
+  // than transfers can follow, the body slows instead (brain_collect).
+  I.vx *= st.governor_scale;
+  I.vz *= st.governor_scale;
+  I.wy *= st.governor_scale;
   st.commanded = I;
   int direction = 1;
   if (m.signed_period) {
@@ -166,7 +197,10 @@ GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
   // of their workspaces, and the phase races to lift them (measured: 0.13–0.29 cycles in a
   // tick, two feet on the ground).  The body turns onto the new heading in a curve of the
   // filtered speed instead of passing through the filter's slow diagonal.
-  const S alpha_target = crab_angle_or_hold(heading.vx, heading.vz, st.alpha, value_of(m.speed_deadband));
+  // (No heading — standing, or a turn on the spot with the filter's residue — holds α.)
+  const S alpha_target = direction > 0 ? (heading_valid ? st.heading : st.alpha)
+                                       : crab_angle_or_hold(heading.vx, heading.vz, st.alpha,
+                                                            value_of(m.speed_deadband));
   if (from_rest || !(value_of(m.max_alpha_rate) > 0.0)) {
     st.alpha = alpha_target;
   } else {
@@ -205,8 +239,20 @@ GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
 /// legs' estimates φ_i (the minimum when running backwards).  Legs that sent nothing this
 /// tick (`valid[i]` false: faulted or silent) are left out; with no estimate at all φ
 /// stays.  Returns the new φ.
+///
+/// Speed governor (not in the thesis).  When the command changes (a heading step, a yaw
+/// rate that stops), support feet placed for the old command can find their boundary close
+/// under the new one; each asks for the phase rate that lifts it in time, the maximum races
+/// (measured in the 60 s scripted walk: 0.07, 0.10, 0.21 cycles in successive ticks, ten
+/// times the walk's rate), every transfer is squeezed and for a tick two feet are down.
+/// So the advance is capped at Δφ ≤ max(f (1 − β), min_phase_cap) — no transfer shorter than
+/// 1/f ticks — and the body is slowed for the next tick in proportion, s ← s · cap / asked
+/// (not below governor_floor): a support leg's need scales with the body's speed, so the one
+/// that asked too much is within its margin at the rate granted.  Once the requests fit, s
+/// recovers at governor_recovery.  A leg denied a boundary advance runs on, slowed, into
+/// the CWV's margin (the CWV is the workspace scaled by 0.95).
 template <typename S>
-S brain_collect(BrainStateTpl<S>& st, const std::array<S, kNumGaitLegs>& phi_estimate,
+S brain_collect(const BrainModelTpl<S>& m, BrainStateTpl<S>& st, const std::array<S, kNumGaitLegs>& phi_estimate,
                 const std::array<bool, kNumGaitLegs>& valid) {
   bool any = false;
   S best = st.phi;
@@ -215,6 +261,20 @@ S brain_collect(BrainStateTpl<S>& st, const std::array<S, kNumGaitLegs>& phi_est
     const double e = value_of(phi_estimate[i]);
     if (!any || (st.direction > 0 ? e > value_of(best) : e < value_of(best))) best = phi_estimate[i];
     any = true;
+  }
+  if (any && value_of(m.max_transfer_step) > 0.0) {
+    S cap = m.max_transfer_step * (S(1) - st.beta);
+    if (value_of(cap) < value_of(m.min_phase_cap)) cap = m.min_phase_cap;
+    const S asked = st.direction > 0 ? best - st.phi : st.phi - best;
+    if (value_of(asked) > value_of(cap)) {
+      best = st.phi + S(st.direction) * cap;
+      S s = st.governor_scale * cap / asked;
+      if (value_of(s) < value_of(m.governor_floor)) s = m.governor_floor;
+      st.governor_scale = s;
+    } else {
+      const S s = st.governor_scale + m.governor_recovery * m.dt;
+      st.governor_scale = value_of(s) < 1.0 ? s : S(1);
+    }
   }
   st.phi = best;
   return st.phi;
