@@ -491,26 +491,28 @@ int main(int argc, char** argv) {
   if (!claim_a) {
     w("### Why (a) does not hold here\n\n");
     w(fmt::format(
-        "1. **The stroke is set by the foothold and the true path, not by the margin's accuracy.** "
-        "Every support leg recomputes t_S at each 10 Hz broadcast, and a leg that reaches its CWV "
-        "boundary advances φ to its own lift-off (§3.2), so each stroke ends where the foot meets "
-        "the CWV whichever margin is used; a less accurate prediction only redistributes φ within "
-        "the stroke. Boundary jumps in pure rotation: first-order {} ticks (Δφ {:.3f}), quadratic "
-        "{} ({:.3f}), exact {} ({:.3f}) — the first-order run is *not* forced into extra phase "
-        "advances (the thesis's explanation of its +45 %). The legs that limit the phase are "
-        "the same in all three runs ({}; see the diagnostics).\n",
+        "1. **The stroke ends where the margin says, so its accuracy shows — in the thesis's "
+        "direction.** Each support leg asks for the rate that ends its stroke when its *predicted* "
+        "margin runs out (in whole gait ticks), and transfer legs ask for the rate their next "
+        "stroke will need from their foothold (include/hexplorer/gait/leg_gait.hpp), so φ runs at "
+        "the tightest predicted rate and a leg whose margin is underestimated lifts off early "
+        "everywhere, not only at its boundary. Boundary jumps (the true boundary reached before "
+        "the predicted one) in pure rotation: first-order {} ticks (Δφ {:.3f}), quadratic {} "
+        "({:.3f}), exact {} ({:.3f}). The legs that limit the phase: {} (first-order; see the "
+        "diagnostics).\n",
         a_first.jumps, a_first.jump_phi, a_quad.jumps, a_quad.jump_phi, a_exact.jumps, a_exact.jump_phi,
         limiting_legs(a_first)));
     w(fmt::format(
-        "2. **On this workspace the first-order margin errs on the safe side.** From its foothold "
-        "the tangent line leaves the CWV after t_S = {:.2f} s, the true arc after {:.2f} s: the "
-        "arc about the body axis bends back toward the hip while the line runs outward into the "
-        "outer edge. So the first-order leg underestimates its margin (φ runs a little ahead "
-        "early in the stroke and the estimate catches up as the foot curves) instead of "
-        "overrunning its boundary.\n",
-        gf.t_pred, gf.t_true));
+        "2. **On this workspace the first-order margin errs on the safe side, by {}.** From its "
+        "foothold the tangent line leaves the CWV after t_S = {:.2f} s, the true arc after "
+        "{:.2f} s: the arc about the body axis bends back toward the hip while the line runs "
+        "outward into the outer edge. So the first-order gait cycles faster and rotates less in "
+        "5 cycles ({} against exact) — the thesis's effect, at the size this workspace's "
+        "curvature allows (4).\n",
+        pct(gf.t_pred, gf.t_true), gf.t_pred, gf.t_true, pct(a_first.m.rotation_rad, a_exact.m.rotation_rad)));
     w(fmt::format(
-        "3. **The first-order foothold is slightly better.** Our CWV is the 60° hip wedge "
+        "3. **The first-order foothold is slightly better, which offsets part of (2).** Our CWV is "
+        "the 60° hip wedge "
         "(radial edges through the hip, {:.0f} mm deep radially, {:.0f} mm wide laterally, centre "
         "at the inscribed circle), and pure rotation moves the feet laterally, along its long "
         "direction, from one radial edge to the other. The first-order foothold is the reversed "
@@ -518,8 +520,8 @@ int main(int argc, char** argv) {
         "arc of radius {:.1f} mm; the quadratic and exact footholds follow the centre's own arc "
         "(radius {:.1f} mm) to ({:.1f}, {:.1f}) mm. The radial edges diverge away from the hip, "
         "so the larger arc is the longer chord across the wedge: a stroke of {:.3f} rad against "
-        "{:.3f} rad ({}), which at the same β gives {} more rotation in 5 cycles — the simulated "
-        "difference ({}).\n",
+        "{:.3f} rad ({}), worth {} more rotation in 5 cycles at the same β; the simulated "
+        "difference first-order vs exact is {}.\n",
         1e3 * cwv_depth, 1e3 * cwv_width, 1e3 * gf.F(0), 1e3 * gf.F(0), 1e3 * gf.F(1), 1e3 * gf.radius,
         1e3 * ge.radius, 1e3 * ge.F(0), 1e3 * ge.F(1), gf.stroke, ge.stroke, pct(gf.stroke, ge.stroke),
         pct(gf.implied, ge.implied), pct(a_first.m.rotation_rad, a_exact.m.rotation_rad)));

@@ -220,7 +220,8 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
     if (mr.outside || !(value_of(remaining) > 0.0) || (mr.bounded && n_ticks < 2.0)) {
       // §3.2: at the boundary early → advance φ until this leg becomes a transfer leg
       // (backwards: until it has just touched down the other way round).
-      st.at_boundary = true;
+      // (A leg still a whole tick inside is lifting on schedule, not at its boundary.)
+      st.at_boundary = mr.outside || !(n_ticks >= 1.0) || !(value_of(remaining) > 0.0);
       // Past the switch by ε plus one tick's drift of φ_L's bounds: β and ψ_i move with the
       // filtered command (dψ_i/dβ reaches ≈ 1.5 by eq. 3.18), so a leg that asks for just
       // enough while the command changes would find itself in support again.
