@@ -47,11 +47,6 @@ namespace fs = std::filesystem;
 namespace control = hexplorer::control;
 
 constexpr double kUMax = 0.025;
-// The constrained working volume of both runs.  The kinematic walk's feet come within
-// 0.3 mm of a joint limit at the shipped 0.95; the plant's joints track their targets to
-// about a millimetre, so at 0.95 a plant transfer touches a lead-screw limit switch (a
-// fault) — 0.9 leaves them that margin.
-constexpr double kCwvScale = 0.9;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 const RobotModel& robot() { return hexplorer::test::shipped_robot(); }
@@ -98,9 +93,7 @@ Trace kinematic_trace(const BodyInputs& cmd, double duration) {
   hexplorer::sim::KinematicSimulation sim;
   std::string why;
   Trace tr;
-  hexplorer::sim::KinematicSimulationConfig kc;
-  kc.gait.cwv_scale = kCwvScale;
-  if (!sim.init(rm, kc, &why)) {
+  if (!sim.init(rm, {}, &why)) {
     ADD_FAILURE() << why;
     return tr;
   }
@@ -125,7 +118,6 @@ struct PlantRun {
 PlantRun plant_trace(const BodyInputs& cmd, double duration) {
   PlantSimulationConfig pc;
   pc.homing_telemetry = false;
-  pc.gait.cwv_scale = kCwvScale;
   PlantSimulation sim;
   std::string why;
   PlantRun run;
