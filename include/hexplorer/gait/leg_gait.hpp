@@ -183,14 +183,18 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
   // down can see φ_L run backwards past 0 and wrap into late transfer.  It has not lifted
   // off (that happens at φ_L = β, ahead of it): keep it a support leg at φ_S = 0 until
   // φ_L comes round again.
-  if (had_broadcast && was_support && !st.phase.support &&
+  // (Not in a reversed cycle of the signed period: there φ_L runs back past 0 on purpose,
+  // and the leg goes back up the way it came down.)
+  if (b.direction > 0 && had_broadcast && was_support && !st.phase.support &&
       value_of(phase_difference(st.phase.phi_L, phi_L_before)) < 0.0) {
     st.phase.support = true;
     st.phase.phi_L = S(0);
     st.phase.phi_S = S(0);
     st.phase.phi_T = S(0);
   }
-  if (was_support && !st.phase.support) {  // lift-off
+  // Lift-off — forward only: a reversed cycle that runs a leg back out of its support
+  // retraces its last transfer, whose lift-off point and start it keeps.
+  if (was_support && !st.phase.support && b.direction > 0) {
     st.p_liftoff = p_LegFoot;
     st.phi_T_start = st.phase.phi_T;
   }
@@ -351,8 +355,10 @@ S extrapolated_transfer_phase(const LegGaitStateTpl<S>& st, S t) {
   const S phi = st.phi + st.phi_rate * t;
   const S phi_L = leg_phase(phi, st.psi);
   S phi_T = value_of(phi_L) > value_of(st.beta) ? transfer_phase(phi_L, st.beta) : S(1);
-  // Never run back past the broadcast's value, never beyond touch-down.
-  if (value_of(phi_T) < value_of(st.phase.phi_T)) phi_T = st.phase.phi_T;
+  // Never run back past the broadcast's value (forward; in a reversed cycle never ahead of
+  // it), never beyond touch-down.
+  if (st.direction > 0 && value_of(phi_T) < value_of(st.phase.phi_T)) phi_T = st.phase.phi_T;
+  if (st.direction < 0 && value_of(phi_T) > value_of(st.phase.phi_T)) phi_T = st.phase.phi_T;
   if (value_of(phi_T) > 1.0) phi_T = S(1);
   return phi_T;
 }
@@ -370,9 +376,10 @@ LegMotionCommandTpl<S> leg_motion_command(const LegGaitModelTpl<S>& m, const Leg
   // ground while its early touch-down (§3.2) reaches the brain and back.
   // Likewise a leg whose trajectory was already complete at the last broadcast (it
   // entered transfer at its very end): it comes straight down, still over the ground.
-  if (!c.support && ((contact && value_of(extrapolated_transfer_phase(st, t)) >
-                                     value_of(m.touchdown_window)) ||
-                     !(value_of(st.phi_T_anchor) < 1.0))) {
+  // (Forward only: in a reversed cycle a leg leaving support backwards must lift.)
+  if (!c.support && st.direction > 0 &&
+      ((contact && value_of(extrapolated_transfer_phase(st, t)) > value_of(m.touchdown_window)) ||
+       !(value_of(st.phi_T_anchor) < 1.0))) {
     c.support = true;
     c.planted = true;
   }
