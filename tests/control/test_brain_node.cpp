@@ -3,6 +3,8 @@
 // encoder failure (§5.4) must halt the whole robot within 100 ms, never deadlock it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -88,11 +90,12 @@ TEST(BrainNode, LegFiveHipEncoderDiesInSupportSafeHaltWithin100ms) {
   ASSERT_TRUE(rig.run_until(
       [&] {
         const LegNodeState& s = rig.leg(5).state();
-        return s.gait.phase.support && s.motion.support && s.gait.phase.phi_S < 0.6;
+        return s.gait.phase.support && s.motion.support && s.gait.phase.phi_S > 0.2 && s.gait.phase.phi_S < 0.6;
       },
       10.0));
   ASSERT_EQ(rig.brain.mode, BrainMode::kWalking);
   const double t_inject = rig.now();
+  const double v_hip = rig.leg(5).state().v_reference[2];
   rig.plant->inject_encoder_stuck(4, hal::Joint::kHip, true);  // slot 4 = leg 5
   // Step until every leg's brake holds.
   double t_fault = -1, t_halt = -1, t_braked = -1;
@@ -112,12 +115,14 @@ TEST(BrainNode, LegFiveHipEncoderDiesInSupportSafeHaltWithin100ms) {
   EXPECT_EQ(h.reason, FaultReason::kEncoder);
   EXPECT_EQ(h.joint, 2);  // the hip
   EXPECT_STREQ(fault_joint_name(h.joint), "hip");
-  // Every leg braked within 100 ms of leg 5's fault.
-  EXPECT_LE(t_braked - t_fault, 0.100 + 1e-9);
-  std::printf("encoder frozen at %.2f s; leg 5 faulted after %.0f ms (%s, figure %.4f); brain halted "
-              "%.0f ms later; all 18 motors braked %.0f ms after the fault\n",
-              t_inject, 1e3 * (t_fault - t_inject), to_string(h.reason), h.value, 1e3 * (t_halt - t_fault),
-              1e3 * (t_braked - t_fault));
+  // Every motor braked within 100 ms of the encoder's death (the requirement,
+  // counted from the failure itself, not from its detection).
+  EXPECT_LE(t_braked - t_inject, 0.100 + 1e-9);
+  EXPECT_LE(t_braked - t_fault, 0.010 + 1e-9);  // the halt: one brain tick after the report
+  std::printf("encoder frozen at %.2f s (hip at %.3f rad/s); leg 5 faulted after %.0f ms (%s, figure %.4f); brain "
+              "halted %.0f ms later; all 18 motors braked %.0f ms after the encoder died\n",
+              t_inject, v_hip, 1e3 * (t_fault - t_inject), to_string(h.reason), h.value, 1e3 * (t_halt - t_fault),
+              1e3 * (t_braked - t_inject));
   // No deadlock: the nodes keep running, the legs stay braked, the other legs are halted
   // (not faulted, not waiting), and the support feet hold.
   std::array<double, 6> L1{};
@@ -132,6 +137,137 @@ TEST(BrainNode, LegFiveHipEncoderDiesInSupportSafeHaltWithin100ms) {
     EXPECT_EQ(rig.plant->truth(i - 1, hal::Joint::kL1).position, L1[static_cast<std::size_t>(i - 1)]);
   }
   EXPECT_EQ(rig.leg(5).state().mode, LegMode::kFaulted);
+}
+
+// The encoder watch's physics (leg_node.hpp, encoder_watch (a)): a dead encoder is told
+// from a live one only once the joint must have crossed a count boundary, i.e. after
+// n·res/|v| of motion with no edge (n = edge_watch_counts, 1.2) — after a reversal also the
+// backlash gap and the deceleration.  The halt follows one brain tick later and the
+// detection runs at the 10 ms ticks, so the bound on the halt is
+//     n·res/|v| + 20 ms              (the hip past its backlash: an edge since the reversal),
+//     (b + n·res)/|v| + τ_m + 20 ms  (still crossing the gap after a reversal).
+// For the hip (res 3.1 mrad) that is ≤ 100 ms at |v| ≥ 0.047 rad/s; below, no rule on the
+// edges can meet 100 ms (a live encoder is silent for res/|v| = 66 ms at 0.047 rad/s).
+// Swept here over the support phase of leg 5 for the three swimming commands, two plants
+// (seeds), the hip and the inner screw.
+struct DeathCase {
+  const char* name;
+  gait::BodyInputs cmd;
+};
+
+TEST(BrainNode, DeadEncoderInSupportHaltsWithinItsCountBound) {
+  const DeathCase cmds[] = {{"vx", {0.01, 0.0, 0.0, 0.0}},
+                            {"vx_vz", {-0.01, -0.01, 0.0, 0.0}},
+                            {"wy", {0.0, 0.0, 0.15, 0.0}}};
+  const LegNodeConfig lc;
+  double worst_fast = 0.0;  // the worst halt among hips at ≥ 0.047 rad/s past their backlash
+  double worst_screw = 0.0;
+  int cases = 0, fast = 0;
+  for (const DeathCase& c : cmds)
+    for (std::uint64_t seed : {1u, 2u})
+      for (std::size_t joint : {std::size_t{2}, std::size_t{0}})
+        for (double phi : {0.05, 0.2, 0.35, 0.5, 0.65, 0.8}) {
+          Rig rig;
+          std::string why;
+          ASSERT_TRUE(rig.init(stand_plant(seed), lc, &why)) << why;
+          ASSERT_TRUE(test::bring_up_walking(rig, c.cmd.vx));
+          rig.input = c.cmd;
+          rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 1.0);
+          const auto in_window = [&] {
+            const LegNodeState& s = rig.leg(5).state();
+            return rig.brain.mode != BrainMode::kWalking ||
+                   (s.gait.phase.support && s.motion.support && !s.motion.planted && s.gait.phase.phi_S >= phi &&
+                    s.gait.phase.phi_S < phi + 0.1);
+          };
+          if (!rig.run_until(in_window, 20.0) || rig.brain.mode != BrainMode::kWalking) continue;  // walk ended first
+          const LegNodeState& s5 = rig.leg(5).state();
+          const double v = s5.v_reference[joint];
+          const double v_true = rig.plant->truth(4, static_cast<hal::Joint>(joint)).velocity;
+          const bool past_gap = s5.edge_dir[joint] * v > 0.0;
+          const double t_inject = rig.now();
+          rig.plant->inject_encoder_stuck(4, static_cast<hal::Joint>(joint), true);
+          double t_braked = -1;
+          ASSERT_TRUE(rig.run_until(
+              [&] {
+                if (t_braked < 0 && all_braked(rig)) t_braked = rig.now();
+                return t_braked >= 0;
+              },
+              3.0))
+              << c.name << " seed " << seed << " " << fault_joint_name(static_cast<std::uint8_t>(joint));
+          ++cases;
+          const HaltReport& h = rig.brain.halt;
+          EXPECT_EQ(h.leg, 5);
+          EXPECT_EQ(h.reason, FaultReason::kEncoder);
+          EXPECT_EQ(h.joint, joint);
+          const LegNodeModel& m = rig.leg_models[4];
+          const double res = m.resolution[joint], n = lc.edge_watch_counts[joint];
+          // |v| with 5 % for the PI's tracking error over the window.
+          const double speed = 0.95 * std::fabs(v);
+          const double bound = past_gap ? n * res / speed + 0.02
+                                        : (m.backlash[joint] + n * res) / speed + lc.motor_tau + 0.02;
+          const double latency = t_braked - t_inject;
+          // The screw of a leg whose foot barely moves along it (pure rotation) sticks and
+          // slips around 0.1–1 mm/s, and at the start of support its rate is still settling:
+          // no speed to judge it by.  So the bound is for the hip, and for a screw that truly
+          // runs at ≥ 1 mm/s as asked, past the first fifth of support (20 counts ≤ 22 ms).
+          const bool steady_screw =
+              joint == 0 && phi >= 0.2 && std::fabs(v) >= 1e-3 && v * v_true >= 0.9 * v * v;
+          if (joint == 2 || steady_screw) {
+            EXPECT_LE(latency, bound + 1e-9) << c.name << " seed " << seed << " joint " << joint << " phi_S " << phi
+                                             << " v " << v << (past_gap ? "" : " (crossing the backlash)");
+          }
+          if (joint == 2 && past_gap && std::fabs(v) >= 0.047) {
+            ++fast;
+            worst_fast = std::max(worst_fast, latency);
+            EXPECT_LE(latency, 0.100 + 1e-9) << c.name << " seed " << seed << " phi_S " << phi << " v " << v;
+          }
+          if (steady_screw) {
+            worst_screw = std::max(worst_screw, latency);
+            EXPECT_LE(latency, 0.100 + 1e-9) << c.name << " seed " << seed << " phi_S " << phi << " v " << v;
+          }
+          std::printf("%-6s seed %d %-3s phi_S %.2f v_ref %+.4f (true %+.4f)%s: all braked %4.0f ms after the encoder "
+                      "died (bound %4.0f ms)\n",
+                      c.name, static_cast<int>(seed), fault_joint_name(static_cast<std::uint8_t>(joint)), phi, v, v_true,
+                      past_gap ? "" : " (in the gap)", 1e3 * latency, joint == 2 || steady_screw ? 1e3 * bound : 0.0);
+        }
+  EXPECT_GE(cases, 50);
+  EXPECT_GE(fast, 25);
+  std::printf("%d cases; hips at >= 0.047 rad/s past their backlash: %d, worst halt %.0f ms; steady screws: worst "
+              "%.0f ms\n", cases, fast, 1e3 * worst_fast, 1e3 * worst_screw);
+}
+
+// No false encoder fault on clean runs: homing, standing and walking on several plants and
+// commands with the watch on.  The bounds of the edge watch are bounds of the plant (its
+// map is the plant's own, τ_m ≥ every drive's lag), so a live encoder never reaches one
+// count beyond them: the peak reach stays below 1 count; the margin is edge_watch_counts /
+// peak.  (What ends a walk here is the walk itself — see the report — never the watch.)
+TEST(BrainNode, CleanRunsRaiseNoEncoderFault) {
+  const gait::BodyInputs cmds[] = {{0.01, 0.0, 0.0, 0.0}, {-0.01, -0.01, 0.0, 0.0}, {0.0, 0.0, 0.15, 0.0}};
+  const LegNodeConfig lc;
+  double watched = 0.0, walked = 0.0;
+  std::array<double, 3> peak{};
+  for (std::uint64_t seed = 1; seed <= 8; ++seed)
+    for (const gait::BodyInputs& cmd : cmds) {
+      Rig rig;
+      std::string why;
+      ASSERT_TRUE(rig.init(stand_plant(seed), lc, &why)) << why;
+      ASSERT_TRUE(test::bring_up_walking(rig, cmd.vx)) << "seed " << seed << ": " << to_string(rig.brain.halt.reason);
+      rig.input = cmd;
+      const double t0 = rig.now();
+      rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 60.0);
+      walked += rig.now() - t0;
+      watched += rig.now();
+      EXPECT_NE(rig.brain.halt.reason, FaultReason::kEncoder)
+          << "seed " << seed << " cmd " << cmd.vx << "," << cmd.vz << "," << cmd.wy << ": leg " << rig.brain.halt.leg
+          << " joint " << fault_joint_name(rig.brain.halt.joint) << " after " << rig.now() - t0 << " s of walking";
+      for (const auto& l : rig.legs)
+        for (std::size_t j = 0; j < 3; ++j) peak[j] = std::max(peak[j], l->state().edge_reach_peak[j]);
+    }
+  for (std::size_t j = 0; j < 3; ++j) EXPECT_LT(peak[j], 1.0) << kJointNames[j];
+  std::printf("watched %.0f s of leg time x 6 legs (%.0f s walking); peak reach L1 %.2f, L2 %.2f, hip %.2f counts "
+              "(allowance %.1f / %.1f / %.1f)\n",
+              watched, walked, peak[0], peak[1], peak[2], lc.edge_watch_counts[0], lc.edge_watch_counts[1],
+              lc.edge_watch_counts[2]);
 }
 
 // The fault report itself is lost: the faulted leg's silence still halts the robot.

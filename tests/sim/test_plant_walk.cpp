@@ -4,7 +4,7 @@
 //      Fig. 5.8, the real robot swimming, vs Fig. 5.9, the kinematic simulation) for the
 //      three commands of the issue; a PNG of both is written into the test's binary dir;
 //  (b) the thesis's failure: leg 5's hip encoder dies during support mid-walk → safe halt
-//      within 100 ms of the leg's detection, the halt names leg 5 and the encoder, every
+//      within 100 ms of the encoder's death, the halt names leg 5 and the encoder, every
 //      motor stays braked afterwards (telemetry), the app's report says so;
 //  (c) `--inject-fault` syntax errors, in the parser and through the app.
 //
@@ -338,8 +338,10 @@ TEST(PlantFault, LegFiveHipEncoderDiesInSupportSafeHaltWithin100ms) {
   const double t_fault = sim.first_fault_time(), t_braked = sim.all_braked_time();
   ASSERT_TRUE(std::isfinite(t_fault));
   ASSERT_TRUE(std::isfinite(t_braked)) << "some motor still runs at the end";
-  EXPECT_LE(t_braked - t_fault, 0.100 + 1e-9);
-  EXPECT_LE(t_fault - t_inject, 1.0) << "the encoder fault took too long to detect";
+  // Within 100 ms of the encoder's death (the issue's requirement), the halt itself one
+  // control tick after the detection.
+  EXPECT_LE(t_braked - t_inject, 0.100 + 1e-9);
+  EXPECT_LE(t_braked - t_fault, 0.010 + 1e-9);
   // Telemetry: from the halt on, every motor braked in every row, leg 5 with code 3.
   int after = 0;
   for (const TelemetryRow& r : rows) {
@@ -353,8 +355,8 @@ TEST(PlantFault, LegFiveHipEncoderDiesInSupportSafeHaltWithin100ms) {
   }
   EXPECT_GT(after, 250);
   std::printf("hip encoder of leg 5 frozen at t = %.2f s (phi_S in support); detected at %.2f s (+%.0f ms); brain "
-              "halted at %.2f s; all 18 motors braked at %.2f s = %.0f ms after the detection; reason: %s\n",
-              t_inject, t_fault, 1e3 * (t_fault - t_inject), h.time, t_braked, 1e3 * (t_braked - t_fault),
+              "halted at %.2f s; all 18 motors braked at %.2f s = %.0f ms after the encoder died; reason: %s\n",
+              t_inject, t_fault, 1e3 * (t_fault - t_inject), h.time, t_braked, 1e3 * (t_braked - t_inject),
               h.reason.c_str());
 
 #ifdef HEXPLORER_SIM_APP

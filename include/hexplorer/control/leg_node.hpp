@@ -31,12 +31,12 @@
 /// phase estimates and reporting (FaultMsg, repeated every `fault_repeat`):
 ///  - the E-stop latch set (outside the reset at the start of homing);
 ///  - a limit switch: any in READY/WALKING; one newly reached while STANDING;
-///  - an encoder: since its last count change, with G = backlash + `encoder_margin_counts`
-///    counts (no edge is due before the motor has crossed the backlash gap — the hip
-///    encoder is on the axle — and a few cells) and P the open-loop travel the feed-forward
-///    map predicts for the PWM applied (signed, through a first-order motor lag τ_m): the motor was driven above the map's dead zone + `encoder_duty_margin` for
-///    more than `encoder_stall_time` with P > G, or P > `encoder_travel_factor` × G (this
-///    one catches a slow support hip, whose duty sits near the dead zone);
+///  - an encoder (`encoder_watch`): (a) no edge although bounds of the joint's motion since
+///    the last edge (the controller's velocity reference and the map's speed for the PWM,
+///    through the slowest motor lag) say it must have crossed `edge_watch_counts` cells,
+///    plus the backlash after a reversal — the fast rule, ≈ 1.2·res/|v| (hip at 0.09 rad/s:
+///    41 ms); (b) a stall rule for any speed (driven above the dead zone for
+///    `encoder_stall_time`, or the map's open-loop travel past backlash + a margin);
 ///  - Newton not converging, a singular Jacobian, an unreachable IK target;
 ///  - contact lost in support, only with `expect_ground_contact` (off on a stand: the legs
 ///    "swim" and contact is never expected), for φ_S inside the contact window;
@@ -81,6 +81,9 @@ struct LegNodeConfig {
   double encoder_stall_time = 0.15;    ///< [s]
   double encoder_travel_factor = 1.5;  ///< × G, G = backlash + margin counts
   std::array<double, 3> encoder_margin_counts{400.0, 400.0, 2.0};  ///< counts in G {L1, L2, hip} (screws: 0.44 mm, a few ticks at full speed)
+  /// Edge watch (the fast rule): counts of EXPECTED motion with no edge {L1, L2, hip}, on
+  /// top of the backlash when the motion is against the last edge's direction.
+  std::array<double, 3> edge_watch_counts{20.0, 20.0, 1.2};
   bool encoder_watch = true;
   // Contact.
   bool expect_ground_contact = false;  ///< false on a stand ("swimming")
@@ -221,6 +224,12 @@ struct LegNodeState {
   std::array<std::int32_t, 3> last_count{};
   std::array<double, 3> driven_time{}, predicted_travel{}, predicted_speed{};
   bool counts_primed = false;
+  // Edge watch: the joint velocity the controller asked for this tick (0 when braked);
+  // lower and upper bounds of the joint's velocity and of its travel since the last edge;
+  // the direction of that edge (+1, −1; 0 none yet); the largest reach seen [counts] (what
+  // `edge_watch_counts` is compared with; < 1 for a live encoder when the bounds hold).
+  std::array<double, 3> v_reference{}, v_lo{}, v_hi{}, travel_lo{}, travel_hi{}, edge_reach_peak{};
+  std::array<std::int8_t, 3> edge_dir{};
 
   double no_contact_time = 0.0;
   std::uint8_t prev_switches = 0;
@@ -400,8 +409,10 @@ inline hal::LegCommands homing_step(const LegNodeModel& m, LegNodeState& st, con
           st.screw_done[j] = true;
           st.home_count[j] = crossing_count(m, st, s, j);
         }
-        if (!st.screw_done[j])
+        if (!st.screw_done[j]) {
           cmd.pwm[j] = velocity_pi_step(m.velocity[j], st.vpi[j], -c.screw_home_speed, st.v_meas[j]).pwm;
+          st.v_reference[j] = -c.screw_home_speed;
+        }
       }
       if (st.screw_done[0] && st.screw_done[1]) {
         start_stage(st, HomingStage::kHipRetract);
@@ -424,6 +435,7 @@ inline hal::LegCommands homing_step(const LegNodeModel& m, LegNodeState& st, con
         return braked();
       }
       cmd.pwm[2] = velocity_pi_step(m.velocity[2], st.vpi[2], -c.hip_home_speed, st.v_meas[2]).pwm;
+      st.v_reference[2] = -c.hip_home_speed;
       return cmd;
     case HomingStage::kHipProtract:
       if (s.hip_over_travel) {
@@ -448,6 +460,7 @@ inline hal::LegCommands homing_step(const LegNodeModel& m, LegNodeState& st, con
         return braked();
       }
       cmd.pwm[2] = velocity_pi_step(m.velocity[2], st.vpi[2], c.hip_home_speed, st.v_meas[2]).pwm;
+      st.v_reference[2] = c.hip_home_speed;
       return cmd;
   }
   return braked();
@@ -470,6 +483,7 @@ inline bool position_step(const LegNodeModel& m, LegNodeState& st, const JointCo
   for (std::size_t j = 0; j < 3; ++j) {
     const PositionPiOutput o = position_pi_step(m.position[j], st.ppi[j], t[j], q[j]);
     cmd.pwm[j] = o.pwm;
+    st.v_reference[j] = o.v_command;
     arrived = arrived && o.arrived;
   }
   return arrived;
@@ -502,9 +516,10 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
       leg_node_fault(m, st, tx, FaultReason::kKinematics);
       return braked();
     }
-    for (std::size_t j = 0; j < 3; ++j)
-      cmd.pwm[j] = velocity_pi_step(m.velocity[j], st.vpi[j], st.qdot_ref(static_cast<Eigen::Index>(j)),
-                                    st.v_meas[j]).pwm;
+    for (std::size_t j = 0; j < 3; ++j) {
+      st.v_reference[j] = st.qdot_ref(static_cast<Eigen::Index>(j));
+      cmd.pwm[j] = velocity_pi_step(m.velocity[j], st.vpi[j], st.v_reference[j], st.v_meas[j]).pwm;
+    }
     // Contact: only where the gait expects the foot loaded.
     const double phi_S = st.gait.phase.phi_S;
     if (m.config.expect_ground_contact && !st.motion.planted && st.gait.phase.support &&
@@ -544,6 +559,35 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
 }
 
 /// Encoder watch over the period just ended (driven by the previous commands).
+///
+/// Two rules; either faults the leg (kEncoder, the joint, a figure):
+///  (a) the EDGE WATCH (fast).  The joint was asked to move at v_ref (support: the
+///      Jacobian's joint rate; transfer/standing: the position PI's velocity command; homing:
+///      the homing speed) and the PWM applied drives it at v_map (the feed-forward map, which
+///      is the steady speed including friction and the dead zone).  Bounds of its velocity:
+///      v_lo moves toward min(v_ref, v_map) no faster than the slowest motor lag τ_m
+///      (`motor_tau`) when that is above it and drops to it at once otherwise; v_hi mirrors
+///      it toward max(v_ref, v_map).  (A drive approaches its steady speed with a lag ≤ τ_m,
+///      and friction only stops it sooner, so v_lo ≤ v ≤ v_hi; a reversal is bounded by the
+///      deceleration from the old speed, not only by the new one.)  Their integrals since
+///      the last edge bound the travel: s_lo ≤ Δx ≤ s_hi.  With d the last edge's
+///      direction, a live encoder must have shown an edge once
+///          d = +1:  s_lo > n·res  (on past the next boundary)  or  −s_hi > b + n·res
+///                   (back through the gap b and the boundary just crossed);
+///          d = −1:  the mirror;   no edge yet: either way beyond b + n·res,
+///      n = `edge_watch_counts` per joint (hip 1.2, screws 20 of their 1.1 µm counts).  At an
+///      edge the bounds restart from the boundary, the upper one a period's motion past it.
+///      With exact bounds the reach (the left sides over res) stays below 1 count; the
+///      margin n − 1 covers a map that overstates the speed by up to (n − 1)/n.  Latency
+///      ≈ n·res/|v|: 41 ms for the hip at 0.09 rad/s, 79 ms at 0.047 rad/s; after a reversal
+///      add the gap and the deceleration.  No rule on the edges can beat res/|v| — a live
+///      encoder is silent that long (62 ms at 0.05 rad/s) — so a hip slower than
+///      ≈ 0.045 rad/s cannot be judged within 100 ms, nor any joint inside its backlash.
+///      `edge_reach_peak` keeps the largest reach of a run (the measured margin).
+///  (b) the STALL rule (slow, any speed): since its last count change, with G = backlash +
+///      `encoder_margin_counts` counts and P the open-loop travel the map predicts for the
+///      PWM applied (signed, through τ_m): driven above the dead zone + `encoder_duty_margin`
+///      for more than `encoder_stall_time` with P > G, or P > `encoder_travel_factor` × G.
 inline void encoder_watch(const LegNodeModel& m, LegNodeState& st, const hal::LegSensors& s, double dt,
                           Transport& tx) noexcept {
   if (!st.counts_primed) {
@@ -552,22 +596,72 @@ inline void encoder_watch(const LegNodeModel& m, LegNodeState& st, const hal::Le
     return;
   }
   const bool driven = !st.commands.brake && !s.estop_latched;
+  const double tau = m.config.motor_tau;
+  const double e = tau > 0.0 ? std::exp(-dt / tau) : 0.0;
   for (std::size_t j = 0; j < 3; ++j) {
-    if (s.counts[j] != st.last_count[j] || !driven) {
+    const FeedforwardMap& ff = m.velocity[j].feedforward;
+    const double u = st.commands.pwm[j];
+    const double v_map = feedforward_velocity(ff, u);
+    // (a) The edge watch: bounds of the joint's velocity and of its travel since the last
+    // edge over the period just ended.
+    const std::int32_t dc = s.counts[j] - st.last_count[j];
+    double dS_lo = 0.0, dS_hi = 0.0;
+    if (driven) {
+      const double v_ref = st.v_reference[j];
+      const double lo_target = std::fmin(v_ref, v_map), hi_target = std::fmax(v_ref, v_map);
+      // v_lo rises toward its target no faster than the slowest lag and drops at once;
+      // v_hi falls no faster than the slowest lag and rises at once (exact integrals of
+      // the first-order lag over the period).
+      auto bound = [&](double& v, double target, bool rising_slow, double& dS) {
+        if (rising_slow ? target > v : target < v) {
+          dS = target * dt + (v - target) * tau * (1.0 - e);
+          v = target + (v - target) * e;
+        } else {
+          v = target;
+          dS = target * dt;
+        }
+      };
+      bound(st.v_lo[j], lo_target, true, dS_lo);
+      bound(st.v_hi[j], hi_target, false, dS_hi);
+      st.travel_lo[j] += dS_lo;
+      st.travel_hi[j] += dS_hi;
+    } else {
+      st.v_lo[j] = st.v_hi[j] = 0.0;
+      st.travel_lo[j] = st.travel_hi[j] = 0.0;
+    }
+    if (dc != 0) {
+      // The edge came at some instant of the period: the joint is on the boundary or up to
+      // one period's motion past it (taken at its bound).
+      st.edge_dir[j] = dc > 0 ? 1 : -1;
+      st.travel_lo[j] = dc > 0 ? 0.0 : std::fmin(dS_lo, 0.0);
+      st.travel_hi[j] = dc > 0 ? std::fmax(dS_hi, 0.0) : 0.0;
+    } else if (driven) {
+      const double res = m.resolution[j], gap = m.backlash[j];
+      const double lo = st.travel_lo[j], hi = st.travel_hi[j];
+      double reach;  // counts, compared with edge_watch_counts
+      if (st.edge_dir[j] > 0) reach = std::fmax(lo, -hi - gap) / res;
+      else if (st.edge_dir[j] < 0) reach = std::fmax(-hi, lo - gap) / res;
+      else reach = std::fmax(lo - gap, -hi - gap) / res;
+      if (reach > st.edge_reach_peak[j]) st.edge_reach_peak[j] = reach;
+      if (m.config.encoder_watch && reach > m.config.edge_watch_counts[j]) {
+        leg_node_fault(m, st, tx, FaultReason::kEncoder, static_cast<std::uint8_t>(j), reach * res);
+        return;
+      }
+    }
+    // (b) The stall rule.
+    if (dc != 0 || !driven) {
       st.last_count[j] = s.counts[j];
       st.driven_time[j] = 0.0;
       st.predicted_travel[j] = 0.0;
       if (!driven) st.predicted_speed[j] = 0.0;
       continue;
     }
-    const double u = st.commands.pwm[j];
-    const FeedforwardMap& ff = m.velocity[j].feedforward;
     const double d0 = u >= 0.0 ? ff.forward.duty[0] : ff.reverse.duty[0];
     if (std::fabs(u) >= d0 + m.config.encoder_duty_margin) st.driven_time[j] += dt;
     // The predicted speed follows the map through the motor lag τ_m.
     const double a = dt / (m.config.motor_tau + dt);
     // Signed: a PWM that dithers across zero moves the joint back and forth in one cell.
-    st.predicted_speed[j] += a * (feedforward_velocity(ff, u) - st.predicted_speed[j]);
+    st.predicted_speed[j] += a * (v_map - st.predicted_speed[j]);
     st.predicted_travel[j] += st.predicted_speed[j] * dt;
     const double travel = std::fabs(st.predicted_travel[j]);
     // No edge is due before the motor has crossed the backlash gap (the hip encoder is on
@@ -728,6 +822,7 @@ inline hal::LegCommands leg_node_update(const LegNodeModel& m, LegNodeState& st,
   }
 
   hal::LegCommands cmd = braked();
+  st.v_reference = {};
   switch (st.mode) {
     case LegMode::kHoming: cmd = homing_step(m, st, s, tx); break;
     case LegMode::kStanding:
@@ -742,6 +837,7 @@ inline hal::LegCommands leg_node_update(const LegNodeModel& m, LegNodeState& st,
     default: break;  // unhomed, homed, ready, halted, faulted: braked
   }
   if (st.mode == LegMode::kFaulted || st.mode == LegMode::kHalted) cmd = braked();
+  if (cmd.brake) st.v_reference = {};
   if (extra.estop_reset) cmd.estop_reset = true;
 
   // Reports.
