@@ -194,7 +194,9 @@ void PlantSimulation::update_halt() {
     // edge [s] or the predicted travel [m | rad].
     const std::string figure =
         h.reason == control::FaultReason::kEncoder ? fmt::format(" (figure {:.3g})", h.value) : std::string();
-    halt_.reason = fmt::format("leg {}: {}{}{}", h.leg, control::to_string(h.reason), joint, figure);
+    const std::string detail =
+        h.detail != control::FaultDetail::kNone ? fmt::format(": {}", control::to_string(h.detail)) : std::string();
+    halt_.reason = fmt::format("leg {}: {}{}{}{}", h.leg, control::to_string(h.reason), detail, joint, figure);
   }
 }
 

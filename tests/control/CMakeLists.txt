@@ -12,3 +12,5 @@ hexplorer_test(test_leg_node SOURCES test_leg_node.cpp
   LIBS hexplorer::plant hexplorer::urdf hexplorer::gait LABELS unit)
 hexplorer_test(test_brain_node SOURCES test_brain_node.cpp
   LIBS hexplorer::plant hexplorer::urdf hexplorer::gait LABELS unit)
+hexplorer_test(test_fault_paths SOURCES test_fault_paths.cpp
+  LIBS hexplorer::plant hexplorer::urdf hexplorer::gait LABELS unit)

@@ -9,6 +9,7 @@
 // (§5.2.1) of each joint would measure — five knots per branch.
 #include <array>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -59,6 +60,9 @@ struct Rig {
   /// full PWM) cannot also lift and lower the foot in that time, transfers fall short and
   /// the phase runs away (the thesis's own §5.4 symptom), so the rig asks for 2.5 cm/s.
   double u_max = 0.025;
+  /// Optional: the HAL backend of slot `slot` (default: the plant's own PlantLegHardware);
+  /// tests wrap the plant's to fake a sensor (ground contact, a count glitch).
+  std::function<std::unique_ptr<hal::LegHardware>(plant::Plant&, int slot)> make_hardware;
 
   /// Builds everything; false with the reason.
   bool init(const plant::PlantConfig& pc = {}, const control::LegNodeConfig& lc = {},
@@ -82,7 +86,8 @@ struct Rig {
       if (!control::make_leg_node_model(robot.legs[k], gait.legs[k], plant_feedforward(*plant, i), lc,
                                         leg_models[k], why))
         return false;
-      hw[k] = std::make_unique<hal::LegHardwareComponent>(std::make_unique<plant::PlantLegHardware>(*plant, i));
+      hw[k] = std::make_unique<hal::LegHardwareComponent>(
+          make_hardware ? make_hardware(*plant, i) : std::make_unique<plant::PlantLegHardware>(*plant, i));
       if (hw[k]->configure() != hal::LifecycleState::kInactive || hw[k]->activate() != hal::LifecycleState::kActive) {
         if (why) *why = std::string(hw[k]->last_error());
         return false;

@@ -241,7 +241,7 @@ TEST(BrainNode, DeadEncoderInSupportHaltsWithinItsCountBound) {
 // map is the plant's own, τ_m ≥ every drive's lag), so a live encoder never reaches one
 // count beyond them: the peak reach stays below 1 count; the margin is edge_watch_counts /
 // peak.  (What ends a walk here is the walk itself — see the report — never the watch.)
-TEST(BrainNode, CleanRunsRaiseNoEncoderFault) {
+TEST(BrainNode, CleanRunsRaiseNoEncoderOrKinematicsFault) {
   const gait::BodyInputs cmds[] = {{0.01, 0.0, 0.0, 0.0}, {-0.01, -0.01, 0.0, 0.0}, {0.0, 0.0, 0.15, 0.0}};
   const LegNodeConfig lc;
   double watched = 0.0, walked = 0.0;
@@ -260,6 +260,9 @@ TEST(BrainNode, CleanRunsRaiseNoEncoderFault) {
       EXPECT_NE(rig.brain.halt.reason, FaultReason::kEncoder)
           << "seed " << seed << " cmd " << cmd.vx << "," << cmd.vz << "," << cmd.wy << ": leg " << rig.brain.halt.leg
           << " joint " << fault_joint_name(rig.brain.halt.joint) << " after " << rig.now() - t0 << " s of walking";
+      // Nor a kinematics fault (the IK joint-limit tolerance, the reading range check).
+      EXPECT_NE(rig.brain.halt.reason, FaultReason::kKinematics)
+          << "seed " << seed << ": leg " << rig.brain.halt.leg << " " << to_string(rig.brain.halt.detail);
       for (const auto& l : rig.legs)
         for (std::size_t j = 0; j < 3; ++j) peak[j] = std::max(peak[j], l->state().edge_reach_peak[j]);
     }

@@ -80,6 +80,7 @@ struct HaltReport {
   double time = 0.0;                    ///< brain time of the halt [s]
   double leg_time = 0.0;                ///< the leg's fault time, from its report [s]
   double value = 0.0;                   ///< the leg's figure (FaultMsg::value)
+  FaultDetail detail = FaultDetail::kNone;  ///< FaultMsg::detail
 };
 
 struct BrainNodeState {
@@ -139,8 +140,10 @@ inline void send_halt(BrainNodeState& st, Transport& tx) noexcept {
 }
 
 inline void halt(BrainNodeState& st, Transport& tx, int leg, FaultReason reason,
-                 std::uint8_t joint = kNoJoint, double leg_time = 0.0, double value = 0.0) noexcept {
+                 std::uint8_t joint = kNoJoint, double leg_time = 0.0, double value = 0.0,
+                 FaultDetail detail = FaultDetail::kNone) noexcept {
   if (st.mode == BrainMode::kHalted) return;
+  st.halt.detail = detail;
   st.halt.halted = true;
   st.halt.leg = leg;
   st.halt.reason = reason;
@@ -197,7 +200,7 @@ inline void drain(BrainNodeState& st, Transport& tx) noexcept {
     if (!receive_message(tx, kBrainEndpoint, f)) break;
     if (f.leg >= 1 && f.leg <= 6) {
       st.last_heard[slot(f.leg)] = st.now;
-      halt(st, tx, f.leg, f.reason, f.joint, f.time, f.value);
+      halt(st, tx, f.leg, f.reason, f.joint, f.time, f.value, f.detail);
     }
   }
   for (int k = 0; k < kMaxDrain; ++k) {

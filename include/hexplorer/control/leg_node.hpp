@@ -37,7 +37,11 @@
 ///    plus the backlash after a reversal — the fast rule, ≈ 1.2·res/|v| (hip at 0.09 rad/s:
 ///    41 ms); (b) a stall rule for any speed (driven above the dead zone for
 ///    `encoder_stall_time`, or the map's open-loop travel past backlash + a margin);
-///  - Newton not converging, a singular Jacobian, an unreachable IK target;
+///  - kinematics (kKinematics, with a FaultDetail): a joint reading more than
+///    `reading_margin` outside its range (impossible: the hard stops are closer), Newton not
+///    converging (the readings do not assemble), a singular Jacobian, an IK target outside
+///    the workspace or more than `ik_limit_tolerance` beyond a joint limit (less is
+///    rounding: clamped);
 ///  - contact lost in support, only with `expect_ground_contact` (off on a stand: the legs
 ///    "swim" and contact is never expected), for φ_S inside the contact window;
 ///  - a HAL read/write failure.
@@ -85,6 +89,13 @@ struct LegNodeConfig {
   /// top of the backlash when the motion is against the last edge's direction.
   std::array<double, 3> edge_watch_counts{20.0, 20.0, 1.2};
   bool encoder_watch = true;
+  /// A transfer target's IK beyond a joint limit by more than this is a fault (kIkJointLimit);
+  /// less is rounding on the CWV boundary and is clamped {L1 [m], L2 [m], hip [rad]}.
+  std::array<double, 3> ik_limit_tolerance{5e-4, 5e-4, 0.005};
+  /// A joint reading (homed) further than this outside its range is impossible — the hard
+  /// stops sit 2 mm / 4° beyond the limits — so the reading is wrong: a fault
+  /// (kReadingOutOfRange) before the kinematics use it {L1 [m], L2 [m], hip [rad]}.
+  std::array<double, 3> reading_margin{3e-3, 3e-3, 0.08};
   // Contact.
   bool expect_ground_contact = false;  ///< false on a stand ("swimming")
   double contact_debounce = 0.05;      ///< [s]
@@ -179,6 +190,7 @@ struct LegNodeState {
   LegMode mode = LegMode::kUnhomed;
   // The fault (kFaulted) or the reason of a halt (kHalted).
   FaultReason fault = FaultReason::kNone;
+  FaultDetail fault_detail = FaultDetail::kNone;
   std::uint8_t fault_joint = kNoJoint;
   double fault_value = 0.0;
   hal::Time fault_time{};
@@ -277,6 +289,7 @@ inline void send_fault(const LegNodeModel& m, const LegNodeState& st, Transport&
   f.reason = st.fault;
   f.joint = st.fault_joint;
   f.mode = st.mode_at_fault;
+  f.detail = st.fault_detail;
   send_message(tx, leg_endpoint(m.index), kBrainEndpoint, f);
 }
 
@@ -329,8 +342,10 @@ inline void leg_node_reset(const LegNodeModel& m, LegNodeState& st) noexcept {
 /// Faults the leg: brakes from this tick on, reports at once (and again every
 /// `fault_repeat`), stops the phase estimates.  A second fault does not overwrite the first.
 inline void leg_node_fault(const LegNodeModel& m, LegNodeState& st, Transport& tx, FaultReason reason,
-                           std::uint8_t joint = kNoJoint, double value = 0.0) noexcept {
+                           std::uint8_t joint = kNoJoint, double value = 0.0,
+                           FaultDetail detail = FaultDetail::kNone) noexcept {
   if (st.mode == LegMode::kFaulted) return;
+  st.fault_detail = detail;
   const bool homing = st.mode == LegMode::kHoming;
   st.mode_at_fault = st.mode;
   st.fault = reason;
@@ -513,7 +528,7 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
       for (auto& v : st.vpi) velocity_pi_reset(v);
     st.velocity_controlled = true;
     if (joint_velocities(m.geometry, st.kin, st.motion.v_LegFoot, st.qdot_ref) == JacobianStatus::kSingular) {
-      leg_node_fault(m, st, tx, FaultReason::kKinematics);
+      leg_node_fault(m, st, tx, FaultReason::kKinematics, kNoJoint, 0.0, FaultDetail::kJacobianSingular);
       return braked();
     }
     for (std::size_t j = 0; j < 3; ++j) {
@@ -543,11 +558,25 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
     JointCoords qt = st.q_target;
     const IkStatus ik = inverse_kinematics(m.geometry, st.motion.p_target, qt, st.q.theta3);
     if (ik == IkStatus::kUnreachable || ik == IkStatus::kInvalidInput) {
-      leg_node_fault(m, st, tx, FaultReason::kKinematics);
+      leg_node_fault(m, st, tx, FaultReason::kKinematics, kNoJoint, 0.0,
+                     ik == IkStatus::kUnreachable ? FaultDetail::kIkUnreachable : FaultDetail::kIkInvalidTarget);
       return braked();
     }
-    if (ik == IkStatus::kOutsideLimits) {  // a boundary target off by rounding: clamp
+    if (ik == IkStatus::kOutsideLimits) {
+      // A target on the CWV boundary lands on a limit only to rounding: clamp that.  More
+      // than `ik_limit_tolerance` beyond a limit is a target the leg must not chase (it
+      // would drive the joint onto its switch): a fault naming the joint and the excess.
       const LegGeometry& g = m.geometry;
+      const double q[3] = {qt.L1, qt.L2, qt.theta3};
+      const double lo[3] = {g.L1_min, g.L2_min, g.theta3_min}, hi[3] = {g.L1_max, g.L2_max, g.theta3_max};
+      for (std::size_t j = 0; j < 3; ++j) {
+        const double excess = std::fmax(lo[j] - q[j], q[j] - hi[j]);
+        if (excess > m.config.ik_limit_tolerance[j]) {
+          leg_node_fault(m, st, tx, FaultReason::kKinematics, static_cast<std::uint8_t>(j), excess,
+                         FaultDetail::kIkJointLimit);
+          return braked();
+        }
+      }
       qt.L1 = std::fmin(std::fmax(qt.L1, g.L1_min), g.L1_max);
       qt.L2 = std::fmin(std::fmax(qt.L2, g.L2_min), g.L2_max);
       qt.theta3 = std::fmin(std::fmax(qt.theta3, g.theta3_min), g.theta3_max);
@@ -777,13 +806,28 @@ inline hal::LegCommands leg_node_update(const LegNodeModel& m, LegNodeState& st,
   // The encoder watch judges the period just ended, driven by the previous commands.
   if (st.mode != LegMode::kFaulted) encoder_watch(m, st, s, dt, tx);
 
-  // Joint coordinates and forward kinematics (warm start).
+  // Joint coordinates (checked against the mechanical range) and forward kinematics (warm
+  // start).
   if (st.homed) {
     joints_from_counts(m, st, s);
-    const FkResult fk = forward_kinematics(m.geometry, st.q, st.kin, c.fk);
-    if (!fk.converged() && (st.mode == LegMode::kStanding || st.mode == LegMode::kWalking ||
-                            st.mode == LegMode::kReady))
-      leg_node_fault(m, st, tx, FaultReason::kKinematics);
+    const bool used = st.mode == LegMode::kStanding || st.mode == LegMode::kWalking || st.mode == LegMode::kReady;
+    const LegGeometry& g = m.geometry;
+    const double q[3] = {st.q.L1, st.q.L2, st.q.theta3};
+    const double lo[3] = {g.L1_min, g.L2_min, g.theta3_min}, hi[3] = {g.L1_max, g.L2_max, g.theta3_max};
+    bool plausible = true;
+    for (std::size_t j = 0; j < 3 && plausible; ++j) {
+      const double excess = std::fmax(lo[j] - q[j], q[j] - hi[j]);
+      if (used && excess > c.reading_margin[j]) {
+        plausible = false;
+        leg_node_fault(m, st, tx, FaultReason::kKinematics, static_cast<std::uint8_t>(j), excess,
+                       FaultDetail::kReadingOutOfRange);
+      }
+    }
+    if (plausible) {
+      const FkResult fk = forward_kinematics(m.geometry, st.q, st.kin, c.fk);
+      if (!fk.converged() && used)
+        leg_node_fault(m, st, tx, FaultReason::kKinematics, kNoJoint, fk.residual, FaultDetail::kFkNotConverged);
+    }
   }
 
   hal::LegCommands extra;  // flags requested by messages (E-stop reset)

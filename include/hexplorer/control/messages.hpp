@@ -100,6 +100,30 @@ constexpr const char* to_string(FaultReason r) noexcept {
   return "?";
 }
 
+/// Which kinematic computation failed (FaultReason::kKinematics); 0 for the other reasons.
+enum class FaultDetail : std::uint8_t {
+  kNone = 0,
+  kFkNotConverged = 1,    ///< Newton on the closure (eq. 4.6) did not converge: the joint readings do not assemble
+  kJacobianSingular = 2,  ///< the support leg's Jacobian (eq. 4.20) is singular: no joint rates for the foot velocity
+  kIkUnreachable = 3,     ///< the transfer target is outside every assembly of the mechanism (eqs. 4.15–4.19)
+  kIkJointLimit = 4,      ///< the transfer target needs a joint beyond its range (more than the rounding slack)
+  kIkInvalidTarget = 5,   ///< the transfer target is not finite (a corrupt input reached the gait)
+  kReadingOutOfRange = 6, ///< a joint reading beyond the joint's mechanical range (a count glitch, a slipped encoder)
+};
+
+constexpr const char* to_string(FaultDetail d) noexcept {
+  switch (d) {
+    case FaultDetail::kNone: return "none";
+    case FaultDetail::kFkNotConverged: return "forward kinematics did not converge";
+    case FaultDetail::kJacobianSingular: return "Jacobian singular";
+    case FaultDetail::kIkUnreachable: return "transfer target outside the workspace";
+    case FaultDetail::kIkJointLimit: return "transfer target beyond a joint limit";
+    case FaultDetail::kIkInvalidTarget: return "transfer target not finite";
+    case FaultDetail::kReadingOutOfRange: return "joint reading beyond its mechanical range";
+  }
+  return "?";
+}
+
 /// Joint named in a fault (hal::Joint order), or none.
 inline constexpr std::uint8_t kNoJoint = 0xFF;
 constexpr const char* fault_joint_name(std::uint8_t j) noexcept {
@@ -224,6 +248,7 @@ struct FaultMsg {
   FaultReason reason;
   std::uint8_t joint;  ///< kNoJoint when not joint-specific
   LegMode mode;        ///< the mode the leg was in
+  FaultDetail detail;  ///< which computation, for kKinematics
 };
 
 struct HeartbeatMsg {

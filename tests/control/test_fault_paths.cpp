@@ -1,0 +1,242 @@
+// Leg faults other than the encoder's, end to end on the plant rig (brain + six leg nodes,
+// legs swimming): the leg detects the fault, reports it with its reason, the brain halts
+// the robot and every motor brakes.
+//  - contact lost in support (with `expect_ground_contact`: the ground is emulated by a
+//    sensor hook — the contact switch closes while the leg's gait is in support — and then
+//    taken away under one leg);
+//  - kinematics: the joint readings stop assembling (a burst of spurious encoder counts:
+//    Newton does not converge), a transfer target beyond a joint limit and one outside the
+//    workspace (a heave the clearance height cannot take), a non-finite target.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <utility>
+
+#include "node_fixture.hpp"
+
+namespace hexplorer::control {
+namespace {
+
+using test::Rig;
+
+/// The plant's HAL backend with a hook on every sensor sample (test-only: a fake switch or
+/// a count glitch on top of the plant's own sensors).
+class SensorHook final : public hal::LegHardware {
+ public:
+  using Hook = std::function<void(int slot, hal::LegSensors&)>;
+  SensorHook(plant::Plant& p, int slot, Hook hook) : inner_(p, slot), slot_(slot), hook_(std::move(hook)) {}
+  const char* name() const noexcept override { return inner_.name(); }
+  hal::CallbackReturn on_configure(hal::Reason& why) noexcept override { return inner_.on_configure(why); }
+  hal::CallbackReturn on_activate(hal::Reason& why) noexcept override { return inner_.on_activate(why); }
+  hal::CallbackReturn on_deactivate(hal::Reason& why) noexcept override { return inner_.on_deactivate(why); }
+  hal::CallbackReturn on_error(hal::LifecycleState previous, const hal::Reason& cause,
+                               hal::Reason& why) noexcept override {
+    return inner_.on_error(previous, cause, why);
+  }
+  hal::ReturnType read(hal::Time time, hal::Duration period, hal::LegSensors& sensors,
+                       hal::Reason& why) noexcept override {
+    const hal::ReturnType r = inner_.read(time, period, sensors, why);
+    if (r == hal::ReturnType::kOk) hook_(slot_, sensors);
+    return r;
+  }
+  hal::ReturnType write(hal::Time time, hal::Duration period, const hal::LegCommands& commands,
+                        hal::Reason& why) noexcept override {
+    return inner_.write(time, period, commands, why);
+  }
+
+ private:
+  plant::PlantLegHardware inner_;
+  int slot_;
+  Hook hook_;
+};
+
+bool all_braked(const Rig& rig) {
+  for (int i = 0; i < 6; ++i)
+    if (!rig.plant->brake_engaged(i)) return false;
+  return true;
+}
+
+/// Steps until every motor is braked; the time of that [s] (−1 if not within `seconds`).
+double run_until_all_braked(Rig& rig, double seconds) {
+  double t = -1;
+  rig.run_until([&] {
+    if (all_braked(rig)) t = rig.now();
+    return t >= 0;
+  }, seconds);
+  return t;
+}
+
+void expect_halted_by(Rig& rig, int leg, FaultReason reason, FaultDetail detail) {
+  const HaltReport& h = rig.brain.halt;
+  EXPECT_TRUE(h.halted);
+  EXPECT_EQ(h.leg, leg);
+  EXPECT_EQ(h.reason, reason) << to_string(h.reason);
+  EXPECT_EQ(h.detail, detail) << to_string(h.detail);
+  EXPECT_EQ(rig.leg(leg).state().mode, LegMode::kFaulted);
+  // The others halted on the brain's order — or faulted on their own account in the same
+  // tick (two transfer legs chasing the same unreachable height): braked either way.
+  for (int i = 1; i <= 6; ++i)
+    if (i != leg) {
+      const LegNodeState& s = rig.leg(i).state();
+      EXPECT_TRUE(s.mode == LegMode::kHalted || (s.mode == LegMode::kFaulted && s.fault == reason)) << "leg " << i;
+    }
+}
+
+// ------------------------------------------------------------------ contact lost in support
+
+TEST(FaultPaths, ContactLostInSupportHaltsTheRobot) {
+  Rig rig;
+  std::array<bool, 6> ground{true, true, true, true, true, true};
+  rig.make_hardware = [&](plant::Plant& p, int slot) -> std::unique_ptr<hal::LegHardware> {
+    return std::make_unique<SensorHook>(p, slot, [&](int k, hal::LegSensors& s) {
+      // The emulated ground: the switch is closed while the leg's gait has it in support.
+      const LegNodeState& st = rig.legs[static_cast<std::size_t>(k)]->state();
+      s.foot_contact = ground[static_cast<std::size_t>(k)] && st.mode == LegMode::kWalking && st.gait.phase.support;
+    });
+  };
+  LegNodeConfig lc;
+  lc.expect_ground_contact = true;
+  std::string why;
+  ASSERT_TRUE(rig.init({}, lc, &why)) << why;
+  ASSERT_TRUE(test::bring_up_walking(rig, 0.01));
+  // With the ground under every foot the walk runs clean (the check is quiet)...
+  const double t_walk = rig.now();
+  rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 3.0);
+  ASSERT_EQ(rig.brain.mode, BrainMode::kWalking) << to_string(rig.brain.halt.reason) << " leg " << rig.brain.halt.leg;
+  // ...until leg 3's foot loses the ground in mid-support.
+  ASSERT_TRUE(rig.run_until([&] {
+    const LegNodeState& s = rig.leg(3).state();
+    return rig.brain.mode != BrainMode::kWalking ||
+           (s.gait.phase.support && s.motion.support && s.gait.phase.phi_S > 0.3 && s.gait.phase.phi_S < 0.6);
+  }, 20.0));
+  ASSERT_EQ(rig.brain.mode, BrainMode::kWalking);
+  const double t_clean = rig.now() - t_walk;
+  ground[2] = false;
+  const double t_lost = rig.now();
+  const double t_braked = run_until_all_braked(rig, 2.0);
+  ASSERT_GE(t_braked, 0.0) << "no halt after the contact was lost";
+  expect_halted_by(rig, 3, FaultReason::kContactLost, FaultDetail::kNone);
+  EXPECT_EQ(rig.leg(3).state().mode_at_fault, LegMode::kWalking);
+  // Debounce (50 ms: 5 ticks without contact), then one brain tick to halt everyone.
+  EXPECT_GE(t_braked - t_lost, lc.contact_debounce);
+  EXPECT_LE(t_braked - t_lost, lc.contact_debounce + 0.03 + 1e-9);
+  std::printf("walked %.1f s on the emulated ground; leg 3's contact lost at phi_S %.2f: all braked %.0f ms later\n",
+              t_clean, rig.leg(3).state().gait.phase.phi_S, 1e3 * (t_braked - t_lost));
+}
+
+// ------------------------------------------------------------------ kinematics
+
+// A burst of spurious counts on leg 2's L1 (noise on the quadrature lines: 100,000 counts =
+// 110 mm, beyond the 43 mm stroke and the hard stops): the reading is impossible, the leg
+// faults on it before the kinematics use it.  (Within the joint box this geometry always
+// assembles — one branch over the whole box — so Newton is the backstop; see the next test.)
+TEST(FaultPaths, ImpossibleJointReadingsAreAKinematicsFault) {
+  Rig rig;
+  bool glitch = false;
+  rig.make_hardware = [&](plant::Plant& p, int slot) -> std::unique_ptr<hal::LegHardware> {
+    return std::make_unique<SensorHook>(p, slot, [&](int k, hal::LegSensors& s) {
+      if (glitch && k == 1) s.counts[0] += 100000;
+    });
+  };
+  std::string why;
+  ASSERT_TRUE(rig.init({}, {}, &why)) << why;
+  ASSERT_TRUE(test::bring_up_walking(rig, 0.01));
+  rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 2.0);
+  ASSERT_EQ(rig.brain.mode, BrainMode::kWalking);
+  glitch = true;
+  const double t0 = rig.now();
+  const double t_braked = run_until_all_braked(rig, 1.0);
+  ASSERT_GE(t_braked, 0.0);
+  expect_halted_by(rig, 2, FaultReason::kKinematics, FaultDetail::kReadingOutOfRange);
+  EXPECT_EQ(rig.brain.halt.joint, 0);
+  // The excess: the true L1 (inside its 43 mm stroke) + 110 mm − L1_max.
+  EXPECT_GT(rig.brain.halt.value, 0.110 - 0.043 - 1e-3);
+  EXPECT_LT(rig.brain.halt.value, 0.110 + 1e-3);
+  // The leg's own tick sees it (10 ms), the brain halts the others one tick later.
+  EXPECT_LE(t_braked - t0, 0.02 + 1e-9);
+  std::printf("L1 count burst on leg 2: %s (%s, %.1f mm beyond the range), all braked %.0f ms later\n",
+              to_string(rig.brain.halt.reason), to_string(rig.brain.halt.detail), 1e3 * rig.brain.halt.value,
+              1e3 * (t_braked - t0));
+}
+
+// The Newton backstop: a walking leg whose warm start has been corrupted (NaN natural
+// coordinates, as a memory fault would leave them) gets no converged forward kinematics:
+// a kinematics fault, reported, braked — not a NaN foot driving the joints.
+TEST(FaultPaths, NewtonThatDoesNotConvergeIsAKinematicsFault) {
+  Rig rig;
+  std::string why;
+  ASSERT_TRUE(rig.init({}, {}, &why)) << why;
+  ASSERT_TRUE(test::bring_up_walking(rig, 0.01));
+  rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 1.0);
+  ASSERT_EQ(rig.brain.mode, BrainMode::kWalking);
+  LegNodeState& s = rig.leg(4).state();
+  s.kin.natural.vc = s.kin.natural.ve = s.kin.natural.wc = s.kin.natural.we = std::nan("");
+  s.kin.has_previous = false;
+  const double t0 = rig.now();
+  const double t_braked = run_until_all_braked(rig, 1.0);
+  ASSERT_GE(t_braked, 0.0);
+  expect_halted_by(rig, 4, FaultReason::kKinematics, FaultDetail::kFkNotConverged);
+  EXPECT_LE(t_braked - t0, 0.02 + 1e-9);
+  for (double u : rig.plant->commands(3).pwm) EXPECT_TRUE(std::isfinite(u));
+}
+
+// The operator asks for a heave the transfer clearance cannot take: the feet's heights are
+// y − heave in {L} (gait: "heave raises the body"), so a negative heave lifts the clearance
+// height y_clear − heave (−0.205 m) toward the top of the workspace (−0.194 m).  A transfer
+// target above what the screws reach is beyond a joint limit (a small excess: −0.03 m) or
+// outside every assembly (a large one: −0.5 m); a NaN input gives a non-finite target.
+// The transfer leg must not chase it.
+struct HeaveCase {
+  const char* name;
+  double heave;  ///< [m]
+  FaultDetail detail;
+};
+
+class HeaveFault : public ::testing::TestWithParam<HeaveCase> {};
+
+TEST_P(HeaveFault, UnreachableTransferTargetsHaltTheRobot) {
+  const HeaveCase& c = GetParam();
+  Rig rig;
+  std::string why;
+  ASSERT_TRUE(rig.init({}, {}, &why)) << why;
+  ASSERT_TRUE(test::bring_up_walking(rig, 0.01));
+  rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 2.0);
+  ASSERT_EQ(rig.brain.mode, BrainMode::kWalking);
+  rig.input.heave = c.heave;
+  double t_fault = -1;
+  int leg = 0;
+  ASSERT_TRUE(rig.run_until([&] {
+    for (int i = 1; i <= 6 && t_fault < 0; ++i)
+      if (rig.leg(i).state().mode == LegMode::kFaulted) {
+        t_fault = rig.now();
+        leg = i;
+      }
+    return t_fault >= 0;
+  }, 20.0)) << "no leg faulted";
+  const LegNodeState& s = rig.leg(leg).state();
+  EXPECT_FALSE(s.gait.phase.support) << "a transfer leg's target";
+  const double t_braked = run_until_all_braked(rig, 1.0);
+  ASSERT_GE(t_braked, 0.0);
+  expect_halted_by(rig, leg, FaultReason::kKinematics, c.detail);
+  EXPECT_LE(t_braked - t_fault, 0.01 + 1e-9);
+  if (c.detail == FaultDetail::kIkJointLimit) {
+    EXPECT_NE(rig.brain.halt.joint, kNoJoint);
+    EXPECT_GT(rig.brain.halt.value, rig.leg_models[0].config.ik_limit_tolerance[rig.brain.halt.joint]);
+  }
+  std::printf("heave %+.3f m: leg %d faulted (%s, joint %s, excess %.4g), all braked %.0f ms later\n", c.heave, leg,
+              to_string(rig.brain.halt.detail), fault_joint_name(rig.brain.halt.joint), rig.brain.halt.value,
+              1e3 * (t_braked - t_fault));
+}
+
+INSTANTIATE_TEST_SUITE_P(FaultPaths, HeaveFault,
+                         ::testing::Values(HeaveCase{"joint_limit", -0.03, FaultDetail::kIkJointLimit},
+                                           HeaveCase{"outside_workspace", -0.5, FaultDetail::kIkUnreachable},
+                                           HeaveCase{"not_finite", std::nan(""), FaultDetail::kIkInvalidTarget}),
+                         [](const ::testing::TestParamInfo<HeaveCase>& i) { return std::string(i.param.name); });
+
+}  // namespace
+}  // namespace hexplorer::control
