@@ -67,7 +67,7 @@
     <child link="leg1_hip_link"/>
     <origin xyz="0.18 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.5235987756" upper="0.5235987756" effort="15" velocity="0.3"/>
+    <limit lower="-0.5235987756" upper="0.5235987756" effort="15" velocity="0.8"/>
   </joint>
   <!-- Hip axle, leg bracket carrying the screw pivots f, h and the R1 pivot (R7, R6). -->
   <link name="leg1_hip_link">
@@ -180,7 +180,7 @@
     <child link="leg2_hip_link"/>
     <origin xyz="0.09 -0.155884572681 0" rpy="0 0 -1.0471975512"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.5235987756" upper="0.5235987756" effort="15" velocity="0.3"/>
+    <limit lower="-0.5235987756" upper="0.5235987756" effort="15" velocity="0.8"/>
   </joint>
   <!-- Hip axle, leg bracket carrying the screw pivots f, h and the R1 pivot (R7, R6). -->
   <link name="leg2_hip_link">
@@ -293,7 +293,7 @@
     <child link="leg3_hip_link"/>
     <origin xyz="-0.09 -0.155884572681 0" rpy="0 0 -2.09439510239"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.5235987756" upper="0.5235987756" effort="15" velocity="0.3"/>
+    <limit lower="-0.5235987756" upper="0.5235987756" effort="15" velocity="0.8"/>
   </joint>
   <!-- Hip axle, leg bracket carrying the screw pivots f, h and the R1 pivot (R7, R6). -->
   <link name="leg3_hip_link">
@@ -406,7 +406,7 @@
     <child link="leg4_hip_link"/>
     <origin xyz="-0.18 0 0" rpy="0 0 -3.14159265359"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.5235987756" upper="0.5235987756" effort="15" velocity="0.3"/>
+    <limit lower="-0.5235987756" upper="0.5235987756" effort="15" velocity="0.8"/>
   </joint>
   <!-- Hip axle, leg bracket carrying the screw pivots f, h and the R1 pivot (R7, R6). -->
   <link name="leg4_hip_link">
@@ -519,7 +519,7 @@
     <child link="leg5_hip_link"/>
     <origin xyz="-0.09 0.155884572681 0" rpy="0 0 -4.18879020479"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.5235987756" upper="0.5235987756" effort="15" velocity="0.3"/>
+    <limit lower="-0.5235987756" upper="0.5235987756" effort="15" velocity="0.8"/>
   </joint>
   <!-- Hip axle, leg bracket carrying the screw pivots f, h and the R1 pivot (R7, R6). -->
   <link name="leg5_hip_link">
@@ -632,7 +632,7 @@
     <child link="leg6_hip_link"/>
     <origin xyz="0.09 0.155884572681 0" rpy="0 0 -5.23598775598"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.5235987756" upper="0.5235987756" effort="15" velocity="0.3"/>
+    <limit lower="-0.5235987756" upper="0.5235987756" effort="15" velocity="0.8"/>
   </joint>
   <!-- Hip axle, leg bracket carrying the screw pivots f, h and the R1 pivot (R7, R6). -->
   <link name="leg6_hip_link">
@@ -748,8 +748,8 @@
     <gait u_max="0.05"/>
     <leg_defaults>
       <rpr R1="0.222" R2="0.276" R3="0.075" R4="0.157" R5="0.183" R6="0.053" R7="-0.109"/>
-      <screw name="L1" min="0.059" max="0.102" mm_per_count="0.0011" max_speed="0.025" max_force="400" backlash="0" mass="0.12" back_drivable="false"/>
-      <screw name="L2" min="0.048" max="0.091" mm_per_count="0.0011" max_speed="0.025" max_force="400" backlash="0" mass="0.12" back_drivable="false"/>
+      <screw name="L1" min="0.059" max="0.102" mm_per_count="0.0011" max_speed="0.08" max_force="400" backlash="0" mass="0.12" back_drivable="false"/>
+      <screw name="L2" min="0.048" max="0.091" mm_per_count="0.0011" max_speed="0.08" max_force="400" backlash="0" mass="0.12" back_drivable="false"/>
       <hip rad_per_count="0.0031" backlash="0.01" back_drivable="false"/>
       <encoder counts_per_rev="2048"/>
       <foot stiffness="2500" preload="5"/>

@@ -98,8 +98,9 @@ struct PlantSimulationConfig {
   control::LegNodeConfig leg{};
   control::BrainNodeConfig brain{};
   /// Transfer-foot speed U_max for the gait (eq. 3.12) [m/s]; ≤ 0 keeps the robot model's.
-  /// Default 2.5 cm/s: at the thesis's 5 cm/s the plant's screws (≈ 22 mm/s at full PWM)
-  /// cannot also lift and lower the foot in time and the phase runs away (§5.4).
+  /// Default 2.5 cm/s: the drives reach 5 cm/s at the foot, but the gait's three-stage
+  /// transfer peaks at ≈ 2.5 U_max (horizontal move in 40 % of the transfer, the 40 mm lift
+  /// in 30 %), so at the thesis's 5 cm/s transfers fall short and the phase runs away (§5.4).
   double u_max = 0.025;
   bool homing_telemetry = true;  ///< pass the bring-up rows (t < 0) to the sink
   double max_bring_up = 400.0;   ///< give up bringing up after this [s] (the brain's own timeouts fire first)

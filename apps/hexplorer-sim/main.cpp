@@ -84,8 +84,8 @@ int main(int argc, char** argv) {
                  "plant: T:LEG:KIND, T seconds after the walk starts, LEG 1..6, KIND hip-encoder, "
                  "screw-encoder, l2-encoder, estop, estop-wire or silent (repeatable)");
   app.add_option("--seed", seed, "plant: seed of the drive parameters and the power-on pose");
-  app.add_option("--u-max", u_max, "plant: transfer-foot speed U_max of the gait [m/s] (the screws "
-                 "reach ≈ 22 mm/s)")->check(CLI::Range(1e-3, 1.0));
+  app.add_option("--u-max", u_max, "plant: transfer-foot speed U_max of the gait [m/s] (the three-stage "
+                 "transfer peaks at ≈ 2.5 U_max)")->check(CLI::Range(1e-3, 1.0));
   app.add_option("--after-halt", after_halt, "plant: keep simulating (braked) this long after a halt [s]")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--no-homing-telemetry", no_homing_telemetry,

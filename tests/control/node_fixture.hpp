@@ -55,10 +55,12 @@ struct Rig {
   gait::BodyInputs input{};
   hal::Time t{};
   bool brain_enabled = true;
-  /// Transfer-foot speed U_max for the gait (eq. 3.12) [m/s].  The thesis's 5 cm/s is what
-  /// ideal joints reach on the horizontal stroke alone; the plant's screws (≈ 22 mm/s at
-  /// full PWM) cannot also lift and lower the foot in that time, transfers fall short and
-  /// the phase runs away (the thesis's own §5.4 symptom), so the rig asks for 2.5 cm/s.
+  /// Transfer-foot speed U_max for the gait (eq. 3.12) [m/s].  The shipped drives reach the
+  /// thesis's 5 cm/s at the foot in every direction (80 mm/s screws, 0.8 rad/s hip), but
+  /// the gait's three-stage transfer (§5.2.2) moves the foot horizontally in 40 % of the
+  /// transfer and lifts 40 mm in 30 % of it, so its peak speeds are ≈ 2.5 U_max: at
+  /// 5 cm/s no drive of this size keeps up, transfers fall short and the phase runs away
+  /// (the thesis's own §5.4 symptom).  The rig asks for 2.5 cm/s (peaks ≈ 6 cm/s).
   double u_max = 0.025;
   /// Optional: the HAL backend of slot `slot` (default: the plant's own PlantLegHardware);
   /// tests wrap the plant's to fake a sensor (ground contact, a count glitch).

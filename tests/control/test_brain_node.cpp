@@ -203,7 +203,10 @@ TEST(BrainNode, DeadEncoderInSupportHaltsWithinItsCountBound) {
           const double res = m.resolution[joint], n = lc.edge_watch_counts[joint];
           // |v| with 5 % for the PI's tracking error over the window.
           const double speed = 0.95 * std::fabs(v);
-          const double bound = past_gap ? n * res / speed + 0.02
+          // In the first tenth of support the drive is still accelerating out of the transfer's
+          // reversal, and the watch's lower bound rises with the slowest lag τ_m.
+          const double start = phi < 0.1 ? lc.motor_tau : 0.0;
+          const double bound = past_gap ? n * res / speed + start + 0.02
                                         : (m.backlash[joint] + n * res) / speed + lc.motor_tau + 0.02;
           const double latency = t_braked - t_inject;
           // The screw of a leg whose foot barely moves along it (pure rotation) sticks and
@@ -273,6 +276,41 @@ TEST(BrainNode, CleanRunsRaiseNoEncoderOrKinematicsFault) {
               lc.edge_watch_counts[2]);
 }
 
+// Clean walking on the plant (body on a stand): 6 plants × the three swimming commands,
+// two minutes each.  Before the transfer re-anchoring on the command, the drive speeds for
+// U_max and the support position loop, every one of these walks halted within 4–16 s (a
+// support leg at a limit switch after transfers that lifted 5–7 mm).  What still ends a
+// walk early is listed (the report): a phase run-away of the gait when a leg starts its
+// support on its CWV boundary.
+TEST(BrainNode, PlantWalksStayCleanForTwoMinutes) {
+  const gait::BodyInputs cmds[] = {{0.01, 0.0, 0.0, 0.0}, {-0.01, -0.01, 0.0, 0.0}, {0.0, 0.0, 0.15, 0.0}};
+  const char* names[] = {"vx", "vx_vz", "wy"};
+  const double T = 120.0;
+  int complete = 0, runs = 0;
+  double total = 0.0;
+  for (int c = 0; c < 3; ++c)
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      Rig rig;
+      std::string why;
+      ASSERT_TRUE(rig.init(stand_plant(seed), {}, &why)) << why;
+      ASSERT_TRUE(test::bring_up_walking(rig, cmds[c].vx));
+      rig.input = cmds[c];
+      const double t0 = rig.now();
+      rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, T);
+      const double walked = rig.now() - t0;
+      ++runs;
+      total += walked;
+      if (rig.brain.mode == BrainMode::kWalking) ++complete;
+      std::printf("%-6s seed %d: clean for %6.1f s%s%s leg %d %s\n", names[c], static_cast<int>(seed), walked,
+                  rig.brain.mode == BrainMode::kWalking ? " (still walking)" : ", then ",
+                  rig.brain.mode == BrainMode::kWalking ? "" : to_string(rig.brain.halt.reason), rig.brain.halt.leg,
+                  fault_joint_name(rig.brain.halt.joint));
+    }
+  std::printf("%d of %d walks clean for %.0f s; %.0f s of clean walking in all\n", complete, runs, T, total);
+  EXPECT_GE(complete, 15);
+  EXPECT_GE(total, 0.85 * runs * T);
+}
+
 // The fault report itself is lost: the faulted leg's silence still halts the robot.
 bool drop_faults(const Message& m, Endpoint, void*) { return m.kind == MessageKind::kFault; }
 
@@ -309,12 +347,12 @@ TEST(BrainNode, HomingTimeoutHaltsTheRobotAndNamesTheLeg) {
   plant::PlantConfig pc = stand_plant();
   pc.initial_pose = plant::InitialPose::kMiddle;
   LegNodeConfig lc;
-  lc.screw_home_timeout = 4.0;
+  lc.screw_home_timeout = 3.0;
   ASSERT_TRUE(rig.init(pc, lc, &why)) << why;
   // Leg 1's L1 is held back by a load that leaves it creeping at ≈ 0.5 mm/s under the
-  // feed-forward duty of the homing speed (a few mm/s once the PI has wound up): it moves
-  // (so the encoder watch is quiet) but cannot cover the 21.5 mm to its switch within the
-  // 4 s stage timeout configured here.
+  // feed-forward duty of the homing speed (up to the 5 mm/s homing speed once the PI has
+  // wound up): it moves (so the encoder watch is quiet) but cannot cover the 21.5 mm to its
+  // switch within the 3 s stage timeout configured here (≤ 15 mm at 5 mm/s).
   const plant::JointParams& p = rig.plant->params(0, hal::Joint::kL1);
   const LegNodeModel& lm = rig.leg_models[0];
   const double v_creep = 0.0005;
@@ -327,7 +365,7 @@ TEST(BrainNode, HomingTimeoutHaltsTheRobotAndNamesTheLeg) {
   EXPECT_EQ(rig.brain.halt.leg, 1);
   EXPECT_EQ(rig.brain.halt.reason, FaultReason::kHomingTimeout);
   EXPECT_EQ(rig.brain.halt.joint, 0);
-  EXPECT_NEAR(rig.now(), 4.0, 0.1);
+  EXPECT_NEAR(rig.now(), 3.0, 0.1);
   EXPECT_GT(rig.plant->truth(0, hal::Joint::kL1).position, rig.robot.legs[0].geometry.L1_min + 0.002);
   for (int i = 2; i <= 6; ++i) EXPECT_EQ(rig.leg(i).state().mode, LegMode::kHalted);
   std::printf("homing timeout reported at %.2f s\n", rig.now());

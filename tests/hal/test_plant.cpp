@@ -68,9 +68,12 @@ TEST(PlantDrive, OpenLoopPwmVelocityCurveHasDeadZoneAndAsymmetry) {
       const double u = 0.01 * k;
       p->set_commands(leg, only(j, u >= 0 ? 0.5 : -0.5));  // take up the backlash toward u
       run(*p, leg, 0.1);
-      p->operator_move(leg, j, mid(jp));
+      // Start 2 mm / 0.04 rad inside the end behind the motion: 0.4 s at full speed (80 mm/s
+      // screws) must not reach the far E-stop switch.
+      const double margin = j == Joint::kHip ? 0.04 : 0.002;
+      p->operator_move(leg, j, u >= 0 ? jp.range_lo + margin : jp.range_hi - margin);
       p->set_commands(leg, only(j, u));
-      run(*p, leg, 0.5);  // ≥ 10 time constants
+      run(*p, leg, 0.3);  // ≥ 6 time constants (τ ≤ 50 ms): the average below within 0.1 %
       const double x0 = p->truth(leg, j).motor_position;
       run(*p, leg, 0.1);
       const double v = (p->truth(leg, j).motor_position - x0) / 0.1;  // average, as §5.2.1
@@ -571,13 +574,13 @@ TEST(PlantHal, HomingFindsTheSwitches) {
   cycle(LegCommands{});
   // 1–2: both screws retract until their under-travel switches.
   for (int k = 0; k < 1000 && !(s.screw_under_travel[0] && s.screw_under_travel[1]); ++k)
-    cycle(drive(s.screw_under_travel[0] ? 0 : -0.5, s.screw_under_travel[1] ? 0 : -0.5, 0));
+    cycle(drive(s.screw_under_travel[0] ? 0 : -0.2, s.screw_under_travel[1] ? 0 : -0.2, 0));
   ASSERT_TRUE(s.screw_under_travel[0] && s.screw_under_travel[1]);
   // 3: the hip retracts to under-travel; 4: protracts to over-travel (= θ3_max).
-  for (int k = 0; k < 1000 && !s.hip_under_travel; ++k) cycle(drive(0, 0, -0.6));
+  for (int k = 0; k < 1000 && !s.hip_under_travel; ++k) cycle(drive(0, 0, -0.3));
   ASSERT_TRUE(s.hip_under_travel);
   const std::int32_t c_under = s.counts[2];
-  for (int k = 0; k < 1000 && !s.hip_over_travel; ++k) cycle(drive(0, 0, 0.6));
+  for (int k = 0; k < 1000 && !s.hip_over_travel; ++k) cycle(drive(0, 0, 0.3));
   ASSERT_TRUE(s.hip_over_travel);
   cycle(LegCommands{});
   EXPECT_FALSE(s.estop_latched);  // stopped before the E-stop (2° beyond)

@@ -225,7 +225,7 @@ TEST(RobotDescription, EveryLegMatchesTheExtension) {
     EXPECT_DOUBLE_EQ(leg.screw1.max_force, d.at("screw.L1.max_force"));
     EXPECT_DOUBLE_EQ(leg.screw2.max_speed, d.at("screw.L2.max_speed"));
     EXPECT_DOUBLE_EQ(leg.hip.backlash, d.at("hip.backlash"));
-    EXPECT_DOUBLE_EQ(leg.hip.max_speed, 0.3);   // URDF <limit velocity>
+    EXPECT_DOUBLE_EQ(leg.hip.max_speed, 0.8);   // URDF <limit velocity>
     EXPECT_DOUBLE_EQ(leg.hip.max_force, 15.0);  // URDF <limit effort>
     EXPECT_DOUBLE_EQ(leg.screw_mass, d.at("screw.L1.mass"));
     EXPECT_DOUBLE_EQ(leg.foot.stiffness, d.at("foot.stiffness"));

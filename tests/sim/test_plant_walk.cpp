@@ -8,10 +8,9 @@
 //      motor stays braked afterwards (telemetry), the app's report says so;
 //  (c) `--inject-fault` syntax errors, in the parser and through the app.
 //
-// Windows (see the report of the issue): the gait is asked for U_max = 2.5 cm/s (the
-// plant's screws reach ≈ 22 mm/s; at the thesis's 5 cm/s transfers fall short and the
-// phase runs away, §5.4) and the plant walk stays clean only ≈ 5–14 s before a leg meets
-// its workspace boundary early.  The comparison window is t ∈ [kT0, kT1] of the walk.
+// The gait is asked for U_max = 2.5 cm/s (the drives reach 5 cm/s at the foot, but the
+// gait's three-stage transfer peaks at ≈ 2.5 U_max; at 5 cm/s transfers fall short and the
+// phase runs away, §5.4).  The comparison window is t ∈ [kT0, kT1] of the walk.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -85,6 +84,7 @@ struct Trace {
   std::vector<double> t;
   std::vector<Eigen::Vector3d> p;
   std::vector<bool> support;
+  std::vector<BodyInputs> cmd;  ///< the brain's filtered command (the legs' I)
 };
 
 Trace kinematic_trace(const BodyInputs& cmd, double duration) {
@@ -129,6 +129,7 @@ PlantRun plant_trace(const BodyInputs& cmd, double duration) {
     run.trace.t.push_back(r.t);
     run.trace.p.push_back(foot1_leg_frame(r));
     run.trace.support.push_back(r.legs[0].support);
+    run.trace.cmd.push_back(BodyInputs{r.cmd_vx, r.cmd_vz, r.cmd_wy, 0.0});
   };
   EXPECT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
   sink(sim.last_row());
@@ -157,14 +158,17 @@ double rms_error(const Trace& plant, const Trace& kin, double t0, double t1, dou
 }
 
 /// The support strokes compared as shapes: over the rows of t ∈ [t0, t1] where BOTH feet
-/// are in support (maximal common runs of at least `min_len` s), the displacement of each
-/// foot from the start of the run; RMS of the difference (plant − kinematic) [m].
+/// are in support (maximal common runs of at least `min_len` s after `settle` s), the
+/// displacement of each foot from the run's start `settle` s after it began (the plant foot
+/// lands with a transient: the hip reverses through its backlash and the height loop takes
+/// the landing); RMS of the difference (plant − kinematic) [m].
 struct StrokeError {
   double rms = kInf;
   double covered = 0.0;  ///< seconds of common support compared
   int runs = 0;
 };
-StrokeError stroke_error(const Trace& plant, const Trace& kin, double t0, double t1, double min_len = 0.3) {
+StrokeError stroke_error(const Trace& plant, const Trace& kin, double t0, double t1, double min_len = 0.3,
+                         double settle = 0.0) {
   StrokeError out;
   double sum = 0;
   int n = 0;
@@ -177,11 +181,59 @@ StrokeError stroke_error(const Trace& plant, const Trace& kin, double t0, double
     }
     std::size_t e = k;
     while (e + 1 < m && plant.support[e + 1] && kin.support[e + 1] && plant.t[e + 1] <= t1 + 1e-9) ++e;
+    const std::size_t k0 = k;
+    while (k < e && plant.t[k] < plant.t[k0] + settle - 1e-9) ++k;
     if (plant.t[e] - plant.t[k] >= min_len) {
       for (std::size_t j = k; j <= e; ++j)
         sum += ((plant.p[j] - plant.p[k]) - (kin.p[j] - kin.p[k])).squaredNorm();
       n += static_cast<int>(e - k + 1);
       out.covered += plant.t[e] - plant.t[k];
+      ++out.runs;
+    }
+    k = e + 1;
+  }
+  if (n > 0) out.rms = std::sqrt(sum / n);
+  return out;
+}
+
+/// How well the plant's support strokes follow eq. 3.26's integral (gap of the issue: the
+/// support control had no position feedback): for each support run of the plant foot in
+/// t ∈ [t0, t1], from `settle` s after touch-down, the foot's path against eq. 3.26
+/// integrated (midpoint rule, 100 Hz) from the foot's own position then, under the same
+/// filtered command; RMS of the horizontal (x, z) difference [m] and the largest end drift.
+struct Tracking {
+  double rms = kInf, worst_end = 0.0;
+  int runs = 0;
+};
+Tracking support_tracking(const Trace& plant, double t0, double t1, double settle) {
+  Tracking out;
+  const hexplorer::LegModel& leg = robot().legs[0];
+  double sum = 0;
+  int n = 0;
+  std::size_t k = 0;
+  while (k < plant.t.size()) {
+    if (!plant.support[k] || plant.t[k] < t0 - 1e-9 || plant.t[k] > t1 + 1e-9) {
+      ++k;
+      continue;
+    }
+    std::size_t e = k;
+    while (e + 1 < plant.t.size() && plant.support[e + 1] && plant.t[e + 1] <= t1 + 1e-9) ++e;
+    std::size_t a = k;
+    while (a < e && plant.t[a] < plant.t[k] + settle - 1e-9) ++a;
+    if (plant.t[e] - plant.t[a] >= 0.5 && e + 1 < plant.t.size()) {  // complete runs only
+      Eigen::Vector3d p = plant.p[a];
+      double err = 0;
+      for (std::size_t j = a + 1; j <= e; ++j) {
+        const double dt = plant.t[j] - plant.t[j - 1];
+        const BodyInputs& I = plant.cmd[j];
+        const Eigen::Vector3d v0 = hexplorer::gait::support_foot_velocity(I, leg.delta, robot().rho, p);
+        p += dt * hexplorer::gait::support_foot_velocity(I, leg.delta, robot().rho, Eigen::Vector3d(p + 0.5 * dt * v0));
+        const Eigen::Vector3d d = plant.p[j] - p;
+        err = std::hypot(d.x(), d.z());
+        sum += err * err;
+        ++n;
+      }
+      out.worst_end = std::max(out.worst_end, err);
       ++out.runs;
     }
     k = e + 1;
@@ -197,27 +249,53 @@ StrokeError stroke_error(const Trace& plant, const Trace& kin, double t0, double
 struct SwimCase {
   const char* name;
   BodyInputs cmd;
+  double stroke_tolerance;  ///< [m], see kStrokeTolerance
 };
 
 class Swimming : public ::testing::TestWithParam<SwimCase> {};
 
 // Window t ∈ [kT0, kT1] of the walk: from 0.5 s (the first broadcast's transients: the
-// legs leave the braked start pose) to 7 s — before the first plant run halts (ω_y = 0.15:
-// leg 4's hip reaches its limit at 7.7 s; the others at 10.8 s and 15.6 s).
-constexpr double kT0 = 0.5, kT1 = 7.0;
+// legs leave the braked start pose) to 40 s (≈ 5 kinematic cycles at v_x = 0.01).  The plant
+// walk must run clean through it (it used to halt at 4–16 s: see the report).
+constexpr double kT0 = 0.5, kT1 = 40.0;
 // Tolerance of the stroke shapes: 2 mm ≈ twice the hip's backlash at the foot (0.01 rad at
 // ≈ 0.1 m, which the velocity loop on the axle encoder sees but cannot remove) plus a few
-// hip encoder counts (0.0031 rad ≈ 0.3 mm each).  Measured 0.2–1.3 mm.
+// hip encoder counts (0.0031 rad ≈ 0.3 mm each).  Measured 0.27–0.30 mm (translation, 0.5 s after touch-down; 0.4–1.6 mm from touch-down).
 constexpr double kStrokeTolerance = 0.002;
+// In pure rotation the support stroke is an arc about the body axis whose radial part
+// depends on where the foot landed: the plant's foot touches down ≈ 5 mm (in z) from the
+// kinematic one, which bends the x-arc by up to ≈ 3 mm over a stroke (measured 3.0 mm).
+// The support control itself is judged by the tracking below (eq. 3.26 from the plant's
+// own touch-down), which does not depend on the landing point.
+constexpr double kStrokeToleranceRotation = 0.004;
+// The touch-down transient left out of the stroke comparison [s] (both runs' strokes last
+// 2–8 s here).  With it the RMS is printed too ("from touch-down").
+constexpr double kSettle = 0.5;
+// Absolute RMS (no alignment): what is left is the phase offset of the plant's gait
+// against the kinematic one (its transfers land a few tenths of a second early or late, so
+// φ drifts) — measured 9, 16 and 22 mm over 40 s (it was 28–63 mm over 7 s when plant
+// transfers lifted only 5–7 mm); 30 mm bounds it.  The lift must reach 90 % of the
+// kinematic one (measured 40.3–40.7 mm of 39.6–40.0 mm).
+constexpr double kAbsoluteTolerance = 0.030;
+// Support tracking against eq. 3.26's own integral from the plant foot at touch-down (where
+// a foot on the ground would stay): the position loop (leg_node.hpp, 4/s) holds it within
+// a few hip counts at the foot (0.0031 rad ≈ 0.3 mm at 0.1 m each) and below the backlash
+// the axle encoder cannot see (0.01 rad ≈ 1 mm): 1 mm, RMS and at the end of every stroke.
+// Measured 0.27–0.67 mm RMS, end ≤ 0.80 mm; without the loop (velocity control only, the
+// thesis's) 0.81–1.30 mm RMS, end up to 1.69 mm.
+constexpr double kTrackingTolerance = 0.001;
 
 TEST_P(Swimming, FootOneFollowsTheKinematicTrajectory) {
   const SwimCase& c = GetParam();
-  const double duration = 12.0;
+  const double duration = kT1 + 1.0;
   const Trace kin = kinematic_trace(c.cmd, duration);
   const PlantRun pr = plant_trace(c.cmd, duration);
   ASSERT_FALSE(pr.trace.t.empty());
   ASSERT_GT(pr.trace.t.back(), kT1) << "the plant walk halted inside the window: " << pr.halt.reason;
-  const StrokeError se = stroke_error(pr.trace, kin, kT0, kT1);
+  const StrokeError se = stroke_error(pr.trace, kin, kT0, kT1, 0.3, kSettle);
+  const StrokeError se_all = stroke_error(pr.trace, kin, kT0, kT1);
+  const Tracking tr = support_tracking(pr.trace, kT0, kT1, kSettle);
+  const Tracking tr0 = support_tracking(pr.trace, kT0, kT1, 0.0);
   const double abs3d = rms_error(pr.trace, kin, kT0, kT1, 0.0);
   const double abs_h = rms_error(pr.trace, kin, kT0, kT1, 0.0, {1, 0, 1});
   double lift_plant = 0, lift_kin = 0;
@@ -226,14 +304,23 @@ TEST_P(Swimming, FootOneFollowsTheKinematicTrajectory) {
   for (std::size_t k = 0; k < kin.t.size(); ++k)
     if (kin.t[k] >= kT0 && kin.t[k] <= kT1) lift_kin = std::max(lift_kin, kin.p[k].y() + 0.245);
   std::printf("[%s] homing %.2f s (bring-up %.2f s); walk %s at %.2f s%s%s\n"
-              "  support strokes in [%.1f, %.1f] s: RMS %.3f mm over %.2f s of common support (%d runs)\n"
+              "  support strokes in [%.1f, %.1f] s, %.1f s after touch-down: RMS %.3f mm over %.2f s of common support (%d runs)\n"
               "  absolute (no alignment beyond t = 0 at the first broadcast): RMS 3D %.1f mm, horizontal %.1f mm;"
               " highest lift plant %.1f mm vs kinematic %.1f mm\n",
               c.name, pr.homing_time, pr.bring_up_time, pr.halt.halted ? "halted" : "still running",
               pr.halt.halted ? pr.halt.time : pr.trace.t.back(), pr.halt.halted ? ": " : "", pr.halt.reason.c_str(),
-              kT0, kT1, 1e3 * se.rms, se.covered, se.runs, 1e3 * abs3d, 1e3 * abs_h, 1e3 * lift_plant, 1e3 * lift_kin);
-  EXPECT_GE(se.covered, 1.5) << "too little common support to compare";
-  EXPECT_LE(se.rms, kStrokeTolerance);
+              kT0, kT1, kSettle, 1e3 * se.rms, se.covered, se.runs, 1e3 * abs3d, 1e3 * abs_h, 1e3 * lift_plant, 1e3 * lift_kin);
+  EXPECT_GE(se.covered, 10.0) << "too little common support to compare";
+  EXPECT_LE(se.rms, c.stroke_tolerance);
+  EXPECT_LE(abs3d, kAbsoluteTolerance);
+  EXPECT_GE(lift_plant, 0.9 * lift_kin);
+  std::printf("  support strokes from touch-down (no settling): RMS %.3f mm\n"
+              "  support vs eq. 3.26 integrated from the plant foot (%d runs, %.1f s after touch-down): RMS %.3f mm, "
+              "worst end drift %.3f mm; from touch-down: RMS %.3f mm, worst end drift %.3f mm\n",
+              1e3 * se_all.rms, tr.runs, kSettle, 1e3 * tr.rms, 1e3 * tr.worst_end, 1e3 * tr0.rms, 1e3 * tr0.worst_end);
+  EXPECT_GE(tr0.runs, 3);
+  EXPECT_LE(tr0.rms, kTrackingTolerance);
+  EXPECT_LE(tr0.worst_end, kTrackingTolerance);
 
   // The picture: both traces, x, y, z against t.
   const fs::path png = binary_dir() / fmt_name(c.name);
@@ -265,9 +352,9 @@ TEST_P(Swimming, FootOneFollowsTheKinematicTrajectory) {
 
 INSTANTIATE_TEST_SUITE_P(
     Plant, Swimming,
-    ::testing::Values(SwimCase{"vx", BodyInputs{0.01, 0.0, 0.0, 0.0}},
-                      SwimCase{"vx_vz", BodyInputs{-0.01, -0.01, 0.0, 0.0}},
-                      SwimCase{"wy", BodyInputs{0.0, 0.0, 0.15, 0.0}}),
+    ::testing::Values(SwimCase{"vx", BodyInputs{0.01, 0.0, 0.0, 0.0}, kStrokeTolerance},
+                      SwimCase{"vx_vz", BodyInputs{-0.01, -0.01, 0.0, 0.0}, kStrokeTolerance},
+                      SwimCase{"wy", BodyInputs{0.0, 0.0, 0.15, 0.0}, kStrokeToleranceRotation}),
     [](const ::testing::TestParamInfo<SwimCase>& i) { return std::string(i.param.name); });
 
 // ------------------------------------------------------------------ (b) leg 5's hip encoder

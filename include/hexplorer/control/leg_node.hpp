@@ -92,6 +92,10 @@ struct LegNodeConfig {
   /// A transfer target's IK beyond a joint limit by more than this is a fault (kIkJointLimit);
   /// less is rounding on the CWV boundary and is clamped {L1 [m], L2 [m], hip [rad]}.
   std::array<double, 3> ik_limit_tolerance{5e-4, 5e-4, 0.005};
+  /// Transfer joint targets are kept this far inside the joint range {m, m, rad}: the
+  /// under-travel and IR switches sit exactly at the range ends, so a target on an end
+  /// would trip a switch (a fault outside homing) however well the joint arrives.
+  std::array<double, 3> target_clearance{3e-4, 3e-4, 0.01};
   /// A joint reading (homed) further than this outside its range is impossible — the hard
   /// stops sit 2 mm / 4° beyond the limits — so the reading is wrong: a fault
   /// (kReadingOutOfRange) before the kinematics use it {L1 [m], L2 [m], hip [rad]}.
@@ -104,14 +108,24 @@ struct LegNodeConfig {
   double brain_timeout = 0.35;  ///< no broadcast this long while walking → halt [s]
   double fault_repeat = 0.1;    ///< fault report repeat period [s]
   double heartbeat_period = 0.1;
+  // Support position feedback: the foot tracks the integral of eq. 3.26 from where the
+  // support began (the ground point's path in {L}), with a P term on the horizontal error.
+  double support_position_gain = 4.0;     ///< [1/s] (≤ 1/(4 τ_m) = 5: critically damped over the drive lag)
+  double support_correction_max = 0.01;   ///< bound of the correction's horizontal speed [m/s]
   // Velocity PI (support and homing), {L1, L2, hip}.
   std::array<double, 3> velocity_kp{10.0, 10.0, 1.0};   ///< [PWM per unit/s]
   std::array<double, 3> velocity_ki{200.0, 200.0, 6.0}; ///< [PWM per unit]
   std::array<double, 3> velocity_integral_limit{0.3, 0.3, 0.3};
   // Position PI (standing, transfer).
   double motor_tau = 0.05;  ///< upper bound of the drives' τ_m [s] (kp ≤ 1/(4 τ_m))
-  std::array<double, 3> position_v_max{0.02, 0.02, 0.25};  ///< [unit/s], capped at 0.9 × the map's full-PWM speed
-  std::array<double, 3> position_a_max{1.0, 1.0, 5.0};      ///< [unit/s²]: a moving transfer target is chased with a lag of v²/(2 a_max)
+  /// [unit/s], capped at 0.9 × the map's full-PWM speed (the cap is what binds with the
+  /// shipped drives: 80 mm/s screws, 0.8 rad/s hip).
+  std::array<double, 3> position_v_max{0.08, 0.08, 0.8};
+  /// [unit/s²]: a moving transfer target is chased with a lag of v²/(2 a_max).  Screws 0.5:
+  /// a transfer target that stops while the screw runs at 40 mm/s is met by a setpoint that
+  /// brakes over ≥ 80 ms (longer than the slowest drive lag, 50 ms), so the screw does not
+  /// coast 2 mm past it onto its under-travel switch (measured: 1.7 mm at 1 m/s²).
+  std::array<double, 3> position_a_max{0.5, 0.5, 5.0};
   std::array<double, 3> position_tolerance{5e-6, 5e-6, 0.005};
   std::array<double, 3> position_integral_band{5e-4, 5e-4, 0.02};
   std::array<double, 3> position_integral_limit{2e-3, 2e-3, 0.03};
@@ -222,8 +236,13 @@ struct LegNodeState {
   std::array<VelocityPiState, 3> vpi{};
   std::array<PositionPiState, 3> ppi{};
   bool velocity_controlled = false;  ///< the last walking tick used velocity control
+  /// Support: where the foot should be — eq. 3.26 integrated from the foot at the start of
+  /// support (x, z; y is the height loop's), {L} [m].
+  Vec3<double> p_support_ref = Vec3<double>::Zero();
+  Vec3<double> v_LegFoot_cmd = Vec3<double>::Zero();  ///< the foot velocity commanded this tick
   Vec3<double> qdot_ref = Vec3<double>::Zero();
   JointCoords q_target{};
+  bool transfer_target_valid = false;  ///< the last walking tick commanded a transfer target (motion.p_target)
 
   // Gait.
   gait::LegGaitState gait{};
@@ -524,10 +543,28 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
   hal::LegCommands cmd;
   cmd.brake = false;
   if (st.motion.support) {
-    if (!st.velocity_controlled)
+    st.transfer_target_valid = false;
+    if (!st.velocity_controlled) {
       for (auto& v : st.vpi) velocity_pi_reset(v);
+      st.p_support_ref = st.kin.p_LegFoot;
+    }
     st.velocity_controlled = true;
-    if (joint_velocities(m.geometry, st.kin, st.motion.v_LegFoot, st.qdot_ref) == JacobianStatus::kSingular) {
+    // Position feedback in support (the thesis has none, §5.2.1): the foot velocity of eq.
+    // 3.26 at the REFERENCE foot, plus k_p × the horizontal error (bounded), so joint-rate
+    // errors (the coarse hip, its backlash, the PIs' transients) do not add up over a stroke;
+    // y keeps the gait's height loop.  The reference advances by the midpoint rule.
+    const gait::BodyInputs& I = st.gait.I;
+    const Vec3<double> v_ref = gait::support_foot_velocity(I, m.gait.delta, m.gait.rho, st.p_support_ref);
+    Vec3<double> corr = m.config.support_position_gain * (st.p_support_ref - st.kin.p_LegFoot);
+    corr(1) = 0.0;
+    const double cn = corr.norm();
+    if (cn > m.config.support_correction_max) corr *= m.config.support_correction_max / cn;
+    st.v_LegFoot_cmd = v_ref + corr;
+    st.v_LegFoot_cmd(1) = st.motion.v_LegFoot(1);
+    const Vec3<double> p_mid = st.p_support_ref + 0.5 * dt * v_ref;
+    st.p_support_ref += dt * gait::support_foot_velocity(I, m.gait.delta, m.gait.rho, p_mid);
+    st.p_support_ref(1) = st.kin.p_LegFoot(1);
+    if (joint_velocities(m.geometry, st.kin, st.v_LegFoot_cmd, st.qdot_ref) == JacobianStatus::kSingular) {
       leg_node_fault(m, st, tx, FaultReason::kKinematics, kNoJoint, 0.0, FaultDetail::kJacobianSingular);
       return braked();
     }
@@ -555,6 +592,7 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
     }
     st.velocity_controlled = false;
     st.no_contact_time = 0.0;
+    st.transfer_target_valid = true;
     JointCoords qt = st.q_target;
     const IkStatus ik = inverse_kinematics(m.geometry, st.motion.p_target, qt, st.q.theta3);
     if (ik == IkStatus::kUnreachable || ik == IkStatus::kInvalidInput) {
@@ -577,9 +615,13 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
           return braked();
         }
       }
-      qt.L1 = std::fmin(std::fmax(qt.L1, g.L1_min), g.L1_max);
-      qt.L2 = std::fmin(std::fmax(qt.L2, g.L2_min), g.L2_max);
-      qt.theta3 = std::fmin(std::fmax(qt.theta3, g.theta3_min), g.theta3_max);
+    }
+    {
+      const LegGeometry& g = m.geometry;
+      const std::array<double, 3>& cl = m.config.target_clearance;
+      qt.L1 = std::fmin(std::fmax(qt.L1, g.L1_min + cl[0]), g.L1_max - cl[0]);
+      qt.L2 = std::fmin(std::fmax(qt.L2, g.L2_min + cl[1]), g.L2_max - cl[1]);
+      qt.theta3 = std::fmin(std::fmax(qt.theta3, g.theta3_min + cl[2]), g.theta3_max - cl[2]);
     }
     st.q_target = qt;
     position_step(m, st, qt, cmd);
@@ -764,7 +806,17 @@ inline void handle_messages(const LegNodeModel& m, LegNodeState& st, const hal::
   gb.dt = b.dt;
   gb.direction = b.direction;
   gb.tick = b.tick;
+  const bool was_transfer = !st.gait.phase.support && st.transfer_target_valid;
   const gait::LegGaitOutput o = gait::leg_gait_step(m.gait, st.gait, gb, st.kin.p_LegFoot, s.foot_contact);
+  // Transfer re-anchoring on the COMMAND, not on the lagging foot.  The gait re-anchors its
+  // three-stage target at each broadcast to the foot it is given (leg_gait.hpp:
+  // transfer_offset = foot − nominal).  With real drives the foot trails the target that
+  // moved on since the last broadcast, so anchoring to the measured foot pulls the target
+  // back to the foot ten times a second: a sawtooth that kept plant transfers to 5–7 mm of
+  // the 40 mm lift.  Mid-transfer (a transfer leg before and after this broadcast) the
+  // anchor is moved to the target this node was commanding, so the target is continuous
+  // and the position loop catches up; lift-off and touch-down still use the measured foot.
+  if (was_transfer && !o.support) st.gait.transfer_offset += st.motion.p_target - st.kin.p_LegFoot;
   st.t_broadcast = st.now;
   st.phi_estimate = o.phi_estimate;
   st.last_tick = b.tick;
