@@ -22,10 +22,15 @@
 /// velocity_estimator.hpp) → joint coordinates (the homing offsets) → forward kinematics
 /// (warm start) → mode logic → PWM.  Walking: on each broadcast `leg_gait_step` and a
 /// phase estimate back; between broadcasts `leg_motion_command`:
-///  - support (or planted): v_LegFoot from eq. 3.26 plus the gait's body-height loop
-///    (§5.2.1, its vertical foot velocity) → joint velocities through the Jacobian
-///    (eq. 4.20) → velocity PI + feed-forward per joint;
-///  - transfer: the foot target → closed-form IK → position PI per joint.
+///  - support (or planted): eq. 3.26 at the reference foot (eq. 3.26 integrated from the
+///    foot at the start of support) plus `support_position_gain` × the horizontal error
+///    (position feedback: the thesis had none), and the gait's body-height loop (§5.2.1, its
+///    vertical foot velocity) → joint velocities through the Jacobian (eq. 4.20) → velocity
+///    PI + feed-forward per joint;
+///  - transfer: the foot target → closed-form IK (kept `target_clearance` inside the joint
+///    range) → position PI per joint.  At each broadcast the gait's transfer re-anchoring is
+///    moved from the measured foot to the target this node was commanding (see
+///    handle_messages), so a trailing foot does not pull its own target back.
 ///
 /// Faults (reason codes in messages.hpp), each braking all three motors, stopping the
 /// phase estimates and reporting (FaultMsg, repeated every `fault_repeat`):
