@@ -103,9 +103,10 @@ TEST(FaultPaths, ContactLostInSupportHaltsTheRobot) {
   std::string why;
   ASSERT_TRUE(rig.init({}, lc, &why)) << why;
   ASSERT_TRUE(test::bring_up_walking(rig, 0.01));
-  // With the ground under every foot the walk runs clean (the check is quiet)...
+  // With the ground under every foot the walk runs clean (the check is quiet: 30 s, ≈ 4
+  // support phases of every leg)...
   const double t_walk = rig.now();
-  rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 3.0);
+  rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 30.0);
   ASSERT_EQ(rig.brain.mode, BrainMode::kWalking) << to_string(rig.brain.halt.reason) << " leg " << rig.brain.halt.leg;
   // ...until leg 3's foot loses the ground in mid-support.
   ASSERT_TRUE(rig.run_until([&] {
