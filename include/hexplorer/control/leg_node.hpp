@@ -22,22 +22,31 @@
 /// velocity_estimator.hpp) → joint coordinates (the homing offsets) → forward kinematics
 /// (warm start) → mode logic → PWM.  Walking: on each broadcast `leg_gait_step` and a
 /// phase estimate back; between broadcasts `leg_motion_command`:
-///  - support (or planted): v_LegFoot from eq. 3.26 plus the gait's body-height loop
-///    (§5.2.1, its vertical foot velocity) → joint velocities through the Jacobian
-///    (eq. 4.20) → velocity PI + feed-forward per joint;
-///  - transfer: the foot target → closed-form IK → position PI per joint.
+///  - support (or planted): eq. 3.26 at the reference foot (eq. 3.26 integrated from the
+///    foot at the start of support) plus `support_position_gain` × the horizontal error
+///    (position feedback: the thesis had none), and the gait's body-height loop (§5.2.1, its
+///    vertical foot velocity) → joint velocities through the Jacobian (eq. 4.20) → velocity
+///    PI + feed-forward per joint;
+///  - transfer: the foot target → closed-form IK (kept `target_clearance` inside the joint
+///    range) → position PI per joint.  At each broadcast the gait's transfer re-anchoring is
+///    moved from the measured foot to the target this node was commanding (see
+///    handle_messages), so a trailing foot does not pull its own target back.
 ///
 /// Faults (reason codes in messages.hpp), each braking all three motors, stopping the
 /// phase estimates and reporting (FaultMsg, repeated every `fault_repeat`):
 ///  - the E-stop latch set (outside the reset at the start of homing);
 ///  - a limit switch: any in READY/WALKING; one newly reached while STANDING;
-///  - an encoder: since its last count change, with G = backlash + `encoder_margin_counts`
-///    counts (no edge is due before the motor has crossed the backlash gap — the hip
-///    encoder is on the axle — and a few cells) and P the open-loop travel the feed-forward
-///    map predicts for the PWM applied (signed, through a first-order motor lag τ_m): the motor was driven above the map's dead zone + `encoder_duty_margin` for
-///    more than `encoder_stall_time` with P > G, or P > `encoder_travel_factor` × G (this
-///    one catches a slow support hip, whose duty sits near the dead zone);
-///  - Newton not converging, a singular Jacobian, an unreachable IK target;
+///  - an encoder (`encoder_watch`): (a) no edge although bounds of the joint's motion since
+///    the last edge (the controller's velocity reference and the map's speed for the PWM,
+///    through the slowest motor lag) say it must have crossed `edge_watch_counts` cells,
+///    plus the backlash after a reversal — the fast rule, ≈ 1.2·res/|v| (hip at 0.09 rad/s:
+///    41 ms); (b) a stall rule for any speed (driven above the dead zone for
+///    `encoder_stall_time`, or the map's open-loop travel past backlash + a margin);
+///  - kinematics (kKinematics, with a FaultDetail): a joint reading more than
+///    `reading_margin` outside its range (impossible: the hard stops are closer), Newton not
+///    converging (the readings do not assemble), a singular Jacobian, an IK target outside
+///    the workspace or more than `ik_limit_tolerance` beyond a joint limit (less is
+///    rounding: clamped);
 ///  - contact lost in support, only with `expect_ground_contact` (off on a stand: the legs
 ///    "swim" and contact is never expected), for φ_S inside the contact window;
 ///  - a HAL read/write failure.
@@ -81,7 +90,21 @@ struct LegNodeConfig {
   double encoder_stall_time = 0.15;    ///< [s]
   double encoder_travel_factor = 1.5;  ///< × G, G = backlash + margin counts
   std::array<double, 3> encoder_margin_counts{400.0, 400.0, 2.0};  ///< counts in G {L1, L2, hip} (screws: 0.44 mm, a few ticks at full speed)
+  /// Edge watch (the fast rule): counts of EXPECTED motion with no edge {L1, L2, hip}, on
+  /// top of the backlash when the motion is against the last edge's direction.
+  std::array<double, 3> edge_watch_counts{20.0, 20.0, 1.2};
   bool encoder_watch = true;
+  /// A transfer target's IK beyond a joint limit by more than this is a fault (kIkJointLimit);
+  /// less is rounding on the CWV boundary and is clamped {L1 [m], L2 [m], hip [rad]}.
+  std::array<double, 3> ik_limit_tolerance{5e-4, 5e-4, 0.005};
+  /// Transfer joint targets are kept this far inside the joint range {m, m, rad}: the
+  /// under-travel and IR switches sit exactly at the range ends, so a target on an end
+  /// would trip a switch (a fault outside homing) however well the joint arrives.
+  std::array<double, 3> target_clearance{3e-4, 3e-4, 0.01};
+  /// A joint reading (homed) further than this outside its range is impossible — the hard
+  /// stops sit 2 mm / 4° beyond the limits — so the reading is wrong: a fault
+  /// (kReadingOutOfRange) before the kinematics use it {L1 [m], L2 [m], hip [rad]}.
+  std::array<double, 3> reading_margin{3e-3, 3e-3, 0.08};
   // Contact.
   bool expect_ground_contact = false;  ///< false on a stand ("swimming")
   double contact_debounce = 0.05;      ///< [s]
@@ -90,14 +113,24 @@ struct LegNodeConfig {
   double brain_timeout = 0.35;  ///< no broadcast this long while walking → halt [s]
   double fault_repeat = 0.1;    ///< fault report repeat period [s]
   double heartbeat_period = 0.1;
+  // Support position feedback: the foot tracks the integral of eq. 3.26 from where the
+  // support began (the ground point's path in {L}), with a P term on the horizontal error.
+  double support_position_gain = 4.0;     ///< [1/s] (≤ 1/(4 τ_m) = 5: critically damped over the drive lag)
+  double support_correction_max = 0.01;   ///< bound of the correction's horizontal speed [m/s]
   // Velocity PI (support and homing), {L1, L2, hip}.
   std::array<double, 3> velocity_kp{10.0, 10.0, 1.0};   ///< [PWM per unit/s]
   std::array<double, 3> velocity_ki{200.0, 200.0, 6.0}; ///< [PWM per unit]
   std::array<double, 3> velocity_integral_limit{0.3, 0.3, 0.3};
   // Position PI (standing, transfer).
   double motor_tau = 0.05;  ///< upper bound of the drives' τ_m [s] (kp ≤ 1/(4 τ_m))
-  std::array<double, 3> position_v_max{0.02, 0.02, 0.25};  ///< [unit/s], capped at 0.9 × the map's full-PWM speed
-  std::array<double, 3> position_a_max{1.0, 1.0, 5.0};      ///< [unit/s²]: a moving transfer target is chased with a lag of v²/(2 a_max)
+  /// [unit/s], capped at 0.9 × the map's full-PWM speed (the cap is what binds with the
+  /// shipped drives: 80 mm/s screws, 0.8 rad/s hip).
+  std::array<double, 3> position_v_max{0.08, 0.08, 0.8};
+  /// [unit/s²]: a moving transfer target is chased with a lag of v²/(2 a_max).  Screws 0.5:
+  /// a transfer target that stops while the screw runs at 40 mm/s is met by a setpoint that
+  /// brakes over ≥ 80 ms (longer than the slowest drive lag, 50 ms), so the screw does not
+  /// coast 2 mm past it onto its under-travel switch (measured: 1.7 mm at 1 m/s²).
+  std::array<double, 3> position_a_max{0.5, 0.5, 5.0};
   std::array<double, 3> position_tolerance{5e-6, 5e-6, 0.005};
   std::array<double, 3> position_integral_band{5e-4, 5e-4, 0.02};
   std::array<double, 3> position_integral_limit{2e-3, 2e-3, 0.03};
@@ -176,6 +209,7 @@ struct LegNodeState {
   LegMode mode = LegMode::kUnhomed;
   // The fault (kFaulted) or the reason of a halt (kHalted).
   FaultReason fault = FaultReason::kNone;
+  FaultDetail fault_detail = FaultDetail::kNone;
   std::uint8_t fault_joint = kNoJoint;
   double fault_value = 0.0;
   hal::Time fault_time{};
@@ -207,8 +241,13 @@ struct LegNodeState {
   std::array<VelocityPiState, 3> vpi{};
   std::array<PositionPiState, 3> ppi{};
   bool velocity_controlled = false;  ///< the last walking tick used velocity control
+  /// Support: where the foot should be — eq. 3.26 integrated from the foot at the start of
+  /// support (x, z; y is the height loop's), {L} [m].
+  Vec3<double> p_support_ref = Vec3<double>::Zero();
+  Vec3<double> v_LegFoot_cmd = Vec3<double>::Zero();  ///< the foot velocity commanded this tick
   Vec3<double> qdot_ref = Vec3<double>::Zero();
   JointCoords q_target{};
+  bool transfer_target_valid = false;  ///< the last walking tick commanded a transfer target (motion.p_target)
 
   // Gait.
   gait::LegGaitState gait{};
@@ -221,6 +260,12 @@ struct LegNodeState {
   std::array<std::int32_t, 3> last_count{};
   std::array<double, 3> driven_time{}, predicted_travel{}, predicted_speed{};
   bool counts_primed = false;
+  // Edge watch: the joint velocity the controller asked for this tick (0 when braked);
+  // lower and upper bounds of the joint's velocity and of its travel since the last edge;
+  // the direction of that edge (+1, −1; 0 none yet); the largest reach seen [counts] (what
+  // `edge_watch_counts` is compared with; < 1 for a live encoder when the bounds hold).
+  std::array<double, 3> v_reference{}, v_lo{}, v_hi{}, travel_lo{}, travel_hi{}, edge_reach_peak{};
+  std::array<std::int8_t, 3> edge_dir{};
 
   double no_contact_time = 0.0;
   std::uint8_t prev_switches = 0;
@@ -268,6 +313,7 @@ inline void send_fault(const LegNodeModel& m, const LegNodeState& st, Transport&
   f.reason = st.fault;
   f.joint = st.fault_joint;
   f.mode = st.mode_at_fault;
+  f.detail = st.fault_detail;
   send_message(tx, leg_endpoint(m.index), kBrainEndpoint, f);
 }
 
@@ -320,8 +366,10 @@ inline void leg_node_reset(const LegNodeModel& m, LegNodeState& st) noexcept {
 /// Faults the leg: brakes from this tick on, reports at once (and again every
 /// `fault_repeat`), stops the phase estimates.  A second fault does not overwrite the first.
 inline void leg_node_fault(const LegNodeModel& m, LegNodeState& st, Transport& tx, FaultReason reason,
-                           std::uint8_t joint = kNoJoint, double value = 0.0) noexcept {
+                           std::uint8_t joint = kNoJoint, double value = 0.0,
+                           FaultDetail detail = FaultDetail::kNone) noexcept {
   if (st.mode == LegMode::kFaulted) return;
+  st.fault_detail = detail;
   const bool homing = st.mode == LegMode::kHoming;
   st.mode_at_fault = st.mode;
   st.fault = reason;
@@ -400,8 +448,10 @@ inline hal::LegCommands homing_step(const LegNodeModel& m, LegNodeState& st, con
           st.screw_done[j] = true;
           st.home_count[j] = crossing_count(m, st, s, j);
         }
-        if (!st.screw_done[j])
+        if (!st.screw_done[j]) {
           cmd.pwm[j] = velocity_pi_step(m.velocity[j], st.vpi[j], -c.screw_home_speed, st.v_meas[j]).pwm;
+          st.v_reference[j] = -c.screw_home_speed;
+        }
       }
       if (st.screw_done[0] && st.screw_done[1]) {
         start_stage(st, HomingStage::kHipRetract);
@@ -424,6 +474,7 @@ inline hal::LegCommands homing_step(const LegNodeModel& m, LegNodeState& st, con
         return braked();
       }
       cmd.pwm[2] = velocity_pi_step(m.velocity[2], st.vpi[2], -c.hip_home_speed, st.v_meas[2]).pwm;
+      st.v_reference[2] = -c.hip_home_speed;
       return cmd;
     case HomingStage::kHipProtract:
       if (s.hip_over_travel) {
@@ -448,6 +499,7 @@ inline hal::LegCommands homing_step(const LegNodeModel& m, LegNodeState& st, con
         return braked();
       }
       cmd.pwm[2] = velocity_pi_step(m.velocity[2], st.vpi[2], c.hip_home_speed, st.v_meas[2]).pwm;
+      st.v_reference[2] = c.hip_home_speed;
       return cmd;
   }
   return braked();
@@ -470,6 +522,7 @@ inline bool position_step(const LegNodeModel& m, LegNodeState& st, const JointCo
   for (std::size_t j = 0; j < 3; ++j) {
     const PositionPiOutput o = position_pi_step(m.position[j], st.ppi[j], t[j], q[j]);
     cmd.pwm[j] = o.pwm;
+    st.v_reference[j] = o.v_command;
     arrived = arrived && o.arrived;
   }
   return arrived;
@@ -495,16 +548,35 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
   hal::LegCommands cmd;
   cmd.brake = false;
   if (st.motion.support) {
-    if (!st.velocity_controlled)
+    st.transfer_target_valid = false;
+    if (!st.velocity_controlled) {
       for (auto& v : st.vpi) velocity_pi_reset(v);
+      st.p_support_ref = st.kin.p_LegFoot;
+    }
     st.velocity_controlled = true;
-    if (joint_velocities(m.geometry, st.kin, st.motion.v_LegFoot, st.qdot_ref) == JacobianStatus::kSingular) {
-      leg_node_fault(m, st, tx, FaultReason::kKinematics);
+    // Position feedback in support (the thesis has none, §5.2.1): the foot velocity of eq.
+    // 3.26 at the REFERENCE foot, plus k_p × the horizontal error (bounded), so joint-rate
+    // errors (the coarse hip, its backlash, the PIs' transients) do not add up over a stroke;
+    // y keeps the gait's height loop.  The reference advances by the midpoint rule.
+    const gait::BodyInputs& I = st.gait.I;
+    const Vec3<double> v_ref = gait::support_foot_velocity(I, m.gait.delta, m.gait.rho, st.p_support_ref);
+    Vec3<double> corr = m.config.support_position_gain * (st.p_support_ref - st.kin.p_LegFoot);
+    corr(1) = 0.0;
+    const double cn = corr.norm();
+    if (cn > m.config.support_correction_max) corr *= m.config.support_correction_max / cn;
+    st.v_LegFoot_cmd = v_ref + corr;
+    st.v_LegFoot_cmd(1) = st.motion.v_LegFoot(1);
+    const Vec3<double> p_mid = st.p_support_ref + 0.5 * dt * v_ref;
+    st.p_support_ref += dt * gait::support_foot_velocity(I, m.gait.delta, m.gait.rho, p_mid);
+    st.p_support_ref(1) = st.kin.p_LegFoot(1);
+    if (joint_velocities(m.geometry, st.kin, st.v_LegFoot_cmd, st.qdot_ref) == JacobianStatus::kSingular) {
+      leg_node_fault(m, st, tx, FaultReason::kKinematics, kNoJoint, 0.0, FaultDetail::kJacobianSingular);
       return braked();
     }
-    for (std::size_t j = 0; j < 3; ++j)
-      cmd.pwm[j] = velocity_pi_step(m.velocity[j], st.vpi[j], st.qdot_ref(static_cast<Eigen::Index>(j)),
-                                    st.v_meas[j]).pwm;
+    for (std::size_t j = 0; j < 3; ++j) {
+      st.v_reference[j] = st.qdot_ref(static_cast<Eigen::Index>(j));
+      cmd.pwm[j] = velocity_pi_step(m.velocity[j], st.vpi[j], st.v_reference[j], st.v_meas[j]).pwm;
+    }
     // Contact: only where the gait expects the foot loaded.
     const double phi_S = st.gait.phase.phi_S;
     if (m.config.expect_ground_contact && !st.motion.planted && st.gait.phase.support &&
@@ -525,17 +597,36 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
     }
     st.velocity_controlled = false;
     st.no_contact_time = 0.0;
+    st.transfer_target_valid = true;
     JointCoords qt = st.q_target;
     const IkStatus ik = inverse_kinematics(m.geometry, st.motion.p_target, qt, st.q.theta3);
     if (ik == IkStatus::kUnreachable || ik == IkStatus::kInvalidInput) {
-      leg_node_fault(m, st, tx, FaultReason::kKinematics);
+      leg_node_fault(m, st, tx, FaultReason::kKinematics, kNoJoint, 0.0,
+                     ik == IkStatus::kUnreachable ? FaultDetail::kIkUnreachable : FaultDetail::kIkInvalidTarget);
       return braked();
     }
-    if (ik == IkStatus::kOutsideLimits) {  // a boundary target off by rounding: clamp
+    if (ik == IkStatus::kOutsideLimits) {
+      // A target on the CWV boundary lands on a limit only to rounding: clamp that.  More
+      // than `ik_limit_tolerance` beyond a limit is a target the leg must not chase (it
+      // would drive the joint onto its switch): a fault naming the joint and the excess.
       const LegGeometry& g = m.geometry;
-      qt.L1 = std::fmin(std::fmax(qt.L1, g.L1_min), g.L1_max);
-      qt.L2 = std::fmin(std::fmax(qt.L2, g.L2_min), g.L2_max);
-      qt.theta3 = std::fmin(std::fmax(qt.theta3, g.theta3_min), g.theta3_max);
+      const double q[3] = {qt.L1, qt.L2, qt.theta3};
+      const double lo[3] = {g.L1_min, g.L2_min, g.theta3_min}, hi[3] = {g.L1_max, g.L2_max, g.theta3_max};
+      for (std::size_t j = 0; j < 3; ++j) {
+        const double excess = std::fmax(lo[j] - q[j], q[j] - hi[j]);
+        if (excess > m.config.ik_limit_tolerance[j]) {
+          leg_node_fault(m, st, tx, FaultReason::kKinematics, static_cast<std::uint8_t>(j), excess,
+                         FaultDetail::kIkJointLimit);
+          return braked();
+        }
+      }
+    }
+    {
+      const LegGeometry& g = m.geometry;
+      const std::array<double, 3>& cl = m.config.target_clearance;
+      qt.L1 = std::fmin(std::fmax(qt.L1, g.L1_min + cl[0]), g.L1_max - cl[0]);
+      qt.L2 = std::fmin(std::fmax(qt.L2, g.L2_min + cl[1]), g.L2_max - cl[1]);
+      qt.theta3 = std::fmin(std::fmax(qt.theta3, g.theta3_min + cl[2]), g.theta3_max - cl[2]);
     }
     st.q_target = qt;
     position_step(m, st, qt, cmd);
@@ -544,6 +635,35 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
 }
 
 /// Encoder watch over the period just ended (driven by the previous commands).
+///
+/// Two rules; either faults the leg (kEncoder, the joint, a figure):
+///  (a) the EDGE WATCH (fast).  The joint was asked to move at v_ref (support: the
+///      Jacobian's joint rate; transfer/standing: the position PI's velocity command; homing:
+///      the homing speed) and the PWM applied drives it at v_map (the feed-forward map, which
+///      is the steady speed including friction and the dead zone).  Bounds of its velocity:
+///      v_lo moves toward min(v_ref, v_map) no faster than the slowest motor lag τ_m
+///      (`motor_tau`) when that is above it and drops to it at once otherwise; v_hi mirrors
+///      it toward max(v_ref, v_map).  (A drive approaches its steady speed with a lag ≤ τ_m,
+///      and friction only stops it sooner, so v_lo ≤ v ≤ v_hi; a reversal is bounded by the
+///      deceleration from the old speed, not only by the new one.)  Their integrals since
+///      the last edge bound the travel: s_lo ≤ Δx ≤ s_hi.  With d the last edge's
+///      direction, a live encoder must have shown an edge once
+///          d = +1:  s_lo > n·res  (on past the next boundary)  or  −s_hi > b + n·res
+///                   (back through the gap b and the boundary just crossed);
+///          d = −1:  the mirror;   no edge yet: either way beyond b + n·res,
+///      n = `edge_watch_counts` per joint (hip 1.2, screws 20 of their 1.1 µm counts).  At an
+///      edge the bounds restart from the boundary, the upper one a period's motion past it.
+///      With exact bounds the reach (the left sides over res) stays below 1 count; the
+///      margin n − 1 covers a map that overstates the speed by up to (n − 1)/n.  Latency
+///      ≈ n·res/|v|: 41 ms for the hip at 0.09 rad/s, 79 ms at 0.047 rad/s; after a reversal
+///      add the gap and the deceleration.  No rule on the edges can beat res/|v| — a live
+///      encoder is silent that long (62 ms at 0.05 rad/s) — so a hip slower than
+///      ≈ 0.045 rad/s cannot be judged within 100 ms, nor any joint inside its backlash.
+///      `edge_reach_peak` keeps the largest reach of a run (the measured margin).
+///  (b) the STALL rule (slow, any speed): since its last count change, with G = backlash +
+///      `encoder_margin_counts` counts and P the open-loop travel the map predicts for the
+///      PWM applied (signed, through τ_m): driven above the dead zone + `encoder_duty_margin`
+///      for more than `encoder_stall_time` with P > G, or P > `encoder_travel_factor` × G.
 inline void encoder_watch(const LegNodeModel& m, LegNodeState& st, const hal::LegSensors& s, double dt,
                           Transport& tx) noexcept {
   if (!st.counts_primed) {
@@ -552,22 +672,72 @@ inline void encoder_watch(const LegNodeModel& m, LegNodeState& st, const hal::Le
     return;
   }
   const bool driven = !st.commands.brake && !s.estop_latched;
+  const double tau = m.config.motor_tau;
+  const double e = tau > 0.0 ? std::exp(-dt / tau) : 0.0;
   for (std::size_t j = 0; j < 3; ++j) {
-    if (s.counts[j] != st.last_count[j] || !driven) {
+    const FeedforwardMap& ff = m.velocity[j].feedforward;
+    const double u = st.commands.pwm[j];
+    const double v_map = feedforward_velocity(ff, u);
+    // (a) The edge watch: bounds of the joint's velocity and of its travel since the last
+    // edge over the period just ended.
+    const std::int32_t dc = s.counts[j] - st.last_count[j];
+    double dS_lo = 0.0, dS_hi = 0.0;
+    if (driven) {
+      const double v_ref = st.v_reference[j];
+      const double lo_target = std::fmin(v_ref, v_map), hi_target = std::fmax(v_ref, v_map);
+      // v_lo rises toward its target no faster than the slowest lag and drops at once;
+      // v_hi falls no faster than the slowest lag and rises at once (exact integrals of
+      // the first-order lag over the period).
+      auto bound = [&](double& v, double target, bool rising_slow, double& dS) {
+        if (rising_slow ? target > v : target < v) {
+          dS = target * dt + (v - target) * tau * (1.0 - e);
+          v = target + (v - target) * e;
+        } else {
+          v = target;
+          dS = target * dt;
+        }
+      };
+      bound(st.v_lo[j], lo_target, true, dS_lo);
+      bound(st.v_hi[j], hi_target, false, dS_hi);
+      st.travel_lo[j] += dS_lo;
+      st.travel_hi[j] += dS_hi;
+    } else {
+      st.v_lo[j] = st.v_hi[j] = 0.0;
+      st.travel_lo[j] = st.travel_hi[j] = 0.0;
+    }
+    if (dc != 0) {
+      // The edge came at some instant of the period: the joint is on the boundary or up to
+      // one period's motion past it (taken at its bound).
+      st.edge_dir[j] = dc > 0 ? 1 : -1;
+      st.travel_lo[j] = dc > 0 ? 0.0 : std::fmin(dS_lo, 0.0);
+      st.travel_hi[j] = dc > 0 ? std::fmax(dS_hi, 0.0) : 0.0;
+    } else if (driven) {
+      const double res = m.resolution[j], gap = m.backlash[j];
+      const double lo = st.travel_lo[j], hi = st.travel_hi[j];
+      double reach;  // counts, compared with edge_watch_counts
+      if (st.edge_dir[j] > 0) reach = std::fmax(lo, -hi - gap) / res;
+      else if (st.edge_dir[j] < 0) reach = std::fmax(-hi, lo - gap) / res;
+      else reach = std::fmax(lo - gap, -hi - gap) / res;
+      if (reach > st.edge_reach_peak[j]) st.edge_reach_peak[j] = reach;
+      if (m.config.encoder_watch && reach > m.config.edge_watch_counts[j]) {
+        leg_node_fault(m, st, tx, FaultReason::kEncoder, static_cast<std::uint8_t>(j), reach * res);
+        return;
+      }
+    }
+    // (b) The stall rule.
+    if (dc != 0 || !driven) {
       st.last_count[j] = s.counts[j];
       st.driven_time[j] = 0.0;
       st.predicted_travel[j] = 0.0;
       if (!driven) st.predicted_speed[j] = 0.0;
       continue;
     }
-    const double u = st.commands.pwm[j];
-    const FeedforwardMap& ff = m.velocity[j].feedforward;
     const double d0 = u >= 0.0 ? ff.forward.duty[0] : ff.reverse.duty[0];
     if (std::fabs(u) >= d0 + m.config.encoder_duty_margin) st.driven_time[j] += dt;
     // The predicted speed follows the map through the motor lag τ_m.
     const double a = dt / (m.config.motor_tau + dt);
     // Signed: a PWM that dithers across zero moves the joint back and forth in one cell.
-    st.predicted_speed[j] += a * (feedforward_velocity(ff, u) - st.predicted_speed[j]);
+    st.predicted_speed[j] += a * (v_map - st.predicted_speed[j]);
     st.predicted_travel[j] += st.predicted_speed[j] * dt;
     const double travel = std::fabs(st.predicted_travel[j]);
     // No edge is due before the motor has crossed the backlash gap (the hip encoder is on
@@ -641,7 +811,17 @@ inline void handle_messages(const LegNodeModel& m, LegNodeState& st, const hal::
   gb.dt = b.dt;
   gb.direction = b.direction;
   gb.tick = b.tick;
+  const bool was_transfer = !st.gait.phase.support && st.transfer_target_valid;
   const gait::LegGaitOutput o = gait::leg_gait_step(m.gait, st.gait, gb, st.kin.p_LegFoot, s.foot_contact);
+  // Transfer re-anchoring on the COMMAND, not on the lagging foot.  The gait re-anchors its
+  // three-stage target at each broadcast to the foot it is given (leg_gait.hpp:
+  // transfer_offset = foot − nominal).  With real drives the foot trails the target that
+  // moved on since the last broadcast, so anchoring to the measured foot pulls the target
+  // back to the foot ten times a second: a sawtooth that kept plant transfers to 5–7 mm of
+  // the 40 mm lift.  Mid-transfer (a transfer leg before and after this broadcast) the
+  // anchor is moved to the target this node was commanding, so the target is continuous
+  // and the position loop catches up; lift-off and touch-down still use the measured foot.
+  if (was_transfer && !o.support) st.gait.transfer_offset += st.motion.p_target - st.kin.p_LegFoot;
   st.t_broadcast = st.now;
   st.phi_estimate = o.phi_estimate;
   st.last_tick = b.tick;
@@ -683,13 +863,28 @@ inline hal::LegCommands leg_node_update(const LegNodeModel& m, LegNodeState& st,
   // The encoder watch judges the period just ended, driven by the previous commands.
   if (st.mode != LegMode::kFaulted) encoder_watch(m, st, s, dt, tx);
 
-  // Joint coordinates and forward kinematics (warm start).
+  // Joint coordinates (checked against the mechanical range) and forward kinematics (warm
+  // start).
   if (st.homed) {
     joints_from_counts(m, st, s);
-    const FkResult fk = forward_kinematics(m.geometry, st.q, st.kin, c.fk);
-    if (!fk.converged() && (st.mode == LegMode::kStanding || st.mode == LegMode::kWalking ||
-                            st.mode == LegMode::kReady))
-      leg_node_fault(m, st, tx, FaultReason::kKinematics);
+    const bool used = st.mode == LegMode::kStanding || st.mode == LegMode::kWalking || st.mode == LegMode::kReady;
+    const LegGeometry& g = m.geometry;
+    const double q[3] = {st.q.L1, st.q.L2, st.q.theta3};
+    const double lo[3] = {g.L1_min, g.L2_min, g.theta3_min}, hi[3] = {g.L1_max, g.L2_max, g.theta3_max};
+    bool plausible = true;
+    for (std::size_t j = 0; j < 3 && plausible; ++j) {
+      const double excess = std::fmax(lo[j] - q[j], q[j] - hi[j]);
+      if (used && excess > c.reading_margin[j]) {
+        plausible = false;
+        leg_node_fault(m, st, tx, FaultReason::kKinematics, static_cast<std::uint8_t>(j), excess,
+                       FaultDetail::kReadingOutOfRange);
+      }
+    }
+    if (plausible) {
+      const FkResult fk = forward_kinematics(m.geometry, st.q, st.kin, c.fk);
+      if (!fk.converged() && used)
+        leg_node_fault(m, st, tx, FaultReason::kKinematics, kNoJoint, fk.residual, FaultDetail::kFkNotConverged);
+    }
   }
 
   hal::LegCommands extra;  // flags requested by messages (E-stop reset)
@@ -728,6 +923,7 @@ inline hal::LegCommands leg_node_update(const LegNodeModel& m, LegNodeState& st,
   }
 
   hal::LegCommands cmd = braked();
+  st.v_reference = {};
   switch (st.mode) {
     case LegMode::kHoming: cmd = homing_step(m, st, s, tx); break;
     case LegMode::kStanding:
@@ -742,6 +938,7 @@ inline hal::LegCommands leg_node_update(const LegNodeModel& m, LegNodeState& st,
     default: break;  // unhomed, homed, ready, halted, faulted: braked
   }
   if (st.mode == LegMode::kFaulted || st.mode == LegMode::kHalted) cmd = braked();
+  if (cmd.brake) st.v_reference = {};
   if (extra.estop_reset) cmd.estop_reset = true;
 
   // Reports.
