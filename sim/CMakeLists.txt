@@ -22,3 +22,4 @@ install(FILES body_motion.hpp command_schedule.hpp kinematic_simulation.hpp tele
               walk_metrics.hpp gait_plots.hpp plant_simulation.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hexplorer/sim)
 add_subdirectory(render)
+add_subdirectory(bullet)

@@ -6,3 +6,5 @@ if(TARGET hexplorer-sim)
   add_dependencies(test_plant_walk hexplorer-sim)
   target_compile_definitions(test_plant_walk PRIVATE HEXPLORER_SIM_APP="$<TARGET_FILE:hexplorer-sim>")
 endif()
+# The Bullet backend (sim/bullet/).
+hexplorer_test(test_bullet_world SOURCES test_bullet_world.cpp LIBS hexplorer::bullet_sim hexplorer::urdf LABELS sim)

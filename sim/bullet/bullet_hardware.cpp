@@ -1,0 +1,24 @@
+#include "bullet/bullet_hardware.hpp"
+
+#include <cstdio>
+
+namespace hexplorer::sim {
+
+BulletLegHardware::BulletLegHardware(BulletWorld& world, plant::Plant& plant, int leg) noexcept
+    : world_(&world), inner_(plant, leg) {
+  std::snprintf(name_.data(), name_.size(), "bullet leg slot %d", leg);
+}
+
+hal::ReturnType BulletLegHardware::read(hal::Time time, hal::Duration period, hal::LegSensors& sensors,
+                                        hal::Reason& why) noexcept {
+  world_->advance(time);
+  return inner_.read(time, period, sensors, why);
+}
+
+hal::ReturnType BulletLegHardware::write(hal::Time time, hal::Duration period, const hal::LegCommands& commands,
+                                         hal::Reason& why) noexcept {
+  world_->advance(time);
+  return inner_.write(time, period, commands, why);
+}
+
+}  // namespace hexplorer::sim

@@ -1,0 +1,342 @@
+#include "bullet/bullet_simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "body_motion.hpp"
+#include "hexplorer/gait/stability_margin.hpp"
+
+namespace hexplorer::sim {
+
+namespace {
+constexpr hal::Duration kPeriod = std::chrono::milliseconds(10);
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+std::size_t sz(int i) { return static_cast<std::size_t>(i); }
+}  // namespace
+
+BulletSimulation::BulletSimulation() : first_fault_time_(kNaN), all_braked_time_(kNaN), fall_time_(kNaN) {}
+BulletSimulation::~BulletSimulation() = default;
+
+bool BulletSimulation::init(const RobotModel& robot, const BulletSimulationConfig& config, std::string* why) {
+  initialized_ = false;
+  robot_ = robot;
+  config_ = config;
+  config_.plant.support_load = {0.0, 0.0, 0.0};  // the physics loads the drives
+  config_.leg.expect_ground_contact = false;       // on the stand until the release
+  if (config.u_max > 0.0) robot_.u_max = config.u_max;
+  const auto fail = [&](const std::string& m) {
+    if (why) *why = "bullet simulation: " + m;
+    return false;
+  };
+  if (std::abs(config.gait.gait_rate * config.brain.control_dt * config.brain.control_per_gait - 1.0) > 1e-9)
+    return fail("the brain's control_dt × control_per_gait must be the gait period");
+  if (std::abs(config.brain.control_dt - 0.01) > 1e-12 || std::abs(config.leg.dt - 0.01) > 1e-12)
+    return fail("the nodes run at 100 Hz (control_dt = 0.01 s)");
+  if (config.plant.physics_step != std::chrono::milliseconds(1))
+    return fail("the physics runs at 1 kHz (plant.physics_step = 1 ms)");
+  if (!(config.stand_clearance >= 0.0) || !(config.lower_speed > 0.0) || !(config.settle_time >= 0.0) ||
+      !(config.fall_height > 0.0) || !(config.fall_tilt > 0.0) || !(config.max_bring_up > 0.0))
+    return fail("stand_clearance, settle_time must be >= 0; lower_speed, fall_height, fall_tilt, max_bring_up > 0");
+  for (const PlantFault& f : config.faults)
+    if (f.leg < 1 || f.leg > 6 || !(f.time >= 0.0)) return fail("a fault needs a leg in 1..6 and a time >= 0");
+  if (!gait::make_gait_models(robot_, config.gait, gait_, why)) return false;
+  plant_ = plant::Plant::create(robot_, config_.plant, why);
+  if (!plant_) return false;
+  // The stand: the lowest foot of any pose (home, spring extended) clear of the ground.
+  double h_stand = 0.0;
+  for (const LegModel& leg : robot_.legs) {
+    const double y_home = planar_foot_from_natural(leg.geometry, leg.geometry.home)(1);
+    h_stand = std::max(h_stand, -y_home + leg.foot.travel + leg.foot.radius + config.stand_clearance);
+  }
+  world_ = BulletWorld::create(robot_, *plant_, config_.world, h_stand, why);
+  if (!world_) return false;
+  world_->hold_base(h_stand, 0.0);
+  tx_ = std::make_unique<control::InProcessTransport>();
+  tx_->set_drop_filter(&BulletSimulation::drop_filter, this);
+  silent_ = {};
+  for (int i = 0; i < 6; ++i) {
+    const std::size_t k = sz(i);
+    if (robot_.legs[k].index != i + 1) return fail("leg slots are not in thesis order");
+    if (!control::make_leg_node_model(robot_.legs[k], gait_.legs[k], plant::ideal_feedforward(*plant_, i),
+                                      config_.leg, leg_models_[k], why))
+      return false;
+    hw_[k] = std::make_unique<hal::LegHardwareComponent>(std::make_unique<BulletLegHardware>(*world_, *plant_, i));
+    if (hw_[k]->configure() != hal::LifecycleState::kInactive || hw_[k]->activate() != hal::LifecycleState::kActive)
+      return fail(fmt::format("leg {}: {}", i + 1, hw_[k]->last_error()));
+    legs_[k] = std::make_unique<control::LegNode>(leg_models_[k], *hw_[k], *tx_);
+    reset_to_home(robot_.legs[k].geometry, truth_kin_[k]);
+  }
+  brain_model_.brain = gait_.brain;
+  brain_model_.config = config.brain;
+  control::brain_node_reset(brain_model_, brain_);
+  control::brain_node_request_home(brain_);
+  control::brain_node_request_walk(brain_);
+  fault_applied_.assign(config.faults.size(), false);
+  t_ = t_walk0_ = hal::Time{};
+  walking_ = bring_up_failed_ = released_ = fell_ = false;
+  phi0_ = brain_.gait.phi;
+  homing_time_ = bring_up_time_ = 0.0;
+  first_fault_time_ = all_braked_time_ = fall_time_ = kNaN;
+  fall_reason_.clear();
+  fidelity_ = ChainFidelity{};
+  screw_sq_sum_ = 0.0;
+  halt_ = Halt{};
+  initialized_ = true;
+  fill_row();
+  return true;
+}
+
+double BulletSimulation::expected_standing_height() const {
+  double feet = 0.0;
+  for (const LegModel& l : robot_.legs) feet += l.foot_link.mass;
+  const LegModel& leg = robot_.legs[0];
+  const double share = (world_->total_mass() - feet) * config_.world.gravity / 6.0;
+  const double compression = std::clamp((share - leg.foot.preload) / leg.foot.stiffness, 0.0, leg.foot.travel);
+  return -config_.gait.y_support + leg.foot.radius + (leg.foot.travel - compression);
+}
+
+bool BulletSimulation::drop_filter(const control::Message& m, control::Endpoint, void* self) {
+  const auto* s = static_cast<const BulletSimulation*>(self);
+  return m.source >= 1 && m.source <= 6 && s->silent_[m.source];
+}
+
+double BulletSimulation::time() const { return hal::to_seconds(t_ - t_walk0_); }
+
+void BulletSimulation::inject(const PlantFault& f) {
+  const int slot = f.leg - 1;
+  switch (f.kind) {
+    case PlantFaultKind::kHipEncoder: plant_->inject_encoder_stuck(slot, hal::Joint::kHip, true); break;
+    case PlantFaultKind::kScrewEncoder: plant_->inject_encoder_stuck(slot, hal::Joint::kL1, true); break;
+    case PlantFaultKind::kL2Encoder: plant_->inject_encoder_stuck(slot, hal::Joint::kL2, true); break;
+    case PlantFaultKind::kEStop: plant_->inject_estop_pressed(slot, true); break;
+    case PlantFaultKind::kEStopWire: plant_->inject_estop_wire_broken(slot, true); break;
+    case PlantFaultKind::kSilent: silent_[sz(f.leg)] = true; break;
+  }
+}
+
+void BulletSimulation::apply_due_faults() {
+  if (!walking_) return;
+  const double t_next = hal::to_seconds(t_ + kPeriod - t_walk0_);
+  for (std::size_t k = 0; k < config_.faults.size(); ++k)
+    if (!fault_applied_[k] && config_.faults[k].time <= t_next + 1e-9) {
+      inject(config_.faults[k]);
+      fault_applied_[k] = true;
+    }
+}
+
+void BulletSimulation::step(const gait::BodyInputs& raw) {
+  apply_due_faults();
+  t_ += kPeriod;
+  control::brain_node_update(brain_model_, brain_, t_, raw, *tx_);
+  for (auto& l : legs_) l->tick(t_, kPeriod);
+  world_->advance(t_);  // also when no leg reads (all FINALIZED)
+  if (released_) check_fall();
+  if (walking_) update_halt();
+}
+
+void BulletSimulation::check_fall() {
+  if (fell_) return;
+  const BodyState b = world_->body();
+  std::string why;
+  if (b.p_WB.y() < config_.fall_height)
+    why = fmt::format("body height {:.3f} m under {:.3f} m", b.p_WB.y(), config_.fall_height);
+  else if (b.tilt > config_.fall_tilt)
+    why = fmt::format("tilt {:.1f} deg over {:.1f} deg", b.tilt * 180.0 / std::numbers::pi, config_.fall_tilt * 180.0 / std::numbers::pi);
+  else if (world_->base_on_ground())
+    why = "the body touches the ground";
+  if (why.empty()) return;
+  fell_ = true;
+  fall_time_ = time();
+  fall_reason_ = why;
+  if (!halt_.halted) {
+    halt_.halted = true;
+    halt_.time = fall_time_;
+    halt_.leg = 0;
+    halt_.reason = "fell: " + why;
+  }
+}
+
+void BulletSimulation::update_halt() {
+  const double t = time();
+  if (std::isnan(first_fault_time_))
+    for (const auto& l : legs_)
+      if (l->state().mode == control::LegMode::kFaulted) {
+        first_fault_time_ = t;
+        break;
+      }
+  bool all = true;
+  for (int i = 0; i < 6; ++i) all = all && plant_->brake_engaged(i);
+  if (!all) all_braked_time_ = kNaN;
+  else if (std::isnan(all_braked_time_)) all_braked_time_ = t;
+  if (!halt_.halted && brain_.mode == control::BrainMode::kHalted) {
+    const control::HaltReport& h = brain_.halt;
+    halt_.halted = true;
+    halt_.leg = h.leg;
+    halt_.time = h.time - hal::to_seconds(t_walk0_);
+    const std::string joint =
+        h.joint != control::kNoJoint ? fmt::format(", joint {}", control::fault_joint_name(h.joint)) : std::string();
+    const std::string figure =
+        h.reason == control::FaultReason::kEncoder ? fmt::format(" (figure {:.3g})", h.value) : std::string();
+    halt_.reason = fmt::format("leg {}: {}{}{}", h.leg, control::to_string(h.reason), joint, figure);
+  }
+}
+
+bool BulletSimulation::bring_up(const std::function<void(const TelemetryRow&)>& sink) {
+  if (!initialized_) return false;
+  if (walking_) return true;
+  if (bring_up_failed_) return false;
+  std::vector<TelemetryRow> rows;
+  if (config_.homing_telemetry) rows.push_back(row_);
+  const long n = std::lround(config_.max_bring_up / 0.01);
+  const gait::BodyInputs none{};
+  enum class Phase { kHoming, kLowering, kSettling } phase = Phase::kHoming;
+  hal::Time t_release{};
+  bool ok = false;
+  for (long k = 0; k < n; ++k) {
+    step(none);
+    if (brain_.mode == control::BrainMode::kHalted || fell_) break;
+    if (phase == Phase::kHoming && brain_.mode == control::BrainMode::kWalking) {
+      phase = Phase::kLowering;
+      world_->hold_base(world_->body().p_WB.y(), -config_.lower_speed);
+    }
+    if (phase == Phase::kLowering) {
+      bool all = true;
+      for (int i = 0; i < 6; ++i) all = all && world_->foot_contact(i);
+      // Let go once every foot is loaded (or, if some foot never touches, at the height
+      // the springs predict, so a bad leg cannot hang the robot on the stand).
+      if (all || world_->body().p_WB.y() < expected_standing_height() - 0.005) {
+        world_->release_base();
+        released_ = true;
+        t_release = t_;
+        phase = Phase::kSettling;
+      }
+    }
+    if (phase == Phase::kSettling && hal::to_seconds(t_ - t_release) >= config_.settle_time - 1e-9) {
+      ok = true;
+      break;
+    }
+    if (config_.homing_telemetry) {
+      fill_row();
+      rows.push_back(row_);
+    }
+  }
+  t_walk0_ = t_;
+  bring_up_time_ = hal::to_seconds(t_);
+  homing_time_ = 0.0;
+  for (const control::HomeResultMsg& r : brain_.home_results) homing_time_ += r.duration;
+  phi0_ = brain_.gait.phi;
+  if (ok) {
+    walking_ = true;
+    // On the ground now: a support foot without contact is a fault from here on.
+    for (auto& m : leg_models_) m.config.expect_ground_contact = true;
+  } else {
+    bring_up_failed_ = true;
+    const control::HaltReport& h = brain_.halt;
+    halt_.halted = true;
+    halt_.time = 0.0;
+    if (fell_) {
+      halt_.leg = 0;
+      halt_.reason = "bring-up: fell: " + fall_reason_;
+    } else if (h.halted) {
+      halt_.leg = h.leg;
+      halt_.reason = fmt::format("bring-up: leg {}: {}{}", h.leg, control::to_string(h.reason),
+                                 h.joint != control::kNoJoint
+                                     ? fmt::format(", joint {}", control::fault_joint_name(h.joint))
+                                     : std::string());
+    } else {
+      halt_.leg = 0;
+      halt_.reason = fmt::format("bring-up: not standing on the ground after {:.0f} s", config_.max_bring_up);
+    }
+  }
+  for (TelemetryRow& r : rows) r.t -= bring_up_time_;
+  if (sink)
+    for (const TelemetryRow& r : rows) sink(r);
+  fill_row();
+  return walking_;
+}
+
+void BulletSimulation::gait_tick(const gait::BodyInputs& raw, const std::function<void(const TelemetryRow&)>& sink) {
+  if (!initialized_) return;
+  if (!walking_ && !bring_up(sink)) return;
+  for (int c = 0; c < brain_model_.config.control_per_gait; ++c) {
+    step(raw);
+    fill_row();
+    if (sink) sink(row_);
+  }
+}
+
+void BulletSimulation::fill_row() {
+  const BodyState b = world_->body();
+  row_.t = walking_ || bring_up_failed_ ? time() : hal::to_seconds(t_);
+  row_.phi = brain_.gait.phi;
+  row_.beta = brain_.gait.beta;
+  row_.alpha = brain_.gait.alpha;
+  row_.body_x = b.p_WB.x();
+  row_.body_y = b.p_WB.y();
+  row_.body_z = b.p_WB.z();
+  row_.body_yaw = b.yaw;
+  row_.cmd_vx = brain_.gait.commanded.vx;
+  row_.cmd_vz = brain_.gait.commanded.vz;
+  row_.cmd_wy = brain_.gait.commanded.wy;
+  std::array<gait::GroundPoint<double>, 6> feet{};
+  std::array<bool, 6> contact{};
+  const bool consecutive = t_ - t_fk_ == kPeriod;
+  t_fk_ = t_;
+  for (int i = 0; i < 6; ++i) {
+    const std::size_t k = sz(i);
+    const LegModel& leg = robot_.legs[k];
+    const JointCoords q{plant_->truth(i, hal::Joint::kL1).position, plant_->truth(i, hal::Joint::kL2).position,
+                        plant_->truth(i, hal::Joint::kHip).position};
+    if (!consecutive) {
+      NaturalCoords n;
+      if (assemble(leg.geometry, q.L1, q.L2, n)) {
+        truth_kin_[k].natural = n;
+        truth_kin_[k].valid = true;
+      } else {
+        reset_to_home(leg.geometry, truth_kin_[k]);
+      }
+      truth_kin_[k].has_previous = false;
+    }
+    forward_kinematics(leg.geometry, q, truth_kin_[k]);
+    if (released_ && truth_kin_[k].valid) {
+      // What the serial chain costs: its joints vs the drives'.
+      const ModellingCoords s = world_->simulated_modelling(i);
+      const JointCoords Ls = joint_from_modelling(leg.geometry, s);
+      const double e1 = std::abs(Ls.L1 - q.L1), e2 = std::abs(Ls.L2 - q.L2);
+      fidelity_.max_screw_error = std::max({fidelity_.max_screw_error, e1, e2});
+      screw_sq_sum_ += e1 * e1 + e2 * e2;
+      fidelity_.max_hip_error = std::max(fidelity_.max_hip_error, std::abs(s.theta3 - q.theta3));
+      fidelity_.max_foot_error =
+          std::max(fidelity_.max_foot_error, (foot_from_modelling(leg.geometry, s) - truth_kin_[k].p_LegFoot).norm());
+      ++fidelity_.samples;
+    }
+    const control::LegNodeState& st = legs_[k]->state();
+    LegTelemetry& l = row_.legs[k];
+    l.L1 = q.L1;
+    l.L2 = q.L2;
+    l.theta3 = q.theta3;
+    l.foot_W = world_->foot_W(i);
+    l.contact = world_->foot_contact(i);
+    l.support = st.gait.phase.support;
+    l.phase = st.gait.phase.phi_L;
+    const hal::LegCommands& c = plant_->commands(i);
+    l.brake = plant_->brake_engaged(i);
+    for (std::size_t j = 0; j < 3; ++j) l.pwm[j] = l.brake ? 0.0 : c.pwm[j];
+    const bool own = st.mode == control::LegMode::kFaulted ||
+                     (st.mode == control::LegMode::kHalted && st.fault != control::FaultReason::kNone);
+    l.fault = own ? static_cast<int>(st.fault) : 0;
+    feet[k] = gait::GroundPoint<double>(l.foot_W.x(), l.foot_W.z());
+    contact[k] = l.contact;
+  }
+  if (fidelity_.samples > 0)
+    fidelity_.rms_screw_error = std::sqrt(screw_sq_sum_ / (2.0 * static_cast<double>(fidelity_.samples)));
+  const Eigen::Vector3d com = world_->com_W();
+  const gait::SupportPolygon<double> poly = gait::support_polygon(feet, contact);
+  row_.stability_margin = gait::stability_margin(poly, gait::GroundPoint<double>(com.x(), com.z()), gait_.r_max);
+}
+
+}  // namespace hexplorer::sim
