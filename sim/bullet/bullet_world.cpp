@@ -378,7 +378,7 @@ void BulletWorld::Impl::apply_forces() noexcept {
     else if (q < 0.0) F += -config.stop_stiffness * q - config.stop_damping * qd;
     l.spring_force = F;
     mb->addJointTorque(k, static_cast<btScalar>(F));
-    if (l.push_W.squaredNorm() > 0.0) mb->addLinkForce(k, bt_from_thesis(l.push_W));
+    if (l.push_W.squaredNorm() > 0.0) mb->addLinkForce(link_of(i, 2), bt_from_thesis(l.push_W));
     if (config.drive != DriveModel::kExplicitPd) continue;
     for (int j = 0; j < 3; ++j) {
       const int link = link_of(i, j);
@@ -622,7 +622,7 @@ bool BulletWorld::base_on_ground() const noexcept {
   return false;
 }
 
-void BulletWorld::set_foot_push(int leg, const Eigen::Vector3d& force_W) noexcept {
+void BulletWorld::set_leg_push(int leg, const Eigen::Vector3d& force_W) noexcept {
   if (leg < 0 || leg >= kNumLegs || !force_W.allFinite()) return;
   impl_->legs[sz(leg)].push_W = force_W;
 }

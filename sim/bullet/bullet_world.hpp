@@ -76,8 +76,10 @@ struct BulletWorldConfig {
   /// kExplicitPd gains, as fractions of each joint's effective inertia m (1/(M⁻¹)_jj of
   /// the multibody, measured on the first step, leg in the air): K = k_frac m / h²,
   /// C = c_frac m / h.  Semi-implicit Euler on one joint is stable while
-  /// 2 c_frac + k_frac < 4; the defaults leave room for the coupling between joints.
-  double pd_stiffness_fraction = 0.2;
+  /// 2 c_frac + k_frac < 4; the coupling between a leg's joints halves that here
+  /// ((1.0, 0.5) already blew up with legs in the air), so the defaults (0.4, 0.4) sit at
+  /// ≈ 60 % of the limit.  Stiffer is more faithful (docs/simulation.md).
+  double pd_stiffness_fraction = 0.4;
   double pd_damping_fraction = 0.4;
   /// Friction coefficient of a foot on the ground (the ground's is 1; Bullet multiplies).
   double foot_friction = 0.8;
@@ -156,9 +158,11 @@ class BulletWorld {
   ModellingCoords target_modelling(int leg) const noexcept;
   /// Whether the base's collider touches the ground.
   bool base_on_ground() const noexcept;
-  /// An external force on foot `leg` [N] (thesis axes, world frame), applied at every step
-  /// until changed (zero to remove): a hand pushing the foot, for tests.
-  void set_foot_push(int leg, const Eigen::Vector3d& force_W) noexcept;
+  /// An external force on leg `leg`'s shank, at its centre of mass [N] (thesis axes, world
+  /// frame), applied at every step until changed (zero to remove): a hand lifting the leg
+  /// above its foot spring, for tests.  (A push on the foot itself would only compress the
+  /// spring.)
+  void set_leg_push(int leg, const Eigen::Vector3d& force_W) noexcept;
 
   const BulletWorldConfig& config() const noexcept;
   /// The explicit PD gains in use {hip, θ1, θ2 − θ1} [N m/rad], [N m s/rad] (zero before

@@ -8,3 +8,4 @@ if(TARGET hexplorer-sim)
 endif()
 # The Bullet backend (sim/bullet/).
 hexplorer_test(test_bullet_world SOURCES test_bullet_world.cpp LIBS hexplorer::bullet_sim hexplorer::urdf LABELS sim)
+hexplorer_test(test_bullet_walk SOURCES test_bullet_walk.cpp LIBS hexplorer::bullet_sim hexplorer::urdf LABELS sim)

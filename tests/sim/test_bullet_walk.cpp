@@ -1,0 +1,182 @@
+// The Bullet backend (sim/bullet/bullet_simulation.hpp): the brain and six leg nodes run
+// unchanged on the physics (BulletLegHardware over the plant's drive models and the
+// btMultiBody).  Physics 1 kHz, legs 100 Hz, brain 10 Hz.
+//  (a) after homing on the stand, lowering and settling, the robot stands at the height
+//      the commanded support height and the foot springs predict;
+//  (b) a short forward walk moves the body forward at the filtered command without a fall;
+//  (c) the same seed gives bit-identical runs (and another seed does not);
+//  (d) a foot pushed off the ground opens its contact switch, and the leg node reports
+//      the lost contact (the brain halts naming the leg).
+// Window: the control laws keep the walk clean only ≈ 5–10 s before a support leg meets
+// its workspace boundary early (a known control issue, also on the plant); (b) walks 3 s.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "bullet/bullet_simulation.hpp"
+#include "shipped_model.hpp"
+
+namespace {
+
+using hexplorer::RobotModel;
+using hexplorer::gait::BodyInputs;
+using hexplorer::sim::BulletSimulation;
+using hexplorer::sim::BulletSimulationConfig;
+using hexplorer::sim::TelemetryRow;
+namespace control = hexplorer::control;
+
+const RobotModel& robot() { return hexplorer::test::shipped_robot(); }
+
+BulletSimulationConfig config(std::uint64_t seed = 1) {
+  BulletSimulationConfig c;
+  c.plant.seed = seed;
+  c.homing_telemetry = false;
+  return c;
+}
+
+/// Runs the walk for `seconds` with a constant command; every row to `rows`.
+void walk(BulletSimulation& sim, const BodyInputs& cmd, double seconds, std::vector<TelemetryRow>& rows) {
+  while (sim.time() < seconds - 1e-9 && !sim.halt().halted)
+    sim.gait_tick(cmd, [&](const TelemetryRow& r) { rows.push_back(r); });
+}
+
+TEST(BulletWalk, StandsAtTheCommandedHeightAfterHoming) {
+  BulletSimulation sim;
+  std::string why;
+  ASSERT_TRUE(sim.init(robot(), config(), &why)) << why;  // random power-on pose: full homing
+  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  EXPECT_GT(sim.homing_time(), 6 * 10.0);  // six legs, each ≥ two hip sweeps of 60° at 0.1 rad/s
+  std::vector<TelemetryRow> rows;
+  walk(sim, BodyInputs{}, 2.0, rows);
+  ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
+  ASSERT_FALSE(rows.empty());
+  const TelemetryRow& first = rows.front();
+  const TelemetryRow& last = rows.back();
+  // The height loop holds each foot at y_support in its leg frame (FK of the drives); the
+  // body then sits higher by the foot radius and the spring's extension under its share of
+  // the weight.  1.5 mm: ±0.8 mm of spring for a ±15 % unequal share of six statically
+  // indeterminate legs (2.5 N/mm), plus the contact's sub-millimetre penetration.
+  const double expected = sim.expected_standing_height();
+  std::printf("standing: body %.4f m, expected %.4f m (-y_support %.4f)\n", last.body_y, expected,
+              -hexplorer::gait::GaitConfig{}.y_support);
+  EXPECT_NEAR(last.body_y, expected, 1.5e-3);
+  EXPECT_LT(sim.world().body().tilt, 0.5 * 3.14159265358979 / 180.0);
+  for (int i = 0; i < 6; ++i) EXPECT_TRUE(last.legs[static_cast<std::size_t>(i)].contact) << "leg " << i + 1;
+  // Standing still: no creep (friction anchors) and no sinking.
+  EXPECT_LT(std::hypot(last.body_x - first.body_x, last.body_z - first.body_z), 1e-3);
+  EXPECT_NEAR(last.body_y, first.body_y, 1e-3);
+  EXPECT_FALSE(sim.fell());
+}
+
+TEST(BulletWalk, ShortForwardWalkMovesTheBodyForwardWithoutFalling) {
+  BulletSimulation sim;
+  std::string why;
+  BulletSimulationConfig c = config();
+  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;  // shorter homing
+  ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
+  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  const double h0 = sim.last_row().body_y;
+  std::vector<TelemetryRow> rows;
+  walk(sim, BodyInputs{0.01, 0.0, 0.0, 0.0}, 3.0, rows);
+  ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
+  ASSERT_FALSE(sim.fell()) << sim.fall_reason();
+  // The brain's filtered command integrated over the walk: where an ideal body would be.
+  double ideal = 0.0, h_min = 1.0, h_max = 0.0;
+  int min_contacts = 6, transfers = 0;
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    ideal += rows[k].cmd_vx * (rows[k].t - rows[k - 1].t);
+    h_min = std::min(h_min, rows[k].body_y);
+    h_max = std::max(h_max, rows[k].body_y);
+    int n = 0;
+    for (const auto& l : rows[k].legs) n += l.contact ? 1 : 0;
+    min_contacts = std::min(min_contacts, n);
+    for (std::size_t i = 0; i < 6; ++i) transfers += rows[k - 1].legs[i].support && !rows[k].legs[i].support;
+  }
+  const TelemetryRow& a = rows.front();
+  const TelemetryRow& b = rows.back();
+  const double dx = b.body_x - a.body_x;
+  std::printf("walk: dx %.4f m, ideal %.4f m, dz %.4f m, yaw %.4f rad, height %.4f..%.4f, min contacts %d, "
+              "lift-offs %d\n",
+              dx, ideal, b.body_z - a.body_z, b.body_yaw - a.body_yaw, h_min, h_max, min_contacts, transfers);
+  ASSERT_GT(ideal, 0.01);  // the command did get through the filter
+  EXPECT_GT(transfers, 3);  // the legs stepped
+  // Forward within 20 % of the ideal (feet slip a little, the height loop bobs); sideways
+  // and yaw drift small; the body stays within 5 mm of its standing height.
+  EXPECT_NEAR(dx, ideal, 0.2 * ideal);
+  EXPECT_LT(std::abs(b.body_z - a.body_z), 3e-3);
+  EXPECT_LT(std::abs(b.body_yaw - a.body_yaw), 0.01);
+  EXPECT_GT(h_min, h0 - 5e-3);
+  EXPECT_LT(h_max, h0 + 5e-3);
+  EXPECT_GE(min_contacts, 3);
+}
+
+std::vector<TelemetryRow> run(std::uint64_t seed) {
+  BulletSimulation sim;
+  std::string why;
+  BulletSimulationConfig c = config(seed);
+  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+  EXPECT_TRUE(sim.init(robot(), c, &why)) << why;
+  EXPECT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  std::vector<TelemetryRow> rows;
+  walk(sim, BodyInputs{0.01, 0.0, 0.0, 0.0}, 1.5, rows);
+  return rows;
+}
+
+TEST(BulletWalk, DeterministicForAFixedSeed) {
+  const std::vector<TelemetryRow> a = run(7), b = run(7), c = run(8);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_FALSE(a.empty());
+  bool differs_from_other_seed = c.size() != a.size();
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].t, b[k].t);
+    EXPECT_EQ(a[k].body_x, b[k].body_x) << "row " << k;
+    EXPECT_EQ(a[k].body_y, b[k].body_y) << "row " << k;
+    EXPECT_EQ(a[k].body_yaw, b[k].body_yaw) << "row " << k;
+    for (std::size_t i = 0; i < 6; ++i) {
+      EXPECT_EQ(a[k].legs[i].foot_W, b[k].legs[i].foot_W) << "row " << k << " leg " << i + 1;
+      EXPECT_EQ(a[k].legs[i].pwm, b[k].legs[i].pwm) << "row " << k << " leg " << i + 1;
+    }
+    if (!differs_from_other_seed && k < c.size())
+      differs_from_other_seed = a[k].body_x != c[k].body_x || a[k].legs[0].pwm != c[k].legs[0].pwm;
+  }
+  // The comparison can fail: another seed (other drive parameters) gives another run.
+  EXPECT_TRUE(differs_from_other_seed);
+}
+
+TEST(BulletWalk, FootPushedOffItsSupportReportsLostContact) {
+  BulletSimulation sim;
+  std::string why;
+  BulletSimulationConfig c = config();
+  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+  ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
+  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  std::vector<TelemetryRow> rows;
+  walk(sim, BodyInputs{}, 0.5, rows);
+  ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
+  for (const auto& l : sim.last_row().legs) ASSERT_TRUE(l.contact);
+  // A hand lifts leg 1 by its shank with 40 N: its foot's share of the weight is ≈ 14 N,
+  // and tipping the robot over the edge between feet 2 and 6 would take ≈ 90 N, so the
+  // foot unloads, its spring extends and its contact switch opens.
+  const double t_push = sim.time();
+  sim.world().set_leg_push(0, Eigen::Vector3d(0.0, 40.0, 0.0));
+  double t_open = -1.0;
+  walk(sim, BodyInputs{}, t_push + 1.0, rows);
+  for (const TelemetryRow& r : rows)
+    if (r.t > t_push && t_open < 0.0 && !r.legs[0].contact) t_open = r.t;
+  std::printf("contact opened %.3f s after the push; halt at %.3f: %s\n", t_open - t_push, sim.halt().time,
+              sim.halt().reason.c_str());
+  ASSERT_GT(t_open, 0.0) << "foot 1's contact switch never opened";
+  EXPECT_LT(t_open - t_push, 0.05);  // the spring extends its last millimetre within a few steps
+  EXPECT_LT(sim.world().spring_force(0), 1.0 + robot().legs[0].foot.preload);  // unloaded: spring at its stop
+  // The leg node expects its support foot loaded: it reports the lost contact, the brain
+  // halts the robot naming leg 1.
+  ASSERT_TRUE(sim.halt().halted);
+  EXPECT_EQ(sim.halt().leg, 1) << sim.halt().reason;
+  EXPECT_NE(sim.halt().reason.find(control::to_string(control::FaultReason::kContactLost)), std::string::npos)
+      << sim.halt().reason;
+  EXPECT_FALSE(sim.fell()) << sim.fall_reason();
+}
+
+}  // namespace
