@@ -609,6 +609,17 @@ ModellingCoords BulletWorld::simulated_modelling(int leg) const noexcept {
 
 ModellingCoords BulletWorld::target_modelling(int leg) const noexcept { return impl_->legs[sz(leg)].target; }
 
+double BulletWorld::ground_normal_force() const noexcept {
+  const Impl& w = *impl_;
+  double sum = 0.0;
+  const int n = w.dispatcher->getNumManifolds();
+  for (int k = 0; k < n; ++k) {
+    const btPersistentManifold* m = w.dispatcher->getManifoldByIndexInternal(k);
+    for (int c = 0; c < m->getNumContacts(); ++c) sum += static_cast<double>(m->getContactPoint(c).getAppliedImpulse());
+  }
+  return sum / w.h;
+}
+
 bool BulletWorld::base_on_ground() const noexcept {
   const Impl& w = *impl_;
   const btCollisionObject* base = w.mb->getBaseCollider();

@@ -156,6 +156,8 @@ class BulletWorld {
   /// targets for them (FK of the plant's joints).
   ModellingCoords simulated_modelling(int leg) const noexcept;
   ModellingCoords target_modelling(int leg) const noexcept;
+  /// Sum of the normal forces of all ground contacts in the last step [N].
+  double ground_normal_force() const noexcept;
   /// Whether the base's collider touches the ground.
   bool base_on_ground() const noexcept;
   /// An external force on leg `leg`'s shank, at its centre of mass [N] (thesis axes, world
