@@ -2,7 +2,9 @@
 // plots.  Backends: `kinematic` (ideal joints, thesis §4.2); `plant` (the brain and leg
 // nodes on the plant's motor models, body on a stand: the thesis's "swimming", §5.4; the
 // legs are homed first, and the walk's time line starts after homing — see
-// sim/plant_simulation.hpp, which also lists the telemetry's fault codes).
+// sim/plant_simulation.hpp, which also lists the telemetry's fault codes); `bullet` (the
+// same nodes on the plant's drive models inside a Bullet multibody on the ground: homed on a
+// stand, lowered onto its feet, then walking; falls end the run — sim/bullet/).
 // `--video FILE.mp4` renders the walk off-screen (OSMesa, sim/render/) and encodes it H.264
 // (sim/video/): duration × fps frames, frame k showing the telemetry row nearest k/fps;
 // `--snapshot T:FILE.png` writes the frame at time T.
@@ -20,6 +22,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include "bullet/bullet_simulation.hpp"
 #include "command_schedule.hpp"
 #include "gait_plots.hpp"
 #include "hexplorer/io/gait_builder.hpp"
@@ -60,7 +63,7 @@ int main(int argc, char** argv) {
   int fps = 30;
   std::vector<std::string> snapshot_specs;
   app.add_option("--model", model_path, "robot description (URDF)")->check(CLI::ExistingFile);
-  app.add_option("--backend", backend, "simulation backend")->check(CLI::IsMember({"kinematic", "plant"}));
+  app.add_option("--backend", backend, "simulation backend")->check(CLI::IsMember({"kinematic", "plant", "bullet"}));
   app.add_option("--vx", vx, "constant body velocity along x_B [m/s]");
   app.add_option("--vz", vz, "constant body velocity along z_B [m/s]");
   app.add_option("--wy", wy, "constant yaw rate [rad/s]");
@@ -104,7 +107,7 @@ int main(int argc, char** argv) {
     if (!sim::parse_plant_fault(f, pf, &err)) return fail(err);
     faults.push_back(pf);
   }
-  if (!faults.empty() && backend != "plant") return fail("--inject-fault needs --backend plant");
+  if (!faults.empty() && backend == "kinematic") return fail("--inject-fault needs --backend plant or bullet");
   int width = 0, height = 0;
   {
     char tail = 0;
@@ -152,9 +155,20 @@ int main(int argc, char** argv) {
   config.gait.cwv_scale = cwv_scale;
   config.gait.signed_period = signed_period;
   const bool plant_backend = backend == "plant";
+  const bool bullet_backend = backend == "bullet";
+  const bool motor_backend = plant_backend || bullet_backend;  // telemetry with the motor columns
   sim::KinematicSimulation kinematic;
   sim::PlantSimulation plant;
-  if (plant_backend) {
+  sim::BulletSimulation bullet;
+  if (bullet_backend) {
+    sim::BulletSimulationConfig bc;
+    bc.gait = config.gait;
+    bc.plant.seed = seed;
+    bc.u_max = u_max;
+    bc.homing_telemetry = !no_homing_telemetry;
+    bc.faults = faults;
+    if (!bullet.init(*loaded.model, bc, &why)) return fail(why);
+  } else if (plant_backend) {
     sim::PlantSimulationConfig pc;
     pc.gait = config.gait;
     pc.plant.seed = seed;
@@ -165,12 +179,17 @@ int main(int argc, char** argv) {
   } else if (!kinematic.init(*loaded.model, config, &why)) {
     return fail(why);
   }
-  const auto sim_time = [&] { return plant_backend ? plant.time() : kinematic.time(); };
-  const auto sim_phi = [&] { return plant_backend ? plant.phi() : kinematic.phi(); };
-  const auto sim_halt = [&]() -> const sim::Halt& { return plant_backend ? plant.halt() : kinematic.halt(); };
+  const auto sim_time = [&] { return bullet_backend ? bullet.time() : plant_backend ? plant.time() : kinematic.time(); };
+  const auto sim_phi = [&] { return bullet_backend ? bullet.phi() : plant_backend ? plant.phi() : kinematic.phi(); };
+  const auto sim_halt = [&]() -> const sim::Halt& {
+    return bullet_backend ? bullet.halt() : plant_backend ? plant.halt() : kinematic.halt();
+  };
+  const auto sim_robot = [&]() -> const RobotModel& {
+    return bullet_backend ? bullet.robot() : plant_backend ? plant.robot() : kinematic.robot();
+  };
 
   sim::TelemetryWriter telemetry;
-  if (!telemetry_path.empty() && !telemetry.open(telemetry_path, plant_backend, &why)) return fail(why);
+  if (!telemetry_path.empty() && !telemetry.open(telemetry_path, motor_backend, &why)) return fail(why);
 
   // Video and snapshots: frame k shows the row nearest k/fps (rows come at the control rate).
   const bool rendering = !video_path.empty() || !snapshots.empty();
@@ -181,7 +200,7 @@ int main(int argc, char** argv) {
     ro.width = width;
     ro.height = height;
     ro.title = fmt::format("Hexplorer  {} backend", backend);
-    if (!renderer.init(plant_backend ? plant.robot() : kinematic.robot(), ro, &why)) return fail(why);
+    if (!renderer.init(sim_robot(), ro, &why)) return fail(why);
   }
   if (!video_path.empty() && !encoder.open(video_path, width, height, fps, &why)) return fail(why);
   const long n_frames = duration > 0.0 ? std::lround(duration * fps) : LONG_MAX;
@@ -246,7 +265,14 @@ int main(int argc, char** argv) {
     if (!plots_dir.empty()) rows.push_back(r);
   };
   const bool tty = !quiet && isatty(fileno(stderr));
-  if (plant_backend) {
+  if (bullet_backend) {
+    if (tty) std::fprintf(stderr, "homing the legs one at a time on the stand, then lowering onto the feet...\n");
+    bullet.bring_up(sink);
+    if (!quiet)
+      std::fprintf(stderr, "bring-up: homing %.2f s (sum over the legs), standing on the ground after %.2f s of "
+                   "simulated time\n", bullet.homing_time(), bullet.bring_up_time());
+    if (!metrics_started) sink(bullet.last_row());
+  } else if (plant_backend) {
     if (tty) std::fprintf(stderr, "homing the legs one at a time, then standing...\n");
     plant.bring_up(sink);
     if (!quiet)
@@ -262,14 +288,17 @@ int main(int argc, char** argv) {
   while (sim_time() + 1e-9 < t_end) {
     if (sim_halt().halted) {
       // The plant's nodes keep running braked after a halt: show it for --after-halt.
-      if (!plant_backend || plant.bring_up_time() <= 0.0 || !plant.walking() ||
-          sim_time() + 1e-9 >= sim_halt().time + after_halt)
-        break;
-    } else if (cycles > 0 && sim_phi() - (plant_backend ? plant.start_phi() : kinematic.start_phi()) >= cycles) {
+      // (Bullet: also after a fall, the robot lying where it fell.)
+      const bool brought_up = bullet_backend ? bullet.walking() : plant_backend && plant.walking();
+      if (!motor_backend || !brought_up || sim_time() + 1e-9 >= sim_halt().time + after_halt) break;
+    } else if (cycles > 0 && sim_phi() - (bullet_backend  ? bullet.start_phi()
+                                          : plant_backend ? plant.start_phi()
+                                                          : kinematic.start_phi()) >= cycles) {
       break;
     }
     const gait::BodyInputs in = schedule.at(sim_time());
-    if (plant_backend) plant.gait_tick(in, sink);
+    if (bullet_backend) bullet.gait_tick(in, sink);
+    else if (plant_backend) plant.gait_tick(in, sink);
     else kinematic.gait_tick(in, sink);
     if (tty) {
       const int pct = static_cast<int>(100.0 * sim_time() / t_end);
@@ -301,8 +330,24 @@ int main(int argc, char** argv) {
     std::string extra = fmt::format(
         R"({{"backend":"{}","margin":"{}","foothold":"{}","cwv_scale":{},"signed_period":{})",
         backend, margin, foothold, cwv_scale, signed_period ? "true" : "false");
+    const auto num = [](double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string("null"); };
+    if (bullet_backend) {
+      std::string fl;
+      for (const sim::PlantFault& f : faults)
+        fl += fmt::format(R"({}{{"time":{},"leg":{},"kind":"{}"}})", fl.empty() ? "" : ",", f.time, f.leg,
+                          sim::plant_fault_kind_name(f.kind));
+      const sim::ChainFidelity& cf = bullet.fidelity();
+      extra += fmt::format(
+          R"(,"seed":{},"u_max":{},"homing_time":{},"bring_up_time":{},"first_fault_time":{},)"
+          R"("all_braked_time":{},"injected_faults":[{}],"fall_time":{},"fall_reason":"{}",)"
+          R"("standing_height_expected":{},"chain_max_screw_error":{},"chain_rms_screw_error":{},)"
+          R"("chain_max_hip_error":{},"chain_max_foot_error":{})",
+          seed, u_max, bullet.homing_time(), bullet.bring_up_time(), num(bullet.first_fault_time()),
+          num(bullet.all_braked_time()), fl, num(bullet.fall_time()), bullet.fall_reason(),
+          bullet.expected_standing_height(), cf.max_screw_error, cf.rms_screw_error, cf.max_hip_error,
+          cf.max_foot_error);
+    }
     if (plant_backend) {
-      const auto num = [](double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string("null"); };
       std::string fl;
       for (const sim::PlantFault& f : faults)
         fl += fmt::format(R"({}{{"time":{},"leg":{},"kind":"{}"}})", fl.empty() ? "" : ",", f.time, f.leg,
@@ -314,17 +359,20 @@ int main(int argc, char** argv) {
           num(plant.all_braked_time()), fl);
     }
     extra += "}";
-    if (!sim::write_report(report_path, m, false, h.halted, h.time, h.reason, h.leg, extra, &why))
+    if (!sim::write_report(report_path, m, bullet_backend && bullet.fell(), h.halted, h.time, h.reason, h.leg, extra, &why))
       return fail(why);
   }
   if (!plots_dir.empty()) {
     const std::string title = fmt::format("{} backend, margin {}, foothold {}", backend, margin, foothold);
-    if (!sim::write_gait_plots(plots_dir, rows, plant_backend ? plant.robot() : *loaded.model, title, &why))
+    if (!sim::write_gait_plots(plots_dir, rows, motor_backend ? sim_robot() : *loaded.model, title, &why))
       return fail(why);
   }
   if (!quiet)
     std::printf("t = %.2f s  distance %.4f m  rotation %.4f rad  cycles %.2f  S_M min %.3f mean %.3f%s\n",
                 m.duration, m.distance_m, m.rotation_rad, m.cycles, m.min_stability_margin,
                 m.mean_stability_margin, h.halted ? ("  HALTED: " + h.reason).c_str() : "");
+  if (bullet_backend && bullet.fell())
+    std::fprintf(stderr, "hexplorer-sim: the robot FELL at t = %.2f s: %s\n", bullet.fall_time(),
+                 bullet.fall_reason().c_str());
   return h.halted ? 1 : 0;
 }
