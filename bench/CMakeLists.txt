@@ -5,6 +5,8 @@ hexplorer_warnings(hexplorer-bench)
 target_link_libraries(hexplorer-bench PRIVATE hexplorer::hexplorer hexplorer::gait hexplorer::urdf
                       benchmark::benchmark)
 target_link_libraries(hexplorer-bench PRIVATE hexplorer::plant)  # bench_leg_node.cpp
+target_sources(hexplorer-bench PRIVATE bench_sim_step.cpp)
+target_link_libraries(hexplorer-bench PRIVATE hexplorer::bullet_sim)  # bench_sim_step.cpp
 target_compile_definitions(hexplorer-bench PRIVATE
   HEXPLORER_MODEL="${PROJECT_SOURCE_DIR}/models/hexplorer.urdf")
 target_include_directories(hexplorer-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)

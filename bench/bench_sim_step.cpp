@@ -1,0 +1,84 @@
+// BM_SimStep: the Bullet simulation walking forward at 0.01 m/s, timed per gait period
+// (100 physics steps of 1 ms with the brain, six leg nodes at 100 Hz and a telemetry row
+// per control tick); items = physics steps, so items_per_second / 1000 is the real-time
+// factor.  The walk is restarted (untimed) before the control laws meet their workspace
+// boundary (≈ 5–10 s in).
+// BM_PhysicsStep: one BulletWorld step alone (the plant's drives, FK, Bullet) of the
+// braked robot standing: what the physics costs without controllers.
+#include <benchmark/benchmark.h>
+
+#include <memory>
+
+#include "bullet/bullet_simulation.hpp"
+#include "hexplorer/io/robot_description.hpp"
+
+namespace hexplorer {
+namespace {
+
+const RobotModel& model() {
+  static const RobotModel m = [] {
+    LoadResult r = load_robot_model(HEXPLORER_MODEL);
+    return r ? *r.model : RobotModel{};
+  }();
+  return m;
+}
+
+std::unique_ptr<sim::BulletSimulation> walking_sim() {
+  auto s = std::make_unique<sim::BulletSimulation>();
+  sim::BulletSimulationConfig c;
+  c.plant.initial_pose = plant::InitialPose::kHome;
+  c.homing_telemetry = false;
+  std::string why;
+  if (!s->init(model(), c, &why) || !s->bring_up(nullptr)) return nullptr;
+  return s;
+}
+
+void BM_SimStep(benchmark::State& state) {
+  auto sim = walking_sim();
+  if (!sim) {
+    state.SkipWithError("could not bring the Bullet simulation up");
+    return;
+  }
+  const gait::BodyInputs cmd{0.01, 0.0, 0.0, 0.0};
+  double sink_sum = 0.0;
+  const auto sink = [&](const sim::TelemetryRow& r) { sink_sum += r.body_x; };
+  for (auto _ : state) {
+    if (sim->halt().halted || sim->time() > 4.0) {
+      state.PauseTiming();
+      sim = walking_sim();
+      state.ResumeTiming();
+      if (!sim) break;
+    }
+    sim->gait_tick(cmd, sink);
+  }
+  benchmark::DoNotOptimize(sink_sum);
+  state.SetItemsProcessed(state.iterations() * 100);
+}
+BENCHMARK(BM_SimStep)->Unit(benchmark::kMillisecond);
+
+void BM_PhysicsStep(benchmark::State& state) {
+  plant::PlantConfig pc;
+  pc.initial_pose = plant::InitialPose::kMiddle;
+  pc.support_load = {0.0, 0.0, 0.0};
+  std::string why;
+  auto p = plant::Plant::create(model(), pc, &why);
+  auto w = p ? sim::BulletWorld::create(model(), *p, sim::BulletWorldConfig{}, 0.30, &why) : nullptr;
+  if (!w) {
+    state.SkipWithError(why.c_str());
+    return;
+  }
+  w->hold_base(0.30, -0.1);
+  for (int k = 0; k < 3000 && w->base_held(); ++k) {
+    w->step();
+    bool all = true;
+    for (int i = 0; i < 6; ++i) all = all && w->foot_contact(i);
+    if (all) w->release_base();
+  }
+  for (int k = 0; k < 1000; ++k) w->step();
+  for (auto _ : state) w->step();
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PhysicsStep)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace hexplorer
