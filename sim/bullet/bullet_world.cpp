@@ -609,6 +609,29 @@ ModellingCoords BulletWorld::simulated_modelling(int leg) const noexcept {
 
 ModellingCoords BulletWorld::target_modelling(int leg) const noexcept { return impl_->legs[sz(leg)].target; }
 
+Eigen::Vector3d BulletWorld::foot_ground_force(int leg) const noexcept {
+  const Impl& w = *impl_;
+  const btCollisionObject* foot = w.mb->getLink(link_of(leg, 3)).m_collider;
+  btVector3 f(0, 0, 0);
+  const int n = w.dispatcher->getNumManifolds();
+  for (int k = 0; k < n; ++k) {
+    const btPersistentManifold* m = w.dispatcher->getManifoldByIndexInternal(k);
+    const btScalar sign = m->getBody0() == foot ? 1 : m->getBody1() == foot ? -1 : 0;
+    if (sign == 0) continue;
+    for (int c = 0; c < m->getNumContacts(); ++c) {
+      const btManifoldPoint& p = m->getContactPoint(c);
+      // Impulses act on body 0 along +normal and +friction directions.
+      f += sign * (p.getAppliedImpulse() * p.m_normalWorldOnB + p.m_appliedImpulseLateral1 * p.m_lateralFrictionDir1 +
+                   p.m_appliedImpulseLateral2 * p.m_lateralFrictionDir2);
+    }
+  }
+  return thesis_from_bt(f) / w.h;
+}
+
+Eigen::Vector3d BulletWorld::foot_axis_W(int leg) const noexcept {
+  return thesis_from_bt(impl_->mb->localDirToWorld(link_of(leg, 3), btVector3(0, 0, -1)));
+}
+
 double BulletWorld::ground_normal_force() const noexcept {
   const Impl& w = *impl_;
   double sum = 0.0;

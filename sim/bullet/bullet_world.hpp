@@ -156,6 +156,10 @@ class BulletWorld {
   /// targets for them (FK of the plant's joints).
   ModellingCoords simulated_modelling(int leg) const noexcept;
   ModellingCoords target_modelling(int leg) const noexcept;
+  /// The ground's force on foot `leg` in the last step (normal + friction) [N], {W}.
+  Eigen::Vector3d foot_ground_force(int leg) const noexcept;
+  /// Unit vector along which the foot extends (the strut, +q of the spring joint), {W}.
+  Eigen::Vector3d foot_axis_W(int leg) const noexcept;
   /// Sum of the normal forces of all ground contacts in the last step [N].
   double ground_normal_force() const noexcept;
   /// Whether the base's collider touches the ground.

@@ -47,15 +47,20 @@ TEST(BulletWorld, BrakedRobotLoweredOntoItsFeetStands) {
   ASSERT_FALSE(w->base_held());
   for (int k = 0; k < 2000; ++k) w->step();
   const auto b = w->body();
-  double Fs = 0, m_feet = 0;
+  double Fs = 0, m_feet = 0, horizontal = 0, lean = 0, transverse = 0;
   for (int i = 0; i < 6; ++i) {
-    // The spring pushes along the strut, which leans with θ2: its vertical component
-    // carries the weight.  Strut direction from the kinematic foot point to the sphere's
-    // centre (the spring's extension q apart).
-    const Eigen::Vector3d centre = w->foot_W(i) + Eigen::Vector3d(0, robot().legs[static_cast<std::size_t>(i)].foot.radius, 0);
-    const Eigen::Vector3d strut = (centre - w->kinematic_foot_W(i)).normalized();
-    Fs += w->spring_force(i) * -strut.y();
-    m_feet += robot().legs[static_cast<std::size_t>(i)].foot_link.mass;
+    // Each foot is in equilibrium along its strut: the spring's force balances the
+    // ground's force (normal and friction) and the foot's weight along the strut's axis.
+    const double m_foot = robot().legs[static_cast<std::size_t>(i)].foot_link.mass;
+    const Eigen::Vector3d load = w->foot_ground_force(i) + Eigen::Vector3d(0, -9.81 * m_foot, 0);
+    EXPECT_NEAR(w->spring_force(i), load.dot(-w->foot_axis_W(i)), 0.01 * w->spring_force(i)) << "leg " << i + 1;
+    Fs += w->spring_force(i) * -w->foot_axis_W(i).y();
+    // The strut's transverse reaction (what is not along its axis) carries the rest.
+    const Eigen::Vector3d a = w->foot_axis_W(i);
+    transverse += (load - load.dot(a) * a).y();
+    horizontal += std::hypot(w->foot_ground_force(i).x(), w->foot_ground_force(i).z());
+    lean = std::max(lean, std::acos(-a.y()));
+    m_feet += m_foot;
     EXPECT_TRUE(w->foot_contact(i)) << "leg " << i + 1;
     // The sphere rests on the ground (Bullet's contact keeps a sub-millimetre penetration).
     EXPECT_NEAR(w->foot_W(i).y(), 0.0, 5e-4) << "leg " << i + 1;
@@ -67,10 +72,14 @@ TEST(BulletWorld, BrakedRobotLoweredOntoItsFeetStands) {
   EXPECT_LT(b.v_WB.norm(), 1e-3);
   EXPECT_NEAR(w->total_mass(), robot().total_mass(), 1e-9);
   EXPECT_NEAR(w->ground_normal_force(), w->total_mass() * 9.81, 1e-3 * w->total_mass() * 9.81);
-  // The springs should carry everything but the feet themselves; measured: 2.3 % less
-  // (≈ 2 N reaches the feet past the spring force we apply, through Bullet's prismatic
-  // joint — not yet explained, see docs/simulation.md).  3 % bounds it.
-  EXPECT_NEAR(Fs, (w->total_mass() - m_feet) * 9.81, 0.03 * w->total_mass() * 9.81);
+  // The springs' vertical components carry less than the weight above them: the struts
+  // lean (θ2 ≠ 0) and the friction that holds the splayed feet loads each strut across its
+  // axis, whose vertical share carries the rest.  Together they carry it all (0.5 %).
+  const double above = (w->total_mass() - m_feet) * 9.81;
+  std::printf("springs %.3f N + transverse %.3f N of %.3f N; friction %.2f N, lean up to %.2f deg\n", Fs,
+              transverse, above, horizontal, lean * 57.2958);
+  EXPECT_NEAR(Fs + transverse, above, 5e-3 * above);
+  EXPECT_GT(Fs, 0.95 * above);
 }
 
 }  // namespace
