@@ -61,7 +61,7 @@ bool BulletSimulation::init(const RobotModel& robot, const BulletSimulationConfi
   for (int i = 0; i < 6; ++i) {
     const std::size_t k = sz(i);
     if (robot_.legs[k].index != i + 1) return fail("leg slots are not in thesis order");
-    if (!control::make_leg_node_model(robot_.legs[k], gait_.legs[k], plant::ideal_feedforward(*plant_, i),
+    if (!control::make_leg_node_model(robot_.legs[k], gait_.legs[k], plant::ideal_feedforward(*plant_, i, config.loaded_feedforward),
                                       config_.leg, leg_models_[k], why))
       return false;
     hw_[k] = std::make_unique<hal::LegHardwareComponent>(std::make_unique<BulletLegHardware>(*world_, *plant_, i));

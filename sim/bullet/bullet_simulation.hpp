@@ -60,6 +60,9 @@ struct BulletSimulationConfig {
   control::BrainNodeConfig brain{};
   BulletWorldConfig world{};
   double u_max = 0.025;            ///< as PlantSimulationConfig::u_max [m/s]
+  /// Which open-loop map the legs' feed-forward uses until calibrated (plant::ideal_feedforward):
+  /// the loaded (support) friction or the unloaded (transfer, on a stand) one.
+  bool loaded_feedforward = false;
   bool homing_telemetry = true;    ///< pass the bring-up rows (t < 0) to the sink
   double max_bring_up = 400.0;     ///< [s]
   double stand_clearance = 0.01;   ///< lowest foot above the ground on the stand [m]

@@ -9,3 +9,7 @@ endif()
 # The Bullet backend (sim/bullet/).
 hexplorer_test(test_bullet_world SOURCES test_bullet_world.cpp LIBS hexplorer::bullet_sim hexplorer::urdf LABELS sim)
 hexplorer_test(test_bullet_walk SOURCES test_bullet_walk.cpp LIBS hexplorer::bullet_sim hexplorer::urdf LABELS sim)
+# Counts Bullet's own allocations too, so it includes Bullet's allocator header.
+pkg_check_modules(BULLET_FOR_TESTS REQUIRED IMPORTED_TARGET bullet)
+hexplorer_test(test_bullet_allocations SOURCES test_bullet_allocations.cpp
+               LIBS hexplorer::bullet_sim hexplorer::urdf PkgConfig::BULLET_FOR_TESTS LABELS sim)

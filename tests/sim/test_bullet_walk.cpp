@@ -9,6 +9,9 @@
 //      the lost contact (the brain halts naming the leg).
 // Window: the control laws keep the walk clean only ≈ 5–10 s before a support leg meets
 // its workspace boundary early (a known control issue, also on the plant); (b) walks 3 s.
+// What (b) does not assert: that transfer feet leave the ground.  They do not (the
+// transfer motion lifts the kinematic foot 5–7 mm on the plant, less than the loaded
+// spring's extension here): the walk is a shuffle — see docs/simulation.md.
 #include <gtest/gtest.h>
 
 #include <cmath>

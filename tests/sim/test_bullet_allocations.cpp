@@ -1,0 +1,54 @@
+// Real time on the Bullet backend: after a warm-up, a walking robot's control ticks —
+// brain, six leg nodes, BulletLegHardware read/write, the physics steps (the plant's
+// drives, FK, Bullet) and the telemetry row — allocate nothing: neither through
+// operator new nor through Bullet's own allocator (btAlignedAlloc, counted by installing
+// a custom allocator).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+
+#include <LinearMath/btAlignedAllocator.h>
+
+#include "allocation_counter.hpp"
+#include "bullet/bullet_simulation.hpp"
+#include "shipped_model.hpp"
+
+namespace {
+
+std::atomic<long> g_bullet_allocations{0}, g_bullet_total{0};
+void* counting_alloc(std::size_t n) {
+  g_bullet_total.fetch_add(1);
+  if (hexplorer::test::g_counting.load()) g_bullet_allocations.fetch_add(1);
+  return std::malloc(n);
+}
+void counting_free(void* p) { std::free(p); }
+
+TEST(BulletAllocations, WalkingControlTicksAllocateNothingAfterWarmUp) {
+  btAlignedAllocSetCustom(counting_alloc, counting_free);
+  hexplorer::test::g_counting = false;
+  hexplorer::sim::BulletSimulation sim;
+  hexplorer::sim::BulletSimulationConfig c;
+  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+  c.homing_telemetry = false;
+  std::string why;
+  ASSERT_TRUE(sim.init(hexplorer::test::shipped_robot(), c, &why)) << why;
+  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  ASSERT_GT(g_bullet_total.load(), 100) << "the hook does not see Bullet's allocations";
+  const hexplorer::gait::BodyInputs cmd{0.01, 0.0, 0.0, 0.0};
+  double sum = 0.0;
+  const auto sink = [&](const hexplorer::sim::TelemetryRow& r) { sum += r.body_x; };
+  const std::function<void(const hexplorer::sim::TelemetryRow&)> f = sink;
+  while (sim.time() < 1.0) sim.gait_tick(cmd, f);  // warm-up: Bullet's pools and arrays grow
+  hexplorer::test::g_allocations = 0;
+  g_bullet_allocations = 0;
+  hexplorer::test::g_counting = true;
+  while (sim.time() < 3.0 && !sim.halt().halted) sim.gait_tick(cmd, f);
+  hexplorer::test::g_counting = false;
+  ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;  // a halt formats its reason (allocates)
+  EXPECT_EQ(hexplorer::test::g_allocations.load(), 0);
+  EXPECT_EQ(g_bullet_allocations.load(), 0);
+  EXPECT_NE(sum, 0.0);
+}
+
+}  // namespace
