@@ -6,7 +6,9 @@
 //  (b) a short forward walk moves the body forward at the filtered command without a fall;
 //  (c) the same seed gives bit-identical runs (and another seed does not);
 //  (d) a foot pushed off the ground opens its contact switch, and the leg node reports
-//      the lost contact (the brain halts naming the leg).
+//      the lost contact (the brain halts naming the leg);
+//  (e) the thesis's failure (§5.4): leg 5's hip encoder dies in support mid-walk → the
+//      brain halts naming leg 5, every motor brakes, and the robot stays standing.
 // Window: the control laws keep the walk clean only ≈ 5–10 s before a support leg meets
 // its workspace boundary early (a known control issue, also on the plant); (b) walks 3 s.
 // What (b) does not assert: that transfer feet leave the ground.  They do not (the
@@ -180,6 +182,46 @@ TEST(BulletWalk, FootPushedOffItsSupportReportsLostContact) {
   EXPECT_NE(sim.halt().reason.find(control::to_string(control::FaultReason::kContactLost)), std::string::npos)
       << sim.halt().reason;
   EXPECT_FALSE(sim.fell()) << sim.fall_reason();
+}
+
+TEST(BulletWalk, LegFiveHipEncoderDiesInSupportRobotHaltsAndStaysStanding) {
+  BulletSimulation sim;
+  std::string why;
+  BulletSimulationConfig c = config();
+  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+  ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
+  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  const BodyInputs cmd{0.01, 0.0, 0.0, 0.0};
+  std::vector<TelemetryRow> rows;
+  walk(sim, cmd, 1.0, rows);
+  const auto in_support = [&] {
+    const control::LegNodeState& s = sim.leg(5).state();
+    return s.gait.phase.support && s.motion.support && s.gait.phase.phi_S > 0.1 && s.gait.phase.phi_S < 0.6;
+  };
+  while (!in_support() && sim.time() < 3.5 && !sim.halt().halted)
+    sim.gait_tick(cmd, [&](const TelemetryRow& r) { rows.push_back(r); });
+  ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
+  ASSERT_TRUE(in_support()) << "leg 5 never in mid-support by 3.5 s";
+  const double t_inject = sim.time();
+  const double h_before = sim.last_row().body_y;
+  sim.inject(hexplorer::sim::PlantFault{t_inject, 5, hexplorer::sim::PlantFaultKind::kHipEncoder});
+  walk(sim, cmd, t_inject + 3.0, rows);
+  // Keep running after the halt (the nodes brake): the robot must stay standing.
+  while (sim.time() < t_inject + 3.0) sim.gait_tick(cmd, [&](const TelemetryRow& r) { rows.push_back(r); });
+  ASSERT_TRUE(sim.halt().halted);
+  EXPECT_EQ(sim.halt().leg, 5) << sim.halt().reason;
+  EXPECT_NE(sim.halt().reason.find("encoder"), std::string::npos) << sim.halt().reason;
+  EXPECT_FALSE(sim.fell()) << sim.fall_reason();
+  const TelemetryRow& last = rows.back();
+  for (const auto& l : last.legs) EXPECT_TRUE(l.brake);
+  int contacts = 0;
+  for (const auto& l : last.legs) contacts += l.contact ? 1 : 0;
+  EXPECT_GE(contacts, 3);
+  // Standing where it stopped: within 5 mm of the height before the fault, level.
+  EXPECT_NEAR(last.body_y, h_before, 5e-3);
+  EXPECT_LT(sim.world().body().tilt, 2.0 * 3.14159265358979 / 180.0);
+  std::printf("halt %.2f s after the fault: %s; height %.4f -> %.4f, %d feet down\n", sim.halt().time - t_inject,
+              sim.halt().reason.c_str(), h_before, last.body_y, contacts);
 }
 
 }  // namespace
