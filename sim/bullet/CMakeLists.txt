@@ -28,11 +28,20 @@ install(TARGETS hexplorer_bullet_sim EXPORT hexplorerTargets
 install(FILES bullet_world.hpp bullet_hardware.hpp bullet_simulation.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hexplorer/sim/bullet)
 
 # hexplorerConfig.cmake includes this file when present: a static hexplorer_bullet_sim
-# carries a $<LINK_ONLY:PkgConfig::BULLETPC> that consumers must be able to resolve.
-file(WRITE ${PROJECT_BINARY_DIR}/hexplorerBulletDeps.cmake
+# carries a $<LINK_ONLY:PkgConfig::BULLETPC> that consumers must be able to resolve (a
+# shared one does not, so consumers of a shared build need no Bullet development files).
+if(BUILD_SHARED_LIBS)
+  file(WRITE ${PROJECT_BINARY_DIR}/hexplorerBulletDeps.cmake
+"# hexplorer_bullet_sim is a shared library here: nothing to find.
+")
+else()
+  file(WRITE ${PROJECT_BINARY_DIR}/hexplorerBulletDeps.cmake
 "include(CMakeFindDependencyMacro)
 find_dependency(PkgConfig)
-pkg_check_modules(BULLETPC REQUIRED IMPORTED_TARGET bullet)
+if(NOT TARGET PkgConfig::BULLETPC)
+  pkg_check_modules(BULLETPC REQUIRED IMPORTED_TARGET bullet)
+endif()
 ")
+endif()
 install(FILES ${PROJECT_BINARY_DIR}/hexplorerBulletDeps.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hexplorer)
