@@ -55,6 +55,7 @@ bool BulletSimulation::init(const RobotModel& robot, const BulletSimulationConfi
   world_ = BulletWorld::create(robot_, *plant_, config_.world, h_stand, why);
   if (!world_) return false;
   world_->hold_base(h_stand, 0.0);
+  world_->set_kinematic_stand(config.kinematic_stand);
   tx_ = std::make_unique<control::InProcessTransport>();
   tx_->set_drop_filter(&BulletSimulation::drop_filter, this);
   silent_ = {};
@@ -201,6 +202,7 @@ bool BulletSimulation::bring_up(const std::function<void(const TelemetryRow&)>& 
     if (brain_.mode == control::BrainMode::kHalted || fell_) break;
     if (phase == Phase::kHoming && brain_.mode == control::BrainMode::kWalking) {
       phase = Phase::kLowering;
+      world_->set_kinematic_stand(false);
       world_->hold_base(world_->body().p_WB.y(), -config_.lower_speed);
     }
     if (phase == Phase::kLowering) {

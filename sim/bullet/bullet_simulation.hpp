@@ -11,7 +11,8 @@
 /// ### Bring-up
 ///  1. on the stand: the base is held level with the lowest possible foot (the home pose,
 ///     spring extended) `stand_clearance` above the ground; the brain homes the legs one
-///     at a time and stands them in the start pose, as on the plant;
+///     at a time and stands them in the start pose, as on the plant (with
+///     `kinematic_stand`, the legs are posed at the drives' positions without dynamics);
 ///  2. once the brain walks (zero command), the stand lowers the robot at `lower_speed`
 ///     until every foot's contact switch has closed, then lets go;
 ///  3. the robot settles for `settle_time`; the legs are then told to expect ground contact
@@ -66,6 +67,9 @@ struct BulletSimulationConfig {
   bool homing_telemetry = true;    ///< pass the bring-up rows (t < 0) to the sink
   double max_bring_up = 400.0;     ///< [s]
   double stand_clearance = 0.01;   ///< lowest foot above the ground on the stand [m]
+  /// Homing on the stand without dynamics (BulletWorld::set_kinematic_stand): ≈ 10× faster
+  /// bring-up; the hanging legs' weight then does not load the drives.
+  bool kinematic_stand = true;
   double lower_speed = 0.02;       ///< the stand's lowering speed [m/s]
   double settle_time = 1.0;        ///< standing after the release, before t = 0 [s]
   double fall_height = 0.12;       ///< body origin below this above the ground: fell [m]

@@ -135,6 +135,8 @@ struct BulletWorld::Impl {
   void pin_base() noexcept;
   bool gains_ready = false;
   void tune_gains() noexcept;
+  bool kinematic_stand = false;
+  void pose_kinematically() noexcept;
   // Scratch of forwardKinematics (sized on the first call, then reused).
   btAlignedObjectArray<btQuaternion> scratch_q;
   btAlignedObjectArray<btVector3> scratch_m;
@@ -460,6 +462,27 @@ void BulletWorld::Impl::tune_gains() noexcept {
     }
 }
 
+void BulletWorld::Impl::pose_kinematically() noexcept {
+  // On the stand, feet in the air: the chain is where the drives put it, springs extended,
+  // nothing loads the drives (the hanging legs' own weight, a few newtons against the
+  // drives' 12–40 N of friction, is left out).
+  for (int i = 0; i < kNumLegs; ++i) {
+    Leg& l = legs[sz(i)];
+    for (int k = 0; k < 3; ++k) {
+      mb->setJointPos(link_of(i, k), static_cast<btScalar>(l.p_des[k]));
+      mb->setJointVel(link_of(i, k), static_cast<btScalar>(l.v_des[k]));
+      l.tau[k] = 0.0;
+    }
+    mb->setJointPos(link_of(i, 3), static_cast<btScalar>(model.legs[sz(i)].foot.travel));
+    mb->setJointVel(link_of(i, 3), 0);
+    l.spring_force = model.legs[sz(i)].foot.preload;
+    l.load = {0.0, 0.0, 0.0};
+    for (int j = 0; j < 3; ++j) plant->set_joint_load(i, static_cast<hal::Joint>(j), 0.0);
+    plant->set_loaded(i, false);
+  }
+  refresh();
+}
+
 // ------------------------------------------------------------------------ BulletWorld
 
 BulletWorld::BulletWorld(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -507,6 +530,11 @@ void BulletWorld::step() noexcept {
     w.held_height += w.held_vy * w.h;
     w.pin_base();
   }
+  if (w.held && w.kinematic_stand && w.gains_ready) {
+    w.pose_kinematically();
+    w.t = next;
+    return;
+  }
   w.apply_forces();
   // One substep of exactly h: addJointTorque is cleared after every substep.
   w.world->stepSimulation(static_cast<btScalar>(w.h), 0, static_cast<btScalar>(w.h));
@@ -536,6 +564,8 @@ void BulletWorld::release_base() noexcept {
 }
 
 bool BulletWorld::base_held() const noexcept { return impl_->held; }
+
+void BulletWorld::set_kinematic_stand(bool on) noexcept { impl_->kinematic_stand = on; }
 
 BodyState BulletWorld::body() const noexcept {
   const Impl& w = *impl_;

@@ -137,6 +137,10 @@ class BulletWorld {
   void hold_base(double height, double v_y) noexcept;
   void release_base() noexcept;
   bool base_held() const noexcept;
+  /// While the base is held: skip the dynamics and pose the chain at the drives' positions,
+  /// springs extended, drives unloaded (legs in the air: homing on the stand costs only the
+  /// drives then).  Only the first step is always dynamic (it measures the PD gains).
+  void set_kinematic_stand(bool on) noexcept;
 
   BodyState body() const noexcept;
   /// Centre of mass of the whole robot in {W} [m].

@@ -75,6 +75,34 @@ TEST(BulletWalk, StandsAtTheCommandedHeightAfterHoming) {
   EXPECT_FALSE(sim.fell());
 }
 
+// Homing on the stand without dynamics (the default) is a shortcut: it must stand the
+// robot where homing with the dynamics running does.  0.5 mm: the hanging legs' weight
+// loads the drives only in the dynamic run (a few newtons against 12–40 N of friction).
+TEST(BulletWalk, KinematicStandShortcutStandsLikeTheDynamicStand) {
+  TelemetryRow rows[2];
+  double bring_up[2];
+  for (int k = 0; k < 2; ++k) {
+    BulletSimulation sim;
+    std::string why;
+    BulletSimulationConfig c = config();
+    c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+    c.kinematic_stand = k == 0;
+    ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
+    ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+    rows[k] = sim.last_row();
+    bring_up[k] = sim.bring_up_time();
+  }
+  EXPECT_NEAR(rows[0].body_y, rows[1].body_y, 5e-4);
+  EXPECT_NEAR(rows[0].body_x, rows[1].body_x, 5e-4);
+  EXPECT_NEAR(rows[0].body_z, rows[1].body_z, 5e-4);
+  EXPECT_NEAR(bring_up[0], bring_up[1], 1.0);  // homing takes as long (within a second)
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_NEAR(rows[0].legs[i].L1, rows[1].legs[i].L1, 5e-4) << "leg " << i + 1;
+    EXPECT_NEAR(rows[0].legs[i].L2, rows[1].legs[i].L2, 5e-4) << "leg " << i + 1;
+    EXPECT_NEAR(rows[0].legs[i].theta3, rows[1].legs[i].theta3, 0.01) << "leg " << i + 1;
+  }
+}
+
 TEST(BulletWalk, ShortForwardWalkMovesTheBodyForwardWithoutFalling) {
   BulletSimulation sim;
   std::string why;
