@@ -7,6 +7,7 @@
 //  (c) the same seed gives bit-identical runs (and another seed does not);
 //  (d) a foot pushed off the ground opens its contact switch, and the leg node reports
 //      the lost contact (the brain halts naming the leg);
+//  (f) a robot tipped over by a hand is detected as fallen: when and why;
 //  (e) the thesis's failure (§5.4): leg 5's hip encoder dies in support mid-walk → the
 //      brain halts naming leg 5, every motor brakes, and the robot stays standing.
 // Window: the control laws keep the walk clean only ≈ 5–10 s before a support leg meets
@@ -210,6 +211,34 @@ TEST(BulletWalk, FootPushedOffItsSupportReportsLostContact) {
   EXPECT_NE(sim.halt().reason.find(control::to_string(control::FaultReason::kContactLost)), std::string::npos)
       << sim.halt().reason;
   EXPECT_FALSE(sim.fell()) << sim.fall_reason();
+}
+
+TEST(BulletWalk, TippedOverRobotIsDetectedAsFallen) {
+  BulletSimulation sim;
+  std::string why;
+  BulletSimulationConfig c = config();
+  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+  ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
+  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  std::vector<TelemetryRow> rows;
+  walk(sim, BodyInputs{}, 0.5, rows);
+  ASSERT_FALSE(sim.fell());
+  // Lifting leg 1 with 150 N tips the robot over the edge between feet 2 and 6 (≈ 90 N
+  // would balance it).
+  const double t_push = sim.time();
+  sim.world().set_leg_push(0, Eigen::Vector3d(0.0, 150.0, 0.0));
+  while (sim.time() < t_push + 2.0 && !sim.fell())
+    sim.gait_tick(BodyInputs{}, [&](const TelemetryRow& r) { rows.push_back(r); });
+  ASSERT_TRUE(sim.fell()) << "tilt " << sim.world().body().tilt;
+  std::printf("fell %.3f s after the push: %s\n", sim.fall_time() - t_push, sim.fall_reason().c_str());
+  EXPECT_GT(sim.fall_time(), t_push);
+  EXPECT_LT(sim.fall_time(), t_push + 1.0);
+  EXPECT_NE(sim.fall_reason().find("tilt"), std::string::npos) << sim.fall_reason();
+  // The run is halted; its first cause may be leg 1's lost contact (the brain's halt comes
+  // first when the tipping leg's contact opens before the tilt passes 20°).  The fall is
+  // reported on its own either way.
+  EXPECT_TRUE(sim.halt().halted);
+  EXPECT_GT(sim.world().body().tilt, c.fall_tilt);
 }
 
 TEST(BulletWalk, LegFiveHipEncoderDiesInSupportRobotHaltsAndStaysStanding) {
