@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <ctime>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -80,6 +82,45 @@ TEST(BulletWorld, BrakedRobotLoweredOntoItsFeetStands) {
               transverse, above, horizontal, lean * 57.2958);
   EXPECT_NEAR(Fs + transverse, above, 5e-3 * above);
   EXPECT_GT(Fs, 0.95 * above);
+}
+
+// The lead screws do not back-drive: with the brakes off and no PWM, the robot's weight
+// (≈ 15–50 N on each screw, see joint_load) moves no drive — the plant's self-locking
+// model sees the physics' loads only as friction.
+TEST(BulletWorld, UnpoweredSelfLockingDrivesHoldTheStandingRobot) {
+  auto p = braked_plant(plant::InitialPose::kMiddle);
+  for (int i = 0; i < 6; ++i) {
+    hal::LegCommands c;
+    c.brake = false;  // released, zero duty: only self-locking holds the joints
+    p->set_commands(i, c);
+  }
+  std::string why;
+  auto w = BulletWorld::create(robot(), *p, BulletWorldConfig{}, 0.30, &why);
+  ASSERT_TRUE(w) << why;
+  std::array<std::array<double, 3>, 6> q0{};
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 3; ++j) q0[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = p->truth(i, static_cast<hal::Joint>(j)).position;
+  w->hold_base(0.30, -0.1);
+  for (int k = 0; k < 3000 && w->base_held(); ++k) {
+    w->step();
+    bool all = true;
+    for (int i = 0; i < 6; ++i) all = all && w->foot_contact(i);
+    if (all) w->release_base();
+  }
+  ASSERT_FALSE(w->base_held());
+  double max_load = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    w->step();
+    for (int i = 0; i < 6; ++i) max_load = std::max(max_load, std::abs(w->joint_load(i)[0]));
+  }
+  EXPECT_GT(max_load, 10.0);  // the screws are loaded...
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_FALSE(p->brake_engaged(i));
+    for (int j = 0; j < 3; ++j)  // ...and have not moved at all
+      EXPECT_EQ(p->truth(i, static_cast<hal::Joint>(j)).position, q0[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)])
+          << "leg " << i + 1 << " joint " << j;
+  }
+  EXPECT_LT(w->body().v_WB.norm(), 1e-3);
 }
 
 }  // namespace
