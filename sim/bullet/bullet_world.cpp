@@ -77,6 +77,29 @@ struct MassProps {
   }
 };
 
+/// Bullet's multibody solver with its contact work arrays reserved up front: they only
+/// grow, to the peak number of contact rows, so without this a run allocates whenever a new
+/// peak of contact points appears (measured: a few times in its first seconds walking).
+/// Sized for every manifold of the robot full (4 points each) with a margin.
+class ReservedMultiBodySolver : public btMultiBodyConstraintSolver {
+ public:
+  ReservedMultiBodySolver(int max_points, int dofs) {
+    const int rows = 2 * max_points;  // margin
+    m_multiBodyNormalContactConstraints.reserve(rows);
+    m_multiBodyFrictionContactConstraints.reserve(2 * rows);
+    m_multiBodyTorsionalFrictionContactConstraints.reserve(rows);
+    m_multiBodySpinningFrictionContactConstraints.reserve(rows);
+    m_multiBodyNonContactConstraints.reserve(rows);
+    const int n = 6 + dofs;
+    m_data.m_jacobians.reserve(5 * rows * n);
+    m_data.m_deltaVelocitiesUnitImpulse.reserve(5 * rows * n);
+    m_data.m_deltaVelocities.reserve(4 * n);
+    m_tmpSolverContactConstraintPool.reserve(rows);
+    m_tmpSolverContactFrictionConstraintPool.reserve(2 * rows);
+    m_tmpSolverBodyPool.reserve(8);
+  }
+};
+
 btVector3 bt(const Eigen::Vector3d& v) {
   return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z()));
 }
@@ -95,7 +118,7 @@ struct BulletWorld::Impl {
   std::unique_ptr<btDefaultCollisionConfiguration> collision_config;
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
-  std::unique_ptr<btMultiBodyConstraintSolver> solver;
+  std::unique_ptr<ReservedMultiBodySolver> solver;
   std::unique_ptr<btMultiBodyDynamicsWorld> world;
   std::unique_ptr<btStaticPlaneShape> ground_shape;
   std::unique_ptr<btRigidBody> ground;
@@ -169,7 +192,8 @@ bool BulletWorld::Impl::build(std::string* why) {
   collision_config = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
   broadphase = std::make_unique<btDbvtBroadphase>();
-  solver = std::make_unique<btMultiBodyConstraintSolver>();
+  // Feet and body: 7 manifolds of at most 4 points; 4 dofs a leg.
+  solver = std::make_unique<ReservedMultiBodySolver>(4 * (kNumLegs + 1), kLinksPerLeg * kNumLegs);
   world = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),
                                                      collision_config.get());
   world->setGravity(btVector3(0, 0, static_cast<btScalar>(-config.gravity)));

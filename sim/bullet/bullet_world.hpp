@@ -43,8 +43,11 @@
 /// it at a vertical speed); `release_base` lets it go.  Bring-up (homing) happens on the
 /// stand, as on the plant backend.
 ///
-/// Real time: `advance` and `step` allocate nothing after the first step (Bullet's work
-/// arrays are reused) and never throw; `create` allocates and reports bad input.
+/// Real time: `advance` and `step` never throw and, once the robot stands on the ground,
+/// allocate nothing (Bullet's contact work arrays are reserved in `create` for every
+/// manifold full; its other arrays reach their size in the first dynamic steps;
+/// test_bullet_allocations counts both operator new and Bullet's allocator over a walk).
+/// `create` allocates and reports bad input.
 /// Deterministic: the same model, configuration, plant and command sequence give
 /// bit-identical results (single thread, no clocks, no randomness).
 #include <array>

@@ -1,8 +1,9 @@
-// Real time on the Bullet backend: after a warm-up, a walking robot's control ticks —
-// brain, six leg nodes, BulletLegHardware read/write, the physics steps (the plant's
-// drives, FK, Bullet) and the telemetry row — allocate nothing: neither through
-// operator new nor through Bullet's own allocator (btAlignedAlloc, counted by installing
-// a custom allocator).
+// Real time on the Bullet backend: from the first tick of the walk on, a walking robot's
+// control ticks — brain, six leg nodes, BulletLegHardware read/write, the physics steps
+// (the plant's drives, FK, Bullet) and the telemetry row — allocate nothing: neither
+// through operator new nor through Bullet's own allocator (btAlignedAlloc, counted by
+// installing a custom allocator).  Without the solver's reserved contact arrays
+// (bullet_world.cpp) this found 20 allocations in 6 s: growth to new contact peaks.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -24,7 +25,7 @@ void* counting_alloc(std::size_t n) {
 }
 void counting_free(void* p) { std::free(p); }
 
-TEST(BulletAllocations, WalkingControlTicksAllocateNothingAfterWarmUp) {
+TEST(BulletAllocations, WalkingControlTicksAllocateNothing) {
   btAlignedAllocSetCustom(counting_alloc, counting_free);
   hexplorer::test::g_counting = false;
   hexplorer::sim::BulletSimulation sim;
@@ -39,11 +40,12 @@ TEST(BulletAllocations, WalkingControlTicksAllocateNothingAfterWarmUp) {
   double sum = 0.0;
   const auto sink = [&](const hexplorer::sim::TelemetryRow& r) { sum += r.body_x; };
   const std::function<void(const hexplorer::sim::TelemetryRow&)> f = sink;
-  while (sim.time() < 1.0) sim.gait_tick(cmd, f);  // warm-up: Bullet's pools and arrays grow
+  // No warm-up beyond the bring-up (homing, lowering, 1 s standing): BulletWorld reserves
+  // Bullet's contact arrays up front.
   hexplorer::test::g_allocations = 0;
   g_bullet_allocations = 0;
   hexplorer::test::g_counting = true;
-  while (sim.time() < 3.0 && !sim.halt().halted) sim.gait_tick(cmd, f);
+  while (sim.time() < 4.0 && !sim.halt().halted) sim.gait_tick(cmd, f);
   hexplorer::test::g_counting = false;
   ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;  // a halt formats its reason (allocates)
   EXPECT_EQ(hexplorer::test::g_allocations.load(), 0);
