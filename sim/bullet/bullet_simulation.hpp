@@ -62,8 +62,12 @@ struct BulletSimulationConfig {
   BulletWorldConfig world{};
   double u_max = 0.025;            ///< as PlantSimulationConfig::u_max [m/s]
   /// Which open-loop map the legs' feed-forward uses until calibrated (plant::ideal_feedforward):
-  /// the loaded (support) friction or the unloaded (transfer, on a stand) one.
-  bool loaded_feedforward = false;
+  /// the loaded (support) friction or the unloaded (transfer, on a stand) one.  Loaded by
+  /// default: on the ground a leg spends 70–80 % of its time in support, and with the
+  /// unloaded map support screws under the physics' loads stayed below breakaway long
+  /// enough for the encoder watch to fault them (rotation at 0.05 rad/s and crab at
+  /// 1 cm/s halted after 2.3–2.5 s; with the loaded map they walk 6.6 and 9.7 s).
+  bool loaded_feedforward = true;
   bool homing_telemetry = true;    ///< pass the bring-up rows (t < 0) to the sink
   double max_bring_up = 400.0;     ///< [s]
   double stand_clearance = 0.01;   ///< lowest foot above the ground on the stand [m]
