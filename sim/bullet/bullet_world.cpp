@@ -13,6 +13,8 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <btBulletDynamicsCommon.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 
 #include "hexplorer/kinematics/forward_kinematics.hpp"
 #include "hexplorer/kinematics/jacobian.hpp"
@@ -146,6 +148,7 @@ struct BulletWorld::Impl {
   std::array<Leg, kNumLegs> legs{};
 
   Eigen::Vector3d base_com_B = Eigen::Vector3d::Zero();  // thesis axes, body frame
+  double dropped_inertia = 0.0;  // largest |product of inertia| / smallest diagonal entry
   double mass = 0.0;
 
   bool held = true;
@@ -234,35 +237,76 @@ bool BulletWorld::Impl::build(std::string* why) {
     for (const MassProps* m : {&p.hip, &p.thigh, &p.shank, &p.foot}) {
       if (!(m->m > 0.0) || !(m->I(0, 0) > 0.0) || !(m->I(1, 1) > 0.0) || !(m->I(2, 2) > 0.0))
         return fail("leg " + std::to_string(L.index) + ": every link needs a positive mass and inertia");
-      worst_off = std::max(worst_off, m->off_diagonal_ratio());
     }
+    // Only the foot keeps its joint frame (the others go to principal axes below).
+    worst_off = std::max(worst_off, p.foot.off_diagonal_ratio());
     if (!(L.foot.travel > 0.0) || !(L.foot.radius > 0.0) || !(L.foot.stiffness > 0.0))
       return fail("leg " + std::to_string(L.index) + ": the foot needs a positive travel, radius and stiffness");
   }
-  (void)worst_off;
+  dropped_inertia = worst_off;
   if (!(base.m > 0.0)) return fail("the body needs a positive mass");
+  worst_off = std::max(worst_off, base.off_diagonal_ratio());
 
   mb = std::make_unique<btMultiBody>(n_links, static_cast<btScalar>(base.m), base.diagonal(), false, false);
   mass = base.m;
-  const btQuaternion identity(0, 0, 0, 1);
+  // Each of hip link, thigh and shank gets a Bullet link frame along its principal axes
+  // (Bullet takes a diagonal inertia): P maps principal to joint-frame coordinates. The
+  // foot keeps its joint frame (its inertia is diagonal there, and its sphere and axis are
+  // given in it); the base keeps the body frame.
+  struct Frame {
+    Eigen::Matrix3d P = Eigen::Matrix3d::Identity();
+    btVector3 I_diag{0, 0, 0};
+  };
+  const auto principal = [&](const MassProps& m) {
+    Frame f;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(m.I);
+    f.P = es.eigenvectors();
+    if (f.P.determinant() < 0) f.P.col(2) = -f.P.col(2);
+    const Eigen::Vector3d d = es.eigenvalues();
+    f.I_diag = bt(d);
+    return f;
+  };
+  const auto quat = [](const Eigen::Matrix3d& R) {
+    btMatrix3x3 B;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) B[r][c] = static_cast<btScalar>(R(r, c));
+    btQuaternion q;
+    B.getRotation(q);
+    return q;
+  };
+  // rotParentToThis for a child whose joint frame is R_pc in the parent's joint frame:
+  // (P_parentᵀ R_pc P_child)ᵀ.
+  const auto rot = [&](const Eigen::Matrix3d& P_parent, const Eigen::Matrix3d& R_pc, const Eigen::Matrix3d& P_child) {
+    return quat((P_parent.transpose() * R_pc * P_child).transpose());
+  };
+  const Eigen::Matrix3d I3 = Eigen::Matrix3d::Identity();
   for (int i = 0; i < kNumLegs; ++i) {
     const LegModel& L = model.legs[sz(i)];
     const LegGeometry& g = L.geometry;
     const LinkProps& p = props[sz(i)];
+    const Frame fh = principal(p.hip), ft = principal(p.thigh), fs = principal(p.shank);
+    Frame ff;
+    ff.I_diag = p.foot.diagonal();
     // Hip: pivot ρ (cos δ, 0, −sin δ) in the body frame (thesis), yaw δ about Bullet Z.
     const Eigen::Vector3d pivot_B(model.rho * std::cos(L.delta), 0.0, -model.rho * std::sin(L.delta));
-    const btQuaternion yaw(btVector3(0, 0, 1), static_cast<btScalar>(L.delta));
-    mb->setupRevolute(link_of(i, 0), static_cast<btScalar>(p.hip.m), p.hip.diagonal(), -1, yaw.inverse(),
-                      btVector3(0, 0, 1), bt_from_thesis(pivot_B - base_com_B), bt(p.hip.com), true);
+    const Eigen::Matrix3d yaw = Eigen::AngleAxisd(L.delta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    mb->setupRevolute(link_of(i, 0), static_cast<btScalar>(p.hip.m), fh.I_diag, -1, rot(I3, yaw, fh.P),
+                      bt(fh.P.transpose() * Eigen::Vector3d(0, 0, 1)), bt_from_thesis(pivot_B - base_com_B),
+                      bt(fh.P.transpose() * p.hip.com), true);
     // θ1 about −Y at the pivot (R7, R6) = Bullet (R7, 0, R6) of the hip frame.
-    mb->setupRevolute(link_of(i, 1), static_cast<btScalar>(p.thigh.m), p.thigh.diagonal(), link_of(i, 0), identity,
-                      btVector3(0, -1, 0), bt(Eigen::Vector3d(g.R7, 0, g.R6) - p.hip.com), bt(p.thigh.com), true);
+    mb->setupRevolute(link_of(i, 1), static_cast<btScalar>(p.thigh.m), ft.I_diag, link_of(i, 0), rot(fh.P, I3, ft.P),
+                      bt(ft.P.transpose() * Eigen::Vector3d(0, -1, 0)),
+                      bt(fh.P.transpose() * (Eigen::Vector3d(g.R7, 0, g.R6) - p.hip.com)),
+                      bt(ft.P.transpose() * p.thigh.com), true);
     // θ2 − θ1 about −Y at the coupler midpoint, R1 along the thigh.
-    mb->setupRevolute(link_of(i, 2), static_cast<btScalar>(p.shank.m), p.shank.diagonal(), link_of(i, 1), identity,
-                      btVector3(0, -1, 0), bt(Eigen::Vector3d(g.R1, 0, 0) - p.thigh.com), bt(p.shank.com), true);
+    mb->setupRevolute(link_of(i, 2), static_cast<btScalar>(p.shank.m), fs.I_diag, link_of(i, 1), rot(ft.P, I3, fs.P),
+                      bt(fs.P.transpose() * Eigen::Vector3d(0, -1, 0)),
+                      bt(ft.P.transpose() * (Eigen::Vector3d(g.R1, 0, 0) - p.thigh.com)),
+                      bt(fs.P.transpose() * p.shank.com), true);
     // Foot: prismatic along −Z, R2 below the coupler midpoint; q = 0 compressed.
-    mb->setupPrismatic(link_of(i, 3), static_cast<btScalar>(p.foot.m), p.foot.diagonal(), link_of(i, 2), identity,
-                       btVector3(0, 0, -1), bt(Eigen::Vector3d(0, 0, -g.R2) - p.shank.com), bt(p.foot.com), true);
+    mb->setupPrismatic(link_of(i, 3), static_cast<btScalar>(p.foot.m), ff.I_diag, link_of(i, 2), rot(fs.P, I3, ff.P),
+                       btVector3(0, 0, -1), bt(fs.P.transpose() * (Eigen::Vector3d(0, 0, -g.R2) - p.shank.com)),
+                       bt(p.foot.com), true);
     mass += p.hip.m + p.thigh.m + p.shank.m + p.foot.m;
     legs[sz(i)].sphere_local = bt(-p.foot.com);
   }
@@ -624,6 +668,8 @@ Eigen::Vector3d BulletWorld::com_W() const noexcept {
 }
 
 double BulletWorld::total_mass() const noexcept { return impl_->mass; }
+
+double BulletWorld::dropped_inertia_ratio() const noexcept { return impl_->dropped_inertia; }
 
 Eigen::Vector3d BulletWorld::foot_W(int leg) const noexcept {
   const Impl& w = *impl_;

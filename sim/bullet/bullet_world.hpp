@@ -22,9 +22,9 @@
 ///
 /// Screw inertia: each screw's mass (motor, screw, nut) is lumped half into the hip link
 /// at its fixed end (f or h) and half into the shank at its coupler end (c or e).
-/// Products of inertia are dropped (Bullet's links take a diagonal inertia in the link
-/// frame): on the shipped model they are ≤ 15 % of the smallest diagonal entry of the hip
-/// link and zero elsewhere.
+/// Bullet's links take a diagonal inertia, so hip link, thigh and shank get link frames
+/// along their principal axes (with the screws lumped in, the hip link's products of
+/// inertia reach 1.5× its smallest moment: they are not negligible).
 ///
 /// ### The foot
 /// A prismatic joint along the shank strut with q = 0 fully compressed (the kinematic foot
@@ -149,6 +149,10 @@ class BulletWorld {
   /// Centre of mass of the whole robot in {W} [m].
   Eigen::Vector3d com_W() const noexcept;
   double total_mass() const noexcept;
+  /// The largest product of inertia dropped (Bullet takes diagonal link inertias), relative
+  /// to the smallest diagonal entry of the same body: hip link, thigh and shank are set up
+  /// in their principal axes (nothing dropped), so this is the body's and the feet's.
+  double dropped_inertia_ratio() const noexcept;
   /// Lowest point of foot `leg`'s sphere in {W} (the contact point on flat ground) [m].
   Eigen::Vector3d foot_W(int leg) const noexcept;
   /// The kinematic foot point (q = 0 of the spring, the FK foot) in {W} [m].

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "body_motion.hpp"
 #include "bullet/bullet_world.hpp"
 #include "hexplorer/io/plant.hpp"
 #include "shipped_model.hpp"
@@ -64,6 +65,17 @@ TEST(BulletWorld, BrakedRobotLoweredOntoItsFeetStands) {
     lean = std::max(lean, std::acos(-a.y()));
     m_feet += m_foot;
     EXPECT_TRUE(w->foot_contact(i)) << "leg " << i + 1;
+    // The multibody's geometry is the leg's kinematics: its kinematic foot point is where
+    // eqs. 4.12–4.14 put the foot for the chain's joint angles, composed with the body pose
+    // (0.1 mm: Bullet computes in float).  This pins the link frames (principal axes,
+    // pivots, joint axes) against the project's own kinematics.
+    {
+      const hexplorer::LegModel& leg = robot().legs[static_cast<std::size_t>(i)];
+      const Eigen::Vector3d p_L = hexplorer::foot_from_modelling(leg.geometry, w->simulated_modelling(i));
+      const Eigen::Vector3d p_B = hexplorer::sim::body_from_leg(leg, robot().rho, p_L);
+      const Eigen::Vector3d p_W = b.p_WB + b.R_WB * p_B;
+      EXPECT_LT((w->kinematic_foot_W(i) - p_W).norm(), 1e-4) << "leg " << i + 1;
+    }
     // The sphere rests on the ground (Bullet's contact keeps a sub-millimetre penetration).
     EXPECT_NEAR(w->foot_W(i).y(), 0.0, 5e-4) << "leg " << i + 1;
     // The self-locking screws carry the weight: L1 pushed longer (foot toward the body).
@@ -73,6 +85,7 @@ TEST(BulletWorld, BrakedRobotLoweredOntoItsFeetStands) {
   EXPECT_LT(b.tilt, 1e-3);
   EXPECT_LT(b.v_WB.norm(), 1e-3);
   EXPECT_NEAR(w->total_mass(), robot().total_mass(), 1e-9);
+  std::printf("dropped products of inertia: up to %.3f of a link's smallest moment\n", w->dropped_inertia_ratio());
   EXPECT_NEAR(w->ground_normal_force(), w->total_mass() * 9.81, 1e-3 * w->total_mass() * 9.81);
   // The springs' vertical components carry less than the weight above them: the struts
   // lean (θ2 ≠ 0) and the friction that holds the splayed feet loads each strut across its
