@@ -7,8 +7,14 @@ if(TARGET hexplorer-sim)
   target_compile_definitions(test_plant_walk PRIVATE HEXPLORER_SIM_APP="$<TARGET_FILE:hexplorer-sim>")
 endif()
 # The Bullet backend (sim/bullet/).
+find_package(nlohmann_json REQUIRED)
 hexplorer_test(test_bullet_world SOURCES test_bullet_world.cpp LIBS hexplorer::bullet_sim hexplorer::urdf LABELS sim)
-hexplorer_test(test_bullet_walk SOURCES test_bullet_walk.cpp LIBS hexplorer::bullet_sim hexplorer::urdf LABELS sim)
+hexplorer_test(test_bullet_walk SOURCES test_bullet_walk.cpp
+               LIBS hexplorer::bullet_sim hexplorer::urdf nlohmann_json::nlohmann_json LABELS sim)
+if(TARGET hexplorer-sim)
+  add_dependencies(test_bullet_walk hexplorer-sim)
+  target_compile_definitions(test_bullet_walk PRIVATE HEXPLORER_SIM_APP="$<TARGET_FILE:hexplorer-sim>")
+endif()
 # Counts Bullet's own allocations too, so it includes Bullet's allocator header.
 pkg_check_modules(BULLET_FOR_TESTS REQUIRED IMPORTED_TARGET bullet)
 hexplorer_test(test_bullet_allocations SOURCES test_bullet_allocations.cpp

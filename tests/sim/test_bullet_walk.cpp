@@ -19,7 +19,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "bullet/bullet_simulation.hpp"
 #include "shipped_model.hpp"
@@ -280,5 +287,45 @@ TEST(BulletWalk, LegFiveHipEncoderDiesInSupportRobotHaltsAndStaysStanding) {
   std::printf("halt %.2f s after the fault: %s; height %.4f -> %.4f, %d feet down\n", sim.halt().time - t_inject,
               sim.halt().reason.c_str(), h_before, last.body_y, contacts);
 }
+
+#ifdef HEXPLORER_SIM_APP
+// The app on this backend: telemetry with the motor columns and feet from the physics,
+// a report with the fall fields, exit 0 for a clean run.
+TEST(BulletApp, HexplorerSimBackendBulletWritesTelemetryAndReport) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("hexplorer_bullet_app_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --backend bullet --vx 0.01 --duration 2 --seed 3" +
+                          " --no-homing-telemetry --telemetry " + (dir / "t.csv").string() + " --report " +
+                          (dir / "r.json").string() + " --quiet 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) out += buf;
+  const int st = pclose(p);
+  ASSERT_TRUE(WIFEXITED(st)) << out;
+  EXPECT_EQ(WEXITSTATUS(st), 0) << out;
+  std::ifstream rf(dir / "r.json");
+  const nlohmann::json r = nlohmann::json::parse(rf, nullptr, false);
+  ASSERT_FALSE(r.is_discarded()) << "report is not JSON";
+  EXPECT_EQ(r["backend"], "bullet");
+  EXPECT_EQ(r["fell"], false);
+  EXPECT_EQ(r["halted"], false);
+  EXPECT_TRUE(r["fall_time"].is_null());
+  EXPECT_GT(r["distance_m"].get<double>(), 0.005);  // 2 s at ≤ 1 cm/s through the filter
+  EXPECT_NEAR(r["standing_height_expected"].get<double>(), 0.2663, 5e-4);
+  EXPECT_LT(r["chain_max_foot_error"].get<double>(), 2e-3);
+  std::ifstream tf(dir / "t.csv");
+  std::string header, row;
+  std::getline(tf, header);
+  EXPECT_NE(header.find("leg6_fault"), std::string::npos);  // the motor columns
+  int rows = 0;
+  while (std::getline(tf, row)) ++rows;
+  EXPECT_EQ(rows, 201);  // t = 0 and 200 control ticks
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+}
+#endif
 
 }  // namespace
