@@ -1,0 +1,331 @@
+// The Bullet backend (sim/bullet/bullet_simulation.hpp): the brain and six leg nodes run
+// unchanged on the physics (BulletLegHardware over the plant's drive models and the
+// btMultiBody).  Physics 1 kHz, legs 100 Hz, brain 10 Hz.
+//  (a) after homing on the stand, lowering and settling, the robot stands at the height
+//      the commanded support height and the foot springs predict;
+//  (b) a short forward walk moves the body forward at the filtered command without a fall;
+//  (c) the same seed gives bit-identical runs (and another seed does not);
+//  (d) a foot pushed off the ground opens its contact switch, and the leg node reports
+//      the lost contact (the brain halts naming the leg);
+//  (f) a robot tipped over by a hand is detected as fallen: when and why;
+//  (e) the thesis's failure (§5.4): leg 5's hip encoder dies in support mid-walk → the
+//      brain halts naming leg 5, every motor brakes, and the robot stays standing.
+// Window: the control laws keep the walk clean only ≈ 5–10 s before a support leg meets
+// its workspace boundary early (a known control issue, also on the plant); (b) walks 3 s.
+// What (b) does not assert: that transfer feet leave the ground.  They do not (the
+// transfer motion lifts the kinematic foot 5–7 mm on the plant, less than the loaded
+// spring's extension here): the walk is a shuffle — see docs/simulation.md.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "bullet/bullet_simulation.hpp"
+#include "shipped_model.hpp"
+
+namespace {
+
+using hexplorer::RobotModel;
+using hexplorer::gait::BodyInputs;
+using hexplorer::sim::BulletSimulation;
+using hexplorer::sim::BulletSimulationConfig;
+using hexplorer::sim::TelemetryRow;
+namespace control = hexplorer::control;
+
+const RobotModel& robot() { return hexplorer::test::shipped_robot(); }
+
+BulletSimulationConfig config(std::uint64_t seed = 1) {
+  BulletSimulationConfig c;
+  c.plant.seed = seed;
+  c.homing_telemetry = false;
+  return c;
+}
+
+/// Runs the walk for `seconds` with a constant command; every row to `rows`.
+void walk(BulletSimulation& sim, const BodyInputs& cmd, double seconds, std::vector<TelemetryRow>& rows) {
+  while (sim.time() < seconds - 1e-9 && !sim.halt().halted)
+    sim.gait_tick(cmd, [&](const TelemetryRow& r) { rows.push_back(r); });
+}
+
+TEST(BulletWalk, StandsAtTheCommandedHeightAfterHoming) {
+  BulletSimulation sim;
+  std::string why;
+  ASSERT_TRUE(sim.init(robot(), config(), &why)) << why;  // random power-on pose: full homing
+  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  EXPECT_GT(sim.homing_time(), 6 * 10.0);  // six legs, each ≥ two hip sweeps of 60° at 0.1 rad/s
+  std::vector<TelemetryRow> rows;
+  walk(sim, BodyInputs{}, 2.0, rows);
+  ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
+  ASSERT_FALSE(rows.empty());
+  const TelemetryRow& first = rows.front();
+  const TelemetryRow& last = rows.back();
+  // The height loop holds each foot at y_support in its leg frame (FK of the drives); the
+  // body then sits higher by the foot radius and the spring's extension under its share of
+  // the weight.  1.5 mm: ±0.8 mm of spring for a ±15 % unequal share of six statically
+  // indeterminate legs (2.5 N/mm), plus the contact's sub-millimetre penetration.
+  const double expected = sim.expected_standing_height();
+  std::printf("standing: body %.4f m, expected %.4f m (-y_support %.4f)\n", last.body_y, expected,
+              -hexplorer::gait::GaitConfig{}.y_support);
+  EXPECT_NEAR(last.body_y, expected, 1.5e-3);
+  EXPECT_LT(sim.world().body().tilt, 0.5 * 3.14159265358979 / 180.0);
+  for (int i = 0; i < 6; ++i) EXPECT_TRUE(last.legs[static_cast<std::size_t>(i)].contact) << "leg " << i + 1;
+  // Standing still: no creep (friction anchors) and no sinking.
+  EXPECT_LT(std::hypot(last.body_x - first.body_x, last.body_z - first.body_z), 1e-3);
+  EXPECT_NEAR(last.body_y, first.body_y, 1e-3);
+  EXPECT_FALSE(sim.fell());
+}
+
+// Homing on the stand without dynamics (the default) is a shortcut: it must stand the
+// robot where homing with the dynamics running does.  0.5 mm: the hanging legs' weight
+// loads the drives only in the dynamic run (a few newtons against 12–40 N of friction).
+TEST(BulletWalk, KinematicStandShortcutStandsLikeTheDynamicStand) {
+  TelemetryRow rows[2];
+  double bring_up[2];
+  for (int k = 0; k < 2; ++k) {
+    BulletSimulation sim;
+    std::string why;
+    BulletSimulationConfig c = config();
+    c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+    c.kinematic_stand = k == 0;
+    ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
+    ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+    rows[k] = sim.last_row();
+    bring_up[k] = sim.bring_up_time();
+  }
+  EXPECT_NEAR(rows[0].body_y, rows[1].body_y, 5e-4);
+  EXPECT_NEAR(rows[0].body_x, rows[1].body_x, 5e-4);
+  EXPECT_NEAR(rows[0].body_z, rows[1].body_z, 5e-4);
+  EXPECT_NEAR(bring_up[0], bring_up[1], 1.0);  // homing takes as long (within a second)
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_NEAR(rows[0].legs[i].L1, rows[1].legs[i].L1, 5e-4) << "leg " << i + 1;
+    EXPECT_NEAR(rows[0].legs[i].L2, rows[1].legs[i].L2, 5e-4) << "leg " << i + 1;
+    EXPECT_NEAR(rows[0].legs[i].theta3, rows[1].legs[i].theta3, 0.01) << "leg " << i + 1;
+  }
+}
+
+TEST(BulletWalk, ShortForwardWalkMovesTheBodyForwardWithoutFalling) {
+  BulletSimulation sim;
+  std::string why;
+  BulletSimulationConfig c = config();
+  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;  // shorter homing
+  ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
+  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  const double h0 = sim.last_row().body_y;
+  std::vector<TelemetryRow> rows;
+  walk(sim, BodyInputs{0.01, 0.0, 0.0, 0.0}, 3.0, rows);
+  ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
+  ASSERT_FALSE(sim.fell()) << sim.fall_reason();
+  // The brain's filtered command integrated over the walk: where an ideal body would be.
+  double ideal = 0.0, h_min = 1.0, h_max = 0.0;
+  int min_contacts = 6, transfers = 0;
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    ideal += rows[k].cmd_vx * (rows[k].t - rows[k - 1].t);
+    h_min = std::min(h_min, rows[k].body_y);
+    h_max = std::max(h_max, rows[k].body_y);
+    int n = 0;
+    for (const auto& l : rows[k].legs) n += l.contact ? 1 : 0;
+    min_contacts = std::min(min_contacts, n);
+    for (std::size_t i = 0; i < 6; ++i) transfers += rows[k - 1].legs[i].support && !rows[k].legs[i].support;
+  }
+  const TelemetryRow& a = rows.front();
+  const TelemetryRow& b = rows.back();
+  const double dx = b.body_x - a.body_x;
+  std::printf("walk: dx %.4f m, ideal %.4f m, dz %.4f m, yaw %.4f rad, height %.4f..%.4f, min contacts %d, "
+              "lift-offs %d\n",
+              dx, ideal, b.body_z - a.body_z, b.body_yaw - a.body_yaw, h_min, h_max, min_contacts, transfers);
+  ASSERT_GT(ideal, 0.01);  // the command did get through the filter
+  EXPECT_GT(transfers, 3);  // the legs stepped
+  // Forward within 20 % of the ideal (feet slip a little, the height loop bobs); sideways
+  // and yaw drift small; the body stays within 5 mm of its standing height.
+  EXPECT_NEAR(dx, ideal, 0.2 * ideal);
+  EXPECT_LT(std::abs(b.body_z - a.body_z), 3e-3);
+  EXPECT_LT(std::abs(b.body_yaw - a.body_yaw), 0.01);
+  EXPECT_GT(h_min, h0 - 5e-3);
+  EXPECT_LT(h_max, h0 + 5e-3);
+  EXPECT_GE(min_contacts, 3);
+}
+
+std::vector<TelemetryRow> run(std::uint64_t seed) {
+  BulletSimulation sim;
+  std::string why;
+  BulletSimulationConfig c = config(seed);
+  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+  EXPECT_TRUE(sim.init(robot(), c, &why)) << why;
+  EXPECT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  std::vector<TelemetryRow> rows;
+  walk(sim, BodyInputs{0.01, 0.0, 0.0, 0.0}, 1.5, rows);
+  return rows;
+}
+
+TEST(BulletWalk, DeterministicForAFixedSeed) {
+  const std::vector<TelemetryRow> a = run(7), b = run(7), c = run(8);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_FALSE(a.empty());
+  bool differs_from_other_seed = c.size() != a.size();
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].t, b[k].t);
+    EXPECT_EQ(a[k].body_x, b[k].body_x) << "row " << k;
+    EXPECT_EQ(a[k].body_y, b[k].body_y) << "row " << k;
+    EXPECT_EQ(a[k].body_yaw, b[k].body_yaw) << "row " << k;
+    for (std::size_t i = 0; i < 6; ++i) {
+      EXPECT_EQ(a[k].legs[i].foot_W, b[k].legs[i].foot_W) << "row " << k << " leg " << i + 1;
+      EXPECT_EQ(a[k].legs[i].pwm, b[k].legs[i].pwm) << "row " << k << " leg " << i + 1;
+    }
+    if (!differs_from_other_seed && k < c.size())
+      differs_from_other_seed = a[k].body_x != c[k].body_x || a[k].legs[0].pwm != c[k].legs[0].pwm;
+  }
+  // The comparison can fail: another seed (other drive parameters) gives another run.
+  EXPECT_TRUE(differs_from_other_seed);
+}
+
+TEST(BulletWalk, FootPushedOffItsSupportReportsLostContact) {
+  BulletSimulation sim;
+  std::string why;
+  BulletSimulationConfig c = config();
+  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+  ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
+  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  std::vector<TelemetryRow> rows;
+  walk(sim, BodyInputs{}, 0.5, rows);
+  ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
+  for (const auto& l : sim.last_row().legs) ASSERT_TRUE(l.contact);
+  // A hand lifts leg 1 by its shank with 40 N: its foot's share of the weight is ≈ 14 N,
+  // and tipping the robot over the edge between feet 2 and 6 would take ≈ 90 N, so the
+  // foot unloads, its spring extends and its contact switch opens.
+  const double t_push = sim.time();
+  sim.world().set_leg_push(0, Eigen::Vector3d(0.0, 40.0, 0.0));
+  double t_open = -1.0;
+  walk(sim, BodyInputs{}, t_push + 1.0, rows);
+  for (const TelemetryRow& r : rows)
+    if (r.t > t_push && t_open < 0.0 && !r.legs[0].contact) t_open = r.t;
+  std::printf("contact opened %.3f s after the push; halt at %.3f: %s\n", t_open - t_push, sim.halt().time,
+              sim.halt().reason.c_str());
+  ASSERT_GT(t_open, 0.0) << "foot 1's contact switch never opened";
+  EXPECT_LT(t_open - t_push, 0.05);  // the spring extends its last millimetre within a few steps
+  EXPECT_LT(sim.world().spring_force(0), 1.0 + robot().legs[0].foot.preload);  // unloaded: spring at its stop
+  // The leg node expects its support foot loaded: it reports the lost contact, the brain
+  // halts the robot naming leg 1.
+  ASSERT_TRUE(sim.halt().halted);
+  EXPECT_EQ(sim.halt().leg, 1) << sim.halt().reason;
+  EXPECT_NE(sim.halt().reason.find(control::to_string(control::FaultReason::kContactLost)), std::string::npos)
+      << sim.halt().reason;
+  EXPECT_FALSE(sim.fell()) << sim.fall_reason();
+}
+
+TEST(BulletWalk, TippedOverRobotIsDetectedAsFallen) {
+  BulletSimulation sim;
+  std::string why;
+  BulletSimulationConfig c = config();
+  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+  ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
+  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  std::vector<TelemetryRow> rows;
+  walk(sim, BodyInputs{}, 0.5, rows);
+  ASSERT_FALSE(sim.fell());
+  // Lifting leg 1 with 150 N tips the robot over the edge between feet 2 and 6 (≈ 90 N
+  // would balance it).
+  const double t_push = sim.time();
+  sim.world().set_leg_push(0, Eigen::Vector3d(0.0, 150.0, 0.0));
+  while (sim.time() < t_push + 2.0 && !sim.fell())
+    sim.gait_tick(BodyInputs{}, [&](const TelemetryRow& r) { rows.push_back(r); });
+  ASSERT_TRUE(sim.fell()) << "tilt " << sim.world().body().tilt;
+  std::printf("fell %.3f s after the push: %s\n", sim.fall_time() - t_push, sim.fall_reason().c_str());
+  EXPECT_GT(sim.fall_time(), t_push);
+  EXPECT_LT(sim.fall_time(), t_push + 1.0);
+  EXPECT_NE(sim.fall_reason().find("tilt"), std::string::npos) << sim.fall_reason();
+  // The run is halted; its first cause may be leg 1's lost contact (the brain's halt comes
+  // first when the tipping leg's contact opens before the tilt passes 20°).  The fall is
+  // reported on its own either way.
+  EXPECT_TRUE(sim.halt().halted);
+  EXPECT_GT(sim.world().body().tilt, c.fall_tilt);
+}
+
+TEST(BulletWalk, LegFiveHipEncoderDiesInSupportRobotHaltsAndStaysStanding) {
+  BulletSimulation sim;
+  std::string why;
+  BulletSimulationConfig c = config();
+  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+  ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
+  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  const BodyInputs cmd{0.01, 0.0, 0.0, 0.0};
+  std::vector<TelemetryRow> rows;
+  walk(sim, cmd, 1.0, rows);
+  const auto in_support = [&] {
+    const control::LegNodeState& s = sim.leg(5).state();
+    return s.gait.phase.support && s.motion.support && s.gait.phase.phi_S > 0.1 && s.gait.phase.phi_S < 0.6;
+  };
+  while (!in_support() && sim.time() < 3.5 && !sim.halt().halted)
+    sim.gait_tick(cmd, [&](const TelemetryRow& r) { rows.push_back(r); });
+  ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
+  ASSERT_TRUE(in_support()) << "leg 5 never in mid-support by 3.5 s";
+  const double t_inject = sim.time();
+  const double h_before = sim.last_row().body_y;
+  sim.inject(hexplorer::sim::PlantFault{t_inject, 5, hexplorer::sim::PlantFaultKind::kHipEncoder});
+  walk(sim, cmd, t_inject + 3.0, rows);
+  // Keep running after the halt (the nodes brake): the robot must stay standing.
+  while (sim.time() < t_inject + 3.0) sim.gait_tick(cmd, [&](const TelemetryRow& r) { rows.push_back(r); });
+  ASSERT_TRUE(sim.halt().halted);
+  EXPECT_EQ(sim.halt().leg, 5) << sim.halt().reason;
+  EXPECT_NE(sim.halt().reason.find("encoder"), std::string::npos) << sim.halt().reason;
+  EXPECT_FALSE(sim.fell()) << sim.fall_reason();
+  const TelemetryRow& last = rows.back();
+  for (const auto& l : last.legs) EXPECT_TRUE(l.brake);
+  int contacts = 0;
+  for (const auto& l : last.legs) contacts += l.contact ? 1 : 0;
+  EXPECT_GE(contacts, 3);
+  // Standing where it stopped: within 5 mm of the height before the fault, level.
+  EXPECT_NEAR(last.body_y, h_before, 5e-3);
+  EXPECT_LT(sim.world().body().tilt, 2.0 * 3.14159265358979 / 180.0);
+  std::printf("halt %.2f s after the fault: %s; height %.4f -> %.4f, %d feet down\n", sim.halt().time - t_inject,
+              sim.halt().reason.c_str(), h_before, last.body_y, contacts);
+}
+
+#ifdef HEXPLORER_SIM_APP
+// The app on this backend: telemetry with the motor columns and feet from the physics,
+// a report with the fall fields, exit 0 for a clean run.
+TEST(BulletApp, HexplorerSimBackendBulletWritesTelemetryAndReport) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("hexplorer_bullet_app_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --backend bullet --vx 0.01 --duration 2 --seed 3" +
+                          " --no-homing-telemetry --telemetry " + (dir / "t.csv").string() + " --report " +
+                          (dir / "r.json").string() + " --quiet 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) out += buf;
+  const int st = pclose(p);
+  ASSERT_TRUE(WIFEXITED(st)) << out;
+  EXPECT_EQ(WEXITSTATUS(st), 0) << out;
+  std::ifstream rf(dir / "r.json");
+  const nlohmann::json r = nlohmann::json::parse(rf, nullptr, false);
+  ASSERT_FALSE(r.is_discarded()) << "report is not JSON";
+  EXPECT_EQ(r["backend"], "bullet");
+  EXPECT_EQ(r["fell"], false);
+  EXPECT_EQ(r["halted"], false);
+  EXPECT_TRUE(r["fall_time"].is_null());
+  EXPECT_GT(r["distance_m"].get<double>(), 0.005);  // 2 s at ≤ 1 cm/s through the filter
+  EXPECT_NEAR(r["standing_height_expected"].get<double>(), 0.2663, 5e-4);
+  EXPECT_LT(r["chain_max_foot_error"].get<double>(), 2e-3);
+  std::ifstream tf(dir / "t.csv");
+  std::string header, row;
+  std::getline(tf, header);
+  EXPECT_NE(header.find("leg6_fault"), std::string::npos);  // the motor columns
+  int rows = 0;
+  while (std::getline(tf, row)) ++rows;
+  EXPECT_EQ(rows, 201);  // t = 0 and 200 control ticks
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+}
+#endif
+
+}  // namespace
