@@ -16,3 +16,20 @@ install(TARGETS hexplorer_can EXPORT hexplorerTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/can/hexplorer.dbc DESTINATION ${CMAKE_INSTALL_DATADIR}/hexplorer/can)
+
+# hexplorer::socketcan — a Linux SocketCAN bus endpoint (include/hexplorer/io/socketcan_bus.hpp):
+# CAN_RAW sockets, filters, timeouts, error frames, candump recording of live traffic.
+add_library(hexplorer_socketcan socketcan_bus.cpp)
+add_library(hexplorer::socketcan ALIAS hexplorer_socketcan)
+set_target_properties(hexplorer_socketcan PROPERTIES
+  EXPORT_NAME socketcan
+  OUTPUT_NAME hexplorer_socketcan
+  POSITION_INDEPENDENT_CODE ON
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+hexplorer_warnings(hexplorer_socketcan)
+target_link_libraries(hexplorer_socketcan PUBLIC hexplorer::can)
+install(TARGETS hexplorer_socketcan EXPORT hexplorerTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -27,3 +27,15 @@ else()
 endif()
 set_tests_properties(CanDbcCantoolsCrossCheck PROPERTIES
   LABELS can FIXTURES_REQUIRED can_capture TIMEOUT 600)
+
+# hexplorer::socketcan on a real kernel CAN bus.  This development kernel has no AF_CAN, so
+# SocketCanBusInVm runs the whole suite inside a qemu TCG guest booting Debian's kernel with
+# vcan0/vcan1 (tests/can/vm/run-in-vm.sh; it fails, naming the packages, when qemu, the
+# kernel or busybox-static are missing).  SocketCanHost runs the suites that need no bus here.
+# One ctest test per binary (no gtest_discover_tests): each would boot its own VM.
+add_executable(test_socketcan_bus test_socketcan_bus.cpp)
+hexplorer_warnings(test_socketcan_bus)
+target_link_libraries(test_socketcan_bus PRIVATE hexplorer::socketcan GTest::gtest_main)
+add_test(NAME SocketCanHost
+  COMMAND test_socketcan_bus --gtest_filter=SocketCanOpen.*:SocketCanErrorFrame.*)
+set_tests_properties(SocketCanHost PROPERTIES LABELS "unit;can" TIMEOUT 60)
