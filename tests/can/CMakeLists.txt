@@ -39,3 +39,17 @@ target_link_libraries(test_socketcan_bus PRIVATE hexplorer::socketcan GTest::gte
 add_test(NAME SocketCanHost
   COMMAND test_socketcan_bus --gtest_filter=SocketCanOpen.*:SocketCanErrorFrame.*)
 set_tests_properties(SocketCanHost PROPERTIES LABELS "unit;can" TIMEOUT 60)
+add_test(NAME SocketCanBusInVm
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 150
+    -- $<TARGET_FILE:test_socketcan_bus>)
+set_tests_properties(SocketCanBusInVm PROPERTIES LABELS can TIMEOUT 180)
+# The fixture itself: the guest command's exit status and output come back (qemu's own
+# status would be 0), and missing prerequisites fail with the install command, not a skip.
+add_test(NAME CanVmReportsGuestExitStatus
+  COMMAND bash -c "out=$(\"$0\" --state-dir \"$1\" --timeout 120 -- sh -c 'echo guest-output; exit 7' 2>&1); rc=$?; echo \"$out\"; echo \"exit status $rc\"; [ $rc -eq 7 ] && grep -qx guest-output <<<\"$out\""
+    ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh ${CMAKE_BINARY_DIR}/can-vm)
+set_tests_properties(CanVmReportsGuestExitStatus PROPERTIES LABELS can TIMEOUT 180)
+add_test(NAME CanVmMissingQemuFails
+  COMMAND bash -c "out=$(HEXPLORER_VM_QEMU=hexplorer-no-such-qemu \"$0\" --state-dir \"$1\" -- true 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 1 ] && grep -qF 'FAIL: run-in-vm: hexplorer-no-such-qemu not found; install them with: apt-get install qemu-system-x86 linux-image-amd64 busybox-static' <<<\"$out\""
+    ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh ${CMAKE_BINARY_DIR}/can-vm)
+set_tests_properties(CanVmMissingQemuFails PROPERTIES LABELS can TIMEOUT 60)
