@@ -18,8 +18,9 @@ install(TARGETS hexplorer_can EXPORT hexplorerTargets
 install(FILES ${PROJECT_SOURCE_DIR}/can/hexplorer.dbc DESTINATION ${CMAKE_INSTALL_DATADIR}/hexplorer/can)
 
 # hexplorer::socketcan — a Linux SocketCAN bus endpoint (include/hexplorer/io/socketcan_bus.hpp):
-# CAN_RAW sockets, filters, timeouts, error frames, candump recording of live traffic.
-add_library(hexplorer_socketcan socketcan_bus.cpp)
+# CAN_RAW sockets, filters, timeouts, error frames, candump recording of live traffic; and
+# control::Transport over it (include/hexplorer/io/socketcan_transport.hpp).
+add_library(hexplorer_socketcan socketcan_bus.cpp socketcan_transport.cpp)
 add_library(hexplorer::socketcan ALIAS hexplorer_socketcan)
 set_target_properties(hexplorer_socketcan PROPERTIES
   EXPORT_NAME socketcan

@@ -53,3 +53,19 @@ add_test(NAME CanVmMissingQemuFails
   COMMAND bash -c "out=$(HEXPLORER_VM_QEMU=hexplorer-no-such-qemu \"$0\" --state-dir \"$1\" -- true 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 1 ] && grep -qF 'FAIL: run-in-vm: hexplorer-no-such-qemu not found; install them with: apt-get install qemu-system-x86 linux-image-amd64 busybox-static' <<<\"$out\""
     ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh ${CMAKE_BINARY_DIR}/can-vm)
 set_tests_properties(CanVmMissingQemuFails PROPERTIES LABELS can TIMEOUT 60)
+
+# control::Transport over SocketCAN: every message across the bus, and the robot (brain and
+# six leg nodes on the plant) homing, standing and walking over real frames, in the VM.
+add_executable(test_socketcan_transport test_socketcan_transport.cpp)
+hexplorer_warnings(test_socketcan_transport)
+target_link_libraries(test_socketcan_transport PRIVATE hexplorer::socketcan hexplorer::plant hexplorer::urdf
+  hexplorer::gait GTest::gtest_main)
+target_include_directories(test_socketcan_transport PRIVATE ${PROJECT_SOURCE_DIR}/tests/control)
+target_compile_definitions(test_socketcan_transport PRIVATE HEXPLORER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME SocketCanTransportHost
+  COMMAND test_socketcan_transport --gtest_filter=SocketCanTransportUnwrap.*)
+set_tests_properties(SocketCanTransportHost PROPERTIES LABELS "unit;can" TIMEOUT 60)
+add_test(NAME SocketCanTransportInVm
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 150
+    -- $<TARGET_FILE:test_socketcan_transport>)
+set_tests_properties(SocketCanTransportInVm PROPERTIES LABELS can TIMEOUT 180)

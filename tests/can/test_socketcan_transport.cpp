@@ -1,0 +1,412 @@
+// control::Transport over SocketCAN (include/hexplorer/io/socketcan_transport.hpp), on a
+// real kernel bus: the brain's transport on one socket, the six legs' on another, both on
+// vcan0 in the VM of tests/can/vm/run-in-vm.sh (ctest SocketCanTransportInVm).
+//
+//  - every message kind crosses the bus and comes back as the message it was, within the
+//    signal's resolution (docs/can-protocol.md, "Scalings");
+//  - ticks and φ come back unwrapped; a broadcast missing a part, and corrupted frames,
+//    are dropped and counted;
+//  - the robot on the plant (body on a stand) homes, stands and walks with the brain and
+//    the six leg nodes exchanging only real frames, and a candump log of the session
+//    decodes frame by frame.
+//
+// SocketCanTransportUnwrap runs anywhere (ctest SocketCanHost-like entry).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "hexplorer/can/candump_log.hpp"
+#include "hexplorer/can/protocol.hpp"
+#include "hexplorer/io/socketcan_transport.hpp"
+#include "node_fixture.hpp"
+
+namespace hexplorer {
+namespace {
+
+using namespace control;
+using io::SocketCanTransport;
+using namespace std::chrono_literals;
+
+TEST(SocketCanTransportUnwrap, EightBitTicksComeBackNextToTheReference) {
+  EXPECT_EQ(io::unwrap_tick8(0, 0), 0u);
+  EXPECT_EQ(io::unwrap_tick8(44, 300), 300u);       // 300 = 0x12C
+  EXPECT_EQ(io::unwrap_tick8(45, 300), 301u);       // the next one
+  EXPECT_EQ(io::unwrap_tick8(0, 255), 256u);        // across the wrap, forward
+  EXPECT_EQ(io::unwrap_tick8(255, 256), 255u);      // and back (a late reply)
+  EXPECT_EQ(io::unwrap_tick8(200, 10), 200u);       // no negative ticks: nearest non-negative
+  EXPECT_EQ(io::unwrap_tick8(0x34, 0x10000012u), 0x10000034u);
+}
+
+std::unique_ptr<SocketCanTransport> open_transport(io::EndpointMask local) {
+  auto r = SocketCanTransport::open("vcan0", local);
+  if (!r.ok()) ADD_FAILURE() << r.error << " (run this test through tests/can/vm/run-in-vm.sh)";
+  return std::move(r.transport);
+}
+
+/// Sends `body` from `from` to `to` on `tx` and takes the message of that kind at `at` on
+/// `rx` (the frames are in the receiver's socket when send returns on vcan; 1 s bound).
+template <typename T>
+bool cross(SocketCanTransport& tx, SocketCanTransport& rx, Endpoint from, Endpoint to, const T& body, Endpoint at,
+           T& out, Endpoint* source = nullptr) {
+  if (!send_message(tx, from, to, body)) return false;
+  for (int k = 0; k < 100; ++k) {
+    if (receive_message(rx, at, out, source)) return true;
+    rx.pump(10ms);
+  }
+  return false;
+}
+
+TEST(SocketCanTransport, EveryMessageCrossesTheBus) {
+  auto brain = open_transport(io::kBrainOnly);
+  auto legs = open_transport(io::kAllLegsLocal);
+  ASSERT_TRUE(brain && legs);
+
+  // brain → legs: the broadcast reaches each of the six legs
+  GaitBroadcastMsg g{0.031, -0.012, 0.15, 0.004, 0.6, 0.65, 2.375, 0.1, -1, 300};
+  ASSERT_TRUE(send_message(*brain, kBrainEndpoint, kAllLegs, g));
+  for (int leg = 1; leg <= 6; ++leg) {
+    GaitBroadcastMsg b{};
+    ASSERT_TRUE(receive_message(*legs, leg_endpoint(leg), b)) << "leg " << leg;
+    EXPECT_NEAR(b.vx, g.vx, 0.5e-5);
+    EXPECT_NEAR(b.vz, g.vz, 0.5e-5);
+    EXPECT_NEAR(b.wy, g.wy, 0.5e-4);
+    EXPECT_NEAR(b.heave, g.heave, 0.5e-5);
+    EXPECT_NEAR(b.alpha, g.alpha, 0.5e-4);
+    EXPECT_NEAR(b.beta, g.beta, 1e-5);
+    EXPECT_NEAR(b.phi, g.phi, 1e-6);  // Q20
+    EXPECT_NEAR(b.dt, g.dt, 0.5e-4);
+    EXPECT_EQ(b.direction, -1);
+    // 8 bits on the wire, unwrapped next to the last broadcast this side received (none
+    // yet: 0), so a leg that joins at tick 300 counts from 44; it answers with the low 8
+    // bits and the brain side restores its own 300 (below).  The leg gait does not use
+    // the tick's value; a leg that hears the brain from tick 0 on counts as the brain does.
+    EXPECT_EQ(b.tick, 300u % 256);
+  }
+
+  // legs → brain: an estimate for that broadcast comes back with the brain's 32-bit tick
+  PhaseEstimateMsg e{2.3812, 300, 4, true}, e2{};
+  Endpoint src = 0;
+  ASSERT_TRUE(cross(*legs, *brain, leg_endpoint(4), kBrainEndpoint, e, kBrainEndpoint, e2, &src));
+  EXPECT_EQ(src, 4);
+  EXPECT_EQ(e2.tick, 300u);
+  EXPECT_EQ(e2.leg, 4);
+  EXPECT_TRUE(e2.support);
+  EXPECT_NEAR(e2.phi_estimate, e.phi_estimate, 1e-6);
+
+  // send update to leg 3 only
+  SendUpdateMsg su{1234}, su2{};
+  ASSERT_TRUE(send_message(*brain, kBrainEndpoint, leg_endpoint(3), su));
+  legs->pump(100ms);
+  for (int leg = 1; leg <= 6; ++leg) {
+    const bool got = receive_message(*legs, leg_endpoint(leg), su2);
+    EXPECT_EQ(got, leg == 3) << "leg " << leg;
+    if (got) {
+      EXPECT_EQ(su2.tick % 256, 1234u % 256);
+    }
+  }
+
+  // a leg's heartbeat carries its mode: the next state reply shows it
+  HeartbeatMsg hb{77, 2, static_cast<std::uint8_t>(LegMode::kReady), FaultReason::kNone}, hb2{};
+  ASSERT_TRUE(cross(*legs, *brain, leg_endpoint(2), kBrainEndpoint, hb, kBrainEndpoint, hb2));
+  EXPECT_EQ(hb2.source, 2);
+  EXPECT_EQ(hb2.counter, 77u);
+  EXPECT_EQ(hb2.mode, static_cast<std::uint8_t>(LegMode::kReady));
+  LegStateMsg ls{0.051, 0.047, -0.21, 0.12, -0.235, 0.013, 0.4375, 1234, 2, LegMode::kReady, true,
+                 kSwitchContact | kSwitchL1Under, FaultReason::kNone};
+  LegStateMsg ls2{};
+  ASSERT_TRUE(cross(*legs, *brain, leg_endpoint(2), kBrainEndpoint, ls, kBrainEndpoint, ls2));
+  EXPECT_NEAR(ls2.L1, ls.L1, 1e-6);  // 2 µm steps
+  EXPECT_NEAR(ls2.L2, ls.L2, 1e-6);
+  EXPECT_NEAR(ls2.theta3, ls.theta3, 0.5e-4);
+  EXPECT_NEAR(ls2.x, ls.x, 0.5e-5);
+  EXPECT_NEAR(ls2.y, ls.y, 0.5e-5);
+  EXPECT_NEAR(ls2.z, ls.z, 0.5e-5);
+  EXPECT_NEAR(ls2.phi_L, ls.phi_L, 1e-5);
+  EXPECT_EQ(ls2.tick, 1234u);  // unwrapped next to the brain's last SEND_UPDATE
+  EXPECT_EQ(ls2.leg, 2);
+  EXPECT_EQ(ls2.mode, LegMode::kReady);
+  EXPECT_TRUE(ls2.support);
+  EXPECT_EQ(ls2.switches, kSwitchContact | kSwitchL1Under);
+  // before homing the joints are not available: NaN crosses as the n/a code
+  LegStateMsg unhomed = ls;
+  unhomed.L1 = unhomed.L2 = unhomed.theta3 = std::nan("");
+  ASSERT_TRUE(cross(*legs, *brain, leg_endpoint(2), kBrainEndpoint, unhomed, kBrainEndpoint, ls2));
+  EXPECT_TRUE(std::isnan(ls2.L1) && std::isnan(ls2.L2) && std::isnan(ls2.theta3));
+
+  HomeCommandMsg hc{5}, hc2{};
+  ASSERT_TRUE(cross(*brain, *legs, kBrainEndpoint, leg_endpoint(5), hc, leg_endpoint(5), hc2));
+  EXPECT_EQ(hc2.leg, 5);
+  EXPECT_FALSE(receive_message(*legs, leg_endpoint(4), hc2));
+
+  HomeResultMsg hr{21.37, 1.0469, {-38000, 39012, 351}, 5, true, FaultReason::kNone, kNoJoint}, hr2{};
+  ASSERT_TRUE(cross(*legs, *brain, leg_endpoint(5), kBrainEndpoint, hr, kBrainEndpoint, hr2));
+  EXPECT_NEAR(hr2.duration, hr.duration, 0.005);
+  EXPECT_NEAR(hr2.hip_span, hr.hip_span, 0.5e-4);
+  EXPECT_EQ(hr2.counts_at_home[0], -38000);
+  EXPECT_EQ(hr2.counts_at_home[1], 39012);
+  EXPECT_EQ(hr2.counts_at_home[2], 351);
+  EXPECT_TRUE(hr2.ok);
+  EXPECT_EQ(hr2.joint, kNoJoint);
+
+  EStopMsg es{6, true, true}, es2{};
+  ASSERT_TRUE(cross(*legs, *brain, leg_endpoint(6), kBrainEndpoint, es, kBrainEndpoint, es2));
+  EXPECT_EQ(es2.leg, 6);
+  EXPECT_TRUE(es2.line && es2.latched);
+
+  FaultMsg fm{70.125, 412.5, 5, FaultReason::kEncoder, 2, LegMode::kWalking}, fm2{};
+  ASSERT_TRUE(cross(*legs, *brain, leg_endpoint(5), kBrainEndpoint, fm, kBrainEndpoint, fm2));
+  EXPECT_NEAR(fm2.time, 70.125 - 65.536, 0.0005);  // modulo 65.536 s, 1 ms steps
+  EXPECT_EQ(fm2.value, 412.5);                      // float32 holds it exactly
+  EXPECT_EQ(fm2.reason, FaultReason::kEncoder);
+  EXPECT_EQ(fm2.joint, 2);
+  EXPECT_EQ(fm2.mode, LegMode::kWalking);
+
+  ModeChangeMsg mc{ModeRequest::kHalt, 5, FaultReason::kEncoder};
+  ASSERT_TRUE(send_message(*brain, kBrainEndpoint, kAllLegs, mc));
+  for (int leg = 1; leg <= 6; ++leg) {
+    ModeChangeMsg m2{};
+    ASSERT_TRUE(receive_message(*legs, leg_endpoint(leg), m2));
+    EXPECT_EQ(m2.request, ModeRequest::kHalt);
+    EXPECT_EQ(m2.leg, 5);
+    EXPECT_EQ(m2.reason, FaultReason::kEncoder);
+  }
+  HeartbeatMsg bh{65537, kBrainEndpoint, 4, FaultReason::kNone};
+  ASSERT_TRUE(send_message(*brain, kBrainEndpoint, kAllLegs, bh));
+  HeartbeatMsg bh2{};
+  ASSERT_TRUE(receive_message(*legs, leg_endpoint(1), bh2, &src));
+  EXPECT_EQ(src, kBrainEndpoint);
+  EXPECT_EQ(bh2.counter, 1u);  // 16 bits on the wire
+  EXPECT_EQ(bh2.mode, 4);
+
+  // nothing was dropped or misread on the way
+  EXPECT_EQ(brain->statistics().decode_failures + legs->statistics().decode_failures, 0u);
+  EXPECT_EQ(brain->statistics().incomplete + legs->statistics().incomplete, 0u);
+  EXPECT_EQ(brain->statistics().send_failures + legs->statistics().send_failures, 0u);
+  // the legs' own frames never came back to the legs' socket (kernel filters)
+  Message any;
+  for (int k = 0; k < kNumMessageKinds; ++k)
+    EXPECT_FALSE(legs->receive(kBrainEndpoint, static_cast<MessageKind>(k), any));
+}
+
+TEST(SocketCanTransport, BroadcastTicksAndPhaseUnwrapOnTheLegSide) {
+  auto brain = open_transport(io::kBrainOnly);
+  auto legs = open_transport(io::kAllLegsLocal);
+  ASSERT_TRUE(brain && legs);
+  // ticks 250..262 cross the 8-bit wrap; φ crosses the Q20 wrap at 2048 cycles
+  for (std::uint32_t tick = 250; tick <= 262; ++tick) {
+    GaitBroadcastMsg g{};
+    g.beta = 0.6;
+    g.dt = 0.1;
+    g.direction = 1;
+    g.tick = tick;
+    g.phi = 2047.9 + 0.02 * (tick - 250);
+    ASSERT_TRUE(send_message(*brain, kBrainEndpoint, kAllLegs, g));
+    GaitBroadcastMsg b{};
+    ASSERT_TRUE(receive_message(*legs, leg_endpoint(1), b));
+    EXPECT_EQ(b.tick, tick);
+    EXPECT_NEAR(b.phi, g.phi, 1e-6) << "tick " << tick;
+  }
+}
+
+TEST(SocketCanTransport, LostPartsAndCorruptFramesAreDroppedAndCounted) {
+  auto legs = open_transport(io::kAllLegsLocal);
+  ASSERT_TRUE(legs);
+  auto raw = io::SocketCanBus::open("vcan0");
+  ASSERT_TRUE(raw.ok()) << raw.error;
+  can::Frame f;
+  // tick 5: GAIT_INPUT and GAIT_PHASE only (GAIT_AUX lost) …
+  ASSERT_TRUE(can::ok(can::encode(can::GaitInput{5, 0.01, 0, 0}, f)));
+  ASSERT_EQ(raw.bus->send(f), io::SendStatus::kOk);
+  ASSERT_TRUE(can::ok(can::encode(can::GaitPhase{5, 1.0, 0.6, false}, f)));
+  ASSERT_EQ(raw.bus->send(f), io::SendStatus::kOk);
+  // … a corrupted GAIT_PHASE (wrong length) and an identifier of no message …
+  can::Frame bad = f;
+  bad.dlc = 5;
+  ASSERT_EQ(raw.bus->send(bad), io::SendStatus::kOk);
+  can::Frame unknown;
+  unknown.id = 0x050;  // brain-looking id no message uses… filtered out in the kernel
+  ASSERT_EQ(raw.bus->send(unknown), io::SendStatus::kOk);
+  // … then tick 6 whole
+  ASSERT_TRUE(can::ok(can::encode(can::GaitInput{6, 0.02, 0, 0}, f)));
+  ASSERT_EQ(raw.bus->send(f), io::SendStatus::kOk);
+  ASSERT_TRUE(can::ok(can::encode(can::GaitPhase{6, 1.1, 0.6, false}, f)));
+  ASSERT_EQ(raw.bus->send(f), io::SendStatus::kOk);
+  ASSERT_TRUE(can::ok(can::encode(can::GaitAux{6, 0.0, 0.0, 0.1}, f)));
+  ASSERT_EQ(raw.bus->send(f), io::SendStatus::kOk);
+  legs->pump(100ms);
+  GaitBroadcastMsg b{};
+  ASSERT_TRUE(receive_message(*legs, leg_endpoint(2), b));
+  EXPECT_EQ(b.tick, 6u);
+  EXPECT_NEAR(b.vx, 0.02, 1e-5);
+  EXPECT_FALSE(receive_message(*legs, leg_endpoint(2), b));  // tick 5 never completed
+  EXPECT_EQ(legs->statistics().incomplete, 1u);
+  EXPECT_EQ(legs->statistics().decode_failures, 1u);
+  EXPECT_EQ(legs->statistics().last_decode_status, can::Status::kBadLength);
+  EXPECT_EQ(legs->statistics().frames_received, 6u);  // 0x050 never reached the socket
+}
+
+// ------------------------------------------------------------------ the robot over CAN
+
+/// The node-test rig (tests/control/node_fixture.hpp) with the brain and the legs on two
+/// SocketCAN transports instead of the in-process one; lock-step at 100 Hz, one thread.
+struct CanRig {
+  static constexpr hal::Duration kPeriod = std::chrono::milliseconds(10);
+  RobotModel robot;
+  gait::GaitModels gait;
+  std::unique_ptr<plant::Plant> plant;
+  std::unique_ptr<SocketCanTransport> brain_tx, legs_tx;
+  std::array<LegNodeModel, 6> leg_models{};
+  std::array<std::unique_ptr<hal::LegHardwareComponent>, 6> hw{};
+  std::array<std::unique_ptr<LegNode>, 6> legs{};
+  BrainNodeModel brain_model;
+  BrainNodeState brain;
+  gait::BodyInputs input{};
+  hal::Time t{};
+
+  bool init(std::string* why) {
+    brain_tx = open_transport(io::kBrainOnly);
+    legs_tx = open_transport(io::kAllLegsLocal);
+    if (!brain_tx || !legs_tx) return false;
+    robot = test::shipped_robot();
+    robot.u_max = 0.025;  // as the in-process rig (node_fixture.hpp explains)
+    if (!gait::make_gait_models(robot, gait::GaitConfig{}, gait, why)) return false;
+    plant::PlantConfig pc;
+    pc.seed = 1;
+    plant = plant::Plant::create(robot, pc, why);
+    if (!plant) return false;
+    plant->set_on_stand();
+    for (std::size_t k = 0; k < 6; ++k) {
+      if (!make_leg_node_model(robot.legs[k], gait.legs[k], test::plant_feedforward(*plant, static_cast<int>(k)), {},
+                               leg_models[k], why))
+        return false;
+      hw[k] = std::make_unique<hal::LegHardwareComponent>(std::make_unique<plant::PlantLegHardware>(*plant, static_cast<int>(k)));
+      if (hw[k]->configure() != hal::LifecycleState::kInactive || hw[k]->activate() != hal::LifecycleState::kActive)
+        return false;
+      legs[k] = std::make_unique<LegNode>(leg_models[k], *hw[k], *legs_tx);
+    }
+    brain_model.brain = gait.brain;
+    brain_node_reset(brain_model, brain);
+    return true;
+  }
+  void step() {
+    t += kPeriod;
+    brain_node_update(brain_model, brain, t, input, *brain_tx);
+    for (auto& l : legs) l->tick(t, kPeriod);
+  }
+  template <typename Pred>
+  bool run_until(Pred pred, double seconds, const std::function<void()>& each = {}) {
+    const int n = static_cast<int>(std::lround(seconds / 0.01));
+    for (int k = 0; k < n; ++k) {
+      if (pred()) return true;
+      step();
+      if (each) each();
+    }
+    return pred();
+  }
+};
+
+TEST(SocketCanTransport, TheRobotHomesStandsAndWalksOverRealFrames) {
+  // the same robot in one process, for reference
+  test::Rig ref;
+  std::string why;
+  ASSERT_TRUE(ref.init(plant::PlantConfig{1}, {}, &why)) << why;
+  ASSERT_TRUE(test::bring_up_walking(ref, 0.01));
+  const double ref_walking_at = ref.now(), ref_phi0 = ref.brain.gait.phi;
+  ref.run_until([&] { return ref.brain.mode != BrainMode::kWalking; }, 4.0);
+  ASSERT_EQ(ref.brain.mode, BrainMode::kWalking);
+  const double ref_dphi = ref.brain.gait.phi - ref_phi0;
+
+  CanRig rig;
+  ASSERT_TRUE(rig.init(&why)) << why;
+  // a third socket records the session as candump (test code: drained every tick)
+  io::SocketCanOptions ro;
+  ro.receive_buffer_bytes = 1 << 20;
+  auto rec = io::SocketCanBus::open("vcan0", ro);
+  ASSERT_TRUE(rec.ok()) << rec.error;
+  const char* dir = std::getenv("HEXPLORER_VM_OUT");
+  const std::string path = std::string(dir != nullptr ? dir : "/tmp") + "/robot_over_can.log";
+  std::ofstream log(path, std::ios::trunc);
+  can::CandumpWriter writer(log);
+  io::Received r;
+  std::size_t recorded = 0, bus_errors = 0;
+  auto drain = [&] {
+    for (;;) {
+      const auto s = rec.bus->receive(r, 0ns);
+      if (s == io::ReceiveStatus::kFrame) recorded += writer.write(io::to_log_record(r, "vcan0")) ? 1 : 0;
+      else if (s == io::ReceiveStatus::kBusError) ++bus_errors;
+      else break;
+    }
+  };
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  rig.input = gait::BodyInputs{0.01, 0.0, 0.0, 0.0};
+  brain_node_request_home(rig.brain);
+  brain_node_request_walk(rig.brain);
+  ASSERT_TRUE(rig.run_until([&] { return rig.brain.mode == BrainMode::kWalking || rig.brain.mode == BrainMode::kHalted; },
+                            300.0, drain));
+  ASSERT_EQ(rig.brain.mode, BrainMode::kWalking)
+      << "halted: leg " << rig.brain.halt.leg << " " << to_string(rig.brain.halt.reason);
+  const double walking_at = hal::to_seconds(rig.t), phi0 = rig.brain.gait.phi;
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_TRUE(rig.brain.home_results[static_cast<std::size_t>(i)].ok) << "leg " << i + 1;
+    EXPECT_GT(rig.brain.home_results[static_cast<std::size_t>(i)].duration, 1.0) << "leg " << i + 1;
+  }
+  const std::size_t frames_at_walk = recorded;
+  rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 4.0, drain);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  ASSERT_EQ(rig.brain.mode, BrainMode::kWalking)
+      << "halted: leg " << rig.brain.halt.leg << " " << to_string(rig.brain.halt.reason);
+  const double dphi = rig.brain.gait.phi - phi0;
+  log.close();
+  std::printf("over CAN: walking after %.2f s simulated (in-process %.2f s); dphi %.4f in 4 s (in-process %.4f);"
+              " %.1f s wall for %.0f s simulated\n",
+              walking_at, ref_walking_at, dphi, ref_dphi, wall, walking_at + 4.0);
+  // The frames quantize what the nodes exchange (φ to 2^-20, inputs to 1e-5 m/s, α to 1e-4)
+  // and the brain learns a leg's mode from its 10 Hz heartbeat, so the bring-up may lag
+  // the in-process one by a few gait rounds; the walk itself must match: every round
+  // answered, φ advancing as in one process (to 2 %: quantization only).
+  EXPECT_EQ(rig.brain.estimates_missed, 0u);
+  EXPECT_GT(rig.brain.rounds, 35u);
+  EXPECT_NEAR(dphi, ref_dphi, 0.02 * ref_dphi);
+  EXPECT_NEAR(walking_at, ref_walking_at, 2.0);
+  for (const auto& l : rig.legs) EXPECT_EQ(l->state().mode, LegMode::kWalking);
+  const auto& bs = rig.brain_tx->statistics();
+  const auto& ls = rig.legs_tx->statistics();
+  EXPECT_EQ(bs.decode_failures + ls.decode_failures + bs.incomplete + ls.incomplete, 0u);
+  EXPECT_EQ(bs.send_failures + ls.send_failures + bs.overflowed + ls.overflowed, 0u);
+  EXPECT_EQ(bus_errors, 0u);
+
+  // the capture decodes, frame by frame, and holds what the walk needs
+  const auto capture = can::read_candump_file(path);
+  ASSERT_TRUE(capture.ok()) << capture.error;
+  ASSERT_EQ(capture.records.size(), recorded);
+  EXPECT_EQ(recorded, bs.frames_sent + ls.frames_sent);  // the recorder saw every frame
+  std::map<std::string, int> per_message;
+  double bits_walking = 0;
+  for (std::size_t i = 0; i < capture.records.size(); ++i) {
+    const can::Frame& f = capture.records[i].frame;
+    const can::MessageSpec* m = nullptr;
+    std::uint8_t node = 0;
+    double v[can::kMaxSignals];
+    ASSERT_EQ(can::decode_values(f, m, node, v), can::Status::kOk) << "line " << i + 1;
+    ++per_message[m->name];
+    if (i >= frames_at_walk) bits_walking += can::frame_bits_worst(f.dlc);
+  }
+  for (const char* must : {"GAIT_INPUT", "GAIT_PHASE", "GAIT_AUX", "PHASE_EST", "HOME_CMD", "HOME_RESULT",
+                           "HOME_COUNTS", "LEG_JOINTS", "LEG_FOOT", "SEND_UPDATE", "MODE_CHANGE", "HEARTBEAT"})
+    EXPECT_GT(per_message[must], 0) << must;
+  // 4 s of walking: 40 broadcasts × 3 frames, 40 × 6 estimates
+  EXPECT_GE(per_message["PHASE_EST"], 6 * 39);
+  std::printf("capture: %zu frames (%s); bus load while walking %.2f %% of 1 Mbit/s (worst-case stuffing)\n",
+              recorded, path.c_str(), 100.0 * bits_walking / 4.0 / can::kBitrate);
+}
+
+}  // namespace
+}  // namespace hexplorer
