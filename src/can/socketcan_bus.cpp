@@ -554,6 +554,10 @@ RecordResult record_candump(SocketCanBus& bus, can::CandumpWriter& writer, const
     if (idle > 0 && now - last >= idle) break;
     std::int64_t wait = end - now;
     if (idle > 0 && last + idle - now < wait) wait = last + idle - now;
+    if (options.stop != nullptr) {
+      if (options.stop->load(std::memory_order_relaxed)) break;
+      if (wait > 50'000'000) wait = 50'000'000;
+    }
     const ReceiveStatus s = bus.receive(r, std::chrono::nanoseconds(wait));
     if (s == ReceiveStatus::kTimeout) continue;
     if (s == ReceiveStatus::kFailed) {

@@ -16,6 +16,7 @@
 #include <linux/can/raw.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -25,6 +26,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "hexplorer/can/candump_log.hpp"
@@ -463,6 +465,23 @@ TEST(SocketCanBus, RecordsLiveTrafficAsACandumpLogOurReaderReadsBack) {
   EXPECT_TRUE(none.str().empty());
   EXPECT_GE(waited, 0.1);
   EXPECT_LT(waited, 0.1 + 0.25);  // same slack as ReceiveTimeouts
+
+  // another thread ends a long recording through `stop` (the robot's --record)
+  std::atomic<bool> stop{false};
+  options = hexplorer::io::RecordOptions{};
+  options.duration = 30s;
+  options.stop = &stop;
+  const double s2 = now_seconds(CLOCK_MONOTONIC);
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(100ms);
+    stop = true;
+  });
+  const auto stopped = hexplorer::io::record_candump(*recorder, idle_writer, options);
+  stopper.join();
+  const double took = now_seconds(CLOCK_MONOTONIC) - s2;
+  EXPECT_TRUE(stopped.ok()) << stopped.error;
+  EXPECT_GE(took, 0.1);
+  EXPECT_LT(took, 0.1 + 0.05 + 0.25);  // the 50 ms polling slice, and the same slack
 }
 
 }  // namespace

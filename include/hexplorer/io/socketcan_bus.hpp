@@ -22,6 +22,7 @@
 /// One SocketCanBus is used from one thread at a time.
 ///
 /// Library: hexplorer::socketcan (src/can/socketcan_bus.cpp).  Linux only.
+#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -176,6 +177,7 @@ struct RecordOptions {
   std::chrono::nanoseconds duration{std::chrono::seconds(1)};  ///< stop after this long
   std::size_t max_frames = 0;                ///< stop after this many data frames (0: no limit)
   std::chrono::nanoseconds idle_timeout{};   ///< stop after this long without a frame (0: never)
+  const std::atomic<bool>* stop = nullptr;   ///< stop within 50 ms of it turning true (another thread)
 };
 struct RecordResult {
   std::size_t frames = 0;        ///< data frames written

@@ -162,10 +162,12 @@ case "$cwd $1" in *"/tmp/"*|/tmp*) ;; *) touch "$out/tmpfs" ;; esac
   printf 'exec'; printf ' %q' "$@"; echo
 } >"$out/cmd.sh"
 
-# Boot time under TCG: acpi=off saves about a second (PCI interrupt routing, ACPI tables)
-# — the guest then leaves with 'reboot -f', which -no-reboot turns into qemu's exit; the
-# others skip self-tests and calibrations a throw-away guest does not need.
-kernel_args="console=ttyS0 quiet loglevel=3 panic=-1 rdinit=/init acpi=off mitigations=off"
+# Boot time under TCG: these skip self-tests and checks a throw-away guest does not need.
+# Not acpi=off, although it boots ≈ 0.7 s faster: without ACPI there is no HPET or PM
+# timer to calibrate the TSC against, the clocksource falls back to jiffies and timers
+# get the 4 ms resolution of HZ=250 — no 100 Hz loop, no sub-tick timeouts.  The guest
+# leaves with 'reboot -f', which -no-reboot turns into qemu's exit.
+kernel_args="console=ttyS0 quiet loglevel=3 panic=-1 rdinit=/init mitigations=off"
 kernel_args+=" tsc=reliable no_timer_check noreplace-smp cryptomgr.notests 8250.nr_uarts=1 i8042.noaux i8042.nokbd"
 t0=$(date +%s%N)
 set +e
