@@ -1,0 +1,146 @@
+// hexplorer-legnode: the six leg boards, emulated.  Six leg nodes (control/leg_node.hpp) on
+// the plant backend (io/plant.hpp: motors, screws, encoders, switches; body on a stand,
+// the legs swim), on a SocketCAN interface, so the distributed robot runs as separate
+// processes exchanging real frames with hexplorer-robot.
+//
+// Runs until SIGINT/SIGTERM, --duration, or (--exit-after-halt S) once every leg has been
+// halted or faulted for S seconds — the end of a robot run.  Same real-time loop as the
+// robot (mlockall / SCHED_FIFO when permitted, absolute deadlines, jitter on exit) and
+// the same --time-scale (tests: both processes must be given the same K).
+#include <CLI/CLI.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "hexplorer/control/leg_node.hpp"
+#include "hexplorer/hal/hal.hpp"
+#include "hexplorer/io/gait_builder.hpp"
+#include "hexplorer/io/plant.hpp"
+#include "hexplorer/io/robot_description.hpp"
+#include "hexplorer/io/socketcan_transport.hpp"
+#include "realtime_loop.hpp"
+
+using namespace hexplorer;
+
+namespace {
+int fail(const std::string& why) {
+  std::fprintf(stderr, "hexplorer-legnode: %s\n", why.c_str());
+  return 2;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Hexplorer leg-board emulator: six leg nodes on the plant over SocketCAN"};
+  std::string iface, model_path = HEXPLORER_DEFAULT_MODEL;
+  double duration = 0.0, exit_after_halt = 0.0, u_max = 0.025, time_scale = 1.0;
+  std::uint64_t seed = 1;
+  int priority = 70;
+  bool no_rt = false, quiet = false;
+  app.add_option("--can", iface, "CAN interface (can0, vcan0)")->required();
+  app.add_option("--model", model_path, "robot description (URDF)")->check(CLI::ExistingFile);
+  app.add_option("--seed", seed, "plant: seed of the drive parameters and the power-on pose");
+  app.add_option("--u-max", u_max, "transfer-foot speed U_max of the gait [m/s] (the brain must agree)")
+      ->check(CLI::Range(1e-3, 1.0));
+  app.add_option("--duration", duration, "stop after this long [s] (0: until a signal)")->check(CLI::NonNegativeNumber);
+  app.add_option("--exit-after-halt", exit_after_halt, "exit once every leg is halted or faulted for S seconds")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--time-scale", time_scale, "tests: robot time runs K times faster (hexplorer-robot the same)")
+      ->check(CLI::Range(1.0, 20.0));
+  app.add_option("--priority", priority, "SCHED_FIFO priority")->check(CLI::Range(1, 99));
+  app.add_flag("--no-rt", no_rt, "neither mlockall nor SCHED_FIFO");
+  app.add_flag("--quiet", quiet, "no progress output");
+  CLI11_PARSE(app, argc, argv);
+
+  // ---------------------------------------------------------------- set-up (not real-time)
+  std::string why;
+  LoadResult loaded = load_robot_model(model_path);
+  if (!loaded) return fail(loaded.error.message());
+  RobotModel robot = *loaded.model;
+  robot.u_max = u_max;
+  gait::GaitModels gait;
+  if (!gait::make_gait_models(robot, gait::GaitConfig{}, gait, &why)) return fail(why);
+  plant::PlantConfig pc;
+  pc.seed = seed;
+  std::unique_ptr<plant::Plant> plant = plant::Plant::create(robot, pc, &why);
+  if (!plant) return fail(why);
+  plant->set_on_stand();
+
+  auto opened = io::SocketCanTransport::open(iface, io::kAllLegsLocal);
+  if (!opened.ok()) return fail(opened.error);
+  io::SocketCanTransport& tx = *opened.transport;
+
+  std::array<control::LegNodeModel, 6> models{};
+  std::array<std::unique_ptr<hal::LegHardwareComponent>, 6> hw{};
+  std::array<std::unique_ptr<control::LegNode>, 6> legs{};
+  for (std::size_t k = 0; k < 6; ++k) {
+    const int i = static_cast<int>(k);
+    if (robot.legs[k].index != i + 1) return fail("leg slots are not in thesis order");
+    if (!control::make_leg_node_model(robot.legs[k], gait.legs[k], plant::ideal_feedforward(*plant, i, false), {},
+                                      models[k], &why))
+      return fail("leg " + std::to_string(i + 1) + ": " + why);
+    hw[k] = std::make_unique<hal::LegHardwareComponent>(std::make_unique<plant::PlantLegHardware>(*plant, i));
+    if (hw[k]->configure() != hal::LifecycleState::kInactive || hw[k]->activate() != hal::LifecycleState::kActive)
+      return fail("leg " + std::to_string(i + 1) + ": " + std::string(hw[k]->last_error()));
+    legs[k] = std::make_unique<control::LegNode>(models[k], *hw[k], tx);
+  }
+
+  apps::install_stop_handlers();
+  const apps::RealtimeSetup rt = no_rt ? apps::RealtimeSetup{} : apps::enter_realtime(priority);
+  if (!quiet && !no_rt && !rt.notes.empty())
+    std::fprintf(stderr, "hexplorer-legnode: running without %s\n", rt.notes.c_str());
+
+  const hal::Duration period = std::chrono::milliseconds(10);
+  const auto period_wall_ns = static_cast<std::int64_t>(std::llround(1e7 / time_scale));
+  apps::PeriodicLoop loop(period_wall_ns, duration > 0.0 ? static_cast<std::size_t>(duration / 0.01) + 16 : 200'000);
+
+  // ---------------------------------------------------------------- the loop (real-time)
+  const std::int64_t wall0 = apps::monotonic_ns();
+  hal::Time last{};
+  double t_all_stopped = -1.0;
+  loop.start();
+  while (apps::g_stop_requested == 0) {
+    loop.wait();
+    const hal::Time now(hal::Duration(static_cast<std::int64_t>(
+        std::llround(static_cast<double>(apps::monotonic_ns() - wall0) * time_scale))));
+    const hal::Duration dt = last.time_since_epoch().count() == 0 ? period : now - last;
+    last = now;
+    for (auto& l : legs) l->tick(now, dt);
+    const double t = hal::to_seconds(now);
+    if (duration > 0.0 && t >= duration) break;
+    bool all_stopped = true;
+    for (const auto& l : legs)
+      all_stopped = all_stopped && (l->state().mode == control::LegMode::kHalted || l->state().mode == control::LegMode::kFaulted);
+    if (!all_stopped) t_all_stopped = -1.0;
+    else if (t_all_stopped < 0.0) t_all_stopped = t;
+    if (exit_after_halt > 0.0 && t_all_stopped >= 0.0 && t - t_all_stopped >= exit_after_halt) break;
+  }
+  const apps::JitterReport jitter = loop.report();
+
+  // ---------------------------------------------------------------- summary (not real-time)
+  int faulted = 0;
+  for (std::size_t k = 0; k < 6; ++k) {
+    const auto& s = legs[k]->state();
+    faulted += s.mode == control::LegMode::kFaulted;
+    if (!quiet)
+      std::printf("leg %zu: %s%s%s, %llu broadcasts, %llu estimates sent\n", k + 1, control::to_string(s.mode),
+                  s.fault != control::FaultReason::kNone ? ", fault: " : "",
+                  s.fault != control::FaultReason::kNone ? control::to_string(s.fault) : "",
+                  static_cast<unsigned long long>(s.broadcasts), static_cast<unsigned long long>(s.estimates_sent));
+  }
+  if (!quiet) {
+    const auto& s = tx.statistics();
+    std::printf("loop: period %.2f ms (time scale %g), %llu periods, jitter p50 %.1f us, p99 %.1f us, max %.1f us;"
+                " %llu overruns; SCHED_FIFO %s, mlockall %s\n",
+                1e-6 * static_cast<double>(period_wall_ns), time_scale, static_cast<unsigned long long>(jitter.periods),
+                jitter.p50_us, jitter.p99_us, jitter.max_us, static_cast<unsigned long long>(jitter.overruns),
+                rt.sched_fifo ? "yes" : "no", rt.memory_locked ? "yes" : "no");
+    std::printf("bus %s: %llu frames sent, %llu received, %llu undecodable, %llu incomplete, %llu error frames\n",
+                iface.c_str(), static_cast<unsigned long long>(s.frames_sent),
+                static_cast<unsigned long long>(s.frames_received), static_cast<unsigned long long>(s.decode_failures),
+                static_cast<unsigned long long>(s.incomplete), static_cast<unsigned long long>(s.bus_errors));
+  }
+  return faulted == 0 ? 0 : 1;
+}

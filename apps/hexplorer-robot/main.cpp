@@ -1,0 +1,261 @@
+// hexplorer-robot: the brain as the robot binary.  The brain node (control/brain_node.hpp)
+// on a SocketCAN interface, talking to six leg boards (or hexplorer-legnode) in frames of
+// can/hexplorer.dbc: homes the legs one at a time, stands, walks the supervisory input of a
+// commands file (or constants) for --duration, then halts them safely and reports.
+//
+// Real-time loop: mlockall and SCHED_FIFO when permitted (--no-rt: neither), 100 Hz on
+// absolute CLOCK_MONOTONIC deadlines; the period jitter (p50/p99/max) is printed on exit
+// and written to --report.  --record FILE.log writes the bus traffic as a candump log
+// (its own socket and thread, outside the loop).  A bus-off reported by the controller
+// halts the robot with that reason.
+//
+// --time-scale K (tests only) runs the robot's clock K times faster than the wall clock,
+// with the loop period shortened to match — for the leg-board emulator, which must be
+// given the same K, so that a bring-up (≈ 2 min of homing) fits in a test.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include "command_schedule.hpp"
+#include "hexplorer/control/brain_node.hpp"
+#include "hexplorer/io/gait_builder.hpp"
+#include "hexplorer/io/robot_description.hpp"
+#include "hexplorer/io/socketcan_transport.hpp"
+#include "realtime_loop.hpp"
+
+using namespace hexplorer;
+
+namespace {
+
+int fail(const std::string& why) {
+  std::fprintf(stderr, "hexplorer-robot: %s\n", why.c_str());
+  return 2;
+}
+
+struct ModeEvent {
+  double t;
+  control::BrainMode mode;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Hexplorer robot: the brain over SocketCAN"};
+  std::string iface, commands_path, record_path, report_path, model_path = HEXPLORER_DEFAULT_MODEL;
+  double vx = 0.0, vz = 0.0, wy = 0.0, heave = 0.0, duration = 0.0, bring_up_timeout = 400.0;
+  double u_max = 0.025, time_scale = 1.0;
+  int priority = 80;
+  bool no_rt = false, quiet = false;
+  app.add_option("--can", iface, "CAN interface (can0, vcan0)")->required();
+  app.add_option("--commands", commands_path, "commands CSV (t,vx,vz,wy[,heave]; t from the start of the walk)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--vx", vx, "constant body velocity along x_B [m/s] (without --commands)");
+  app.add_option("--vz", vz, "constant body velocity along z_B [m/s]");
+  app.add_option("--wy", wy, "constant yaw rate [rad/s]");
+  app.add_option("--heave", heave, "constant body heave [m]");
+  app.add_option("--duration", duration, "walking time, then a safe halt [s] (default: the commands' last row)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--bring-up-timeout", bring_up_timeout, "give up when not walking after this long [s]")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--record", record_path, "write the bus traffic as a candump log");
+  app.add_option("--report", report_path, "report JSON output");
+  app.add_option("--model", model_path, "robot description (URDF)")->check(CLI::ExistingFile);
+  app.add_option("--u-max", u_max, "transfer-foot speed U_max of the gait [m/s] (the leg boards must agree)")
+      ->check(CLI::Range(1e-3, 1.0));
+  app.add_option("--time-scale", time_scale, "tests: robot time runs K times faster (legnode the same)")
+      ->check(CLI::Range(1.0, 20.0));
+  app.add_option("--priority", priority, "SCHED_FIFO priority")->check(CLI::Range(1, 99));
+  app.add_flag("--no-rt", no_rt, "neither mlockall nor SCHED_FIFO");
+  app.add_flag("--quiet", quiet, "no progress output");
+  CLI11_PARSE(app, argc, argv);
+
+  // ---------------------------------------------------------------- set-up (not real-time)
+  sim::CommandSchedule schedule = sim::CommandSchedule::constant(gait::BodyInputs{vx, vz, wy, heave});
+  std::string why;
+  if (!commands_path.empty() && !sim::CommandSchedule::load_csv(commands_path, schedule, &why)) return fail(why);
+  if (duration <= 0.0) duration = schedule.last_time();
+  if (duration <= 0.0) return fail("give --duration S, or --commands FILE (the walk ends at its last row)");
+
+  LoadResult loaded = load_robot_model(model_path);
+  if (!loaded) return fail(loaded.error.message());
+  RobotModel robot = *loaded.model;
+  robot.u_max = u_max;
+  gait::GaitModels gait;
+  if (!gait::make_gait_models(robot, gait::GaitConfig{}, gait, &why)) return fail(why);
+  control::BrainNodeModel model;
+  model.brain = gait.brain;
+  control::BrainNodeState brain;
+  control::brain_node_reset(model, brain);
+
+  auto opened = io::SocketCanTransport::open(iface, io::kBrainOnly);
+  if (!opened.ok()) return fail(opened.error);
+  io::SocketCanTransport& tx = *opened.transport;
+
+  // The recorder: its own socket sees every frame on the bus, the brain's included.
+  std::atomic<bool> stop_recording{false};
+  std::thread recorder;
+  io::RecordResult recorded;
+  std::ofstream record_file;
+  std::optional<io::SocketCanBus> record_bus;
+  std::optional<can::CandumpWriter> record_writer;
+  if (!record_path.empty()) {
+    record_file.open(record_path, std::ios::trunc);
+    if (!record_file) return fail(record_path + ": cannot open for writing");
+    io::SocketCanOptions ro;
+    ro.receive_buffer_bytes = 1 << 20;
+    auto rb = io::SocketCanBus::open(iface, ro);
+    if (!rb.ok()) return fail(rb.error);
+    record_bus.emplace(std::move(*rb.bus));
+    record_writer.emplace(record_file);
+    recorder = std::thread([&] {  // created before SCHED_FIFO: it stays SCHED_OTHER
+      io::RecordOptions o;
+      o.duration = std::chrono::hours(24 * 365);
+      o.stop = &stop_recording;
+      recorded = io::record_candump(*record_bus, *record_writer, o);
+    });
+  }
+
+  apps::install_stop_handlers();
+  const apps::RealtimeSetup rt = no_rt ? apps::RealtimeSetup{} : apps::enter_realtime(priority);
+  if (!quiet && !no_rt && !rt.notes.empty()) std::fprintf(stderr, "hexplorer-robot: running without %s\n", rt.notes.c_str());
+
+  const double period_s = model.config.control_dt;
+  const auto period_wall_ns = static_cast<std::int64_t>(std::llround(period_s * 1e9 / time_scale));
+  const double max_run = bring_up_timeout + duration + 2.0;
+  apps::PeriodicLoop loop(period_wall_ns, static_cast<std::size_t>(max_run / period_s) + 16);
+  std::array<ModeEvent, 16> events{};
+  std::size_t n_events = 0;
+  control::BrainMode last_mode = brain.mode;
+
+  // ---------------------------------------------------------------- the loop (real-time)
+  const std::int64_t wall0 = apps::monotonic_ns();
+  auto robot_time = [&] {
+    return hal::Time(hal::Duration(static_cast<std::int64_t>(
+        std::llround(static_cast<double>(apps::monotonic_ns() - wall0) * time_scale))));
+  };
+  double t_walk0 = -1.0, phi0 = 0.0, t_end = -1.0;
+  bool walk_completed = false, bus_off = false, timed_out = false, interrupted = false;
+  char bus_reason[256] = "";
+  control::brain_node_request_home(brain);
+  control::brain_node_request_walk(brain);
+  loop.start();
+  for (;;) {
+    loop.wait();
+    const hal::Time now = robot_time();
+    const double t = hal::to_seconds(now);
+    gait::BodyInputs input{};
+    if (t_walk0 >= 0.0 && !brain.halt.halted) input = schedule.at(t - t_walk0);
+    control::brain_node_update(model, brain, now, input, tx);
+
+    if (brain.mode != last_mode) {
+      if (n_events < events.size()) events[n_events++] = ModeEvent{t, brain.mode};
+      last_mode = brain.mode;
+      if (brain.mode == control::BrainMode::kWalking) {
+        t_walk0 = t;
+        phi0 = brain.gait.phi;
+      }
+    }
+    if (!bus_off && tx.bus_state() == io::BusState::kBusOff) {  // the controller gave up: halt, say why
+      bus_off = true;
+      io::describe(tx.last_bus_error(), bus_reason, sizeof bus_reason);
+      control::detail_brain::halt(brain, tx, 0, control::FaultReason::kHardware);
+    }
+    if (t_end < 0.0) {
+      const bool walked = t_walk0 >= 0.0 && t - t_walk0 >= duration;
+      timed_out = t_walk0 < 0.0 && t > bring_up_timeout;
+      interrupted = apps::g_stop_requested != 0;
+      if (walked && brain.mode == control::BrainMode::kWalking) walk_completed = true;
+      if (walked || timed_out || interrupted) {
+        control::detail_brain::halt(brain, tx, 0, control::FaultReason::kNone);  // the end of the walk
+      }
+      if (brain.mode == control::BrainMode::kHalted) t_end = t;
+    } else if (t - t_end >= 0.3) {
+      break;  // the halt went out three times (halt_resend 0.1 s)
+    }
+  }
+  const double t_stop = hal::to_seconds(robot_time());
+  const apps::JitterReport jitter = loop.report();
+
+  // ---------------------------------------------------------------- report (not real-time)
+  if (recorder.joinable()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the last frames reach the recorder
+    stop_recording = true;
+    recorder.join();
+    record_file.close();
+  }
+  const bool fault_halt = brain.halt.halted && brain.halt.reason != control::FaultReason::kNone;
+  const double walking_time = t_walk0 >= 0.0 ? t_end - t_walk0 : 0.0;
+  std::string halt_text = walk_completed ? "end of the walk"
+                          : bus_off      ? std::string("bus-off: ") + bus_reason
+                          : fault_halt   ? std::string(control::to_string(brain.halt.reason))
+                          : timed_out    ? "not walking after the bring-up timeout"
+                          : interrupted  ? "interrupted"
+                                         : "halted";
+  if (!quiet) {
+    for (std::size_t i = 0; i < n_events; ++i)
+      std::printf("t %8.2f s  brain %s\n", events[i].t, control::to_string(events[i].mode));
+    std::printf("walked %.2f s: phi %.4f -> %.4f, %llu gait rounds, %llu estimates missed; stopped: %s",
+                walking_time, phi0, brain.gait.phi, static_cast<unsigned long long>(brain.rounds),
+                static_cast<unsigned long long>(brain.estimates_missed), halt_text.c_str());
+    if (fault_halt) std::printf(" (leg %d, joint %s)", brain.halt.leg, control::fault_joint_name(brain.halt.joint));
+    std::printf("\nloop: period %.2f ms (time scale %g), %llu periods, jitter p50 %.1f us, p99 %.1f us, max %.1f us;"
+                " wake-up latency p99 %.1f us, max %.1f us; %llu overruns; SCHED_FIFO %s, mlockall %s\n",
+                1e-6 * static_cast<double>(period_wall_ns), time_scale, static_cast<unsigned long long>(jitter.periods),
+                jitter.p50_us, jitter.p99_us, jitter.max_us, jitter.latency_p99_us, jitter.latency_max_us,
+                static_cast<unsigned long long>(jitter.overruns), rt.sched_fifo ? "yes" : "no",
+                rt.memory_locked ? "yes" : "no");
+    const auto& s = tx.statistics();
+    std::printf("bus %s: %llu frames sent, %llu received, %llu undecodable, %llu incomplete, %llu error frames\n",
+                iface.c_str(), static_cast<unsigned long long>(s.frames_sent),
+                static_cast<unsigned long long>(s.frames_received), static_cast<unsigned long long>(s.decode_failures),
+                static_cast<unsigned long long>(s.incomplete), static_cast<unsigned long long>(s.bus_errors));
+    if (!record_path.empty())
+      std::printf("recorded %zu frames to %s%s%s\n", recorded.frames, record_path.c_str(),
+                  recorded.ok() ? "" : ": ", recorded.error.c_str());
+  }
+  if (!report_path.empty()) {
+    const auto& s = tx.statistics();
+    nlohmann::json j;
+    j["interface"] = iface;
+    j["time_scale"] = time_scale;
+    j["walk_completed"] = walk_completed;
+    j["walking_time_s"] = walking_time;
+    j["bring_up_time_s"] = t_walk0;
+    j["run_time_s"] = t_stop;
+    j["phi_start"] = phi0;
+    j["phi_end"] = brain.gait.phi;
+    j["gait_rounds"] = brain.rounds;
+    j["estimates_missed"] = brain.estimates_missed;
+    j["halted_by_fault"] = fault_halt || bus_off;
+    j["halt_reason"] = halt_text;
+    j["halt_leg"] = brain.halt.leg;
+    j["halt_joint"] = control::fault_joint_name(brain.halt.joint);
+    j["bus_state"] = io::to_string(tx.bus_state());
+    j["frames_sent"] = s.frames_sent;
+    j["frames_received"] = s.frames_received;
+    j["decode_failures"] = s.decode_failures;
+    j["incomplete"] = s.incomplete;
+    j["send_failures"] = s.send_failures;
+    j["error_frames"] = s.bus_errors;
+    j["recorded_frames"] = recorded.frames;
+    j["period_s"] = 1e-9 * static_cast<double>(period_wall_ns);
+    j["jitter_us"] = {{"p50", jitter.p50_us}, {"p99", jitter.p99_us}, {"max", jitter.max_us}};
+    j["wake_latency_us"] = {{"p50", jitter.latency_p50_us}, {"p99", jitter.latency_p99_us},
+                            {"max", jitter.latency_max_us}};
+    j["periods"] = jitter.periods;
+    j["overruns"] = jitter.overruns;
+    j["sched_fifo"] = rt.sched_fifo;
+    j["mlockall"] = rt.memory_locked;
+    std::ofstream out(report_path, std::ios::trunc);
+    out << j.dump(2) << '\n';
+    if (!out) return fail(report_path + ": cannot write the report");
+  }
+  if (!recorded.ok()) return fail(recorded.error);
+  return walk_completed ? 0 : 1;
+}
