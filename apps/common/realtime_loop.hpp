@@ -102,6 +102,16 @@ class PeriodicLoop {
     last_wake_ = woke;
   }
 
+  /// A new period from the next deadline on (the time-scaled bring-up of the tests).
+  void set_period(std::int64_t period_ns) noexcept { period_ = period_ns; }
+  /// Forgets the samples so far (keeps the buffer): the report covers what follows.
+  void reset_statistics() noexcept {
+    jitter_.clear();
+    latency_.clear();
+    periods_ = overruns_ = 0;
+    last_wake_ = 0;
+  }
+
   JitterReport report() const {
     JitterReport r;
     r.periods = periods_;

@@ -6,7 +6,8 @@
 // Runs until SIGINT/SIGTERM, --duration, or (--exit-after-halt S) once every leg has been
 // halted or faulted for S seconds — the end of a robot run.  Same real-time loop as the
 // robot (mlockall / SCHED_FIFO when permitted, absolute deadlines, jitter on exit) and
-// the same --time-scale (tests: both processes must be given the same K).
+// the same --time-scale (tests: both processes must be given the same K; it applies until
+// all six legs are ready at the start pose, then the legs run in real time).
 #include <CLI/CLI.hpp>
 
 #include <array>
@@ -47,7 +48,7 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration, "stop after this long [s] (0: until a signal)")->check(CLI::NonNegativeNumber);
   app.add_option("--exit-after-halt", exit_after_halt, "exit once every leg is halted or faulted for S seconds")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--time-scale", time_scale, "tests: robot time runs K times faster (hexplorer-robot the same)")
+  app.add_option("--time-scale", time_scale, "tests: the bring-up runs K times faster (hexplorer-robot the same)")
       ->check(CLI::Range(1.0, 20.0));
   app.add_option("--priority", priority, "SCHED_FIFO priority")->check(CLI::Range(1, 99));
   app.add_flag("--no-rt", no_rt, "neither mlockall nor SCHED_FIFO");
@@ -97,14 +98,15 @@ int main(int argc, char** argv) {
   apps::PeriodicLoop loop(period_wall_ns, duration > 0.0 ? static_cast<std::size_t>(duration / 0.01) + 16 : 200'000);
 
   // ---------------------------------------------------------------- the loop (real-time)
-  const std::int64_t wall0 = apps::monotonic_ns();
+  std::int64_t wall_base = apps::monotonic_ns(), robot_base = 0;
+  double scale = time_scale;
   hal::Time last{};
   double t_all_stopped = -1.0;
   loop.start();
   while (apps::g_stop_requested == 0) {
     loop.wait();
-    const hal::Time now(hal::Duration(static_cast<std::int64_t>(
-        std::llround(static_cast<double>(apps::monotonic_ns() - wall0) * time_scale))));
+    const hal::Time now(hal::Duration(
+        robot_base + static_cast<std::int64_t>(std::llround(static_cast<double>(apps::monotonic_ns() - wall_base) * scale))));
     const hal::Duration dt = last.time_since_epoch().count() == 0 ? period : now - last;
     last = now;
     for (auto& l : legs) l->tick(now, dt);
@@ -113,6 +115,21 @@ int main(int argc, char** argv) {
     bool all_stopped = true;
     for (const auto& l : legs)
       all_stopped = all_stopped && (l->state().mode == control::LegMode::kHalted || l->state().mode == control::LegMode::kFaulted);
+    if (scale != 1.0) {  // real time once every leg is at the start pose (or beyond)
+      bool all_ready = true;
+      for (const auto& l : legs) {
+        const control::LegMode m = l->state().mode;
+        all_ready = all_ready && (m == control::LegMode::kReady || m == control::LegMode::kWalking ||
+                                  m == control::LegMode::kHalted || m == control::LegMode::kFaulted);
+      }
+      if (all_ready) {
+        robot_base = now.time_since_epoch().count();
+        wall_base = apps::monotonic_ns();
+        scale = 1.0;
+        loop.set_period(10'000'000);
+        loop.reset_statistics();
+      }
+    }
     if (!all_stopped) t_all_stopped = -1.0;
     else if (t_all_stopped < 0.0) t_all_stopped = t;
     if (exit_after_halt > 0.0 && t_all_stopped >= 0.0 && t - t_all_stopped >= exit_after_halt) break;
@@ -132,10 +149,11 @@ int main(int argc, char** argv) {
   }
   if (!quiet) {
     const auto& s = tx.statistics();
-    std::printf("loop: period %.2f ms (time scale %g), %llu periods, jitter p50 %.1f us, p99 %.1f us, max %.1f us;"
+    std::printf("loop (from all legs ready on, real time): period %.2f ms (bring-up time scale %g), %llu periods, jitter p50 %.1f us, p99 %.1f us, max %.1f us;"
                 " %llu overruns; SCHED_FIFO %s, mlockall %s\n",
-                1e-6 * static_cast<double>(period_wall_ns), time_scale, static_cast<unsigned long long>(jitter.periods),
-                jitter.p50_us, jitter.p99_us, jitter.max_us, static_cast<unsigned long long>(jitter.overruns),
+                scale == 1.0 ? 10.0 : 1e-6 * static_cast<double>(period_wall_ns), time_scale,
+                static_cast<unsigned long long>(jitter.periods), jitter.p50_us, jitter.p99_us, jitter.max_us,
+                static_cast<unsigned long long>(jitter.overruns),
                 rt.sched_fifo ? "yes" : "no", rt.memory_locked ? "yes" : "no");
     std::printf("bus %s: %llu frames sent, %llu received, %llu undecodable, %llu incomplete, %llu error frames\n",
                 iface.c_str(), static_cast<unsigned long long>(s.frames_sent),

@@ -9,9 +9,11 @@
 // (its own socket and thread, outside the loop).  A bus-off reported by the controller
 // halts the robot with that reason.
 //
-// --time-scale K (tests only) runs the robot's clock K times faster than the wall clock,
-// with the loop period shortened to match — for the leg-board emulator, which must be
-// given the same K, so that a bring-up (≈ 2 min of homing) fits in a test.
+// --time-scale K (tests only) runs the robot's clock K times faster than the wall clock
+// during the bring-up, with the loop period shortened to match, so that ≈ 2 min of homing
+// fits in a test; from READY on (all legs at the start pose) the robot runs in real time,
+// and the jitter report covers that part.  hexplorer-legnode must be given the same K (it
+// returns to real time once its six legs are ready).
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -68,7 +70,7 @@ int main(int argc, char** argv) {
   app.add_option("--model", model_path, "robot description (URDF)")->check(CLI::ExistingFile);
   app.add_option("--u-max", u_max, "transfer-foot speed U_max of the gait [m/s] (the leg boards must agree)")
       ->check(CLI::Range(1e-3, 1.0));
-  app.add_option("--time-scale", time_scale, "tests: robot time runs K times faster (legnode the same)")
+  app.add_option("--time-scale", time_scale, "tests: the bring-up runs K times faster (legnode the same)")
       ->check(CLI::Range(1.0, 20.0));
   app.add_option("--priority", priority, "SCHED_FIFO priority")->check(CLI::Range(1, 99));
   app.add_flag("--no-rt", no_rt, "neither mlockall nor SCHED_FIFO");
@@ -134,10 +136,11 @@ int main(int argc, char** argv) {
   control::BrainMode last_mode = brain.mode;
 
   // ---------------------------------------------------------------- the loop (real-time)
-  const std::int64_t wall0 = apps::monotonic_ns();
+  std::int64_t wall_base = apps::monotonic_ns(), robot_base = 0;
+  double scale = time_scale;
   auto robot_time = [&] {
-    return hal::Time(hal::Duration(static_cast<std::int64_t>(
-        std::llround(static_cast<double>(apps::monotonic_ns() - wall0) * time_scale))));
+    return hal::Time(hal::Duration(
+        robot_base + static_cast<std::int64_t>(std::llround(static_cast<double>(apps::monotonic_ns() - wall_base) * scale))));
   };
   double t_walk0 = -1.0, phi0 = 0.0, t_end = -1.0;
   bool walk_completed = false, bus_off = false, timed_out = false, interrupted = false;
@@ -156,6 +159,14 @@ int main(int argc, char** argv) {
     if (brain.mode != last_mode) {
       if (n_events < events.size()) events[n_events++] = ModeEvent{t, brain.mode};
       last_mode = brain.mode;
+      if (scale != 1.0 && (brain.mode == control::BrainMode::kReady || brain.mode == control::BrainMode::kWalking ||
+                           brain.mode == control::BrainMode::kHalted)) {  // real time from here on
+        robot_base = robot_time().time_since_epoch().count();
+        wall_base = apps::monotonic_ns();
+        scale = 1.0;
+        loop.set_period(static_cast<std::int64_t>(std::llround(period_s * 1e9)));
+        loop.reset_statistics();
+      }
       if (brain.mode == control::BrainMode::kWalking) {
         t_walk0 = t;
         phi0 = brain.gait.phi;
@@ -204,10 +215,11 @@ int main(int argc, char** argv) {
                 walking_time, phi0, brain.gait.phi, static_cast<unsigned long long>(brain.rounds),
                 static_cast<unsigned long long>(brain.estimates_missed), halt_text.c_str());
     if (fault_halt) std::printf(" (leg %d, joint %s)", brain.halt.leg, control::fault_joint_name(brain.halt.joint));
-    std::printf("\nloop: period %.2f ms (time scale %g), %llu periods, jitter p50 %.1f us, p99 %.1f us, max %.1f us;"
+    std::printf("\nloop (from READY on, real time): period %.2f ms (bring-up time scale %g), %llu periods, jitter p50 %.1f us, p99 %.1f us, max %.1f us;"
                 " wake-up latency p99 %.1f us, max %.1f us; %llu overruns; SCHED_FIFO %s, mlockall %s\n",
-                1e-6 * static_cast<double>(period_wall_ns), time_scale, static_cast<unsigned long long>(jitter.periods),
-                jitter.p50_us, jitter.p99_us, jitter.max_us, jitter.latency_p99_us, jitter.latency_max_us,
+                1e3 * period_s * (scale == 1.0 ? 1.0 : 1.0 / time_scale), time_scale,
+                static_cast<unsigned long long>(jitter.periods), jitter.p50_us, jitter.p99_us, jitter.max_us,
+                jitter.latency_p99_us, jitter.latency_max_us,
                 static_cast<unsigned long long>(jitter.overruns), rt.sched_fifo ? "yes" : "no",
                 rt.memory_locked ? "yes" : "no");
     const auto& s = tx.statistics();
@@ -244,7 +256,7 @@ int main(int argc, char** argv) {
     j["send_failures"] = s.send_failures;
     j["error_frames"] = s.bus_errors;
     j["recorded_frames"] = recorded.frames;
-    j["period_s"] = 1e-9 * static_cast<double>(period_wall_ns);
+    j["period_s"] = scale == 1.0 ? period_s : period_s / time_scale;  // of the jitter figures
     j["jitter_us"] = {{"p50", jitter.p50_us}, {"p99", jitter.p99_us}, {"max", jitter.max_us}};
     j["wake_latency_us"] = {{"p50", jitter.latency_p50_us}, {"p99", jitter.latency_p99_us},
                             {"max", jitter.latency_max_us}};

@@ -72,7 +72,9 @@ set_tests_properties(SocketCanTransportInVm PROPERTIES LABELS can TIMEOUT 180)
 
 # The distributed robot as separate processes on the bus: hexplorer-legnode and
 # hexplorer-robot walk a scripted input in the VM; robot_run_check judges the report and
-# the candump recording.  Time scale 5: the ≈ 2 min bring-up (homing six legs) in ≈ 26 s.
+# the candump recording.  The bring-up (≈ 2 min of homing six legs) runs at time scale 4
+# (≈ 32 s); from READY on both run in real time, so the walk meets the brain's real
+# deadlines (at scale 3–5 throughout, TCG's slow gait steps made a few estimates late).
 if(TARGET hexplorer-robot AND TARGET hexplorer-legnode)
   find_package(nlohmann_json REQUIRED)
   add_executable(robot_run_check robot_run_check.cpp)
@@ -80,6 +82,6 @@ if(TARGET hexplorer-robot AND TARGET hexplorer-legnode)
   target_link_libraries(robot_run_check PRIVATE hexplorer::can nlohmann_json::nlohmann_json)
   add_test(NAME CanRobotAndLegBoardsInVm
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 170
-      -- ${CMAKE_CURRENT_SOURCE_DIR}/robot_over_can.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} vcan0 5)
+      -- ${CMAKE_CURRENT_SOURCE_DIR}/robot_over_can.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} vcan0 4)
   set_tests_properties(CanRobotAndLegBoardsInVm PROPERTIES LABELS can TIMEOUT 200)
 endif()

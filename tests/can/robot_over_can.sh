@@ -28,7 +28,7 @@ wait "$legnode_pid"
 legnode_rc=$?
 echo "--- hexplorer-legnode (exit $legnode_rc):"
 cat "$out/legnode.txt"
-echo "--- robot run: exit $robot_rc, $(( (t1 - t0) / 1000000 )) ms wall at time scale $scale"
+echo "--- robot run: exit $robot_rc, $(( (t1 - t0) / 1000000 )) ms wall (bring-up at time scale $scale)"
 "$check" --report "$out/robot.json" --log "$out/robot.log" --min-walk 3.9 || exit 1
 [ "$robot_rc" -eq 0 ] || { echo "FAIL: hexplorer-robot exited with $robot_rc"; exit 1; }
 [ "$legnode_rc" -eq 0 ] || { echo "FAIL: hexplorer-legnode exited with $legnode_rc (a leg faulted, or it had to be killed)"; exit 1; }

@@ -9,12 +9,14 @@
 // gait rounds.  Prints per-message counts and the measured bus load of the walk.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "hexplorer/can/candump_log.hpp"
 #include "hexplorer/can/protocol.hpp"
@@ -65,7 +67,7 @@ int main(int argc, char** argv) {
               "missed, stopped: %s\n",
               walked, r.value("bring_up_time_s", -1.0), r.value("phi_start", 0.0), r.value("phi_end", 0.0),
               r.value("gait_rounds", 0), r.value("estimates_missed", 0), r.value("halt_reason", std::string("?")).c_str());
-  std::printf("report: loop period %.3f ms, jitter p50 %.1f us, p99 %.1f us, max %.1f us, %d overruns, SCHED_FIFO %s\n",
+  std::printf("report: loop (real time) period %.3f ms, jitter p50 %.1f us, p99 %.1f us, max %.1f us, %d overruns, SCHED_FIFO %s\n",
               1e3 * r.value("period_s", 0.0), r["jitter_us"].value("p50", 0.0), r["jitter_us"].value("p99", 0.0),
               r["jitter_us"].value("max", 0.0), r.value("overruns", 0), r.value("sched_fifo", false) ? "yes" : "no");
   check(r.value("walk_completed", false), "the walk did not complete");
@@ -82,6 +84,8 @@ int main(int argc, char** argv) {
   std::map<std::string, int> per_message;
   std::array<int, 7> estimates{}, homed{};
   double first_phase = -1, last_phase = -1, bits = 0;
+  std::array<double, 256> broadcast_at{};  // wall time of GAIT_PHASE by its 8-bit tick
+  std::vector<double> estimate_delay;      // PHASE_EST after the GAIT_PHASE of its tick [s]
   for (std::size_t i = 0; i < log.records.size(); ++i) {
     const can::Frame& f = log.records[i].frame;
     const can::MessageSpec* m = nullptr;
@@ -94,9 +98,14 @@ int main(int argc, char** argv) {
     }
     ++per_message[m->name];
     const double t = can::timestamp(log.records[i]);
-    if (m->message == can::MessageId::kPhaseEstimate) ++estimates[node];
+    if (m->message == can::MessageId::kPhaseEstimate) {
+      ++estimates[node];
+      const double sent = broadcast_at[static_cast<std::size_t>(v[0])];
+      if (sent > 0) estimate_delay.push_back(t - sent);
+    }
     if (m->message == can::MessageId::kHomeResult && v[0] != 0) homed[node] = 1;
     if (m->message == can::MessageId::kGaitPhase) {
+      broadcast_at[static_cast<std::size_t>(v[0])] = t;
       if (first_phase < 0) first_phase = t;
       last_phase = t;
     }
@@ -111,11 +120,18 @@ int main(int argc, char** argv) {
   }
   check(per_message["GAIT_PHASE"] >= r.value("gait_rounds", 0), "fewer GAIT_PHASE frames than gait rounds");
   check(per_message["MODE_CHANGE"] > 0, "no MODE_CHANGE (stand, halt) recorded");
-  if (last_phase > first_phase) {
-    const double wall = last_phase - first_phase, scale = r.value("time_scale", 1.0);
-    std::printf("log: walking traffic %.0f bit in %.3f s wall = %.2f %% of 1 Mbit/s at time scale %g, %.2f %% in robot "
-                "time (worst-case stuffing)\n",
-                bits, wall, 100.0 * bits / wall / can::kBitrate, scale, 100.0 * bits / (wall * scale) / can::kBitrate);
+  if (last_phase > first_phase) {  // the walk runs in real time (the time scale is for the bring-up)
+    const double wall = last_phase - first_phase;
+    std::printf("log: walking traffic %.0f bit in %.3f s = %.2f %% of 1 Mbit/s (worst-case stuffing)\n", bits, wall,
+                100.0 * bits / wall / can::kBitrate);
+  }
+  if (!estimate_delay.empty()) {
+    std::sort(estimate_delay.begin(), estimate_delay.end());
+    const std::size_t n = estimate_delay.size();
+    std::printf("log: phase estimate after its broadcast: p50 %.2f ms, p99 %.2f ms, max %.2f ms over %zu"
+                " (the brain's deadline: 50 ms)\n",
+                1e3 * estimate_delay[n / 2], 1e3 * estimate_delay[std::min(n - 1, n * 99 / 100)],
+                1e3 * estimate_delay.back(), n);
   }
   if (failures == 0) std::printf("robot_run_check: PASS\n");
   return failures == 0 ? 0 : 1;
