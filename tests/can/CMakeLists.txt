@@ -84,4 +84,11 @@ if(TARGET hexplorer-robot AND TARGET hexplorer-legnode)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 170
       -- ${CMAKE_CURRENT_SOURCE_DIR}/robot_over_can.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} vcan0 4)
   set_tests_properties(CanRobotAndLegBoardsInVm PROPERTIES LABELS can TIMEOUT 200)
+  # a missing interface is a clear error naming it, before any real-time set-up
+  add_test(NAME CanRobotMissingInterface COMMAND hexplorer-robot --can hxnope0 --duration 1 --no-rt)
+  add_test(NAME CanLegnodeMissingInterface COMMAND hexplorer-legnode --can hxnope0 --no-rt)
+  set_tests_properties(CanRobotMissingInterface PROPERTIES LABELS "unit;can"
+    PASS_REGULAR_EXPRESSION "^hexplorer-robot: hxnope0: no such network interface")
+  set_tests_properties(CanLegnodeMissingInterface PROPERTIES LABELS "unit;can"
+    PASS_REGULAR_EXPRESSION "^hexplorer-legnode: hxnope0: no such network interface")
 endif()

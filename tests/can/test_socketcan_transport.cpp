@@ -13,6 +13,14 @@
 // SocketCanTransportUnwrap runs anywhere (ctest SocketCanHost-like entry).
 #include <gtest/gtest.h>
 
+#include <net/if.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <linux/can/raw.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -295,10 +303,12 @@ struct CanRig {
     brain_node_reset(brain_model, brain);
     return true;
   }
+  std::array<bool, 6> board_alive{true, true, true, true, true, true};  ///< false: that board is dead (silent)
   void step() {
     t += kPeriod;
     brain_node_update(brain_model, brain, t, input, *brain_tx);
-    for (auto& l : legs) l->tick(t, kPeriod);
+    for (std::size_t k = 0; k < 6; ++k)
+      if (board_alive[k]) legs[k]->tick(t, kPeriod);
   }
   template <typename Pred>
   bool run_until(Pred pred, double seconds, const std::function<void()>& each = {}) {
@@ -406,6 +416,45 @@ TEST(SocketCanTransport, TheRobotHomesStandsAndWalksOverRealFrames) {
   EXPECT_GE(per_message["PHASE_EST"], 6 * 39);
   std::printf("capture: %zu frames (%s); bus load while walking %.2f %% of 1 Mbit/s (worst-case stuffing)\n",
               recorded, path.c_str(), 100.0 * bits_walking / 4.0 / can::kBitrate);
+
+  // §5.4 over the bus: leg 5's board dies mid-walk (no more frames).  The brain must halt
+  // naming leg 5 within its bound (brain_node.hpp: ≤ max_missed_rounds·T + deadline =
+  // 250 ms after the leg's last estimate), and every other leg must brake on the halt it
+  // receives over CAN — no deadlock, no leg walking on.
+  const hal::Time t_dead = rig.t;
+  rig.board_alive[4] = false;
+  ASSERT_TRUE(rig.run_until([&] { return rig.brain.mode == BrainMode::kHalted; }, 1.0));
+  const double halt_after = rig.brain.halt.time - hal::to_seconds(t_dead);
+  EXPECT_EQ(rig.brain.halt.leg, 5);
+  EXPECT_EQ(rig.brain.halt.reason, FaultReason::kLegSilent);
+  EXPECT_LE(halt_after, 0.25 + 1e-9);
+  rig.run_until([] { return false; }, 0.05);  // two ticks: the halt frame reaches the boards
+  for (std::size_t k = 0; k < 6; ++k) {
+    if (k == 4) continue;
+    EXPECT_EQ(rig.legs[k]->state().mode, LegMode::kHalted) << "leg " << k + 1;
+  }
+  std::printf("leg 5 silent: the brain halted naming it %.0f ms after its board died\n", 1e3 * halt_after);
+}
+
+TEST(SocketCanTransport, ErrorFramesReachTheTransportAsTheBusState) {
+  auto brain = open_transport(io::kBrainOnly);
+  ASSERT_TRUE(brain);
+  EXPECT_EQ(brain->bus_state(), io::BusState::kUnknown);
+  const int fd = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);  // vcan raises none itself: write one
+  ASSERT_GE(fd, 0);
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  addr.can_ifindex = static_cast<int>(if_nametoindex("vcan0"));
+  ASSERT_EQ(::bind(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0);
+  can_frame cf{};
+  cf.can_id = CAN_ERR_FLAG | CAN_ERR_BUSOFF;
+  cf.len = CAN_ERR_DLC;
+  ASSERT_EQ(::write(fd, &cf, sizeof cf), static_cast<ssize_t>(sizeof cf));
+  ::close(fd);
+  brain->pump(1s);
+  EXPECT_EQ(brain->bus_state(), io::BusState::kBusOff);
+  EXPECT_EQ(brain->statistics().bus_errors, 1u);
+  EXPECT_EQ(io::describe(brain->last_bus_error()), "bus-off (the controller stopped transmitting)");
 }
 
 }  // namespace
