@@ -65,11 +65,23 @@ bool SocketCanTransport::send_frame(const can::Frame& f, can::Status encoded) no
     ++stats_.encode_failures;
     return false;
   }
-  if (bus_.send(f) != SendStatus::kOk) {
-    ++stats_.send_failures;
-    return false;
+  can::Frame out = f;
+  int copies = 1;
+  if (fault_hook_ != nullptr) {
+    switch (fault_hook_(out, fault_context_)) {
+      case FrameFault::kNone: break;
+      case FrameFault::kDrop: ++stats_.injected_drops; return true;
+      case FrameFault::kDuplicate: ++stats_.injected_duplicates; copies = 2; break;
+      case FrameFault::kCorrupt: ++stats_.injected_corruptions; break;
+    }
   }
-  ++stats_.frames_sent;
+  for (int k = 0; k < copies; ++k) {
+    if (bus_.send(out) != SendStatus::kOk) {
+      ++stats_.send_failures;
+      return false;
+    }
+    ++stats_.frames_sent;
+  }
   return true;
 }
 

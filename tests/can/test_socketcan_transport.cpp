@@ -436,6 +436,116 @@ TEST(SocketCanTransport, TheRobotHomesStandsAndWalksOverRealFrames) {
   std::printf("leg 5 silent: the brain halted naming it %.0f ms after its board died\n", 1e3 * halt_after);
 }
 
+/// 1 % of the frames each side sends dropped, duplicated or with one payload bit flipped
+/// (a third each), from a seeded xorshift: the same faults every run.
+struct FaultInjector {
+  std::uint64_t state;
+  double p = 0.01;
+  std::uint64_t next() {
+    state ^= state << 13;
+    state ^= state >> 7;
+    state ^= state << 17;
+    return state;
+  }
+  static io::FrameFault hook(can::Frame& f, void* context) {
+    auto& self = *static_cast<FaultInjector*>(context);
+    const double u = static_cast<double>(self.next() >> 11) * 0x1.0p-53;
+    if (u >= self.p) return io::FrameFault::kNone;
+    const int kind = static_cast<int>(3.0 * u / self.p);
+    if (kind == 0) return io::FrameFault::kDrop;
+    if (kind == 1 || f.dlc == 0) return io::FrameFault::kDuplicate;
+    const auto bit = static_cast<unsigned>(self.next() % (8u * f.dlc));
+    f.data[bit / 8] = static_cast<std::uint8_t>(f.data[bit / 8] ^ (1u << (bit % 8)));
+    return io::FrameFault::kCorrupt;
+  }
+};
+
+// Issue 6, "Faults and bad input": with 1 % of the frames dropped, duplicated or corrupted,
+// the robot keeps walking or halts safely with a reason — never a hang (the brain ends in
+// WALKING or HALTED, never stuck on the way), never a leg walking on stale commands (a
+// walking leg has had a broadcast within its brain_timeout, every tick), and after a halt
+// every leg brakes.  (A real bus's CRC would catch the flipped bits; this is the decoder's
+// and the nodes' robustness beyond it.)
+void walk_with_faulty_frames(double p, bool& halted_out) {
+  CanRig rig;
+  std::string why;
+  ASSERT_TRUE(rig.init(&why)) << why;
+  FaultInjector brain_faults{0x9E3779B97F4A7C15ull, p}, leg_faults{0xD1B54A32D192ED03ull, p};
+  rig.brain_tx->set_frame_fault_hook(&FaultInjector::hook, &brain_faults);
+  rig.legs_tx->set_frame_fault_hook(&FaultInjector::hook, &leg_faults);
+  int stale = 0;
+  auto check_no_stale_walk = [&] {
+    for (std::size_t k = 0; k < 6; ++k) {
+      const auto& st = rig.legs[k]->state();
+      if (st.mode == LegMode::kWalking &&
+          hal::to_seconds(rig.t - st.t_broadcast) > rig.leg_models[k].config.brain_timeout + 0.011)
+        ++stale;
+    }
+  };
+  rig.input = gait::BodyInputs{0.01, 0.0, 0.0, 0.0};
+  brain_node_request_home(rig.brain);
+  brain_node_request_walk(rig.brain);
+  rig.run_until([&] { return rig.brain.mode == BrainMode::kWalking || rig.brain.mode == BrainMode::kHalted; }, 400.0,
+                check_no_stale_walk);
+  ASSERT_TRUE(rig.brain.mode == BrainMode::kWalking || rig.brain.mode == BrainMode::kHalted)
+      << "stuck in " << to_string(rig.brain.mode);
+  const double walking_at = hal::to_seconds(rig.t);
+  if (rig.brain.mode == BrainMode::kWalking)
+    rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 4.0, check_no_stale_walk);
+  const bool halted = rig.brain.mode == BrainMode::kHalted;
+  if (halted) {
+    EXPECT_NE(rig.brain.halt.reason, FaultReason::kNone);  // a halt names its reason
+    rig.run_until([] { return false; }, 0.5, check_no_stale_walk);
+    for (std::size_t k = 0; k < 6; ++k) {
+      const LegMode m = rig.legs[k]->state().mode;
+      EXPECT_TRUE(m == LegMode::kHalted || m == LegMode::kFaulted) << "leg " << k + 1 << " " << to_string(m);
+      EXPECT_TRUE(rig.plant->brake_engaged(static_cast<int>(k))) << "leg " << k + 1;
+    }
+  } else {
+    for (const auto& l : rig.legs) EXPECT_EQ(l->state().mode, LegMode::kWalking);
+  }
+  EXPECT_EQ(stale, 0);
+  const auto& b = rig.brain_tx->statistics();
+  const auto& l = rig.legs_tx->statistics();
+  // the faults did happen, on both sides, of every kind
+  EXPECT_GT(b.injected_drops, 0u);
+  EXPECT_GT(b.injected_duplicates, 0u);
+  EXPECT_GT(b.injected_corruptions, 0u);
+  EXPECT_GT(l.injected_drops, 0u);
+  EXPECT_GT(l.injected_duplicates, 0u);
+  EXPECT_GT(l.injected_corruptions, 0u);
+  halted_out = halted;
+  std::printf("%g %% faulty frames: brain %s at %.2f s%s%s (leg %d); injected brain %llu/%llu/%llu, legs %llu/%llu/%llu "
+              "drop/dup/corrupt of %llu + %llu frames; dropped on receipt: %llu undecodable, %llu incomplete; "
+              "%llu estimates missed over %llu rounds\n",
+              100 * p, halted ? "halted" : "walking", hal::to_seconds(rig.t), halted ? ": " : "",
+              halted ? to_string(rig.brain.halt.reason) : "", rig.brain.halt.leg,
+              static_cast<unsigned long long>(b.injected_drops), static_cast<unsigned long long>(b.injected_duplicates),
+              static_cast<unsigned long long>(b.injected_corruptions), static_cast<unsigned long long>(l.injected_drops),
+              static_cast<unsigned long long>(l.injected_duplicates),
+              static_cast<unsigned long long>(l.injected_corruptions), static_cast<unsigned long long>(b.frames_sent),
+              static_cast<unsigned long long>(l.frames_sent),
+              static_cast<unsigned long long>(b.decode_failures + l.decode_failures),
+              static_cast<unsigned long long>(b.incomplete + l.incomplete),
+              static_cast<unsigned long long>(rig.brain.estimates_missed),
+              static_cast<unsigned long long>(rig.brain.rounds));
+  (void)walking_at;
+}
+
+TEST(SocketCanTransport, OnePercentFaultyFramesWalkOnOrHaltSafely) {
+  bool halted = false;
+  walk_with_faulty_frames(0.01, halted);
+}
+
+// Ten times as many, so that the safe-halt branch is exercised too: the faults are
+// seeded, so this run's outcome is fixed — it must be a halt with a reason and all legs
+// braked (a walk through 10 % would be welcome, but is not what the seeds give).
+TEST(SocketCanTransport, TenPercentFaultyFramesHaltSafelyWithAReason) {
+  bool halted = false;
+  walk_with_faulty_frames(0.10, halted);
+  EXPECT_TRUE(halted);
+}
+
 TEST(SocketCanTransport, ErrorFramesReachTheTransportAsTheBusState) {
   auto brain = open_transport(io::kBrainOnly);
   ASSERT_TRUE(brain);

@@ -69,9 +69,16 @@ struct SocketCanTransportStatistics {
   std::uint64_t bus_errors = 0;         ///< error frames
   std::uint64_t receive_failures = 0;   ///< socket errors (ENETDOWN, …)
   can::Status last_decode_status = can::Status::kOk;
+  std::uint64_t injected_drops = 0, injected_duplicates = 0, injected_corruptions = 0;  ///< by the hook
 };
 
 struct SocketCanTransportOpenResult;
+
+/// A test hook on every outgoing frame (fault injection, like InProcessTransport's drop
+/// filter): kDrop loses it (send still reports success: a sender cannot tell on CAN),
+/// kDuplicate sends it twice, kCorrupt sends the frame as the hook modified it.
+enum class FrameFault : std::uint8_t { kNone, kDrop, kDuplicate, kCorrupt };
+using FrameFaultHook = FrameFault (*)(can::Frame& frame, void* context);
 
 class SocketCanTransport final : public control::Transport {
  public:
@@ -89,6 +96,12 @@ class SocketCanTransport final : public control::Transport {
   /// Reads every frame waiting (at most kMaxFramesPerPump), waiting up to `timeout` for the
   /// first; returns the number of data frames read.  `receive` calls it with 0.
   int pump(std::chrono::nanoseconds timeout = {}) noexcept;
+
+  /// Installs (nullptr: removes) the fault-injection hook.
+  void set_frame_fault_hook(FrameFaultHook hook, void* context = nullptr) noexcept {
+    fault_hook_ = hook;
+    fault_context_ = context;
+  }
 
   const SocketCanTransportStatistics& statistics() const noexcept { return stats_; }
   /// The state the last error frame reported (kUnknown: none seen).
@@ -142,6 +155,8 @@ class SocketCanTransport final : public control::Transport {
   SocketCanTransportStatistics stats_;
   BusState bus_state_ = BusState::kUnknown;
   BusError last_bus_error_{};
+  FrameFaultHook fault_hook_ = nullptr;
+  void* fault_context_ = nullptr;
 };
 
 struct SocketCanTransportOpenResult {
