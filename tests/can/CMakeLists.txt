@@ -36,6 +36,8 @@ set_tests_properties(CanDbcCantoolsCrossCheck PROPERTIES
 add_executable(test_socketcan_bus test_socketcan_bus.cpp)
 hexplorer_warnings(test_socketcan_bus)
 target_link_libraries(test_socketcan_bus PRIVATE hexplorer::socketcan GTest::gtest_main)
+target_include_directories(test_socketcan_bus PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_options(test_socketcan_bus PRIVATE -Wno-mismatched-new-delete)  # as hexplorer_test()
 add_test(NAME SocketCanHost
   COMMAND test_socketcan_bus --gtest_filter=SocketCanOpen.*:SocketCanErrorFrame.*)
 set_tests_properties(SocketCanHost PROPERTIES LABELS "unit;can" TIMEOUT 60)
@@ -60,7 +62,9 @@ add_executable(test_socketcan_transport test_socketcan_transport.cpp)
 hexplorer_warnings(test_socketcan_transport)
 target_link_libraries(test_socketcan_transport PRIVATE hexplorer::socketcan hexplorer::plant hexplorer::urdf
   hexplorer::gait GTest::gtest_main)
-target_include_directories(test_socketcan_transport PRIVATE ${PROJECT_SOURCE_DIR}/tests/control)
+target_include_directories(test_socketcan_transport PRIVATE ${PROJECT_SOURCE_DIR}/tests/control
+  ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_options(test_socketcan_transport PRIVATE -Wno-mismatched-new-delete)  # as hexplorer_test()
 target_compile_definitions(test_socketcan_transport PRIVATE HEXPLORER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME SocketCanTransportHost
   COMMAND test_socketcan_transport --gtest_filter=SocketCanTransportUnwrap.*)

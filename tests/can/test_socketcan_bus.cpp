@@ -23,12 +23,14 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "hexplorer/can/candump_log.hpp"
 #include "hexplorer/can/protocol.hpp"
 #include "hexplorer/io/socketcan_bus.hpp"
@@ -258,6 +260,46 @@ TEST(SocketCanBus, SendReceiveRoundTrip) {
   EXPECT_EQ(a->statistics().sent, kRounds + 2u);
   EXPECT_EQ(b->statistics().received, kRounds + 2u);
   EXPECT_EQ(a->statistics().received, static_cast<std::uint64_t>(kRounds));
+}
+
+// The real-time calls allocate nothing (the heap counter of tests/support).
+TEST(SocketCanBus, SendReceiveFiltersAndDescribeAllocateNothing) {
+  auto a = open_bus("vcan0");
+  ASSERT_TRUE(a);
+  auto b = open_bus("vcan0");
+  ASSERT_TRUE(b);
+  RawSocket raw("vcan0");
+  const CanFilter filters[] = {{0x100, 0x700}};
+  Received r;
+  char reason[128];
+  int frames = 0, errors = 0;
+  {  // the counter counts in this binary
+    hexplorer::test::g_allocations = 0;
+    auto probe = std::make_unique<int>(1);
+    EXPECT_EQ(hexplorer::test::g_allocations.load(), 1);
+  }
+  hexplorer::test::g_allocations = 0;
+  hexplorer::test::g_counting = true;
+  for (int i = 0; i < 200; ++i) {
+    if (a->send(make_frame(static_cast<std::uint16_t>(0x100 + i % 0x100), {1, 2, 3})) == SendStatus::kOk &&
+        b->receive(r, 100ms) == ReceiveStatus::kFrame)
+      ++frames;
+  }
+  const bool filtered = b->set_filters(filters, 1);
+  const int injected = raw.write(CAN_ERR_FLAG | CAN_ERR_CRTL, {0, CAN_ERR_CRTL_RX_PASSIVE});
+  if (b->receive(r, 100ms) == ReceiveStatus::kBusError) {
+    ++errors;
+    hexplorer::io::describe(r.error, reason, sizeof reason);
+  }
+  const bool none = b->receive(r, 1ms) == ReceiveStatus::kTimeout;
+  hexplorer::test::g_counting = false;
+  EXPECT_EQ(hexplorer::test::g_allocations.load(), 0);
+  EXPECT_EQ(frames, 200);
+  EXPECT_TRUE(filtered);
+  EXPECT_EQ(injected, 0);
+  EXPECT_EQ(errors, 1);
+  EXPECT_TRUE(none);
+  EXPECT_STREQ(reason, "controller: RX error-passive");
 }
 
 TEST(SocketCanBus, ReceiveOwnMessagesWhenAsked) {

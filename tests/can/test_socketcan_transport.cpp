@@ -30,6 +30,7 @@
 #include <memory>
 #include <string>
 
+#include "allocation_counter.hpp"
 #include "hexplorer/can/candump_log.hpp"
 #include "hexplorer/can/protocol.hpp"
 #include "hexplorer/io/socketcan_transport.hpp"
@@ -201,6 +202,47 @@ TEST(SocketCanTransport, EveryMessageCrossesTheBus) {
   Message any;
   for (int k = 0; k < kNumMessageKinds; ++k)
     EXPECT_FALSE(legs->receive(kBrainEndpoint, static_cast<MessageKind>(k), any));
+}
+
+// send, receive and pump allocate nothing (the heap counter of tests/support): every kind
+// of message both ways, received by every local endpoint.
+TEST(SocketCanTransport, SendReceiveAndPumpAllocateNothing) {
+  auto brain = open_transport(io::kBrainOnly);
+  auto legs = open_transport(io::kAllLegsLocal);
+  ASSERT_TRUE(brain && legs);
+  Message m;
+  int got_by_legs = 0, got_by_brain = 0;
+  {  // the counter counts in this binary
+    test::g_allocations = 0;
+    auto probe = std::make_unique<int>(1);
+    EXPECT_EQ(test::g_allocations.load(), 1);
+  }
+  test::g_allocations = 0;
+  test::g_counting = true;
+  for (std::uint32_t round = 0; round < 20; ++round) {
+    send_message(*brain, kBrainEndpoint, kAllLegs, GaitBroadcastMsg{0.01, 0, 0, 0, 0, 0.6, 0.1 * round, 0.1, 1, round});
+    send_message(*brain, kBrainEndpoint, kAllLegs, SendUpdateMsg{round});
+    send_message(*brain, kBrainEndpoint, kAllLegs, ModeChangeMsg{ModeRequest::kWalk, 0, FaultReason::kNone});
+    send_message(*brain, kBrainEndpoint, leg_endpoint(2), HomeCommandMsg{2});
+    send_message(*brain, kBrainEndpoint, kAllLegs, HeartbeatMsg{round, kBrainEndpoint, 4, FaultReason::kNone});
+    for (int leg = 1; leg <= 6; ++leg)
+      for (int k = 0; k < kNumMessageKinds; ++k)
+        while (legs->receive(leg_endpoint(leg), static_cast<MessageKind>(k), m)) ++got_by_legs;
+    const auto leg = static_cast<std::uint8_t>(1 + round % 6);
+    send_message(*legs, leg, kBrainEndpoint, PhaseEstimateMsg{0.1 * round, round, leg, true});
+    send_message(*legs, leg, kBrainEndpoint,
+                 LegStateMsg{0.05, 0.05, 0, 0.1, -0.24, 0, 0.5, round, leg, LegMode::kWalking, true, 0, FaultReason::kNone});
+    send_message(*legs, leg, kBrainEndpoint, HomeResultMsg{20, 1.04, {1, 2, 3}, leg, true, FaultReason::kNone, kNoJoint});
+    send_message(*legs, leg, kBrainEndpoint, EStopMsg{leg, false, false});
+    send_message(*legs, leg, kBrainEndpoint, FaultMsg{1.0, 2.0, leg, FaultReason::kEncoder, 1, LegMode::kWalking});
+    send_message(*legs, leg, kBrainEndpoint, HeartbeatMsg{round, leg, 5, FaultReason::kNone});
+    for (int k = 0; k < kNumMessageKinds; ++k)
+      while (brain->receive(kBrainEndpoint, static_cast<MessageKind>(k), m)) ++got_by_brain;
+  }
+  test::g_counting = false;
+  EXPECT_EQ(test::g_allocations.load(), 0);
+  EXPECT_EQ(got_by_legs, 20 * (6 * 4 + 1));  // broadcast, update, mode, heartbeat to six; home to one
+  EXPECT_EQ(got_by_brain, 20 * 6);
 }
 
 TEST(SocketCanTransport, BroadcastTicksAndPhaseUnwrapOnTheLegSide) {
