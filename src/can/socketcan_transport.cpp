@@ -165,6 +165,9 @@ bool SocketCanTransport::send(const Message& m) noexcept {
                       f));
       break;
     }
+    default:  // not a message kind (a corrupted envelope)
+      ++stats_.encode_failures;
+      return false;
   }
   if (sent) ++stats_.messages_sent;
   return sent;

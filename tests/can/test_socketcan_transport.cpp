@@ -194,6 +194,13 @@ TEST(SocketCanTransport, EveryMessageCrossesTheBus) {
   EXPECT_EQ(bh2.counter, 1u);  // 16 bits on the wire
   EXPECT_EQ(bh2.mode, 4);
 
+  // an envelope whose kind is no message kind is refused, not sent
+  Message bogus = pack(kBrainEndpoint, kAllLegs, bh);
+  bogus.kind = static_cast<MessageKind>(200);
+  const auto failures_before = brain->statistics().encode_failures;
+  EXPECT_FALSE(brain->send(bogus));
+  EXPECT_EQ(brain->statistics().encode_failures, failures_before + 1);
+
   // nothing was dropped or misread on the way
   EXPECT_EQ(brain->statistics().decode_failures + legs->statistics().decode_failures, 0u);
   EXPECT_EQ(brain->statistics().incomplete + legs->statistics().incomplete, 0u);
