@@ -1,7 +1,9 @@
 // hexplorer-robot: the brain as the robot binary.  The brain node (control/brain_node.hpp)
 // on a SocketCAN interface, talking to six leg boards (or hexplorer-legnode) in frames of
 // can/hexplorer.dbc: homes the legs one at a time, stands, walks the supervisory input of a
-// commands file (or constants) for --duration, then halts them safely and reports.
+// commands file, constants, standard input (--stdin: "vx vz wy [heave]" a line, "quit")
+// or a Linux joystick (--joystick /dev/input/jsN) for --duration (live input: until
+// "quit", the end of standard input, or Ctrl-C), then halts them safely and reports.
 //
 // Real-time loop: mlockall and SCHED_FIFO when permitted (--no-rt: neither), 100 Hz on
 // absolute CLOCK_MONOTONIC deadlines; the period jitter (p50/p99/max) is printed on exit
@@ -17,9 +19,13 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <string>
 #include <thread>
@@ -29,6 +35,7 @@
 #include "hexplorer/io/gait_builder.hpp"
 #include "hexplorer/io/robot_description.hpp"
 #include "hexplorer/io/socketcan_transport.hpp"
+#include "live_input.hpp"
 #include "realtime_loop.hpp"
 
 using namespace hexplorer;
@@ -57,6 +64,11 @@ int main(int argc, char** argv) {
   app.add_option("--can", iface, "CAN interface (can0, vcan0)")->required();
   app.add_option("--commands", commands_path, "commands CSV (t,vx,vz,wy[,heave]; t from the start of the walk)")
       ->check(CLI::ExistingFile);
+  std::string joystick_path;
+  bool use_stdin = false;
+  auto* stdin_opt = app.add_flag("--stdin", use_stdin, "live input from standard input: \"vx vz wy [heave]\" a line, \"quit\"");
+  auto* js_opt = app.add_option("--joystick", joystick_path, "live input from a Linux joystick (/dev/input/jsN)");
+  stdin_opt->excludes(js_opt);
   app.add_option("--vx", vx, "constant body velocity along x_B [m/s] (without --commands)");
   app.add_option("--vz", vz, "constant body velocity along z_B [m/s]");
   app.add_option("--wy", wy, "constant yaw rate [rad/s]");
@@ -76,13 +88,20 @@ int main(int argc, char** argv) {
   app.add_flag("--no-rt", no_rt, "neither mlockall nor SCHED_FIFO");
   app.add_flag("--quiet", quiet, "no progress output");
   CLI11_PARSE(app, argc, argv);
+  const bool live = use_stdin || !joystick_path.empty();
+  if (live && !commands_path.empty()) return fail("--commands and live input (--stdin, --joystick) exclude each other");
 
   // ---------------------------------------------------------------- set-up (not real-time)
   sim::CommandSchedule schedule = sim::CommandSchedule::constant(gait::BodyInputs{vx, vz, wy, heave});
   std::string why;
   if (!commands_path.empty() && !sim::CommandSchedule::load_csv(commands_path, schedule, &why)) return fail(why);
-  if (duration <= 0.0) duration = schedule.last_time();
-  if (duration <= 0.0) return fail("give --duration S, or --commands FILE (the walk ends at its last row)");
+  if (duration <= 0.0 && !live) duration = schedule.last_time();
+  if (duration <= 0.0 && !live) return fail("give --duration S, or --commands FILE (the walk ends at its last row)");
+  int joystick_fd = -1;
+  if (!joystick_path.empty()) {
+    joystick_fd = ::open(joystick_path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (joystick_fd < 0) return fail(joystick_path + ": cannot open: " + std::strerror(errno));
+  }
 
   LoadResult loaded = load_robot_model(model_path);
   if (!loaded) return fail(loaded.error.message());
@@ -123,13 +142,22 @@ int main(int argc, char** argv) {
     });
   }
 
+  // Live input: a reader thread (SCHED_OTHER: created before the loop's SCHED_FIFO).
+  apps::InputMailbox mailbox;
+  std::atomic<bool> stop_input{false}, input_done{false};
+  std::thread input_reader;
+  if (use_stdin)
+    input_reader = std::thread([&] { apps::run_line_reader(0, "stdin", mailbox, stop_input, input_done, stderr); });
+  else if (joystick_fd >= 0)
+    input_reader = std::thread([&] { apps::run_joystick_reader(joystick_fd, apps::JoystickMap{}, mailbox, stop_input); });
+
   apps::install_stop_handlers();
   const apps::RealtimeSetup rt = no_rt ? apps::RealtimeSetup{} : apps::enter_realtime(priority);
   if (!quiet && !no_rt && !rt.notes.empty()) std::fprintf(stderr, "hexplorer-robot: running without %s\n", rt.notes.c_str());
 
   const double period_s = model.config.control_dt;
   const auto period_wall_ns = static_cast<std::int64_t>(std::llround(period_s * 1e9 / time_scale));
-  const double max_run = bring_up_timeout + duration + 2.0;
+  const double max_run = bring_up_timeout + (duration > 0.0 ? duration : 3600.0) + 2.0;  // samples kept
   apps::PeriodicLoop loop(period_wall_ns, static_cast<std::size_t>(max_run / period_s) + 16);
   std::array<ModeEvent, 16> events{};
   std::size_t n_events = 0;
@@ -143,6 +171,7 @@ int main(int argc, char** argv) {
         robot_base + static_cast<std::int64_t>(std::llround(static_cast<double>(apps::monotonic_ns() - wall_base) * scale))));
   };
   double t_walk0 = -1.0, phi0 = 0.0, t_end = -1.0;
+  gait::BodyInputs live_input{};
   bool walk_completed = false, bus_off = false, timed_out = false, interrupted = false;
   char bus_reason[256] = "";
   control::brain_node_request_home(brain);
@@ -153,7 +182,8 @@ int main(int argc, char** argv) {
     const hal::Time now = robot_time();
     const double t = hal::to_seconds(now);
     gait::BodyInputs input{};
-    if (t_walk0 >= 0.0 && !brain.halt.halted) input = schedule.at(t - t_walk0);
+    if (live) mailbox.read(live_input);  // the latest command (kept when none is new)
+    if (t_walk0 >= 0.0 && !brain.halt.halted) input = live ? live_input : schedule.at(t - t_walk0);
     control::brain_node_update(model, brain, now, input, tx);
 
     if (brain.mode != last_mode) {
@@ -178,7 +208,9 @@ int main(int argc, char** argv) {
       control::detail_brain::halt(brain, tx, 0, control::FaultReason::kHardware);
     }
     if (t_end < 0.0) {
-      const bool walked = t_walk0 >= 0.0 && t - t_walk0 >= duration;
+      // the walk ends after --duration, or (live input without one) on "quit" / end of stdin
+      const bool walked = t_walk0 >= 0.0 && (duration > 0.0 ? t - t_walk0 >= duration
+                                                               : input_done.load(std::memory_order_relaxed));
       timed_out = t_walk0 < 0.0 && t > bring_up_timeout;
       interrupted = apps::g_stop_requested != 0;
       if (walked && brain.mode == control::BrainMode::kWalking) walk_completed = true;
@@ -192,6 +224,9 @@ int main(int argc, char** argv) {
   }
   const double t_stop = hal::to_seconds(robot_time());
   const apps::JitterReport jitter = loop.report();
+  stop_input = true;
+  if (input_reader.joinable()) input_reader.join();
+  if (joystick_fd >= 0) ::close(joystick_fd);
 
   // ---------------------------------------------------------------- report (not real-time)
   if (recorder.joinable()) {

@@ -88,6 +88,9 @@ if(TARGET hexplorer-robot AND TARGET hexplorer-legnode)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 170
       -- ${CMAKE_CURRENT_SOURCE_DIR}/robot_over_can.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} vcan0 4)
   set_tests_properties(CanRobotAndLegBoardsInVm PROPERTIES LABELS can TIMEOUT 200)
+  # the robot's live input (stdin lines, the joystick API, the mailbox), through pipes
+  hexplorer_test(test_robot_input SOURCES test_robot_input.cpp LABELS "unit;can")
+  target_include_directories(test_robot_input PRIVATE ${PROJECT_SOURCE_DIR}/apps/hexplorer-robot)
   # a missing interface is a clear error naming it, before any real-time set-up
   add_test(NAME CanRobotMissingInterface COMMAND hexplorer-robot --can hxnope0 --duration 1 --no-rt)
   add_test(NAME CanLegnodeMissingInterface COMMAND hexplorer-legnode --can hxnope0 --no-rt)
@@ -95,4 +98,11 @@ if(TARGET hexplorer-robot AND TARGET hexplorer-legnode)
     PASS_REGULAR_EXPRESSION "^hexplorer-robot: hxnope0: no such network interface")
   set_tests_properties(CanLegnodeMissingInterface PROPERTIES LABELS "unit;can"
     PASS_REGULAR_EXPRESSION "^hexplorer-legnode: hxnope0: no such network interface")
+  add_test(NAME CanRobotMissingJoystick COMMAND hexplorer-robot --can vcan0 --joystick /dev/input/hexplorer-no-js --no-rt)
+  set_tests_properties(CanRobotMissingJoystick PROPERTIES LABELS "unit;can"
+    PASS_REGULAR_EXPRESSION "^hexplorer-robot: /dev/input/hexplorer-no-js: cannot open: No such file or directory")
+  add_test(NAME CanRobotCommandsExcludeLiveInput
+    COMMAND hexplorer-robot --can vcan0 --stdin --commands ${CMAKE_CURRENT_SOURCE_DIR}/data/robot_walk.csv)
+  set_tests_properties(CanRobotCommandsExcludeLiveInput PROPERTIES LABELS "unit;can"
+    PASS_REGULAR_EXPRESSION "--commands and live input \\(--stdin, --joystick\\) exclude each other")
 endif()
