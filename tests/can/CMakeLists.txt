@@ -55,6 +55,13 @@ add_test(NAME CanVmMissingQemuFails
   COMMAND bash -c "out=$(HEXPLORER_VM_QEMU=hexplorer-no-such-qemu \"$0\" --state-dir \"$1\" -- true 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 1 ] && grep -qF 'FAIL: run-in-vm: hexplorer-no-such-qemu not found; install them with: apt-get install qemu-system-x86 linux-image-amd64 busybox-static' <<<\"$out\""
     ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh ${CMAKE_BINARY_DIR}/can-vm)
 set_tests_properties(CanVmMissingQemuFails PROPERTIES LABELS can TIMEOUT 60)
+# Native mode, where the kernel has the test bus itself: inside the guest (which has it),
+# run-in-vm.sh must run the suite directly instead of booting another VM.
+add_test(NAME CanVmNativeModeWhereTheKernelHasTheBus
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 120 --
+    bash -c "out=$(HEXPLORER_CAN_NATIVE=1 \"$0\" --state-dir \"$HEXPLORER_VM_OUT/state\" -- \"$1\" --gtest_filter=SocketCanBus.SendReceiveRoundTrip:SocketCanBus.OpenErrorsOnARealCanKernel 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 0 ] && grep -q 'ran natively' <<<\"$out\""
+    ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh $<TARGET_FILE:test_socketcan_bus>)
+set_tests_properties(CanVmNativeModeWhereTheKernelHasTheBus PROPERTIES LABELS can TIMEOUT 180)
 
 # control::Transport over SocketCAN: every message across the bus, and the robot (brain and
 # six leg nodes on the plant) homing, standing and walking over real frames, in the VM.

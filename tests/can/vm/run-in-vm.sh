@@ -14,7 +14,9 @@
 # DIR keeps the kernel extracted from /boot/vmlinuz-* and the initramfs, built once per
 # kernel version and script revision (under a lock, so parallel ctest runs share them).
 # Missing packages are a failure with the install command, never a silent skip: the
-# project's test script installs them (scripts/install-deps.sh).
+# project's test script installs them (scripts/install-deps.sh).  Where the kernel has
+# the test bus itself (vcan0, vcan1 up; vcan2 down) the command runs natively instead
+# (HEXPLORER_CAN_NATIVE, below).
 set -euo pipefail
 
 state_dir="" timeout_s=120 cwd=$PWD keep=0
@@ -36,6 +38,38 @@ case "$cwd" in /*) ;; *) cwd=$(cd "$cwd" && pwd) ;; esac
 
 fail() { echo "FAIL: run-in-vm: $*" >&2; exit 1; }
 install_hint="install them with: apt-get install qemu-system-x86 linux-image-amd64 busybox-static (or scripts/install-deps.sh)"
+
+# ------------------------------------------------------------------ native SocketCAN
+# Where this kernel has the test bus itself — vcan0 and vcan1 up, vcan2 down, as the guest
+# below sets them up — the command runs here, without a VM.  HEXPLORER_CAN_NATIVE: auto
+# (default), 1 (require it: fail when the interfaces are not there), 0 (always the VM).
+native_ready() {
+  local i flags
+  for i in vcan0 vcan1 vcan2; do
+    [ "$(cat /sys/class/net/$i/type 2>/dev/null)" = 280 ] || return 1
+  done
+  for i in vcan0 vcan1; do
+    flags=$(cat /sys/class/net/$i/flags); [ $((flags & 1)) -eq 1 ] || return 1
+  done
+  flags=$(cat /sys/class/net/vcan2/flags); [ $((flags & 1)) -eq 0 ]
+}
+native=${HEXPLORER_CAN_NATIVE:-auto}
+if [ "$native" = 1 ] && ! native_ready; then
+  fail "HEXPLORER_CAN_NATIVE=1 but this kernel lacks the test bus (vcan0 and vcan1 up, vcan2 down: ip link add dev vcanN type vcan; ip link set vcan0 up; ip link set vcan1 up)"
+fi
+if [ "$native" != 0 ] && native_ready; then
+  mkdir -p "$state_dir"
+  out=$(mktemp -d "$(cd "$state_dir" && pwd)/run.XXXXXX")
+  t0=$(date +%s%N)
+  set +e
+  (cd "$cwd" && HEXPLORER_VM_OUT=$out HEXPLORER_IN_VM=0 "$@")
+  rc=$?
+  set -e
+  wall_ms=$(( ($(date +%s%N) - t0) / 1000000 ))
+  echo "run-in-vm: ran natively on this kernel's vcan0/vcan1 (no VM): exit status $rc in $((wall_ms / 1000)).$(printf '%03d' $((wall_ms % 1000))) s"
+  if [ "$rc" -eq 0 ] && [ $keep -eq 0 ]; then rm -rf "$out"; else echo "run-in-vm: files kept in $out"; fi
+  exit "$rc"
+fi
 
 # ------------------------------------------------------------------ prerequisites
 qemu=$(command -v "${HEXPLORER_VM_QEMU:-qemu-system-x86_64}" || true)  # the override is for the fixture's own test
