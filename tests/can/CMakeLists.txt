@@ -96,7 +96,7 @@ if(TARGET hexplorer-robot AND TARGET hexplorer-legnode)
       -- ${CMAKE_CURRENT_SOURCE_DIR}/robot_over_can.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} vcan0 4)
   set_tests_properties(CanRobotAndLegBoardsInVm PROPERTIES LABELS can TIMEOUT 200)
   # the robot's live input (stdin lines, the joystick API, the mailbox), through pipes
-  hexplorer_test(test_robot_input SOURCES test_robot_input.cpp LABELS "unit;can")
+  hexplorer_test(test_robot_input SOURCES test_robot_input.cpp LABELS unit)  # one label: the helper takes one
   target_include_directories(test_robot_input PRIVATE ${PROJECT_SOURCE_DIR}/apps/hexplorer-robot)
   # a missing interface is a clear error naming it, before any real-time set-up
   add_test(NAME CanRobotMissingInterface COMMAND hexplorer-robot --can hxnope0 --duration 1 --no-rt)
