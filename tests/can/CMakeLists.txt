@@ -27,3 +27,89 @@ else()
 endif()
 set_tests_properties(CanDbcCantoolsCrossCheck PROPERTIES
   LABELS can FIXTURES_REQUIRED can_capture TIMEOUT 600)
+
+# hexplorer::socketcan on a real kernel CAN bus.  This development kernel has no AF_CAN, so
+# SocketCanBusInVm runs the whole suite inside a qemu TCG guest booting Debian's kernel with
+# vcan0/vcan1 (tests/can/vm/run-in-vm.sh; it fails, naming the packages, when qemu, the
+# kernel or busybox-static are missing).  SocketCanHost runs the suites that need no bus here.
+# One ctest test per binary (no gtest_discover_tests): each would boot its own VM.
+add_executable(test_socketcan_bus test_socketcan_bus.cpp)
+hexplorer_warnings(test_socketcan_bus)
+target_link_libraries(test_socketcan_bus PRIVATE hexplorer::socketcan GTest::gtest_main)
+target_include_directories(test_socketcan_bus PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_options(test_socketcan_bus PRIVATE -Wno-mismatched-new-delete)  # as hexplorer_test()
+add_test(NAME SocketCanHost
+  COMMAND test_socketcan_bus --gtest_filter=SocketCanOpen.*:SocketCanErrorFrame.*)
+set_tests_properties(SocketCanHost PROPERTIES LABELS "unit;can" TIMEOUT 60)
+add_test(NAME SocketCanBusInVm
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 150
+    -- $<TARGET_FILE:test_socketcan_bus>)
+set_tests_properties(SocketCanBusInVm PROPERTIES LABELS can TIMEOUT 180)
+# The fixture itself: the guest command's exit status and output come back (qemu's own
+# status would be 0), and missing prerequisites fail with the install command, not a skip.
+add_test(NAME CanVmReportsGuestExitStatus
+  COMMAND bash -c "out=$(\"$0\" --state-dir \"$1\" --timeout 120 -- sh -c 'echo guest-output; exit 7' 2>&1); rc=$?; echo \"$out\"; echo \"exit status $rc\"; [ $rc -eq 7 ] && grep -qx guest-output <<<\"$out\""
+    ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh ${CMAKE_BINARY_DIR}/can-vm)
+set_tests_properties(CanVmReportsGuestExitStatus PROPERTIES LABELS can TIMEOUT 180)
+add_test(NAME CanVmMissingQemuFails
+  COMMAND bash -c "out=$(HEXPLORER_VM_QEMU=hexplorer-no-such-qemu \"$0\" --state-dir \"$1\" -- true 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 1 ] && grep -qF 'FAIL: run-in-vm: hexplorer-no-such-qemu not found; install them with: apt-get install qemu-system-x86 linux-image-amd64 busybox-static' <<<\"$out\""
+    ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh ${CMAKE_BINARY_DIR}/can-vm)
+set_tests_properties(CanVmMissingQemuFails PROPERTIES LABELS can TIMEOUT 60)
+# Native mode, where the kernel has the test bus itself: inside the guest (which has it),
+# run-in-vm.sh must run the suite directly instead of booting another VM.
+add_test(NAME CanVmNativeModeWhereTheKernelHasTheBus
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 120 --
+    bash -c "out=$(HEXPLORER_CAN_NATIVE=1 \"$0\" --state-dir \"$HEXPLORER_VM_OUT/state\" -- \"$1\" --gtest_filter=SocketCanBus.SendReceiveRoundTrip:SocketCanBus.OpenErrorsOnARealCanKernel 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 0 ] && grep -q 'ran natively' <<<\"$out\""
+    ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh $<TARGET_FILE:test_socketcan_bus>)
+set_tests_properties(CanVmNativeModeWhereTheKernelHasTheBus PROPERTIES LABELS can TIMEOUT 180)
+
+# control::Transport over SocketCAN: every message across the bus, and the robot (brain and
+# six leg nodes on the plant) homing, standing and walking over real frames, in the VM.
+add_executable(test_socketcan_transport test_socketcan_transport.cpp)
+hexplorer_warnings(test_socketcan_transport)
+target_link_libraries(test_socketcan_transport PRIVATE hexplorer::socketcan hexplorer::plant hexplorer::urdf
+  hexplorer::gait GTest::gtest_main)
+target_include_directories(test_socketcan_transport PRIVATE ${PROJECT_SOURCE_DIR}/tests/control
+  ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_options(test_socketcan_transport PRIVATE -Wno-mismatched-new-delete)  # as hexplorer_test()
+target_compile_definitions(test_socketcan_transport PRIVATE HEXPLORER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME SocketCanTransportHost
+  COMMAND test_socketcan_transport --gtest_filter=SocketCanTransportUnwrap.*)
+set_tests_properties(SocketCanTransportHost PROPERTIES LABELS "unit;can" TIMEOUT 60)
+add_test(NAME SocketCanTransportInVm
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 150
+    -- $<TARGET_FILE:test_socketcan_transport>)
+set_tests_properties(SocketCanTransportInVm PROPERTIES LABELS can TIMEOUT 180)
+
+# The distributed robot as separate processes on the bus: hexplorer-legnode and
+# hexplorer-robot walk a scripted input in the VM; robot_run_check judges the report and
+# the candump recording.  The bring-up (≈ 2 min of homing six legs) runs at time scale 4
+# (≈ 32 s); from READY on both run in real time, so the walk meets the brain's real
+# deadlines (at scale 3–5 throughout, TCG's slow gait steps made a few estimates late).
+if(TARGET hexplorer-robot AND TARGET hexplorer-legnode)
+  find_package(nlohmann_json REQUIRED)
+  add_executable(robot_run_check robot_run_check.cpp)
+  hexplorer_warnings(robot_run_check)
+  target_link_libraries(robot_run_check PRIVATE hexplorer::can nlohmann_json::nlohmann_json)
+  add_test(NAME CanRobotAndLegBoardsInVm
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 170
+      -- ${CMAKE_CURRENT_SOURCE_DIR}/robot_over_can.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} vcan0 4)
+  set_tests_properties(CanRobotAndLegBoardsInVm PROPERTIES LABELS can TIMEOUT 200)
+  # the robot's live input (stdin lines, the joystick API, the mailbox), through pipes
+  hexplorer_test(test_robot_input SOURCES test_robot_input.cpp LABELS unit)  # one label: the helper takes one
+  target_include_directories(test_robot_input PRIVATE ${PROJECT_SOURCE_DIR}/apps/hexplorer-robot)
+  # a missing interface is a clear error naming it, before any real-time set-up
+  add_test(NAME CanRobotMissingInterface COMMAND hexplorer-robot --can hxnope0 --duration 1 --no-rt)
+  add_test(NAME CanLegnodeMissingInterface COMMAND hexplorer-legnode --can hxnope0 --no-rt)
+  set_tests_properties(CanRobotMissingInterface PROPERTIES LABELS "unit;can"
+    PASS_REGULAR_EXPRESSION "^hexplorer-robot: hxnope0: no such network interface")
+  set_tests_properties(CanLegnodeMissingInterface PROPERTIES LABELS "unit;can"
+    PASS_REGULAR_EXPRESSION "^hexplorer-legnode: hxnope0: no such network interface")
+  add_test(NAME CanRobotMissingJoystick COMMAND hexplorer-robot --can vcan0 --joystick /dev/input/hexplorer-no-js --no-rt)
+  set_tests_properties(CanRobotMissingJoystick PROPERTIES LABELS "unit;can"
+    PASS_REGULAR_EXPRESSION "^hexplorer-robot: /dev/input/hexplorer-no-js: cannot open: No such file or directory")
+  add_test(NAME CanRobotCommandsExcludeLiveInput
+    COMMAND hexplorer-robot --can vcan0 --stdin --commands ${CMAKE_CURRENT_SOURCE_DIR}/data/robot_walk.csv)
+  set_tests_properties(CanRobotCommandsExcludeLiveInput PROPERTIES LABELS "unit;can"
+    PASS_REGULAR_EXPRESSION "--commands and live input \\(--stdin, --joystick\\) exclude each other")
+endif()
