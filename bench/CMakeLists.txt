@@ -21,3 +21,6 @@ if(orocos_kdl_FOUND)
 endif()
 install(TARGETS hexplorer-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 target_sources(hexplorer-bench PRIVATE bench_can.cpp)  # BM_CanEncodeDecode (header-only codec)
+# BM_RenderFrame / BM_EncodeFrame: the OSMesa renderer and the H.264 encoder of --video.
+target_sources(hexplorer-bench PRIVATE bench_render.cpp)
+target_link_libraries(hexplorer-bench PRIVATE hexplorer::render hexplorer::sim)

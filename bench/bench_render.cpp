@@ -1,0 +1,102 @@
+// BM_RenderFrame: one 1280×720 frame of the walking robot drawn off-screen with OSMesa
+// (the scene of hexplorer-sim --video: grid, rings, legs and screws, support polygon,
+// projected COM, overlay), from a telemetry row of the kinematic walk; items = frames, so
+// items_per_second is the renderer's frame rate on this machine (llvmpipe, no GPU).
+// BM_EncodeFrame: one such frame through the H.264 encoder (libavcodec) into an MP4.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "hexplorer/io/robot_description.hpp"
+#include "kinematic_simulation.hpp"
+#include "render/renderer.hpp"
+#include "video/video_encoder.hpp"
+
+namespace hexplorer {
+namespace {
+
+const RobotModel& model() {
+  static const RobotModel m = [] {
+    LoadResult r = load_robot_model(HEXPLORER_MODEL);
+    return r ? *r.model : RobotModel{};
+  }();
+  return m;
+}
+
+/// Rows of a forward walk, 2 s apart (the robot in different poses).
+std::vector<sim::TelemetryRow> walk_rows() {
+  std::vector<sim::TelemetryRow> rows;
+  sim::KinematicSimulation s;
+  std::string why;
+  if (!s.init(model(), {}, &why)) return rows;
+  const gait::BodyInputs cmd{0.02, 0.0, 0.0, 0.0};
+  while (s.time() < 20.0) {
+    s.gait_tick(cmd, {});
+    if (static_cast<long>(s.time() * 10.0 + 0.5) % 20 == 0) rows.push_back(s.last_row());
+  }
+  return rows;
+}
+
+void BM_RenderFrame(benchmark::State& state) {
+  const std::vector<sim::TelemetryRow> rows = walk_rows();
+  render::Renderer r;
+  render::RenderOptions o;
+  std::string why;
+  if (rows.empty() || !r.init(model(), o, &why)) {
+    state.SkipWithError(("renderer: " + why).c_str());
+    return;
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    if (!r.render(rows[k++ % rows.size()], "", &why)) {
+      state.SkipWithError(why.c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(r.frame());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(r.gl_renderer());
+}
+BENCHMARK(BM_RenderFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_EncodeFrame(benchmark::State& state) {
+  const std::vector<sim::TelemetryRow> rows = walk_rows();
+  render::Renderer r;
+  render::RenderOptions o;
+  std::string why;
+  if (rows.empty() || !r.init(model(), o, &why)) {
+    state.SkipWithError(("renderer: " + why).c_str());
+    return;
+  }
+  // Pre-render the poses: only the encoder is timed.
+  std::vector<render::Image> frames;
+  for (const auto& row : rows) {
+    if (!r.render(row, "", &why)) {
+      state.SkipWithError(why.c_str());
+      return;
+    }
+    frames.push_back(r.frame());
+  }
+  const std::string path = "/tmp/hexplorer-bench-encode.mp4";
+  video::VideoEncoder enc;
+  if (!enc.open(path, o.width, o.height, 30, &why)) {
+    state.SkipWithError(("encoder: " + why).c_str());
+    return;
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    if (!enc.write(frames[k++ % frames.size()], &why)) {
+      state.SkipWithError(why.c_str());
+      return;
+    }
+  }
+  enc.close(&why);  // (after the timed loop: the flush is not counted)
+  std::remove(path.c_str());
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_EncodeFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace hexplorer
