@@ -15,6 +15,7 @@ option(HEXPLORER_BUILD_BENCH "Build hexplorer-bench (Google Benchmark)" ON)
 option(HEXPLORER_BUILD_APPS "Build the apps" ON)
 option(BUILD_SHARED_LIBS "Build the compiled parts as shared libraries" ON)
 option(HEXPLORER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HEXPLORER_FUZZ "Build the libFuzzer targets (tests/fuzz/, needs clang)" OFF)
 
 include(GNUInstallDirs)
 # Installed binaries find the installed shared libraries.
@@ -61,6 +62,10 @@ if(HEXPLORER_BUILD_TESTS)
 endif()
 if(HEXPLORER_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(HEXPLORER_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 
 # ---------------------------------------------------------------- package export

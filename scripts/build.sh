@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Configures and builds into a build directory.
-#   scripts/build.sh [release|asan]      (default: release)
+#   scripts/build.sh [release|asan|fuzz] (default: release)
 # release → build/ (Release, tests and benchmarks); asan → build-asan/ (Debug with
-# AddressSanitizer and UndefinedBehaviorSanitizer, tests only).
+# AddressSanitizer and UndefinedBehaviorSanitizer, tests only); fuzz → build-fuzz/ (clang,
+# the libFuzzer targets of tests/fuzz/ only).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 kind=${1:-release}
@@ -13,7 +14,13 @@ case "$kind" in
   asan)
     cmake -S "$root" -B "$root/build-asan" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
       -DHEXPLORER_SANITIZE=ON -DHEXPLORER_BUILD_BENCH=OFF -DHEXPLORER_BUILD_APPS=OFF ;;
-  *) echo "build.sh: unknown build kind '$kind' (release|asan)" >&2; exit 2 ;;
+  fuzz)
+    cmake -S "$root" -B "$root/build-fuzz" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 -DHEXPLORER_FUZZ=ON \
+      -DHEXPLORER_BUILD_TESTS=OFF -DHEXPLORER_BUILD_APPS=OFF -DHEXPLORER_BUILD_BENCH=OFF
+    cmake --build "$root/build-fuzz" -j "$jobs" --target fuzz_can_frame fuzz_candump
+    exit 0 ;;
+  *) echo "build.sh: unknown build kind '$kind' (release|asan|fuzz)" >&2; exit 2 ;;
 esac
 dir="$root/build"; [ "$kind" = asan ] && dir="$root/build-asan"
 cmake --build "$dir" -j "$jobs"

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds, and runs every test suite:
 #   1. the Release build's full ctest run;
-#   2. a Debug build with AddressSanitizer + UndefinedBehaviorSanitizer running the unit tests.
+#   2. a Debug build with AddressSanitizer + UndefinedBehaviorSanitizer running the unit tests;
+#   3. the libFuzzer targets (clang) on the CAN frame decoder and the candump reader, a
+#      bounded smoke run each (label fuzz).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 jobs=${HEXPLORER_JOBS:-2}
@@ -12,3 +14,5 @@ ctest --test-dir "$root/build" -j "$jobs" --output-on-failure --timeout 900
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir "$root/build-asan" -j "$jobs" -L unit -E InstallAndConsume \
   --output-on-failure --timeout 900
+"$root/scripts/build.sh" fuzz
+ctest --test-dir "$root/build-fuzz" -L fuzz --output-on-failure --timeout 900
