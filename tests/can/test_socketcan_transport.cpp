@@ -467,16 +467,16 @@ TEST(SocketCanTransport, TheRobotHomesStandsAndWalksOverRealFrames) {
               recorded, path.c_str(), 100.0 * bits_walking / 4.0 / can::kBitrate);
 
   // §5.4 over the bus: leg 5's board dies mid-walk (no more frames).  The brain must halt
-  // naming leg 5 within its bound (brain_node.hpp: ≤ max_missed_rounds·T + deadline =
-  // 250 ms after the leg's last estimate), and every other leg must brake on the halt it
-  // receives over CAN — no deadlock, no leg walking on.
+  // naming leg 5 within 100 ms (the bound; brain_node.hpp: its 100 Hz state
+  // requests go unanswered for silent_timeout = 60 ms, + two ticks), and every other leg
+  // must brake on the halt it receives over CAN — no deadlock, no leg walking on.
   const hal::Time t_dead = rig.t;
   rig.board_alive[4] = false;
   ASSERT_TRUE(rig.run_until([&] { return rig.brain.mode == BrainMode::kHalted; }, 1.0));
   const double halt_after = rig.brain.halt.time - hal::to_seconds(t_dead);
   EXPECT_EQ(rig.brain.halt.leg, 5);
   EXPECT_EQ(rig.brain.halt.reason, FaultReason::kLegSilent);
-  EXPECT_LE(halt_after, 0.25 + 1e-9);
+  EXPECT_LE(halt_after, 0.100 + 1e-9);
   rig.run_until([] { return false; }, 0.05);  // two ticks: the halt frame reaches the boards
   for (std::size_t k = 0; k < 6; ++k) {
     if (k == 4) continue;

@@ -118,8 +118,16 @@ TEST(Transport, SendUpdateRoundTripCarriesTheLegState) {
   send_message(*rig.tx, kBrainEndpoint, leg_endpoint(2), su);
   rig.brain_enabled = false;  // read the reply ourselves
   rig.step();
+  // The walking brain polls every leg each tick (BrainNodeConfig::silent_timeout): its own
+  // requests' replies are queued too; ours is the one answering tick 777.
   LegStateMsg r{};
-  ASSERT_TRUE(receive_message(*rig.tx, kBrainEndpoint, r));
+  bool found = false;
+  for (LegStateMsg x{}; receive_message(*rig.tx, kBrainEndpoint, x);)
+    if (x.tick == 777u) {
+      r = x;
+      found = true;
+    }
+  ASSERT_TRUE(found) << "no reply to the request";
   const LegNodeState& s = rig.leg(2).state();
   EXPECT_EQ(r.tick, 777u);
   EXPECT_EQ(r.leg, 2);
@@ -176,6 +184,34 @@ TEST(Transport, LegSilentForTwoRoundsHaltsTheRobot) {
   for (int i = 0; i < 6; ++i) EXPECT_TRUE(rig.plant->brake_engaged(i)) << "slot " << i;
   std::printf("leg 4 silent: halted %.0f ms after the first unanswered broadcast\n",
               1e3 * (rig.brain.halt.time - t_first));
+}
+
+// A dead leg board (every message it sends is lost): the walking brain's 100 Hz state
+// requests go unanswered and it halts on the silence within 100 ms (the CAN issue's bound;
+// BrainNodeConfig::silent_timeout 60 ms + two ticks), naming the leg.
+bool drop_from_leg4(const Message& m, Endpoint /*to*/, void* /*context*/) { return m.source == leg_endpoint(4); }
+
+TEST(Transport, DeadLegBoardHaltsWithin100Milliseconds) {
+  Rig rig;
+  walking(rig);
+  if (HasFatalFailure()) return;
+  rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 1.0);
+  ASSERT_EQ(rig.brain.mode, BrainMode::kWalking);
+  const double t_dead = rig.now();
+  rig.tx->set_drop_filter(drop_from_leg4);
+  ASSERT_TRUE(rig.run_until([&] { return rig.brain.mode == BrainMode::kHalted; }, 1.0));
+  EXPECT_EQ(rig.brain.halt.leg, 4);
+  EXPECT_EQ(rig.brain.halt.reason, FaultReason::kLegSilent);
+  const double latency = rig.brain.halt.time - t_dead;
+  EXPECT_LE(latency, 0.100 + 1e-9);
+  rig.step();
+  rig.step();
+  for (int i = 0; i < 6; ++i) {
+    if (i != 3) {
+      EXPECT_TRUE(rig.plant->brake_engaged(i)) << "slot " << i;
+    }
+  }
+  std::printf("leg 4's board dead: halted %.0f ms later\n", 1e3 * latency);
 }
 
 }  // namespace

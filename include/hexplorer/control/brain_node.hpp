@@ -18,7 +18,9 @@
 /// most: ≤ (max_missed_rounds − 1)·T + deadline after the first unanswered broadcast
 /// (150 ms with T = 100 ms, deadline 50 ms), ≤ max_missed_rounds·T + deadline (250 ms)
 /// after its last estimate.  One lost broadcast or estimate is tolerated (the leg
-/// extrapolates φ; the round takes the max of the others).
+/// extrapolates φ; the round takes the max of the others).  Faster, while walking: the
+/// brain asks every leg for its state each tick and halts on a leg unheard from for
+/// `silent_timeout` (60 ms; BrainNodeConfig), ≤ 80 ms after the leg's last message.
 ///
 /// Safe halt: on a leg's fault report (FaultMsg, any mode), a silent leg, a leg that does
 /// not finish homing or standing in time, or a failed homing, the brain sends
@@ -64,6 +66,12 @@ struct BrainNodeConfig {
   double stand_timeout = 30.0;   ///< all legs to the start pose [s]
   double halt_resend = 0.1;      ///< halt repeat [s]
   double heartbeat_period = 0.1;
+  /// Walking: the brain asks every leg for its state each tick ("send update", §5.1, 100 Hz)
+  /// and a leg it has not heard from for this long is silent [s] (≤ 0: only the rounds
+  /// decide).  60 ms: five unanswered requests — one lost frame is routine on a busy bus,
+  /// five in a row are a dead board — so the halt comes ≤ 60 ms + two ticks after the
+  /// leg's last word, inside the 100 ms the CAN issue asks for.
+  double silent_timeout = 0.06;
 };
 
 struct BrainNodeModel {
@@ -309,9 +317,22 @@ inline void brain_node_update(const BrainNodeModel& m, BrainNodeState& st, hal::
         gait::brain_reset(m.brain, st.gait);
         st.t_next_round = now;
         st.missed = {};
+        st.last_heard.fill(now);  // the silence clock starts with the walk
       }
       break;
     case BrainMode::kWalking:
+      if (c.silent_timeout > 0.0) {
+        for (int i = 1; i <= 6; ++i)
+          if (since(st.last_heard[slot(i)], now) > c.silent_timeout + 1e-9) {
+            halt(st, tx, i, FaultReason::kLegSilent);
+            break;
+          }
+        if (st.mode == BrainMode::kWalking) {
+          SendUpdateMsg su{};
+          su.tick = static_cast<std::uint32_t>(st.ticks);
+          send_message(tx, kBrainEndpoint, kAllLegs, su);
+        }
+      }
       break;
     case BrainMode::kHalted:
       if (since(st.t_halt_sent, now) >= c.halt_resend - 1e-9) send_halt(st, tx);
