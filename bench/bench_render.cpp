@@ -39,15 +39,23 @@ std::vector<sim::TelemetryRow> walk_rows() {
   return rows;
 }
 
-void BM_RenderFrame(benchmark::State& state) {
-  const std::vector<sim::TelemetryRow> rows = walk_rows();
-  render::Renderer r;
-  render::RenderOptions o;
+/// The walk's rows and a renderer at the video's default size; false (the benchmark
+/// skipped with the reason) when either cannot be had.
+bool set_up(benchmark::State& state, std::vector<sim::TelemetryRow>& rows, render::Renderer& r) {
+  rows = walk_rows();
   std::string why;
-  if (rows.empty() || !r.init(model(), o, &why)) {
+  if (rows.empty() || !r.init(model(), render::RenderOptions{}, &why)) {
     state.SkipWithError(("renderer: " + why).c_str());
-    return;
+    return false;
   }
+  return true;
+}
+
+void BM_RenderFrame(benchmark::State& state) {
+  std::vector<sim::TelemetryRow> rows;
+  render::Renderer r;
+  if (!set_up(state, rows, r)) return;
+  std::string why;
   std::size_t k = 0;
   for (auto _ : state) {
     if (!r.render(rows[k++ % rows.size()], "", &why)) {
@@ -62,14 +70,11 @@ void BM_RenderFrame(benchmark::State& state) {
 BENCHMARK(BM_RenderFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_EncodeFrame(benchmark::State& state) {
-  const std::vector<sim::TelemetryRow> rows = walk_rows();
+  std::vector<sim::TelemetryRow> rows;
   render::Renderer r;
-  render::RenderOptions o;
+  if (!set_up(state, rows, r)) return;
+  const render::RenderOptions& o = r.options();
   std::string why;
-  if (rows.empty() || !r.init(model(), o, &why)) {
-    state.SkipWithError(("renderer: " + why).c_str());
-    return;
-  }
   // Pre-render the poses: only the encoder is timed.
   std::vector<render::Image> frames;
   for (const auto& row : rows) {
