@@ -24,6 +24,7 @@ set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 include(CMakePackageConfigHelpers)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(HexplorerWarnings)
+include(HexplorerLibrary)
 
 if(HEXPLORER_SANITIZE)
   # -O1 keeps a Debug build with sanitizers fast enough for CI (the brute-force tests)

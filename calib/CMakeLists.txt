@@ -4,27 +4,11 @@
 # ceres::Jet customization of the header-only kinematics (value_of) lives in calib/jet.hpp.
 find_package(Ceres REQUIRED)  # Debian 12: 2.1.0 (METIS/TBB "not found" lines are harmless)
 
-add_library(hexplorer_calib
-  logs.cpp
-  geometry_fit.cpp
-  pwm_fit.cpp
-  report.cpp)  # SHARED or STATIC per BUILD_SHARED_LIBS
-add_library(hexplorer::calib ALIAS hexplorer_calib)
-set_target_properties(hexplorer_calib PROPERTIES
-  EXPORT_NAME calib
-  OUTPUT_NAME hexplorer_calib
-  POSITION_INDEPENDENT_CODE ON
-  VERSION ${PROJECT_VERSION}
-  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
-hexplorer_warnings(hexplorer_calib)
+hexplorer_add_library(calib logs.cpp geometry_fit.cpp pwm_fit.cpp report.cpp)
 target_link_libraries(hexplorer_calib
   PUBLIC hexplorer::hexplorer hexplorer::control
   PRIVATE Ceres::ceres hexplorer::plot)
 
-install(TARGETS hexplorer_calib EXPORT hexplorerTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # For a static hexplorer_calib, consumers need Ceres as well.  (hexplorerConfig.cmake.in
 # includes only the Urdf and Control deps files today; see docs/calibration.md.)

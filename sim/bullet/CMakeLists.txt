@@ -4,27 +4,14 @@
 # BulletConfig.cmake has relative paths and no targets); the imported target makes its
 # headers SYSTEM.  Bullet stays PRIVATE: no public header here includes it.
 pkg_check_modules(BULLETPC REQUIRED IMPORTED_TARGET bullet)
-add_library(hexplorer_bullet_sim
-  bullet_world.cpp
-  bullet_hardware.cpp
-  bullet_simulation.cpp)
-add_library(hexplorer::bullet_sim ALIAS hexplorer_bullet_sim)
-set_target_properties(hexplorer_bullet_sim PROPERTIES
-  EXPORT_NAME bullet_sim
-  OUTPUT_NAME hexplorer_bullet_sim
-  POSITION_INDEPENDENT_CODE ON
-  VERSION ${PROJECT_VERSION}
-  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+hexplorer_add_library(bullet_sim bullet_world.cpp bullet_hardware.cpp bullet_simulation.cpp)
 # Headers are included as "bullet/bullet_world.hpp".
 target_include_directories(hexplorer_bullet_sim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hexplorer/sim>)
-hexplorer_warnings(hexplorer_bullet_sim)
 target_link_libraries(hexplorer_bullet_sim
   PUBLIC hexplorer::hexplorer hexplorer::sim hexplorer::plant hexplorer::control
   PRIVATE PkgConfig::BULLETPC fmt::fmt)
-install(TARGETS hexplorer_bullet_sim EXPORT hexplorerTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES bullet_world.hpp bullet_hardware.hpp bullet_simulation.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hexplorer/sim/bullet)
 
 # hexplorerConfig.cmake includes this file when present: a static hexplorer_bullet_sim

@@ -5,22 +5,14 @@
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
 pkg_check_modules(RENDER_CAIRO REQUIRED IMPORTED_TARGET cairo)
-add_library(hexplorer_render
-  renderer.cpp
-  ../video/video_encoder.cpp
-  ../video/png_writer.cpp)
-add_library(hexplorer::render ALIAS hexplorer_render)
-set_target_properties(hexplorer_render PROPERTIES EXPORT_NAME render)
+hexplorer_add_library(render renderer.cpp ../video/video_encoder.cpp ../video/png_writer.cpp)
 # Headers are included as "render/renderer.hpp", "video/video_encoder.hpp".
 target_include_directories(hexplorer_render PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hexplorer/sim>)
-hexplorer_warnings(hexplorer_render)
 target_link_libraries(hexplorer_render
   PUBLIC hexplorer::hexplorer hexplorer::sim
   PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PkgConfig::RENDER_CAIRO)
-install(TARGETS hexplorer_render EXPORT hexplorerTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES image.hpp renderer.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hexplorer/sim/render)
 install(FILES ../video/video_encoder.hpp ../video/png_writer.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hexplorer/sim/video)
