@@ -29,34 +29,34 @@ namespace hexplorer::gait {
 template <typename S>
 struct BrainModelTpl {
   ButterworthLowpass2<S> input_filter;  ///< 0.6 Hz at 10 Hz by default (§3.2, eq. 3.31)
-  S dt{0.1};                            ///< gait period [s] (10 Hz)
-  S u_max{0.05};                        ///< transfer-foot speed U_max [m/s] (§3.1.3)
-  S r_max{0.3};                         ///< largest foot radius from the body axis [m] (3.12)
+  S dt{S(0.1)};                            ///< gait period [s] (10 Hz)
+  S u_max{S(0.05)};                        ///< transfer-foot speed U_max [m/s] (§3.1.3)
+  S r_max{S(0.3)};                         ///< largest foot radius from the body axis [m] (3.12)
   /// Below this translation speed [m/s] α is held: atan2 of the input filter's decaying
   /// residue after a stop (10⁻⁶ m/s after a few seconds) flips at random, and ψ_i(α) with
   /// it.  0.5 mm/s: 1 % of U_max, a foot stroke's worth of travel per 100 s.
-  S speed_deadband{5e-4};
+  S speed_deadband{S(5e-4)};
   /// ... and while the translation is below this fraction of the yaw's foot speed |ω| r_max:
   /// the filter overshoots a stop by ≈ 4 % backwards (0.8 mm/s after 2 cm/s), which in a
   /// turn on the spot would swing α by π.
-  S heading_yaw_fraction{0.1};
+  S heading_yaw_fraction{S(0.1)};
   bool signed_period = false;           ///< Orin's signed kinematic period (§3.2)
   /// Smallest duty factor the brain lets through: commands that would give less are
   /// scaled down (½, the tripod; 0 disables the guard).
-  S beta_min{0.5};
+  S beta_min{S(0.5)};
   /// Fastest rise of β the brain lets through [1/s] (see brain_step).
-  S max_beta_rise{0.02};
+  S max_beta_rise{S(0.02)};
   /// Fastest change of α the brain lets through [rad/s] (see brain_step; 0 disables).
-  S max_alpha_rate{0.5};
+  S max_alpha_rate{S(0.5)};
   /// Speed governor (see brain_collect): φ advances by at most this fraction of a
   /// transfer phase per gait tick, Δφ ≤ f (1 − β), so no transfer is squeezed into fewer
   /// than 1/f ticks (steady walking takes ≈ 10; 0 disables the governor).
-  S max_transfer_step{0.2};
+  S max_transfer_step{S(0.2)};
   /// ... but never less than this per tick (the builder: 2ε; near standstill the transfer
   /// legs' ε alone moves φ and must not read as a race).
-  S min_phase_cap{0.01};
-  S governor_recovery{0.5};  ///< how fast the speed comes back once the legs keep up [1/s]
-  S governor_floor{0.2};     ///< the slowest the governor makes the body (fraction)
+  S min_phase_cap{S(0.01)};
+  S governor_recovery{S(0.5)};  ///< how fast the speed comes back once the legs keep up [1/s]
+  S governor_floor{S(0.2)};     ///< the slowest the governor makes the body (fraction)
 };
 using BrainModel = BrainModelTpl<double>;
 
@@ -81,7 +81,7 @@ struct GaitBroadcastTpl {
   S alpha{};               ///< crab angle α [rad] (3.2)
   S beta{1};               ///< duty factor β (3.12)
   S phi{};                 ///< kinematic phase φ (cycles; unbounded, φ mod 1 is the phase)
-  S dt{0.1};               ///< gait period [s]
+  S dt{S(0.1)};               ///< gait period [s]
   int direction = 1;       ///< +1, or −1 while a signed period runs the gait backwards
   std::uint32_t tick = 0;  ///< gait tick counter
 };
