@@ -210,8 +210,22 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
   out.support = st.phase.support;
   if (st.phase.support) {
     const Vec2<S> p_xz(p_LegFoot(0), p_LegFoot(2));
-    const MarginResultTpl<S> mr =
+    MarginResultTpl<S> mr =
         temporal_margin(m.margin, motion, m.cwv, p_xz, m.horizon, value_of(m.boundary_tolerance));
+    // A foot outside the CWV UPSTREAM — it begins its support beyond the foothold's boundary,
+    // because the drives trailing a fast transfer bent its path (plant start-up: 8.6 mm beyond
+    // the foothold, 20 mm up) — is moving into the CWV, not out of it.  Taken as outside it
+    // would ask φ to skip its whole support (φ += β − φ_L), the governor would slow the body
+    // to its floor, and the foot would stay out there while it lowers (a screw on its
+    // under-travel switch).  Its margin is that of the boundary point it is entering through:
+    // the closest point of the CWV, if the motion there points inward.  Downstream (moving
+    // out) that point is outside as well, and the leg is at its boundary as before.
+    if (mr.outside) {
+      const Vec2<S> q = detail_leg::closest_in_polygon(m.cwv, p_xz);
+      const MarginResultTpl<S> mq =
+          temporal_margin(m.margin, motion, m.cwv, q, m.horizon, value_of(m.boundary_tolerance));
+      if (!mq.outside) mr = mq;
+    }
     st.t_S = mr.t;
     // Remaining fraction of the support phase in the direction of travel.
     const S remaining = b.direction > 0 ? S(1) - st.phase.phi_S : st.phase.phi_S;
@@ -374,12 +388,20 @@ LegMotionCommandTpl<S> leg_motion_command(const LegGaitModelTpl<S>& m, const Leg
   // A transfer foot that has touched down at the end of its transfer (the foot switch, as
   // on the robot) is planted: it moves as a support foot, so it does not slide on the
   // ground while its early touch-down (§3.2) reaches the brain and back.
-  // Likewise a leg whose trajectory was already complete at the last broadcast (it
-  // entered transfer at its very end): it comes straight down, still over the ground.
+  // Likewise a leg that entered transfer at its very end (its trajectory has no span: it
+  // was complete at lift-off): it comes straight down, still over the ground.
+  // Not a transfer whose trajectory has merely run to its end (φ_T ≥ touchdown_phase, the
+  // wait on the foothold): its target is the foothold at support height, and it stays under
+  // position control until it touches down or its support begins.  With ideal joints the
+  // foot is on that target then and either way is the same; real drives trail the target
+  // (on the plant at the end of a transfer: 6 mm up and 2.5–3.4 mm short of the foothold), and
+  // switching them to the support velocity there started every stroke that far short —
+  // shorter strokes, a faster φ than the kinematic gait's (42 instead of 43 ticks per support
+  // in rotation), the first one at start-up 15 mm up and 30 mm short.
   // (Forward only: in a reversed cycle a leg leaving support backwards must lift.)
   if (!c.support && st.direction > 0 &&
       ((contact && value_of(extrapolated_transfer_phase(st, t)) > value_of(m.touchdown_window)) ||
-       !(value_of(st.phi_T_anchor) < 1.0))) {
+       !(value_of(trajectory_span(m, st)) > 1e-9))) {
     c.support = true;
     c.planted = true;
   }
