@@ -91,6 +91,10 @@ struct LegGaitModelTpl {
   /// then waits on its foothold, so it is down before its support phase begins and the
   /// gait's 10 Hz phase steps never leave fewer feet on the ground than legs in support.
   S touchdown_phase{0.9};
+  /// A transfer foot this close to its final target (the foothold at support height) once
+  /// the trajectory has ended counts as down (see leg_motion_command) [m]: 1 mm, twice the
+  /// hip's position tolerance at the foot (0.005 rad at ≈ 0.1 m) and about its backlash.
+  S planted_tolerance{0.001};
   /// Footholds while the command turns (see leg_gait_step): the margin foothold is pulled
   /// toward the workspace centre by κ = 1 / (1 + ω_turn T), ω_turn [rad/s] the rate at which
   /// the support-foot velocity at the centre turns between broadcasts.  T [s]; 0 disables.
@@ -122,6 +126,9 @@ struct LegGaitStateTpl {
   /// its boundary, a new foothold, a transfer entered mid-way) never makes the target jump.
   Vec3<S> transfer_offset = Vec3<S>::Zero();
   S phi_T_anchor{};              ///< φ_T at that broadcast
+  /// The transfer foot was on its final target at a broadcast after its trajectory ended
+  /// (planted from then until its support: see leg_motion_command).
+  bool arrived = false;
   bool at_boundary = false;      ///< the support foot reached the CWV boundary
   bool early_touchdown = false;  ///< contact came before the end of transfer
   bool started = false;          ///< has seen a broadcast
@@ -200,6 +207,7 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
   }
   st.at_boundary = false;
   st.early_touchdown = false;
+  if (st.phase.support || (was_support && !st.phase.support)) st.arrived = false;
 
   // The foot's motion relative to the leg under the broadcast inputs.  In a reversed cycle
   // (signed period) the command itself points back, so the support feet retrace their
@@ -324,6 +332,10 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
     }
     const S y_support = m.y_support - b.I.heave, y_clear = m.y_clear - b.I.heave;
     st.phi_T_anchor = trajectory_phase(m, st, st.phase.phi_T);
+    if (!(value_of(st.phi_T_anchor) < 1.0) && !st.arrived) {
+      const Vec3<S> end(st.foothold(0), y_support, st.foothold(1));
+      st.arrived = value_of((p_LegFoot - end).norm()) <= value_of(m.planted_tolerance);
+    }
     st.transfer_offset = p_LegFoot - transfer_target(m.transfer, st.phi_T_anchor, st.p_liftoff,
                                                      st.foothold, y_support, y_clear);
   }
@@ -389,19 +401,21 @@ LegMotionCommandTpl<S> leg_motion_command(const LegGaitModelTpl<S>& m, const Leg
   // on the robot) is planted: it moves as a support foot, so it does not slide on the
   // ground while its early touch-down (§3.2) reaches the brain and back.
   // Likewise a leg that entered transfer at its very end (its trajectory has no span: it
-  // was complete at lift-off): it comes straight down, still over the ground.
-  // Not a transfer whose trajectory has merely run to its end (φ_T ≥ touchdown_phase, the
-  // wait on the foothold): its target is the foothold at support height, and it stays under
-  // position control until it touches down or its support begins.  With ideal joints the
-  // foot is on that target then and either way is the same; real drives trail the target
-  // (on the plant at the end of a transfer: 6 mm up and 2.5–3.4 mm short of the foothold), and
-  // switching them to the support velocity there started every stroke that far short —
-  // shorter strokes, a faster φ than the kinematic gait's (42 instead of 43 ticks per support
-  // in rotation), the first one at start-up 15 mm up and 30 mm short.
+  // was complete at lift-off): it comes straight down, still over the ground.  And a leg
+  // whose trajectory has run to its end (φ_T ≥ touchdown_phase, the wait on the foothold)
+  // once its foot IS on that final target — the foothold at support height — to within
+  // `planted_tolerance`: from there it moves with the ground.  With ideal joints the foot is
+  // always on the target then; real drives trail it (on the plant at the end of a transfer:
+  // 6 mm up and 2.5–3.4 mm short), and switching them to the support velocity where they were
+  // started every stroke that far short — shorter strokes, a faster φ than the kinematic
+  // gait's (42 instead of 43 ticks per support in rotation), the first one at start-up 15 mm
+  // up and 30 mm short.  Until it arrives the position loop keeps taking it there.
   // (Forward only: in a reversed cycle a leg leaving support backwards must lift.)
+  // (The arrival is judged at the broadcasts and latched, leg_gait_step: once planted the
+  // foot leaves the foothold with the ground.)
   if (!c.support && st.direction > 0 &&
       ((contact && value_of(extrapolated_transfer_phase(st, t)) > value_of(m.touchdown_window)) ||
-       !(value_of(trajectory_span(m, st)) > 1e-9))) {
+       !(value_of(trajectory_span(m, st)) > 1e-9) || st.arrived)) {
     c.support = true;
     c.planted = true;
   }
