@@ -547,6 +547,20 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
   st.motion = gait::leg_motion_command(m.gait, st.gait, st.kin.p_LegFoot, since, contact);
   hal::LegCommands cmd;
   cmd.brake = false;
+  // A leg whose support begins while its foot is still in the air — more than the gait's
+  // early-touch-down height above the ground — has a transfer to finish, not a ground point
+  // to hold: the drives trailed a transfer squeezed by a fast phase (plant start-up: 20 mm up
+  // and 8.6 mm beyond its foothold).  Switched to the support velocity there, the height loop
+  // lowers it where it is, outside the workspace at the ground (measured: L1 onto its
+  // under-travel switch 0.5 s later).  It keeps position control on the transfer's last joint
+  // target (the foothold at support height, inside the joint ranges) until it is down; the
+  // support reference then starts where it landed.
+  if (st.motion.support && !st.motion.planted && !st.velocity_controlled && st.transfer_target_valid &&
+      st.kin.p_LegFoot(1) > m.gait.y_support - st.gait.I.heave + m.gait.early_touchdown_height) {
+    st.no_contact_time = 0.0;
+    position_step(m, st, st.q_target, cmd);
+    return cmd;
+  }
   if (st.motion.support) {
     st.transfer_target_valid = false;
     if (!st.velocity_controlled) {
