@@ -213,9 +213,18 @@ TEST(BrainNode, DeadEncoderInSupportHaltsWithinItsCountBound) {
           // slips around 0.1–1 mm/s, and at the start of support its rate is still settling:
           // no speed to judge it by.  So the bound is for the hip, and for a screw that truly
           // runs at ≥ 1 mm/s as asked, past the first fifth of support (20 counts ≤ 22 ms).
-          const bool steady_screw =
-              joint == 0 && phi >= 0.2 && std::fabs(v) >= 1e-3 && v * v_true >= 0.9 * v * v;
-          if (joint == 2 || steady_screw) {
+          // "As asked": the true speed within 0.9–1.5 × |v|.  Slower, the joint is held (a slow
+          // hip in its Coulomb friction: asked 0.03 rad/s, at rest when the encoder died —
+          // measured, vx_vz seed 1, φ_S 0.35): there is no travel to count (the stall rule judges
+          // it).  Faster, the joint is being braked onto a lower ask (a stroke that began from a
+          // faster transfer, or the support command stepping down: measured 2.7× and 3.6× for
+          // L1 at φ_S 0.2), and while its PI brakes the watch's lower bound is the braking PWM's
+          // map speed, not |v|.  The 100 ms check below keeps every hip at ≥ 0.047 rad/s past
+          // its backlash whatever its true speed.
+          const auto as_asked = [&] { return v * v_true >= 0.9 * v * v && v * v_true <= 1.5 * v * v; };
+          const bool steady_screw = joint == 0 && phi >= 0.2 && std::fabs(v) >= 1e-3 && as_asked();
+          const bool moving_hip = joint == 2 && as_asked();
+          if (moving_hip || steady_screw) {
             EXPECT_LE(latency, bound + 1e-9) << c.name << " seed " << seed << " joint " << joint << " phi_S " << phi
                                              << " v " << v << (past_gap ? "" : " (crossing the backlash)");
           }
@@ -231,7 +240,7 @@ TEST(BrainNode, DeadEncoderInSupportHaltsWithinItsCountBound) {
           std::printf("%-6s seed %d %-3s phi_S %.2f v_ref %+.4f (true %+.4f)%s: all braked %4.0f ms after the encoder "
                       "died (bound %4.0f ms)\n",
                       c.name, static_cast<int>(seed), fault_joint_name(static_cast<std::uint8_t>(joint)), phi, v, v_true,
-                      past_gap ? "" : " (in the gap)", 1e3 * latency, joint == 2 || steady_screw ? 1e3 * bound : 0.0);
+                      past_gap ? "" : " (in the gap)", 1e3 * latency, moving_hip || steady_screw ? 1e3 * bound : 0.0);
         }
   EXPECT_GE(cases, 50);
   EXPECT_GE(fast, 25);
