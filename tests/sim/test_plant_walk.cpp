@@ -201,6 +201,8 @@ StrokeError stroke_error(const Trace& plant, const Trace& kin, double t0, double
 /// t ∈ [t0, t1], from `settle` s after touch-down, the foot's path against eq. 3.26
 /// integrated (midpoint rule, 100 Hz) from the foot's own position then, under the same
 /// filtered command; RMS of the horizontal (x, z) difference [m] and the largest end drift.
+constexpr double kSupportHeight = -0.245;  ///< y_support in {L} [m]
+constexpr double kDownHeight = 0.003;      ///< the gait's early_touchdown_height [m]
 struct Tracking {
   double rms = kInf, worst_end = 0.0;
   int runs = 0;
@@ -218,8 +220,14 @@ Tracking support_tracking(const Trace& plant, double t0, double t1, double settl
     }
     std::size_t e = k;
     while (e + 1 < plant.t.size() && plant.support[e + 1] && plant.t[e + 1] <= t1 + 1e-9) ++e;
-    std::size_t a = k;
-    while (a < e && plant.t[a] < plant.t[k] + settle - 1e-9) ++a;
+    // Touch-down: the first row of the run with the foot down — within the gait's early
+    // touch-down height (3 mm) of the support height.  A support that begins with the foot
+    // still in the air (start-up transfers squeezed beyond the drives) finishes its transfer
+    // under position control first (leg_node.hpp); the ground point exists from there.
+    std::size_t td = k;
+    while (td < e && plant.p[td].y() > kSupportHeight + kDownHeight) ++td;
+    std::size_t a = td;
+    while (a < e && plant.t[a] < plant.t[td] + settle - 1e-9) ++a;
     if (plant.t[e] - plant.t[a] >= 0.5 && e + 1 < plant.t.size()) {  // complete runs only
       Eigen::Vector3d p = plant.p[a];
       double err = 0;
@@ -260,11 +268,11 @@ class Swimming : public ::testing::TestWithParam<SwimCase> {};
 constexpr double kT0 = 0.5, kT1 = 40.0;
 // Tolerance of the stroke shapes: 2 mm ≈ twice the hip's backlash at the foot (0.01 rad at
 // ≈ 0.1 m, which the velocity loop on the axle encoder sees but cannot remove) plus a few
-// hip encoder counts (0.0031 rad ≈ 0.3 mm each).  Measured 0.27–0.30 mm (translation, 0.5 s after touch-down; 0.4–1.6 mm from touch-down).
+// hip encoder counts (0.0031 rad ≈ 0.3 mm each).  Measured 0.43–1.02 mm (translation, 0.5 s after touch-down; 2.5–3.4 mm from touch-down).
 constexpr double kStrokeTolerance = 0.002;
 // In pure rotation the support stroke is an arc about the body axis whose radial part
 // depends on where the foot landed: the plant's foot touches down ≈ 5 mm (in z) from the
-// kinematic one, which bends the x-arc by up to ≈ 3 mm over a stroke (measured 3.0 mm).
+// kinematic one, which bends the x-arc by up to ≈ 3 mm over a stroke (measured 3.0 mm; 1.6 mm since transfers are held on their foothold).
 // The support control itself is judged by the tracking below (eq. 3.26 from the plant's
 // own touch-down), which does not depend on the landing point.
 constexpr double kStrokeToleranceRotation = 0.004;
@@ -273,7 +281,7 @@ constexpr double kStrokeToleranceRotation = 0.004;
 constexpr double kSettle = 0.5;
 // Absolute RMS (no alignment): what is left is the phase offset of the plant's gait
 // against the kinematic one (its transfers land a few tenths of a second early or late, so
-// φ drifts) — measured 9, 16 and 22 mm over 40 s (it was 28–63 mm over 7 s when plant
+// φ drifts) — measured 20.0, 24.9 and 18.6 mm over 40 s (v_x, v_x = v_z, ω_y) (it was 28–63 mm over 7 s when plant
 // transfers lifted only 5–7 mm); 30 mm bounds it.  The lift must reach 90 % of the
 // kinematic one (measured 40.3–40.7 mm of 39.6–40.0 mm).
 constexpr double kAbsoluteTolerance = 0.030;
@@ -281,7 +289,7 @@ constexpr double kAbsoluteTolerance = 0.030;
 // a foot on the ground would stay): the position loop (leg_node.hpp, 4/s) holds it within
 // a few hip counts at the foot (0.0031 rad ≈ 0.3 mm at 0.1 m each) and below the backlash
 // the axle encoder cannot see (0.01 rad ≈ 1 mm): 1 mm, RMS and at the end of every stroke.
-// Measured 0.27–0.67 mm RMS, end ≤ 0.80 mm; without the loop (velocity control only, the
+// Measured from touch-down 0.17–0.39 mm RMS, end ≤ 0.39 mm; without the loop (velocity control only, the
 // thesis's) 0.81–1.30 mm RMS, end up to 1.69 mm.
 constexpr double kTrackingTolerance = 0.001;
 
