@@ -62,8 +62,13 @@ bool BulletSimulation::init(const RobotModel& robot, const BulletSimulationConfi
   for (int i = 0; i < 6; ++i) {
     const std::size_t k = sz(i);
     if (robot_.legs[k].index != i + 1) return fail("leg slots are not in thesis order");
-    if (!control::make_leg_node_model(robot_.legs[k], gait_.legs[k], plant::ideal_feedforward(*plant_, i, config.loaded_feedforward),
+    // On the stand the drives are unloaded: the unloaded map; on the ground the chosen one.
+    if (!control::make_leg_node_model(robot_.legs[k], gait_.legs[k], plant::ideal_feedforward(*plant_, i, false),
                                       config_.leg, leg_models_[k], why))
+      return false;
+    if (!control::make_leg_node_model(robot_.legs[k], gait_.legs[k],
+                                      plant::ideal_feedforward(*plant_, i, config.loaded_feedforward), config_.leg,
+                                      ground_models_[k], why))
       return false;
     hw_[k] = std::make_unique<hal::LegHardwareComponent>(std::make_unique<BulletLegHardware>(*world_, *plant_, i));
     if (hw_[k]->configure() != hal::LifecycleState::kInactive || hw_[k]->activate() != hal::LifecycleState::kActive)
@@ -213,6 +218,9 @@ bool BulletSimulation::bring_up(const std::function<void(const TelemetryRow&)>& 
       if (all || world_->body().p_WB.y() < expected_standing_height() - 0.005) {
         world_->release_base();
         released_ = true;
+        // Standing on the feet: the drives are loaded from here on (the nodes keep pointing
+        // at leg_models_; contact is expected only once walking, below).
+        leg_models_ = ground_models_;
         t_release = t_;
         phase = Phase::kSettling;
       }

@@ -61,12 +61,17 @@ struct BulletSimulationConfig {
   control::BrainNodeConfig brain{};
   BulletWorldConfig world{};
   double u_max = 0.025;            ///< as PlantSimulationConfig::u_max [m/s]
-  /// Which open-loop map the legs' feed-forward uses until calibrated (plant::ideal_feedforward):
-  /// the loaded (support) friction or the unloaded (transfer, on a stand) one.  Loaded by
-  /// default: on the ground a leg spends 70–80 % of its time in support, and with the
-  /// unloaded map support screws under the physics' loads stayed below breakaway long
-  /// enough for the encoder watch to fault them (rotation at 0.05 rad/s and crab at
-  /// 1 cm/s halted after 2.3–2.5 s; with the loaded map they walk 6.6 and 9.7 s).
+  /// Which open-loop map the legs' feed-forward uses on the ground, from the release on,
+  /// until calibrated (plant::ideal_feedforward): the loaded (support) friction or the
+  /// unloaded (transfer) one.  Loaded by default: on the ground a leg spends 70–80 % of its
+  /// time in support, and with the unloaded map support screws under the physics' loads
+  /// stayed below breakaway long enough for the encoder watch to fault them (rotation at
+  /// 0.05 rad/s and crab at 1 cm/s halted after 2.3–2.5 s; with the loaded map they walk
+  /// 6.6 and 9.7 s).  On the stand (homing, standing, lowering) the legs hang and their
+  /// drives are unloaded, so the legs use the unloaded map there whatever this says: with
+  /// the loaded map's dead zone (up to 0.06 duty wider) a 80 mm/s screw runs ≈ 4 mm/s where
+  /// the start-pose position loop asks 0.1 mm/s, limit-cycles ±23 µm around the target and
+  /// never meets the 5 µm arrival tolerance (the brain's stand timeout halted the bring-up).
   bool loaded_feedforward = true;
   bool homing_telemetry = true;    ///< pass the bring-up rows (t < 0) to the sink
   double max_bring_up = 400.0;     ///< [s]
@@ -151,7 +156,8 @@ class BulletSimulation {
   std::unique_ptr<plant::Plant> plant_;
   std::unique_ptr<BulletWorld> world_;
   std::unique_ptr<control::InProcessTransport> tx_;
-  std::array<control::LegNodeModel, 6> leg_models_{};
+  std::array<control::LegNodeModel, 6> leg_models_{};     ///< in use (the nodes point here)
+  std::array<control::LegNodeModel, 6> ground_models_{};  ///< from the release on (loaded_feedforward)
   std::array<std::unique_ptr<hal::LegHardwareComponent>, 6> hw_{};
   std::array<std::unique_ptr<control::LegNode>, 6> legs_{};
   control::BrainNodeModel brain_model_;
