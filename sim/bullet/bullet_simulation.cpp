@@ -16,6 +16,40 @@ namespace {
 constexpr hal::Duration kPeriod = std::chrono::milliseconds(10);
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 std::size_t sz(int i) { return static_cast<std::size_t>(i); }
+
+/// The open-loop map a calibration on the ground would measure: plant::ideal_feedforward's
+/// sweep (dead zone, then four knots to full duty) with each drive also carrying `load`
+/// {L1 [N], L2 [N], hip [N m]} (positive pushing toward +).  A self-locking drive's load
+/// only resists — all of it when the motor works against it, `lowering` of it when the motor
+/// goes with it (plant.hpp) — so it adds to the Coulomb friction of that branch.
+control::LegFeedforward feedforward_under_load(const plant::Plant& plant, int slot, bool loaded,
+                                               const std::array<double, 3>& load, double lowering) {
+  control::LegFeedforward ff;
+  for (int j = 0; j < 3; ++j) {
+    for (int dir : {+1, -1}) {
+      plant::JointParams p = plant.params(slot, static_cast<hal::Joint>(j));
+      const double L = load[sz(j)];
+      if (!p.back_drivable && std::isfinite(L))
+        p.coulomb[loaded ? 1 : 0] += L * dir < 0.0 ? std::abs(L) : lowering * std::abs(L);
+      control::FeedforwardBranch b;
+      const double d0 = p.breakaway_duty(dir, loaded);
+      b.n = 1;
+      b.duty[0] = d0;
+      b.speed[0] = 0.0;
+      for (int k = 1; k <= 4 && d0 < 1.0; ++k) {
+        const double d = d0 + (1.0 - d0) * k / 4.0;
+        const double v = std::abs(p.steady_speed(dir * d, loaded));
+        if (d > b.duty[b.n - 1] && v > b.speed[b.n - 1]) {
+          b.duty[b.n] = d;
+          b.speed[b.n] = v;
+          ++b.n;
+        }
+      }
+      (dir > 0 ? ff.joint[sz(j)].forward : ff.joint[sz(j)].reverse) = b;
+    }
+  }
+  return ff;
+}
 }  // namespace
 
 BulletSimulation::BulletSimulation() : first_fault_time_(kNaN), all_braked_time_(kNaN), fall_time_(kNaN) {}
@@ -239,6 +273,20 @@ bool BulletSimulation::bring_up(const std::function<void(const TelemetryRow&)>& 
   homing_time_ = 0.0;
   for (const control::HomeResultMsg& r : brain_.home_results) homing_time_ += r.duration;
   phi0_ = brain_.gait.phi;
+  if (ok && config_.standing_load_feedforward) {
+    // Calibrated on the ground: the maps from here on include the loads the physics puts
+    // on each drive while the robot stands (the body's weight through the legs).
+    for (int i = 0; i < 6 && ok; ++i) {
+      const std::size_t k = sz(i);
+      std::array<double, 3> load = world_->joint_load(i);
+      for (double& l : load) l *= config_.standing_load_factor;
+      const control::LegFeedforward ff = feedforward_under_load(*plant_, i, config_.loaded_feedforward, load,
+                                                                config_.plant.self_locking_lowering);
+      control::LegNodeModel m;
+      std::string why;
+      if (control::make_leg_node_model(robot_.legs[k], gait_.legs[k], ff, config_.leg, m, &why)) leg_models_[k] = m;
+    }
+  }
   if (ok) {
     walking_ = true;
     // On the ground now: a support foot without contact is a fault from here on.

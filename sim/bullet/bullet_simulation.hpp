@@ -52,12 +52,28 @@
 
 namespace hexplorer::sim {
 
+/// The leg nodes' configuration on this backend: the library's defaults, except the edge
+/// watch's allowance for the screws (LegNodeConfig::edge_watch_counts).  Its 20 counts
+/// (22 µm) assume the feed-forward map bounds a driven screw's speed from below, which holds
+/// on the plant (constant support load) but not under the physics: a support screw's load
+/// follows the stance (5–80 N measured, rising by 20–40 N within 20 ms when a tripod takes
+/// over), a self-locking screw's friction rises with it, and the screw stalls for one to
+/// three control ticks until its velocity PI has wound up — with a live encoder.  At the
+/// 1–4 mm/s of a support screw 20 counts is 6–22 ms: every such stall was a fault (walks
+/// halted after 0.2–2 s).  100 counts (0.11 mm: ≥ 27 ms at 4 mm/s) lets those stalls pass;
+/// a dead screw encoder is still caught by the stall rule and the hip keeps its 1.2 counts.
+inline control::LegNodeConfig bullet_leg_config() {
+  control::LegNodeConfig c;
+  c.edge_watch_counts[0] = c.edge_watch_counts[1] = 100.0;
+  return c;
+}
+
 struct BulletSimulationConfig {
   gait::GaitConfig gait{};
   /// Seed, drive parameter ranges and power-on pose.  `support_load` is ignored: the
   /// physics loads the drives.
   plant::PlantConfig plant{};
-  control::LegNodeConfig leg{};
+  control::LegNodeConfig leg = bullet_leg_config();
   control::BrainNodeConfig brain{};
   BulletWorldConfig world{};
   double u_max = 0.025;            ///< as PlantSimulationConfig::u_max [m/s]
@@ -73,6 +89,15 @@ struct BulletSimulationConfig {
   /// the start-pose position loop asks 0.1 mm/s, limit-cycles ±23 µm around the target and
   /// never meets the 5 µm arrival tolerance (the brain's stand timeout halted the bring-up).
   bool loaded_feedforward = true;
+  /// At t = 0 (standing on the ground, settled) the maps are remade with each drive's
+  /// standing load from the physics (× `standing_load_factor`) added to its friction (a
+  /// self-locking drive's load only resists): what open-loop runs on the ground would
+  /// measure.  Without it a standing support screw's PWM sits just above the map's dead zone,
+  /// below the breakaway its load adds (5–16 N ≈ 0.01–0.05 duty), the screw stays put while
+  /// the height loop asks µm/s, and the encoder watch's map-predicted travel faulted a leg
+  /// 0.5–1.5 s after t = 0 with the 80 mm/s drives.
+  bool standing_load_feedforward = true;
+  double standing_load_factor = 1.0;
   bool homing_telemetry = true;    ///< pass the bring-up rows (t < 0) to the sink
   double max_bring_up = 400.0;     ///< [s]
   double stand_clearance = 0.01;   ///< lowest foot above the ground on the stand [m]

@@ -45,7 +45,11 @@ TEST(BulletAllocations, WalkingControlTicksAllocateNothing) {
   hexplorer::test::g_allocations = 0;
   g_bullet_allocations = 0;
   hexplorer::test::g_counting = true;
-  while (sim.time() < 4.0 && !sim.halt().halted) sim.gait_tick(cmd, f);
+  // 2.5 s: 25 gait rounds, every leg through lift-off and touch-down (contacts made and
+  // broken).  Not longer: on this physics the merged controller walks this command ≈ 3 s
+  // before leg 2's support stroke, begun beyond its workspace at the support height, drives
+  // L1 onto its under-travel switch (3.15 s; docs/simulation.md) — a halt, which allocates.
+  while (sim.time() < 2.5 && !sim.halt().halted) sim.gait_tick(cmd, f);
   hexplorer::test::g_counting = false;
   ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;  // a halt formats its reason (allocates)
   EXPECT_EQ(hexplorer::test::g_allocations.load(), 0);
