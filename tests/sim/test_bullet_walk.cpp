@@ -10,11 +10,11 @@
 //  (f) a robot tipped over by a hand is detected as fallen: when and why;
 //  (e) the thesis's failure (§5.4): leg 5's hip encoder dies in support mid-walk → the
 //      brain halts naming leg 5, every motor brakes, and the robot stays standing.
-// Window: the control laws keep the walk clean only ≈ 5–10 s before a support leg meets
-// its workspace boundary early (a known control issue, also on the plant); (b) walks 3 s.
-// What (b) does not assert: that transfer feet leave the ground.  They do not (the
-// transfer motion lifts the kinematic foot 5–7 mm on the plant, less than the loaded
-// spring's extension here): the walk is a shuffle — see docs/simulation.md.
+// Window: on this physics the merged controller walks cleanly only ≈ 2–8 s (seed-dependent:
+// the encoder watch's fast rule against load-dependent friction, and a touch-down beyond
+// the workspace — docs/simulation.md); (b) walks 3 s.  (b) also asserts that transfer
+// feet leave the ground (before the transfer re-anchoring on the command they did not:
+// ≤ 2.8 mm, a shuffle).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -126,6 +126,7 @@ TEST(BulletWalk, ShortForwardWalkMovesTheBodyForwardWithoutFalling) {
   // The brain's filtered command integrated over the walk: where an ideal body would be.
   double ideal = 0.0, h_min = 1.0, h_max = 0.0;
   int min_contacts = 6, transfers = 0;
+  double lift = 0.0;  // the highest a transfer foot's sphere rose off the ground [m]
   for (std::size_t k = 1; k < rows.size(); ++k) {
     ideal += rows[k].cmd_vx * (rows[k].t - rows[k - 1].t);
     h_min = std::min(h_min, rows[k].body_y);
@@ -133,16 +134,24 @@ TEST(BulletWalk, ShortForwardWalkMovesTheBodyForwardWithoutFalling) {
     int n = 0;
     for (const auto& l : rows[k].legs) n += l.contact ? 1 : 0;
     min_contacts = std::min(min_contacts, n);
-    for (std::size_t i = 0; i < 6; ++i) transfers += rows[k - 1].legs[i].support && !rows[k].legs[i].support;
+    for (std::size_t i = 0; i < 6; ++i) {
+      transfers += rows[k - 1].legs[i].support && !rows[k].legs[i].support;
+      if (!rows[k].legs[i].support) lift = std::max(lift, rows[k].legs[i].foot_W.y());
+    }
   }
   const TelemetryRow& a = rows.front();
   const TelemetryRow& b = rows.back();
   const double dx = b.body_x - a.body_x;
   std::printf("walk: dx %.4f m, ideal %.4f m, dz %.4f m, yaw %.4f rad, height %.4f..%.4f, min contacts %d, "
-              "lift-offs %d\n",
-              dx, ideal, b.body_z - a.body_z, b.body_yaw - a.body_yaw, h_min, h_max, min_contacts, transfers);
+              "lift-offs %d, highest transfer foot %.1f mm\n",
+              dx, ideal, b.body_z - a.body_z, b.body_yaw - a.body_yaw, h_min, h_max, min_contacts, transfers,
+              1e3 * lift);
   ASSERT_GT(ideal, 0.01);  // the command did get through the filter
   EXPECT_GT(transfers, 3);  // the legs stepped
+  // The feet step, not shuffle: 10 mm is 3.5× the highest foot before the re-anchoring
+  // fix (2.8 mm) and a third of the 28 mm measured (the plan lifts the kinematic foot
+  // 40 mm, of which ≈ 3.6 mm only extends the loaded spring).
+  EXPECT_GT(lift, 0.010);
   // Forward within 20 % of the ideal (feet slip a little, the height loop bobs); sideways
   // and yaw drift small; the body stays within 5 mm of its standing height.
   EXPECT_NEAR(dx, ideal, 0.2 * ideal);
