@@ -52,22 +52,52 @@
 
 namespace hexplorer::sim {
 
+/// The leg nodes' configuration on this backend: the library's defaults, except the edge
+/// watch's allowance for the screws (LegNodeConfig::edge_watch_counts).  Its 20 counts
+/// (22 µm) assume the feed-forward map bounds a driven screw's speed from below, which holds
+/// on the plant (constant support load) but not under the physics: a support screw's load
+/// follows the stance (5–80 N measured, rising by 20–40 N within 20 ms when a tripod takes
+/// over), a self-locking screw's friction rises with it, and the screw stalls for one to
+/// three control ticks until its velocity PI has wound up — with a live encoder.  At the
+/// 1–4 mm/s of a support screw 20 counts is 6–22 ms: every such stall was a fault (walks
+/// halted after 0.2–2 s).  100 counts (0.11 mm: ≥ 27 ms at 4 mm/s) lets those stalls pass;
+/// a dead screw encoder is still caught by the stall rule and the hip keeps its 1.2 counts.
+inline control::LegNodeConfig bullet_leg_config() {
+  control::LegNodeConfig c;
+  c.edge_watch_counts[0] = c.edge_watch_counts[1] = 100.0;
+  return c;
+}
+
 struct BulletSimulationConfig {
   gait::GaitConfig gait{};
   /// Seed, drive parameter ranges and power-on pose.  `support_load` is ignored: the
   /// physics loads the drives.
   plant::PlantConfig plant{};
-  control::LegNodeConfig leg{};
+  control::LegNodeConfig leg = bullet_leg_config();
   control::BrainNodeConfig brain{};
   BulletWorldConfig world{};
   double u_max = 0.025;            ///< as PlantSimulationConfig::u_max [m/s]
-  /// Which open-loop map the legs' feed-forward uses until calibrated (plant::ideal_feedforward):
-  /// the loaded (support) friction or the unloaded (transfer, on a stand) one.  Loaded by
-  /// default: on the ground a leg spends 70–80 % of its time in support, and with the
-  /// unloaded map support screws under the physics' loads stayed below breakaway long
-  /// enough for the encoder watch to fault them (rotation at 0.05 rad/s and crab at
-  /// 1 cm/s halted after 2.3–2.5 s; with the loaded map they walk 6.6 and 9.7 s).
+  /// Which open-loop map the legs' feed-forward uses on the ground, from the release on,
+  /// until calibrated (plant::ideal_feedforward): the loaded (support) friction or the
+  /// unloaded (transfer) one.  Loaded by default: on the ground a leg spends 70–80 % of its
+  /// time in support, and with the unloaded map support screws under the physics' loads
+  /// stayed below breakaway long enough for the encoder watch to fault them (rotation at
+  /// 0.05 rad/s and crab at 1 cm/s halted after 2.3–2.5 s; with the loaded map they walk
+  /// 6.6 and 9.7 s).  On the stand (homing, standing, lowering) the legs hang and their
+  /// drives are unloaded, so the legs use the unloaded map there whatever this says: with
+  /// the loaded map's dead zone (up to 0.06 duty wider) a 80 mm/s screw runs ≈ 4 mm/s where
+  /// the start-pose position loop asks 0.1 mm/s, limit-cycles ±23 µm around the target and
+  /// never meets the 5 µm arrival tolerance (the brain's stand timeout halted the bring-up).
   bool loaded_feedforward = true;
+  /// At t = 0 (standing on the ground, settled) the maps are remade with each drive's
+  /// standing load from the physics (× `standing_load_factor`) added to its friction (a
+  /// self-locking drive's load only resists): what open-loop runs on the ground would
+  /// measure.  Without it a standing support screw's PWM sits just above the map's dead zone,
+  /// below the breakaway its load adds (5–16 N ≈ 0.01–0.05 duty), the screw stays put while
+  /// the height loop asks µm/s, and the encoder watch's map-predicted travel faulted a leg
+  /// 0.5–1.5 s after t = 0 with the 80 mm/s drives.
+  bool standing_load_feedforward = true;
+  double standing_load_factor = 1.0;
   bool homing_telemetry = true;    ///< pass the bring-up rows (t < 0) to the sink
   double max_bring_up = 400.0;     ///< [s]
   double stand_clearance = 0.01;   ///< lowest foot above the ground on the stand [m]
@@ -151,7 +181,8 @@ class BulletSimulation {
   std::unique_ptr<plant::Plant> plant_;
   std::unique_ptr<BulletWorld> world_;
   std::unique_ptr<control::InProcessTransport> tx_;
-  std::array<control::LegNodeModel, 6> leg_models_{};
+  std::array<control::LegNodeModel, 6> leg_models_{};     ///< in use (the nodes point here)
+  std::array<control::LegNodeModel, 6> ground_models_{};  ///< from the release on (loaded_feedforward)
   std::array<std::unique_ptr<hal::LegHardwareComponent>, 6> hw_{};
   std::array<std::unique_ptr<control::LegNode>, 6> legs_{};
   control::BrainNodeModel brain_model_;
