@@ -586,12 +586,20 @@ TEST(SocketCanTransport, OnePercentFaultyFramesWalkOnOrHaltSafely) {
   walk_with_faulty_frames(0.01, halted);
 }
 
-// Ten times as many, so that the safe-halt branch is exercised too: the faults are
-// seeded, so this run's outcome is fixed — it must be a halt with a reason and all legs
-// braked (a walk through 10 % would be welcome, but is not what the seeds give).
-TEST(SocketCanTransport, TenPercentFaultyFramesHaltSafelyWithAReason) {
+// Ten times as many: the robot walks on or halts safely (walk_with_faulty_frames checks
+// either way).  With the brain's 100 Hz state requests the seeded faults of this run let
+// it walk through; the safe-halt branch is exercised below.
+TEST(SocketCanTransport, TenPercentFaultyFramesWalkOnOrHaltSafely) {
   bool halted = false;
   walk_with_faulty_frames(0.10, halted);
+}
+
+// Thirty percent, so that the safe-halt branch is exercised too: with a third of the frames
+// damaged a leg's state requests go unanswered for 60 ms within seconds — it must be a
+// halt with a reason and all legs braked.
+TEST(SocketCanTransport, ThirtyPercentFaultyFramesHaltSafelyWithAReason) {
+  bool halted = false;
+  walk_with_faulty_frames(0.30, halted);
   EXPECT_TRUE(halted);
 }
 

@@ -94,7 +94,7 @@ constexpr const char* to_string(FaultReason r) noexcept {
     case FaultReason::kHomingInconsistent: return "homing inconsistent (hip span)";
     case FaultReason::kHardware: return "hardware (HAL) error";
     case FaultReason::kBrainSilent: return "brain silent";
-    case FaultReason::kLegSilent: return "leg silent (no phase estimates)";
+    case FaultReason::kLegSilent: return "leg silent (no phase estimates or state replies)";
     case FaultReason::kLegNoAnswer: return "leg did not answer";
   }
   return "?";
