@@ -2,6 +2,7 @@
 // planning, double, ≤ 3 µs median) and the workspace ray distance.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -39,6 +40,9 @@ void run_gait_tick(benchmark::State& state, gait::MarginMethod margin, gait::Foo
   for (auto _ : state) {
     const double s = 0.001 * static_cast<double>(tick++ & 4095);
     const gait::BodyInputs raw{0.015 * std::cos(s), 0.015 * std::sin(s), 0.05, 0.0};
+    // Manual timing of the gait step alone: Pause/ResumeTiming read the thread's CPU clock
+    // through system calls (≈ 1 µs a pair here), more than a third of what is measured.
+    const auto t0 = std::chrono::steady_clock::now();
     const gait::GaitBroadcast b = gait::brain_step(g.brain, brain, raw);
     std::array<double, 6> est{};
     std::array<bool, 6> valid{};
@@ -49,26 +53,26 @@ void run_gait_tick(benchmark::State& state, gait::MarginMethod margin, gait::Foo
     }
     gait::brain_collect(g.brain, brain, est, valid);
     benchmark::DoNotOptimize(brain.phi);
-    // Move the feet outside the timed region so the legs keep switching.
-    state.PauseTiming();
+    const auto t1 = std::chrono::steady_clock::now();
+    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+    // Move the feet (not timed) so the legs keep switching.
     for (std::size_t i = 0; i < 6; ++i) {
       const gait::LegMotionCommand cmd = gait::leg_motion_command(g.legs[i], legs[i], feet[i], 0.05);
       if (cmd.support) feet[i] += cmd.v_LegFoot * b.dt;
       else feet[i] = cmd.p_target;
     }
-    state.ResumeTiming();
   }
 }
 
 void BM_GaitTick(benchmark::State& state) {
   run_gait_tick(state, gait::MarginMethod::kExact, gait::FootholdMethod::kMargin);
 }
-BENCHMARK(BM_GaitTick);
+BENCHMARK(BM_GaitTick)->UseManualTime();
 
 void BM_GaitTickFirstOrderCircle(benchmark::State& state) {
   run_gait_tick(state, gait::MarginMethod::kFirstOrder, gait::FootholdMethod::kCircle);
 }
-BENCHMARK(BM_GaitTickFirstOrderCircle);
+BENCHMARK(BM_GaitTickFirstOrderCircle)->UseManualTime();
 
 void BM_DistanceToBoundary(benchmark::State& state) {
   gait::GaitModels g;

@@ -60,6 +60,7 @@
 /// Real-time safe: templated on the scalar S, no allocation, no exceptions, loops bounded
 /// by the polygon's compile-time vertex count N.
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <limits>
 
@@ -198,36 +199,65 @@ S polynomial_exit_time(S g0, const S& k1, const S& k2, bool on_edge) {
   return best;
 }
 
-/// First exit time through one edge on the exact arc: g(θ) = g0 + A sin θ/ω + B(1 − cos θ)/ω,
-/// A = n·v₀, B = n·J v₀, ω ≠ 0 (ω = 0 is the line, handled by the caller).
+/// An exit on the exact arc, kept in the half-angle parameter s (θ = ω t, s = (2/ω) tan(θ/2))
+/// so that the edges can be compared without an atan each: t(s) = (2/ω) atan(ω s/2) is
+/// increasing in s, positive for s > 0 (θ ∈ (0, π)), and for s < 0 it is wrapped by a
+/// period (θ ∈ (π, 2π)).  Order: cls 0 (s > 0; s = +∞ is θ = π) before cls 1 (wrapped;
+/// s = 0 is a whole period) before cls 2 (no exit); within a class by s.
 template <typename S>
-S arc_exit_time(S g0, const S& A, const S& B, const S& omega, bool on_edge) {
+struct ArcExit {
+  int cls = 2;
+  S s{};
+};
+template <typename S>
+bool earlier(const ArcExit<S>& a, const ArcExit<S>& b) {
+  if (a.cls != b.cls) return a.cls < b.cls;
+  return value_of(a.s) < value_of(b.s);
+}
+template <typename S>
+ArcExit<S> arc_exit_at(const S& s) {
+  return value_of(s) > 0.0 ? ArcExit<S>{0, s} : ArcExit<S>{1, s};
+}
+/// The time [s] of an exit (+inf for none).
+template <typename S>
+S arc_exit_time_of(const ArcExit<S>& x, const S& omega) {
   using std::abs;
   const S period = S(2) * S(kPi<double>) / abs(omega);
-  const S half = S(kPi<double>) / abs(omega);
-  auto wrap = [&](const S& t) -> S { return value_of(t) > 0.0 ? t : S(t + period); };
+  if (x.cls == 2) return inf<S>();
+  if (x.cls == 0) {
+    if (std::isinf(value_of(x.s))) return S(kPi<double>) / abs(omega);  // θ = π
+    return time_from_half_angle(x.s, omega);
+  }
+  const S t = time_from_half_angle(x.s, omega) + period;  // s ≤ 0; s = 0: a whole period
+  return value_of(t) < value_of(period) ? t : period;
+}
+
+/// First exit through one edge on the exact arc: g(θ) = g0 + A sin θ/ω + B(1 − cos θ)/ω,
+/// A = n·v₀, B = n·J v₀, ω ≠ 0 (ω = 0 is the line, handled by the caller).
+template <typename S>
+ArcExit<S> arc_exit(S g0, const S& A, const S& B, const S& omega, bool on_edge) {
+  const ArcExit<S> half{0, S(std::numeric_limits<double>::infinity())};
   if (on_edge) {
     g0 = S(0);
     const double dA = value_of(A), dwB = value_of(omega * B);
-    if (dA < 0.0 || (dA == 0.0 && dwB < 0.0)) return S(0);
-    if (dA == 0.0) return inf<S>();  // moving along the edge, curving inward: touches only
+    if (dA < 0.0 || (dA == 0.0 && dwB < 0.0)) return ArcExit<S>{0, S(0)};  // leaving at once
+    if (dA == 0.0) return ArcExit<S>{};  // moving along the edge, curving inward: touches only
     // Roots s = 0 (back here after a full turn) and s = −A/α, α = ω B/2.
     const S alpha = omega * B / S(2);
     if (value_of(alpha) == 0.0) return half;  // g ∝ sin θ: crosses at θ = π
-    const S t = wrap(time_from_half_angle(S(-A / alpha), omega));
-    return value_of(t) < value_of(period) ? t : period;
+    return arc_exit_at(S(-A / alpha));
   }
   const S alpha = omega * (g0 * omega + S(2) * B) / S(4);
   S r[2];
   const int n = real_roots(alpha, A, g0, r);
-  S best = inf<S>();
+  ArcExit<S> best{};
   for (int i = 0; i < n; ++i) {
-    const S t = wrap(time_from_half_angle(r[i], omega));
-    if (value_of(t) < value_of(best)) best = t;
+    const ArcExit<S> x = arc_exit_at(r[i]);
+    if (earlier(x, best)) best = x;
   }
   if (value_of(alpha) == 0.0 && value_of(A) != 0.0) {
     // One root went to s = ∞, i.e. θ = π, where g(π) = g0 + 2B/ω = 0: a second crossing.
-    if (value_of(half) < value_of(best)) best = half;
+    if (earlier(half, best)) best = half;
   }
   return best;
 }
@@ -295,6 +325,7 @@ MarginResultTpl<S> temporal_margin(MarginMethod method, const FootMotionTpl<S>& 
   constexpr QuadraticTrigFit f = kQuadraticTrigFit;
   const S sgn = value_of(m.omega) > 0.0 ? S(1) : S(-1);
   S t_exit = inf<S>();
+  margin_detail::ArcExit<S> arc_best{};  // kExact: the earliest exit, timed once at the end
   for (int k = 0; k < N; ++k) {
     const Vec2<S> a = poly.vertex.col(k), b = poly.vertex.col((k + 1) % N);
     const Vec2<S> e = b - a;
@@ -318,10 +349,13 @@ MarginResultTpl<S> temporal_margin(MarginMethod method, const FootMotionTpl<S>& 
       const S k2 = S(f.s2) * abs(m.omega) * A - S(f.c2) * m.omega * B;
       t_k = margin_detail::polynomial_exit_time(g0, k1, k2, on_edge);
     } else {
-      t_k = margin_detail::arc_exit_time(g0, A, B, m.omega, on_edge);
+      const margin_detail::ArcExit<S> x = margin_detail::arc_exit(g0, A, B, m.omega, on_edge);
+      if (margin_detail::earlier(x, arc_best)) arc_best = x;
+      continue;
     }
     if (value_of(t_k) < value_of(t_exit)) t_exit = t_k;
   }
+  if (method == MarginMethod::kExact && !line) t_exit = margin_detail::arc_exit_time_of(arc_best, m.omega);
   if (!(value_of(t_exit) > 0.0)) {
     out.t = S(0);
     out.outside = true;
