@@ -249,7 +249,8 @@ int main(int argc, char** argv) {
     std::printf("walked %.2f s: phi %.4f -> %.4f, %llu gait rounds, %llu estimates missed; stopped: %s",
                 walking_time, phi0, brain.gait.phi, static_cast<unsigned long long>(brain.rounds),
                 static_cast<unsigned long long>(brain.estimates_missed), halt_text.c_str());
-    if (fault_halt) std::printf(" (leg %d, joint %s)", brain.halt.leg, control::fault_joint_name(brain.halt.joint));
+    if (fault_halt && brain.halt.leg > 0)
+      std::printf(" (leg %d, joint %s)", brain.halt.leg, control::fault_joint_name(brain.halt.joint));
     std::printf("\nloop (from READY on, real time): period %.2f ms (bring-up time scale %g), %llu periods, jitter p50 %.1f us, p99 %.1f us, max %.1f us;"
                 " wake-up latency p99 %.1f us, max %.1f us; %llu overruns; SCHED_FIFO %s, mlockall %s\n",
                 1e3 * period_s * (scale == 1.0 ? 1.0 : 1.0 / time_scale), time_scale,

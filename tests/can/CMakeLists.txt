@@ -95,6 +95,13 @@ if(TARGET hexplorer-robot AND TARGET hexplorer-legnode)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 170
       -- ${CMAKE_CURRENT_SOURCE_DIR}/robot_over_can.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} vcan0 4)
   set_tests_properties(CanRobotAndLegBoardsInVm PROPERTIES LABELS can TIMEOUT 200)
+  # bus-off, reported by the controller, halts the robot with that reason
+  add_executable(can_send_error_frame can_send_error_frame.cpp)
+  hexplorer_warnings(can_send_error_frame)
+  add_test(NAME CanRobotHaltsOnBusOffInVm
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 120
+      -- ${CMAKE_CURRENT_SOURCE_DIR}/robot_bus_off.sh ${CMAKE_BINARY_DIR} vcan0)
+  set_tests_properties(CanRobotHaltsOnBusOffInVm PROPERTIES LABELS can TIMEOUT 180)
   # the robot's live input (stdin lines, the joystick API, the mailbox), through pipes
   hexplorer_test(test_robot_input SOURCES test_robot_input.cpp LABELS unit)  # one label: the helper takes one
   target_include_directories(test_robot_input PRIVATE ${PROJECT_SOURCE_DIR}/apps/hexplorer-robot)
