@@ -91,10 +91,22 @@ if(TARGET hexplorer-robot AND TARGET hexplorer-legnode)
   add_executable(robot_run_check robot_run_check.cpp)
   hexplorer_warnings(robot_run_check)
   target_link_libraries(robot_run_check PRIVATE hexplorer::can nlohmann_json::nlohmann_json)
+  set(_robot_log ${CMAKE_CURRENT_BINARY_DIR}/robot_walk.log)
+  set(_robot_expected ${CMAKE_CURRENT_BINARY_DIR}/robot_walk.expected)
   add_test(NAME CanRobotAndLegBoardsInVm
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 170
+      --export robot.log=${_robot_log} --export robot.expected=${_robot_expected}
       -- ${CMAKE_CURRENT_SOURCE_DIR}/robot_over_can.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} vcan0 4)
-  set_tests_properties(CanRobotAndLegBoardsInVm PROPERTIES LABELS can TIMEOUT 200)
+  set_tests_properties(CanRobotAndLegBoardsInVm PROPERTIES LABELS can TIMEOUT 200 FIXTURES_SETUP can_robot_capture)
+  # the live capture through a real client too: cantools + the DBC against our decoder
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME CanRobotCaptureCantoolsCrossCheck
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_with_cantools.py --allow-missing
+        --dbc ${PROJECT_SOURCE_DIR}/can/hexplorer.dbc --log ${_robot_log} --expected ${_robot_expected}
+        --venv ${CMAKE_CURRENT_BINARY_DIR}/cantools-venv)
+    set_tests_properties(CanRobotCaptureCantoolsCrossCheck PROPERTIES LABELS can TIMEOUT 600
+      FIXTURES_REQUIRED can_robot_capture)
+  endif()
   # bus-off, reported by the controller, halts the robot with that reason
   add_executable(can_send_error_frame can_send_error_frame.cpp)
   hexplorer_warnings(can_send_error_frame)

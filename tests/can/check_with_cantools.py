@@ -120,7 +120,7 @@ def check(args):
                           f"we sent {bytes(fr.data).hex()}")
 
     missing = sorted({m.name for m in db.messages} - seen)
-    if missing:
+    if missing and not args.allow_missing:
         errors.append(f"DBC messages absent from the capture: {missing}")
     if errors:
         for e in errors[:50]:
@@ -136,6 +136,8 @@ def main():
     ap.add_argument("--log", required=True)
     ap.add_argument("--expected", required=True)
     ap.add_argument("--venv", required=True)
+    ap.add_argument("--allow-missing", action="store_true",
+                    help="a live capture: not every DBC message need appear in it")
     ap.add_argument("--inside", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.inside:
@@ -143,7 +145,8 @@ def main():
         return
     py = ensure_cantools(args.venv)
     r = subprocess.run([py, os.path.abspath(__file__), "--inside", "--dbc", args.dbc, "--log", args.log,
-                        "--expected", args.expected, "--venv", args.venv])
+                        "--expected", args.expected, "--venv", args.venv]
+                       + (["--allow-missing"] if args.allow_missing else []))
     sys.exit(r.returncode)
 
 

@@ -29,7 +29,7 @@ legnode_rc=$?
 echo "--- hexplorer-legnode (exit $legnode_rc):"
 cat "$out/legnode.txt"
 echo "--- robot run: exit $robot_rc, $(( (t1 - t0) / 1000000 )) ms wall (bring-up at time scale $scale)"
-"$check" --report "$out/robot.json" --log "$out/robot.log" --min-walk 3.9 || exit 1
+"$check" --report "$out/robot.json" --log "$out/robot.log" --min-walk 3.9 --expected "$out/robot.expected" || exit 1
 [ "$robot_rc" -eq 0 ] || { echo "FAIL: hexplorer-robot exited with $robot_rc"; exit 1; }
 [ "$legnode_rc" -eq 0 ] || { echo "FAIL: hexplorer-legnode exited with $legnode_rc (a leg faulted, or it had to be killed)"; exit 1; }
 echo "PASS: the robot walked over $iface and its recording decodes"

@@ -1,16 +1,19 @@
 // robot_run_check: judges a hexplorer-robot run from its report and its candump recording.
 //
-//   robot_run_check --report robot.json --log robot.log [--min-walk S]
+//   robot_run_check --report robot.json --log robot.log [--min-walk S] [--expected OUT]
 //
 // Passes (exit 0) only when the robot walked at least S seconds and stopped at the end of
 // its walk (not on a fault), every line of the log parses and every frame decodes with
 // our DBC codec, all six legs homed (HOME_RESULT ok) and answered gait rounds
 // (PHASE_EST), and the log holds at least as many GAIT_PHASE frames as the report's
 // gait rounds.  Prints per-message counts and the measured bus load of the walk.
+// --expected writes what our decoder read from each frame, in can_capture's format, for
+// check_with_cantools.py (a real client decodes the live capture too).
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -34,12 +37,13 @@ void check(bool ok, const std::string& what) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string report_path, log_path;
+  std::string report_path, log_path, expected_path;
   double min_walk = 1.0;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--report") == 0) report_path = argv[i + 1];
     else if (std::strcmp(argv[i], "--log") == 0) log_path = argv[i + 1];
     else if (std::strcmp(argv[i], "--min-walk") == 0) min_walk = std::stod(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--expected") == 0) expected_path = argv[i + 1];
     else {
       std::fprintf(stderr, "robot_run_check: unknown option %s\n", argv[i]);
       return 2;
@@ -81,6 +85,11 @@ int main(int argc, char** argv) {
     std::printf("FAIL: %s\n", log.error.c_str());
     return 1;
   }
+  std::ofstream expected;
+  if (!expected_path.empty()) {
+    expected.open(expected_path, std::ios::trunc);
+    check(static_cast<bool>(expected), expected_path + ": cannot open for writing");
+  }
   std::map<std::string, int> per_message;
   std::array<int, 7> estimates{}, homed{};
   double first_phase = -1, last_phase = -1, bits = 0;
@@ -98,6 +107,20 @@ int main(int argc, char** argv) {
     }
     ++per_message[m->name];
     const double t = can::timestamp(log.records[i]);
+    if (expected) {  // can_capture's format: line, stamp, DBC name (per node), DLC, signals
+      char line[1024];
+      int n = std::snprintf(line, sizeof line, "%zu %lld.%06u %s%s %d", i + 1,
+                            static_cast<long long>(log.records[i].seconds), log.records[i].microseconds, m->name,
+                            m->first_node == m->last_node ? ""
+                            : node == 0                   ? "_BRAIN"
+                                                          : ("_LEG" + std::to_string(node)).c_str(),
+                            int{m->dlc});
+      for (int k = 0; k < m->num_signals && n > 0 && n < static_cast<int>(sizeof line); ++k)
+        n += std::isnan(v[k]) ? std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), " %s=nan", m->signals[k].name)
+                              : std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), " %s=%.17g",
+                                              m->signals[k].name, v[k]);
+      expected << line << '\n';
+    }
     if (m->message == can::MessageId::kPhaseEstimate) {
       ++estimates[node];
       const double sent = broadcast_at[static_cast<std::size_t>(v[0])];

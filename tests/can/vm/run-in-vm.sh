@@ -4,7 +4,8 @@
 # read-only over 9p so the guest runs the host's binaries at the same paths (vcan2 exists
 # but is down).
 #
-#   run-in-vm.sh --state-dir DIR [--timeout SEC] [--cwd DIR] -- COMMAND [ARG...]
+#   run-in-vm.sh --state-dir DIR [--timeout SEC] [--cwd DIR] [--keep] [--export NAME=DEST]...
+#                -- COMMAND [ARG...]
 #
 # The exit status is the guest command's (qemu's own says nothing about the guest); the
 # command's output (stdout and stderr) is printed after the guest powers off, followed by
@@ -19,13 +20,14 @@
 # (HEXPLORER_CAN_NATIVE, below).
 set -euo pipefail
 
-state_dir="" timeout_s=120 cwd=$PWD keep=0
+state_dir="" timeout_s=120 cwd=$PWD keep=0 exports=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --state-dir) state_dir=$2; shift 2 ;;
     --timeout) timeout_s=$2; shift 2 ;;
     --cwd) cwd=$2; shift 2 ;;
     --keep) keep=1; shift ;;
+    --export) exports+=("$2"); shift 2 ;;  # NAME=DEST: copy $HEXPLORER_VM_OUT/NAME to DEST afterwards
     --) shift; break ;;
     *) echo "run-in-vm: unknown option '$1' (usage: run-in-vm.sh --state-dir DIR [--timeout SEC] [--cwd DIR] [--keep] -- COMMAND...)" >&2; exit 2 ;;
   esac
@@ -38,6 +40,16 @@ case "$cwd" in /*) ;; *) cwd=$(cd "$cwd" && pwd) ;; esac
 
 fail() { echo "FAIL: run-in-vm: $*" >&2; exit 1; }
 install_hint="install them with: apt-get install qemu-system-x86 linux-image-amd64 busybox-static (or scripts/install-deps.sh)"
+
+# Files the command left in $HEXPLORER_VM_OUT that the caller wants (--export NAME=DEST).
+export_files() {
+  local e
+  for e in "${exports[@]}"; do
+    if [ -f "$1/${e%%=*}" ]; then cp "$1/${e%%=*}" "${e#*=}"; else echo "run-in-vm: nothing to export as ${e%%=*}" >&2; fi
+  done
+}
+
+for e in "${exports[@]}"; do rm -f "${e#*=}"; done  # never a stale copy from an earlier run
 
 # ------------------------------------------------------------------ native SocketCAN
 # Where this kernel has the test bus itself — vcan0 and vcan1 up, vcan2 down, as the guest
@@ -67,6 +79,7 @@ if [ "$native" != 0 ] && native_ready; then
   set -e
   wall_ms=$(( ($(date +%s%N) - t0) / 1000000 ))
   echo "run-in-vm: ran natively on this kernel's vcan0/vcan1 (no VM): exit status $rc in $((wall_ms / 1000)).$(printf '%03d' $((wall_ms % 1000))) s"
+  export_files "$out"
   if [ "$rc" -eq 0 ] && [ $keep -eq 0 ]; then rm -rf "$out"; else echo "run-in-vm: files kept in $out"; fi
   exit "$rc"
 fi
@@ -225,6 +238,7 @@ if [ ! -f "$out/rc" ]; then
   exit 1
 fi
 rc=$(cat "$out/rc")
+export_files "$out"
 [ -f "$out/init.log" ] && cat "$out/init.log" >&2
 echo "run-in-vm: guest exit status $rc; kernel $kver; boot to command $(cat "$out/uptime.start") s," \
      "command $(awk -v a="$(cat "$out/uptime.end")" -v b="$(cat "$out/uptime.start")" 'BEGIN{printf "%.2f", a-b}') s (guest clock);" \
