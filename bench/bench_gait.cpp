@@ -8,18 +8,12 @@
 
 #include "hexplorer/io/gait_builder.hpp"
 #include "hexplorer/io/robot_description.hpp"
+#include "shipped_model.hpp"
 
 namespace hexplorer {
 namespace {
 
-const RobotModel& robot() {
-  static const RobotModel m = [] {
-    const LoadResult r = load_robot_model(HEXPLORER_MODEL);
-    if (!r) std::abort();
-    return *r.model;
-  }();
-  return m;
-}
+const RobotModel& robot() { return bench::shipped_robot(); }
 
 void run_gait_tick(benchmark::State& state, gait::MarginMethod margin, gait::FootholdMethod foothold) {
   gait::GaitConfig c;

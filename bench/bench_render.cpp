@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hexplorer/io/robot_description.hpp"
+#include "shipped_model.hpp"
 #include "kinematic_simulation.hpp"
 #include "render/renderer.hpp"
 #include "video/video_encoder.hpp"
@@ -17,13 +18,7 @@
 namespace hexplorer {
 namespace {
 
-const RobotModel& model() {
-  static const RobotModel m = [] {
-    LoadResult r = load_robot_model(HEXPLORER_MODEL);
-    return r ? *r.model : RobotModel{};
-  }();
-  return m;
-}
+const RobotModel& model() { return bench::shipped_robot(); }
 
 /// Rows of a forward walk, 2 s apart (the robot in different poses).
 std::vector<sim::TelemetryRow> walk_rows() {

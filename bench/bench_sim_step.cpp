@@ -11,17 +11,12 @@
 
 #include "bullet/bullet_simulation.hpp"
 #include "hexplorer/io/robot_description.hpp"
+#include "shipped_model.hpp"
 
 namespace hexplorer {
 namespace {
 
-const RobotModel& model() {
-  static const RobotModel m = [] {
-    LoadResult r = load_robot_model(HEXPLORER_MODEL);
-    return r ? *r.model : RobotModel{};
-  }();
-  return m;
-}
+const RobotModel& model() { return bench::shipped_robot(); }
 
 std::unique_ptr<sim::BulletSimulation> walking_sim() {
   auto s = std::make_unique<sim::BulletSimulation>();
