@@ -4,10 +4,10 @@
 # ceres::Jet customization of the header-only kinematics (value_of) lives in calib/jet.hpp.
 find_package(Ceres REQUIRED)  # Debian 12: 2.1.0 (METIS/TBB "not found" lines are harmless)
 
-hexplorer_add_library(calib logs.cpp geometry_fit.cpp pwm_fit.cpp report.cpp)
+hexplorer_add_library(calib logs.cpp geometry_fit.cpp pwm_fit.cpp report.cpp record.cpp)
 target_link_libraries(hexplorer_calib
   PUBLIC hexplorer::hexplorer hexplorer::control
-  PRIVATE Ceres::ceres hexplorer::plot)
+  PRIVATE Ceres::ceres hexplorer::plot hexplorer::can hexplorer::plant)
 
 
 # For a static hexplorer_calib, consumers need Ceres as well.  (hexplorerConfig.cmake.in

@@ -256,10 +256,14 @@ bool apply_geometry_params(const GeometryParams& p, LegModel& leg) {
   LegGeometry g = geometry_with(leg.geometry, p.data());
   g.L1_min += p[7]; g.L1_max += p[7];
   g.L2_min += p[8]; g.L2_max += p[8];
+  // The hip's zero offset likewise moves its range (the switches are where the fit says):
+  // homing reads θ3_max at the over-travel switch, so true θ3 = reading + dθ3 everywhere.
+  g.theta3_min += p[9]; g.theta3_max += p[9];
   if (!assemble_home(g)) return false;
   leg.geometry = g;
   leg.home_L1 += p[7];
   leg.home_L2 += p[8];
+  leg.home_theta3 += p[9];
   return true;
 }
 

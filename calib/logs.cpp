@@ -1,6 +1,9 @@
 // CSV log readers and writers (include/hexplorer/io/calib_logs.hpp).
 #include "hexplorer/io/calib_logs.hpp"
 
+#include "hexplorer/can/candump_log.hpp"
+#include "hexplorer/can/protocol.hpp"
+
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -266,6 +269,118 @@ JointRunResult read_joint_run_csv(const std::string& path) {
   std::string text;
   if (!read_text(path, text, res.error)) return res;
   return parse_joint_run_csv(text, path);
+}
+
+JointRunResult parse_joint_run_candump(const std::string& text, const std::string& name) {
+  JointRunResult res;
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  bool have_t0 = false;
+  double t0 = 0.0;
+  // Per (leg, joint): the last tick and time, to tell lost frames and time going backwards.
+  std::map<std::pair<int, int>, std::pair<int, double>> last;
+  std::vector<JointRunSample> out;
+  auto fail = [&](const std::string& why) {
+    res.error = LogError{name, line_no, why};
+    return res;
+  };
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (trim(line).empty()) continue;
+    can::LogRecord rec;
+    std::string why;
+    if (!can::parse_candump_line(trim(line), rec, &why)) return fail(why);
+    std::uint8_t node = 0;
+    const can::MessageSpec* m = can::find_message(rec.frame.id, node);
+    if (m == nullptr || m->message != can::MessageId::kJointRun) continue;  // other traffic
+    can::JointRun jr;
+    const can::Status st = can::decode(rec.frame, jr);
+    const std::string frame = std::string("JOINT_RUN_LEG") + std::to_string(node);
+    if (st == can::Status::kBadLength)
+      return fail(frame + ": " + std::to_string(rec.frame.dlc) + " data bytes, the DBC says " +
+                  std::to_string(m->dlc));
+    if (!can::ok(st)) return fail(frame + ": joint " + "outside 0..2 (L1, L2, hip)");
+    if (std::abs(jr.pwm) > 1.0) return fail(frame + ": duty " + shortest(jr.pwm) + " outside [-1, 1]");
+    const double ts = can::timestamp(rec);
+    if (!have_t0) {
+      t0 = ts;
+      have_t0 = true;
+    }
+    JointRunSample s;
+    s.t = ts - t0;
+    s.leg = node;
+    s.joint = static_cast<control::Joint>(jr.joint);
+    s.pwm = jr.pwm;
+    s.count = jr.count;
+    s.line = line_no;
+    const auto key = std::make_pair(s.leg, static_cast<int>(s.joint));
+    const auto it = last.find(key);
+    if (it != last.end()) {
+      if (s.t < it->second.second)
+        return fail(frame + ": time goes backwards (" + shortest(s.t) + " s after " + shortest(it->second.second) +
+                    " s of the same joint)");
+      const int expect = (it->second.first + 1) & 0xFF;
+      if (jr.tick != expect)
+        return fail(frame + ": tick " + std::to_string(jr.tick) + " after " + std::to_string(it->second.first) +
+                    ": " + std::to_string((jr.tick - expect + 256) % 256) +
+                    " frame(s) lost (the PWM between them is unknown; record again)");
+    }
+    last[key] = {jr.tick, s.t};
+    out.push_back(s);
+  }
+  if (out.empty()) {
+    res.error = LogError{name, 0, "no JOINT_RUN frames (identifiers 0x341..0x346) in the candump log"};
+    return res;
+  }
+  res.samples = std::move(out);
+  return res;
+}
+
+JointRunResult read_joint_run_log(const std::string& path) {
+  JointRunResult res;
+  std::string text;
+  if (!read_text(path, text, res.error)) return res;
+  const std::size_t first = text.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos && text[first] == '(') return parse_joint_run_candump(text, path);
+  return parse_joint_run_csv(text, path);
+}
+
+bool format_joint_run_candump(const std::vector<JointRunSample>& samples, std::string& out, std::string* error,
+                              double epoch_s, const std::string& interface) {
+  std::ostringstream os;
+  can::CandumpWriter w(os);
+  std::map<std::pair<int, int>, int> tick;
+  for (const auto& x : samples) {
+    can::JointRun jr;
+    jr.leg = static_cast<std::uint8_t>(x.leg);
+    jr.joint = static_cast<std::uint8_t>(x.joint);
+    jr.pwm = x.pwm;
+    if (x.count < INT32_MIN || x.count > INT32_MAX || !(std::abs(x.pwm) <= 1.0) || x.leg < 1 || x.leg > 6) {
+      if (error) *error = "sample of line " + std::to_string(x.line) + " cannot be carried by JOINT_RUN";
+      return false;
+    }
+    jr.count = static_cast<std::int32_t>(x.count);
+    int& k = tick[{x.leg, static_cast<int>(x.joint)}];
+    jr.tick = static_cast<std::uint8_t>(k & 0xFF);
+    ++k;
+    can::LogRecord rec;
+    rec.interface = interface;
+    const double ts = epoch_s + x.t;
+    rec.seconds = static_cast<std::int64_t>(std::floor(ts));
+    auto us = static_cast<std::int64_t>(std::llround((ts - static_cast<double>(rec.seconds)) * 1e6));
+    if (us >= 1000000) {
+      ++rec.seconds;
+      us -= 1000000;
+    }
+    rec.microseconds = static_cast<std::uint32_t>(us);
+    if (can::encode(jr, rec.frame) != can::Status::kOk || !w.write(rec)) {
+      if (error) *error = w.error().empty() ? "JOINT_RUN encoding failed" : w.error();
+      return false;
+    }
+  }
+  out = os.str();
+  return true;
 }
 
 GeometryLogResult read_geometry_csv(const std::string& path) {

@@ -184,10 +184,6 @@ int main(int argc, char** argv) {
       if (!calib::plot_geometry_fit(l, p, &why)) std::cerr << "hexplorer-calibrate: warning: " << p << ": " << why << "\n";
     }
   if (!quiet) {
-    for (const auto& l : fit.legs)
-      if (!l.held[static_cast<std::size_t>(calib::GeometryParam::kOffsetTheta3)])
-        std::cout << "note: leg " << l.leg << " hip offset " << l.after[9] * l.counts_per_unit[2]
-                  << " counts is not stored in the description (no field for it): apply it in homing\n";
     std::cout << "wrote " << out << "\n";
   }
   return 0;

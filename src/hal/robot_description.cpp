@@ -933,6 +933,20 @@ void write_origin(tinyxml2::XMLDocument& doc, const std::string& joint, double x
   }
 }
 
+/// Sets `lower`/`upper` of a joint's <limit> (the element exists: the loader required it).
+void write_limits(tinyxml2::XMLDocument& doc, const std::string& joint, double lower, double upper) {
+  XMLElement* robot = doc.RootElement();
+  for (XMLElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const char* n = j->Attribute("name");
+    if (!n || joint != n) continue;
+    if (XMLElement* l = j->FirstChildElement("limit")) {
+      l->SetAttribute("lower", fmt(lower).c_str());
+      l->SetAttribute("upper", fmt(upper).c_str());
+    }
+    return;
+  }
+}
+
 }  // namespace
 
 LoadResult load_robot_model_from_string(const std::string& xml,
@@ -1004,6 +1018,9 @@ WriteResult write_robot_model(const RobotModel& model, const std::string& origin
       write_origin(doc, lj.theta1, g.R7, 0.0, g.R6);
       write_origin(doc, lj.theta2, g.R1, 0.0, 0.0);
       write_origin(doc, lj.foot, 0.0, 0.0, -g.R2);
+      // The hip's range is where its switches are: a calibrated zero offset shifts it, as
+      // the screw offsets shift the screws' (homing reads θ3_max at the over-travel switch).
+      write_limits(doc, lj.hip, g.theta3_min, g.theta3_max);
     }
     TwoSpacePrinter printer;
     doc.Print(&printer);

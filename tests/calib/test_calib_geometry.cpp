@@ -1,7 +1,8 @@
 // Geometry fit: logs generated from a description whose lengths are perturbed by up to ±2 mm
 // and whose encoder offsets are shifted, read as quantized encoder readings, with 0.1 mm
 // measurement noise and 1 % gross outliers (5–20 mm); the fit from the nominal description
-// recovers every observable length within 0.05 mm and the hip offset within one count.
+// recovers every observable length within 0.05 mm and the hip offset within one count; the
+// updated model carries the lengths and the shifted joint ranges.
 #include <chrono>
 #include <cstdio>
 
@@ -89,6 +90,9 @@ TEST(CalibGeometry, RecoversPerturbedLengthsAndOffsets) {
   const LegModel& m = fit.model.legs[1];
   EXPECT_DOUBLE_EQ(m.geometry.R2, fit.legs[0].after[1]);
   EXPECT_DOUBLE_EQ(m.geometry.L1_min, nominal.legs[1].geometry.L1_min + fit.legs[0].after[7]);
+  // ... and the hip's range shifted by its offset (homing reads θ3_max at its switch).
+  EXPECT_DOUBLE_EQ(m.geometry.theta3_max, nominal.legs[1].geometry.theta3_max + fit.legs[0].after[9]);
+  EXPECT_DOUBLE_EQ(m.home_theta3, m.geometry.theta3_max);
   EXPECT_NE(m.geometry.assembly_sign, 0);
 }
 

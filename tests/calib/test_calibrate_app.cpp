@@ -66,6 +66,11 @@ TEST(CalibrateApp, GeometryEndToEnd) {
   ASSERT_TRUE(back) << back.error.message();
   EXPECT_NEAR(back.model->legs[0].geometry.R2, nominal.legs[0].geometry.R2 + t.dR[1], 0.1e-3);
   EXPECT_EQ(back.model->legs[1].geometry.R2, nominal.legs[1].geometry.R2);
+  // The hip offset is in the description: leg 1's hip range moved by it (within a count).
+  const double hip_count = 1.0 / nominal.legs[0].hip.counts_per_unit;
+  EXPECT_NEAR(back.model->legs[0].geometry.theta3_max, nominal.legs[0].geometry.theta3_max + t.offset[2], hip_count);
+  EXPECT_NEAR(back.model->legs[0].geometry.theta3_min, nominal.legs[0].geometry.theta3_min + t.offset[2], hip_count);
+  EXPECT_EQ(back.model->legs[1].geometry.theta3_max, nominal.legs[1].geometry.theta3_max);
   EXPECT_TRUE(fs::exists(d / "cal-leg1.png"));
   fs::remove_all(d);
 }

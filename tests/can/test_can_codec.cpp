@@ -110,6 +110,13 @@ TEST(CanGolden, Homing) {
             make(0x321, {0xFF, 0xFF, 0xFF, 0x58, 0x98, 0x00, 0x5E, 0x01}));
 }
 
+TEST(CanGolden, JointRunLeg2) {
+  // count −1 = 0xFFFFFFFF; pwm 0.5/5e-5 = 10000 = 0x2710; joint 2 (hip) in bits 48–49; tick 0x10
+  EXPECT_EQ(encoded(JointRun{2, -1, 0.5, 2, 0x10}), make(0x342, {0xFF, 0xFF, 0xFF, 0xFF, 0x10, 0x27, 0x02, 0x10}));
+  // count 100000 = 0x000186A0; pwm −1 → −20000 = 0xB1E0; joint 0
+  EXPECT_EQ(encoded(JointRun{6, 100000, -1.0, 0, 0}), make(0x346, {0xA0, 0x86, 0x01, 0x00, 0xE0, 0xB1, 0x00, 0x00}));
+}
+
 TEST(CanGolden, DecodeGoldenFrames) {
   LegFoot foot;
   ASSERT_EQ(decode(make(0x216, {0xE0, 0x2E, 0x40, 0xA2, 0xE8, 0x03, 0xC8, 0xC1}), foot), Status::kOk);
@@ -295,6 +302,11 @@ TEST(CanRoundTrip, TypedMessages) {
   EXPECT_EQ(c.l1, -8388608);
   EXPECT_EQ(c.l2, 8388607);
   EXPECT_EQ(c.hip, -350);
+  const JointRun r = same(JointRun{4, -2147483647 - 1, -0.73215, 1, 255});
+  EXPECT_EQ(r.count, -2147483647 - 1);
+  EXPECT_NEAR(r.pwm, -0.73215, 2.5e-5);
+  EXPECT_EQ(r.joint, 1);
+  EXPECT_EQ(r.tick, 255);
   const Heartbeat hb = same(Heartbeat{6, 65535, 7, 11});
   EXPECT_EQ(hb.node, 6);
   EXPECT_EQ(hb.counter, 65535);
@@ -326,7 +338,7 @@ TEST(CanDecode, RejectsUnknownIdsLengthsAndOtherMessages) {
     ++known;
     EXPECT_EQ(can_id(m->message, node), id);
   }
-  EXPECT_EQ(known, 55);
+  EXPECT_EQ(known, 61);  // 8 messages from each of the six legs (48), 6 from the brain, the heartbeat from all 7
 }
 
 TEST(CanPriority, EStopAndFaultsWinArbitration) {

@@ -31,9 +31,9 @@ inline constexpr int kMaxSignals = 8;               ///< signals in the largest 
 
 enum class MessageId : std::uint8_t {
   kEStop, kFault, kModeChange, kGaitInput, kGaitPhase, kGaitAux, kPhaseEstimate,
-  kSendUpdate, kLegJoints, kLegFoot, kHomeCommand, kHomeResult, kHomeCounts, kHeartbeat,
+  kSendUpdate, kLegJoints, kLegFoot, kHomeCommand, kHomeResult, kHomeCounts, kJointRun, kHeartbeat,
 };
-inline constexpr int kNumMessages = 14;
+inline constexpr int kNumMessages = 15;
 
 struct MessageSpec {
   MessageId message;
@@ -127,6 +127,16 @@ inline constexpr SignalSpec kHomeCounts[] = {
     {"l2_counts", 24, 24, true, K::kScaled, 1, 0, -8388608, 8388607, false, "count"},
     {"hip_counts", 48, 16, true, K::kScaled, 1, 0, -32768, 32767, false, "count"},
 };
+/// The open-loop calibration sample (thesis §5.2.1; docs/calibration.md): the raw count read
+/// and the duty applied from then on, 100 Hz, only while the leg runs an open-loop joint run
+/// with the gait stopped.  `count` is the full 32-bit encoder count (HOME_COUNTS' 24 bits
+/// would wrap on long screw runs); `pwm` in steps of 1/20000 duty.
+inline constexpr SignalSpec kJointRun[] = {
+    {"count", 0, 32, true, K::kScaled, 1, 0, -2147483648.0, 2147483647.0, false, "count"},
+    {"pwm", 32, 16, true, K::kScaled, 5e-05, 0, -1.6384, 1.63835, false, ""},
+    {"joint", 48, 2, false, K::kEnum, 1, 0, 0, 2, false, ""},
+    {"tick", 56, 8, false, K::kEnum, 1, 0, 0, 255, false, ""},
+};
 inline constexpr SignalSpec kHeartbeat[] = {
     {"counter", 0, 16, false, K::kEnum, 1, 0, 0, 65535, false, ""},
     {"mode", 16, 8, false, K::kEnum, 1, 0, 0, 255, false, ""},
@@ -160,6 +170,8 @@ inline constexpr std::array<MessageSpec, kNumMessages> kMessages{{
      signals::count(signals::kHomeResult)},
     {MessageId::kHomeCounts, "HOME_COUNTS", 0x320, 1, 6, 8, 0, signals::kHomeCounts,
      signals::count(signals::kHomeCounts)},
+    // rate 0: not in the walking budget — sent only during open-loop runs, gait stopped
+    {MessageId::kJointRun, "JOINT_RUN", 0x340, 1, 6, 8, 0, signals::kJointRun, signals::count(signals::kJointRun)},
     {MessageId::kHeartbeat, "HEARTBEAT", 0x700, 0, 6, 4, 10, signals::kHeartbeat,
      signals::count(signals::kHeartbeat)},
 }};
@@ -280,6 +292,10 @@ struct HomeResult {
 };
 /// HOME_COUNTSn (leg → brain): encoder counts at the switches {L1, L2 under; hip over}.
 struct HomeCounts { std::uint8_t leg = 1; std::int32_t l1 = 0, l2 = 0, hip = 0; };
+/// JOINT_RUNn (leg → brain, 100 Hz during an open-loop calibration run): `count` of `joint`
+/// (0 L1, 1 L2, 2 hip) read at this tick, then `pwm` applied until the next; `tick` counts
+/// frames modulo 256 so a reader can tell a lost frame.
+struct JointRun { std::uint8_t leg = 1; std::int32_t count = 0; double pwm = 0; std::uint8_t joint = 0, tick = 0; };
 /// HEARTBEAT_BRAIN / HEARTBEAT_LEGn (10 Hz each): liveness, mode and fault of `node`.
 struct Heartbeat { std::uint8_t node = 0; std::uint16_t counter = 0; std::uint8_t mode = 0, fault = 0; };
 
@@ -452,6 +468,19 @@ inline Status decode(const Frame& f, HomeCounts& m) noexcept {
   const Status s = detail::decode_as(MessageId::kHomeCounts, f, node, v);
   if (s != Status::kOk) return s;
   m = {node, detail::to<std::int32_t>(v[0]), detail::to<std::int32_t>(v[1]), detail::to<std::int32_t>(v[2])};
+  return s;
+}
+
+inline Status encode(const JointRun& m, Frame& f) noexcept {
+  const double v[] = {static_cast<double>(m.count), m.pwm, detail::u(m.joint), detail::u(m.tick)};
+  return encode_values(spec(MessageId::kJointRun), m.leg, v, f);
+}
+inline Status decode(const Frame& f, JointRun& m) noexcept {
+  double v[kMaxSignals];
+  std::uint8_t node = 0;
+  const Status s = detail::decode_as(MessageId::kJointRun, f, node, v);
+  if (s != Status::kOk) return s;
+  m = {node, detail::to<std::int32_t>(v[0]), v[1], detail::to<std::uint8_t>(v[2]), detail::to<std::uint8_t>(v[3])};
   return s;
 }
 

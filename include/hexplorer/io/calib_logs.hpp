@@ -8,7 +8,8 @@
 /// comma-separated, with as many fields as the header.  Blank lines and lines starting with
 /// `#` are skipped.  Numbers are plain decimals (no locale, no thousands separators).
 ///
-/// Open-loop joint runs (thesis §5.2.1), required columns `t,leg,pwm,count,joint`:
+/// Open-loop joint runs (thesis §5.2.1) come as CSV or as candump logs of the CAN protocol
+/// (JOINT_RUN frames; see parse_joint_run_candump).  CSV, required columns `t,leg,pwm,count,joint`:
 ///   t      time [s], non-decreasing within each (leg, joint) series
 ///   leg    1..6 (the thesis's numbering)
 ///   joint  `L1`, `L2` or `theta3` (as in the telemetry)
@@ -74,6 +75,23 @@ using GeometryLogResult = LogResult<GeometrySample>;
 /// Reads an open-loop joint run from `path` / from CSV text (`name` stands for the file).
 JointRunResult read_joint_run_csv(const std::string& path);
 JointRunResult parse_joint_run_csv(const std::string& text, const std::string& name);
+
+/// Reads an open-loop joint run from a candump log of the CAN protocol (can/hexplorer.dbc):
+/// the JOINT_RUN_LEGn frames (0x341..0x346), decoded with the protocol's codec; every other
+/// frame of the protocol is skipped (a capture of the whole bus is fine), and so are
+/// identifiers the protocol does not use (other devices on the bus).  t is the capture's
+/// timestamp minus the first frame's.  Errors name the log line: a malformed line, a JOINT_RUN
+/// frame of the wrong length or with a joint outside 0..2, a |pwm| above 1, time going
+/// backwards, a lost frame (the tick counter skips), or no JOINT_RUN frame at all.
+JointRunResult parse_joint_run_candump(const std::string& text, const std::string& name);
+/// Reads a joint run in either form: a file whose first non-blank line starts with '(' is a
+/// candump log, anything else CSV.
+JointRunResult read_joint_run_log(const std::string& path);
+/// The candump form of `samples` (JOINT_RUN frames on `interface`, timestamps
+/// `epoch_s` + t, each (leg, joint) series' tick counting from 0); false with `error` when a
+/// sample cannot be carried (|pwm| > 1.6384 or a count beyond 32 bits).
+bool format_joint_run_candump(const std::vector<JointRunSample>& samples, std::string& out, std::string* error,
+                              double epoch_s = 1.7e9, const std::string& interface = "can0");
 
 /// Reads a geometry run from `path` / from CSV text.
 GeometryLogResult read_geometry_csv(const std::string& path);
