@@ -277,7 +277,8 @@ JointRunResult parse_joint_run_candump(const std::string& text, const std::strin
   std::string line;
   int line_no = 0;
   bool have_t0 = false;
-  double t0 = 0.0;
+  std::int64_t sec0 = 0;
+  std::uint32_t usec0 = 0;
   // Per (leg, joint): the last tick and time, to tell lost frames and time going backwards.
   std::map<std::pair<int, int>, std::pair<int, double>> last;
   std::vector<JointRunSample> out;
@@ -302,13 +303,15 @@ JointRunResult parse_joint_run_candump(const std::string& text, const std::strin
                   std::to_string(m->dlc));
     if (!can::ok(st)) return fail(frame + ": joint " + "outside 0..2 (L1, L2, hip)");
     if (std::abs(jr.pwm) > 1.0) return fail(frame + ": duty " + shortest(jr.pwm) + " outside [-1, 1]");
-    const double ts = can::timestamp(rec);
     if (!have_t0) {
-      t0 = ts;
+      sec0 = rec.seconds;
+      usec0 = rec.microseconds;
       have_t0 = true;
     }
     JointRunSample s;
-    s.t = ts - t0;
+    // From the integer parts: a UNIX-time double has only 0.24 µs resolution.
+    s.t = static_cast<double>(rec.seconds - sec0) +
+          (static_cast<double>(rec.microseconds) - static_cast<double>(usec0)) * 1e-6;
     s.leg = node;
     s.joint = static_cast<control::Joint>(jr.joint);
     s.pwm = jr.pwm;

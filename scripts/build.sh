@@ -18,7 +18,7 @@ case "$kind" in
     cmake -S "$root" -B "$root/build-fuzz" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 -DHEXPLORER_FUZZ=ON \
       -DHEXPLORER_BUILD_TESTS=OFF -DHEXPLORER_BUILD_APPS=OFF -DHEXPLORER_BUILD_BENCH=OFF
-    cmake --build "$root/build-fuzz" -j "$jobs" --target fuzz_can_frame fuzz_candump
+    cmake --build "$root/build-fuzz" -j "$jobs" --target fuzz_can_frame fuzz_candump fuzz_calib_logs
     exit 0 ;;
   *) echo "build.sh: unknown build kind '$kind' (release|asan|fuzz)" >&2; exit 2 ;;
 esac

@@ -1,7 +1,8 @@
 // hexplorer-calibrate: fits the feed-forward PWM→velocity maps and the leg geometry from
 // robot logs (docs/calibration.md).
 //
-//   hexplorer-calibrate pwm-map LOG... -o FILE [--model URDF] [--base FF.yaml] [--method trace|thesis]
+//   hexplorer-calibrate pwm-map LOG... -o FILE      (LOG: CSV or a candump log of JOINT_RUN frames)
+//       [--model URDF] [--base FF.yaml] [--method trace|thesis]
 //   hexplorer-calibrate geometry LOG... --model URDF -o URDF [--fix R5,dtheta3] [--hold-unobservable]
 //
 // A summary table goes to stdout, a PNG of each fit next to the output (or into --plots DIR).
@@ -22,42 +23,17 @@
 #include "hexplorer/io/calib_report.hpp"
 #include "hexplorer/io/feedforward_file.hpp"
 #include "hexplorer/io/robot_description.hpp"
+#include "atomic_write.hpp"
 
 namespace fs = std::filesystem;
 using namespace hexplorer;
+using hexplorer::apps::write_atomically;
 
 namespace {
 
 int fail(const std::string& why) {
   std::cerr << "hexplorer-calibrate: error: " << why << "\n";
   return 1;
-}
-
-/// Writes `text` to `path` through a temporary file renamed into place (no partial output).
-bool write_atomically(const std::string& path, const std::string& text, std::string& why) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-    if (!o) {
-      why = path + ": cannot open the file for writing";
-      return false;
-    }
-    o << text;
-    o.close();
-    if (!o) {
-      std::remove(tmp.c_str());
-      why = path + ": write failed";
-      return false;
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    why = path + ": " + ec.message();
-    return false;
-  }
-  return true;
 }
 
 std::string plot_path(const std::string& out, const std::string& dir, const std::string& suffix) {
@@ -88,8 +64,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> fix;
 
   auto* pwm = app.add_subcommand("pwm-map", "fit per-joint PWM->velocity maps from open-loop runs "
-                                            "(CSV t,leg,pwm,count,joint) and write the feed-forward YAML");
-  pwm->add_option("LOG", logs, "open-loop run logs (CSV)")->required()->check(CLI::ExistingFile);
+                                            "(CSV t,leg,pwm,count,joint, or candump logs of JOINT_RUN frames) and write the feed-forward YAML");
+  pwm->add_option("LOG", logs, "open-loop run logs (CSV, or candump: a first line starting with '(')")->required()->check(CLI::ExistingFile);
   pwm->add_option("-o,--output", out, "feed-forward file to write (YAML)")->required();
   pwm->add_option("--model", model_path, "robot description (encoder resolutions, nominal speeds)")
       ->check(CLI::ExistingFile);
@@ -122,7 +98,7 @@ int main(int argc, char** argv) {
   if (pwm->parsed()) {
     std::vector<calib::JointRunSample> all;
     for (const auto& l : logs) {
-      const calib::JointRunResult r = calib::read_joint_run_csv(l);
+      const calib::JointRunResult r = calib::read_joint_run_log(l);
       if (!r) return fail(r.error.message());
       all.insert(all.end(), r.samples->begin(), r.samples->end());
     }

@@ -7,7 +7,8 @@
 // stand, lowered onto its feet, then walking; falls end the run — sim/bullet/).
 // `--video FILE.mp4` renders the walk off-screen (OSMesa, sim/render/) and encodes it H.264
 // (sim/video/): duration × fps frames, frame k showing the telemetry row nearest k/fps;
-// `--snapshot T:FILE.png` writes the frame at time T.
+// `--snapshot T:FILE.png` writes the frame at time T.  `--record-log FILE` records a
+// calibration log of the simulated robot instead of walking (record_log.hpp).
 #include <algorithm>
 #include <chrono>
 #include <climits>
@@ -29,6 +30,7 @@
 #include "hexplorer/io/robot_description.hpp"
 #include "kinematic_simulation.hpp"
 #include "plant_simulation.hpp"
+#include "record_log.hpp"
 #include "render/renderer.hpp"
 #include "video/png_writer.hpp"
 #include "video/video_encoder.hpp"
@@ -62,6 +64,7 @@ int main(int argc, char** argv) {
   std::string video_path, size_spec = "1280x720";
   int fps = 30;
   std::vector<std::string> snapshot_specs;
+  sim_app::RecordLogOptions rec;
   app.add_option("--model", model_path, "robot description (URDF)")->check(CLI::ExistingFile);
   app.add_option("--backend", backend, "simulation backend")->check(CLI::IsMember({"kinematic", "plant", "bullet"}));
   app.add_option("--vx", vx, "constant body velocity along x_B [m/s]");
@@ -99,7 +102,31 @@ int main(int argc, char** argv) {
   app.add_option("--snapshot", snapshot_specs, "T:FILE.png, the frame at time T [s] (repeatable)");
   for (auto* o : {app.get_option("--vx"), app.get_option("--vz"), app.get_option("--wy")})
     o->excludes(cmd_opt);
+  // Calibration logs instead of a walk (record_log.hpp, docs/calibration.md).
+  auto* rec_opt = app.add_option("--record-log", rec.path,
+                                 "record a calibration log instead of walking: FILE.csv, or FILE.log (candump)");
+  app.add_option("--log-kind", rec.kind, "joint-run (open-loop runs, plant) or geometry (poses + measured feet)")
+      ->check(CLI::IsMember({"joint-run", "geometry"}))->needs(rec_opt);
+  app.add_option("--legs", rec.legs, "record-log: legs 1..6 (default all)")->delimiter(',')->needs(rec_opt);
+  app.add_option("--joints", rec.joints, "record-log joint-run: L1,L2,theta3 (default all)")->delimiter(',')->needs(rec_opt);
+  app.add_option("--perturb-mm", rec.perturb_mm, "record-log: simulate a robot whose R1..R7 differ by up to ± this [mm]")
+      ->needs(rec_opt);
+  app.add_option("--perturb-counts", rec.perturb_counts, "record-log: ... and whose encoder zeros differ by up to "
+                                                          "± L1,L2,hip counts")->delimiter(',')->needs(rec_opt);
+  app.add_option("--truth", rec.truth_path, "record-log: write the simulated robot's description (URDF) here")
+      ->needs(rec_opt);
+  app.add_option("--samples", rec.samples, "record-log geometry: poses per leg")->needs(rec_opt);
+  app.add_option("--noise", rec.noise, "record-log geometry: per-axis measurement sigma [m]")->needs(rec_opt);
+  app.add_option("--outliers", rec.outliers, "record-log geometry: fraction of gross measurement errors")->needs(rec_opt);
   CLI11_PARSE(app, argc, argv);
+  if (!rec.path.empty()) {
+    const LoadResult m = load_robot_model(model_path);
+    if (!m) return fail(m.error.message());
+    rec.backend = app.get_option("--backend")->count() == 0 ? "plant" : backend;
+    rec.seed = seed;
+    rec.quiet = quiet;
+    return sim_app::record_log(*m.model, model_path, rec);
+  }
   std::vector<sim::PlantFault> faults;
   for (const std::string& f : fault_specs) {
     sim::PlantFault pf;

@@ -4,10 +4,12 @@ hexplorer_test(test_calib_geometry SOURCES test_calib_geometry.cpp
   LIBS hexplorer::calib hexplorer::urdf hexplorer::plant LABELS calib)
 hexplorer_test(test_calib_pwm SOURCES test_calib_pwm.cpp
   LIBS hexplorer::calib hexplorer::plant hexplorer::urdf hexplorer::control LABELS calib)
+hexplorer_test(test_calib_roundtrip SOURCES test_calib_roundtrip.cpp
+  LIBS hexplorer::calib hexplorer::plant hexplorer::urdf hexplorer::control LABELS calib)
 if(HEXPLORER_BUILD_APPS)
   hexplorer_test(test_calibrate_app SOURCES test_calibrate_app.cpp
     LIBS hexplorer::calib hexplorer::plant hexplorer::urdf hexplorer::control LABELS calib)
   target_compile_definitions(test_calibrate_app PRIVATE
-    HEXPLORER_CALIBRATE_EXE="$<TARGET_FILE:hexplorer-calibrate>")
-  add_dependencies(test_calibrate_app hexplorer-calibrate)
+    HEXPLORER_CALIBRATE_EXE="$<TARGET_FILE:hexplorer-calibrate>" HEXPLORER_SIM_EXE="$<TARGET_FILE:hexplorer-sim>")
+  add_dependencies(test_calibrate_app hexplorer-calibrate hexplorer-sim)
 endif()

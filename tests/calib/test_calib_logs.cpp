@@ -106,3 +106,70 @@ TEST(CalibLogs, GeometryReadAndErrors) {
   const GeometryLogResult missing = read_geometry_csv("/nonexistent/g.csv");
   EXPECT_EQ(missing.error.message(), "/nonexistent/g.csv: cannot open the file");
 }
+
+// ------------------------------------------------------------------ candump form
+// Joint runs as candump logs of JOINT_RUN frames (can/hexplorer.dbc, 0x341..0x346).
+
+TEST(CalibLogs, JointRunCandumpRoundTripSkipsOtherTraffic) {
+  std::vector<JointRunSample> v;
+  for (int i = 0; i < 300; ++i)  // 300 ticks: the 8-bit tick counter wraps once
+    v.push_back({0.01 * i, 4, Joint::kL2, i < 150 ? 0.43217 : -1.0, 1000 + 37 * i, 0});
+  v.push_back({3.0, 1, Joint::kTheta3, 0.2, -2147483647 - 1, 0});
+  std::string text, why;
+  ASSERT_TRUE(format_joint_run_candump(v, text, &why)) << why;
+  // A capture of the whole bus: a heartbeat, LEG_JOINTS and a foreign identifier between.
+  const std::size_t second = text.find('\n') + 1;
+  text.insert(second, "(1700000000.005000) can0 701#01000500\n\n(1700000000.006000) can0 7FF#DEADBEEF\n");
+  const JointRunResult r = parse_joint_run_candump(text, "run.log");
+  ASSERT_TRUE(r.ok()) << r.error.message();
+  ASSERT_EQ(r.samples->size(), v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const JointRunSample& a = v[i];
+    const JointRunSample& b = (*r.samples)[i];
+    EXPECT_EQ(b.leg, a.leg);
+    EXPECT_EQ(b.joint, a.joint);
+    EXPECT_EQ(b.count, a.count);
+    EXPECT_NEAR(b.t, a.t, 1e-6);           // candump keeps microseconds
+    EXPECT_NEAR(b.pwm, a.pwm, 2.5e-5);     // JOINT_RUN carries the duty in 5e-5 steps
+  }
+  EXPECT_EQ((*r.samples)[1].line, 5);  // after the two inserted frames and the blank line
+}
+
+TEST(CalibLogs, JointRunCandumpErrorsNameTheLine) {
+  const std::string ok1 = "(1700000000.000000) can0 342#0A00000010270200\n";
+  const std::string ok2 = "(1700000000.010000) can0 342#0B00000010270201\n";
+  const BadCase cases[] = {
+      {"(1700000000.000000) can0 342#0A000000102702\n", "r.log:1: JOINT_RUN_LEG2: 7 data bytes, the DBC says 8"},
+      {"(1700000000.000000) can0 342#0A00000010270300\n", "r.log:1: JOINT_RUN_LEG2: joint outside 0..2 (L1, L2, hip)"},
+      {"(1700000000.000000) can0 342#0A00000030750200\n", "r.log:1: JOINT_RUN_LEG2: duty 1.5 outside [-1, 1]"},
+      {"(1700000000.000000) can0 342#zz\n", nullptr},
+      {"(1700000000.000000) can0 701#01000500\n",
+       "r.log: no JOINT_RUN frames (identifiers 0x341..0x346) in the candump log"},
+  };
+  for (const BadCase& c : cases) {
+    const JointRunResult r = parse_joint_run_candump(c.text, "r.log");
+    ASSERT_FALSE(r.ok()) << c.text;
+    if (c.message) {
+      EXPECT_EQ(r.error.message(), c.message);
+    } else {
+      EXPECT_EQ(r.error.line, 1);
+      EXPECT_EQ(r.error.message().rfind("r.log:1: ", 0), 0u) << r.error.message();
+    }
+  }
+  // A lost frame: the tick jumps 0 → 2.
+  JointRunResult r = parse_joint_run_candump(ok1 + "(1700000000.020000) can0 342#0C00000010270202\n", "r.log");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error.message(), "r.log:2: JOINT_RUN_LEG2: tick 2 after 0: 1 frame(s) lost (the PWM between them is "
+                               "unknown; record again)");
+  // Time going backwards within one joint's series.
+  r = parse_joint_run_candump(ok2 + "(1700000000.000000) can0 342#0C00000010270202\n", "r.log");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error.line, 2);
+  EXPECT_NE(r.error.reason.find("time goes backwards"), std::string::npos) << r.error.reason;
+  // Good frames decode: count 10, duty 0.5, hip.
+  r = parse_joint_run_candump(ok1 + ok2, "r.log");
+  ASSERT_TRUE(r.ok()) << r.error.message();
+  EXPECT_EQ((*r.samples)[0].count, 10);
+  EXPECT_EQ((*r.samples)[0].joint, Joint::kTheta3);
+  EXPECT_NEAR((*r.samples)[1].t, 0.01, 1e-9);
+}

@@ -128,3 +128,102 @@ TEST(CalibrateApp, BadInputClearErrorNoOutput) {
   EXPECT_NE(out.find("--fix: unknown parameter 'R9'"), std::string::npos) << out;
   fs::remove_all(d);
 }
+
+// ------------------------------------------------------------------ hexplorer-sim --record-log
+// The logs the simulated robot records, fitted by hexplorer-calibrate, against the truth the
+// simulator reports (--truth for geometry; the plant's own drive curve for the PWM map).
+
+namespace {
+
+int run_sim(const std::string& args, std::string& out, const fs::path& dir) {
+  const fs::path log = dir / "sim.out";
+  const std::string cmd = std::string(HEXPLORER_SIM_EXE) + " " + args + " > " + log.string() + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  out = read(log);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+}  // namespace
+
+TEST(CalibrateApp, SimRecordedGeometryRunRecoversTheTruth) {
+  const fs::path d = temp_dir("simgeo");
+  std::string out;
+  ASSERT_EQ(run_sim("--record-log " + (d / "geo.csv").string() + " --log-kind geometry --legs 2 --perturb-mm 2 "
+                    "--perturb-counts 80,80,5 --samples 20000 --seed 5 --truth " + (d / "truth.urdf").string(), out, d),
+            0) << out;
+  ASSERT_EQ(run("geometry " + (d / "geo.csv").string() + " --model " + kModel + " -o " + (d / "cal.urdf").string() +
+                " --no-plots", out, d), 0) << out;
+  const LoadResult truth = load_robot_model((d / "truth.urdf").string());
+  const LoadResult cal = load_robot_model((d / "cal.urdf").string());
+  const RobotModel nominal = load_nominal();
+  ASSERT_TRUE(truth) << truth.error.message();
+  ASSERT_TRUE(cal) << cal.error.message();
+  const LegGeometry& gt = truth.model->legs[1].geometry;
+  const LegGeometry& gc = cal.model->legs[1].geometry;
+  const LegGeometry& gn = nominal.legs[1].geometry;
+  // The simulated robot really differs from the description ...
+  EXPECT_GT(std::abs(gt.R2 - gn.R2) + std::abs(gt.R3 - gn.R3) + std::abs(gt.R4 - gn.R4), 0.5e-3);
+  // ... and the fit finds it: R2..R4 (observable from foot positions, sigma ≤ 0.025 mm at
+  // 20,000 samples: docs/calibration.md) within 0.05 mm, the hip zero within one count.
+  EXPECT_NEAR(gc.R2, gt.R2, 0.05e-3);
+  EXPECT_NEAR(gc.R3, gt.R3, 0.05e-3);
+  EXPECT_NEAR(gc.R4, gt.R4, 0.05e-3);
+  const double hip_count = 1.0 / nominal.legs[1].hip.counts_per_unit;
+  EXPECT_GT(std::abs(gt.theta3_max - gn.theta3_max), 0.2 * hip_count);
+  EXPECT_NEAR(gc.theta3_max, gt.theta3_max, hip_count);
+  // Legs not in the log keep the description.
+  EXPECT_EQ(cal.model->legs[0].geometry.R2, gn.R2);
+  fs::remove_all(d);
+}
+
+TEST(CalibrateApp, SimRecordedCandumpJointRunGivesThePlantsMap) {
+  const fs::path d = temp_dir("simpwm");
+  std::string out;
+  ASSERT_EQ(run_sim("--record-log " + (d / "runs.log").string() + " --legs 4 --joints L2 --seed 8", out, d), 0) << out;
+  EXPECT_NE(out.find("candump"), std::string::npos) << out;
+  {
+    std::ifstream f(d / "runs.log");
+    std::string first;
+    std::getline(f, first);
+    EXPECT_NE(first.find(" can0 344#"), std::string::npos) << first;  // JOINT_RUN_LEG4
+  }
+  ASSERT_EQ(run("pwm-map " + (d / "runs.log").string() + " -o " + (d / "ff.yaml").string() + " --no-plots", out, d), 0)
+      << out;
+  control::RobotFeedforward ff{};
+  std::string why;
+  ASSERT_TRUE(control::load_feedforward_file((d / "ff.yaml").string(), ff, &why)) << why;
+  // The plant the simulator ran (same seed: every drive parameter is drawn from it).
+  const RobotModel model = load_nominal();
+  plant::PlantConfig cfg;
+  cfg.seed = 8;
+  cfg.initial_pose = plant::InitialPose::kMiddle;
+  const auto p = plant::Plant::create(model, cfg, &why);
+  ASSERT_TRUE(p) << why;
+  const plant::JointParams& truth = p->params(3, hal::Joint::kL2);
+  double worst = 0;
+  for (int i = -100; i <= 100; ++i) {
+    const double u = i / 100.0;
+    worst = std::max(worst, std::abs(control::feedforward_velocity(ff[3].joint[1], u) - truth.steady_speed(u, false)));
+  }
+  EXPECT_LT(worst, 0.02 * truth.max_speed) << "max |map - plant| " << worst << " m/s";
+  fs::remove_all(d);
+}
+
+TEST(CalibrateApp, SimRecordLogBadRequestsWriteNothing) {
+  const fs::path d = temp_dir("simbad");
+  std::string out;
+  EXPECT_EQ(run_sim("--record-log " + (d / "geo.log").string() + " --log-kind geometry", out, d), 2);
+  EXPECT_NE(out.find("not on the CAN bus; write it as CSV"), std::string::npos) << out;
+  EXPECT_EQ(run_sim("--record-log " + (d / "r.csv").string() + " --legs 7", out, d), 2);
+  EXPECT_NE(out.find("--legs: unknown leg 7 (legs are 1..6)"), std::string::npos) << out;
+  EXPECT_EQ(run_sim("--record-log " + (d / "r.csv").string() + " --backend bullet", out, d), 2);
+  EXPECT_NE(out.find("records on the plant backend"), std::string::npos) << out;
+  EXPECT_EQ(run_sim("--record-log " + (d / "r.csv").string() + " --joints L3", out, d), 2);
+  EXPECT_NE(out.find("--joints: unknown joint 'L3'"), std::string::npos) << out;
+  // Nothing but the test's own capture of the app's output is left in the directory.
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(d))
+    if (e.path().filename() != "sim.out") left.push_back(e.path().filename().string());
+  EXPECT_TRUE(left.empty()) << left.front();
+  fs::remove_all(d);
+}

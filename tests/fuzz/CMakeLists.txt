@@ -1,4 +1,5 @@
-# libFuzzer targets (label `fuzz`): the CAN frame decoder and the candump log reader.
+# libFuzzer targets (label `fuzz`): the CAN frame decoder, the candump log reader and the
+# calibration log readers.
 # Built only with -DHEXPLORER_FUZZ=ON and clang (Debian's clang-14 with libclang-rt-14-dev;
 # scripts/test.sh configures build-fuzz/ so).  Each ctest is a bounded smoke run
 # (HEXPLORER_FUZZ_RUNS executions); for a long local run:
@@ -29,3 +30,6 @@ endfunction()
 hexplorer_fuzzer(fuzz_can_frame frame fuzz_can_frame.cpp)
 # The reader's own source, compiled into the target so it is instrumented.
 hexplorer_fuzzer(fuzz_candump candump fuzz_candump.cpp ${PROJECT_SOURCE_DIR}/src/can/candump_log.cpp)
+# The calibration log readers (CSV and candump forms), with the sources they call.
+hexplorer_fuzzer(fuzz_calib_logs calib fuzz_calib_logs.cpp ${PROJECT_SOURCE_DIR}/calib/logs.cpp
+                 ${PROJECT_SOURCE_DIR}/src/can/candump_log.cpp)

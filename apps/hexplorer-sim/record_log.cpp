@@ -1,0 +1,150 @@
+// hexplorer-sim --record-log (record_log.hpp).
+#include "record_log.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "atomic_write.hpp"
+#include "hexplorer/io/calib_logs.hpp"
+#include "hexplorer/io/calib_record.hpp"
+#include "hexplorer/io/plant.hpp"
+#include "hexplorer/io/robot_description.hpp"
+
+namespace hexplorer::sim_app {
+namespace {
+
+int fail(const std::string& msg) {
+  std::fprintf(stderr, "hexplorer-sim: %s\n", msg.c_str());
+  return 2;
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+int record_log(const RobotModel& model, const std::string& model_path, const RecordLogOptions& o) {
+  if (o.kind != "joint-run" && o.kind != "geometry")
+    return fail("--log-kind: '" + o.kind + "' is not a log kind (joint-run or geometry)");
+  std::vector<int> legs = o.legs;
+  if (legs.empty()) legs = {1, 2, 3, 4, 5, 6};
+  for (int l : legs)
+    if (l < 1 || l > kNumLegs) return fail(fmt::format("--legs: unknown leg {} (legs are 1..6)", l));
+  std::vector<control::Joint> joints;
+  for (const std::string& j : o.joints) {
+    bool known = false;
+    for (std::size_t k = 0; k < 3; ++k)
+      if (j == control::kJointNames[k]) {
+        joints.push_back(static_cast<control::Joint>(k));
+        known = true;
+      }
+    if (!known) return fail("--joints: unknown joint '" + j + "' (L1, L2 or theta3)");
+  }
+  if (joints.empty()) joints = {control::Joint::kL1, control::Joint::kL2, control::Joint::kTheta3};
+  if (!(o.perturb_mm >= 0.0 && o.perturb_mm <= 10.0))
+    return fail(fmt::format("--perturb-mm: {} outside [0, 10] mm", o.perturb_mm));
+  if (!o.perturb_counts.empty() && o.perturb_counts.size() != 3)
+    return fail("--perturb-counts wants three numbers L1,L2,hip");
+  for (double c : o.perturb_counts)
+    if (!(c >= 0.0 && c <= 1e5)) return fail(fmt::format("--perturb-counts: {} outside [0, 1e5] counts", c));
+  const bool candump = ends_with(o.path, ".log");
+  if (candump && o.kind == "geometry")
+    return fail("--record-log " + o.path +
+                ": a geometry run's foot positions are measured off the robot (probe, motion capture) "
+                "and are not on the CAN bus; write it as CSV");
+
+  // The simulated robot: the description, perturbed if asked.
+  std::mt19937_64 rng(o.seed);
+  RobotModel truth = model;
+  calib::Perturbation p;
+  p.max_length = o.perturb_mm * 1e-3;
+  p.max_counts = {0.0, 0.0, 0.0};
+  for (std::size_t k = 0; k < o.perturb_counts.size(); ++k) p.max_counts[k] = o.perturb_counts[k];
+  const bool perturbed = p.max_length > 0 || p.max_counts[0] > 0 || p.max_counts[1] > 0 || p.max_counts[2] > 0;
+  if (perturbed)
+    for (int l : legs) {
+      const auto k = static_cast<std::size_t>(l - 1);
+      const auto leg = calib::perturb_leg(model.legs[k], rng, p);
+      if (!leg) return fail(fmt::format("leg {}: no perturbation within ±{} mm assembles", l, o.perturb_mm));
+      truth.legs[k] = *leg;
+    }
+
+  std::string text;
+  std::size_t rows = 0;
+  if (o.kind == "joint-run") {
+    if (o.backend != "plant")
+      return fail("--record-log joint-run records on the plant backend (the robot on its stand, each joint run "
+                  "open loop); --backend " + o.backend + " cannot record it");
+    plant::PlantConfig cfg;
+    cfg.seed = o.seed;
+    cfg.initial_pose = plant::InitialPose::kMiddle;
+    std::string why;
+    std::unique_ptr<plant::Plant> plant = plant::Plant::create(truth, cfg, &why);
+    if (!plant) return fail("plant: " + why);
+    plant->set_on_stand();
+    // One run after the other, as on the robot: each run's times follow the previous one's.
+    std::vector<calib::JointRunSample> all;
+    double t_next = 0.0;
+    for (int l : legs)
+      for (control::Joint j : joints) {
+        auto run = calib::record_open_loop(*plant, l - 1, j, calib::default_open_loop_program(j));
+        for (auto& s : run) s.t += t_next;
+        if (!run.empty()) t_next = run.back().t + 0.5;
+        all.insert(all.end(), run.begin(), run.end());
+        if (!o.quiet) std::printf("leg %d %s: %zu samples, %.1f s\n", l, control::kJointNames[static_cast<std::size_t>(j)],
+                                  run.size(), run.empty() ? 0.0 : run.back().t - run.front().t);
+      }
+    rows = all.size();
+    if (candump) {
+      std::string err;
+      if (!calib::format_joint_run_candump(all, text, &err)) return fail(o.path + ": " + err);
+    } else {
+      text = calib::format_joint_run_csv(all);
+    }
+  } else {
+    calib::GeometryRunSpec spec;
+    spec.samples = o.samples;
+    spec.noise = o.noise;
+    spec.outlier_fraction = o.outliers;
+    if (spec.samples < 1 || spec.samples > 10000000) return fail("--samples: 1..1e7 poses per leg");
+    if (!(spec.noise >= 0.0 && spec.noise <= 0.01)) return fail("--noise: [0, 0.01] m");
+    if (!(spec.outlier_fraction >= 0.0 && spec.outlier_fraction <= 0.5)) return fail("--outliers: [0, 0.5]");
+    std::vector<calib::GeometrySample> all;
+    for (int l : legs) {
+      const auto k = static_cast<std::size_t>(l - 1);
+      auto run = calib::record_geometry_run(model.legs[k], truth.legs[k], l, rng, spec);
+      if (static_cast<int>(run.size()) < spec.samples)
+        return fail(fmt::format("leg {}: only {} of {} poses assemble", l, run.size(), spec.samples));
+      all.insert(all.end(), run.begin(), run.end());
+    }
+    rows = all.size();
+    text = calib::format_geometry_csv(all);
+  }
+
+  // The truth first (it is the smaller risk), then the log; nothing is left on failure.
+  std::string why;
+  if (!o.truth_path.empty()) {
+    std::ifstream f(model_path, std::ios::binary);
+    std::ostringstream xml;
+    xml << f.rdbuf();
+    const WriteResult w = write_robot_model(truth, xml.str(), model_path);
+    if (!w.xml) return fail(w.error.message());
+    if (!apps::write_atomically(o.truth_path, *w.xml, why)) return fail(why);
+  }
+  if (!apps::write_atomically(o.path, text, why)) {
+    if (!o.truth_path.empty()) std::remove(o.truth_path.c_str());
+    return fail(why);
+  }
+  if (!o.quiet)
+    std::printf("wrote %s (%s, %zu %s)%s%s\n", o.path.c_str(), candump ? "candump" : "CSV", rows,
+                candump ? "frames" : "rows", o.truth_path.empty() ? "" : ", truth ", o.truth_path.c_str());
+  return 0;
+}
+
+}  // namespace hexplorer::sim_app
