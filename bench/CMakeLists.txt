@@ -24,3 +24,6 @@ target_sources(hexplorer-bench PRIVATE bench_can.cpp)  # BM_CanEncodeDecode (hea
 # BM_RenderFrame / BM_EncodeFrame: the OSMesa renderer and the H.264 encoder of --video.
 target_sources(hexplorer-bench PRIVATE bench_render.cpp)
 target_link_libraries(hexplorer-bench PRIVATE hexplorer::render hexplorer::sim)
+# BM_GeometryFit10k / BM_PwmMapFit: the calibration fits (calib/).
+target_sources(hexplorer-bench PRIVATE bench_calib.cpp)
+target_link_libraries(hexplorer-bench PRIVATE hexplorer::calib)
