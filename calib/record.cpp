@@ -121,10 +121,15 @@ std::vector<GeometrySample> record_geometry_run(const LegModel& believed, const 
   NaturalCoords x;
   const int max_draws = 100 * spec.samples + 1000;
   for (int draw = 0; static_cast<int>(out.size()) < spec.samples && draw < max_draws; ++draw) {
+    const bool home = spec.include_home && out.empty() && draw == 0;
     const double q[3] = {
-        gt.L1_min + (gt.L1_max - gt.L1_min) * u(rng),
-        spec.move_L2 ? gt.L2_min + (gt.L2_max - gt.L2_min) * u(rng) : 0.5 * (gt.L2_min + gt.L2_max),
-        spec.move_hip ? gt.theta3_min + (gt.theta3_max - gt.theta3_min) * u(rng) : 0.5 * (gt.theta3_min + gt.theta3_max)};
+        home ? zero_true[0] : gt.L1_min + (gt.L1_max - gt.L1_min) * u(rng),
+        home ? zero_true[1]
+        : spec.move_L2 ? gt.L2_min + (gt.L2_max - gt.L2_min) * u(rng)
+                       : 0.5 * (gt.L2_min + gt.L2_max),
+        home ? zero_true[2]
+        : spec.move_hip ? gt.theta3_min + (gt.theta3_max - gt.theta3_min) * u(rng)
+                        : 0.5 * (gt.theta3_min + gt.theta3_max)};
     if (!assemble(gt, q[0], q[1], x)) continue;
     LegKinematicState st;
     st.natural = x;

@@ -127,6 +127,7 @@ TEST(CalibGeometry, TooLittleExcitationNamesParametersAndMotion) {
   GeometryLogSpec spec;
   spec.samples = 400;
   spec.move_L2 = false;  // L2 never moves: its zero and the geometry it sets are not observable
+  spec.include_home = false;  // (not even to its switch)
   spec.outlier_fraction = 0;
   const auto log = geometry_log(nominal.legs[2], t, 3, rng, spec);
   const calib::GeometryFitResult fit = calib::fit_geometry(nominal, log);

@@ -118,6 +118,7 @@ TEST(CalibrateApp, BadInputClearErrorNoOutput) {
   GeometryLogSpec spec;
   spec.samples = 300;
   spec.move_L2 = false;
+  spec.include_home = false;
   write(d / "flat.csv", calib::format_geometry_csv(geometry_log(nominal.legs[0], t, 1, rng, spec)));
   EXPECT_EQ(run("geometry " + (d / "flat.csv").string() + " --model " + kModel + " -o " + (d / "o.urdf").string(),
                 out, d), 1);

@@ -100,6 +100,9 @@ struct GeometryRunSpec {
   double outlier_min = 5e-3, outlier_max = 20e-3;  ///< their magnitude [m]
   bool move_hip = true, move_L2 = true;            ///< false: a log that cannot observe all
   double dt = 0.1;                  ///< time between poses [s]
+  /// The first pose is the home pose (every joint at its homing switch: the readings are
+  /// exactly the believed home, L1_min, L2_min, θ3_max), as a log of a homed robot starts.
+  bool include_home = true;
 };
 
 /// A geometry run of leg `leg_no` whose true mechanism is `truth` and which the robot
