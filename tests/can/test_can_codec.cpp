@@ -110,6 +110,30 @@ TEST(CanGolden, Homing) {
             make(0x321, {0xFF, 0xFF, 0xFF, 0x58, 0x98, 0x00, 0x5E, 0x01}));
 }
 
+TEST(CanGolden, RemoteIo) {
+  // IO_CMD to leg 3: pwm1 0.5 → 10000 = 0x2710; pwm2 −0.25 → −5000 = 0xEC78; pwm3 1 → 20000 =
+  // 0x4E20; brake 0, estop_reset 1 → byte 6 = 0x02; seq 0x7F
+  EXPECT_EQ(encoded(IoCommand{3, {0.5, -0.25, 1.0}, false, true, 0x7F}),
+            make(0x0C3, {0x10, 0x27, 0x78, 0xEC, 0x20, 0x4E, 0x02, 0x7F}));
+  // IO_COUNTS of leg 1: l1 −1 = 0xFFFFFF; l2 39000 = 0x009858; hip 350 = 0x015E — and a count
+  // beyond 24 bits goes out as its low bits: 2^24 + 5 → 5
+  EXPECT_EQ(encoded(IoCounts{1, -1, 39000, 350}), make(0x0D1, {0xFF, 0xFF, 0xFF, 0x58, 0x98, 0x00, 0x5E, 0x01}));
+  EXPECT_EQ(encoded(IoCounts{1, (1 << 24) + 5, 0, 0}), make(0x0D1, {0x05, 0, 0, 0, 0, 0, 0, 0}));
+  // IO_STATE of leg 6: switches E-stop line + foot contact = 0x50, brake → bit 7: 0xD0; seq 9; tick 200
+  EXPECT_EQ(encoded(IoState{6, 0x50, true, 9, 200}), make(0x0E6, {0xD0, 0x09, 0xC8}));
+}
+
+TEST(CanRange, CountsUnwrapNextToTheLast) {
+  for (int bits : {16, 24})
+    for (std::int32_t last : {0, 1000, -70000, 8388000, -2147483000, 2147483000})
+      for (std::int32_t step : {0, 1, -1, 300, -300, (1 << (bits - 1)) - 1, -(1 << (bits - 1))}) {
+        const std::int64_t next64 = static_cast<std::int64_t>(last) + step;
+        if (next64 > INT32_MAX || next64 < INT32_MIN) continue;
+        const auto next = static_cast<std::int32_t>(next64);
+        EXPECT_EQ(unwrap_count(wrap_count(next, bits), last, bits), next) << bits << " " << last << " " << step;
+      }
+}
+
 TEST(CanGolden, JointRunLeg2) {
   // count −1 = 0xFFFFFFFF; pwm 0.5/5e-5 = 10000 = 0x2710; joint 2 (hip) in bits 48–49; tick 0x10
   EXPECT_EQ(encoded(JointRun{2, -1, 0.5, 2, 0x10}), make(0x342, {0xFF, 0xFF, 0xFF, 0xFF, 0x10, 0x27, 0x02, 0x10}));
@@ -302,6 +326,17 @@ TEST(CanRoundTrip, TypedMessages) {
   EXPECT_EQ(c.l1, -8388608);
   EXPECT_EQ(c.l2, 8388607);
   EXPECT_EQ(c.hip, -350);
+  const IoCommand ic = same(IoCommand{2, {0.99995, -1.0, 0.0}, true, false, 255});
+  EXPECT_NEAR(ic.pwm[0], 0.99995, 1e-12);
+  EXPECT_EQ(ic.pwm[1], -1.0);
+  EXPECT_TRUE(ic.brake);
+  EXPECT_EQ(ic.seq, 255);
+  const IoCounts io = same(IoCounts{5, -8388608, 8388607, -32768});
+  EXPECT_EQ(io.l1, -8388608);
+  EXPECT_EQ(io.hip, -32768);
+  const IoState st = same(IoState{4, 0x7F, false, 1, 2});
+  EXPECT_EQ(st.switches, 0x7F);
+  EXPECT_FALSE(st.brake);
   const JointRun r = same(JointRun{4, -2147483647 - 1, -0.73215, 1, 255});
   EXPECT_EQ(r.count, -2147483647 - 1);
   EXPECT_NEAR(r.pwm, -0.73215, 2.5e-5);
@@ -338,7 +373,7 @@ TEST(CanDecode, RejectsUnknownIdsLengthsAndOtherMessages) {
     ++known;
     EXPECT_EQ(can_id(m->message, node), id);
   }
-  EXPECT_EQ(known, 61);  // 8 messages from each of the six legs (48), 6 from the brain, the heartbeat from all 7
+  EXPECT_EQ(known, 79);  // 11 per-leg messages (66; IO_CMD is addressed to a leg), 6 from the brain, the heartbeat from all 7
 }
 
 TEST(CanPriority, EStopAndFaultsWinArbitration) {
@@ -369,6 +404,11 @@ TEST(CanBusLoad, FrameTimesAndBudget) {
   EXPECT_DOUBLE_EQ(periodic_bits_per_second(true), 186900.0);
   EXPECT_DOUBLE_EQ(periodic_bits_per_second(false), 153900.0);
   EXPECT_LT(periodic_bus_load(true), 0.30);
+  // Remote leg I/O (docs/can-protocol.md): 6 legs × 100 Hz × (IO_CMD 8 + IO_COUNTS 8 + IO_STATE
+  // 3 bytes) = 6 × 100 × (135 + 135 + 85) worst-case bits
+  EXPECT_EQ(frame_bits_worst(3), 85);
+  EXPECT_DOUBLE_EQ(io_bits_per_second(true), 213000.0);
+  EXPECT_LT(io_bits_per_second(true) / kBitrate, 0.30);
 }
 
 // ------------------------------------------------------------------ real time

@@ -27,7 +27,8 @@ bool any_typed_ok(const can::Frame& f) {
          typed_ok<can::GaitInput>(f) || typed_ok<can::GaitPhase>(f) || typed_ok<can::GaitAux>(f) ||
          typed_ok<can::PhaseEstimate>(f) || typed_ok<can::SendUpdate>(f) || typed_ok<can::LegJoints>(f) ||
          typed_ok<can::LegFoot>(f) || typed_ok<can::HomeCommand>(f) || typed_ok<can::HomeResult>(f) ||
-         typed_ok<can::HomeCounts>(f) || typed_ok<can::JointRun>(f) || typed_ok<can::Heartbeat>(f);
+         typed_ok<can::HomeCounts>(f) || typed_ok<can::JointRun>(f) || typed_ok<can::IoCommand>(f) || typed_ok<can::IoCounts>(f) ||
+         typed_ok<can::IoState>(f) || typed_ok<can::Heartbeat>(f);
 }
 }  // namespace
 

@@ -30,10 +30,10 @@ inline constexpr std::uint8_t kNoJoint = 0xFF;      ///< a fault / homing result
 inline constexpr int kMaxSignals = 8;               ///< signals in the largest message
 
 enum class MessageId : std::uint8_t {
-  kEStop, kFault, kModeChange, kGaitInput, kGaitPhase, kGaitAux, kPhaseEstimate,
-  kSendUpdate, kLegJoints, kLegFoot, kHomeCommand, kHomeResult, kHomeCounts, kJointRun, kHeartbeat,
+  kEStop, kFault, kModeChange, kIoCommand, kIoCounts, kIoState, kGaitInput, kGaitPhase, kGaitAux,
+  kPhaseEstimate, kSendUpdate, kLegJoints, kLegFoot, kHomeCommand, kHomeResult, kHomeCounts, kJointRun, kHeartbeat,
 };
-inline constexpr int kNumMessages = 15;
+inline constexpr int kNumMessages = 18;
 
 struct MessageSpec {
   MessageId message;
@@ -70,6 +70,28 @@ inline constexpr SignalSpec kModeChange[] = {
     {"request", 0, 8, false, K::kEnum, 1, 0, 0, 3, false, ""},
     {"leg", 8, 8, false, K::kEnum, 1, 0, 0, 6, false, ""},
     {"reason", 16, 8, false, K::kEnum, 1, 0, 0, 11, false, ""},
+};
+// Remote leg I/O (io/can_leg_io.hpp): a host running the leg nodes drives dumb leg boards.
+// IO_CMD's node is the ADDRESSED board (the host sends it); the others are the board's.
+inline constexpr SignalSpec kIoCommand[] = {
+    {"pwm1", 0, 16, true, K::kScaled, 5e-05, 0, -1.6384, 1.63835, false, ""},
+    {"pwm2", 16, 16, true, K::kScaled, 5e-05, 0, -1.6384, 1.63835, false, ""},
+    {"pwm3", 32, 16, true, K::kScaled, 5e-05, 0, -1.6384, 1.63835, false, ""},
+    {"brake", 48, 1, false, K::kEnum, 1, 0, 0, 1, false, ""},
+    {"estop_reset", 49, 1, false, K::kEnum, 1, 0, 0, 1, false, ""},
+    {"seq", 56, 8, false, K::kEnum, 1, 0, 0, 255, false, ""},
+};
+/// The low 24/24/16 bits of the encoder counts; the receiver unwraps them next to the last.
+inline constexpr SignalSpec kIoCounts[] = {
+    {"l1_counts", 0, 24, true, K::kScaled, 1, 0, -8388608, 8388607, false, "count"},
+    {"l2_counts", 24, 24, true, K::kScaled, 1, 0, -8388608, 8388607, false, "count"},
+    {"hip_counts", 48, 16, true, K::kScaled, 1, 0, -32768, 32767, false, "count"},
+};
+inline constexpr SignalSpec kIoState[] = {
+    {"switches", 0, 7, false, K::kEnum, 1, 0, 0, 127, false, ""},
+    {"brake", 7, 1, false, K::kEnum, 1, 0, 0, 1, false, ""},
+    {"seq", 8, 8, false, K::kEnum, 1, 0, 0, 255, false, ""},
+    {"tick", 16, 8, false, K::kEnum, 1, 0, 0, 255, false, ""},
 };
 inline constexpr SignalSpec kGaitInput[] = {
     {"tick", 0, 8, false, K::kEnum, 1, 0, 0, 255, false, ""},
@@ -152,6 +174,11 @@ inline constexpr std::array<MessageSpec, kNumMessages> kMessages{{
     {MessageId::kFault, "FAULT", 0x020, 1, 6, 8, 0, signals::kFault, signals::count(signals::kFault)},
     {MessageId::kModeChange, "MODE_CHANGE", 0x030, 0, 0, 3, 0, signals::kModeChange,
      signals::count(signals::kModeChange)},
+    // remote leg I/O: rate 0 in the walking budget — it replaces the gait traffic (a host
+    // runs the nodes); its own budget is io_bits_per_second()
+    {MessageId::kIoCommand, "IO_CMD", 0x0C0, 1, 6, 8, 0, signals::kIoCommand, signals::count(signals::kIoCommand)},
+    {MessageId::kIoCounts, "IO_COUNTS", 0x0D0, 1, 6, 8, 0, signals::kIoCounts, signals::count(signals::kIoCounts)},
+    {MessageId::kIoState, "IO_STATE", 0x0E0, 1, 6, 3, 0, signals::kIoState, signals::count(signals::kIoState)},
     {MessageId::kGaitInput, "GAIT_INPUT", 0x100, 0, 0, 7, 10, signals::kGaitInput,
      signals::count(signals::kGaitInput)},
     {MessageId::kGaitPhase, "GAIT_PHASE", 0x101, 0, 0, 8, 10, signals::kGaitPhase,
@@ -292,6 +319,42 @@ struct HomeResult {
 };
 /// HOME_COUNTSn (leg → brain): encoder counts at the switches {L1, L2 under; hip over}.
 struct HomeCounts { std::uint8_t leg = 1; std::int32_t l1 = 0, l2 = 0, hip = 0; };
+/// IO_CMDn (host → leg board n, 100 Hz): the three duties, the brake input and the E-stop
+/// reset request of hal::LegCommands; `seq` counts commands modulo 256 (the board echoes it).
+struct IoCommand {
+  std::uint8_t leg = 1;
+  std::array<double, 3> pwm{};
+  bool brake = true, estop_reset = false;
+  std::uint8_t seq = 0;
+};
+/// IO_COUNTSn (board n → host, 100 Hz): the encoder counts {L1, L2, hip}; on the wire only
+/// their low 24/24/16 bits (`unwrap_count` restores the full count next to the last).
+struct IoCounts { std::uint8_t leg = 1; std::int32_t l1 = 0, l2 = 0, hip = 0; };
+/// IO_STATEn (board n → host, right after IO_COUNTSn; completes the sample): the switch
+/// bits (kIoSwitch*), whether the board holds the brake (commanded, latched E-stop, or its
+/// command watchdog), the last IO_CMD seq it applied, and a sample counter.
+struct IoState { std::uint8_t leg = 1, switches = 0; bool brake = true; std::uint8_t seq = 0, tick = 0; };
+inline constexpr std::uint8_t kIoSwitchL1Under = 0x01, kIoSwitchL2Under = 0x02, kIoSwitchHipUnder = 0x04,
+                              kIoSwitchHipOver = 0x08, kIoSwitchEStopLine = 0x10, kIoSwitchEStopLatched = 0x20,
+                              kIoSwitchFootContact = 0x40;
+
+/// `raw` (the low `bits` bits of a count, sign-extended) unwrapped to the count nearest `last`.
+constexpr std::int32_t unwrap_count(std::int32_t raw, std::int32_t last, int bits) noexcept {
+  const std::int64_t span = std::int64_t{1} << bits;
+  std::int64_t d = (static_cast<std::int64_t>(raw) - last) % span;
+  if (d < 0) d += span;
+  if (d >= span / 2) d -= span;
+  return static_cast<std::int32_t>(last + d);
+}
+/// The low `bits` bits of `count`, sign-extended (what IO_COUNTS carries).
+constexpr std::int32_t wrap_count(std::int32_t count, int bits) noexcept {
+  const std::int64_t span = std::int64_t{1} << bits;
+  std::int64_t r = static_cast<std::int64_t>(count) % span;
+  if (r < 0) r += span;
+  if (r >= span / 2) r -= span;
+  return static_cast<std::int32_t>(r);
+}
+
 /// JOINT_RUNn (leg → brain, 100 Hz during an open-loop calibration run): `count` of `joint`
 /// (0 L1, 1 L2, 2 hip) read at this tick, then `pwm` applied until the next; `tick` counts
 /// frames modulo 256 so a reader can tell a lost frame.
@@ -338,6 +401,47 @@ inline Status decode(const Frame& f, ModeChange& m) noexcept {
   const Status s = detail::decode_as(MessageId::kModeChange, f, node, v);
   if (s != Status::kOk) return s;
   m = {detail::to<std::uint8_t>(v[0]), detail::to<std::uint8_t>(v[1]), detail::to<std::uint8_t>(v[2])};
+  return s;
+}
+
+inline Status encode(const IoCommand& m, Frame& f) noexcept {
+  const double v[] = {m.pwm[0], m.pwm[1], m.pwm[2], detail::b(m.brake), detail::b(m.estop_reset), detail::u(m.seq)};
+  return encode_values(spec(MessageId::kIoCommand), m.leg, v, f);
+}
+inline Status decode(const Frame& f, IoCommand& m) noexcept {
+  double v[kMaxSignals];
+  std::uint8_t node = 0;
+  const Status s = detail::decode_as(MessageId::kIoCommand, f, node, v);
+  if (s != Status::kOk) return s;
+  m = {node, {v[0], v[1], v[2]}, v[3] != 0, v[4] != 0, detail::to<std::uint8_t>(v[5])};
+  return s;
+}
+
+inline Status encode(const IoCounts& m, Frame& f) noexcept {
+  const double v[] = {static_cast<double>(wrap_count(m.l1, 24)), static_cast<double>(wrap_count(m.l2, 24)),
+                      static_cast<double>(wrap_count(m.hip, 16))};
+  return encode_values(spec(MessageId::kIoCounts), m.leg, v, f);
+}
+/// The counts as on the wire (low bits, sign-extended): unwrap them with unwrap_count.
+inline Status decode(const Frame& f, IoCounts& m) noexcept {
+  double v[kMaxSignals];
+  std::uint8_t node = 0;
+  const Status s = detail::decode_as(MessageId::kIoCounts, f, node, v);
+  if (s != Status::kOk) return s;
+  m = {node, detail::to<std::int32_t>(v[0]), detail::to<std::int32_t>(v[1]), detail::to<std::int32_t>(v[2])};
+  return s;
+}
+
+inline Status encode(const IoState& m, Frame& f) noexcept {
+  const double v[] = {detail::u(m.switches), detail::b(m.brake), detail::u(m.seq), detail::u(m.tick)};
+  return encode_values(spec(MessageId::kIoState), m.leg, v, f);
+}
+inline Status decode(const Frame& f, IoState& m) noexcept {
+  double v[kMaxSignals];
+  std::uint8_t node = 0;
+  const Status s = detail::decode_as(MessageId::kIoState, f, node, v);
+  if (s != Status::kOk) return s;
+  m = {node, detail::to<std::uint8_t>(v[0]), v[1] != 0, detail::to<std::uint8_t>(v[2]), detail::to<std::uint8_t>(v[3])};
   return s;
 }
 
@@ -511,5 +615,17 @@ constexpr double periodic_bits_per_second(bool worst) noexcept {
 }
 /// Bus load of the periodic traffic at 1 Mbit/s, as a fraction.
 constexpr double periodic_bus_load(bool worst) noexcept { return periodic_bits_per_second(worst) / kBitrate; }
+
+/// Bits per second of the remote-I/O configuration (io/can_leg_io.hpp): IO_CMD, IO_COUNTS
+/// and IO_STATE for each of the six legs at `rate_hz` (100: the leg nodes' tick), plus the
+/// E-stop and fault frames on event (not counted).  Nothing of the gait traffic runs then.
+constexpr double io_bits_per_second(bool worst, double rate_hz = 100.0) noexcept {
+  double bits = 0;
+  for (MessageId id : {MessageId::kIoCommand, MessageId::kIoCounts, MessageId::kIoState}) {
+    const MessageSpec& m = spec(id);
+    bits += rate_hz * (m.last_node - m.first_node + 1) * (worst ? frame_bits_worst(m.dlc) : frame_bits_nominal(m.dlc));
+  }
+  return bits;
+}
 
 }  // namespace hexplorer::can
