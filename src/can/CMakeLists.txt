@@ -7,6 +7,7 @@ install(FILES ${PROJECT_SOURCE_DIR}/can/hexplorer.dbc DESTINATION ${CMAKE_INSTAL
 
 # hexplorer::socketcan — a Linux SocketCAN bus endpoint (include/hexplorer/io/socketcan_bus.hpp):
 # CAN_RAW sockets, filters, timeouts, error frames, candump recording of live traffic; and
-# control::Transport over it (include/hexplorer/io/socketcan_transport.hpp).
-hexplorer_add_library(socketcan socketcan_bus.cpp socketcan_transport.cpp)
+# control::Transport over it (include/hexplorer/io/socketcan_transport.hpp); the remote leg I/O
+# HAL backend over any frame port (include/hexplorer/io/can_leg_io.hpp).
+hexplorer_add_library(socketcan socketcan_bus.cpp socketcan_transport.cpp can_leg_io.cpp)
 target_link_libraries(hexplorer_socketcan PUBLIC hexplorer::can)

@@ -81,6 +81,23 @@ add_test(NAME SocketCanTransportInVm
     -- $<TARGET_FILE:test_socketcan_transport>)
 set_tests_properties(SocketCanTransportInVm PROPERTIES LABELS can TIMEOUT 180)
 
+# The HAL backend over CAN (remote leg I/O): the robot over an in-memory bus anywhere, and
+# over vcan0 in the VM.
+add_executable(test_can_leg_io test_can_leg_io.cpp)
+hexplorer_warnings(test_can_leg_io)
+target_link_libraries(test_can_leg_io PRIVATE hexplorer::socketcan hexplorer::plant hexplorer::urdf
+  hexplorer::gait GTest::gtest_main)
+target_include_directories(test_can_leg_io PRIVATE ${PROJECT_SOURCE_DIR}/tests/control
+  ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_options(test_can_leg_io PRIVATE -Wno-mismatched-new-delete)  # as hexplorer_test()
+target_compile_definitions(test_can_leg_io PRIVATE HEXPLORER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME CanLegIoLoopback COMMAND test_can_leg_io --gtest_filter=CanLegIoLoopback.*)
+set_tests_properties(CanLegIoLoopback PROPERTIES LABELS "unit;can" TIMEOUT 300)
+add_test(NAME CanLegIoInVm
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 400
+    -- $<TARGET_FILE:test_can_leg_io> --gtest_filter=CanLegIoVcan.*)
+set_tests_properties(CanLegIoInVm PROPERTIES LABELS can TIMEOUT 450)
+
 # The distributed robot as separate processes on the bus: hexplorer-legnode and
 # hexplorer-robot walk a scripted input in the VM; robot_run_check judges the report and
 # the candump recording.  The bring-up (≈ 2 min of homing six legs) runs at time scale 4

@@ -65,6 +65,9 @@ struct Rig {
   /// Optional: the HAL backend of slot `slot` (default: the plant's own PlantLegHardware);
   /// tests wrap the plant's to fake a sensor (ground contact, a count glitch).
   std::function<std::unique_ptr<hal::LegHardware>(plant::Plant&, int slot)> make_hardware;
+  /// Optional: run each step at time t before the legs tick, and after (a remote-I/O board
+  /// samples before the legs read and applies their commands after they write).
+  std::function<void(hal::Time)> before_legs, after_legs;
 
   /// Builds everything; false with the reason.
   bool init(const plant::PlantConfig& pc = {}, const control::LegNodeConfig& lc = {},
@@ -106,8 +109,10 @@ struct Rig {
   /// 10 ms: the brain, then the six legs.
   void step() {
     t += kPeriod;
+    if (before_legs) before_legs(t);
     if (brain_enabled) control::brain_node_update(brain_model, brain, t, input, *tx);
     for (auto& l : legs) l->tick(t, kPeriod);
+    if (after_legs) after_legs(t);
   }
 
   /// Steps until `pred()` or `seconds` pass; true when `pred()` held.
