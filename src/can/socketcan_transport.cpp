@@ -147,7 +147,7 @@ bool SocketCanTransport::send(const Message& m) noexcept {
       FaultMsg x{};
       if (!unpack(m, x)) return false;
       out(can::encode(can::Fault{x.leg, static_cast<std::uint8_t>(x.reason), x.joint, static_cast<std::uint8_t>(x.mode),
-                                 static_cast<float>(x.value), x.time},
+                                 static_cast<float>(x.value), x.time, static_cast<std::uint8_t>(x.detail)},
                       f));
       break;
     }
@@ -392,6 +392,7 @@ void SocketCanTransport::handle_from_leg(const can::MessageSpec& spec, std::uint
       m.reason = enum_of<FaultReason>(x.reason);
       m.joint = x.joint;
       m.mode = enum_of<LegMode>(x.mode);
+      m.detail = enum_of<FaultDetail>(x.detail);
       p.fault = m.reason;
       deliver(kBrainEndpoint, pack(leg, kBrainEndpoint, m));
       return;

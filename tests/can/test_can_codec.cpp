@@ -92,6 +92,9 @@ TEST(CanGolden, FaultLeg5) {
   // no joint → nibble 0xF; mode 7 → 0x7F; time 66.536 s wraps modulo 65.536 to 1.000 s = 0x03E8
   EXPECT_EQ(encoded(Fault{5, 1, kNoJoint, 7, 0.0F, 66.536}),
             make(0x025, {0x01, 0x7F, 0x00, 0x00, 0x00, 0x00, 0xE8, 0x03}));
+  // reason 4 (kinematics) in bits 0–3, detail 3 (IK unreachable) in bits 4–7 → 0x34
+  EXPECT_EQ(encoded(Fault{5, 4, kNoJoint, 5, 0.0F, 0.0, 3}),
+            make(0x025, {0x34, 0x5F, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00}));
 }
 
 TEST(CanGolden, BrainMessages) {

@@ -176,6 +176,10 @@ TEST(SocketCanTransport, EveryMessageCrossesTheBus) {
   EXPECT_EQ(fm2.reason, FaultReason::kEncoder);
   EXPECT_EQ(fm2.joint, 2);
   EXPECT_EQ(fm2.mode, LegMode::kWalking);
+  FaultMsg fk{1.5, 0.0, 2, FaultReason::kKinematics, kNoJoint, LegMode::kWalking, FaultDetail::kIkJointLimit}, fk2{};
+  ASSERT_TRUE(cross(*legs, *brain, leg_endpoint(2), kBrainEndpoint, fk, kBrainEndpoint, fk2));
+  EXPECT_EQ(fk2.reason, FaultReason::kKinematics);
+  EXPECT_EQ(fk2.detail, FaultDetail::kIkJointLimit);  // the FAULT frame carries the detail
 
   ModeChangeMsg mc{ModeRequest::kHalt, 5, FaultReason::kEncoder};
   ASSERT_TRUE(send_message(*brain, kBrainEndpoint, kAllLegs, mc));

@@ -60,11 +60,12 @@ inline constexpr SignalSpec kEStop[] = {
     {"latched", 1, 1, false, K::kEnum, 1, 0, 0, 1, false, ""},
 };
 inline constexpr SignalSpec kFault[] = {
-    {"reason", 0, 8, false, K::kEnum, 1, 0, 0, 11, false, ""},
+    {"reason", 0, 4, false, K::kEnum, 1, 0, 0, 11, false, ""},
     {"joint", 8, 4, false, K::kEnum, 1, 0, 0, 2, true, ""},  // 15: none
     {"mode", 12, 4, false, K::kEnum, 1, 0, 0, 7, false, ""},
     {"value", 16, 32, false, K::kFloat32, 1, 0, -3.4e38, 3.4e38, false, ""},
     {"time", 48, 16, false, K::kScaled, 0.001, 0, 0, 65.535, false, "s"},
+    {"detail", 4, 4, false, K::kEnum, 1, 0, 0, 6, false, ""},  // control::FaultDetail (kKinematics)
 };
 inline constexpr SignalSpec kModeChange[] = {
     {"request", 0, 8, false, K::kEnum, 1, 0, 0, 3, false, ""},
@@ -285,6 +286,7 @@ struct Fault {
   std::uint8_t leg = 1, reason = 0, joint = kNoJoint, mode = 0;
   float value = 0;  ///< a figure for the report (IEEE single: its unit depends on the reason)
   double time = 0;  ///< [s]
+  std::uint8_t detail = 0;  ///< which computation failed (control::FaultDetail), for kKinematics
 };
 /// MODE_CHANGE (brain → legs): stand/walk/halt/E-stop reset; the leg at fault and why.
 struct ModeChange { std::uint8_t request = 0, leg = 0, reason = 0; };
@@ -378,7 +380,7 @@ inline Status decode(const Frame& f, EStop& m) noexcept {
 inline Status encode(const Fault& m, Frame& f) noexcept {
   const double t = std::isfinite(m.time) ? m.time - 65.536 * std::floor(m.time / 65.536) : m.time;
   const double v[] = {detail::u(m.reason), detail::joint_out(m.joint, 15), detail::u(m.mode), static_cast<double>(m.value),
-                      t >= 65.5355 ? 0.0 : t};
+                      t >= 65.5355 ? 0.0 : t, detail::u(m.detail)};
   return encode_values(spec(MessageId::kFault), m.leg, v, f);
 }
 inline Status decode(const Frame& f, Fault& m) noexcept {
@@ -387,7 +389,7 @@ inline Status decode(const Frame& f, Fault& m) noexcept {
   const Status s = detail::decode_as(MessageId::kFault, f, node, v);
   if (s != Status::kOk) return s;
   m = {node, detail::to<std::uint8_t>(v[0]), detail::joint_in(v[1], 15), detail::to<std::uint8_t>(v[2]),
-       static_cast<float>(v[3]), v[4]};
+       static_cast<float>(v[3]), v[4], detail::to<std::uint8_t>(v[5])};
   return s;
 }
 
