@@ -37,13 +37,21 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 
-/// Runs the app; returns the exit status, stdout+stderr in `out`.
-int run(const std::string& args, std::string& out, const fs::path& dir) {
-  const fs::path log = dir / "app.out";
-  const std::string cmd = std::string(HEXPLORER_CALIBRATE_EXE) + " " + args + " > " + log.string() + " 2>&1";
+/// Runs `exe args`; returns the exit status, stdout+stderr in `out` (kept in dir/`capture`).
+int run_exe(const char* exe, const std::string& args, std::string& out, const fs::path& dir, const char* capture) {
+  const fs::path log = dir / capture;
+  const std::string cmd = std::string(exe) + " " + args + " > " + log.string() + " 2>&1";
   const int rc = std::system(cmd.c_str());
   out = read(log);
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+/// hexplorer-calibrate, and hexplorer-sim.
+int run(const std::string& args, std::string& out, const fs::path& dir) {
+  return run_exe(HEXPLORER_CALIBRATE_EXE, args, out, dir, "app.out");
+}
+int run_sim(const std::string& args, std::string& out, const fs::path& dir) {
+  return run_exe(HEXPLORER_SIM_EXE, args, out, dir, "sim.out");
 }
 
 const std::string kModel = std::string(HEXPLORER_SOURCE_DIR) + "/models/hexplorer.urdf";
@@ -133,18 +141,6 @@ TEST(CalibrateApp, BadInputClearErrorNoOutput) {
 // ------------------------------------------------------------------ hexplorer-sim --record-log
 // The logs the simulated robot records, fitted by hexplorer-calibrate, against the truth the
 // simulator reports (--truth for geometry; the plant's own drive curve for the PWM map).
-
-namespace {
-
-int run_sim(const std::string& args, std::string& out, const fs::path& dir) {
-  const fs::path log = dir / "sim.out";
-  const std::string cmd = std::string(HEXPLORER_SIM_EXE) + " " + args + " > " + log.string() + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  out = read(log);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-}  // namespace
 
 TEST(CalibrateApp, SimRecordedGeometryRunRecoversTheTruth) {
   const fs::path d = temp_dir("simgeo");

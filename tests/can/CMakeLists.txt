@@ -63,40 +63,32 @@ add_test(NAME CanVmNativeModeWhereTheKernelHasTheBus
     ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh $<TARGET_FILE:test_socketcan_bus>)
 set_tests_properties(CanVmNativeModeWhereTheKernelHasTheBus PROPERTIES LABELS can TIMEOUT 180)
 
+# Tests of the robot on the bus: one executable, the `host_filter` part of it anywhere (labels
+# unit and can), all of it (or `vm_filter`) in the VM on vcan0 (label can).
+function(hexplorer_bus_test name host_test host_filter vm_test vm_filter vm_timeout)
+  add_executable(${name} ${name}.cpp)
+  hexplorer_warnings(${name})
+  target_link_libraries(${name} PRIVATE hexplorer::socketcan hexplorer::plant hexplorer::urdf hexplorer::gait
+    GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/control ${PROJECT_SOURCE_DIR}/tests/support)
+  target_compile_options(${name} PRIVATE -Wno-mismatched-new-delete)  # as hexplorer_test()
+  target_compile_definitions(${name} PRIVATE HEXPLORER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME ${host_test} COMMAND ${name} --gtest_filter=${host_filter})
+  set_tests_properties(${host_test} PROPERTIES LABELS "unit;can" TIMEOUT 300)
+  add_test(NAME ${vm_test}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout ${vm_timeout}
+      -- $<TARGET_FILE:${name}> --gtest_filter=${vm_filter})
+  math(EXPR _t "${vm_timeout} + 50")
+  set_tests_properties(${vm_test} PROPERTIES LABELS can TIMEOUT ${_t})
+endfunction()
+
 # control::Transport over SocketCAN: every message across the bus, and the robot (brain and
 # six leg nodes on the plant) homing, standing and walking over real frames, in the VM.
-add_executable(test_socketcan_transport test_socketcan_transport.cpp)
-hexplorer_warnings(test_socketcan_transport)
-target_link_libraries(test_socketcan_transport PRIVATE hexplorer::socketcan hexplorer::plant hexplorer::urdf
-  hexplorer::gait GTest::gtest_main)
-target_include_directories(test_socketcan_transport PRIVATE ${PROJECT_SOURCE_DIR}/tests/control
-  ${PROJECT_SOURCE_DIR}/tests/support)
-target_compile_options(test_socketcan_transport PRIVATE -Wno-mismatched-new-delete)  # as hexplorer_test()
-target_compile_definitions(test_socketcan_transport PRIVATE HEXPLORER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_test(NAME SocketCanTransportHost
-  COMMAND test_socketcan_transport --gtest_filter=SocketCanTransportUnwrap.*)
-set_tests_properties(SocketCanTransportHost PROPERTIES LABELS "unit;can" TIMEOUT 60)
-add_test(NAME SocketCanTransportInVm
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 150
-    -- $<TARGET_FILE:test_socketcan_transport>)
-set_tests_properties(SocketCanTransportInVm PROPERTIES LABELS can TIMEOUT 180)
-
+hexplorer_bus_test(test_socketcan_transport SocketCanTransportHost "SocketCanTransportUnwrap.*"
+                   SocketCanTransportInVm "*" 150)
 # The HAL backend over CAN (remote leg I/O): the robot over an in-memory bus anywhere, and
 # over vcan0 in the VM.
-add_executable(test_can_leg_io test_can_leg_io.cpp)
-hexplorer_warnings(test_can_leg_io)
-target_link_libraries(test_can_leg_io PRIVATE hexplorer::socketcan hexplorer::plant hexplorer::urdf
-  hexplorer::gait GTest::gtest_main)
-target_include_directories(test_can_leg_io PRIVATE ${PROJECT_SOURCE_DIR}/tests/control
-  ${PROJECT_SOURCE_DIR}/tests/support)
-target_compile_options(test_can_leg_io PRIVATE -Wno-mismatched-new-delete)  # as hexplorer_test()
-target_compile_definitions(test_can_leg_io PRIVATE HEXPLORER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_test(NAME CanLegIoLoopback COMMAND test_can_leg_io --gtest_filter=CanLegIoLoopback.*)
-set_tests_properties(CanLegIoLoopback PROPERTIES LABELS "unit;can" TIMEOUT 300)
-add_test(NAME CanLegIoInVm
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 400
-    -- $<TARGET_FILE:test_can_leg_io> --gtest_filter=CanLegIoVcan.*)
-set_tests_properties(CanLegIoInVm PROPERTIES LABELS can TIMEOUT 450)
+hexplorer_bus_test(test_can_leg_io CanLegIoLoopback "CanLegIoLoopback.*" CanLegIoInVm "CanLegIoVcan.*" 400)
 
 # The distributed robot as separate processes on the bus: hexplorer-legnode and
 # hexplorer-robot walk a scripted input in the VM; robot_run_check judges the report and
