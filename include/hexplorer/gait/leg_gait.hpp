@@ -13,6 +13,8 @@
 /// Shaped f(const Model&, State&, inputs…) so the same code runs in the simulation and on
 /// a leg board.  Real-time safe: no allocation, no exceptions, bounded loops.
 #include <cmath>
+#include <limits>
+#include <type_traits>
 #include <cstdint>
 
 #include "hexplorer/gait/brain.hpp"
@@ -28,7 +30,26 @@ namespace hexplorer::gait {
 
 inline constexpr int kWorkspaceVertices = 8;
 
+/// How far past a phase boundary a leg asks φ to go when it switches on a tick [cycles]:
+/// 1e-5 ≈ 37 µs of a 3.7 s cycle — ten steps of GAIT_PHASE's Q20 φ on the CAN bus and ≈ 40
+/// of a float's at φ = 20, so the switch survives the broadcast's rounding (with 1e-9 a
+/// leg behind CAN, or in float, stayed in support a tick longer than the brain's legs).
+inline constexpr double kPhaseNudge = 1e-5;
+
 namespace detail_leg {
+/// A step past a phase boundary: `at_least`, or a few units in the last place of φ where
+/// that is larger (φ is unbounded: at 20 cycles a float's step is 2e-6, so a 1e-9 nudge
+/// would vanish and leave the estimate on the boundary instead of past it).
+template <typename S>
+S nudge(const S& phi, double at_least) {
+  const double p = value_of(phi);
+  // The scalar's own resolution (float's for float; double's for double and for Jets).
+  constexpr double eps = std::is_floating_point_v<S> ? static_cast<double>(std::numeric_limits<S>::epsilon())
+                                                     : static_cast<double>(std::numeric_limits<double>::epsilon());
+  const double ulp4 = 4.0 * (p < 0 ? -p : p) * eps;
+  return S(at_least > ulp4 ? at_least : ulp4);
+}
+
 /// The point of a convex polygon (counter-clockwise) closest to p: p itself inside.
 template <typename S, int N>
 Vec2<S> closest_in_polygon(const WorkspacePolygonTpl<S, N>& poly, const Vec2<S>& p) {
@@ -70,35 +91,35 @@ struct LegGaitModelTpl {
   WorkspacePolygonTpl<S, kWorkspaceVertices> cwv{};
   Vec2<S> centre = Vec2<S>::Zero();  ///< workspace centre (x, z) [m]
   S circle_radius{};                 ///< Yoneda's foothold circle radius [m]
-  S y_support{-0.245};               ///< support foot height in {L} [m]
-  S y_clear{-0.205};                 ///< transfer foot height in {L} [m]
+  S y_support{S(-0.245)};               ///< support foot height in {L} [m]
+  S y_clear{S(-0.205)};                 ///< transfer foot height in {L} [m]
   MarginMethod margin = MarginMethod::kExact;
   FootholdMethod foothold = FootholdMethod::kMargin;
   TransferPlanTpl<S> transfer{};
-  S epsilon{0.005};        ///< a transfer leg's phase increment (§5.1)
-  S horizon{1000};         ///< cap on the temporal margin [s]
+  S epsilon{S(0.005)};        ///< a transfer leg's phase increment (§5.1)
+  S horizon{S(1000)};         ///< cap on the temporal margin [s]
   /// A foot this close to the CWV boundary counts as on it [m]: a foot put down on a
   /// boundary foothold lands there only to the kinematics' accuracy (far below the
   /// screw encoder's 1.1 µm count).
-  S boundary_tolerance{1e-6};
-  S height_gain{50.0};     ///< body-height loop gain (§5.2.1) [1/s] (stiff: ideal joints)
-  S max_height_rate{0.05}; ///< its saturation [m/s] (U_max)
-  S touchdown_window{0.7}; ///< contact at φ_T beyond this may be an early touch-down
+  S boundary_tolerance{S(1e-6)};
+  S height_gain{S(50.0)};     ///< body-height loop gain (§5.2.1) [1/s] (stiff: ideal joints)
+  S max_height_rate{S(0.05)}; ///< its saturation [m/s] (U_max)
+  S touchdown_window{S(0.7)}; ///< contact at φ_T beyond this may be an early touch-down
   /// ... if the foot is this far above the support height [m] (the ground is higher than
   /// planned; 3 mm: above the foot spring's compression scatter, well below the 40 mm lift)
-  S early_touchdown_height{0.003};
+  S early_touchdown_height{S(0.003)};
   /// The three-stage trajectory (§5.2.2) runs over φ_T ∈ [0, touchdown_phase]; the foot
   /// then waits on its foothold, so it is down before its support phase begins and the
   /// gait's 10 Hz phase steps never leave fewer feet on the ground than legs in support.
-  S touchdown_phase{0.9};
+  S touchdown_phase{S(0.9)};
   /// A transfer foot this close to its final target (the foothold at support height) once
   /// the trajectory has ended counts as down (see leg_motion_command) [m]: 1 mm, twice the
   /// hip's position tolerance at the foot (0.005 rad at ≈ 0.1 m) and about its backlash.
-  S planted_tolerance{0.001};
+  S planted_tolerance{S(0.001)};
   /// Footholds while the command turns (see leg_gait_step): the margin foothold is pulled
   /// toward the workspace centre by κ = 1 / (1 + ω_turn T), ω_turn [rad/s] the rate at which
   /// the support-foot velocity at the centre turns between broadcasts.  T [s]; 0 disables.
-  S foothold_turn_time{2.0};
+  S foothold_turn_time{S(2.0)};
 };
 using LegGaitModel = LegGaitModelTpl<double>;
 
@@ -242,7 +263,10 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
     // then, so a leg that asks only once it is within one tick would overrun.
     // Whole gait ticks before the foot reaches the boundary: the lift-off must fall on a
     // tick at which the foot is still inside, i.e. at most n = ⌊t_S/Δt⌋ ticks from now.
-    const double n_ticks = mr.bounded ? std::floor(value_of(mr.t) / value_of(b.dt)) : 0.0;
+    // (A margin within 1e-4 of a tick, 10 µs, counts as reaching it: with lift-offs on ticks
+    // the margin sits on whole ticks in steady walking, and a floor without it decides those
+    // ties by the last bits of the scalar — float and double a tick apart.)
+    const double n_ticks = mr.bounded ? std::floor(value_of(mr.t) / value_of(b.dt) + 1e-4) : 0.0;
     if (mr.outside || !(value_of(remaining) > 0.0) || (mr.bounded && n_ticks < 2.0)) {
       // §3.2: at the boundary early → advance φ until this leg becomes a transfer leg
       // (backwards: until it has just touched down the other way round).
@@ -256,7 +280,7 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
       const S drift = S(3) * (value_of(d_beta) < 0.0 ? -d_beta : d_beta);
       // A leg still a whole tick inside (n = 1, on schedule) needs no ε: it lifts off at
       // the next broadcast, where it still is inside.
-      const S overshoot = n_ticks >= 1.0 && !mr.outside ? S(1e-9) : m.epsilon;
+      const S overshoot = n_ticks >= 1.0 && !mr.outside ? detail_leg::nudge(b.phi, kPhaseNudge) : m.epsilon;
       out.phi_estimate = b.phi + to_switch + sgn * (overshoot + drift);
       st.tau = S(0);
     } else if (!mr.bounded) {
@@ -306,7 +330,7 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
         value_of(p_LegFoot(1)) > value_of(y_ground + m.early_touchdown_height)) {
       // §3.2: early touch-down → advance φ so that this leg is a support leg.
       st.early_touchdown = true;
-      out.phi_estimate = b.phi + (S(1) - st.phase.phi_L) + S(1e-6);
+      out.phi_estimate = b.phi + (S(1) - st.phase.phi_L) + detail_leg::nudge(b.phi, kPhaseNudge);
     } else {
       // §5.1 sends φ + ε.  Here also the rate its next support will need (the margin from
       // its foothold over a whole support phase, in whole ticks as above): without it φ's
