@@ -2,8 +2,8 @@
 # Installs the dependencies, builds, and runs every test suite:
 #   1. the Release build's full ctest run;
 #   2. a Debug build with AddressSanitizer + UndefinedBehaviorSanitizer running the unit tests;
-#   3. the libFuzzer targets (clang) on the CAN frame decoder and the candump reader, a
-#      bounded smoke run each (label fuzz).
+#   3. the libFuzzer targets (clang) on the CAN frame decoder, the candump reader and the
+#      calibration log readers, a bounded smoke run each (label fuzz).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 jobs=${HEXPLORER_JOBS:-2}
