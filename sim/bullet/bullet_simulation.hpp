@@ -52,28 +52,15 @@
 
 namespace hexplorer::sim {
 
-/// The leg nodes' configuration on this backend: the library's defaults, except the edge
-/// watch's allowance for the screws (LegNodeConfig::edge_watch_counts).  Its 20 counts
-/// (22 µm) assume the feed-forward map bounds a driven screw's speed from below, which holds
-/// on the plant (constant support load) but not under the physics: a support screw's load
-/// follows the stance (5–80 N measured, rising by 20–40 N within 20 ms when a tripod takes
-/// over), a self-locking screw's friction rises with it, and the screw stalls for one to
-/// three control ticks until its velocity PI has wound up — with a live encoder.  At the
-/// 1–4 mm/s of a support screw 20 counts is 6–22 ms: every such stall was a fault (walks
-/// halted after 0.2–2 s).  100 counts (0.11 mm: ≥ 27 ms at 4 mm/s) lets those stalls pass;
-/// a dead screw encoder is still caught by the stall rule and the hip keeps its 1.2 counts.
-inline control::LegNodeConfig bullet_leg_config() {
-  control::LegNodeConfig c;
-  c.edge_watch_counts[0] = c.edge_watch_counts[1] = 100.0;
-  return c;
-}
-
 struct BulletSimulationConfig {
   gait::GaitConfig gait{};
   /// Seed, drive parameter ranges and power-on pose.  `support_load` is ignored: the
   /// physics loads the drives.
   plant::PlantConfig plant{};
-  control::LegNodeConfig leg = bullet_leg_config();
+  /// The library's defaults.  (This backend once raised the screws' edge-watch allowance to
+  /// 100 counts because loaded support screws stalled with live encoders; the watch now
+  /// takes the load into account itself: LegNodeConfig::edge_watch_load.)
+  control::LegNodeConfig leg{};
   control::BrainNodeConfig brain{};
   BulletWorldConfig world{};
   double u_max = 0.025;            ///< as PlantSimulationConfig::u_max [m/s]

@@ -41,7 +41,12 @@
 ///    through the slowest motor lag) say it must have crossed `edge_watch_counts` cells,
 ///    plus the backlash after a reversal — the fast rule, ≈ 1.2·res/|v| (hip at 0.09 rad/s:
 ///    41 ms); (b) a stall rule for any speed (driven above the dead zone for
-///    `encoder_stall_time`, or the map's open-loop travel past backlash + a margin);
+///    `encoder_stall_time`, or the map's open-loop travel past backlash + a margin).  In a
+///    LOADED leg (its foot's contact switch closed) both take the map's speed less what the
+///    largest load a self-locking drive may carry (`edge_watch_load`) takes off it: a loaded
+///    screw or hip legitimately stalls at a PWM its map says moves it (on the physics: screw
+///    loads up to 150 N, the hip's up to 2.4 N m), and no rule on the counts can tell that
+///    stall from a dead encoder until the PWM beats the load;
 ///  - kinematics (kKinematics, with a FaultDetail): a joint reading more than
 ///    `reading_margin` outside its range (impossible: the hard stops are closer), Newton not
 ///    converging (the readings do not assemble), a singular Jacobian, an IK target outside
@@ -93,6 +98,20 @@ struct LegNodeConfig {
   /// Edge watch (the fast rule): counts of EXPECTED motion with no edge {L1, L2, hip}, on
   /// top of the backlash when the motion is against the last edge's direction.
   std::array<double, 3> edge_watch_counts{20.0, 20.0, 1.2};
+  /// Encoder watch of a LOADED leg (its foot's contact switch closed this tick or the last):
+  /// the largest load {L1 [N], L2 [N], hip [N m]} a drive may carry beyond what its map holds.
+  /// A self-locking drive's load only resists, so it slows the drive by at most
+  /// load × max_speed / max_force (the motor's speed–torque line) and never reverses it: the
+  /// lower bound of a driven joint's speed is the map's speed less that, not less than zero
+  /// (encoder_watch).  Measured on the Bullet physics (forward 0.01 m/s, seeds 1–8, 30 s):
+  /// support screw loads up to 150 N, up to 136 N off the standing load the maps hold (a
+  /// tripod taking over, touch-downs); hip up to 2.4 N m.  The smallest allowances with no
+  /// false fault: screws 60 N (peak reach 4.7 of 20 counts; 45 N and 30 N faulted live
+  /// screws), hip 1 N m (peak 0.97 of 1.2 counts; 0.5 N m: 1.08, none: 1.32, a fault).  So
+  /// 80 N (16 mm/s of the 80 mm/s screws) and 1 N m (0.053 rad/s of the 0.8 rad/s hip).
+  /// Larger costs latency for a dead encoder in a loaded leg (see encoder_watch); 0 = the map
+  /// bounds the speed.  Unused on a stand (no contact).
+  std::array<double, 3> edge_watch_load{80.0, 80.0, 1.0};
   bool encoder_watch = true;
   /// A transfer target's IK beyond a joint limit by more than this is a fault (kIkJointLimit);
   /// less is rounding on the CWV boundary and is clamped {L1 [m], L2 [m], hip [rad]}.
@@ -146,6 +165,9 @@ struct LegNodeModel {
   gait::LegGaitModel gait;
   std::array<double, 3> resolution{};  ///< joint units per count {L1, L2, hip}
   std::array<double, 3> backlash{};
+  /// The slowest a loaded drive can be below its map's speed: edge_watch_load × max_speed /
+  /// max_force [unit/s] (the speed–torque line; viscous friction only makes it less).
+  std::array<double, 3> load_speed{};
   std::array<VelocityPiModel, 3> velocity{};
   std::array<PositionPiModel, 3> position{};
   std::array<EdgeKalmanModel, 3> estimator{};
@@ -173,6 +195,10 @@ inline bool make_leg_node_model(const LegModel& leg, const gait::LegGaitModel& g
     if (!(acts[j]->counts_per_unit > 0)) return fail("counts_per_unit must be positive");
     m.resolution[j] = 1.0 / acts[j]->counts_per_unit;
     m.backlash[j] = acts[j]->backlash;
+    if (!(cfg.edge_watch_load[j] >= 0.0) || !std::isfinite(cfg.edge_watch_load[j]))
+      return fail("edge_watch_load must be finite and >= 0");
+    m.load_speed[j] =
+        acts[j]->max_force > 0.0 ? cfg.edge_watch_load[j] * acts[j]->max_speed / acts[j]->max_force : 0.0;
     VelocityPiModel& v = m.velocity[j];
     v.feedforward = ff.joint[j];
     v.kp = cfg.velocity_kp[j];
@@ -266,6 +292,7 @@ struct LegNodeState {
   // `edge_watch_counts` is compared with; < 1 for a live encoder when the bounds hold).
   std::array<double, 3> v_reference{}, v_lo{}, v_hi{}, travel_lo{}, travel_hi{}, edge_reach_peak{};
   std::array<std::int8_t, 3> edge_dir{};
+  bool contact_prev = false;  ///< the foot's contact switch at the last tick (a loaded leg)
 
   double no_contact_time = 0.0;
   std::uint8_t prev_switches = 0;
@@ -668,7 +695,22 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
 ///      n = `edge_watch_counts` per joint (hip 1.2, screws 20 of their 1.1 µm counts).  At an
 ///      edge the bounds restart from the boundary, the upper one a period's motion past it.
 ///      With exact bounds the reach (the left sides over res) stays below 1 count; the
-///      margin n − 1 covers a map that overstates the speed by up to (n − 1)/n.  Latency
+///      margin n − 1 covers a map that overstates the speed by up to (n − 1)/n.
+///      LOADED (the foot's contact switch closed this tick or the last): the map holds the
+///      drive's friction and (on the ground) its standing load, not the load of the moment,
+///      and a self-locking drive's load only resists: it slows the drive by at most
+///      ΔF·v_nl/F_s (the speed–torque line, F_s = max_force, v_nl = max_speed; viscous
+///      friction only makes it less) and never reverses it.  So v_lo's target also takes
+///      v_slow = the map's speed moved toward zero by that (`load_speed`, from
+///      `edge_watch_load`), not past it (v_hi's likewise for reverse motion).  This is the
+///      bound, not a longer horizon: a loaded drive is held by its load for as long as its
+///      PI has not wound the PWM past the load (on the physics up to 240 ms), and an
+///      allowance in counts or time long enough for that would blunt the rule everywhere.
+///      The price: in a loaded leg a dead encoder is told only once the PI has wound the
+///      PWM past the largest load (Bullet, forward walk, leg 5 in support, all braked after:
+///      hip 70–130 ms with 1 N m instead of 30–110 ms with none; L1 at ≤ 2 mm/s 240–570 ms
+///      with 80 N instead of 80–150 ms) — no fall in any case; on a stand (swimming, no
+///      contact) nothing changes.  Latency
 ///      ≈ n·res/|v|: 41 ms for the hip at 0.09 rad/s, 79 ms at 0.047 rad/s; after a reversal
 ///      add the gap and the deceleration.  No rule on the edges can beat res/|v| — a live
 ///      encoder is silent that long (62 ms at 0.05 rad/s) — so a hip slower than
@@ -678,8 +720,13 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
 ///      `encoder_margin_counts` counts and P the open-loop travel the map predicts for the
 ///      PWM applied (signed, through τ_m): driven above the dead zone + `encoder_duty_margin`
 ///      for more than `encoder_stall_time` with P > G, or P > `encoder_travel_factor` × G.
+///      Loaded, P follows v_slow and only a PWM with v_slow ≠ 0 counts as driven (a loaded
+///      L2 held 240 ms at duty −0.21, where its map said 3 mm/s, tripped P > 1.5 G).
 inline void encoder_watch(const LegNodeModel& m, LegNodeState& st, const hal::LegSensors& s, double dt,
                           Transport& tx) noexcept {
+  // Loaded over some of the period: its foot's contact switch closed now or at its start.
+  const bool loaded = s.foot_contact || st.contact_prev;
+  st.contact_prev = s.foot_contact;
   if (!st.counts_primed) {
     st.last_count = s.counts;
     st.counts_primed = true;
@@ -692,13 +739,18 @@ inline void encoder_watch(const LegNodeModel& m, LegNodeState& st, const hal::Le
     const FeedforwardMap& ff = m.velocity[j].feedforward;
     const double u = st.commands.pwm[j];
     const double v_map = feedforward_velocity(ff, u);
+    // Loaded, the drive runs anywhere between the map's speed and that less the speed its
+    // largest load takes off (toward zero, never past it: the load only resists).
+    const double slow = loaded ? m.load_speed[j] : 0.0;
+    const double v_slow = v_map > 0.0 ? std::fmax(v_map - slow, 0.0) : std::fmin(v_map + slow, 0.0);
     // (a) The edge watch: bounds of the joint's velocity and of its travel since the last
     // edge over the period just ended.
     const std::int32_t dc = s.counts[j] - st.last_count[j];
     double dS_lo = 0.0, dS_hi = 0.0;
     if (driven) {
       const double v_ref = st.v_reference[j];
-      const double lo_target = std::fmin(v_ref, v_map), hi_target = std::fmax(v_ref, v_map);
+      const double lo_target = std::fmin(v_ref, std::fmin(v_map, v_slow));
+      const double hi_target = std::fmax(v_ref, std::fmax(v_map, v_slow));
       // v_lo rises toward its target no faster than the slowest lag and drops at once;
       // v_hi falls no faster than the slowest lag and rises at once (exact integrals of
       // the first-order lag over the period).
@@ -747,11 +799,13 @@ inline void encoder_watch(const LegNodeModel& m, LegNodeState& st, const hal::Le
       continue;
     }
     const double d0 = u >= 0.0 ? ff.forward.duty[0] : ff.reverse.duty[0];
-    if (std::fabs(u) >= d0 + m.config.encoder_duty_margin) st.driven_time[j] += dt;
-    // The predicted speed follows the map through the motor lag τ_m.
+    // Loaded, only a PWM that moves the drive under its largest load counts (v_slow ≠ 0).
+    if (std::fabs(u) >= d0 + m.config.encoder_duty_margin && v_slow != 0.0) st.driven_time[j] += dt;
+    // The predicted speed follows the map (loaded: less its largest load) through the motor
+    // lag τ_m.
     const double a = dt / (m.config.motor_tau + dt);
     // Signed: a PWM that dithers across zero moves the joint back and forth in one cell.
-    st.predicted_speed[j] += a * (v_map - st.predicted_speed[j]);
+    st.predicted_speed[j] += a * (v_slow - st.predicted_speed[j]);
     st.predicted_travel[j] += st.predicted_speed[j] * dt;
     const double travel = std::fabs(st.predicted_travel[j]);
     // No edge is due before the motor has crossed the backlash gap (the hip encoder is on
