@@ -25,8 +25,13 @@
 ///  - support (or planted): eq. 3.26 at the reference foot (eq. 3.26 integrated from the
 ///    foot at the start of support) plus `support_position_gain` × the horizontal error
 ///    (position feedback: the thesis had none), and the gait's body-height loop (§5.2.1, its
-///    vertical foot velocity) → joint velocities through the Jacobian (eq. 4.20) → velocity
-///    PI + feed-forward per joint;
+///    vertical foot velocity) → joint velocities through the Jacobian (eq. 4.20), each rate
+///    toward the nearer end of its range at most (distance to `target_clearance` inside it)
+///    / τ_m (a foot put down outside the workspace at the support height is held there
+///    instead of driving a screw onto its switch) → velocity PI + feed-forward per joint.
+///    A support that begins with the foot in the air (a squeezed transfer) first puts it on
+///    its foothold at the support height under position control, until it is down (contact,
+///    or at that height);
 ///  - transfer: the foot target → closed-form IK (kept `target_clearance` inside the joint
 ///    range) → position PI per joint.  At each broadcast the gait's transfer re-anchoring is
 ///    moved from the measured foot to the target this node was commanding (see
@@ -579,12 +584,30 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
   // to hold: the drives trailed a transfer squeezed by a fast phase (plant start-up: 20 mm up
   // and 8.6 mm beyond its foothold).  Switched to the support velocity there, the height loop
   // lowers it where it is, outside the workspace at the ground (measured: L1 onto its
-  // under-travel switch 0.5 s later).  It keeps position control on the transfer's last joint
-  // target (the foothold at support height, inside the joint ranges) until it is down; the
-  // support reference then starts where it landed.
+  // under-travel switch 0.5 s later).  It keeps position control on the transfer's end — the
+  // foothold at the support height, inside the joint ranges — until it is down (its contact
+  // switch closed, or at that height); the support reference then starts where it landed.
+  // The foothold itself, not the transfer's last joint target: that is the re-anchored target
+  // of the last broadcast, and a broadcast after the trajectory's end re-anchors it on the
+  // foot wherever it is (measured on the physics: leg 1 in every cycle, its target frozen
+  // 9 mm above the support height — the foot hovered through its whole support phase and was
+  // dragged 53 mm along the ground whenever the body dipped onto it).  Contact ends it too:
+  // a foot on ground higher than planned is down, and position control on a fixed joint
+  // target would drag it along the ground as the body moves.
   if (st.motion.support && !st.motion.planted && !st.velocity_controlled && st.transfer_target_valid &&
-      st.kin.p_LegFoot(1) > m.gait.y_support - st.gait.I.heave + m.gait.early_touchdown_height) {
+      !contact && st.kin.p_LegFoot(1) > m.gait.y_support - st.gait.I.heave + m.gait.early_touchdown_height) {
     st.no_contact_time = 0.0;
+    const Vec3<double> p_end(st.gait.foothold(0), m.gait.y_support - st.gait.I.heave, st.gait.foothold(1));
+    JointCoords qt = st.q_target;
+    const IkStatus ik = inverse_kinematics(m.geometry, p_end, qt, st.q.theta3);
+    if (ik == IkStatus::kOk || ik == IkStatus::kOutsideLimits) {
+      const LegGeometry& g = m.geometry;
+      const std::array<double, 3>& cl = m.config.target_clearance;
+      qt.L1 = std::fmin(std::fmax(qt.L1, g.L1_min + cl[0]), g.L1_max - cl[0]);
+      qt.L2 = std::fmin(std::fmax(qt.L2, g.L2_min + cl[1]), g.L2_max - cl[1]);
+      qt.theta3 = std::fmin(std::fmax(qt.theta3, g.theta3_min + cl[2]), g.theta3_max - cl[2]);
+      st.q_target = qt;
+    }
     position_step(m, st, st.q_target, cmd);
     return cmd;
   }
@@ -613,6 +636,29 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
     if (joint_velocities(m.geometry, st.kin, st.v_LegFoot_cmd, st.qdot_ref) == JacobianStatus::kSingular) {
       leg_node_fault(m, st, tx, FaultReason::kKinematics, kNoJoint, 0.0, FaultDetail::kJacobianSingular);
       return braked();
+    }
+    // The joint ranges bound the support motion too: a joint rate toward the nearer end of
+    // its range is at most (distance to `target_clearance` inside that end) / τ_m, so the
+    // joint slows to a stop that far inside — and is pushed back if it is closer — instead
+    // of running onto its switch (a fault).  Inactive in the range's interior.  What it is
+    // for: a foot put down outside the workspace at the support height (on the physics a
+    // transfer foot trails its target outward and meets ground that is higher than planned,
+    // because the body sits lower on fewer legs; measured 4.5 mm beyond its foothold with
+    // the foothold itself at L1_min + 0.3 mm): the body-height loop then asks L1 to go below
+    // L_min (the switch faulted the leg within 0.2 s, halting 3 of 5 walks at 3.2 s).  Held,
+    // the foot stays a few millimetres above the support height until the stroke carries it
+    // back inside.
+    {
+      const LegGeometry& g = m.geometry;
+      const std::array<double, 3>& cl = m.config.target_clearance;
+      const double q[3] = {st.q.L1, st.q.L2, st.q.theta3};
+      const double lo[3] = {g.L1_min, g.L2_min, g.theta3_min}, hi[3] = {g.L1_max, g.L2_max, g.theta3_max};
+      const double tau = m.config.motor_tau;
+      for (std::size_t j = 0; j < 3; ++j) {
+        double& r = st.qdot_ref(static_cast<Eigen::Index>(j));
+        r = std::fmax(r, (lo[j] + cl[j] - q[j]) / tau);
+        r = std::fmin(r, (hi[j] - cl[j] - q[j]) / tau);
+      }
     }
     for (std::size_t j = 0; j < 3; ++j) {
       st.v_reference[j] = st.qdot_ref(static_cast<Eigen::Index>(j));
