@@ -9,14 +9,19 @@
 //      the lost contact (the brain halts naming the leg);
 //  (f) a robot tipped over by a hand is detected as fallen: when and why;
 //  (e) the thesis's failure (§5.4): leg 5's hip encoder dies in support mid-walk → the
-//      brain halts naming leg 5, every motor brakes, and the robot stays standing.
-// Window: on this physics the merged controller walks cleanly only ≈ 2–8 s (seed-dependent:
-// the encoder watch's fast rule against load-dependent friction, and a touch-down beyond
-// the workspace — docs/simulation.md); (b) walks 3 s.  (b) also asserts that transfer
-// feet leave the ground (before the transfer re-anchoring on the command they did not:
-// ≤ 2.8 mm, a shuffle).
+//      brain halts naming leg 5, every motor brakes, and the robot stays standing;
+//  (g) the walk: forward at 0.01 m/s for 60 s (three seeds): within 10 % of the
+//      command, no fall, no halt, support-foot slip ≤ 2 mm per step on average;
+//  (h) pure rotation (0.15 rad/s asked) for 30 s and crab walks on six headings for 20 s:
+//      no fall, no halt, S_M > 0 throughout.
+// (b) also asserts that transfer feet leave the ground (before the transfer re-anchoring on
+// the command they did not: ≤ 2.8 mm, a shuffle).  Until the load-aware encoder watch and the
+// leg node's range-end guard of the support rates, the merged controller walked only
+// ≈ 2–8 s on this physics (docs/simulation.md), so (b) walks 3 s.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -295,6 +300,153 @@ TEST(BulletWalk, LegFiveHipEncoderDiesInSupportRobotHaltsAndStaysStanding) {
   EXPECT_LT(sim.world().body().tilt, 2.0 * 3.14159265358979 / 180.0);
   std::printf("halt %.2f s after the fault: %s; height %.4f -> %.4f, %d feet down\n", sim.halt().time - t_inject,
               sim.halt().reason.c_str(), h_before, last.body_y, contacts);
+}
+
+/// What a walk on the physics did, from its telemetry.
+struct WalkSummary {
+  double ideal_x = 0.0, ideal_z = 0.0, ideal_yaw = 0.0;  ///< the filtered command integrated
+  double dx = 0.0, dz = 0.0, dyaw = 0.0;                 ///< the body's displacement in {W}
+  double min_margin = 1e9;                               ///< S_M over every row
+  double slip_sum = 0.0, slip_max = 0.0;                 ///< per support phase [m]
+  int steps = 0;                                         ///< completed support phases
+  double mean_slip() const { return steps > 0 ? slip_sum / steps : 0.0; }
+};
+
+/// Support-foot slip: for each support phase of each leg that ends within the run, the
+/// horizontal displacement in {W} of the foot's lowest point from the first row of the
+/// phase with the contact switch closed to the last.  (It includes the 15 mm sphere's
+/// rolling as the strut tilts over the stroke, so it over-states the slip a little.)
+WalkSummary summarize(const std::vector<TelemetryRow>& rows) {
+  WalkSummary w;
+  std::array<bool, 6> in{};
+  std::array<bool, 6> down{};
+  std::array<Eigen::Vector3d, 6> first{}, last{};
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const TelemetryRow& r = rows[k];
+    w.min_margin = std::min(w.min_margin, r.stability_margin);
+    if (k > 0) {
+      const double dt = r.t - rows[k - 1].t;
+      w.ideal_yaw += r.cmd_wy * dt;
+      // The command is in {B}: integrate it along the body's heading.
+      const double c = std::cos(r.body_yaw), sn = std::sin(r.body_yaw);
+      w.ideal_x += (c * r.cmd_vx + sn * r.cmd_vz) * dt;
+      w.ideal_z += (-sn * r.cmd_vx + c * r.cmd_vz) * dt;
+    }
+    for (std::size_t i = 0; i < 6; ++i) {
+      const hexplorer::sim::LegTelemetry& l = r.legs[i];
+      if (l.support && !in[i]) down[i] = false;
+      if (l.support && l.contact) {
+        if (!down[i]) first[i] = l.foot_W;
+        down[i] = true;
+        last[i] = l.foot_W;
+      }
+      if (!l.support && in[i] && down[i]) {
+        const double h = std::hypot(last[i].x() - first[i].x(), last[i].z() - first[i].z());
+        w.slip_sum += h;
+        w.slip_max = std::max(w.slip_max, h);
+        ++w.steps;
+      }
+      in[i] = l.support;
+    }
+  }
+  if (!rows.empty()) {
+    w.dx = rows.back().body_x - rows.front().body_x;
+    w.dz = rows.back().body_z - rows.front().body_z;
+    w.dyaw = rows.back().body_yaw - rows.front().body_yaw;
+  }
+  return w;
+}
+
+// The walk: forward at 0.01 m/s for 60 s simulated on the physics, three plants
+// (seeds), each from its bring-up.  Measured (seeds 1–10): every walk the whole 60 s,
+// 0.609–0.622 m (the command: 0.6 m), S_M ≥ 0.38, slip 1.1–1.4 mm per step on average
+// (at most 3.4 mm in one step).  Before the load-aware encoder watch, the range-end guard of
+// the support rates and the late support's foothold (leg_node.hpp), seeds 1, 3 and 4 halted
+// at 3.2 s on an L1 under-travel switch, and leg 1 was dragged ≈ 53 mm along the ground
+// once a cycle.  Wall time ≈ 4 s a seed on this machine.
+TEST(BulletWalk, SixtySecondsForwardWithinTenPercentWithoutFallHaltOrSlip) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    BulletSimulation sim;
+    std::string why;
+    BulletSimulationConfig c = config(seed);
+    c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;  // shorter homing
+    ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
+    ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+    std::vector<TelemetryRow> rows;
+    walk(sim, BodyInputs{0.01, 0.0, 0.0, 0.0}, 60.0, rows);
+    const WalkSummary w = summarize(rows);
+    std::printf("seed %d: %.1f s, dx %.4f m (command 0.6000, filtered %.4f), dz %.4f, yaw %.4f rad, min S_M %.3f, "
+                "%d steps, slip mean %.2f mm, max %.2f mm%s%s\n",
+                static_cast<int>(seed), sim.time(), w.dx, w.ideal_x, w.dz, w.dyaw, w.min_margin, w.steps,
+                1e3 * w.mean_slip(), 1e3 * w.slip_max, sim.halt().halted ? "; halted: " : "",
+                sim.halt().reason.c_str());
+    ASSERT_FALSE(sim.fell()) << "seed " << seed << ": " << sim.fall_reason();
+    ASSERT_FALSE(sim.halt().halted) << "seed " << seed << ": " << sim.halt().reason;
+    EXPECT_NEAR(sim.time(), 60.0, 1e-6);
+    EXPECT_NEAR(w.dx, 0.01 * 60.0, 0.1 * 0.01 * 60.0) << "seed " << seed;  // the command
+    EXPECT_NEAR(w.dx, w.ideal_x, 0.1 * w.ideal_x) << "seed " << seed;       // and its filtered form
+    EXPECT_LT(std::abs(w.dz), 0.01) << "seed " << seed;
+    EXPECT_LT(std::abs(w.dyaw), 0.05) << "seed " << seed;
+    EXPECT_GT(w.min_margin, 0.0) << "seed " << seed;
+    EXPECT_GE(w.steps, 40) << "seed " << seed;  // ≈ 50: every leg stepped 8–9 times
+    EXPECT_LE(w.mean_slip(), 2e-3) << "seed " << seed;
+  }
+}
+
+// Pure rotation at 0.15 rad/s (the brain scales it to what U_max allows: |ω| r_max ≤ U_max)
+// for 30 s, and crab walks at 1 cm/s on six headings (0°, 60°, …, 300° from x_B) for 20 s:
+// no fall, no halt, S_M > 0 throughout, the body turning / moving the way it was told.
+TEST(BulletWalk, RotationInPlaceWalksWithoutFallAndWithPositiveMargin) {
+  for (std::uint64_t seed : {1u, 2u}) {
+    BulletSimulation sim;
+    std::string why;
+    BulletSimulationConfig c = config(seed);
+    c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+    ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
+    ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+    std::vector<TelemetryRow> rows;
+    walk(sim, BodyInputs{0.0, 0.0, 0.15, 0.0}, 30.0, rows);
+    const WalkSummary w = summarize(rows);
+    std::printf("seed %d rotation: %.1f s, yaw %.4f rad (filtered command %.4f), drift %.4f m, min S_M %.3f, %d steps, "
+                "slip mean %.2f mm%s%s\n",
+                static_cast<int>(seed), sim.time(), w.dyaw, w.ideal_yaw, std::hypot(w.dx, w.dz), w.min_margin,
+                w.steps, 1e3 * w.mean_slip(), sim.halt().halted ? "; halted: " : "", sim.halt().reason.c_str());
+    ASSERT_FALSE(sim.fell()) << sim.fall_reason();
+    ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
+    EXPECT_GT(w.min_margin, 0.0);
+    ASSERT_GT(w.ideal_yaw, 0.5);
+    EXPECT_NEAR(w.dyaw, w.ideal_yaw, 0.2 * w.ideal_yaw);
+    EXPECT_LT(std::hypot(w.dx, w.dz), 0.02);  // in place
+  }
+}
+
+TEST(BulletWalk, CrabAtSixHeadingsWalksWithoutFallAndWithPositiveMargin) {
+  for (int k = 0; k < 6; ++k) {
+    const double heading = k * 3.14159265358979 / 3.0;
+    const BodyInputs cmd{0.01 * std::cos(heading), 0.01 * std::sin(heading), 0.0, 0.0};
+    BulletSimulation sim;
+    std::string why;
+    BulletSimulationConfig c = config(1);
+    c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+    ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
+    ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+    std::vector<TelemetryRow> rows;
+    walk(sim, cmd, 20.0, rows);
+    const WalkSummary w = summarize(rows);
+    const double moved = std::hypot(w.dx, w.dz), ideal = std::hypot(w.ideal_x, w.ideal_z);
+    // Heading of the displacement against the command's, in {W} (the body barely turns).
+    const double err = std::remainder(std::atan2(w.dz, w.dx) - std::atan2(w.ideal_z, w.ideal_x), 2.0 * 3.14159265358979);
+    std::printf("crab %3d deg: %.1f s, moved %.4f m (filtered command %.4f) at %+.1f deg off, yaw %.4f, min S_M %.3f, "
+                "slip mean %.2f mm%s%s\n",
+                60 * k, sim.time(), moved, ideal, err * 180.0 / 3.14159265358979, w.dyaw, w.min_margin,
+                1e3 * w.mean_slip(), sim.halt().halted ? "; halted: " : "", sim.halt().reason.c_str());
+    ASSERT_FALSE(sim.fell()) << 60 * k << " deg: " << sim.fall_reason();
+    ASSERT_FALSE(sim.halt().halted) << 60 * k << " deg: " << sim.halt().reason;
+    EXPECT_GT(w.min_margin, 0.0) << 60 * k << " deg";
+    ASSERT_GT(ideal, 0.1);
+    EXPECT_NEAR(moved, ideal, 0.1 * ideal) << 60 * k << " deg";
+    EXPECT_LT(std::abs(err), 5.0 * 3.14159265358979 / 180.0) << 60 * k << " deg";
+  }
 }
 
 #ifdef HEXPLORER_SIM_APP
