@@ -45,11 +45,10 @@ TEST(BulletAllocations, WalkingControlTicksAllocateNothing) {
   hexplorer::test::g_allocations = 0;
   g_bullet_allocations = 0;
   hexplorer::test::g_counting = true;
-  // 2.5 s: 25 gait rounds, every leg through lift-off and touch-down (contacts made and
-  // broken).  Not longer: on this physics the merged controller walks this command ≈ 3 s
-  // before leg 2's support stroke, begun beyond its workspace at the support height, drives
-  // L1 onto its under-travel switch (3.15 s; docs/simulation.md) — a halt, which allocates.
-  while (sim.time() < 2.5 && !sim.halt().halted) sim.gait_tick(cmd, f);
+  // 20 s: 200 gait rounds, every leg through several lift-offs and touch-downs (contacts
+  // made and broken).  (Until the leg node's range-end guard of the support rates this walk
+  // halted at 3.15 s on leg 2's L1 switch, so this test walked only 2.5 s.)
+  while (sim.time() < 20.0 && !sim.halt().halted) sim.gait_tick(cmd, f);
   hexplorer::test::g_counting = false;
   ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;  // a halt formats its reason (allocates)
   EXPECT_EQ(hexplorer::test::g_allocations.load(), 0);
