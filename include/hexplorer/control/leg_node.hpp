@@ -111,9 +111,10 @@ struct LegNodeConfig {
   /// (encoder_watch).  Measured on the Bullet physics (forward 0.01 m/s, seeds 1–8, 30 s):
   /// support screw loads up to 150 N, up to 136 N off the standing load the maps hold (a
   /// tripod taking over, touch-downs); hip up to 2.4 N m.  The smallest allowances with no
-  /// false fault: screws 60 N (peak reach 4.7 of 20 counts; 45 N and 30 N faulted live
-  /// screws), hip 1 N m (peak 0.97 of 1.2 counts; 0.5 N m: 1.08, none: 1.32, a fault).  So
-  /// 80 N (16 mm/s of the 80 mm/s screws) and 1 N m (0.053 rad/s of the 0.8 rad/s hip).
+  /// false fault: screws 60 N (peak reach up to 8.5 of the 20 counts; 45 N faulted a live L1
+  /// in 5 of 8 walks), hip 0.5 N m (peak 0.99 of 1.2 counts; none: up to 1.21, a fault in 1
+  /// of 8).  So 80 N (16 mm/s of the 80 mm/s screws; peak 0.4–0.7 counts) and 1 N m
+  /// (0.053 rad/s of the 0.8 rad/s hip; peak 0.97).
   /// Larger costs latency for a dead encoder in a loaded leg (see encoder_watch); 0 = the map
   /// bounds the speed.  Unused on a stand (no contact).
   std::array<double, 3> edge_watch_load{80.0, 80.0, 1.0};
