@@ -35,6 +35,7 @@
 
 #include "bullet/bullet_simulation.hpp"
 #include "shipped_model.hpp"
+#include "walk_metrics.hpp"
 
 namespace {
 
@@ -313,14 +314,18 @@ struct WalkSummary {
 };
 
 /// Support-foot slip: for each support phase of each leg that ends within the run, the
-/// horizontal displacement in {W} of the foot's lowest point from the first row of the
-/// phase with the contact switch closed to the last.  (It includes the 15 mm sphere's
-/// rolling as the strut tilts over the stroke, so it over-states the slip a little.)
+/// largest horizontal drift in {W} of the foot's lowest point, over the rows of the phase
+/// with the contact switch closed, from the first of them.  (It includes the 15 mm sphere's
+/// rolling as the strut tilts over the stroke, so it over-states the slip a little.)  The
+/// report's `mean_support_slip_m` (walk_metrics.hpp) counts a stance from touch-down to the
+/// switch opening whatever the gait calls the leg, so it also holds the drag of the lift's
+/// first millimetres, while the transfer holds x, z in {L} and the spring still touches.
 WalkSummary summarize(const std::vector<TelemetryRow>& rows) {
   WalkSummary w;
   std::array<bool, 6> in{};
   std::array<bool, 6> down{};
-  std::array<Eigen::Vector3d, 6> first{}, last{};
+  std::array<Eigen::Vector3d, 6> first{};
+  std::array<double, 6> drift{};
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const TelemetryRow& r = rows[k];
     w.min_margin = std::min(w.min_margin, r.stability_margin);
@@ -336,12 +341,15 @@ WalkSummary summarize(const std::vector<TelemetryRow>& rows) {
       const hexplorer::sim::LegTelemetry& l = r.legs[i];
       if (l.support && !in[i]) down[i] = false;
       if (l.support && l.contact) {
-        if (!down[i]) first[i] = l.foot_W;
+        if (!down[i]) {
+          first[i] = l.foot_W;
+          drift[i] = 0.0;
+        }
         down[i] = true;
-        last[i] = l.foot_W;
+        drift[i] = std::max(drift[i], std::hypot(l.foot_W.x() - first[i].x(), l.foot_W.z() - first[i].z()));
       }
       if (!l.support && in[i] && down[i]) {
-        const double h = std::hypot(last[i].x() - first[i].x(), last[i].z() - first[i].z());
+        const double h = drift[i];
         w.slip_sum += h;
         w.slip_max = std::max(w.slip_max, h);
         ++w.steps;
@@ -359,8 +367,9 @@ WalkSummary summarize(const std::vector<TelemetryRow>& rows) {
 
 // The walk: forward at 0.01 m/s for 60 s simulated on the physics, three plants
 // (seeds), each from its bring-up.  Measured (seeds 1–10): every walk the whole 60 s,
-// 0.609–0.622 m (the command: 0.6 m), S_M ≥ 0.38, slip 1.1–1.4 mm per step on average
-// (at most 3.4 mm in one step).  Before the load-aware encoder watch, the range-end guard of
+// 0.609–0.622 m (the command: 0.6 m), S_M ≥ 0.38, support-foot slip 1.4–1.7 mm per step
+// on average, at most 6.7 mm in one step (the report's touch-down-to-switch-open figure:
+// 2.0–2.6 mm, see summarize).  Before the load-aware encoder watch, the range-end guard of
 // the support rates and the late support's foothold (leg_node.hpp), seeds 1, 3 and 4 halted
 // at 3.2 s on an L1 under-travel switch, and leg 1 was dragged ≈ 53 mm along the ground
 // once a cycle.  Wall time ≈ 4 s a seed on this machine.
@@ -375,11 +384,15 @@ TEST(BulletWalk, SixtySecondsForwardWithinTenPercentWithoutFallHaltOrSlip) {
     std::vector<TelemetryRow> rows;
     walk(sim, BodyInputs{0.01, 0.0, 0.0, 0.0}, 60.0, rows);
     const WalkSummary w = summarize(rows);
+    hexplorer::sim::WalkMetricsAccumulator report;  // the app's figures, for comparison
+    for (const TelemetryRow& r : rows) report.add(r);
+    const hexplorer::sim::WalkMetrics rm = report.result();
     std::printf("seed %d: %.1f s, dx %.4f m (command 0.6000, filtered %.4f), dz %.4f, yaw %.4f rad, min S_M %.3f, "
-                "%d steps, slip mean %.2f mm, max %.2f mm%s%s\n",
+                "%d steps, slip mean %.2f mm, max %.2f mm (report, touch-down to switch open: %d stances, mean "
+                "%.2f mm)%s%s\n",
                 static_cast<int>(seed), sim.time(), w.dx, w.ideal_x, w.dz, w.dyaw, w.min_margin, w.steps,
-                1e3 * w.mean_slip(), 1e3 * w.slip_max, sim.halt().halted ? "; halted: " : "",
-                sim.halt().reason.c_str());
+                1e3 * w.mean_slip(), 1e3 * w.slip_max, rm.support_phases, 1e3 * rm.mean_support_slip,
+                sim.halt().halted ? "; halted: " : "", sim.halt().reason.c_str());
     ASSERT_FALSE(sim.fell()) << "seed " << seed << ": " << sim.fall_reason();
     ASSERT_FALSE(sim.halt().halted) << "seed " << seed << ": " << sim.halt().reason;
     EXPECT_NEAR(sim.time(), 60.0, 1e-6);
