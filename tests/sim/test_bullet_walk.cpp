@@ -9,7 +9,8 @@
 //      the lost contact (the brain halts naming the leg);
 //  (f) a robot tipped over by a hand is detected as fallen: when and why;
 //  (e) the thesis's failure (§5.4): leg 5's hip encoder dies in support mid-walk → the
-//      brain halts naming leg 5, every motor brakes, and the robot stays standing;
+//      brain halts naming leg 5, every motor brakes, and the robot stays standing; the
+//      same for its L1 encoder;
 //  (g) the walk: forward at 0.01 m/s for 60 s (three seeds): within 10 % of the
 //      command, no fall, no halt, support-foot slip ≤ 2 mm per step on average;
 //  (h) pure rotation (0.15 rad/s asked) for 30 s and crab walks on six headings for 20 s:
@@ -299,8 +300,60 @@ TEST(BulletWalk, LegFiveHipEncoderDiesInSupportRobotHaltsAndStaysStanding) {
   // Standing where it stopped: within 5 mm of the height before the fault, level.
   EXPECT_NEAR(last.body_y, h_before, 5e-3);
   EXPECT_LT(sim.world().body().tilt, 2.0 * 3.14159265358979 / 180.0);
-  std::printf("halt %.2f s after the fault: %s; height %.4f -> %.4f, %d feet down\n", sim.halt().time - t_inject,
-              sim.halt().reason.c_str(), h_before, last.body_y, contacts);
+  std::printf("halt %.2f s after the fault, all braked %.2f s after it: %s; height %.4f -> %.4f, %d feet down\n",
+              sim.halt().time - t_inject, sim.all_braked_time() - t_inject, sim.halt().reason.c_str(), h_before,
+              last.body_y, contacts);
+  // Latency.  Leg 5 is loaded (its foot on the ground), so its watch allows for the largest
+  // load the hip may carry (LegNodeConfig::edge_watch_load: a loaded self-locking hip
+  // stalls with a live encoder at a PWM its map says moves it) and tells the dead encoder
+  // once the PI has wound the PWM past that: measured 70–130 ms over φ_S 0.05–0.8 and two
+  // seeds (this case 110 ms), against 30–110 ms with no load allowance, which also faulted
+  // live hips (docs/simulation.md).  The plant's ≤ 100 ms (test_brain_node, legs swimming)
+  // is for an unloaded leg.
+  EXPECT_LE(sim.all_braked_time() - t_inject, 0.15);
+}
+
+// A dead screw encoder in a loaded support leg is still told, later than a hip's: leg 5's
+// L1 encoder freezes in mid-support.  A support screw runs at ≤ 2 mm/s, and the watch of a
+// loaded leg waits until the PWM beats the largest load the screw may carry (80 N, 16 mm/s
+// of map speed): measured 240–570 ms from the freeze to all 18 motors braked (φ_S
+// 0.05–0.8, seeds 1 and 2; this case 0.48 s, the edge watch), against 80–150 ms with the
+// 100-count allowance this backend used before, which also faulted live screws.  The
+// robot stays standing.
+TEST(BulletWalk, LegFiveScrewEncoderDiesInSupportRobotHaltsAndStaysStanding) {
+  BulletSimulation sim;
+  std::string why;
+  BulletSimulationConfig c = config();
+  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+  ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
+  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  const BodyInputs cmd{0.01, 0.0, 0.0, 0.0};
+  std::vector<TelemetryRow> rows;
+  walk(sim, cmd, 1.0, rows);
+  const auto in_support = [&] {
+    const control::LegNodeState& s = sim.leg(5).state();
+    return s.gait.phase.support && s.motion.support && s.gait.phase.phi_S > 0.3 && s.gait.phase.phi_S < 0.6;
+  };
+  while (!in_support() && sim.time() < 6.0 && !sim.halt().halted)
+    sim.gait_tick(cmd, [&](const TelemetryRow& r) { rows.push_back(r); });
+  ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
+  ASSERT_TRUE(in_support()) << "leg 5 never in mid-support by 6 s";
+  const double t_inject = sim.time();
+  const double h_before = sim.last_row().body_y;
+  sim.inject(hexplorer::sim::PlantFault{t_inject, 5, hexplorer::sim::PlantFaultKind::kScrewEncoder});
+  while (sim.time() < t_inject + 3.0) sim.gait_tick(cmd, [&](const TelemetryRow& r) { rows.push_back(r); });
+  ASSERT_TRUE(sim.halt().halted);
+  EXPECT_EQ(sim.halt().leg, 5) << sim.halt().reason;
+  EXPECT_NE(sim.halt().reason.find("encoder"), std::string::npos) << sim.halt().reason;
+  EXPECT_NE(sim.halt().reason.find("L1"), std::string::npos) << sim.halt().reason;
+  EXPECT_FALSE(sim.fell()) << sim.fall_reason();
+  const double braked = sim.all_braked_time() - t_inject;
+  std::printf("L1 encoder frozen at %.2f s: all braked %.2f s later: %s; height %.4f -> %.4f\n", t_inject, braked,
+              sim.halt().reason.c_str(), h_before, rows.back().body_y);
+  EXPECT_LE(braked, 0.8);
+  for (const auto& l : rows.back().legs) EXPECT_TRUE(l.brake);
+  EXPECT_NEAR(rows.back().body_y, h_before, 5e-3);
+  EXPECT_LT(sim.world().body().tilt, 2.0 * 3.14159265358979 / 180.0);
 }
 
 /// What a walk on the physics did, from its telemetry.
