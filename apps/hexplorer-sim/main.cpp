@@ -5,6 +5,7 @@
 // sim/plant_simulation.hpp, which also lists the telemetry's fault codes); `bullet` (the
 // same nodes on the plant's drive models inside a Bullet multibody on the ground: homed on a
 // stand, lowered onto its feet, then walking; falls end the run — sim/bullet/).
+// The default backend is bullet.
 // `--video FILE.mp4` renders the walk off-screen (OSMesa, sim/render/) and encodes it H.264
 // (sim/video/): duration × fps frames, frame k showing the telemetry row nearest k/fps;
 // `--snapshot T:FILE.png` writes the frame at time T.  `--record-log FILE` records a
@@ -49,7 +50,7 @@ int main(int argc, char** argv) {
   using namespace hexplorer;
   CLI::App app{"Hexplorer walking simulation: telemetry, report and plots"};
   std::string model_path = HEXPLORER_DEFAULT_MODEL;
-  std::string backend = "kinematic";
+  std::string backend = "bullet";
   double vx = 0.0, vz = 0.0, wy = 0.0, heave = 0.0;
   std::string commands_path, telemetry_path, report_path, plots_dir;
   double duration = 0.0;
@@ -66,7 +67,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> snapshot_specs;
   sim_app::RecordLogOptions rec;
   app.add_option("--model", model_path, "robot description (URDF)")->check(CLI::ExistingFile);
-  app.add_option("--backend", backend, "simulation backend")->check(CLI::IsMember({"kinematic", "plant", "bullet"}));
+  app.add_option("--backend", backend, "simulation backend: bullet (physics, the default), plant (motor models, on a stand) or kinematic (ideal joints)")->check(CLI::IsMember({"kinematic", "plant", "bullet"}));
   app.add_option("--vx", vx, "constant body velocity along x_B [m/s]");
   app.add_option("--vz", vz, "constant body velocity along z_B [m/s]");
   app.add_option("--wy", wy, "constant yaw rate [rad/s]");

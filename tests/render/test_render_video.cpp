@@ -325,9 +325,9 @@ TEST(SnapshotTest, SimAppWritesVideoAndSnapshot) {
   EXPECT_EQ(p.height, 240);
   EXPECT_EQ(p.decoded, 50);  // duration × fps
   // A bad size and a snapshot after the end are refused.
-  EXPECT_NE(std::system((std::string(HEXPLORER_SIM_APP) + " --vx 0.02 --duration 1 --size 321x240 --video " +
+  EXPECT_NE(std::system((std::string(HEXPLORER_SIM_APP) + " --backend kinematic --vx 0.02 --duration 1 --size 321x240 --video " +
                          video + " --quiet 2>/dev/null").c_str()), 0);
-  EXPECT_NE(std::system((std::string(HEXPLORER_SIM_APP) + " --vx 0.02 --duration 1 --size 64x48 --snapshot 5:" +
+  EXPECT_NE(std::system((std::string(HEXPLORER_SIM_APP) + " --backend kinematic --vx 0.02 --duration 1 --size 64x48 --snapshot 5:" +
                          png + " --quiet 2>/dev/null").c_str()), 0);
   fs::remove(video);
   fs::remove(png);

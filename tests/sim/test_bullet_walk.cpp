@@ -553,6 +553,41 @@ TEST(BulletApp, HexplorerSimBackendBulletWritesTelemetryAndReport) {
   std::error_code ec;
   fs::remove_all(dir, ec);
 }
+
+// The README's main job on the physics (the app's default backend): the 60 s scripted walk —
+// forward, crab at several headings, turn in place, translation with rotation and the
+// abrupt heading change — without a fall or a halt, S_M > 0 and three feet down throughout.
+TEST(BulletApp, ScriptedWalkWithHeadingChangeAndCombinedMotion) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("hexplorer_bullet_script_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --commands " + HEXPLORER_SOURCE_DIR +
+                          "/examples/scripted_walk.csv --duration 60 --report " + (dir / "r.json").string() +
+                          " --quiet 2>&1";  // no --backend: bullet is the default
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) out += buf;
+  const int st = pclose(p);
+  ASSERT_TRUE(WIFEXITED(st)) << out;
+  EXPECT_EQ(WEXITSTATUS(st), 0) << out;
+  std::ifstream rf(dir / "r.json");
+  const nlohmann::json r = nlohmann::json::parse(rf, nullptr, false);
+  ASSERT_FALSE(r.is_discarded()) << "report is not JSON";
+  EXPECT_EQ(r["backend"], "bullet");
+  EXPECT_EQ(r["fell"], false);
+  EXPECT_EQ(r["halted"], false) << r["halt_reason"];
+  EXPECT_GT(r["min_stability_margin"].get<double>(), 0.0);
+  EXPECT_GE(r["min_support_legs"].get<int>(), 3);
+  EXPECT_GT(r["distance_m"].get<double>(), 0.5);    // the script asks ≈ 1.2 m of travel
+  EXPECT_GT(r["rotation_rad"].get<double>(), 0.5);  // and turns
+  std::printf("scripted walk on bullet: %.3f m, %.3f rad, min S_M %.3f, min feet %d, mean slip %.2f mm\n",
+              r["distance_m"].get<double>(), r["rotation_rad"].get<double>(), r["min_stability_margin"].get<double>(),
+              r["min_support_legs"].get<int>(), 1e3 * r["mean_support_slip_m"].get<double>());
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+}
 #endif
 
 }  // namespace
