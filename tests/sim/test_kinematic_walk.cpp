@@ -414,11 +414,11 @@ TEST(KinematicWalk, HeadingStepPassesThroughTheFilter) {
 // 3. Signed kinematic period (Orin, §3.2; GaitConfig::signed_period).
 // ----------------------------------------------------------------------------------------
 
-// DISABLED (stated reason): the signed kinematic period now runs the back-and-forth walk
-// for 60 s without a halt (legs run back out of support retrace their last transfer), but
-// it lifts feet more often than the unsigned gait (90 vs 83 lift-offs), two feet are down
-// for a moment at 1.75 s (S_M 0.000) and a support foot slips 1.2 mm; the unsigned gait
-// itself reaches S_M −0.004 once in this run.  Open.
+// DISABLED (stated reason; docs/gait.md, "Signed kinematic period"): on the current gait the
+// back-and-forth walk halts at 7.6 s (leg 4 beyond a joint limit).  Two feet are down at
+// 1.75 s: a leg re-entering support backwards still has its foot in the air while the legs
+// at their front boundary retrace their transfer.  It lifts feet as often as the unsigned
+// gait (12 vs 12).  Open.
 TEST(KinematicWalk, DISABLED_SignedPeriodRetracesBackAndForth) {
   // The gait period at v_x = 0.02 m/s, measured.
   const SimRun fwd = simulate(GaitConfig{}, [](double) { return BodyInputs{0.02, 0, 0, 0}; }, 300.0, 3.0);
