@@ -98,5 +98,33 @@ void BM_EncodeFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_EncodeFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The figure: render plus encode of one 1280×720 frame, one after the other as
+// hexplorer-sim --video runs them (target ≥ 60 frames/s).
+void BM_RenderAndEncodeFrame(benchmark::State& state) {
+  std::vector<sim::TelemetryRow> rows;
+  render::Renderer r;
+  if (!set_up(state, rows, r)) return;
+  const render::RenderOptions& o = r.options();
+  std::string why;
+  const std::string path = "/tmp/hexplorer-bench-render-encode.mp4";
+  video::VideoEncoder enc;
+  if (!enc.open(path, o.width, o.height, 30, &why)) {
+    state.SkipWithError(("encoder: " + why).c_str());
+    return;
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    if (!r.render(rows[k++ % rows.size()], "", &why) || !enc.write(r.frame(), &why)) {
+      state.SkipWithError(why.c_str());
+      return;
+    }
+  }
+  enc.close(&why);
+  std::remove(path.c_str());
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(r.gl_renderer());
+}
+BENCHMARK(BM_RenderAndEncodeFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 }  // namespace
 }  // namespace hexplorer
