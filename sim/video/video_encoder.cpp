@@ -152,7 +152,7 @@ bool VideoEncoder::open(const std::string& path, int width, int height, int fps,
   d.frame->height = height;
   ret = av_frame_get_buffer(d.frame, 0);
   if (ret < 0) return bad("av_frame_get_buffer: " + av_error(ret));
-  d.sws = sws_getContext(width, height, AV_PIX_FMT_BGR0, width, height, AV_PIX_FMT_YUV420P, SWS_BILINEAR,
+  d.sws = sws_getContext(width, height, AV_PIX_FMT_BGR0, width, height, AV_PIX_FMT_YUV420P, SWS_FAST_BILINEAR,
                          nullptr, nullptr, nullptr);
   if (!d.sws) return bad("sws_getContext failed");
   return true;
