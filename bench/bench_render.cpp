@@ -46,6 +46,16 @@ bool set_up(benchmark::State& state, std::vector<sim::TelemetryRow>& rows, rende
   return true;
 }
 
+/// A 30 fps encoder of the renderer's frame size at `path`; false (the benchmark skipped)
+/// when it does not open.
+bool open_encoder(benchmark::State& state, video::VideoEncoder& enc, const std::string& path,
+                  const render::RenderOptions& o) {
+  std::string why;
+  if (enc.open(path, o.width, o.height, 30, &why)) return true;
+  state.SkipWithError(("encoder: " + why).c_str());
+  return false;
+}
+
 void BM_RenderFrame(benchmark::State& state) {
   std::vector<sim::TelemetryRow> rows;
   render::Renderer r;
@@ -81,10 +91,7 @@ void BM_EncodeFrame(benchmark::State& state) {
   }
   const std::string path = "/tmp/hexplorer-bench-encode.mp4";
   video::VideoEncoder enc;
-  if (!enc.open(path, o.width, o.height, 30, &why)) {
-    state.SkipWithError(("encoder: " + why).c_str());
-    return;
-  }
+  if (!open_encoder(state, enc, path, o)) return;
   std::size_t k = 0;
   for (auto _ : state) {
     if (!enc.write(frames[k++ % frames.size()], &why)) {
@@ -108,10 +115,7 @@ void BM_RenderAndEncodeFrame(benchmark::State& state) {
   std::string why;
   const std::string path = "/tmp/hexplorer-bench-render-encode.mp4";
   video::VideoEncoder enc;
-  if (!enc.open(path, o.width, o.height, 30, &why)) {
-    state.SkipWithError(("encoder: " + why).c_str());
-    return;
-  }
+  if (!open_encoder(state, enc, path, o)) return;
   std::size_t k = 0;
   for (auto _ : state) {
     if (!r.render(rows[k++ % rows.size()], "", &why) || !enc.write(r.frame(), &why)) {

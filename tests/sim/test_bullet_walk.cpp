@@ -264,30 +264,45 @@ TEST(BulletWalk, TippedOverRobotIsDetectedAsFallen) {
   EXPECT_GT(sim.world().body().tilt, c.fall_tilt);
 }
 
-TEST(BulletWalk, LegFiveHipEncoderDiesInSupportRobotHaltsAndStaysStanding) {
+/// Leg 5's `kind` encoder dies while leg 5 supports at φ_S in (lo, hi), reached by
+/// `by` seconds, walking forward at 1 cm/s from the home pose; then 3 s more (after a halt
+/// the nodes brake and the physics runs on).
+struct EncoderDeath {
   BulletSimulation sim;
+  std::vector<TelemetryRow> rows;
+  double t_inject = 0.0, h_before = 0.0;
+};
+void kill_leg5_encoder_in_support(EncoderDeath& d, hexplorer::sim::PlantFaultKind kind, double lo, double hi,
+                                  double by) {
   std::string why;
   BulletSimulationConfig c = config();
   c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
-  ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
-  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  ASSERT_TRUE(d.sim.init(robot(), c, &why)) << why;
+  ASSERT_TRUE(d.sim.bring_up(nullptr)) << d.sim.halt().reason;
   const BodyInputs cmd{0.01, 0.0, 0.0, 0.0};
-  std::vector<TelemetryRow> rows;
-  walk(sim, cmd, 1.0, rows);
+  const auto sink = [&](const TelemetryRow& r) { d.rows.push_back(r); };
+  walk(d.sim, cmd, 1.0, d.rows);
   const auto in_support = [&] {
-    const control::LegNodeState& s = sim.leg(5).state();
-    return s.gait.phase.support && s.motion.support && s.gait.phase.phi_S > 0.1 && s.gait.phase.phi_S < 0.6;
+    const control::LegNodeState& s = d.sim.leg(5).state();
+    return s.gait.phase.support && s.motion.support && s.gait.phase.phi_S > lo && s.gait.phase.phi_S < hi;
   };
-  while (!in_support() && sim.time() < 3.5 && !sim.halt().halted)
-    sim.gait_tick(cmd, [&](const TelemetryRow& r) { rows.push_back(r); });
-  ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
-  ASSERT_TRUE(in_support()) << "leg 5 never in mid-support by 3.5 s";
-  const double t_inject = sim.time();
-  const double h_before = sim.last_row().body_y;
-  sim.inject(hexplorer::sim::PlantFault{t_inject, 5, hexplorer::sim::PlantFaultKind::kHipEncoder});
-  walk(sim, cmd, t_inject + 3.0, rows);
-  // Keep running after the halt (the nodes brake): the robot must stay standing.
-  while (sim.time() < t_inject + 3.0) sim.gait_tick(cmd, [&](const TelemetryRow& r) { rows.push_back(r); });
+  while (!in_support() && d.sim.time() < by && !d.sim.halt().halted) d.sim.gait_tick(cmd, sink);
+  ASSERT_FALSE(d.sim.halt().halted) << d.sim.halt().reason;
+  ASSERT_TRUE(in_support()) << "leg 5 never in mid-support by " << by << " s";
+  d.t_inject = d.sim.time();
+  d.h_before = d.sim.last_row().body_y;
+  d.sim.inject(hexplorer::sim::PlantFault{d.t_inject, 5, kind});
+  walk(d.sim, cmd, d.t_inject + 3.0, d.rows);
+  while (d.sim.time() < d.t_inject + 3.0) d.sim.gait_tick(cmd, sink);
+}
+
+TEST(BulletWalk, LegFiveHipEncoderDiesInSupportRobotHaltsAndStaysStanding) {
+  EncoderDeath d;
+  kill_leg5_encoder_in_support(d, hexplorer::sim::PlantFaultKind::kHipEncoder, 0.1, 0.6, 3.5);
+  if (HasFatalFailure()) return;
+  BulletSimulation& sim = d.sim;
+  const std::vector<TelemetryRow>& rows = d.rows;
+  const double t_inject = d.t_inject, h_before = d.h_before;
   ASSERT_TRUE(sim.halt().halted);
   EXPECT_EQ(sim.halt().leg, 5) << sim.halt().reason;
   EXPECT_NE(sim.halt().reason.find("encoder"), std::string::npos) << sim.halt().reason;
@@ -321,27 +336,12 @@ TEST(BulletWalk, LegFiveHipEncoderDiesInSupportRobotHaltsAndStaysStanding) {
 // 100-count allowance this backend used before, which also faulted live screws.  The
 // robot stays standing.
 TEST(BulletWalk, LegFiveScrewEncoderDiesInSupportRobotHaltsAndStaysStanding) {
-  BulletSimulation sim;
-  std::string why;
-  BulletSimulationConfig c = config();
-  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
-  ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
-  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
-  const BodyInputs cmd{0.01, 0.0, 0.0, 0.0};
-  std::vector<TelemetryRow> rows;
-  walk(sim, cmd, 1.0, rows);
-  const auto in_support = [&] {
-    const control::LegNodeState& s = sim.leg(5).state();
-    return s.gait.phase.support && s.motion.support && s.gait.phase.phi_S > 0.3 && s.gait.phase.phi_S < 0.6;
-  };
-  while (!in_support() && sim.time() < 6.0 && !sim.halt().halted)
-    sim.gait_tick(cmd, [&](const TelemetryRow& r) { rows.push_back(r); });
-  ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
-  ASSERT_TRUE(in_support()) << "leg 5 never in mid-support by 6 s";
-  const double t_inject = sim.time();
-  const double h_before = sim.last_row().body_y;
-  sim.inject(hexplorer::sim::PlantFault{t_inject, 5, hexplorer::sim::PlantFaultKind::kScrewEncoder});
-  while (sim.time() < t_inject + 3.0) sim.gait_tick(cmd, [&](const TelemetryRow& r) { rows.push_back(r); });
+  EncoderDeath d;
+  kill_leg5_encoder_in_support(d, hexplorer::sim::PlantFaultKind::kScrewEncoder, 0.3, 0.6, 6.0);
+  if (HasFatalFailure()) return;
+  BulletSimulation& sim = d.sim;
+  const std::vector<TelemetryRow>& rows = d.rows;
+  const double t_inject = d.t_inject, h_before = d.h_before;
   ASSERT_TRUE(sim.halt().halted);
   EXPECT_EQ(sim.halt().leg, 5) << sim.halt().reason;
   EXPECT_NE(sim.halt().reason.find("encoder"), std::string::npos) << sim.halt().reason;
