@@ -546,6 +546,17 @@ inline void start_standing(const LegNodeModel& m, LegNodeState& st) noexcept {
   (void)m;
 }
 
+/// A joint target kept `target_clearance` inside each joint's range (the switches sit on the
+/// range ends: a target on an end would trip one however well the joint arrives).
+inline JointCoords inside_clearance(const LegNodeModel& m, JointCoords q) noexcept {
+  const LegGeometry& g = m.geometry;
+  const std::array<double, 3>& cl = m.config.target_clearance;
+  q.L1 = std::fmin(std::fmax(q.L1, g.L1_min + cl[0]), g.L1_max - cl[0]);
+  q.L2 = std::fmin(std::fmax(q.L2, g.L2_min + cl[1]), g.L2_max - cl[1]);
+  q.theta3 = std::fmin(std::fmax(q.theta3, g.theta3_min + cl[2]), g.theta3_max - cl[2]);
+  return q;
+}
+
 /// Position control of the three joints toward `target`; true when all have arrived.
 inline bool position_step(const LegNodeModel& m, LegNodeState& st, const JointCoords& target,
                           hal::LegCommands& cmd) noexcept {
@@ -602,12 +613,7 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
     JointCoords qt = st.q_target;
     const IkStatus ik = inverse_kinematics(m.geometry, p_end, qt, st.q.theta3);
     if (ik == IkStatus::kOk || ik == IkStatus::kOutsideLimits) {
-      const LegGeometry& g = m.geometry;
-      const std::array<double, 3>& cl = m.config.target_clearance;
-      qt.L1 = std::fmin(std::fmax(qt.L1, g.L1_min + cl[0]), g.L1_max - cl[0]);
-      qt.L2 = std::fmin(std::fmax(qt.L2, g.L2_min + cl[1]), g.L2_max - cl[1]);
-      qt.theta3 = std::fmin(std::fmax(qt.theta3, g.theta3_min + cl[2]), g.theta3_max - cl[2]);
-      st.q_target = qt;
+      st.q_target = inside_clearance(m, qt);
     }
     position_step(m, st, st.q_target, cmd);
     return cmd;
@@ -709,13 +715,7 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
         }
       }
     }
-    {
-      const LegGeometry& g = m.geometry;
-      const std::array<double, 3>& cl = m.config.target_clearance;
-      qt.L1 = std::fmin(std::fmax(qt.L1, g.L1_min + cl[0]), g.L1_max - cl[0]);
-      qt.L2 = std::fmin(std::fmax(qt.L2, g.L2_min + cl[1]), g.L2_max - cl[1]);
-      qt.theta3 = std::fmin(std::fmax(qt.theta3, g.theta3_min + cl[2]), g.theta3_max - cl[2]);
-    }
+    qt = inside_clearance(m, qt);
     st.q_target = qt;
     position_step(m, st, qt, cmd);
   }
