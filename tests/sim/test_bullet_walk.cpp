@@ -516,6 +516,21 @@ TEST(BulletWalk, CrabAtSixHeadingsWalksWithoutFallAndWithPositiveMargin) {
 }
 
 #ifdef HEXPLORER_SIM_APP
+/// Runs `cmd` (the app, its output to the pipe); it must exit 0, and `report` its JSON.
+void run_app_for_report(const std::string& cmd, const std::filesystem::path& report, nlohmann::json& r) {
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) out += buf;
+  const int st = pclose(p);
+  ASSERT_TRUE(WIFEXITED(st)) << out;
+  EXPECT_EQ(WEXITSTATUS(st), 0) << out;
+  std::ifstream rf(report);
+  r = nlohmann::json::parse(rf, nullptr, false);
+  ASSERT_FALSE(r.is_discarded()) << "report is not JSON";
+}
+
 // The app on this backend: telemetry with the motor columns and feet from the physics,
 // a report with the fall fields, exit 0 for a clean run.
 TEST(BulletApp, HexplorerSimBackendBulletWritesTelemetryAndReport) {
@@ -525,17 +540,9 @@ TEST(BulletApp, HexplorerSimBackendBulletWritesTelemetryAndReport) {
   const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --backend bullet --vx 0.01 --duration 2 --seed 3" +
                           " --no-homing-telemetry --telemetry " + (dir / "t.csv").string() + " --report " +
                           (dir / "r.json").string() + " --quiet 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string out;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) out += buf;
-  const int st = pclose(p);
-  ASSERT_TRUE(WIFEXITED(st)) << out;
-  EXPECT_EQ(WEXITSTATUS(st), 0) << out;
-  std::ifstream rf(dir / "r.json");
-  const nlohmann::json r = nlohmann::json::parse(rf, nullptr, false);
-  ASSERT_FALSE(r.is_discarded()) << "report is not JSON";
+  nlohmann::json r;
+  run_app_for_report(cmd, dir / "r.json", r);
+  if (HasFatalFailure()) return;
   EXPECT_EQ(r["backend"], "bullet");
   EXPECT_EQ(r["fell"], false);
   EXPECT_EQ(r["halted"], false);
@@ -564,17 +571,9 @@ TEST(BulletApp, ScriptedWalkWithHeadingChangeAndCombinedMotion) {
   const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --commands " + HEXPLORER_SOURCE_DIR +
                           "/examples/scripted_walk.csv --duration 60 --report " + (dir / "r.json").string() +
                           " --quiet 2>&1";  // no --backend: bullet is the default
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string out;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) out += buf;
-  const int st = pclose(p);
-  ASSERT_TRUE(WIFEXITED(st)) << out;
-  EXPECT_EQ(WEXITSTATUS(st), 0) << out;
-  std::ifstream rf(dir / "r.json");
-  const nlohmann::json r = nlohmann::json::parse(rf, nullptr, false);
-  ASSERT_FALSE(r.is_discarded()) << "report is not JSON";
+  nlohmann::json r;
+  run_app_for_report(cmd, dir / "r.json", r);
+  if (HasFatalFailure()) return;
   EXPECT_EQ(r["backend"], "bullet");
   EXPECT_EQ(r["fell"], false);
   EXPECT_EQ(r["halted"], false) << r["halt_reason"];
