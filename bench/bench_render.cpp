@@ -1,13 +1,16 @@
 // BM_RenderFrame: one 1280×720 frame of the walking robot drawn off-screen with OSMesa
 // (the scene of hexplorer-sim --video: grid, rings, legs and screws, support polygon,
-// projected COM, overlay), from a telemetry row of the kinematic walk; items = frames, so
+// projected COM, overlay), from consecutive 30 fps frames of the kinematic walk; items = frames, so
 // items_per_second is the renderer's frame rate on this machine (llvmpipe, no GPU).
 // BM_EncodeFrame: one such frame through the H.264 encoder (libavcodec) into an MP4.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
+
+#include <sys/resource.h>
 
 #include "hexplorer/io/robot_description.hpp"
 #include "shipped_model.hpp"
@@ -20,18 +23,51 @@ namespace {
 
 const RobotModel& model() { return bench::shipped_robot(); }
 
-/// Rows of a forward walk, 2 s apart (the robot in different poses).
+/// CPU time of the whole process (every thread: llvmpipe's rasterizer threads, x264's
+/// frame threads, an encoder worker) [s].  Wall time on these shared 2 cores depends on
+/// the load; the CPU a frame costs much less.
+double process_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+/// Reports the process CPU per frame since `cpu0` as the counter cpu_ms_per_frame.
+void report_cpu(benchmark::State& state, double cpu0) {
+  state.counters["cpu_ms_per_frame"] =
+      benchmark::Counter(1e3 * (process_cpu_s() - cpu0) / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations())));
+}
+
+constexpr int kFps = 30;
+
+/// The rows of consecutive 30 fps video frames of a walk (2 s from t = 4 s, the body and
+/// the legs moving).  The benchmarks play them forward then backward (`pingpong`), so the
+/// loop never jumps: the encoder sees what --video gives it (each frame a small step from
+/// the last), not a scene cut every frame.
 std::vector<sim::TelemetryRow> walk_rows() {
   std::vector<sim::TelemetryRow> rows;
   sim::KinematicSimulation s;
   std::string why;
   if (!s.init(model(), {}, &why)) return rows;
-  const gait::BodyInputs cmd{0.02, 0.0, 0.0, 0.0};
-  while (s.time() < 20.0) {
+  const gait::BodyInputs cmd{0.02, 0.0, 0.1, 0.0};
+  constexpr double t0 = 4.0, span = 2.0;
+  long next = 0;
+  while (s.time() < t0 + span) {
     s.gait_tick(cmd, {});
-    if (static_cast<long>(s.time() * 10.0 + 0.5) % 20 == 0) rows.push_back(s.last_row());
+    if (s.time() + 1e-9 >= t0 + static_cast<double>(next) / kFps) {
+      rows.push_back(s.last_row());
+      ++next;
+    }
   }
   return rows;
+}
+
+/// Index of iteration k into n frames played 0, 1, …, n − 1, n − 2, …, 1, 0, 1, …
+std::size_t pingpong(std::size_t k, std::size_t n) {
+  if (n < 2) return 0;
+  const std::size_t p = k % (2 * n - 2);
+  return p < n ? p : 2 * n - 2 - p;
 }
 
 /// The walk's rows and a renderer at the video's default size; false (the benchmark
@@ -51,7 +87,7 @@ bool set_up(benchmark::State& state, std::vector<sim::TelemetryRow>& rows, rende
 bool open_encoder(benchmark::State& state, video::VideoEncoder& enc, const std::string& path,
                   const render::RenderOptions& o) {
   std::string why;
-  if (enc.open(path, o.width, o.height, 30, &why)) return true;
+  if (enc.open(path, o.width, o.height, kFps, &why)) return true;
   state.SkipWithError(("encoder: " + why).c_str());
   return false;
 }
@@ -62,13 +98,15 @@ void BM_RenderFrame(benchmark::State& state) {
   if (!set_up(state, rows, r)) return;
   std::string why;
   std::size_t k = 0;
+  const double cpu0 = process_cpu_s();
   for (auto _ : state) {
-    if (!r.render(rows[k++ % rows.size()], "", &why)) {
+    if (!r.render(rows[pingpong(k++, rows.size())], "", &why)) {
       state.SkipWithError(why.c_str());
       return;
     }
     benchmark::DoNotOptimize(r.frame());
   }
+  report_cpu(state, cpu0);
   state.SetItemsProcessed(state.iterations());
   state.SetLabel(r.gl_renderer());
 }
@@ -93,12 +131,14 @@ void BM_EncodeFrame(benchmark::State& state) {
   video::VideoEncoder enc;
   if (!open_encoder(state, enc, path, o)) return;
   std::size_t k = 0;
+  const double cpu0 = process_cpu_s();
   for (auto _ : state) {
-    if (!enc.write(frames[k++ % frames.size()], &why)) {
+    if (!enc.write(frames[pingpong(k++, frames.size())], &why)) {
       state.SkipWithError(why.c_str());
       return;
     }
   }
+  report_cpu(state, cpu0);
   enc.close(&why);  // (after the timed loop: the flush is not counted)
   std::remove(path.c_str());
   state.SetItemsProcessed(state.iterations());
@@ -117,12 +157,14 @@ void BM_RenderAndEncodeFrame(benchmark::State& state) {
   video::VideoEncoder enc;
   if (!open_encoder(state, enc, path, o)) return;
   std::size_t k = 0;
+  const double cpu0 = process_cpu_s();
   for (auto _ : state) {
-    if (!r.render(rows[k++ % rows.size()], "", &why) || !enc.write(r.frame(), &why)) {
+    if (!r.render(rows[pingpong(k++, rows.size())], "", &why) || !enc.write(r.frame(), &why)) {
       state.SkipWithError(why.c_str());
       return;
     }
   }
+  report_cpu(state, cpu0);
   enc.close(&why);
   std::remove(path.c_str());
   state.SetItemsProcessed(state.iterations());
