@@ -9,8 +9,11 @@
 #include <string>
 
 #include <Eigen/Geometry>
+// The frame buffer object calls (GL 3.0) are exported by libOSMesa itself.
+#define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
 #include <GL/gl.h>
+#include <GL/glext.h>
 #include <cairo.h>
 
 #include "body_motion.hpp"
@@ -41,6 +44,10 @@ constexpr Rgb kSupportFoot{0.85, 0.10, 0.10};
 constexpr Rgb kTransferFoot{0.10, 0.45, 0.95};
 constexpr Rgb kPolygon{0.90, 0.20, 0.20};
 constexpr Rgb kCom{0.10, 0.10, 0.10};
+// Linear fog from the sky colour: none nearer than kFogStart [m], all of it at kFogEnd.
+constexpr float kFogStart = 4.0f, kFogEnd = 10.0f;
+// The light: directional, from above, behind the camera's left shoulder.
+const Vector3d kLight = Vector3d(0.35, 1.0, 0.45).normalized();
 
 void vertex(const Vector3d& p) { glVertex3d(p.x(), p.y(), p.z()); }
 void normal(const Vector3d& n) { glNormal3d(n.x(), n.y(), n.z()); }
@@ -99,6 +106,9 @@ struct Renderer::Impl {
   std::array<LegKinematicState, kNumLegs> kin{};
   double last_t = -1e300;
   bool shadow_pass = false;  // drawing the shadow: no colours or normals
+  // The background (sky, the fogged ground plane: its colour, depth and a zero stencil)
+  // drawn once into a frame buffer object; every frame starts with a copy of it.
+  GLuint bg_fbo = 0, bg_color = 0, bg_depth = 0;
   std::string renderer, version;
   struct LegPoints {
     bool ok = false;  // forward kinematics converged: the mechanism is drawn
@@ -145,7 +155,19 @@ struct Renderer::Impl {
 
   ~Impl() {
     if (surface) cairo_surface_destroy(surface);
-    if (ctx) OSMesaDestroyContext(ctx);
+    destroy_context();
+  }
+
+  void destroy_context() {
+    if (!ctx) return;
+    if (bg_fbo && OSMesaMakeCurrent(ctx, frame.bgrx.data(), GL_UNSIGNED_BYTE, opt.width, opt.height)) {
+      glDeleteFramebuffers(1, &bg_fbo);
+      glDeleteTextures(1, &bg_color);
+      glDeleteRenderbuffers(1, &bg_depth);
+    }
+    bg_fbo = bg_color = bg_depth = 0;
+    OSMesaDestroyContext(ctx);
+    ctx = nullptr;
   }
 
   void color(const Rgb& c) const {
@@ -165,8 +187,8 @@ struct Renderer::Impl {
       const double ang = 2.0 * kPi * k / slices;
       const Vector3d d = std::cos(ang) * u + std::sin(ang) * v;
       normal(d);
+      vertex(b + r * d);  // (b, a): counter-clockwise seen from outside
       vertex(a + r * d);
-      vertex(b + r * d);
     }
     glEnd();
     if (!caps) return;
@@ -203,6 +225,8 @@ struct Renderer::Impl {
   }
 
   /// A flat annulus of thickness `th` centred at height y of the body frame.
+  /// Every solid is closed and wound counter-clockwise seen from outside, so the lit pass
+  /// culls back faces (hidden behind the front faces anyway).
   void ring(const sim::BodyPose& X, double y, double r_in, double r_out, double th) const {
     constexpr int kSeg = 72;
     const auto P = [&](double r, double a, double yy) {
@@ -217,23 +241,23 @@ struct Renderer::Impl {
         switch (face) {
           case 0:  // top
             normal(Vector3d::UnitY());
-            vertex(P(r_out, a, y1));
             vertex(P(r_in, a, y1));
+            vertex(P(r_out, a, y1));
             break;
           case 1:  // bottom
             normal(-Vector3d::UnitY());
-            vertex(P(r_in, a, y0));
             vertex(P(r_out, a, y0));
+            vertex(P(r_in, a, y0));
             break;
           case 2:  // outer wall
             normal(radial);
-            vertex(P(r_out, a, y0));
             vertex(P(r_out, a, y1));
+            vertex(P(r_out, a, y0));
             break;
           default:  // inner wall
             normal(-radial);
-            vertex(P(r_in, a, y1));
             vertex(P(r_in, a, y0));
+            vertex(P(r_in, a, y1));
             break;
         }
       }
@@ -308,9 +332,10 @@ struct Renderer::Impl {
     }
   }
 
-  void draw_ground(const Vector3d& centre) const {
+  /// The ground plane y = 0, ±9 m about `centre` (unlit; fog fades it into the sky).
+  void draw_ground_plane(const Vector3d& centre) const {
     const double ext = 9.0;
-    const double cx = std::round(centre.x()), cz = std::round(centre.z());
+    const double cx = centre.x(), cz = centre.z();
     glDisable(GL_LIGHTING);
     color(kGround);
     glBegin(GL_QUADS);
@@ -319,6 +344,14 @@ struct Renderer::Impl {
     glVertex3d(cx + ext, 0.0, cz + ext);
     glVertex3d(cx + ext, 0.0, cz - ext);
     glEnd();
+  }
+
+  /// The 10 cm grid on the ground (a heavier line every metre), ±4 m about `centre`
+  /// rounded to the metre; no depth test.
+  /// No GL_LINE_SMOOTH: llvmpipe's antialiased lines cost ≈ 2 ms a 1280×720 frame.
+  void draw_grid(const Vector3d& centre) const {
+    const double cx = std::round(centre.x()), cz = std::round(centre.z());
+    glDisable(GL_LIGHTING);
     glDisable(GL_DEPTH_TEST);
     const int fine = 40;  // ±4 m of 10 cm lines
     for (int pass = 0; pass < 2; ++pass) {
@@ -381,6 +414,109 @@ struct Renderer::Impl {
     glVertex3d(cx, y, cz + 2.2 * rr);
     glEnd();
     glLineWidth(1.0f);
+  }
+
+  /// The point the camera looks at: above the body, at a fixed height.
+  static Vector3d camera_target(const sim::TelemetryRow& row) { return {row.body_x, 0.10, row.body_z}; }
+
+  Vector3d eye_from_target(const Vector3d& target) const {
+    const double ce = std::cos(opt.camera_elevation), se = std::sin(opt.camera_elevation);
+    return target + opt.camera_distance * Vector3d(ce * std::cos(opt.camera_azimuth), se,
+                                                   -ce * std::sin(opt.camera_azimuth));
+  }
+
+  /// Projection and view for a camera looking at `target`.
+  void set_camera(const Vector3d& target, bool flip_y = false) const {
+    const double aspect = static_cast<double>(opt.width) / opt.height;
+    Mat4 proj = perspective(opt.fov_y, aspect, 0.05, 40.0);
+    if (flip_y) proj[5] = -proj[5];
+    glMatrixMode(GL_PROJECTION);
+    glLoadMatrixd(proj.data());
+    const Mat4 view = look_at(eye_from_target(target), target, Vector3d::UnitY());
+    glMatrixMode(GL_MODELVIEW);
+    glLoadMatrixd(view.data());
+  }
+
+  static void enable_fog() {
+    glEnable(GL_FOG);
+    const GLfloat fog[4] = {static_cast<GLfloat>(kSky.r), static_cast<GLfloat>(kSky.g),
+                            static_cast<GLfloat>(kSky.b), 1.0f};
+    glFogi(GL_FOG_MODE, GL_LINEAR);
+    glFogfv(GL_FOG_COLOR, fog);
+    glFogf(GL_FOG_START, kFogStart);
+    glFogf(GL_FOG_END, kFogEnd);
+  }
+
+  /// Sky and the fogged ground plane (with depth) under a camera looking at `target`.
+  void draw_background(const Vector3d& target) const {
+    glClearColor(static_cast<GLfloat>(kSky.r), static_cast<GLfloat>(kSky.g), static_cast<GLfloat>(kSky.b), 1.0f);
+    glClearStencil(0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    enable_fog();
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    draw_ground_plane(target);
+    glDisable(GL_FOG);
+  }
+
+  /// Draws the background once into `bg_fbo` (the camera at the origin: the picture is the
+  /// same for every target).  It is drawn upside down (the projection's y negated) and
+  /// blitted back with its rows reversed: Mesa keeps the window-system buffer top row first,
+  /// so that blit is a straight copy of equal formats, which llvmpipe does as a memcpy
+  /// (≈ 0.5 ms for colour, depth and stencil at 1280×720) where any other is a shaded
+  /// full-screen quad (≈ 6 ms, as much as drawing the fogged plane).  No FBO (not expected
+  /// with llvmpipe): every frame draws the background.
+  void build_background() {
+    glGenFramebuffers(1, &bg_fbo);
+    glGenTextures(1, &bg_color);
+    glGenRenderbuffers(1, &bg_depth);
+    glBindTexture(GL_TEXTURE_2D, bg_color);
+    // Unsized GL_RGBA with GL_BGRA data: Mesa picks B8G8R8A8, the window buffer's format.
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, opt.width, opt.height, 0, GL_BGRA, GL_UNSIGNED_BYTE, nullptr);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glBindRenderbuffer(GL_RENDERBUFFER, bg_depth);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, opt.width, opt.height);
+    glBindRenderbuffer(GL_RENDERBUFFER, 0);
+    glBindFramebuffer(GL_FRAMEBUFFER, bg_fbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, bg_color, 0);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, bg_depth);
+    const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    if (complete) {
+      glViewport(0, 0, opt.width, opt.height);
+      const Vector3d target = camera_target(sim::TelemetryRow{});
+      set_camera(target, true);
+      draw_background(target);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    if (!complete || glGetError() != GL_NO_ERROR) {
+      glDeleteFramebuffers(1, &bg_fbo);
+      glDeleteTextures(1, &bg_color);
+      glDeleteRenderbuffers(1, &bg_depth);
+      bg_fbo = bg_color = bg_depth = 0;
+    }
+  }
+
+  /// True if every point of the robot, its shadow, the support polygon and the COM mark is
+  /// nearer to the eye than kFogStart (there the fog factor is exactly 1).
+  bool scene_within_fog_start(const sim::TelemetryRow& row, const Vector3d& target) const {
+    const Vector3d eye = eye_from_target(target);
+    const sim::BodyPose X{row.body_x, row.body_z, row.body_yaw, row.body_y};
+    const Vector3d body = sim::world_from_body(X, Vector3d::Zero());
+    // The rings, the box and the hip axles lie within this radius of the body origin.
+    double r = std::hypot(robot.ring_radius, 0.5 * robot.ring_separation + 0.02);
+    for (std::size_t k = 0; k < kNumLegs; ++k) {
+      const LegPoints& o = pts[k];
+      r = std::max(r, (o.foot - body).norm());
+      if (!o.ok) continue;
+      for (const Vector3d* p : {&o.f, &o.h, &o.pivot, &o.c, &o.e, &o.m, &o.bracket_lo, &o.bracket_hi})
+        r = std::max(r, (*p - body).norm());
+    }
+    r += 0.05;  // the parts' radii and the feet's spheres
+    // A shadow point lies below its point, at most height / l_y · |l_xz| aside.
+    const double height = std::max(0.0, body.y()) + r;
+    const double aside = height * std::hypot(kLight.x(), kLight.z()) / kLight.y();
+    const double reach = std::hypot(r + aside, height);
+    return (body - eye).norm() + reach < static_cast<double>(kFogStart);
   }
 
   void draw_overlay(const sim::TelemetryRow& row, const std::string& command) {
@@ -490,7 +626,7 @@ bool Renderer::init(const RobotModel& robot, const RenderOptions& options, std::
   Impl& d = *impl_;
   if (d.surface) cairo_surface_destroy(d.surface);
   d.surface = nullptr;
-  if (d.ctx) OSMesaDestroyContext(d.ctx);
+  d.destroy_context();
   d.robot = robot;
   d.opt = options;
   // BGRA with a 24-bit depth and an 8-bit stencil buffer (the shadow is drawn once per
@@ -514,6 +650,7 @@ bool Renderer::init(const RobotModel& robot, const RenderOptions& options, std::
   if (cairo_surface_status(d.surface) != CAIRO_STATUS_SUCCESS) return bad("cairo surface failed");
   for (std::size_t k = 0; k < kNumLegs; ++k) reset_to_home(robot.legs[k].geometry, d.kin[k]);
   d.last_t = -1e300;
+  d.build_background();
   return true;
 }
 
@@ -534,40 +671,28 @@ bool Renderer::render(const sim::TelemetryRow& row, const std::string& command, 
   d.solve_legs(row);
 
   glViewport(0, 0, d.opt.width, d.opt.height);
-  glClearColor(static_cast<GLfloat>(kSky.r), static_cast<GLfloat>(kSky.g), static_cast<GLfloat>(kSky.b), 1.0f);
-  glClearStencil(0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-
-  const double aspect = static_cast<double>(d.opt.width) / d.opt.height;
-  const Mat4 proj = perspective(d.opt.fov_y, aspect, 0.05, 40.0);
-  glMatrixMode(GL_PROJECTION);
-  glLoadMatrixd(proj.data());
-  const Vector3d target(row.body_x, 0.10, row.body_z);
-  const double ce = std::cos(d.opt.camera_elevation), se = std::sin(d.opt.camera_elevation);
-  const Vector3d eye = target + d.opt.camera_distance * Vector3d(ce * std::cos(d.opt.camera_azimuth), se,
-                                                                 -ce * std::sin(d.opt.camera_azimuth));
-  const Mat4 view = look_at(eye, target, Vector3d::UnitY());
-  glMatrixMode(GL_MODELVIEW);
-  glLoadMatrixd(view.data());
-
-  // Fog fades the far ground into the sky.
-  glEnable(GL_FOG);
-  const GLfloat fog[4] = {static_cast<GLfloat>(kSky.r), static_cast<GLfloat>(kSky.g),
-                          static_cast<GLfloat>(kSky.b), 1.0f};
-  glFogi(GL_FOG_MODE, GL_LINEAR);
-  glFogfv(GL_FOG_COLOR, fog);
-  glFogf(GL_FOG_START, 4.0f);
-  glFogf(GL_FOG_END, 10.0f);
-
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
+  const Vector3d target = d.camera_target(row);
+  d.set_camera(target);
   glShadeModel(GL_SMOOTH);
-  // No GL_LINE_SMOOTH: llvmpipe's antialiased lines cost ≈ 2 ms a 1280×720 frame.
   d.shadow_pass = false;
-  d.draw_ground(target);
+  if (d.bg_fbo) {
+    // The camera follows the body at a fixed height and orientation, so the fogged ground
+    // plane is the same picture every frame: copy its colour, depth and stencil.
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, d.bg_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glBlitFramebuffer(0, d.opt.height, d.opt.width, 0, 0, 0, d.opt.width, d.opt.height,
+                      GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  } else {
+    d.draw_background(target);
+  }
+  glDepthFunc(GL_LEQUAL);
+  d.enable_fog();
+  d.draw_grid(target);
+  // Nothing else reaches as far as the fog: it would change no pixel of the robot, its
+  // shadow or the support polygon, and llvmpipe pays for it in every fragment.
+  if (d.scene_within_fog_start(row, target)) glDisable(GL_FOG);
 
-  // Light: directional, from above, behind the camera's left shoulder.
-  const Vector3d light = Vector3d(0.35, 1.0, 0.45).normalized();
   if (d.opt.shadows) {
     glEnable(GL_STENCIL_TEST);
     glStencilFunc(GL_EQUAL, 0, 0xff);
@@ -576,7 +701,7 @@ bool Renderer::render(const sim::TelemetryRow& row, const std::string& command, 
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     glColor4d(0.0, 0.0, 0.0, 0.22);
     glPushMatrix();
-    const Mat4 sh = shadow_matrix(light, 0.0005);
+    const Mat4 sh = shadow_matrix(kLight, 0.0005);
     glMultMatrixd(sh.data());
     d.shadow_pass = true;
     d.draw_robot(row);
@@ -593,9 +718,9 @@ bool Renderer::render(const sim::TelemetryRow& row, const std::string& command, 
   glEnable(GL_LIGHT0);
   glEnable(GL_COLOR_MATERIAL);
   glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
-  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);  // normals as given, either winding
-  const GLfloat pos[4] = {static_cast<GLfloat>(light.x()), static_cast<GLfloat>(light.y()),
-                          static_cast<GLfloat>(light.z()), 0.0f};
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);  // normals as given
+  const GLfloat pos[4] = {static_cast<GLfloat>(kLight.x()), static_cast<GLfloat>(kLight.y()),
+                          static_cast<GLfloat>(kLight.z()), 0.0f};
   const GLfloat amb[4] = {0.38f, 0.38f, 0.40f, 1.0f}, dif[4] = {0.75f, 0.75f, 0.72f, 1.0f};
   const GLfloat spec[4] = {0.35f, 0.35f, 0.35f, 1.0f}, black[4] = {0.0f, 0.0f, 0.0f, 1.0f};
   glLightfv(GL_LIGHT0, GL_POSITION, pos);
@@ -605,7 +730,10 @@ bool Renderer::render(const sim::TelemetryRow& row, const std::string& command, 
   glLightModelfv(GL_LIGHT_MODEL_AMBIENT, black);
   glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, spec);
   glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, 32.0f);
+  glEnable(GL_CULL_FACE);  // (the shadow pass gained nothing from culling: 3.8 ms either way)
+  glCullFace(GL_BACK);
   d.draw_robot(row);
+  glDisable(GL_CULL_FACE);
   glDisable(GL_LIGHTING);
   glDisable(GL_FOG);
   glFinish();
