@@ -82,12 +82,15 @@ bool set_up(benchmark::State& state, std::vector<sim::TelemetryRow>& rows, rende
   return true;
 }
 
-/// A 30 fps encoder of the renderer's frame size at `path`; false (the benchmark skipped)
-/// when it does not open.
+/// A 30 fps encoder of the renderer's frame size at `path` with the default options and
+/// `depth` frames queued to its worker thread (0: encoded in write()); false (the
+/// benchmark skipped) when it does not open.
 bool open_encoder(benchmark::State& state, video::VideoEncoder& enc, const std::string& path,
-                  const render::RenderOptions& o) {
+                  const render::RenderOptions& o, int depth) {
   std::string why;
-  if (enc.open(path, o.width, o.height, kFps, &why)) return true;
+  video::VideoOptions vo;
+  vo.pipeline_depth = depth;
+  if (enc.open(path, o.width, o.height, kFps, &why, vo)) return true;
   state.SkipWithError(("encoder: " + why).c_str());
   return false;
 }
@@ -129,7 +132,7 @@ void BM_EncodeFrame(benchmark::State& state) {
   }
   const std::string path = "/tmp/hexplorer-bench-encode.mp4";
   video::VideoEncoder enc;
-  if (!open_encoder(state, enc, path, o)) return;
+  if (!open_encoder(state, enc, path, o, 0)) return;
   std::size_t k = 0;
   const double cpu0 = process_cpu_s();
   for (auto _ : state) {
@@ -145,8 +148,8 @@ void BM_EncodeFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_EncodeFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The figure: render plus encode of one 1280×720 frame, one after the other as
-// hexplorer-sim --video runs them (target ≥ 60 frames/s).
+// Render plus encode of one 1280×720 frame, one after the other on one thread (the encoder
+// with no worker; x264's own threads still run).
 void BM_RenderAndEncodeFrame(benchmark::State& state) {
   std::vector<sim::TelemetryRow> rows;
   render::Renderer r;
@@ -155,7 +158,7 @@ void BM_RenderAndEncodeFrame(benchmark::State& state) {
   std::string why;
   const std::string path = "/tmp/hexplorer-bench-render-encode.mp4";
   video::VideoEncoder enc;
-  if (!open_encoder(state, enc, path, o)) return;
+  if (!open_encoder(state, enc, path, o, 0)) return;
   std::size_t k = 0;
   const double cpu0 = process_cpu_s();
   for (auto _ : state) {
@@ -171,6 +174,50 @@ void BM_RenderAndEncodeFrame(benchmark::State& state) {
   state.SetLabel(r.gl_renderer());
 }
 BENCHMARK(BM_RenderAndEncodeFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The figure (target ≥ 60 frames/s): render plus encode as hexplorer-sim --video
+// runs them, a whole clip per iteration from open() to close() (the encoder's flush and
+// its last frames counted): 118 frames, the walk's 2 s forward and back.  Arg: frames
+// queued to the encoder's worker (0: none, the sequential figure; 2: --video's default,
+// frame k encoded while frame k + 1 renders).  items_per_second = frames/s; MB_per_60s:
+// the file's size scaled to a 60 s video.
+void BM_RenderAndEncodeVideo(benchmark::State& state) {
+  std::vector<sim::TelemetryRow> rows;
+  render::Renderer r;
+  if (!set_up(state, rows, r)) return;
+  const render::RenderOptions& o = r.options();
+  std::string why;
+  const std::string path = "/tmp/hexplorer-bench-video.mp4";
+  const std::size_t n = 2 * rows.size() - 2;
+  double bytes = 0.0;
+  const double cpu0 = process_cpu_s();
+  for (auto _ : state) {
+    video::VideoEncoder enc;
+    if (!open_encoder(state, enc, path, o, static_cast<int>(state.range(0)))) return;
+    for (std::size_t k = 0; k < n; ++k)
+      if (!r.render(rows[pingpong(k, rows.size())], "", &why) || !enc.write(r.frame(), &why)) {
+        state.SkipWithError(why.c_str());
+        return;
+      }
+    if (!enc.close(&why)) {
+      state.SkipWithError(why.c_str());
+      return;
+    }
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (f) {
+      std::fseek(f, 0, SEEK_END);
+      bytes = static_cast<double>(std::ftell(f));
+      std::fclose(f);
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<benchmark::IterationCount>(n));
+  state.counters["cpu_ms_per_frame"] =
+      benchmark::Counter(1e3 * (process_cpu_s() - cpu0) / static_cast<double>(state.iterations() * n));
+  state.counters["MB_per_60s"] = benchmark::Counter(bytes / static_cast<double>(n) * 60.0 * kFps / 1e6);
+  std::remove(path.c_str());
+  state.SetLabel(r.gl_renderer());
+}
+BENCHMARK(BM_RenderAndEncodeVideo)->Arg(0)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace hexplorer

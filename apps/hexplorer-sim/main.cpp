@@ -7,7 +7,8 @@
 // stand, lowered onto its feet, then walking; falls end the run — sim/bullet/).
 // The default backend is bullet.
 // `--video FILE.mp4` renders the walk off-screen (OSMesa, sim/render/) and encodes it H.264
-// (sim/video/): duration × fps frames, frame k showing the telemetry row nearest k/fps;
+// (sim/video/, on the encoder's worker thread while the next frame renders): duration × fps
+// frames, frame k showing the telemetry row nearest k/fps;
 // `--snapshot T:FILE.png` writes the frame at time T.  `--record-log FILE` records a
 // calibration log of the simulated robot instead of walking (record_log.hpp).
 #include <algorithm>
@@ -345,9 +346,11 @@ int main(int argc, char** argv) {
     if (!encoder.close(&why)) return fail("video: " + why);
     if (!quiet) {
       const double nf = static_cast<double>(std::max(1L, next_frame));
-      std::fprintf(stderr, "video: %s, %ld frames %dx%d at %d fps (%s); per frame: render %.2f ms, encode %.2f ms; "
-                   "renderer %s\n", video_path.c_str(), next_frame, width, height, fps,
-                   encoder.encoder_name().c_str(), 1e3 * render_s / nf, 1e3 * encode_s / nf,
+      // The encoder works on its own thread: "encode" is the colour conversion and any
+      // wait for the encoder's queue, the rest of its work overlaps the rendering.
+      std::fprintf(stderr, "video: %s, %ld frames %dx%d at %d fps (%s); per frame: render %.2f ms, encode "
+                   "(conversion, queue) %.2f ms; renderer %s\n", video_path.c_str(), next_frame, width, height,
+                   fps, encoder.encoder_name().c_str(), 1e3 * render_s / nf, 1e3 * encode_s / nf,
                    renderer.gl_renderer().c_str());
     }
   }

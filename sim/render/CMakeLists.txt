@@ -3,7 +3,7 @@
 # Do NOT link libGL (OpenGL::GL): libOSMesa exports the gl* entry points itself, and with
 # glvnd's libGL first on the link line every GL call goes nowhere (black frames).
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil)
 pkg_check_modules(RENDER_CAIRO REQUIRED IMPORTED_TARGET cairo)
 hexplorer_add_library(render renderer.cpp ../video/video_encoder.cpp ../video/png_writer.cpp)
 # Headers are included as "render/renderer.hpp", "video/video_encoder.hpp".

@@ -1,7 +1,12 @@
 #include "video/video_encoder.hpp"
 
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
+#include <mutex>
 #include <string>
+#include <thread>
+#include <vector>
 
 extern "C" {
 #include <libavcodec/avcodec.h>
@@ -9,7 +14,6 @@ extern "C" {
 #include <libavutil/imgutils.h>
 #include <libavutil/log.h>
 #include <libavutil/opt.h>
-#include <libswscale/swscale.h>
 }
 
 namespace hexplorer::video {
@@ -21,25 +25,70 @@ std::string av_error(int err) {
   return buf;
 }
 
+// BT.601 limited range in 8.8 fixed point (the classic integer form; swscale's default
+// matrix and range for RGB to YUV 4:2:0).
+constexpr int kYr = 66, kYg = 129, kYb = 25;
+constexpr int kUr = -38, kUg = -74, kUb = 112;
+constexpr int kVr = 112, kVg = -94, kVb = -18;
+
 }  // namespace
+
+void bgrx_to_yuv420p(const std::uint8_t* bgrx, int stride, int width, int height, std::uint8_t* y,
+                     int y_stride, std::uint8_t* u, int u_stride, std::uint8_t* v, int v_stride) {
+  for (int r = 0; r + 1 < height; r += 2) {
+    const std::uint8_t* __restrict p0 = bgrx + static_cast<std::ptrdiff_t>(r) * stride;
+    const std::uint8_t* __restrict p1 = p0 + stride;
+    std::uint8_t* __restrict y0 = y + static_cast<std::ptrdiff_t>(r) * y_stride;
+    std::uint8_t* __restrict y1 = y0 + y_stride;
+    std::uint8_t* __restrict ur = u + static_cast<std::ptrdiff_t>(r / 2) * u_stride;
+    std::uint8_t* __restrict vr = v + static_cast<std::ptrdiff_t>(r / 2) * v_stride;
+    // Luma: a plain loop over the pixels of both rows (GCC vectorizes it).
+    for (int c = 0; c < width; ++c) {
+      const int b0 = p0[4 * c], g0 = p0[4 * c + 1], r0 = p0[4 * c + 2];
+      const int b1 = p1[4 * c], g1 = p1[4 * c + 1], r1 = p1[4 * c + 2];
+      y0[c] = static_cast<std::uint8_t>(((kYr * r0 + kYg * g0 + kYb * b0 + 128) >> 8) + 16);
+      y1[c] = static_cast<std::uint8_t>(((kYr * r1 + kYg * g1 + kYb * b1 + 128) >> 8) + 16);
+    }
+    // Chroma from the 2×2 sums (÷ 4 folded into the shift, rounded).
+    for (int c = 0; c < width / 2; ++c) {
+      const int i = 8 * c;
+      const int b = p0[i] + p0[i + 4] + p1[i] + p1[i + 4];
+      const int g = p0[i + 1] + p0[i + 5] + p1[i + 1] + p1[i + 5];
+      const int rr = p0[i + 2] + p0[i + 6] + p1[i + 2] + p1[i + 6];
+      ur[c] = static_cast<std::uint8_t>(((kUr * rr + kUg * g + kUb * b + 512) >> 10) + 128);
+      vr[c] = static_cast<std::uint8_t>(((kVr * rr + kVg * g + kVb * b + 512) >> 10) + 128);
+    }
+  }
+}
 
 struct VideoEncoder::Impl {
   std::string path, partial;
   AVFormatContext* fmt = nullptr;
   AVCodecContext* enc = nullptr;
   AVStream* stream = nullptr;
-  AVFrame* frame = nullptr;
   AVPacket* pkt = nullptr;
-  SwsContext* sws = nullptr;
   int width = 0, height = 0;
   long frames = 0;
-  bool header_written = false;
   std::string encoder;
 
+  // Converted frames: `free_frames` to fill, `queue` for the encoder (FIFO).  With no
+  // worker, one frame is filled and encoded in place.
+  std::vector<AVFrame*> all_frames;
+  std::vector<AVFrame*> free_frames;
+  std::deque<AVFrame*> queue;
+  std::thread worker;
+  std::mutex mu;
+  std::condition_variable cv;
+  bool stop = false;        // no more frames: the worker ends once the queue is empty
+  bool abandon = false;     // the worker ends now (destructor)
+  bool failed = false;      // an encoding error (message in `error`)
+  std::string error;
+
   void release() {
-    if (sws) sws_freeContext(sws);
-    sws = nullptr;
-    if (frame) av_frame_free(&frame);
+    for (AVFrame*& f : all_frames) av_frame_free(&f);
+    all_frames.clear();
+    free_frames.clear();
+    queue.clear();
     if (pkt) av_packet_free(&pkt);
     if (enc) avcodec_free_context(&enc);
     if (fmt) {
@@ -48,7 +97,6 @@ struct VideoEncoder::Impl {
     }
     fmt = nullptr;
     stream = nullptr;
-    header_written = false;
   }
 
   /// Sends `f` (nullptr: flush) and writes every packet the encoder returns.
@@ -76,11 +124,45 @@ struct VideoEncoder::Impl {
       }
     }
   }
+
+  /// The worker: encodes queued frames in order until stopped; after an error it only
+  /// returns frames to the pool (so `write()` never waits for a dead encoder).
+  void run() {
+    std::unique_lock lock(mu);
+    for (;;) {
+      cv.wait(lock, [&] { return abandon || stop || !queue.empty(); });
+      if (abandon || queue.empty()) return;  // (stop with an empty queue: done)
+      AVFrame* f = queue.front();
+      queue.pop_front();
+      const bool skip = failed;
+      lock.unlock();
+      std::string why;
+      const bool ok = skip || drain(f, &why);
+      lock.lock();
+      if (!ok && !failed) {
+        failed = true;
+        error = why;
+      }
+      free_frames.push_back(f);
+      cv.notify_all();
+    }
+  }
+
+  void stop_worker(bool now) {
+    if (!worker.joinable()) return;
+    {
+      std::lock_guard lock(mu);
+      (now ? abandon : stop) = true;
+    }
+    cv.notify_all();
+    worker.join();
+  }
 };
 
 VideoEncoder::VideoEncoder() : impl_(std::make_unique<Impl>()) {}
 
 VideoEncoder::~VideoEncoder() {
+  impl_->stop_worker(true);
   if (impl_->fmt) {
     impl_->release();
     std::remove(impl_->partial.c_str());
@@ -100,16 +182,22 @@ bool VideoEncoder::open(const std::string& path, int width, int height, int fps,
     std::remove(d.partial.c_str());
     return false;
   };
-  if (d.fmt) return bad("video encoder already open");
+  if (d.fmt) {
+    if (why) *why = "video encoder already open";
+    return false;
+  }
   if (width <= 0 || height <= 0 || width % 2 != 0 || height % 2 != 0)
     return bad("video size must be positive and even (H.264 4:2:0), got " + std::to_string(width) + "x" +
                std::to_string(height));
   if (fps <= 0 || fps > 1000) return bad("fps out of range (1..1000)");
+  if (options.pipeline_depth < 0 || options.pipeline_depth > 16) return bad("pipeline depth out of range (0..16)");
   d.path = path;
   d.partial = path + ".partial";
   d.width = width;
   d.height = height;
   d.frames = 0;
+  d.stop = d.abandon = d.failed = false;
+  d.error.clear();
   av_log_set_level(AV_LOG_ERROR);  // x264's banner and statistics are info-level
   int ret = avformat_alloc_output_context2(&d.fmt, nullptr, "mp4", d.partial.c_str());
   if (ret < 0 || !d.fmt) return bad("avformat_alloc_output_context2: " + av_error(ret));
@@ -128,10 +216,14 @@ bool VideoEncoder::open(const std::string& path, int width, int height, int fps,
   d.enc->pix_fmt = AV_PIX_FMT_YUV420P;
   d.enc->gop_size = fps * options.keyframe_interval_s;
   d.enc->max_b_frames = 2;
+  d.enc->thread_count = options.threads;
   if (d.fmt->oformat->flags & AVFMT_GLOBALHEADER) d.enc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   if (d.encoder == "libx264") {
     av_opt_set(d.enc->priv_data, "preset", options.preset.c_str(), 0);
     av_opt_set(d.enc->priv_data, "crf", std::to_string(options.crf).c_str(), 0);
+    if (!options.x264_params.empty() &&
+        (ret = av_opt_set(d.enc->priv_data, "x264-params", options.x264_params.c_str(), 0)) < 0)
+      return bad("x264-params \"" + options.x264_params + "\": " + av_error(ret));
   }
   ret = avcodec_open2(d.enc, codec, nullptr);
   if (ret < 0) return bad("avcodec_open2: " + av_error(ret));
@@ -143,41 +235,71 @@ bool VideoEncoder::open(const std::string& path, int width, int height, int fps,
   if (ret < 0) return bad("cannot open " + d.partial + ": " + av_error(ret));
   ret = avformat_write_header(d.fmt, nullptr);
   if (ret < 0) return bad("avformat_write_header: " + av_error(ret));
-  d.header_written = true;
-  d.frame = av_frame_alloc();
   d.pkt = av_packet_alloc();
-  if (!d.frame || !d.pkt) return bad("out of memory");
-  d.frame->format = AV_PIX_FMT_YUV420P;
-  d.frame->width = width;
-  d.frame->height = height;
-  ret = av_frame_get_buffer(d.frame, 0);
-  if (ret < 0) return bad("av_frame_get_buffer: " + av_error(ret));
-  d.sws = sws_getContext(width, height, AV_PIX_FMT_BGR0, width, height, AV_PIX_FMT_YUV420P, SWS_FAST_BILINEAR,
-                         nullptr, nullptr, nullptr);
-  if (!d.sws) return bad("sws_getContext failed");
+  if (!d.pkt) return bad("out of memory");
+  // The queue's frames, one being encoded and one being filled.
+  const int n_frames = options.pipeline_depth > 0 ? options.pipeline_depth + 2 : 1;
+  for (int i = 0; i < n_frames; ++i) {
+    AVFrame* f = av_frame_alloc();
+    if (!f) return bad("out of memory");
+    d.all_frames.push_back(f);
+    f->format = AV_PIX_FMT_YUV420P;
+    f->width = width;
+    f->height = height;
+    ret = av_frame_get_buffer(f, 0);
+    if (ret < 0) return bad("av_frame_get_buffer: " + av_error(ret));
+    d.free_frames.push_back(f);
+  }
+  if (options.pipeline_depth > 0) d.worker = std::thread([&d] { d.run(); });
   return true;
 }
 
 bool VideoEncoder::write(const render::Image& image, std::string* why) {
   Impl& d = *impl_;
-  if (!d.fmt) {
-    if (why) *why = "video encoder not open";
+  const auto bad = [&](const std::string& m) {
+    if (why) *why = m;
     return false;
+  };
+  if (!d.fmt) return bad("video encoder not open");
+  if (image.width != d.width || image.height != d.height ||
+      image.bgrx.size() < 4 * static_cast<std::size_t>(d.width) * static_cast<std::size_t>(d.height))
+    return bad("frame size differs from the video's");
+  const bool threaded = d.worker.joinable();
+  AVFrame* f = nullptr;
+  {
+    std::unique_lock lock(d.mu);
+    // A full queue leaves no free frame: wait for the worker (it frees frames even after
+    // an error, so this cannot hang while it runs).
+    d.cv.wait(lock, [&] { return d.failed || !d.free_frames.empty(); });
+    if (d.failed) return bad(d.error);
+    f = d.free_frames.back();
+    d.free_frames.pop_back();
   }
-  if (image.width != d.width || image.height != d.height) {
-    if (why) *why = "frame size differs from the video's";
-    return false;
+  // The encoder may still hold a reference to this frame's buffer: writable first.
+  const int ret = av_frame_make_writable(f);
+  if (ret >= 0)
+    bgrx_to_yuv420p(image.bgrx.data(), image.stride(), d.width, d.height, f->data[0], f->linesize[0], f->data[1],
+                    f->linesize[1], f->data[2], f->linesize[2]);
+  f->pts = d.frames;
+  std::string err = ret < 0 ? "av_frame_make_writable: " + av_error(ret) : std::string();
+  bool ok = ret >= 0;
+  if (ok && threaded) {
+    {
+      std::lock_guard lock(d.mu);
+      d.queue.push_back(f);
+    }
+    d.cv.notify_all();
+    ++d.frames;
+    return true;
   }
-  int ret = av_frame_make_writable(d.frame);
-  if (ret < 0) {
-    if (why) *why = "av_frame_make_writable: " + av_error(ret);
-    return false;
+  if (ok) ok = d.drain(f, &err);
+  std::lock_guard lock(d.mu);
+  d.free_frames.push_back(f);
+  if (!ok) {
+    d.failed = true;
+    d.error = err;
+    return bad(err);
   }
-  const std::uint8_t* src[4] = {image.bgrx.data(), nullptr, nullptr, nullptr};
-  const int src_stride[4] = {image.stride(), 0, 0, 0};
-  sws_scale(d.sws, src, src_stride, 0, d.height, d.frame->data, d.frame->linesize);
-  d.frame->pts = d.frames;
-  if (!d.drain(d.frame, why)) return false;
   ++d.frames;
   return true;
 }
@@ -188,27 +310,34 @@ bool VideoEncoder::close(std::string* why) {
     if (why) *why = "video encoder not open";
     return false;
   }
-  bool ok = d.drain(nullptr, why);
+  d.stop_worker(false);  // encodes what is queued
+  std::string err;
+  bool ok = !d.failed;
+  if (!ok) err = d.error;
+  if (ok) ok = d.drain(nullptr, &err);
   if (ok) {
     const int ret = av_write_trailer(d.fmt);
     if (ret < 0) {
       ok = false;
-      if (why) *why = "av_write_trailer: " + av_error(ret);
+      err = "av_write_trailer: " + av_error(ret);
     }
   }
   if (d.fmt->pb) {
     const int ret = avio_closep(&d.fmt->pb);
     if (ok && ret < 0) {
       ok = false;
-      if (why) *why = "closing " + d.partial + ": " + av_error(ret);
+      err = "closing " + d.partial + ": " + av_error(ret);
     }
   }
   d.release();
   if (ok && std::rename(d.partial.c_str(), d.path.c_str()) != 0) {
     ok = false;
-    if (why) *why = "cannot rename " + d.partial + " to " + d.path;
+    err = "cannot rename " + d.partial + " to " + d.path;
   }
-  if (!ok) std::remove(d.partial.c_str());
+  if (!ok) {
+    std::remove(d.partial.c_str());
+    if (why) *why = err;
+  }
   return ok;
 }
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 extern "C" {
@@ -292,6 +294,171 @@ TEST(VideoTest, RejectsOddSizesAndUnopenedWrites) {
   EXPECT_FALSE(enc.is_open());
   Image im;
   EXPECT_FALSE(enc.write(im, &why));
+}
+
+/// A synthetic frame: a uniform grey `level` with a noise band (seeded by `seed`) in the
+/// top quarter, so frames are told apart and the encoder has bits to write.
+Image synthetic_frame(int w, int h, int level, unsigned seed, bool noisy_everywhere = false) {
+  Image im;
+  im.width = w;
+  im.height = h;
+  im.bgrx.assign(4 * static_cast<std::size_t>(w) * static_cast<std::size_t>(h), static_cast<std::uint8_t>(level));
+  unsigned x = seed * 2654435761u + 1u;
+  const int rows = noisy_everywhere ? h : h / 4;
+  for (std::size_t i = 0, n = 4 * static_cast<std::size_t>(w) * static_cast<std::size_t>(rows); i < n; ++i) {
+    x = x * 1664525u + 1013904223u;
+    im.bgrx[i] = static_cast<std::uint8_t>(x >> 24);
+  }
+  return im;
+}
+
+/// Mean luma of the bottom three quarters of each decoded frame of `path`.
+std::vector<double> decoded_lower_luma(const std::string& path) {
+  std::vector<double> out;
+  AVFormatContext* fmt = nullptr;
+  if (avformat_open_input(&fmt, path.c_str(), nullptr, nullptr) < 0) return out;
+  avformat_find_stream_info(fmt, nullptr);
+  const int si = av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+  const AVCodec* dec = si >= 0 ? avcodec_find_decoder(fmt->streams[si]->codecpar->codec_id) : nullptr;
+  AVCodecContext* ctx = dec ? avcodec_alloc_context3(dec) : nullptr;
+  if (!ctx || avcodec_parameters_to_context(ctx, fmt->streams[si]->codecpar) < 0 || avcodec_open2(ctx, dec, nullptr) < 0) {
+    avcodec_free_context(&ctx);
+    avformat_close_input(&fmt);
+    return out;
+  }
+  AVPacket* pkt = av_packet_alloc();
+  AVFrame* frame = av_frame_alloc();
+  const auto take = [&] {
+    while (avcodec_receive_frame(ctx, frame) >= 0) {
+      double s = 0;
+      long n = 0;
+      for (int r = frame->height / 4 + 8; r < frame->height; ++r)
+        for (int c = 0; c < frame->width; ++c, ++n) s += frame->data[0][static_cast<std::ptrdiff_t>(r) * frame->linesize[0] + c];
+      out.push_back(s / static_cast<double>(std::max(1L, n)));
+      av_frame_unref(frame);
+    }
+  };
+  while (av_read_frame(fmt, pkt) >= 0) {
+    if (pkt->stream_index == si) {
+      avcodec_send_packet(ctx, pkt);
+      take();
+    }
+    av_packet_unref(pkt);
+  }
+  avcodec_send_packet(ctx, nullptr);
+  take();
+  av_frame_free(&frame);
+  av_packet_free(&pkt);
+  avcodec_free_context(&ctx);
+  avformat_close_input(&fmt);
+  return out;
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  std::string out(static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg())), '\0');
+  in.seekg(0);
+  in.read(out.data(), static_cast<std::streamsize>(out.size()));
+  return out;
+}
+
+TEST(VideoTest, ColourConversionIsBt601LimitedRange) {
+  const int w = 64, h = 32;
+  const Image im = synthetic_frame(w, h, 0, 7, true);
+  std::vector<std::uint8_t> y(static_cast<std::size_t>(w * h)), u(static_cast<std::size_t>(w * h / 4)),
+      v(static_cast<std::size_t>(w * h / 4));
+  hexplorer::video::bgrx_to_yuv420p(im.bgrx.data(), im.stride(), w, h, y.data(), w, u.data(), w / 2, v.data(), w / 2);
+  int worst = 0;
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) {
+      const auto p = im.rgb(c, r);
+      const double ey = 16.0 + (65.481 * p[0] + 128.553 * p[1] + 24.966 * p[2]) / 255.0;
+      worst = std::max(worst, static_cast<int>(std::lround(std::abs(ey - y[static_cast<std::size_t>(r * w + c)]))));
+    }
+  for (int r = 0; r < h / 2; ++r)
+    for (int c = 0; c < w / 2; ++c) {
+      double R = 0, G = 0, B = 0;
+      for (int dy = 0; dy < 2; ++dy)
+        for (int dx = 0; dx < 2; ++dx) {
+          const auto p = im.rgb(2 * c + dx, 2 * r + dy);
+          R += p[0] / 4.0;
+          G += p[1] / 4.0;
+          B += p[2] / 4.0;
+        }
+      const double eu = 128.0 + (-37.797 * R - 74.203 * G + 112.0 * B) / 255.0;
+      const double ev = 128.0 + (112.0 * R - 93.786 * G - 18.214 * B) / 255.0;
+      const std::size_t k = static_cast<std::size_t>(r * (w / 2) + c);
+      worst = std::max(worst, static_cast<int>(std::lround(std::abs(eu - u[k]))));
+      worst = std::max(worst, static_cast<int>(std::lround(std::abs(ev - v[k]))));
+    }
+  EXPECT_LE(worst, 1);
+}
+
+TEST(VideoTest, PipelinedWriterDeliversEveryFrameInOrderAsTheSequentialOne) {
+  constexpr int n = 75;
+  const auto level = [](int k) { return 40 + (k * 37) % 170; };  // no two neighbours alike
+  std::string files[2];
+  for (int depth : {0, 2}) {
+    hexplorer::video::VideoOptions vo;
+    vo.pipeline_depth = depth;
+    hexplorer::video::VideoEncoder enc;
+    std::string why;
+    const std::string path = temp_path("order" + std::to_string(depth) + ".mp4").string();
+    ASSERT_TRUE(enc.open(path, kW, kH, kFps, &why, vo)) << why;
+    for (int k = 0; k < n; ++k) ASSERT_TRUE(enc.write(synthetic_frame(kW, kH, level(k), static_cast<unsigned>(k)), &why)) << why;
+    EXPECT_EQ(enc.frames_written(), n);
+    ASSERT_TRUE(enc.close(&why)) << why;
+    const VideoProbe p = probe(path);
+    ASSERT_TRUE(p.error.empty()) << p.error;
+    EXPECT_EQ(p.header_frames, n);
+    EXPECT_EQ(p.decoded, n);
+    EXPECT_NEAR(p.duration_s, static_cast<double>(n) / kFps, 0.5 / kFps);
+    const std::vector<double> luma = decoded_lower_luma(path);
+    ASSERT_EQ(luma.size(), static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k)
+      EXPECT_NEAR(luma[static_cast<std::size_t>(k)], 16.0 + 219.0 * level(k) / 255.0, 2.0) << "depth " << depth << " frame " << k;
+    files[depth == 0 ? 0 : 1] = file_bytes(path);
+    fs::remove(path);
+  }
+  EXPECT_FALSE(files[0].empty());
+  EXPECT_TRUE(files[0] == files[1]) << "the pipelined file differs from the sequential one";
+}
+
+TEST(VideoTest, AnEncoderErrorIsReportedAndLeavesNoFile) {
+  // Files of this process may not grow past 64 kB for the test (the header fits; the
+  // frames' packets, noise to x264, do not): the muxer's writes then fail with EFBIG, on
+  // the encoder's worker with a pipeline.
+  rlimit old{};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  for (int depth : {0, 2}) {
+    const std::string path = temp_path("big" + std::to_string(depth) + ".mp4").string();
+    hexplorer::video::VideoOptions vo;
+    vo.pipeline_depth = depth;
+    hexplorer::video::VideoEncoder enc;
+    std::string why;
+    rlimit small = old;
+    small.rlim_cur = 64 * 1024;
+    ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+    const bool opened = enc.open(path, kW, kH, kFps, &why, vo);
+    bool failed = false;
+    int k = 0;
+    for (; opened && k < 300 && !failed; ++k)
+      failed = !enc.write(synthetic_frame(kW, kH, 128, static_cast<unsigned>(k), true), &why);
+    std::string close_why;
+    const bool closed = opened && enc.close(&close_why);
+    setrlimit(RLIMIT_FSIZE, &old);
+    ASSERT_TRUE(opened) << why;
+    EXPECT_TRUE(failed) << "depth " << depth << ": 300 frames of noise written into 64 kB";
+    EXPECT_NE(why.find("File too large"), std::string::npos) << why;
+    EXPECT_LT(k, 100) << "the error came late";
+    EXPECT_FALSE(enc.write(synthetic_frame(kW, kH, 128, 1), &why)) << "a failed encoder keeps failing";
+    EXPECT_FALSE(closed) << "depth " << depth;
+    EXPECT_FALSE(close_why.empty());
+    EXPECT_FALSE(fs::exists(path));
+    EXPECT_FALSE(fs::exists(path + ".partial"));
+  }
+  std::signal(SIGXFSZ, old_handler);
 }
 
 TEST(SnapshotTest, PngHasTheFrameSize) {
