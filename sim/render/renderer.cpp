@@ -225,8 +225,8 @@ struct Renderer::Impl {
   }
 
   /// A flat annulus of thickness `th` centred at height y of the body frame.
-  /// Every solid is closed and wound counter-clockwise seen from outside, so the lit pass
-  /// culls back faces (hidden behind the front faces anyway).
+  /// Every solid is closed and wound counter-clockwise seen from outside, so both passes
+  /// cull back faces (hidden behind the front faces anyway).
   void ring(const sim::BodyPose& X, double y, double r_in, double r_out, double th) const {
     constexpr int kSeg = 72;
     const auto P = [&](double r, double a, double yy) {
@@ -703,9 +703,14 @@ bool Renderer::render(const sim::TelemetryRow& row, const std::string& command, 
     glPushMatrix();
     const Mat4 sh = shadow_matrix(kLight, 0.0005);
     glMultMatrixd(sh.data());
+    // The shadow of a closed solid is the projection of its faces towards the light alone
+    // (they keep their winding on the ground seen from above): the rest is culled.
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
     d.shadow_pass = true;
     d.draw_robot(row);
     d.shadow_pass = false;
+    glDisable(GL_CULL_FACE);
     glPopMatrix();
     glDisable(GL_BLEND);
     glDisable(GL_STENCIL_TEST);
@@ -730,7 +735,7 @@ bool Renderer::render(const sim::TelemetryRow& row, const std::string& command, 
   glLightModelfv(GL_LIGHT_MODEL_AMBIENT, black);
   glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, spec);
   glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, 32.0f);
-  glEnable(GL_CULL_FACE);  // (the shadow pass gained nothing from culling: 3.8 ms either way)
+  glEnable(GL_CULL_FACE);
   glCullFace(GL_BACK);
   d.draw_robot(row);
   glDisable(GL_CULL_FACE);
