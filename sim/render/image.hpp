@@ -3,8 +3,8 @@
 /// The frame the renderer draws into and the encoder and PNG writer read: 8-bit BGRX
 /// (byte order B, G, R, X in memory; the X byte is ignored), top row first, tightly packed
 /// (stride = 4 × width).  This is Cairo's CAIRO_FORMAT_RGB24 on a little-endian machine
-/// and FFmpeg's AV_PIX_FMT_BGR0, so the text overlay, the PNG writer and swscale all use
-/// the buffer as it is, with no conversion or copy.
+/// and FFmpeg's AV_PIX_FMT_BGR0, so the text overlay, the PNG writer and the video
+/// encoder's YUV conversion all use the buffer as it is, with no conversion or copy.
 #include <array>
 #include <cstddef>
 #include <cstdint>

@@ -18,6 +18,9 @@
 ///  - a text overlay (Cairo on the read-back frame): t, the command, β, α and S_M.
 /// The camera follows the body's position at a fixed world orientation, so turning shows;
 /// it is a pure function of the row (a snapshot equals the video frame at the same time).
+/// Because its height and orientation never change, the sky and the fogged ground plane
+/// are one picture: `init` draws it (colour and depth) into a frame buffer object and every
+/// frame starts with a copy of it; the grid, the shadow and the rest are drawn per frame.
 ///
 /// One Renderer owns one OSMesa context; it makes it current on every `render`, so several
 /// renderers may live in one thread (not be used from two threads at once).
