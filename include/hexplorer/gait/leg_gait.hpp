@@ -202,6 +202,9 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
   st.started_beta = true;
   st.beta = b.beta;
   st.I = b.I;
+  // A reversal changes what a transfer foot's final target is (the foothold forward, the
+  // lift-off point backwards): an arrival at one is not at the other.
+  if (st.direction != b.direction) st.arrived = false;
   st.direction = b.direction;
   st.since_broadcast = S(0);
   st.psi = relative_phase(b.alpha, b.beta, m.index);             // (3.18)
@@ -298,16 +301,19 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
       out.phi_estimate = b.phi + sgn * b.dt / st.tau;
     }
   } else {
-    // Foothold (re)selected every tick from the current inputs (§3.1.6, §4.2.3).
-    st.foothold = select_foothold(m.foothold, m.margin, motion, m.cwv, m.centre,
-                                  m.circle_radius, m.horizon);
+    // Foothold (re)selected every tick from the current inputs (§3.1.6, §4.2.3) — forward
+    // only: a reversed cycle retraces the transfer toward its lift-off point, and keeps the
+    // foothold it was heading for, to return to it when the command turns forward again.
+    if (b.direction > 0)
+      st.foothold = select_foothold(m.foothold, m.margin, motion, m.cwv, m.centre,
+                                    m.circle_radius, m.horizon);
     // While the command turns (a heading step through the filter, §3.2) a foothold chosen
     // for the current direction is the worst one for the direction the foot will support
     // in: the margin foothold sits on the boundary upstream of today's motion, which after a
     // 120° turn is downstream.  Pull it toward the centre (half a stroke in any direction)
     // by κ = 1/(1 + ω_turn T); in steady walking, rotation included, the velocity field in
     // the leg frame does not turn (ω_turn = 0, κ = 1).
-    if (value_of(m.foothold_turn_time) > 0.0) {
+    if (b.direction > 0 && value_of(m.foothold_turn_time) > 0.0) {
       using std::atan2;
       const Vec2<S> v_now = foot_velocity_at(motion, m.centre);
       const Vec2<S> v_then = foot_velocity_at(foot_motion(I_before, m.delta, m.rho), m.centre);
@@ -325,7 +331,7 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
     // before it because the 100 Hz loop extrapolates φ — is not early; advancing φ then
     // would skip up to a tenth of every transfer, for every leg, each cycle.)
     const S y_ground = m.y_support - b.I.heave;
-    if (contact && value_of(st.phase.phi_T) > value_of(m.touchdown_window) &&
+    if (b.direction > 0 && contact && value_of(st.phase.phi_T) > value_of(m.touchdown_window) &&
         value_of(st.phase.phi_T) < value_of(m.touchdown_phase) &&
         value_of(p_LegFoot(1)) > value_of(y_ground + m.early_touchdown_height)) {
       // §3.2: early touch-down → advance φ so that this leg is a support leg.
@@ -356,8 +362,11 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
     }
     const S y_support = m.y_support - b.I.heave, y_clear = m.y_clear - b.I.heave;
     st.phi_T_anchor = trajectory_phase(m, st, st.phase.phi_T);
-    if (!(value_of(st.phi_T_anchor) < 1.0) && !st.arrived) {
-      const Vec3<S> end(st.foothold(0), y_support, st.foothold(1));
+    // Forward the trajectory ends on the foothold at the support height; backwards (signed
+    // period) on the lift-off point.
+    const bool ended = b.direction > 0 ? !(value_of(st.phi_T_anchor) < 1.0) : !(value_of(st.phi_T_anchor) > 0.0);
+    if (ended && !st.arrived) {
+      const Vec3<S> end = b.direction > 0 ? Vec3<S>(st.foothold(0), y_support, st.foothold(1)) : st.p_liftoff;
       st.arrived = value_of((p_LegFoot - end).norm()) <= value_of(m.planted_tolerance);
     }
     st.transfer_offset = p_LegFoot - transfer_target(m.transfer, st.phi_T_anchor, st.p_liftoff,
@@ -380,20 +389,43 @@ struct LegMotionCommandTpl {
 };
 using LegMotionCommand = LegMotionCommandTpl<double>;
 
-/// The span of transfer phase the trajectory runs over: from the lift-off's φ_T to
-/// touchdown_phase (≤ 0: it entered transfer too late, the trajectory is complete).
+/// Where on the transfer phase φ_T the trajectory starts: forward, at the lift-off's φ_T;
+/// in a reversed cycle (signed period), 1 − touchdown_phase after it.
+///
+/// The reversed cycle mirrors the forward one.  Forward the foot lifts at once and is down
+/// by touchdown_phase, a tenth of the transfer before its support, so the gait's 10 Hz steps
+/// of φ never leave fewer feet down than legs in support.  Run backwards, the same map
+/// would have the foot wait on its foothold for that tenth — at the boundary it has just
+/// reached, where it can neither stay planted (it would run out of its workspace) nor be
+/// held (it would drag) — and come down only as its support begins (measured: the leg
+/// re-entering support backwards with its foot 16 mm up while its neighbours lifted, two
+/// feet down).  Backwards the trajectory therefore lifts at φ_T = 1 at once and is down on
+/// the lift-off point a tenth early, at φ_T_start + 1 − touchdown_phase; from there the
+/// foot is planted and moves with the ground (inward: backwards, the lift-off point is
+/// upstream).  The path is the same curve traversed the other way; at a reversal the
+/// re-anchoring offset absorbs the change of map.
 template <typename S>
-S trajectory_span(const LegGaitModelTpl<S>& m, const LegGaitStateTpl<S>& st) {
-  return m.touchdown_phase - st.phi_T_start;
+S trajectory_begin(const LegGaitModelTpl<S>& m, const LegGaitStateTpl<S>& st) {
+  return st.direction > 0 ? st.phi_T_start : st.phi_T_start + (S(1) - m.touchdown_phase);
 }
 
-/// The trajectory's own phase ∈ [0, 1] for transfer phase φ_T (see touchdown_phase and
-/// LegGaitState::phi_T_start).
+/// The span of transfer phase the trajectory runs over: forward from the lift-off's φ_T to
+/// touchdown_phase; backwards from 1 down to trajectory_begin (≤ 0: it entered transfer too
+/// late, the trajectory is complete).
+template <typename S>
+S trajectory_span(const LegGaitModelTpl<S>& m, const LegGaitStateTpl<S>& st) {
+  return (st.direction > 0 ? m.touchdown_phase : S(1)) - trajectory_begin(m, st);
+}
+
+/// The trajectory's own phase ∈ [0, 1] for transfer phase φ_T (0 on the lift-off point, 1
+/// on the foothold; see touchdown_phase, LegGaitState::phi_T_start, trajectory_begin).
+/// A trajectory without span is complete: at the foothold forward, at the lift-off point
+/// backwards.
 template <typename S>
 S trajectory_phase(const LegGaitModelTpl<S>& m, const LegGaitStateTpl<S>& st, S phi_T) {
   const S span = trajectory_span(m, st);
-  if (!(value_of(span) > 1e-9)) return S(1);
-  const S s = (phi_T - st.phi_T_start) / span;
+  if (!(value_of(span) > 1e-9)) return S(st.direction > 0 ? 1 : 0);
+  const S s = (phi_T - trajectory_begin(m, st)) / span;
   if (value_of(s) < 0.0) return S(0);
   return value_of(s) < 1.0 ? s : S(1);
 }
@@ -404,7 +436,8 @@ template <typename S>
 S extrapolated_transfer_phase(const LegGaitStateTpl<S>& st, S t) {
   const S phi = st.phi + st.phi_rate * t;
   const S phi_L = leg_phase(phi, st.psi);
-  S phi_T = value_of(phi_L) > value_of(st.beta) ? transfer_phase(phi_L, st.beta) : S(1);
+  // (Past the end of the transfer: touch-down forward, the lift-off point backwards.)
+  S phi_T = value_of(phi_L) > value_of(st.beta) ? transfer_phase(phi_L, st.beta) : S(st.direction > 0 ? 1 : 0);
   // Never run back past the broadcast's value (forward; in a reversed cycle never ahead of
   // it), never beyond touch-down.
   if (st.direction > 0 && value_of(phi_T) < value_of(st.phase.phi_T)) phi_T = st.phase.phi_T;
@@ -434,12 +467,14 @@ LegMotionCommandTpl<S> leg_motion_command(const LegGaitModelTpl<S>& m, const Leg
   // started every stroke that far short — shorter strokes, a faster φ than the kinematic
   // gait's (42 instead of 43 ticks per support in rotation), the first one at start-up 15 mm
   // up and 30 mm short.  Until it arrives the position loop keeps taking it there.
-  // (Forward only: in a reversed cycle a leg leaving support backwards must lift.)
   // (The arrival is judged at the broadcasts and latched, leg_gait_step: once planted the
   // foot leaves the foothold with the ground.)
-  if (!c.support && st.direction > 0 &&
-      ((contact && value_of(extrapolated_transfer_phase(st, t)) > value_of(m.touchdown_window)) ||
-       !(value_of(trajectory_span(m, st)) > 1e-9) || st.arrived)) {
+  // Backwards (signed period) the same holds mirrored: the trajectory ends on the lift-off
+  // point (trajectory_begin), and a contact counts in the last 1 − touchdown_window of it.
+  const S phi_T_now = extrapolated_transfer_phase(st, t);
+  const bool late_contact = contact && (st.direction > 0 ? value_of(phi_T_now) > value_of(m.touchdown_window)
+                                                         : value_of(phi_T_now) < 1.0 - value_of(m.touchdown_window));
+  if (!c.support && (late_contact || !(value_of(trajectory_span(m, st)) > 1e-9) || st.arrived)) {
     c.support = true;
     c.planted = true;
   }
@@ -457,13 +492,29 @@ LegMotionCommandTpl<S> leg_motion_command(const LegGaitModelTpl<S>& m, const Leg
   c.phi_T = extrapolated_transfer_phase(st, t);
   const S phi_T = trajectory_phase(m, st, c.phi_T);
   const S y_clear = m.y_clear - st.I.heave;
-  // Nominal target plus the broadcast's offset, blended out linearly in φ_T by touch-down.
-  const S span = S(1) - st.phi_T_anchor;
-  // (No span left: a leg that entered transfer at its very end keeps its foot where it
-  // is until it touches down, instead of jumping to the foothold.)
-  const S w = value_of(span) > 1e-9 ? (phi_T - st.phi_T_anchor) / span : S(0);
+  // Nominal target plus the broadcast's offset, blended out linearly in the trajectory's
+  // phase by its end (the foothold forward, the lift-off point backwards).
+  const bool fwd = st.direction > 0;
+  const S span = fwd ? S(1) - st.phi_T_anchor : st.phi_T_anchor;
+  // No span left: the broadcast found the trajectory already at its end with the foot off
+  // its final target (φ stepped further than the 100 Hz extrapolation of its rate).
+  // Forward the offset is held: the foot waits where it is, and once its support begins
+  // the height loop lowers it at U_max.  Backwards (a reversed cycle speeding up: measured
+  // 3 mm above the lift-off point) the held foot would hover there while its neighbours
+  // lift, so it goes to the target in a straight line at the height loop's rate (U_max).
+  // (Tried forward as well: in the Bullet scripted walk a leg's hip, driven that slowly
+  // through its backlash, read as a frozen encoder.)
+  const double off_norm = value_of(st.transfer_offset.norm());
+  const bool at_end = !(value_of(span) > 1e-9);
+  S keep = S(1);
+  if (!at_end) {
+    keep = fwd ? S(1) - (phi_T - st.phi_T_anchor) / span : phi_T / span;
+  } else if (!fwd && off_norm > 0.0) {
+    keep = S(1) - t * m.max_height_rate / S(off_norm);
+    if (value_of(keep) < 0.0) keep = S(0);
+  }
   c.p_target = transfer_target(m.transfer, phi_T, st.p_liftoff, st.foothold, y_support, y_clear) +
-               st.transfer_offset * (S(1) - w);
+               st.transfer_offset * keep;
   // β changes move φ_T back and forth, so the anchored offset can point up while the
   // nominal path is at the clearance height: never aim above it or below the ground.
   if (value_of(c.p_target(1)) > value_of(y_clear)) c.p_target(1) = y_clear;
@@ -473,14 +524,20 @@ LegMotionCommandTpl<S> leg_motion_command(const LegGaitModelTpl<S>& m, const Leg
   const Vec2<S> xz = detail_leg::closest_in_polygon(m.cwv, Vec2<S>(c.p_target(0), c.p_target(2)));
   c.p_target(0) = xz(0);
   c.p_target(2) = xz(1);
-  // d(trajectory phase)/dt = (dφ/dt)/((1 − β) span), zero once down
+  // d(trajectory phase)/dt = (dφ/dt)/((1 − β) span), zero once at the end
   const S traj_span = trajectory_span(m, st);
-  const S rate = value_of(st.beta) < 1.0 && value_of(phi_T) < 1.0 && value_of(traj_span) > 1e-9
+  const bool moving = fwd ? value_of(phi_T) < 1.0 : value_of(phi_T) > 0.0;
+  const S rate = value_of(st.beta) < 1.0 && moving && value_of(traj_span) > 1e-9
                      ? st.phi_rate / ((S(1) - st.beta) * traj_span)
                      : S(0);
   c.v_target = transfer_target_rate(m.transfer, phi_T, st.p_liftoff, st.foothold, y_support,
                                     y_clear) * rate;
-  if (value_of(span) > 1e-9) c.v_target -= st.transfer_offset * (rate / span);
+  if (!at_end && fwd)
+    c.v_target -= st.transfer_offset * (rate / span);
+  else if (!at_end)
+    c.v_target += st.transfer_offset * (rate / span);
+  else if (!fwd && value_of(keep) > 0.0)
+    c.v_target -= st.transfer_offset * (m.max_height_rate / S(off_norm));
   return c;
 }
 
