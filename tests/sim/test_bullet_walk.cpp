@@ -515,6 +515,52 @@ TEST(BulletWalk, CrabAtSixHeadingsWalksWithoutFallAndWithPositiveMargin) {
   }
 }
 
+// Back and forth on the physics, ±2 cm/s for 0.9 s each way (a quarter gait cycle at that
+// speed) for 30 s, with Orin's signed period (GaitConfig::signed_period): the reversed
+// cycles retrace their transfers and supports (docs/gait.md).  Measured, seed 1: S_M ≥ 0.368,
+// three feet down at least, slip 0.35 mm mean over 6 completed supports (the report's
+// touch-down-to-switch-open figure: 1.1 mm); the unsigned gait under the same command, for
+// scale: S_M 0.022, report slip 2.5 mm.  Wall time ≈ 3 s.
+TEST(BulletWalk, BackAndForthWithTheSignedPeriodRetracesWithoutFallOrHalt) {
+  BulletSimulation sim;
+  std::string why;
+  BulletSimulationConfig c = config(1);
+  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+  c.gait.signed_period = true;
+  ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
+  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  std::vector<TelemetryRow> rows;
+  const double t0 = sim.time();
+  double phi_min = sim.phi(), phi_max = sim.phi();
+  while (sim.time() < t0 + 30.0 - 1e-9 && !sim.halt().halted) {
+    const long n = std::lround(std::floor((sim.time() - t0 + 1e-9) / 0.9));
+    sim.gait_tick(BodyInputs{n % 2 == 0 ? 0.02 : -0.02, 0.0, 0.0, 0.0},
+                  [&](const TelemetryRow& r) { rows.push_back(r); });
+    phi_min = std::min(phi_min, sim.phi());
+    phi_max = std::max(phi_max, sim.phi());
+  }
+  const WalkSummary w = summarize(rows);
+  int min_feet = 6;
+  for (const TelemetryRow& r : rows) {
+    int feet = 0;
+    for (const auto& l : r.legs) feet += l.contact ? 1 : 0;
+    min_feet = std::min(min_feet, feet);
+  }
+  std::printf("signed back and forth: %.1f s, phi %.3f..%.3f, dx %.4f m, min S_M %.3f, min feet %d, %d steps, slip "
+              "mean %.2f mm%s%s\n",
+              sim.time() - t0, phi_min, phi_max, w.dx, w.min_margin, min_feet, w.steps, 1e3 * w.mean_slip(),
+              sim.halt().halted ? "; halted: " : "", sim.halt().reason.c_str());
+  ASSERT_FALSE(sim.fell()) << sim.fall_reason();
+  ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
+  EXPECT_GT(w.min_margin, 0.0);
+  EXPECT_GE(min_feet, 3);
+  // The cycle runs back and forth instead of on: φ stays within one cycle (measured 0.56:
+  // the filtered square wave is not quite symmetric; the unsigned gait runs 5.9 cycles).
+  EXPECT_LT(phi_max - phi_min, 1.0);
+  EXPECT_LT(std::abs(w.dx), 0.05);  // the body goes nowhere much either
+  EXPECT_LE(w.mean_slip(), 2e-3);
+}
+
 #ifdef HEXPLORER_SIM_APP
 /// Runs `cmd` (the app, its output to the pipe); it must exit 0, and `report` its JSON.
 void run_app_for_report(const std::string& cmd, const std::filesystem::path& report, nlohmann::json& r) {
