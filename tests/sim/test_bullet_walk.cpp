@@ -321,9 +321,10 @@ TEST(BulletWalk, LegFiveHipEncoderDiesInSupportRobotHaltsAndStaysStanding) {
   // Latency.  Leg 5 is loaded (its foot on the ground), so its watch allows for the largest
   // load the hip may carry (LegNodeConfig::edge_watch_load: a loaded self-locking hip
   // stalls with a live encoder at a PWM its map says moves it) and tells the dead encoder
-  // once the PI has wound the PWM past that: measured 70–130 ms over φ_S 0.05–0.8 and two
-  // seeds (this case 110 ms), against 30–110 ms with no load allowance, which also faulted
-  // live hips (docs/simulation.md).  The plant's ≤ 100 ms (test_brain_node, legs swimming)
+  // once the PI has wound the PWM past that: with 2 N m measured 100–130 ms to the halt over
+  // faults at 1.9–3.5 s and two seeds (1 N m: 70–130 ms, but live hips halted the scripted
+  // walk; none: 30–110 ms, which also faulted live hips in forward walks;
+  // docs/simulation.md).  The plant's ≤ 100 ms (test_brain_node, legs swimming)
   // is for an unloaded leg.
   EXPECT_LE(sim.all_braked_time() - t_inject, 0.15);
 }
@@ -609,27 +610,34 @@ TEST(BulletApp, HexplorerSimBackendBulletWritesTelemetryAndReport) {
 
 // The README's main job on the physics (the app's default backend): the 60 s scripted walk —
 // forward, crab at several headings, turn in place, translation with rotation and the
-// abrupt heading change — without a fall or a halt, S_M > 0 and three feet down throughout.
+// abrupt heading change — without a fall or a halt, S_M > 0 and three feet down throughout;
+// on the main job's plant (seed 1) and on two others whose drives differ.  With the hip's
+// load allowance at 1 N m, tuned on forward walks only, seeds 2 and 3 (and 5, 6, 7 of 1–8)
+// halted at 45–50 s, in the translation with rotation, on a live hip read as a frozen
+// encoder (LegNodeConfig::edge_watch_load).  Wall time ≈ 4 s a seed.
 TEST(BulletApp, ScriptedWalkWithHeadingChangeAndCombinedMotion) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("hexplorer_bullet_script_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --commands " + HEXPLORER_SOURCE_DIR +
-                          "/examples/scripted_walk.csv --duration 60 --report " + (dir / "r.json").string() +
-                          " --quiet 2>&1";  // no --backend: bullet is the default
-  nlohmann::json r;
-  run_app_for_report(cmd, dir / "r.json", r);
-  if (HasFatalFailure()) return;
-  EXPECT_EQ(r["backend"], "bullet");
-  EXPECT_EQ(r["fell"], false);
-  EXPECT_EQ(r["halted"], false) << r["halt_reason"];
-  EXPECT_GT(r["min_stability_margin"].get<double>(), 0.0);
-  EXPECT_GE(r["min_support_legs"].get<int>(), 3);
-  EXPECT_GT(r["distance_m"].get<double>(), 0.5);    // the script asks ≈ 1.2 m of travel
-  EXPECT_GT(r["rotation_rad"].get<double>(), 0.5);  // and turns
-  std::printf("scripted walk on bullet: %.3f m, %.3f rad, min S_M %.3f, min feet %d, mean slip %.2f mm\n",
-              r["distance_m"].get<double>(), r["rotation_rad"].get<double>(), r["min_stability_margin"].get<double>(),
-              r["min_support_legs"].get<int>(), 1e3 * r["mean_support_slip_m"].get<double>());
+  for (int seed : {1, 2, 3}) {
+    const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --commands " + HEXPLORER_SOURCE_DIR +
+                            "/examples/scripted_walk.csv --duration 60 --seed " + std::to_string(seed) +
+                            " --report " + (dir / "r.json").string() + " --quiet 2>&1";  // no --backend: bullet is the default
+    nlohmann::json r;
+    run_app_for_report(cmd, dir / "r.json", r);
+    if (HasFatalFailure()) return;
+    EXPECT_EQ(r["backend"], "bullet");
+    EXPECT_EQ(r["fell"], false) << "seed " << seed;
+    EXPECT_EQ(r["halted"], false) << "seed " << seed << ": " << r["halt_reason"];
+    EXPECT_GT(r["min_stability_margin"].get<double>(), 0.0) << "seed " << seed;
+    EXPECT_GE(r["min_support_legs"].get<int>(), 3) << "seed " << seed;
+    EXPECT_GT(r["distance_m"].get<double>(), 0.5) << "seed " << seed;    // the script asks ≈ 1.2 m of travel
+    EXPECT_GT(r["rotation_rad"].get<double>(), 0.5) << "seed " << seed;  // and turns
+    std::printf("scripted walk on bullet, seed %d: %.3f m, %.3f rad, min S_M %.3f, min feet %d, mean slip %.2f mm\n",
+                seed, r["distance_m"].get<double>(), r["rotation_rad"].get<double>(),
+                r["min_stability_margin"].get<double>(), r["min_support_legs"].get<int>(),
+                1e3 * r["mean_support_slip_m"].get<double>());
+  }
   std::error_code ec;
   fs::remove_all(dir, ec);
 }

@@ -113,11 +113,13 @@ struct LegNodeConfig {
   /// tripod taking over, touch-downs); hip up to 2.4 N m.  The smallest allowances with no
   /// false fault: screws 60 N (peak reach up to 8.5 of the 20 counts; 45 N faulted a live L1
   /// in 5 of 8 walks), hip 0.5 N m (peak 0.99 of 1.2 counts; none: up to 1.21, a fault in 1
-  /// of 8).  So 80 N (16 mm/s of the 80 mm/s screws; peak 0.4–0.7 counts) and 1 N m
-  /// (0.053 rad/s of the 0.8 rad/s hip; peak 0.97).
+  /// of 8).  So 80 N (16 mm/s of the 80 mm/s screws; peak 0.4–0.7 counts).  The hip's 1 N m
+  /// chosen from those walks halted the 60 s scripted walk (translation with rotation, where
+  /// the hips carry the yaw) on a live hip in 5 of seeds 1–8; 1.5 N m none, so 2 N m
+  /// (0.107 rad/s of the 0.8 rad/s hip): seeds 1–16 of the scripted walk without a halt.
   /// Larger costs latency for a dead encoder in a loaded leg (see encoder_watch); 0 = the map
   /// bounds the speed.  Unused on a stand (no contact).
-  std::array<double, 3> edge_watch_load{80.0, 80.0, 1.0};
+  std::array<double, 3> edge_watch_load{80.0, 80.0, 2.0};
   bool encoder_watch = true;
   /// A transfer target's IK beyond a joint limit by more than this is a fault (kIkJointLimit);
   /// less is rounding on the CWV boundary and is clamped {L1 [m], L2 [m], hip [rad]}.
@@ -755,7 +757,7 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
 ///      allowance in counts or time long enough for that would blunt the rule everywhere.
 ///      The price: in a loaded leg a dead encoder is told only once the PI has wound the
 ///      PWM past the largest load (Bullet, forward walk, leg 5 in support, all braked after:
-///      hip 70–130 ms with 1 N m instead of 30–110 ms with none; L1 at ≤ 2 mm/s 240–570 ms
+///      hip 100–130 ms with 2 N m (1 N m: 70–130 ms; none: 30–110 ms); L1 at ≤ 2 mm/s 240–570 ms
 ///      with 80 N instead of 80–150 ms) — no fall in any case; on a stand (swimming, no
 ///      contact) nothing changes.  Latency
 ///      ≈ n·res/|v|: 41 ms for the hip at 0.09 rad/s, 79 ms at 0.047 rad/s; after a reversal
