@@ -102,6 +102,23 @@ class ReservedMultiBodySolver : public btMultiBodyConstraintSolver {
   }
 };
 
+/// btMultiBodyDynamicsWorld without the multibody half of predictUnconstraintMotion.  That
+/// half integrates every link one step ahead and writes the colliders' *interpolation*
+/// transforms, which only continuous collision detection and the motion-state
+/// interpolation of btRigidBody read: neither applies to multibody links (discrete
+/// collision uses the world transforms that integrateTransforms sets).  Bit-identical
+/// results (a 4 s walk's telemetry compared digit for digit), 2.4 % fewer instructions a
+/// walking step.
+class MultiBodyWorldWithoutPrediction : public btMultiBodyDynamicsWorld {
+ public:
+  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+
+ protected:
+  void predictUnconstraintMotion(btScalar timeStep) override {
+    btDiscreteDynamicsWorld::predictUnconstraintMotion(timeStep);  // rigid bodies (only the static ground)
+  }
+};
+
 btVector3 bt(const Eigen::Vector3d& v) {
   return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z()));
 }
@@ -121,7 +138,7 @@ struct BulletWorld::Impl {
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<ReservedMultiBodySolver> solver;
-  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::unique_ptr<MultiBodyWorldWithoutPrediction> world;
   std::unique_ptr<btStaticPlaneShape> ground_shape;
   std::unique_ptr<btRigidBody> ground;
   std::unique_ptr<btCylinderShapeZ> base_shape;
@@ -197,8 +214,8 @@ bool BulletWorld::Impl::build(std::string* why) {
   broadphase = std::make_unique<btDbvtBroadphase>();
   // Feet and body: 7 manifolds of at most 4 points; 4 dofs a leg.
   solver = std::make_unique<ReservedMultiBodySolver>(4 * (kNumLegs + 1), kLinksPerLeg * kNumLegs);
-  world = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),
-                                                     collision_config.get());
+  world = std::make_unique<MultiBodyWorldWithoutPrediction>(dispatcher.get(), broadphase.get(), solver.get(),
+                                                             collision_config.get());
   world->setGravity(btVector3(0, 0, static_cast<btScalar>(-config.gravity)));
   world->getSolverInfo().m_numIterations = config.solver_iterations;
   world->getSolverInfo().m_leastSquaresResidualThreshold = static_cast<btScalar>(config.solver_residual);
