@@ -102,6 +102,23 @@ class ReservedMultiBodySolver : public btMultiBodyConstraintSolver {
   }
 };
 
+/// btMultiBodyDynamicsWorld without the multibody half of predictUnconstraintMotion.  That
+/// half integrates every link one step ahead and writes the colliders' *interpolation*
+/// transforms, which only continuous collision detection and the motion-state
+/// interpolation of btRigidBody read: neither applies to multibody links (discrete
+/// collision uses the world transforms that integrateTransforms sets).  Bit-identical
+/// results (a 4 s walk's telemetry compared digit for digit), 2.4 % fewer instructions a
+/// walking step.
+class MultiBodyWorldWithoutPrediction : public btMultiBodyDynamicsWorld {
+ public:
+  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+
+ protected:
+  void predictUnconstraintMotion(btScalar timeStep) override {
+    btDiscreteDynamicsWorld::predictUnconstraintMotion(timeStep);  // rigid bodies (only the static ground)
+  }
+};
+
 btVector3 bt(const Eigen::Vector3d& v) {
   return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z()));
 }
@@ -121,7 +138,7 @@ struct BulletWorld::Impl {
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<ReservedMultiBodySolver> solver;
-  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::unique_ptr<MultiBodyWorldWithoutPrediction> world;
   std::unique_ptr<btStaticPlaneShape> ground_shape;
   std::unique_ptr<btRigidBody> ground;
   std::unique_ptr<btCylinderShapeZ> base_shape;
@@ -195,11 +212,19 @@ bool BulletWorld::Impl::build(std::string* why) {
   collision_config = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
   broadphase = std::make_unique<btDbvtBroadphase>();
+  // The trees' collision stacks are sized on their first use; that first use can come after
+  // the walk has started (only the feet and the base move in the broadphase, see the
+  // colliders below), so reserve them now (real-time: no allocation while walking).
+  for (btDbvt& set : broadphase->m_sets) set.m_stkStack.reserve(btDbvt::DOUBLE_STACKSIZE);
   // Feet and body: 7 manifolds of at most 4 points; 4 dofs a leg.
   solver = std::make_unique<ReservedMultiBodySolver>(4 * (kNumLegs + 1), kLinksPerLeg * kNumLegs);
-  world = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(),
-                                                     collision_config.get());
+  world = std::make_unique<MultiBodyWorldWithoutPrediction>(dispatcher.get(), broadphase.get(), solver.get(),
+                                                             collision_config.get());
   world->setGravity(btVector3(0, 0, static_cast<btScalar>(-config.gravity)));
+  // Only active colliders get their bounding box updated each step: the links that never
+  // collide are parked in DISABLE_SIMULATION below (bit-identical results, 1.2 % fewer
+  // instructions a walking step).
+  world->setForceUpdateAllAabbs(false);
   world->getSolverInfo().m_numIterations = config.solver_iterations;
   world->getSolverInfo().m_leastSquaresResidualThreshold = static_cast<btScalar>(config.solver_residual);
 
@@ -366,6 +391,11 @@ bool BulletWorld::Impl::build(std::string* why) {
       } else {
         c->setCollisionShape(empty_shape.get());
         world->addCollisionObject(c.get(), 0, 0);
+        // Never paired (group and mask 0): its bounding box need not follow the link.
+        // DISABLE_SIMULATION only takes it out of updateAabbs: Bullet's multibody code
+        // treats a link as asleep only in ISLAND_SLEEPING, and setActivationState leaves
+        // DISABLE_SIMULATION alone.
+        c->forceActivationState(DISABLE_SIMULATION);
       }
       mb->getLink(link_of(i, k)).m_collider = c.get();
       colliders.push_back(std::move(c));
