@@ -321,9 +321,10 @@ TEST(BulletWalk, LegFiveHipEncoderDiesInSupportRobotHaltsAndStaysStanding) {
   // Latency.  Leg 5 is loaded (its foot on the ground), so its watch allows for the largest
   // load the hip may carry (LegNodeConfig::edge_watch_load: a loaded self-locking hip
   // stalls with a live encoder at a PWM its map says moves it) and tells the dead encoder
-  // once the PI has wound the PWM past that: measured 70–130 ms over φ_S 0.05–0.8 and two
-  // seeds (this case 110 ms), against 30–110 ms with no load allowance, which also faulted
-  // live hips (docs/simulation.md).  The plant's ≤ 100 ms (test_brain_node, legs swimming)
+  // once the PI has wound the PWM past that: with 2 N m measured 100–130 ms to the halt over
+  // faults at 1.9–3.5 s and two seeds (1 N m: 70–130 ms, but live hips halted the scripted
+  // walk; none: 30–110 ms, which also faulted live hips in forward walks;
+  // docs/simulation.md).  The plant's ≤ 100 ms (test_brain_node, legs swimming)
   // is for an unloaded leg.
   EXPECT_LE(sim.all_braked_time() - t_inject, 0.15);
 }
@@ -515,6 +516,52 @@ TEST(BulletWalk, CrabAtSixHeadingsWalksWithoutFallAndWithPositiveMargin) {
   }
 }
 
+// Back and forth on the physics, ±2 cm/s for 0.9 s each way (a quarter gait cycle at that
+// speed) for 30 s, with Orin's signed period (GaitConfig::signed_period): the reversed
+// cycles retrace their transfers and supports (docs/gait.md).  Measured, seed 1: S_M ≥ 0.368,
+// three feet down at least, slip 0.35 mm mean over 6 completed supports (the report's
+// touch-down-to-switch-open figure: 1.1 mm); the unsigned gait under the same command, for
+// scale: S_M 0.022, report slip 2.5 mm.  Wall time ≈ 3 s.
+TEST(BulletWalk, BackAndForthWithTheSignedPeriodRetracesWithoutFallOrHalt) {
+  BulletSimulation sim;
+  std::string why;
+  BulletSimulationConfig c = config(1);
+  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+  c.gait.signed_period = true;
+  ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
+  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  std::vector<TelemetryRow> rows;
+  const double t0 = sim.time();
+  double phi_min = sim.phi(), phi_max = sim.phi();
+  while (sim.time() < t0 + 30.0 - 1e-9 && !sim.halt().halted) {
+    const long n = std::lround(std::floor((sim.time() - t0 + 1e-9) / 0.9));
+    sim.gait_tick(BodyInputs{n % 2 == 0 ? 0.02 : -0.02, 0.0, 0.0, 0.0},
+                  [&](const TelemetryRow& r) { rows.push_back(r); });
+    phi_min = std::min(phi_min, sim.phi());
+    phi_max = std::max(phi_max, sim.phi());
+  }
+  const WalkSummary w = summarize(rows);
+  int min_feet = 6;
+  for (const TelemetryRow& r : rows) {
+    int feet = 0;
+    for (const auto& l : r.legs) feet += l.contact ? 1 : 0;
+    min_feet = std::min(min_feet, feet);
+  }
+  std::printf("signed back and forth: %.1f s, phi %.3f..%.3f, dx %.4f m, min S_M %.3f, min feet %d, %d steps, slip "
+              "mean %.2f mm%s%s\n",
+              sim.time() - t0, phi_min, phi_max, w.dx, w.min_margin, min_feet, w.steps, 1e3 * w.mean_slip(),
+              sim.halt().halted ? "; halted: " : "", sim.halt().reason.c_str());
+  ASSERT_FALSE(sim.fell()) << sim.fall_reason();
+  ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
+  EXPECT_GT(w.min_margin, 0.0);
+  EXPECT_GE(min_feet, 3);
+  // The cycle runs back and forth instead of on: φ stays within one cycle (measured 0.56:
+  // the filtered square wave is not quite symmetric; the unsigned gait runs 5.9 cycles).
+  EXPECT_LT(phi_max - phi_min, 1.0);
+  EXPECT_LT(std::abs(w.dx), 0.05);  // the body goes nowhere much either
+  EXPECT_LE(w.mean_slip(), 2e-3);
+}
+
 #ifdef HEXPLORER_SIM_APP
 /// Runs `cmd` (the app, its output to the pipe); it must exit 0, and `report` its JSON.
 void run_app_for_report(const std::string& cmd, const std::filesystem::path& report, nlohmann::json& r) {
@@ -563,27 +610,34 @@ TEST(BulletApp, HexplorerSimBackendBulletWritesTelemetryAndReport) {
 
 // The README's main job on the physics (the app's default backend): the 60 s scripted walk —
 // forward, crab at several headings, turn in place, translation with rotation and the
-// abrupt heading change — without a fall or a halt, S_M > 0 and three feet down throughout.
+// abrupt heading change — without a fall or a halt, S_M > 0 and three feet down throughout;
+// on the main job's plant (seed 1) and on two others whose drives differ.  With the hip's
+// load allowance at 1 N m, tuned on forward walks only, seeds 2 and 3 (and 5, 6, 7 of 1–8)
+// halted at 45–50 s, in the translation with rotation, on a live hip read as a frozen
+// encoder (LegNodeConfig::edge_watch_load).  Wall time ≈ 4 s a seed.
 TEST(BulletApp, ScriptedWalkWithHeadingChangeAndCombinedMotion) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("hexplorer_bullet_script_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --commands " + HEXPLORER_SOURCE_DIR +
-                          "/examples/scripted_walk.csv --duration 60 --report " + (dir / "r.json").string() +
-                          " --quiet 2>&1";  // no --backend: bullet is the default
-  nlohmann::json r;
-  run_app_for_report(cmd, dir / "r.json", r);
-  if (HasFatalFailure()) return;
-  EXPECT_EQ(r["backend"], "bullet");
-  EXPECT_EQ(r["fell"], false);
-  EXPECT_EQ(r["halted"], false) << r["halt_reason"];
-  EXPECT_GT(r["min_stability_margin"].get<double>(), 0.0);
-  EXPECT_GE(r["min_support_legs"].get<int>(), 3);
-  EXPECT_GT(r["distance_m"].get<double>(), 0.5);    // the script asks ≈ 1.2 m of travel
-  EXPECT_GT(r["rotation_rad"].get<double>(), 0.5);  // and turns
-  std::printf("scripted walk on bullet: %.3f m, %.3f rad, min S_M %.3f, min feet %d, mean slip %.2f mm\n",
-              r["distance_m"].get<double>(), r["rotation_rad"].get<double>(), r["min_stability_margin"].get<double>(),
-              r["min_support_legs"].get<int>(), 1e3 * r["mean_support_slip_m"].get<double>());
+  for (int seed : {1, 2, 3}) {
+    const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --commands " + HEXPLORER_SOURCE_DIR +
+                            "/examples/scripted_walk.csv --duration 60 --seed " + std::to_string(seed) +
+                            " --report " + (dir / "r.json").string() + " --quiet 2>&1";  // no --backend: bullet is the default
+    nlohmann::json r;
+    run_app_for_report(cmd, dir / "r.json", r);
+    if (HasFatalFailure()) return;
+    EXPECT_EQ(r["backend"], "bullet");
+    EXPECT_EQ(r["fell"], false) << "seed " << seed;
+    EXPECT_EQ(r["halted"], false) << "seed " << seed << ": " << r["halt_reason"];
+    EXPECT_GT(r["min_stability_margin"].get<double>(), 0.0) << "seed " << seed;
+    EXPECT_GE(r["min_support_legs"].get<int>(), 3) << "seed " << seed;
+    EXPECT_GT(r["distance_m"].get<double>(), 0.5) << "seed " << seed;    // the script asks ≈ 1.2 m of travel
+    EXPECT_GT(r["rotation_rad"].get<double>(), 0.5) << "seed " << seed;  // and turns
+    std::printf("scripted walk on bullet, seed %d: %.3f m, %.3f rad, min S_M %.3f, min feet %d, mean slip %.2f mm\n",
+                seed, r["distance_m"].get<double>(), r["rotation_rad"].get<double>(),
+                r["min_stability_margin"].get<double>(), r["min_support_legs"].get<int>(),
+                1e3 * r["mean_support_slip_m"].get<double>());
+  }
   std::error_code ec;
   fs::remove_all(dir, ec);
 }
