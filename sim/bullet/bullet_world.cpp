@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <vector>
 
+#include <BulletCollision/CollisionShapes/btMultiSphereShape.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
@@ -143,8 +144,7 @@ struct BulletWorld::Impl {
   std::unique_ptr<btRigidBody> ground;
   std::unique_ptr<btCylinderShapeZ> base_shape;
   std::unique_ptr<btCompoundShape> empty_shape;
-  std::array<std::unique_ptr<btSphereShape>, kNumLegs> foot_spheres;
-  std::array<std::unique_ptr<btCompoundShape>, kNumLegs> foot_shapes;
+  std::array<std::unique_ptr<btMultiSphereShape>, kNumLegs> foot_shapes;
   std::unique_ptr<btMultiBody> mb;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
@@ -203,9 +203,10 @@ bool BulletWorld::Impl::build(std::string* why) {
   };
   if (!(config.foot_friction > 0.0) || !(config.solver_iterations >= 1) ||
       !(config.motor_position_gain > 0.0 && config.motor_position_gain <= 1.0) || !(config.motor_max_torque > 0.0) ||
-      !(config.contact_compression > 0.0) || !(config.gravity >= 0.0))
+      !(config.contact_compression > 0.0) || !(config.gravity >= 0.0) ||
+      !(config.articulated_warm_start >= 0.0 && config.articulated_warm_start <= 1.0))
     return fail("foot_friction, solver_iterations, motor_max_torque and contact_compression must be positive, "
-                "motor_position_gain in (0, 1], gravity >= 0");
+                "motor_position_gain in (0, 1], articulated_warm_start in [0, 1], gravity >= 0");
   dt = plant->config().physics_step;
   h = hal::to_seconds(dt);
 
@@ -225,6 +226,17 @@ bool BulletWorld::Impl::build(std::string* why) {
   // collide are parked in DISABLE_SIMULATION below (bit-identical results, 1.2 % fewer
   // instructions a walking step).
   world->setForceUpdateAllAabbs(false);
+  // 7 PGS sweeps with warm-started normal rows (BulletWorldConfig): the last sweep's largest
+  // change 3.2 N RMS over a walk, against 6.2 N with Bullet's default 10 cold sweeps and the
+  // old two-point feet; 9 % fewer instructions a walking step with the feet below.  What it
+  // costs: forward slip 1.58-1.76 mm a step (was 1.45-1.53; friction rows start cold and get
+  // 3 sweeps fewer).  7 cold sweeps converge as far (3.3 N) but the scripted walk lost 2 of
+  // seeds 1-8 to leg 3's support contact flicker at 56.9 s (main shows it too under a 1e-6
+  // change of gravity); warm, none of 1-16 halted (docs/simulation.md, "Physics speed").
+  if (config.articulated_warm_start > 0.0) {
+    world->getSolverInfo().m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
+    world->getSolverInfo().m_articulatedWarmstartingFactor = static_cast<btScalar>(config.articulated_warm_start);
+  }
   world->getSolverInfo().m_numIterations = config.solver_iterations;
   world->getSolverInfo().m_leastSquaresResidualThreshold = static_cast<btScalar>(config.solver_residual);
 
@@ -378,12 +390,18 @@ bool BulletWorld::Impl::build(std::string* why) {
     for (int k = 0; k < kLinksPerLeg; ++k) {
       auto c = std::make_unique<btMultiBodyLinkCollider>(mb.get(), link_of(i, k));
       if (k == 3) {
-        foot_spheres[sz(i)] = std::make_unique<btSphereShape>(static_cast<btScalar>(model.legs[sz(i)].foot.radius));
-        foot_shapes[sz(i)] = std::make_unique<btCompoundShape>();
-        btTransform tr;
-        tr.setIdentity();
-        tr.setOrigin(legs[sz(i)].sphere_local);
-        foot_shapes[sz(i)]->addChildShape(tr, foot_spheres[sz(i)].get());
+        // A convex shape of one sphere, not a compound with a sphere child: on the plane it
+        // keeps one contact point.  Bullet sizes a manifold's breaking threshold from the
+        // shape's bounds (2 % of their radius): 0.52 mm for the compound, so a rolling foot's
+        // new point landed beside the old one and both shared the load (4.6 % of the foot
+        // manifolds held two points 0.5 mm apart, which also slowed the PGS: 6.2 N RMS last-
+        // sweep change at 10 sweeps); 1.9 mm for this shape (its bounds hold Bullet's 4 cm
+        // convex margin), so the new point replaces the old (0.9 N at 10 sweeps, 4 % fewer
+        // instructions a walking step).  The extra 1.4 mm only keeps speculative points of a
+        // foot just above the ground, whose normal rows act only against penetration.
+        const btVector3 centre = legs[sz(i)].sphere_local;
+        const btScalar radius = static_cast<btScalar>(model.legs[sz(i)].foot.radius);
+        foot_shapes[sz(i)] = std::make_unique<btMultiSphereShape>(&centre, &radius, 1);
         c->setCollisionShape(foot_shapes[sz(i)].get());
         c->setFriction(static_cast<btScalar>(config.foot_friction));
         c->setCollisionFlags(c->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);

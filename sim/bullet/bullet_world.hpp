@@ -87,9 +87,17 @@ struct BulletWorldConfig {
   /// Friction coefficient of a foot on the ground (the ground's is 1; Bullet multiplies).
   double foot_friction = 0.8;
   /// PGS iterations of Bullet's multibody solver (at most), and the squared residual below
-  /// which it stops early.
-  int solver_iterations = 10;
+  /// which it stops early.  7 with the articulated warm start below: the last sweep's largest
+  /// change is 3.2 N RMS over a walk (with the single-point feet; Bullet's default 10 without
+  /// warm start and the two-point compound feet gave 6.2 N), for 3 sweeps fewer
+  /// (docs/simulation.md, "Physics speed").
+  int solver_iterations = 7;
   double solver_residual = 1e-9;
+  /// Bullet's articulated warm starting (SOLVER_USE_ARTICULATED_WARMSTARTING): a contact's
+  /// normal row starts from the last step's impulse (scaled by this factor and by the ratio
+  /// of the rows' right-hand sides); friction rows start from zero.  Off in Bullet by
+  /// default; 0 turns it off here.
+  double articulated_warm_start = 1.0;
   /// Fraction of a joint's position error the drive constraint removes per step (Bullet's
   /// kp × erp; 1 is dead-beat and makes feet chatter).
   double motor_position_gain = 0.2;
