@@ -422,7 +422,8 @@ WalkSummary summarize(const std::vector<TelemetryRow>& rows) {
 // The walk: forward at 0.01 m/s for 60 s simulated on the physics, three plants
 // (seeds), each from its bring-up.  Measured (seeds 1–10): every walk the whole 60 s,
 // 0.609–0.622 m (the command: 0.6 m), S_M ≥ 0.38, support-foot slip 1.4–1.7 mm per step
-// on average, at most 6.7 mm in one step (the report's touch-down-to-switch-open figure:
+// on average (with the 7 warm-started PGS sweeps, seeds 1–3: 1.58–1.76 mm; with Bullet's
+// 10 cold sweeps 1.45–1.53, docs/simulation.md "Physics speed"), at most 6.7 mm in one step (the report's touch-down-to-switch-open figure:
 // 2.0–2.6 mm, see summarize).  Before the load-aware encoder watch, the range-end guard of
 // the support rates and the late support's foothold (leg_node.hpp), seeds 1, 3 and 4 halted
 // at 3.2 s on an L1 under-travel switch, and leg 1 was dragged ≈ 53 mm along the ground
