@@ -106,6 +106,7 @@ struct VideoProbe {
   double duration_s = 0.0;
   std::vector<double> y_variance;   ///< per decoded frame
   std::vector<double> y_mean_diff;  ///< per decoded frame: mean |ΔY| from the previous one
+  std::vector<double> y_lower_mean; ///< per decoded frame: mean luma of its bottom three quarters
 };
 
 /// Reads `path` back with libavformat and decodes every frame with libavcodec.
@@ -158,6 +159,12 @@ VideoProbe probe(const std::string& path) {
       const double n = static_cast<double>(y.size());
       p.y_variance.push_back(s2 / n - (s / n) * (s / n));
       p.y_mean_diff.push_back(prev.empty() ? 0.0 : d / n);
+      double sl = 0;
+      long nl = 0;
+      for (int r = frame->height / 4 + 8; r < frame->height; ++r)
+        for (int c = 0; c < frame->width; ++c, ++nl)
+          sl += y[static_cast<std::size_t>(r) * static_cast<std::size_t>(frame->width) + static_cast<std::size_t>(c)];
+      p.y_lower_mean.push_back(sl / static_cast<double>(std::max(1L, nl)));
       prev.swap(y);
       av_frame_unref(frame);
     }
@@ -312,47 +319,9 @@ Image synthetic_frame(int w, int h, int level, unsigned seed, bool noisy_everywh
   return im;
 }
 
-/// Mean luma of the bottom three quarters of each decoded frame of `path`.
-std::vector<double> decoded_lower_luma(const std::string& path) {
-  std::vector<double> out;
-  AVFormatContext* fmt = nullptr;
-  if (avformat_open_input(&fmt, path.c_str(), nullptr, nullptr) < 0) return out;
-  avformat_find_stream_info(fmt, nullptr);
-  const int si = av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
-  const AVCodec* dec = si >= 0 ? avcodec_find_decoder(fmt->streams[si]->codecpar->codec_id) : nullptr;
-  AVCodecContext* ctx = dec ? avcodec_alloc_context3(dec) : nullptr;
-  if (!ctx || avcodec_parameters_to_context(ctx, fmt->streams[si]->codecpar) < 0 || avcodec_open2(ctx, dec, nullptr) < 0) {
-    avcodec_free_context(&ctx);
-    avformat_close_input(&fmt);
-    return out;
-  }
-  AVPacket* pkt = av_packet_alloc();
-  AVFrame* frame = av_frame_alloc();
-  const auto take = [&] {
-    while (avcodec_receive_frame(ctx, frame) >= 0) {
-      double s = 0;
-      long n = 0;
-      for (int r = frame->height / 4 + 8; r < frame->height; ++r)
-        for (int c = 0; c < frame->width; ++c, ++n) s += frame->data[0][static_cast<std::ptrdiff_t>(r) * frame->linesize[0] + c];
-      out.push_back(s / static_cast<double>(std::max(1L, n)));
-      av_frame_unref(frame);
-    }
-  };
-  while (av_read_frame(fmt, pkt) >= 0) {
-    if (pkt->stream_index == si) {
-      avcodec_send_packet(ctx, pkt);
-      take();
-    }
-    av_packet_unref(pkt);
-  }
-  avcodec_send_packet(ctx, nullptr);
-  take();
-  av_frame_free(&frame);
-  av_packet_free(&pkt);
-  avcodec_free_context(&ctx);
-  avformat_close_input(&fmt);
-  return out;
-}
+/// Mean luma of the bottom three quarters of each decoded frame of `path` (empty when it
+/// cannot be read).
+std::vector<double> decoded_lower_luma(const std::string& path) { return probe(path).y_lower_mean; }
 
 std::string file_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
