@@ -296,25 +296,32 @@ void kill_leg5_encoder_in_support(EncoderDeath& d, hexplorer::sim::PlantFaultKin
   while (d.sim.time() < d.t_inject + 3.0) d.sim.gait_tick(cmd, sink);
 }
 
-TEST(BulletWalk, LegFiveHipEncoderDiesInSupportRobotHaltsAndStaysStanding) {
-  EncoderDeath d;
-  kill_leg5_encoder_in_support(d, hexplorer::sim::PlantFaultKind::kHipEncoder, 0.1, 0.6, 3.5);
-  if (HasFatalFailure()) return;
-  BulletSimulation& sim = d.sim;
-  const std::vector<TelemetryRow>& rows = d.rows;
-  const double t_inject = d.t_inject, h_before = d.h_before;
+/// What both dead-encoder walks must end in: halted by leg 5's encoder fault, not fallen,
+/// every motor braked, standing where it stopped (within 5 mm of the height before the
+/// fault, level).
+void expect_leg5_encoder_halt_standing(const EncoderDeath& d) {
+  const BulletSimulation& sim = d.sim;
   ASSERT_TRUE(sim.halt().halted);
   EXPECT_EQ(sim.halt().leg, 5) << sim.halt().reason;
   EXPECT_NE(sim.halt().reason.find("encoder"), std::string::npos) << sim.halt().reason;
   EXPECT_FALSE(sim.fell()) << sim.fall_reason();
-  const TelemetryRow& last = rows.back();
-  for (const auto& l : last.legs) EXPECT_TRUE(l.brake);
+  for (const auto& l : d.rows.back().legs) EXPECT_TRUE(l.brake);
+  EXPECT_NEAR(d.rows.back().body_y, d.h_before, 5e-3);
+  EXPECT_LT(sim.world().body().tilt, 2.0 * 3.14159265358979 / 180.0);
+}
+
+TEST(BulletWalk, LegFiveHipEncoderDiesInSupportRobotHaltsAndStaysStanding) {
+  EncoderDeath d;
+  kill_leg5_encoder_in_support(d, hexplorer::sim::PlantFaultKind::kHipEncoder, 0.1, 0.6, 3.5);
+  if (HasFatalFailure()) return;
+  expect_leg5_encoder_halt_standing(d);
+  if (HasFatalFailure()) return;
+  BulletSimulation& sim = d.sim;
+  const TelemetryRow& last = d.rows.back();
+  const double t_inject = d.t_inject, h_before = d.h_before;
   int contacts = 0;
   for (const auto& l : last.legs) contacts += l.contact ? 1 : 0;
   EXPECT_GE(contacts, 3);
-  // Standing where it stopped: within 5 mm of the height before the fault, level.
-  EXPECT_NEAR(last.body_y, h_before, 5e-3);
-  EXPECT_LT(sim.world().body().tilt, 2.0 * 3.14159265358979 / 180.0);
   std::printf("halt %.2f s after the fault, all braked %.2f s after it: %s; height %.4f -> %.4f, %d feet down\n",
               sim.halt().time - t_inject, sim.all_braked_time() - t_inject, sim.halt().reason.c_str(), h_before,
               last.body_y, contacts);
@@ -340,21 +347,14 @@ TEST(BulletWalk, LegFiveScrewEncoderDiesInSupportRobotHaltsAndStaysStanding) {
   EncoderDeath d;
   kill_leg5_encoder_in_support(d, hexplorer::sim::PlantFaultKind::kScrewEncoder, 0.3, 0.6, 6.0);
   if (HasFatalFailure()) return;
-  BulletSimulation& sim = d.sim;
-  const std::vector<TelemetryRow>& rows = d.rows;
-  const double t_inject = d.t_inject, h_before = d.h_before;
-  ASSERT_TRUE(sim.halt().halted);
-  EXPECT_EQ(sim.halt().leg, 5) << sim.halt().reason;
-  EXPECT_NE(sim.halt().reason.find("encoder"), std::string::npos) << sim.halt().reason;
+  expect_leg5_encoder_halt_standing(d);
+  if (HasFatalFailure()) return;
+  const BulletSimulation& sim = d.sim;
   EXPECT_NE(sim.halt().reason.find("L1"), std::string::npos) << sim.halt().reason;
-  EXPECT_FALSE(sim.fell()) << sim.fall_reason();
-  const double braked = sim.all_braked_time() - t_inject;
-  std::printf("L1 encoder frozen at %.2f s: all braked %.2f s later: %s; height %.4f -> %.4f\n", t_inject, braked,
-              sim.halt().reason.c_str(), h_before, rows.back().body_y);
+  const double braked = sim.all_braked_time() - d.t_inject;
+  std::printf("L1 encoder frozen at %.2f s: all braked %.2f s later: %s; height %.4f -> %.4f\n", d.t_inject, braked,
+              sim.halt().reason.c_str(), d.h_before, d.rows.back().body_y);
   EXPECT_LE(braked, 0.8);
-  for (const auto& l : rows.back().legs) EXPECT_TRUE(l.brake);
-  EXPECT_NEAR(rows.back().body_y, h_before, 5e-3);
-  EXPECT_LT(sim.world().body().tilt, 2.0 * 3.14159265358979 / 180.0);
 }
 
 /// What a walk on the physics did, from its telemetry.
