@@ -10,12 +10,40 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(HEXPLORER_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(HEXPLORER_BUILD_BENCH "Build hexplorer-bench (Google Benchmark)" ON)
-option(HEXPLORER_BUILD_APPS "Build the apps" ON)
+option(HEXPLORER_BUILD_TESTS "Build the GoogleTest suites (needs every HEXPLORER_WITH_* part)" ON)
+option(HEXPLORER_BUILD_BENCH "Build hexplorer-bench (Google Benchmark; needs every part)" ON)
+option(HEXPLORER_BUILD_APPS "Build the apps (need every part)" ON)
+# Optional parts, by the dependencies they bring.  With all of them OFF (and tests, bench
+# and apps OFF) the library needs a compiler, CMake, Eigen, urdfdom and tinyxml2 only:
+# the core (kinematics, gait, control, hal), the robot description and the plant backend.
+option(HEXPLORER_WITH_CAN "The CAN part: candump logs, SocketCAN bus and transport, remote leg I/O (Linux headers)" ON)
+option(HEXPLORER_WITH_PLOT "The plot part: PNG figures (Cairo)" ON)
+option(HEXPLORER_WITH_SIM "The sim part: kinematic and plant simulations, telemetry, reports, plots (fmt, nlohmann-json; needs HEXPLORER_WITH_PLOT)" ON)
+option(HEXPLORER_WITH_BULLET "The bullet part: the physics backend (Bullet; needs HEXPLORER_WITH_SIM)" ON)
+option(HEXPLORER_WITH_RENDER "The render part: off-screen renderer, PNG and MP4 (OSMesa, FFmpeg, Cairo; needs HEXPLORER_WITH_SIM)" ON)
+option(HEXPLORER_WITH_CALIB "The calib part: Ceres fits, feed-forward map files (Ceres, yaml-cpp; needs HEXPLORER_WITH_PLOT and _CAN)" ON)
 option(BUILD_SHARED_LIBS "Build the compiled parts as shared libraries" ON)
 option(HEXPLORER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HEXPLORER_FUZZ "Build the libFuzzer targets (tests/fuzz/, needs clang)" OFF)
+
+foreach(pair IN ITEMS SIM:PLOT BULLET:SIM RENDER:SIM CALIB:PLOT CALIB:CAN)
+  string(REPLACE ":" ";" pair "${pair}")
+  list(GET pair 0 part)
+  list(GET pair 1 needs)
+  if(HEXPLORER_WITH_${part} AND NOT HEXPLORER_WITH_${needs})
+    message(FATAL_ERROR "HEXPLORER_WITH_${part}=ON needs HEXPLORER_WITH_${needs}=ON")
+  endif()
+endforeach()
+foreach(what IN ITEMS TESTS BENCH APPS)
+  if(HEXPLORER_BUILD_${what})
+    foreach(part IN ITEMS CAN PLOT SIM BULLET RENDER CALIB)
+      if(NOT HEXPLORER_WITH_${part})
+        message(FATAL_ERROR "HEXPLORER_BUILD_${what}=ON needs every part; HEXPLORER_WITH_${part} is OFF "
+                            "(set HEXPLORER_BUILD_${what}=OFF for a reduced build)")
+      endif()
+    endforeach()
+  endif()
+endforeach()
 
 include(GNUInstallDirs)
 # Installed binaries find the installed shared libraries.
@@ -35,24 +63,28 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 
-# ---------------------------------------------------------------- header-only core
+# ---------------------------------------------------------------- parts
+# The real-time core (header-only kinematics, gait, control, hal; kinematics and gait have
+# small compiled set-up parts), the robot description, the plant backend; then the optional
+# parts.  Dependencies run one way (docs/architecture.md).
+add_subdirectory(src)
+if(HEXPLORER_WITH_SIM)
+  add_subdirectory(sim)
+endif()
+if(HEXPLORER_WITH_CALIB)
+  add_subdirectory(calib)
+endif()
+
+# hexplorer::hexplorer — the real-time core in one name: what a robot binary links.
 add_library(hexplorer INTERFACE)
 add_library(hexplorer::hexplorer ALIAS hexplorer)
-target_include_directories(hexplorer INTERFACE
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(hexplorer INTERFACE cxx_std_20)
-target_link_libraries(hexplorer INTERFACE Eigen3::Eigen)
+target_link_libraries(hexplorer INTERFACE hexplorer::kinematics hexplorer::gait hexplorer::hal hexplorer::control)
 install(TARGETS hexplorer EXPORT hexplorerTargets)
-install(DIRECTORY include/hexplorer DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-
-# Compiled parts; each adds one exported target hexplorer::<name>.
-add_subdirectory(src)
-add_subdirectory(sim)
-add_subdirectory(calib)
-
+install(FILES include/hexplorer/hexplorer.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hexplorer)
 install(FILES models/hexplorer.urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/hexplorer/models)
-
+get_property(HEXPLORER_PARTS GLOBAL PROPERTY HEXPLORER_PARTS)
+string(REPLACE ";" " " HEXPLORER_INSTALLED_PARTS "${HEXPLORER_PARTS}")
+message(STATUS "hexplorer parts: ${HEXPLORER_INSTALLED_PARTS}")
 
 if(HEXPLORER_BUILD_APPS)
   add_subdirectory(apps)

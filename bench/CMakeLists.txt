@@ -2,11 +2,11 @@
 find_package(benchmark REQUIRED)
 add_executable(hexplorer-bench bench_main.cpp bench_kinematics.cpp bench_gait.cpp bench_leg_node.cpp)
 hexplorer_warnings(hexplorer-bench)
-target_link_libraries(hexplorer-bench PRIVATE hexplorer::hexplorer hexplorer::gait hexplorer::urdf
+target_link_libraries(hexplorer-bench PRIVATE hexplorer::hexplorer hexplorer::gait hexplorer::description
                       benchmark::benchmark)
 target_link_libraries(hexplorer-bench PRIVATE hexplorer::plant)  # bench_leg_node.cpp
 target_sources(hexplorer-bench PRIVATE bench_sim_step.cpp)
-target_link_libraries(hexplorer-bench PRIVATE hexplorer::bullet_sim)  # bench_sim_step.cpp
+target_link_libraries(hexplorer-bench PRIVATE hexplorer::bullet)  # bench_sim_step.cpp
 target_compile_definitions(hexplorer-bench PRIVATE
   HEXPLORER_MODEL="${PROJECT_SOURCE_DIR}/models/hexplorer.urdf")
 target_include_directories(hexplorer-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)

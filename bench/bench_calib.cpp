@@ -1,5 +1,5 @@
 // Calibration fits (calib/, docs/calibration.md), on logs recorded with the library's own
-// recorders (io/calib_record.hpp) from the shipped robot, perturbed / on the plant:
+// recorders (hexplorer/calib/record.hpp) from the shipped robot, perturbed / on the plant:
 //   BM_GeometryFit10k   one leg, 10,000 geometry samples (0.1 mm noise, 1 % outliers),
 //                       both robust passes and the covariance — target ≤ 2 s;
 //   BM_PwmMapFit/trace  one joint's PWM→velocity map from a thesis-style open-loop run
@@ -9,10 +9,10 @@
 
 #include <benchmark/benchmark.h>
 
-#include "hexplorer/io/calib_geometry.hpp"
-#include "hexplorer/io/calib_pwm.hpp"
-#include "hexplorer/io/calib_record.hpp"
-#include "hexplorer/io/plant.hpp"
+#include "hexplorer/calib/geometry_fit.hpp"
+#include "hexplorer/calib/pwm_fit.hpp"
+#include "hexplorer/calib/record.hpp"
+#include "hexplorer/plant/plant.hpp"
 #include "shipped_model.hpp"
 
 namespace {

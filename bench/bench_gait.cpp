@@ -6,8 +6,8 @@
 #include <cmath>
 #include <string>
 
-#include "hexplorer/io/gait_builder.hpp"
-#include "hexplorer/io/robot_description.hpp"
+#include "hexplorer/gait/gait_builder.hpp"
+#include "hexplorer/description/robot_description.hpp"
 #include "shipped_model.hpp"
 
 namespace hexplorer {

@@ -12,11 +12,11 @@
 
 #include <sys/resource.h>
 
-#include "hexplorer/io/robot_description.hpp"
+#include "hexplorer/description/robot_description.hpp"
 #include "shipped_model.hpp"
-#include "kinematic_simulation.hpp"
-#include "render/renderer.hpp"
-#include "video/video_encoder.hpp"
+#include "hexplorer/sim/kinematic_simulation.hpp"
+#include "hexplorer/render/renderer.hpp"
+#include "hexplorer/render/video_encoder.hpp"
 
 namespace hexplorer {
 namespace {
@@ -85,10 +85,10 @@ bool set_up(benchmark::State& state, std::vector<sim::TelemetryRow>& rows, rende
 /// A 30 fps encoder of the renderer's frame size at `path` with the default options and
 /// `depth` frames queued to its worker thread (0: encoded in write()); false (the
 /// benchmark skipped) when it does not open.
-bool open_encoder(benchmark::State& state, video::VideoEncoder& enc, const std::string& path,
+bool open_encoder(benchmark::State& state, render::VideoEncoder& enc, const std::string& path,
                   const render::RenderOptions& o, int depth) {
   std::string why;
-  video::VideoOptions vo;
+  render::VideoOptions vo;
   vo.pipeline_depth = depth;
   if (enc.open(path, o.width, o.height, kFps, &why, vo)) return true;
   state.SkipWithError(("encoder: " + why).c_str());
@@ -131,7 +131,7 @@ void BM_EncodeFrame(benchmark::State& state) {
     frames.push_back(r.frame());
   }
   const std::string path = "/tmp/hexplorer-bench-encode.mp4";
-  video::VideoEncoder enc;
+  render::VideoEncoder enc;
   if (!open_encoder(state, enc, path, o, 0)) return;
   std::size_t k = 0;
   const double cpu0 = process_cpu_s();
@@ -157,7 +157,7 @@ void BM_RenderAndEncodeFrame(benchmark::State& state) {
   const render::RenderOptions& o = r.options();
   std::string why;
   const std::string path = "/tmp/hexplorer-bench-render-encode.mp4";
-  video::VideoEncoder enc;
+  render::VideoEncoder enc;
   if (!open_encoder(state, enc, path, o, 0)) return;
   std::size_t k = 0;
   const double cpu0 = process_cpu_s();
@@ -192,7 +192,7 @@ void BM_RenderAndEncodeVideo(benchmark::State& state) {
   double bytes = 0.0;
   const double cpu0 = process_cpu_s();
   for (auto _ : state) {
-    video::VideoEncoder enc;
+    render::VideoEncoder enc;
     if (!open_encoder(state, enc, path, o, static_cast<int>(state.range(0)))) return;
     for (std::size_t k = 0; k < n; ++k)
       if (!r.render(rows[pingpong(k, rows.size())], "", &why) || !enc.write(r.frame(), &why)) {

@@ -9,8 +9,8 @@
 
 #include <memory>
 
-#include "bullet/bullet_simulation.hpp"
-#include "hexplorer/io/robot_description.hpp"
+#include "hexplorer/bullet/bullet_simulation.hpp"
+#include "hexplorer/description/robot_description.hpp"
 #include "shipped_model.hpp"
 
 namespace hexplorer {
@@ -18,9 +18,9 @@ namespace {
 
 const RobotModel& model() { return bench::shipped_robot(); }
 
-std::unique_ptr<sim::BulletSimulation> walking_sim() {
-  auto s = std::make_unique<sim::BulletSimulation>();
-  sim::BulletSimulationConfig c;
+std::unique_ptr<bullet::BulletSimulation> walking_sim() {
+  auto s = std::make_unique<bullet::BulletSimulation>();
+  bullet::BulletSimulationConfig c;
   c.plant.initial_pose = plant::InitialPose::kHome;
   c.homing_telemetry = false;
   std::string why;
@@ -57,7 +57,7 @@ void BM_PhysicsStep(benchmark::State& state) {
   pc.support_load = {0.0, 0.0, 0.0};
   std::string why;
   auto p = plant::Plant::create(model(), pc, &why);
-  auto w = p ? sim::BulletWorld::create(model(), *p, sim::BulletWorldConfig{}, 0.30, &why) : nullptr;
+  auto w = p ? bullet::BulletWorld::create(model(), *p, bullet::BulletWorldConfig{}, 0.30, &why) : nullptr;
   if (!w) {
     state.SkipWithError(why.c_str());
     return;

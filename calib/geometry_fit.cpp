@@ -1,6 +1,6 @@
-// Geometry calibration (include/hexplorer/io/calib_geometry.hpp): R1..R7 and encoder zero
+// Geometry calibration (include/hexplorer/calib/geometry_fit.hpp): R1..R7 and encoder zero
 // offsets per leg, the project's FK on ceres::Jet.
-#include "hexplorer/io/calib_geometry.hpp"
+#include "hexplorer/calib/geometry_fit.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -1,5 +1,5 @@
-// CSV log readers and writers (include/hexplorer/io/calib_logs.hpp).
-#include "hexplorer/io/calib_logs.hpp"
+// CSV log readers and writers (include/hexplorer/calib/logs.hpp).
+#include "hexplorer/calib/logs.hpp"
 
 #include "hexplorer/can/candump_log.hpp"
 #include "hexplorer/can/protocol.hpp"

@@ -1,5 +1,5 @@
-// PWM → velocity calibration (include/hexplorer/io/calib_pwm.hpp).
-#include "hexplorer/io/calib_pwm.hpp"
+// PWM → velocity calibration (include/hexplorer/calib/pwm_fit.hpp).
+#include "hexplorer/calib/pwm_fit.hpp"
 
 #include <algorithm>
 #include <array>
@@ -466,7 +466,7 @@ control::RobotFeedforward merge_fits(const control::RobotFeedforward& base, cons
 
 std::string format_feedforward_with_residuals(const control::RobotFeedforward& maps,
                                               const std::vector<JointPwmFit>& fits) {
-  const std::string text = control::format_feedforward_yaml(maps);
+  const std::string text = calib::format_feedforward_yaml(maps);
   std::map<std::pair<int, int>, const JointPwmFit*> by;
   for (const auto& f : fits) by[{f.leg, static_cast<int>(f.joint)}] = &f;
   std::istringstream in(text);

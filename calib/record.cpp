@@ -1,11 +1,11 @@
-// Recording calibration logs from a simulated robot (include/hexplorer/io/calib_record.hpp).
-#include "hexplorer/io/calib_record.hpp"
+// Recording calibration logs from a simulated robot (include/hexplorer/calib/record.hpp).
+#include "hexplorer/calib/record.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <utility>
 
-#include "hexplorer/io/plant.hpp"
+#include "hexplorer/plant/plant.hpp"
 #include "hexplorer/kinematics/forward_kinematics.hpp"
 
 namespace hexplorer::calib {

@@ -1,11 +1,11 @@
-// Summaries and plots of the fits (include/hexplorer/io/calib_report.hpp).
-#include "hexplorer/io/calib_report.hpp"
+// Summaries and plots of the fits (include/hexplorer/calib/report.hpp).
+#include "hexplorer/calib/report.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "hexplorer/io/plot.hpp"
+#include "hexplorer/plot/plot.hpp"
 
 namespace hexplorer::calib {
 

@@ -2,7 +2,7 @@
 <!--
   Hexplorer: six-legged axi-symmetric walking robot (S. J. Cutler, U. Waterloo, 2006).
   The one robot description: kinematics, simulation and rendering all load this file
-  through hexplorer::load_robot_model (src/hal/robot_description.cpp).
+  through hexplorer::description::load_robot_model (src/description/robot_description.cpp).
   Format and every number explained in docs/robot-description.md.
 
   Axes: URDF is z-up. Thesis axes (x radial, y up, z = x × y) map to URDF as

@@ -1,14 +1,16 @@
-# hexplorer::sim — simulation backends (kinematic now; Bullet next), telemetry, reports, plots.
+# hexplorer::sim — the simulations that need no physics engine (kinematic, plant), the
+# command schedule, telemetry CSV, report JSON, walk metrics and the walk's plots.  fmt and
+# nlohmann-json stay PRIVATE: no public header includes them.
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
-hexplorer_add_library(sim command_schedule.cpp kinematic_simulation.cpp telemetry.cpp walk_metrics.cpp gait_plots.cpp plant_simulation.cpp)
-target_include_directories(hexplorer_sim PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hexplorer/sim>)
+hexplorer_add_part(sim SOURCES command_schedule.cpp kinematic_simulation.cpp telemetry.cpp walk_metrics.cpp
+                   gait_plots.cpp plant_simulation.cpp)
 target_link_libraries(hexplorer_sim PUBLIC hexplorer::hexplorer hexplorer::gait hexplorer::plant hexplorer::control
-  PRIVATE hexplorer::plot hexplorer::kinematics fmt::fmt nlohmann_json::nlohmann_json)
-install(FILES body_motion.hpp command_schedule.hpp kinematic_simulation.hpp telemetry.hpp
-              walk_metrics.hpp gait_plots.hpp plant_simulation.hpp
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hexplorer/sim)
-add_subdirectory(render)
-add_subdirectory(bullet)
+  PRIVATE hexplorer::plot fmt::fmt nlohmann_json::nlohmann_json)
+hexplorer_part_dependencies(sim PRIVATE "find_dependency(fmt)" "find_dependency(nlohmann_json)")
+if(HEXPLORER_WITH_RENDER)
+  add_subdirectory(render)
+endif()
+if(HEXPLORER_WITH_BULLET)
+  add_subdirectory(bullet)
+endif()

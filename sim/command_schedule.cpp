@@ -1,4 +1,4 @@
-#include "command_schedule.hpp"
+#include "hexplorer/sim/command_schedule.hpp"
 
 #include <cmath>
 #include <fstream>

@@ -1,4 +1,4 @@
-#include "gait_plots.hpp"
+#include "hexplorer/sim/gait_plots.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,9 @@
 
 #include <fmt/format.h>
 
-#include "body_motion.hpp"
+#include "hexplorer/sim/body_motion.hpp"
 #include "hexplorer/gait/stability_margin.hpp"
-#include "hexplorer/io/plot.hpp"
+#include "hexplorer/plot/plot.hpp"
 
 namespace hexplorer::sim {
 

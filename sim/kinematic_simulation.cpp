@@ -1,4 +1,4 @@
-#include "kinematic_simulation.hpp"
+#include "hexplorer/sim/kinematic_simulation.hpp"
 
 #include <cmath>
 

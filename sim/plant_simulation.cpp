@@ -1,4 +1,4 @@
-#include "plant_simulation.hpp"
+#include "hexplorer/sim/plant_simulation.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "body_motion.hpp"
+#include "hexplorer/sim/body_motion.hpp"
 #include "hexplorer/gait/stability_margin.hpp"
 
 namespace hexplorer::sim {

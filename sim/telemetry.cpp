@@ -1,4 +1,4 @@
-#include "telemetry.hpp"
+#include "hexplorer/sim/telemetry.hpp"
 
 #include <cerrno>
 #include <cstring>

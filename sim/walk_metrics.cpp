@@ -1,4 +1,4 @@
-#include "walk_metrics.hpp"
+#include "hexplorer/sim/walk_metrics.hpp"
 
 #include <cerrno>
 #include <cmath>

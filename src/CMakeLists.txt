@@ -1,7 +1,18 @@
-# Compiled parts; each adds one exported target.
+# The core parts, the robot description and the plant backend (always built), then the
+# optional CAN and plot parts.
 add_subdirectory(kinematics)
-add_subdirectory(plot)
-add_subdirectory(hal)
 add_subdirectory(gait)
-add_subdirectory(control)
-add_subdirectory(can)
+# hexplorer::hal — the hardware abstraction the controllers run on (header-only).
+hexplorer_add_part(hal)
+target_link_libraries(hexplorer_hal INTERFACE hexplorer::kinematics)
+# hexplorer::control — control laws, leg and brain nodes, transport, runtime (header-only).
+hexplorer_add_part(control)
+target_link_libraries(hexplorer_control INTERFACE hexplorer::gait hexplorer::hal hexplorer::kinematics)
+add_subdirectory(description)
+add_subdirectory(plant)
+if(HEXPLORER_WITH_CAN)
+  add_subdirectory(can)
+endif()
+if(HEXPLORER_WITH_PLOT)
+  add_subdirectory(plot)
+endif()

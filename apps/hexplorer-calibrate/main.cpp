@@ -17,12 +17,12 @@
 
 #include <CLI/CLI.hpp>
 
-#include "hexplorer/io/calib_geometry.hpp"
-#include "hexplorer/io/calib_logs.hpp"
-#include "hexplorer/io/calib_pwm.hpp"
-#include "hexplorer/io/calib_report.hpp"
-#include "hexplorer/io/feedforward_file.hpp"
-#include "hexplorer/io/robot_description.hpp"
+#include "hexplorer/calib/geometry_fit.hpp"
+#include "hexplorer/calib/logs.hpp"
+#include "hexplorer/calib/pwm_fit.hpp"
+#include "hexplorer/calib/report.hpp"
+#include "hexplorer/calib/feedforward_file.hpp"
+#include "hexplorer/description/robot_description.hpp"
 #include "atomic_write.hpp"
 
 namespace fs = std::filesystem;
@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
   }
   CLI11_PARSE(app, argc, argv);
 
-  const LoadResult loaded = load_robot_model(model_path);
+  const description::LoadResult loaded = description::load_robot_model(model_path);
   if (!loaded) return fail(loaded.error.message());
   const RobotModel& model = *loaded.model;
 
@@ -110,13 +110,13 @@ int main(int argc, char** argv) {
     control::RobotFeedforward ff = calib::nominal_feedforward(model);
     if (!base.empty()) {
       std::string why;
-      if (!control::load_feedforward_file(base, ff, &why)) return fail(why);
+      if (!calib::load_feedforward_file(base, ff, &why)) return fail(why);
     }
     ff = calib::merge_fits(ff, fit.joints);
     const std::string text = calib::format_feedforward_with_residuals(ff, fit.joints);
     control::RobotFeedforward check{};
     std::string why;
-    if (!control::parse_feedforward_yaml(text, out, check, &why))
+    if (!calib::parse_feedforward_yaml(text, out, check, &why))
       return fail("internal: the feed-forward text does not re-load: " + why);
     if (!quiet) std::cout << calib::pwm_summary(fit);
     if (!write_atomically(out, text, why)) return fail(why);
@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
   if (!fit.ok) return fail(fit.error);
   std::string xml;
   if (!read_file(model_path, xml)) return fail(model_path + ": cannot read the file");
-  const WriteResult w = write_robot_model(fit.model, xml, out);
+  const description::WriteResult w = description::write_robot_model(fit.model, xml, out);
   if (!w) return fail(w.error.message());
   if (!quiet) std::cout << calib::geometry_summary(fit);
   std::string why;

@@ -7,5 +7,5 @@ target_link_libraries(hexplorer-kinematics PRIVATE hexplorer::kinematics hexplor
                       CLI11::CLI11)
 target_compile_definitions(hexplorer-kinematics PRIVATE
   HEXPLORER_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/hexplorer.urdf")
-target_link_libraries(hexplorer-kinematics PRIVATE hexplorer::urdf)
+target_link_libraries(hexplorer-kinematics PRIVATE hexplorer::description)
 install(TARGETS hexplorer-kinematics RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -16,12 +16,12 @@
 #include <string>
 #include <vector>
 
-#include "hexplorer/io/plot.hpp"
-#include "hexplorer/io/workspace_builder.hpp"
+#include "hexplorer/plot/plot.hpp"
+#include "hexplorer/kinematics/workspace_builder.hpp"
 #include "hexplorer/kinematics/kinematics.hpp"
 #include "hexplorer/kinematics/workspace.hpp"
 
-#include "hexplorer/io/robot_description.hpp"
+#include "hexplorer/description/robot_description.hpp"
 
 namespace {
 
@@ -48,7 +48,7 @@ struct Inputs {
 };
 
 bool load(const std::string& model, int leg, Inputs& in, std::string& err) {
-  const LoadResult r = load_robot_model(model);
+  const description::LoadResult r = description::load_robot_model(model);
   if (!r) {
     err = r.error.message();
     return false;

@@ -1,5 +1,5 @@
 // hexplorer-legnode: the six leg boards, emulated.  Six leg nodes (control/leg_node.hpp) on
-// the plant backend (io/plant.hpp: motors, screws, encoders, switches; body on a stand,
+// the plant backend (hexplorer/plant/plant.hpp: motors, screws, encoders, switches; body on a stand,
 // the legs swim), on a SocketCAN interface, so the distributed robot runs as separate
 // processes exchanging real frames with hexplorer-robot.
 //
@@ -18,10 +18,10 @@
 
 #include "hexplorer/control/leg_node.hpp"
 #include "hexplorer/hal/hal.hpp"
-#include "hexplorer/io/gait_builder.hpp"
-#include "hexplorer/io/plant.hpp"
-#include "hexplorer/io/robot_description.hpp"
-#include "hexplorer/io/socketcan_transport.hpp"
+#include "hexplorer/gait/gait_builder.hpp"
+#include "hexplorer/plant/plant.hpp"
+#include "hexplorer/description/robot_description.hpp"
+#include "hexplorer/can/socketcan_transport.hpp"
 #include "realtime_loop.hpp"
 
 using namespace hexplorer;
@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
 
   // ---------------------------------------------------------------- set-up (not real-time)
   std::string why;
-  LoadResult loaded = load_robot_model(model_path);
+  description::LoadResult loaded = description::load_robot_model(model_path);
   if (!loaded) return fail(loaded.error.message());
   RobotModel robot = *loaded.model;
   robot.u_max = u_max;
@@ -69,9 +69,9 @@ int main(int argc, char** argv) {
   if (!plant) return fail(why);
   plant->set_on_stand();
 
-  auto opened = io::SocketCanTransport::open(iface, io::kAllLegsLocal);
+  auto opened = can::SocketCanTransport::open(iface, can::kAllLegsLocal);
   if (!opened.ok()) return fail(opened.error);
-  io::SocketCanTransport& tx = *opened.transport;
+  can::SocketCanTransport& tx = *opened.transport;
 
   std::array<control::LegNodeModel, 6> models{};
   std::array<std::unique_ptr<hal::LegHardwareComponent>, 6> hw{};

@@ -30,11 +30,11 @@
 #include <string>
 #include <thread>
 
-#include "command_schedule.hpp"
+#include "hexplorer/sim/command_schedule.hpp"
 #include "hexplorer/control/brain_node.hpp"
-#include "hexplorer/io/gait_builder.hpp"
-#include "hexplorer/io/robot_description.hpp"
-#include "hexplorer/io/socketcan_transport.hpp"
+#include "hexplorer/gait/gait_builder.hpp"
+#include "hexplorer/description/robot_description.hpp"
+#include "hexplorer/can/socketcan_transport.hpp"
 #include "live_input.hpp"
 #include "realtime_loop.hpp"
 
@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
     if (joystick_fd < 0) return fail(joystick_path + ": cannot open: " + std::strerror(errno));
   }
 
-  LoadResult loaded = load_robot_model(model_path);
+  description::LoadResult loaded = description::load_robot_model(model_path);
   if (!loaded) return fail(loaded.error.message());
   RobotModel robot = *loaded.model;
   robot.u_max = u_max;
@@ -114,31 +114,31 @@ int main(int argc, char** argv) {
   control::BrainNodeState brain;
   control::brain_node_reset(model, brain);
 
-  auto opened = io::SocketCanTransport::open(iface, io::kBrainOnly);
+  auto opened = can::SocketCanTransport::open(iface, can::kBrainOnly);
   if (!opened.ok()) return fail(opened.error);
-  io::SocketCanTransport& tx = *opened.transport;
+  can::SocketCanTransport& tx = *opened.transport;
 
   // The recorder: its own socket sees every frame on the bus, the brain's included.
   std::atomic<bool> stop_recording{false};
   std::thread recorder;
-  io::RecordResult recorded;
+  can::RecordResult recorded;
   std::ofstream record_file;
-  std::optional<io::SocketCanBus> record_bus;
+  std::optional<can::SocketCanBus> record_bus;
   std::optional<can::CandumpWriter> record_writer;
   if (!record_path.empty()) {
     record_file.open(record_path, std::ios::trunc);
     if (!record_file) return fail(record_path + ": cannot open for writing");
-    io::SocketCanOptions ro;
+    can::SocketCanOptions ro;
     ro.receive_buffer_bytes = 1 << 20;
-    auto rb = io::SocketCanBus::open(iface, ro);
+    auto rb = can::SocketCanBus::open(iface, ro);
     if (!rb.ok()) return fail(rb.error);
     record_bus.emplace(std::move(*rb.bus));
     record_writer.emplace(record_file);
     recorder = std::thread([&] {  // created before SCHED_FIFO: it stays SCHED_OTHER
-      io::RecordOptions o;
+      can::RecordOptions o;
       o.duration = std::chrono::hours(24 * 365);
       o.stop = &stop_recording;
-      recorded = io::record_candump(*record_bus, *record_writer, o);
+      recorded = can::record_candump(*record_bus, *record_writer, o);
     });
   }
 
@@ -202,9 +202,9 @@ int main(int argc, char** argv) {
         phi0 = brain.gait.phi;
       }
     }
-    if (!bus_off && tx.bus_state() == io::BusState::kBusOff) {  // the controller gave up: halt, say why
+    if (!bus_off && tx.bus_state() == can::BusState::kBusOff) {  // the controller gave up: halt, say why
       bus_off = true;
-      io::describe(tx.last_bus_error(), bus_reason, sizeof bus_reason);
+      can::describe(tx.last_bus_error(), bus_reason, sizeof bus_reason);
       control::detail_brain::halt(brain, tx, 0, control::FaultReason::kHardware);
     }
     if (t_end < 0.0) {
@@ -284,7 +284,7 @@ int main(int argc, char** argv) {
     j["halt_reason"] = halt_text;
     j["halt_leg"] = brain.halt.leg;
     j["halt_joint"] = control::fault_joint_name(brain.halt.joint);
-    j["bus_state"] = io::to_string(tx.bus_state());
+    j["bus_state"] = can::to_string(tx.bus_state());
     j["frames_sent"] = s.frames_sent;
     j["frames_received"] = s.frames_received;
     j["decode_failures"] = s.decode_failures;

@@ -4,7 +4,7 @@ find_package(fmt REQUIRED)
 add_executable(hexplorer-sim main.cpp record_log.cpp)
 hexplorer_warnings(hexplorer-sim)
 target_include_directories(hexplorer-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
-target_link_libraries(hexplorer-sim PRIVATE hexplorer::sim hexplorer::bullet_sim hexplorer::render hexplorer::urdf hexplorer::gait hexplorer::calib hexplorer::plant
+target_link_libraries(hexplorer-sim PRIVATE hexplorer::sim hexplorer::bullet hexplorer::render hexplorer::description hexplorer::gait hexplorer::calib hexplorer::plant
                       CLI11::CLI11 fmt::fmt)
 target_compile_definitions(hexplorer-sim PRIVATE
   HEXPLORER_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/hexplorer.urdf")

@@ -7,7 +7,7 @@
 // stand, lowered onto its feet, then walking; falls end the run — sim/bullet/).
 // The default backend is bullet.
 // `--video FILE.mp4` renders the walk off-screen (OSMesa, sim/render/) and encodes it H.264
-// (sim/video/, on the encoder's worker thread while the next frame renders): duration × fps
+// (sim/render/, on the encoder's worker thread while the next frame renders): duration × fps
 // frames, frame k showing the telemetry row nearest k/fps;
 // `--snapshot T:FILE.png` writes the frame at time T.  `--record-log FILE` records a
 // calibration log of the simulated robot instead of walking (record_log.hpp).
@@ -25,18 +25,18 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include "bullet/bullet_simulation.hpp"
-#include "command_schedule.hpp"
-#include "gait_plots.hpp"
-#include "hexplorer/io/gait_builder.hpp"
-#include "hexplorer/io/robot_description.hpp"
-#include "kinematic_simulation.hpp"
-#include "plant_simulation.hpp"
+#include "hexplorer/bullet/bullet_simulation.hpp"
+#include "hexplorer/sim/command_schedule.hpp"
+#include "hexplorer/sim/gait_plots.hpp"
+#include "hexplorer/gait/gait_builder.hpp"
+#include "hexplorer/description/robot_description.hpp"
+#include "hexplorer/sim/kinematic_simulation.hpp"
+#include "hexplorer/sim/plant_simulation.hpp"
 #include "record_log.hpp"
-#include "render/renderer.hpp"
-#include "video/png_writer.hpp"
-#include "video/video_encoder.hpp"
-#include "walk_metrics.hpp"
+#include "hexplorer/render/renderer.hpp"
+#include "hexplorer/render/png_writer.hpp"
+#include "hexplorer/render/video_encoder.hpp"
+#include "hexplorer/sim/walk_metrics.hpp"
 
 namespace {
 
@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
   app.add_option("--outliers", rec.outliers, "record-log geometry: fraction of gross measurement errors")->needs(rec_opt);
   CLI11_PARSE(app, argc, argv);
   if (!rec.path.empty()) {
-    const LoadResult m = load_robot_model(model_path);
+    const description::LoadResult m = description::load_robot_model(model_path);
     if (!m) return fail(m.error.message());
     rec.backend = app.get_option("--backend")->count() == 0 ? "plant" : backend;
     rec.seed = seed;
@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
   if (duration <= 0.0 && cycles <= 0 && commands_path.empty())
     return fail("give --duration S, --cycles N, or --commands FILE (which ends at its last row)");
 
-  const LoadResult loaded = load_robot_model(model_path);
+  const description::LoadResult loaded = description::load_robot_model(model_path);
   if (!loaded) return fail(loaded.error.message());
   sim::CommandSchedule schedule;
   std::string why;
@@ -188,9 +188,9 @@ int main(int argc, char** argv) {
   const bool motor_backend = plant_backend || bullet_backend;  // telemetry with the motor columns
   sim::KinematicSimulation kinematic;
   sim::PlantSimulation plant;
-  sim::BulletSimulation bullet;
+  bullet::BulletSimulation bullet;
   if (bullet_backend) {
-    sim::BulletSimulationConfig bc;
+    bullet::BulletSimulationConfig bc;
     bc.gait = config.gait;
     bc.plant.seed = seed;
     bc.u_max = u_max;
@@ -223,7 +223,7 @@ int main(int argc, char** argv) {
   // Video and snapshots: frame k shows the row nearest k/fps (rows come at the control rate).
   const bool rendering = !video_path.empty() || !snapshots.empty();
   render::Renderer renderer;
-  video::VideoEncoder encoder;
+  render::VideoEncoder encoder;
   if (rendering) {
     render::RenderOptions ro;
     ro.width = width;
@@ -258,7 +258,7 @@ int main(int argc, char** argv) {
   };
   const auto emit_snapshot = [&](Snapshot& sn, const sim::TelemetryRow& r) {
     sn.done = true;
-    if (draw(r) && !video::write_png(sn.path, renderer.frame(), &why)) render_error = why;
+    if (draw(r) && !render::write_png(sn.path, renderer.frame(), &why)) render_error = why;
   };
   // `last`: no row comes after r; frames and snapshots up to half a row period past it go.
   const auto frame_sink = [&](const sim::TelemetryRow& r, bool last) {
@@ -367,7 +367,7 @@ int main(int argc, char** argv) {
       for (const sim::PlantFault& f : faults)
         fl += fmt::format(R"({}{{"time":{},"leg":{},"kind":"{}"}})", fl.empty() ? "" : ",", f.time, f.leg,
                           sim::plant_fault_kind_name(f.kind));
-      const sim::ChainFidelity& cf = bullet.fidelity();
+      const bullet::ChainFidelity& cf = bullet.fidelity();
       extra += fmt::format(
           R"(,"seed":{},"u_max":{},"homing_time":{},"bring_up_time":{},"first_fault_time":{},)"
           R"("all_braked_time":{},"injected_faults":[{}],"fall_time":{},"fall_reason":"{}",)"

@@ -10,10 +10,10 @@
 #include <fmt/format.h>
 
 #include "atomic_write.hpp"
-#include "hexplorer/io/calib_logs.hpp"
-#include "hexplorer/io/calib_record.hpp"
-#include "hexplorer/io/plant.hpp"
-#include "hexplorer/io/robot_description.hpp"
+#include "hexplorer/calib/logs.hpp"
+#include "hexplorer/calib/record.hpp"
+#include "hexplorer/plant/plant.hpp"
+#include "hexplorer/description/robot_description.hpp"
 
 namespace hexplorer::sim_app {
 namespace {
@@ -133,7 +133,7 @@ int record_log(const RobotModel& model, const std::string& model_path, const Rec
     std::ifstream f(model_path, std::ios::binary);
     std::ostringstream xml;
     xml << f.rdbuf();
-    const WriteResult w = write_robot_model(truth, xml.str(), model_path);
+    const description::WriteResult w = description::write_robot_model(truth, xml.str(), model_path);
     if (!w.xml) return fail(w.error.message());
     if (!apps::write_atomically(o.truth_path, *w.xml, why)) return fail(why);
   }

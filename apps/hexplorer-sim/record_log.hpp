@@ -1,6 +1,6 @@
 #pragma once
 // hexplorer-sim --record-log: the calibration logs of the simulated robot (docs/calibration.md),
-// recorded with the library's recorders (io/calib_record.hpp) instead of a walk.
+// recorded with the library's recorders (hexplorer/calib/record.hpp) instead of a walk.
 //
 //   joint-run  open-loop runs of each chosen joint (thesis §5.2.1) on the plant backend, the
 //              robot on its stand: CSV `t,leg,joint,pwm,count`, or a candump log of JOINT_RUN

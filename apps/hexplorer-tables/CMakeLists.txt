@@ -3,7 +3,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt REQUIRED)
 add_executable(hexplorer-tables main.cpp)
 hexplorer_warnings(hexplorer-tables)
-target_link_libraries(hexplorer-tables PRIVATE hexplorer::sim hexplorer::urdf hexplorer::gait
+target_link_libraries(hexplorer-tables PRIVATE hexplorer::sim hexplorer::description hexplorer::gait
                       CLI11::CLI11 fmt::fmt)
 target_compile_definitions(hexplorer-tables PRIVATE
   HEXPLORER_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/hexplorer.urdf")

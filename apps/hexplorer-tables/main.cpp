@@ -14,12 +14,12 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include "body_motion.hpp"
+#include "hexplorer/sim/body_motion.hpp"
 #include "hexplorer/gait/brain.hpp"
-#include "hexplorer/io/gait_builder.hpp"
-#include "hexplorer/io/robot_description.hpp"
-#include "kinematic_simulation.hpp"
-#include "walk_metrics.hpp"
+#include "hexplorer/gait/gait_builder.hpp"
+#include "hexplorer/description/robot_description.hpp"
+#include "hexplorer/sim/kinematic_simulation.hpp"
+#include "hexplorer/sim/walk_metrics.hpp"
 
 namespace {
 
@@ -222,7 +222,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_path, "write the Markdown here (default: stdout)");
   CLI11_PARSE(app, argc, argv);
 
-  const LoadResult loaded = load_robot_model(model_path);
+  const description::LoadResult loaded = description::load_robot_model(model_path);
   if (!loaded) {
     std::fprintf(stderr, "hexplorer-tables: %s\n", loaded.error.message().c_str());
     return 2;

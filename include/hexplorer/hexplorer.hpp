@@ -1,8 +1,9 @@
 #pragma once
 /// \file hexplorer.hpp
-/// Umbrella header of the header-only core (hexplorer::hexplorer): kinematics, workspace,
-/// gait, control laws and HAL interfaces.  Compiled parts (robot description loader, workspace builder, gait builder,
-/// plots, simulation) have their headers under hexplorer/io/ and their own targets.
+/// Umbrella header of the real-time core (target hexplorer::hexplorer = the parts
+/// kinematics, gait, hal, control): kinematics, workspace, gait, control laws and HAL
+/// interfaces.  The other parts (description, plant, can, plot, sim, bullet, render, calib)
+/// have their own folders and targets (docs/architecture.md).
 #include "hexplorer/kinematics/kinematics.hpp"
 #include "hexplorer/kinematics/workspace.hpp"
 

@@ -1,8 +1,8 @@
-#include "bullet/bullet_hardware.hpp"
+#include "hexplorer/bullet/bullet_hardware.hpp"
 
 #include <cstdio>
 
-namespace hexplorer::sim {
+namespace hexplorer::bullet {
 
 BulletLegHardware::BulletLegHardware(BulletWorld& world, plant::Plant& plant, int leg) noexcept
     : world_(&world), inner_(plant, leg) {
@@ -21,4 +21,4 @@ hal::ReturnType BulletLegHardware::write(hal::Time time, hal::Duration period, c
   return inner_.write(time, period, commands, why);
 }
 
-}  // namespace hexplorer::sim
+}  // namespace hexplorer::bullet

@@ -1,4 +1,4 @@
-#include "bullet/bullet_simulation.hpp"
+#include "hexplorer/bullet/bullet_simulation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,10 +7,10 @@
 
 #include <fmt/format.h>
 
-#include "body_motion.hpp"
+#include "hexplorer/sim/body_motion.hpp"
 #include "hexplorer/gait/stability_margin.hpp"
 
-namespace hexplorer::sim {
+namespace hexplorer::bullet {
 
 namespace {
 constexpr hal::Duration kPeriod = std::chrono::milliseconds(10);
@@ -75,7 +75,7 @@ bool BulletSimulation::init(const RobotModel& robot, const BulletSimulationConfi
   if (!(config.stand_clearance >= 0.0) || !(config.lower_speed > 0.0) || !(config.settle_time >= 0.0) ||
       !(config.fall_height > 0.0) || !(config.fall_tilt > 0.0) || !(config.max_bring_up > 0.0))
     return fail("stand_clearance, settle_time must be >= 0; lower_speed, fall_height, fall_tilt, max_bring_up > 0");
-  for (const PlantFault& f : config.faults)
+  for (const sim::PlantFault& f : config.faults)
     if (f.leg < 1 || f.leg > 6 || !(f.time >= 0.0)) return fail("a fault needs a leg in 1..6 and a time >= 0");
   if (!gait::make_gait_models(robot_, config.gait, gait_, why)) return false;
   plant_ = plant::Plant::create(robot_, config_.plant, why);
@@ -124,7 +124,7 @@ bool BulletSimulation::init(const RobotModel& robot, const BulletSimulationConfi
   fall_reason_.clear();
   fidelity_ = ChainFidelity{};
   screw_sq_sum_ = 0.0;
-  halt_ = Halt{};
+  halt_ = sim::Halt{};
   initialized_ = true;
   fill_row();
   return true;
@@ -146,15 +146,15 @@ bool BulletSimulation::drop_filter(const control::Message& m, control::Endpoint,
 
 double BulletSimulation::time() const { return hal::to_seconds(t_ - t_walk0_); }
 
-void BulletSimulation::inject(const PlantFault& f) {
+void BulletSimulation::inject(const sim::PlantFault& f) {
   const int slot = f.leg - 1;
   switch (f.kind) {
-    case PlantFaultKind::kHipEncoder: plant_->inject_encoder_stuck(slot, hal::Joint::kHip, true); break;
-    case PlantFaultKind::kScrewEncoder: plant_->inject_encoder_stuck(slot, hal::Joint::kL1, true); break;
-    case PlantFaultKind::kL2Encoder: plant_->inject_encoder_stuck(slot, hal::Joint::kL2, true); break;
-    case PlantFaultKind::kEStop: plant_->inject_estop_pressed(slot, true); break;
-    case PlantFaultKind::kEStopWire: plant_->inject_estop_wire_broken(slot, true); break;
-    case PlantFaultKind::kSilent: silent_[sz(f.leg)] = true; break;
+    case sim::PlantFaultKind::kHipEncoder: plant_->inject_encoder_stuck(slot, hal::Joint::kHip, true); break;
+    case sim::PlantFaultKind::kScrewEncoder: plant_->inject_encoder_stuck(slot, hal::Joint::kL1, true); break;
+    case sim::PlantFaultKind::kL2Encoder: plant_->inject_encoder_stuck(slot, hal::Joint::kL2, true); break;
+    case sim::PlantFaultKind::kEStop: plant_->inject_estop_pressed(slot, true); break;
+    case sim::PlantFaultKind::kEStopWire: plant_->inject_estop_wire_broken(slot, true); break;
+    case sim::PlantFaultKind::kSilent: silent_[sz(f.leg)] = true; break;
   }
 }
 
@@ -225,11 +225,11 @@ void BulletSimulation::update_halt() {
   }
 }
 
-bool BulletSimulation::bring_up(const std::function<void(const TelemetryRow&)>& sink) {
+bool BulletSimulation::bring_up(const std::function<void(const sim::TelemetryRow&)>& sink) {
   if (!initialized_) return false;
   if (walking_) return true;
   if (bring_up_failed_) return false;
-  std::vector<TelemetryRow> rows;
+  std::vector<sim::TelemetryRow> rows;
   if (config_.homing_telemetry) rows.push_back(row_);
   const long n = std::lround(config_.max_bring_up / 0.01);
   const gait::BodyInputs none{};
@@ -310,14 +310,14 @@ bool BulletSimulation::bring_up(const std::function<void(const TelemetryRow&)>& 
       halt_.reason = fmt::format("bring-up: not standing on the ground after {:.0f} s", config_.max_bring_up);
     }
   }
-  for (TelemetryRow& r : rows) r.t -= bring_up_time_;
+  for (sim::TelemetryRow& r : rows) r.t -= bring_up_time_;
   if (sink)
-    for (const TelemetryRow& r : rows) sink(r);
+    for (const sim::TelemetryRow& r : rows) sink(r);
   fill_row();
   return walking_;
 }
 
-void BulletSimulation::gait_tick(const gait::BodyInputs& raw, const std::function<void(const TelemetryRow&)>& sink) {
+void BulletSimulation::gait_tick(const gait::BodyInputs& raw, const std::function<void(const sim::TelemetryRow&)>& sink) {
   if (!initialized_) return;
   if (!walking_ && !bring_up(sink)) return;
   for (int c = 0; c < brain_model_.config.control_per_gait; ++c) {
@@ -373,7 +373,7 @@ void BulletSimulation::fill_row() {
       ++fidelity_.samples;
     }
     const control::LegNodeState& st = legs_[k]->state();
-    LegTelemetry& l = row_.legs[k];
+    sim::LegTelemetry& l = row_.legs[k];
     l.L1 = q.L1;
     l.L2 = q.L2;
     l.theta3 = q.theta3;
@@ -397,4 +397,4 @@ void BulletSimulation::fill_row() {
   row_.stability_margin = gait::stability_margin(poly, gait::GroundPoint<double>(com.x(), com.z()), gait_.r_max);
 }
 
-}  // namespace hexplorer::sim
+}  // namespace hexplorer::bullet

@@ -1,6 +1,6 @@
 // The physics of the Bullet backend (bullet_world.hpp): a btMultiBody serial chain per leg in
 // modelling coordinates, driven through the plant's drive models.
-#include "bullet_world.hpp"
+#include "hexplorer/bullet/bullet_world.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,7 +20,7 @@
 #include "hexplorer/kinematics/forward_kinematics.hpp"
 #include "hexplorer/kinematics/jacobian.hpp"
 
-namespace hexplorer::sim {
+namespace hexplorer::bullet {
 namespace {
 
 // ---------------------------------------------------------------- axes (the one place)
@@ -820,4 +820,4 @@ std::array<double, 3> BulletWorld::pd_damping(int leg) const noexcept {
   return {l.C[0], l.C[1], l.C[2]};
 }
 
-}  // namespace hexplorer::sim
+}  // namespace hexplorer::bullet

@@ -1,5 +1,5 @@
 // OSMesa off-screen renderer of the walking robot: see renderer.hpp.
-#include "render/renderer.hpp"
+#include "hexplorer/render/renderer.hpp"
 
 #include <algorithm>
 #include <array>
@@ -16,7 +16,7 @@
 #include <GL/glext.h>
 #include <cairo.h>
 
-#include "body_motion.hpp"
+#include "hexplorer/sim/body_motion.hpp"
 #include "hexplorer/gait/stability_margin.hpp"
 #include "hexplorer/kinematics/forward_kinematics.hpp"
 

@@ -1,11 +1,11 @@
-// Remote leg I/O over CAN (include/hexplorer/io/can_leg_io.hpp).
-#include "hexplorer/io/can_leg_io.hpp"
+// Remote leg I/O over CAN (include/hexplorer/can/can_leg_io.hpp).
+#include "hexplorer/can/can_leg_io.hpp"
 
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
 
-namespace hexplorer::io {
+namespace hexplorer::can {
 
 // ------------------------------------------------------------------ ports
 
@@ -304,4 +304,4 @@ bool CanLegIoBoard::sample(hal::Time now, hal::Duration period, hal::Reason& why
   return ok;
 }
 
-}  // namespace hexplorer::io
+}  // namespace hexplorer::can

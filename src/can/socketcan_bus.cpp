@@ -1,5 +1,5 @@
-// SocketCAN bus endpoint (include/hexplorer/io/socketcan_bus.hpp).
-#include "hexplorer/io/socketcan_bus.hpp"
+// SocketCAN bus endpoint (include/hexplorer/can/socketcan_bus.hpp).
+#include "hexplorer/can/socketcan_bus.hpp"
 
 // <net/if.h> only: <linux/if.h> redefines its structures (linux/can.h does not pull it in).
 #include <net/if.h>
@@ -17,7 +17,7 @@
 #include <cerrno>
 #include <cstring>
 
-namespace hexplorer::io {
+namespace hexplorer::can {
 namespace {
 
 constexpr std::size_t kMaxFilters = 64;  ///< filters `set_filters` takes without allocating
@@ -580,4 +580,4 @@ RecordResult record_candump(SocketCanBus& bus, can::CandumpWriter& writer, const
   return result;
 }
 
-}  // namespace hexplorer::io
+}  // namespace hexplorer::can

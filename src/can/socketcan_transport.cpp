@@ -1,12 +1,12 @@
-// control::Transport over SocketCAN (include/hexplorer/io/socketcan_transport.hpp).
-#include "hexplorer/io/socketcan_transport.hpp"
+// control::Transport over SocketCAN (include/hexplorer/can/socketcan_transport.hpp).
+#include "hexplorer/can/socketcan_transport.hpp"
 
 #include <cmath>
 #include <vector>
 
 #include "hexplorer/can/protocol.hpp"
 
-namespace hexplorer::io {
+namespace hexplorer::can {
 namespace {
 
 using namespace hexplorer::control;
@@ -468,4 +468,4 @@ bool SocketCanTransport::receive(Endpoint at, MessageKind kind, Message& out) no
   return true;
 }
 
-}  // namespace hexplorer::io
+}  // namespace hexplorer::can

@@ -1,9 +1,9 @@
-#include "hexplorer/io/gait_builder.hpp"
+#include "hexplorer/gait/gait_builder.hpp"
 
 #include <cmath>
 #include <string>
 
-#include "hexplorer/io/workspace_builder.hpp"
+#include "hexplorer/kinematics/workspace_builder.hpp"
 
 namespace hexplorer::gait {
 

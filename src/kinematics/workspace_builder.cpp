@@ -1,5 +1,5 @@
 // Non-real-time workspace construction (thesis §4.2.1).  See workspace_builder.hpp.
-#include "hexplorer/io/workspace_builder.hpp"
+#include "hexplorer/kinematics/workspace_builder.hpp"
 
 #include <algorithm>
 #include <cmath>

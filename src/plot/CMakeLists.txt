@@ -1,9 +1,6 @@
-# hexplorer::plot — small Cairo plotting helper (PNG figures for apps and docs).
+# hexplorer::plot — PNG figures: a small Cairo plotting helper (line plots, polygons, labels).
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-hexplorer_add_library(plot plot.cpp)
-target_include_directories(hexplorer_plot PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(hexplorer_plot PUBLIC cxx_std_20)
-# Cairo is an implementation detail: plot.hpp does not include it.
+hexplorer_add_part(plot SOURCES plot.cpp)
 target_link_libraries(hexplorer_plot PRIVATE PkgConfig::CAIRO)
+hexplorer_part_dependencies(plot PRIVATE "find_dependency(PkgConfig)"
+  "if(NOT TARGET PkgConfig::CAIRO)\n  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)\nendif()")

@@ -1,5 +1,5 @@
-// Cairo back end of hexplorer/io/plot.hpp.
-#include "hexplorer/io/plot.hpp"
+// Cairo back end of hexplorer/plot/plot.hpp.
+#include "hexplorer/plot/plot.hpp"
 
 #include <cairo.h>
 

@@ -1,15 +1,16 @@
-# tests for calib/ (include/hexplorer/io/calib_*.hpp) and hexplorer-calibrate; label calib
+# tests for calib/ (include/hexplorer/calib/) and hexplorer-calibrate; label calib
 hexplorer_test(test_calib_logs SOURCES test_calib_logs.cpp LIBS hexplorer::calib LABELS calib)
 hexplorer_test(test_calib_geometry SOURCES test_calib_geometry.cpp
-  LIBS hexplorer::calib hexplorer::urdf hexplorer::plant LABELS calib)
+  LIBS hexplorer::calib hexplorer::description hexplorer::plant LABELS calib)
 hexplorer_test(test_calib_pwm SOURCES test_calib_pwm.cpp
-  LIBS hexplorer::calib hexplorer::plant hexplorer::urdf hexplorer::control LABELS calib)
+  LIBS hexplorer::calib hexplorer::plant hexplorer::description hexplorer::control LABELS calib)
 hexplorer_test(test_calib_roundtrip SOURCES test_calib_roundtrip.cpp
-  LIBS hexplorer::calib hexplorer::plant hexplorer::urdf hexplorer::control LABELS calib)
+  LIBS hexplorer::calib hexplorer::plant hexplorer::description hexplorer::control LABELS calib)
 if(HEXPLORER_BUILD_APPS)
   hexplorer_test(test_calibrate_app SOURCES test_calibrate_app.cpp
-    LIBS hexplorer::calib hexplorer::plant hexplorer::urdf hexplorer::control LABELS calib)
+    LIBS hexplorer::calib hexplorer::plant hexplorer::description hexplorer::control LABELS calib)
   target_compile_definitions(test_calibrate_app PRIVATE
     HEXPLORER_CALIBRATE_EXE="$<TARGET_FILE:hexplorer-calibrate>" HEXPLORER_SIM_EXE="$<TARGET_FILE:hexplorer-sim>")
   add_dependencies(test_calibrate_app hexplorer-calibrate hexplorer-sim)
 endif()
+hexplorer_test(test_feedforward_file SOURCES test_feedforward_file.cpp LIBS hexplorer::calib LABELS unit)

@@ -1,5 +1,5 @@
 #pragma once
-// Log generators for the calib tests, over the library's recorders (io/calib_record.hpp, the
+// Log generators for the calib tests, over the library's recorders (hexplorer/calib/record.hpp, the
 // same code `hexplorer-sim --record-log` runs): geometry runs from a perturbed robot
 // description (FK of the project, noise and gross outliers) and open-loop joint runs
 // recorded from the plant.
@@ -8,17 +8,17 @@
 #include <string>
 #include <vector>
 
-#include "hexplorer/io/calib_logs.hpp"
-#include "hexplorer/io/calib_record.hpp"
-#include "hexplorer/io/plant.hpp"
-#include "hexplorer/io/robot_description.hpp"
+#include "hexplorer/calib/logs.hpp"
+#include "hexplorer/calib/record.hpp"
+#include "hexplorer/plant/plant.hpp"
+#include "hexplorer/description/robot_description.hpp"
 
 namespace calib_test {
 
 using namespace hexplorer;
 
 inline RobotModel load_nominal() {
-  const LoadResult r = load_robot_model(std::string(HEXPLORER_SOURCE_DIR) + "/models/hexplorer.urdf");
+  const description::LoadResult r = description::load_robot_model(std::string(HEXPLORER_SOURCE_DIR) + "/models/hexplorer.urdf");
   if (!r) throw std::runtime_error(r.error.message());
   return *r.model;
 }

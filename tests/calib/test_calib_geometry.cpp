@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "calib_fixtures.hpp"
-#include "hexplorer/io/calib_geometry.hpp"
-#include "hexplorer/io/calib_report.hpp"
+#include "hexplorer/calib/geometry_fit.hpp"
+#include "hexplorer/calib/report.hpp"
 
 using namespace hexplorer;
 using namespace calib_test;

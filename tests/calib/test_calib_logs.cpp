@@ -2,7 +2,7 @@
 // file:line and the reason.
 #include <gtest/gtest.h>
 
-#include "hexplorer/io/calib_logs.hpp"
+#include "hexplorer/calib/logs.hpp"
 
 using namespace hexplorer::calib;
 using hexplorer::control::Joint;

@@ -1,4 +1,4 @@
-// PWM → velocity fit from open-loop runs recorded on the plant (include/hexplorer/io/plant.hpp:
+// PWM → velocity fit from open-loop runs recorded on the plant (include/hexplorer/plant/plant.hpp:
 // dead band, direction asymmetry, Coulomb + viscous friction, first-order motor dynamics,
 // quantized encoders, hip backlash).  The Bullet simulation does not exist yet; the plant is
 // the recorder.  Truth: JointParams::steady_speed(u, unloaded).
@@ -8,9 +8,9 @@
 #include <gtest/gtest.h>
 
 #include "calib_fixtures.hpp"
-#include "hexplorer/io/calib_pwm.hpp"
-#include "hexplorer/io/calib_report.hpp"
-#include "hexplorer/io/feedforward_file.hpp"
+#include "hexplorer/calib/pwm_fit.hpp"
+#include "hexplorer/calib/report.hpp"
+#include "hexplorer/calib/feedforward_file.hpp"
 
 using namespace hexplorer;
 using namespace calib_test;
@@ -109,7 +109,7 @@ TEST(CalibPwm, FeedforwardFileWithResidualsLoads) {
   EXPECT_NE(text.find("fitted (trace method"), std::string::npos);
   control::RobotFeedforward back{};
   std::string why;
-  ASSERT_TRUE(control::parse_feedforward_yaml(text, "ff.yaml", back, &why)) << why;
+  ASSERT_TRUE(calib::parse_feedforward_yaml(text, "ff.yaml", back, &why)) << why;
   for (std::size_t j = 0; j < 3; ++j) {
     const auto& a = back[3].joint[j].forward;
     const auto& b = fit.joints[j].map.forward;

@@ -12,8 +12,8 @@
 #include "hexplorer/control/leg_node.hpp"
 #include "hexplorer/control/velocity_estimator.hpp"
 #include "hexplorer/control/velocity_pi.hpp"
-#include "hexplorer/io/calib_pwm.hpp"
-#include "hexplorer/io/feedforward_file.hpp"
+#include "hexplorer/calib/pwm_fit.hpp"
+#include "hexplorer/calib/feedforward_file.hpp"
 
 using namespace hexplorer;
 using namespace calib_test;
@@ -117,7 +117,7 @@ TEST(CalibRoundTrip, FittedMapTracksVelocityBetterThanTheNominal) {
   const std::string text = calib::format_feedforward_with_residuals(calib::merge_fits(nominal, fit.joints), fit.joints);
   control::RobotFeedforward loaded{};
   std::string why;
-  ASSERT_TRUE(control::parse_feedforward_yaml(text, "ff.yaml", loaded, &why)) << why;
+  ASSERT_TRUE(calib::parse_feedforward_yaml(text, "ff.yaml", loaded, &why)) << why;
   const control::LegFeedforward ideal = plant::ideal_feedforward(*rec_plant, kSlot);
 
   for (Joint j : {Joint::kL1, Joint::kL2, Joint::kTheta3}) {

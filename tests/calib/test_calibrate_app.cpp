@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "calib_fixtures.hpp"
-#include "hexplorer/io/feedforward_file.hpp"
+#include "hexplorer/calib/feedforward_file.hpp"
 
 namespace fs = std::filesystem;
 using namespace hexplorer;
@@ -70,7 +70,7 @@ TEST(CalibrateApp, GeometryEndToEnd) {
   ASSERT_EQ(run("geometry " + (d / "geo.csv").string() + " --model " + kModel + " -o " + (d / "cal.urdf").string(),
                 out, d), 0) << out;
   EXPECT_NE(out.find("parameter       before        after"), std::string::npos) << out;
-  const LoadResult back = load_robot_model((d / "cal.urdf").string());
+  const description::LoadResult back = description::load_robot_model((d / "cal.urdf").string());
   ASSERT_TRUE(back) << back.error.message();
   EXPECT_NEAR(back.model->legs[0].geometry.R2, nominal.legs[0].geometry.R2 + t.dR[1], 0.1e-3);
   EXPECT_EQ(back.model->legs[1].geometry.R2, nominal.legs[1].geometry.R2);
@@ -98,7 +98,7 @@ TEST(CalibrateApp, PwmMapEndToEnd) {
   EXPECT_NE(out.find("leg 2 L2 (trace)"), std::string::npos) << out;
   control::RobotFeedforward ff{};
   std::string why;
-  ASSERT_TRUE(control::load_feedforward_file((d / "ff.yaml").string(), ff, &why)) << why;
+  ASSERT_TRUE(calib::load_feedforward_file((d / "ff.yaml").string(), ff, &why)) << why;
   EXPECT_GT(ff[1].joint[1].forward.duty[0], 0.0);  // a dead zone was fitted
   EXPECT_TRUE(fs::exists(d / "ff-leg2-L2.png"));
   fs::remove_all(d);
@@ -150,8 +150,8 @@ TEST(CalibrateApp, SimRecordedGeometryRunRecoversTheTruth) {
             0) << out;
   ASSERT_EQ(run("geometry " + (d / "geo.csv").string() + " --model " + kModel + " -o " + (d / "cal.urdf").string() +
                 " --no-plots", out, d), 0) << out;
-  const LoadResult truth = load_robot_model((d / "truth.urdf").string());
-  const LoadResult cal = load_robot_model((d / "cal.urdf").string());
+  const description::LoadResult truth = description::load_robot_model((d / "truth.urdf").string());
+  const description::LoadResult cal = description::load_robot_model((d / "cal.urdf").string());
   const RobotModel nominal = load_nominal();
   ASSERT_TRUE(truth) << truth.error.message();
   ASSERT_TRUE(cal) << cal.error.message();
@@ -188,7 +188,7 @@ TEST(CalibrateApp, SimRecordedCandumpJointRunGivesThePlantsMap) {
       << out;
   control::RobotFeedforward ff{};
   std::string why;
-  ASSERT_TRUE(control::load_feedforward_file((d / "ff.yaml").string(), ff, &why)) << why;
+  ASSERT_TRUE(calib::load_feedforward_file((d / "ff.yaml").string(), ff, &why)) << why;
   // The plant the simulator ran (same seed: every drive parameter is drawn from it).
   const RobotModel model = load_nominal();
   plant::PlantConfig cfg;

@@ -28,14 +28,14 @@ endif()
 set_tests_properties(CanDbcCantoolsCrossCheck PROPERTIES
   LABELS can FIXTURES_REQUIRED can_capture TIMEOUT 600)
 
-# hexplorer::socketcan on a real kernel CAN bus.  This development kernel has no AF_CAN, so
+# hexplorer::can on a real kernel CAN bus.  This development kernel has no AF_CAN, so
 # SocketCanBusInVm runs the whole suite inside a qemu TCG guest booting Debian's kernel with
 # vcan0/vcan1 (tests/can/vm/run-in-vm.sh; it fails, naming the packages, when qemu, the
 # kernel or busybox-static are missing).  SocketCanHost runs the suites that need no bus here.
 # One ctest test per binary (no gtest_discover_tests): each would boot its own VM.
 add_executable(test_socketcan_bus test_socketcan_bus.cpp)
 hexplorer_warnings(test_socketcan_bus)
-target_link_libraries(test_socketcan_bus PRIVATE hexplorer::socketcan GTest::gtest_main)
+target_link_libraries(test_socketcan_bus PRIVATE hexplorer::can GTest::gtest_main)
 target_include_directories(test_socketcan_bus PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_options(test_socketcan_bus PRIVATE -Wno-mismatched-new-delete)  # as hexplorer_test()
 add_test(NAME SocketCanHost
@@ -68,7 +68,7 @@ set_tests_properties(CanVmNativeModeWhereTheKernelHasTheBus PROPERTIES LABELS ca
 function(hexplorer_bus_test name host_test host_filter vm_test vm_filter vm_timeout)
   add_executable(${name} ${name}.cpp)
   hexplorer_warnings(${name})
-  target_link_libraries(${name} PRIVATE hexplorer::socketcan hexplorer::plant hexplorer::urdf hexplorer::gait
+  target_link_libraries(${name} PRIVATE hexplorer::can hexplorer::plant hexplorer::description hexplorer::gait
     GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/control ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_options(${name} PRIVATE -Wno-mismatched-new-delete)  # as hexplorer_test()

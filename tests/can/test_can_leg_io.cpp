@@ -1,4 +1,4 @@
-// The HAL backend over CAN (include/hexplorer/io/can_leg_io.hpp): leg nodes on a host drive
+// The HAL backend over CAN (include/hexplorer/can/can_leg_io.hpp): leg nodes on a host drive
 // dumb leg boards through IO_CMD / IO_COUNTS / IO_STATE.
 //
 //  CanLegIoLoopback.* (anywhere; an in-memory bus between the host and the board):
@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
-#include "hexplorer/io/can_leg_io.hpp"
+#include "hexplorer/can/can_leg_io.hpp"
 #include "node_fixture.hpp"
 
 namespace hexplorer {
@@ -52,11 +52,11 @@ class ScriptedLeg final : public hal::LegHardware {
 };
 
 struct LoopbackRig {
-  io::LoopbackFramePorts bus;
-  io::CanLegIoLink link{bus.a()};
+  can::LoopbackFramePorts bus;
+  can::CanLegIoLink link{bus.a()};
   ScriptedLeg leg3;
-  io::CanLegIoBoard board{bus.b(), {nullptr, nullptr, &leg3, nullptr, nullptr, nullptr}};
-  io::CanLegHardware hw{link, 3};
+  can::CanLegIoBoard board{bus.b(), {nullptr, nullptr, &leg3, nullptr, nullptr, nullptr}};
+  can::CanLegHardware hw{link, 3};
   hal::Reason why;
   hal::Time t{};
 };
@@ -201,19 +201,19 @@ TEST(CanLegIoLoopback, LostStateFrameExtrapolatesTheCountsNeverAHalfSample) {
 /// The robot in one process with its six legs' I/O on boards behind a frame port pair.
 struct RemoteIoRobot {
   // Declared before the rig: the rig's components brake through the link when destroyed.
-  io::FramePort* host_port = nullptr;
-  io::FramePort* board_port = nullptr;
-  std::unique_ptr<io::CanLegIoLink> link;
-  std::unique_ptr<io::CanLegIoBoard> board;
+  can::FramePort* host_port = nullptr;
+  can::FramePort* board_port = nullptr;
+  std::unique_ptr<can::CanLegIoLink> link;
+  std::unique_ptr<can::CanLegIoBoard> board;
   std::array<std::unique_ptr<plant::PlantLegHardware>, 6> drivers{};
   test::Rig rig;
   bool board_alive = true;  ///< false: every board stops (power lost on the bus)
   hal::Reason why;
 
-  bool init(io::FramePort& host, io::FramePort& boards, std::string* err) {
+  bool init(can::FramePort& host, can::FramePort& boards, std::string* err) {
     host_port = &host;
     board_port = &boards;
-    link = std::make_unique<io::CanLegIoLink>(host);
+    link = std::make_unique<can::CanLegIoLink>(host);
     rig.make_hardware = [this](plant::Plant& p, int slot) -> std::unique_ptr<hal::LegHardware> {
       if (slot == 0) {  // the boards power up first: all six drivers, then a first sample
         std::array<hal::LegHardware*, 6> local{};
@@ -224,11 +224,11 @@ struct RemoteIoRobot {
           drivers[i]->on_activate(r);
           local[i] = drivers[i].get();
         }
-        board = std::make_unique<io::CanLegIoBoard>(*board_port, local);
+        board = std::make_unique<can::CanLegIoBoard>(*board_port, local);
         board->sample(rig.t, test::Rig::kPeriod, why);
         link->pump(rig.t);
       }
-      return std::make_unique<io::CanLegHardware>(*link, slot + 1);
+      return std::make_unique<can::CanLegHardware>(*link, slot + 1);
     };
     rig.before_legs = [this](hal::Time t) {
       if (!board_alive) return;
@@ -286,7 +286,7 @@ void walk_then_cut_the_boards(RemoteIoRobot& r, double seconds) {
 }
 
 TEST(CanLegIoLoopback, RobotWalksOverRemoteIoAndHaltsWhenTheBoardsGoSilent) {
-  io::LoopbackFramePorts bus;
+  can::LoopbackFramePorts bus;
   RemoteIoRobot r;
   r.host_port = &bus.a();
   r.board_port = &bus.b();
@@ -297,7 +297,7 @@ TEST(CanLegIoLoopback, RobotWalksOverRemoteIoAndHaltsWhenTheBoardsGoSilent) {
 // halts safely with a reason — and a board never drives a leg on a command older than its
 // watchdog.
 TEST(CanLegIoLoopback, OnePercentFrameLossWalksOnOrHaltsSafely) {
-  io::LoopbackFramePorts bus;
+  can::LoopbackFramePorts bus;
   struct Loss {
     std::uint64_t state = 0x9E3779B97F4A7C15ULL;
     std::uint64_t dropped = 0, seen = 0;
@@ -361,14 +361,14 @@ TEST(CanLegIoLoopback, RealTimeCallsAllocateNothing) {
 // ------------------------------------------------------------------ on a real kernel bus
 
 TEST(CanLegIoVcan, RobotWalksOverRemoteIoOnVcan) {
-  io::SocketCanOptions host_opt, board_opt;
+  can::SocketCanOptions host_opt, board_opt;
   host_opt.filters = {{0x0D0, 0x7F0}, {0x0E0, 0x7F0}};  // IO_COUNTS, IO_STATE
   board_opt.filters = {{0x0C0, 0x7F0}};                  // IO_CMD
-  auto host = io::SocketCanBus::open("vcan0", host_opt);
-  auto boards = io::SocketCanBus::open("vcan0", board_opt);
+  auto host = can::SocketCanBus::open("vcan0", host_opt);
+  auto boards = can::SocketCanBus::open("vcan0", board_opt);
   ASSERT_TRUE(host.ok()) << host.error << " (run this test through tests/can/vm/run-in-vm.sh)";
   ASSERT_TRUE(boards.ok()) << boards.error;
-  io::SocketCanFramePort hp(*host.bus), bp(*boards.bus);
+  can::SocketCanFramePort hp(*host.bus), bp(*boards.bus);
   RemoteIoRobot r;
   r.host_port = &hp;
   r.board_port = &bp;

@@ -1,4 +1,4 @@
-// hexplorer::socketcan on a real kernel CAN bus (include/hexplorer/io/socketcan_bus.hpp).
+// hexplorer::can on a real kernel CAN bus (include/hexplorer/can/socketcan_bus.hpp).
 //
 // The suites SocketCanOpen and SocketCanErrorFrame run anywhere (ctest SocketCanHost runs
 // them on the development kernel, which has no AF_CAN).  SocketCanBus needs vcan0 and
@@ -33,18 +33,18 @@
 #include "allocation_counter.hpp"
 #include "hexplorer/can/candump_log.hpp"
 #include "hexplorer/can/protocol.hpp"
-#include "hexplorer/io/socketcan_bus.hpp"
+#include "hexplorer/can/socketcan_bus.hpp"
 
 namespace {
 
 using hexplorer::can::Frame;
-using hexplorer::io::BusState;
-using hexplorer::io::CanFilter;
-using hexplorer::io::Received;
-using hexplorer::io::ReceiveStatus;
-using hexplorer::io::SendStatus;
-using hexplorer::io::SocketCanBus;
-using hexplorer::io::SocketCanOptions;
+using hexplorer::can::BusState;
+using hexplorer::can::CanFilter;
+using hexplorer::can::Received;
+using hexplorer::can::ReceiveStatus;
+using hexplorer::can::SendStatus;
+using hexplorer::can::SocketCanBus;
+using hexplorer::can::SocketCanOptions;
 using namespace std::chrono_literals;
 
 bool kernel_has_can_raw() {
@@ -140,10 +140,10 @@ TEST(SocketCanOpen, BadNamesAreRejectedBeforeAnySystemCall) {
 
 // ------------------------------------------------------------------ error-frame decoding (anywhere)
 
-hexplorer::io::BusError decode(canid_t id, std::initializer_list<std::uint8_t> bytes) {
+hexplorer::can::BusError decode(canid_t id, std::initializer_list<std::uint8_t> bytes) {
   std::uint8_t data[8] = {};
   std::copy(bytes.begin(), bytes.end(), data);
-  return hexplorer::io::decode_error_frame(id, data);
+  return hexplorer::can::decode_error_frame(id, data);
 }
 
 TEST(SocketCanErrorFrame, BusOffWithCounters) {
@@ -153,22 +153,22 @@ TEST(SocketCanErrorFrame, BusOffWithCounters) {
   EXPECT_TRUE(e.has_counters);
   EXPECT_EQ(e.tx_errors, 248);
   EXPECT_EQ(e.rx_errors, 3);
-  EXPECT_EQ(hexplorer::io::describe(e), "bus-off (the controller stopped transmitting); error counters TX 248, RX 3");
+  EXPECT_EQ(hexplorer::can::describe(e), "bus-off (the controller stopped transmitting); error counters TX 248, RX 3");
 }
 
 TEST(SocketCanErrorFrame, ControllerStates) {
   const auto passive = decode(CAN_ERR_FLAG | CAN_ERR_CRTL, {0, CAN_ERR_CRTL_TX_PASSIVE});
   EXPECT_EQ(passive.state(), BusState::kErrorPassive);
   EXPECT_TRUE(passive.error_passive());
-  EXPECT_EQ(hexplorer::io::describe(passive), "controller: TX error-passive");
+  EXPECT_EQ(hexplorer::can::describe(passive), "controller: TX error-passive");
   const auto warning = decode(CAN_ERR_FLAG | CAN_ERR_CRTL, {0, CAN_ERR_CRTL_RX_WARNING | CAN_ERR_CRTL_RX_OVERFLOW});
   EXPECT_EQ(warning.state(), BusState::kErrorWarning);
-  EXPECT_EQ(hexplorer::io::describe(warning), "controller: RX buffer overflow, RX error-warning");
+  EXPECT_EQ(hexplorer::can::describe(warning), "controller: RX buffer overflow, RX error-warning");
   const auto active = decode(CAN_ERR_FLAG | CAN_ERR_CRTL, {0, CAN_ERR_CRTL_ACTIVE});
   EXPECT_EQ(active.state(), BusState::kErrorActive);
   const auto restarted = decode(CAN_ERR_FLAG | CAN_ERR_RESTARTED, {});
   EXPECT_EQ(restarted.state(), BusState::kErrorActive);
-  EXPECT_EQ(hexplorer::io::describe(restarted), "controller restarted");
+  EXPECT_EQ(hexplorer::can::describe(restarted), "controller restarted");
   // counters alone: ISO 11898-1 thresholds 96 (warning) and 128 (passive)
   EXPECT_EQ(decode(CAN_ERR_FLAG | CAN_ERR_CNT, {0, 0, 0, 0, 0, 0, 95, 0}).state(), BusState::kErrorActive);
   EXPECT_EQ(decode(CAN_ERR_FLAG | CAN_ERR_CNT, {0, 0, 0, 0, 0, 0, 0, 96}).state(), BusState::kErrorWarning);
@@ -179,27 +179,27 @@ TEST(SocketCanErrorFrame, ProtocolTransceiverArbitrationAck) {
   const auto prot = decode(CAN_ERR_FLAG | CAN_ERR_PROT | CAN_ERR_BUSERROR,
                            {0, 0, CAN_ERR_PROT_STUFF | CAN_ERR_PROT_TX, CAN_ERR_PROT_LOC_DATA});
   EXPECT_EQ(prot.state(), BusState::kUnknown);
-  EXPECT_EQ(hexplorer::io::describe(prot),
+  EXPECT_EQ(hexplorer::can::describe(prot),
             "protocol violation: bit stuffing error, while transmitting at the data field; bus error");
   const auto trx = decode(CAN_ERR_FLAG | CAN_ERR_TRX, {0, 0, 0, 0, CAN_ERR_TRX_CANH_SHORT_TO_GND});
-  EXPECT_EQ(hexplorer::io::describe(trx), "transceiver: CANH shorted to ground");
+  EXPECT_EQ(hexplorer::can::describe(trx), "transceiver: CANH shorted to ground");
   const auto arb = decode(CAN_ERR_FLAG | CAN_ERR_LOSTARB | CAN_ERR_ACK, {5});
-  EXPECT_EQ(hexplorer::io::describe(arb), "lost arbitration at bit 5; no ACK on transmission (no other node on the bus?)");
+  EXPECT_EQ(hexplorer::can::describe(arb), "lost arbitration at bit 5; no ACK on transmission (no other node on the bus?)");
   // detail bytes without their class bit are not read
   const auto none = decode(CAN_ERR_FLAG, {7, 7, 7, 7, 7, 7, 7, 7});
   EXPECT_EQ(none.controller, 0);
   EXPECT_FALSE(none.has_counters);
-  EXPECT_EQ(hexplorer::io::describe(none), "error frame without an error class");
+  EXPECT_EQ(hexplorer::can::describe(none), "error frame without an error class");
 }
 
 TEST(SocketCanErrorFrame, DescribeTruncatesIntoSmallBuffers) {
   const auto e = decode(CAN_ERR_FLAG | CAN_ERR_BUSOFF, {});
   char small[8];
   std::memset(small, 'x', sizeof small);
-  EXPECT_EQ(hexplorer::io::describe(e, small, sizeof small), 7u);
+  EXPECT_EQ(hexplorer::can::describe(e, small, sizeof small), 7u);
   EXPECT_STREQ(small, "bus-off");
   char none[1] = {'x'};
-  EXPECT_EQ(hexplorer::io::describe(e, none, 1), 0u);
+  EXPECT_EQ(hexplorer::can::describe(e, none, 1), 0u);
   EXPECT_EQ(none[0], '\0');
 }
 
@@ -289,7 +289,7 @@ TEST(SocketCanBus, SendReceiveFiltersAndDescribeAllocateNothing) {
   const int injected = raw.write(CAN_ERR_FLAG | CAN_ERR_CRTL, {0, CAN_ERR_CRTL_RX_PASSIVE});
   if (b->receive(r, 100ms) == ReceiveStatus::kBusError) {
     ++errors;
-    hexplorer::io::describe(r.error, reason, sizeof reason);
+    hexplorer::can::describe(r.error, reason, sizeof reason);
   }
   const bool none = b->receive(r, 1ms) == ReceiveStatus::kTimeout;
   hexplorer::test::g_counting = false;
@@ -422,7 +422,7 @@ TEST(SocketCanBus, ErrorFramesFromTheKernelAreSurfacedWithReasons) {
   ASSERT_EQ(b->receive(r, 1s), ReceiveStatus::kBusError);
   EXPECT_TRUE(r.error.error_passive());
   EXPECT_EQ(b->last_state(), BusState::kErrorPassive);
-  EXPECT_EQ(hexplorer::io::describe(r.error), "controller: TX error-passive; error counters TX 130, RX 0");
+  EXPECT_EQ(hexplorer::can::describe(r.error), "controller: TX error-passive; error counters TX 130, RX 0");
   ASSERT_EQ(b->receive(r, 1s), ReceiveStatus::kBusError);
   EXPECT_TRUE(r.error.bus_off());
   EXPECT_EQ(b->last_state(), BusState::kBusOff);
@@ -466,10 +466,10 @@ TEST(SocketCanBus, RecordsLiveTrafficAsACandumpLogOurReaderReadsBack) {
   std::ofstream out(path, std::ios::trunc);
   ASSERT_TRUE(out) << path;
   hexplorer::can::CandumpWriter writer(out);
-  hexplorer::io::RecordOptions options;
+  hexplorer::can::RecordOptions options;
   options.duration = 5s;
   options.max_frames = sent.size();
-  const auto result = hexplorer::io::record_candump(*recorder, writer, options);
+  const auto result = hexplorer::can::record_candump(*recorder, writer, options);
   out.close();
   const double t1 = now_seconds(CLOCK_REALTIME);
   ASSERT_TRUE(result.ok()) << result.error;
@@ -500,7 +500,7 @@ TEST(SocketCanBus, RecordsLiveTrafficAsACandumpLogOurReaderReadsBack) {
   hexplorer::can::CandumpWriter idle_writer(none);
   options.idle_timeout = 100ms;
   const double s = now_seconds(CLOCK_MONOTONIC);
-  const auto idle = hexplorer::io::record_candump(*recorder, idle_writer, options);
+  const auto idle = hexplorer::can::record_candump(*recorder, idle_writer, options);
   const double waited = now_seconds(CLOCK_MONOTONIC) - s;
   EXPECT_TRUE(idle.ok()) << idle.error;
   EXPECT_EQ(idle.frames, 0u);
@@ -510,7 +510,7 @@ TEST(SocketCanBus, RecordsLiveTrafficAsACandumpLogOurReaderReadsBack) {
 
   // another thread ends a long recording through `stop` (the robot's --record)
   std::atomic<bool> stop{false};
-  options = hexplorer::io::RecordOptions{};
+  options = hexplorer::can::RecordOptions{};
   options.duration = 30s;
   options.stop = &stop;
   const double s2 = now_seconds(CLOCK_MONOTONIC);
@@ -518,7 +518,7 @@ TEST(SocketCanBus, RecordsLiveTrafficAsACandumpLogOurReaderReadsBack) {
     std::this_thread::sleep_for(100ms);
     stop = true;
   });
-  const auto stopped = hexplorer::io::record_candump(*recorder, idle_writer, options);
+  const auto stopped = hexplorer::can::record_candump(*recorder, idle_writer, options);
   stopper.join();
   const double took = now_seconds(CLOCK_MONOTONIC) - s2;
   EXPECT_TRUE(stopped.ok()) << stopped.error;

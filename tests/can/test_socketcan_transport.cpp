@@ -1,4 +1,4 @@
-// control::Transport over SocketCAN (include/hexplorer/io/socketcan_transport.hpp), on a
+// control::Transport over SocketCAN (include/hexplorer/can/socketcan_transport.hpp), on a
 // real kernel bus: the brain's transport on one socket, the six legs' on another, both on
 // vcan0 in the VM of tests/can/vm/run-in-vm.sh (ctest SocketCanTransportInVm).
 //
@@ -33,27 +33,27 @@
 #include "allocation_counter.hpp"
 #include "hexplorer/can/candump_log.hpp"
 #include "hexplorer/can/protocol.hpp"
-#include "hexplorer/io/socketcan_transport.hpp"
+#include "hexplorer/can/socketcan_transport.hpp"
 #include "node_fixture.hpp"
 
 namespace hexplorer {
 namespace {
 
 using namespace control;
-using io::SocketCanTransport;
+using can::SocketCanTransport;
 using namespace std::chrono_literals;
 
 TEST(SocketCanTransportUnwrap, EightBitTicksComeBackNextToTheReference) {
-  EXPECT_EQ(io::unwrap_tick8(0, 0), 0u);
-  EXPECT_EQ(io::unwrap_tick8(44, 300), 300u);       // 300 = 0x12C
-  EXPECT_EQ(io::unwrap_tick8(45, 300), 301u);       // the next one
-  EXPECT_EQ(io::unwrap_tick8(0, 255), 256u);        // across the wrap, forward
-  EXPECT_EQ(io::unwrap_tick8(255, 256), 255u);      // and back (a late reply)
-  EXPECT_EQ(io::unwrap_tick8(200, 10), 200u);       // no negative ticks: nearest non-negative
-  EXPECT_EQ(io::unwrap_tick8(0x34, 0x10000012u), 0x10000034u);
+  EXPECT_EQ(can::unwrap_tick8(0, 0), 0u);
+  EXPECT_EQ(can::unwrap_tick8(44, 300), 300u);       // 300 = 0x12C
+  EXPECT_EQ(can::unwrap_tick8(45, 300), 301u);       // the next one
+  EXPECT_EQ(can::unwrap_tick8(0, 255), 256u);        // across the wrap, forward
+  EXPECT_EQ(can::unwrap_tick8(255, 256), 255u);      // and back (a late reply)
+  EXPECT_EQ(can::unwrap_tick8(200, 10), 200u);       // no negative ticks: nearest non-negative
+  EXPECT_EQ(can::unwrap_tick8(0x34, 0x10000012u), 0x10000034u);
 }
 
-std::unique_ptr<SocketCanTransport> open_transport(io::EndpointMask local) {
+std::unique_ptr<SocketCanTransport> open_transport(can::EndpointMask local) {
   auto r = SocketCanTransport::open("vcan0", local);
   if (!r.ok()) ADD_FAILURE() << r.error << " (run this test through tests/can/vm/run-in-vm.sh)";
   return std::move(r.transport);
@@ -73,8 +73,8 @@ bool cross(SocketCanTransport& tx, SocketCanTransport& rx, Endpoint from, Endpoi
 }
 
 TEST(SocketCanTransport, EveryMessageCrossesTheBus) {
-  auto brain = open_transport(io::kBrainOnly);
-  auto legs = open_transport(io::kAllLegsLocal);
+  auto brain = open_transport(can::kBrainOnly);
+  auto legs = open_transport(can::kAllLegsLocal);
   ASSERT_TRUE(brain && legs);
 
   // brain → legs: the broadcast reaches each of the six legs
@@ -218,8 +218,8 @@ TEST(SocketCanTransport, EveryMessageCrossesTheBus) {
 // send, receive and pump allocate nothing (the heap counter of tests/support): every kind
 // of message both ways, received by every local endpoint.
 TEST(SocketCanTransport, SendReceiveAndPumpAllocateNothing) {
-  auto brain = open_transport(io::kBrainOnly);
-  auto legs = open_transport(io::kAllLegsLocal);
+  auto brain = open_transport(can::kBrainOnly);
+  auto legs = open_transport(can::kAllLegsLocal);
   ASSERT_TRUE(brain && legs);
   Message m;
   int got_by_legs = 0, got_by_brain = 0;
@@ -257,8 +257,8 @@ TEST(SocketCanTransport, SendReceiveAndPumpAllocateNothing) {
 }
 
 TEST(SocketCanTransport, BroadcastTicksAndPhaseUnwrapOnTheLegSide) {
-  auto brain = open_transport(io::kBrainOnly);
-  auto legs = open_transport(io::kAllLegsLocal);
+  auto brain = open_transport(can::kBrainOnly);
+  auto legs = open_transport(can::kAllLegsLocal);
   ASSERT_TRUE(brain && legs);
   // ticks 250..262 cross the 8-bit wrap; φ crosses the Q20 wrap at 2048 cycles
   for (std::uint32_t tick = 250; tick <= 262; ++tick) {
@@ -277,30 +277,30 @@ TEST(SocketCanTransport, BroadcastTicksAndPhaseUnwrapOnTheLegSide) {
 }
 
 TEST(SocketCanTransport, LostPartsAndCorruptFramesAreDroppedAndCounted) {
-  auto legs = open_transport(io::kAllLegsLocal);
+  auto legs = open_transport(can::kAllLegsLocal);
   ASSERT_TRUE(legs);
-  auto raw = io::SocketCanBus::open("vcan0");
+  auto raw = can::SocketCanBus::open("vcan0");
   ASSERT_TRUE(raw.ok()) << raw.error;
   can::Frame f;
   // tick 5: GAIT_INPUT and GAIT_PHASE only (GAIT_AUX lost) …
   ASSERT_TRUE(can::ok(can::encode(can::GaitInput{5, 0.01, 0, 0}, f)));
-  ASSERT_EQ(raw.bus->send(f), io::SendStatus::kOk);
+  ASSERT_EQ(raw.bus->send(f), can::SendStatus::kOk);
   ASSERT_TRUE(can::ok(can::encode(can::GaitPhase{5, 1.0, 0.6, false}, f)));
-  ASSERT_EQ(raw.bus->send(f), io::SendStatus::kOk);
+  ASSERT_EQ(raw.bus->send(f), can::SendStatus::kOk);
   // … a corrupted GAIT_PHASE (wrong length) and an identifier of no message …
   can::Frame bad = f;
   bad.dlc = 5;
-  ASSERT_EQ(raw.bus->send(bad), io::SendStatus::kOk);
+  ASSERT_EQ(raw.bus->send(bad), can::SendStatus::kOk);
   can::Frame unknown;
   unknown.id = 0x050;  // brain-looking id no message uses… filtered out in the kernel
-  ASSERT_EQ(raw.bus->send(unknown), io::SendStatus::kOk);
+  ASSERT_EQ(raw.bus->send(unknown), can::SendStatus::kOk);
   // … then tick 6 whole
   ASSERT_TRUE(can::ok(can::encode(can::GaitInput{6, 0.02, 0, 0}, f)));
-  ASSERT_EQ(raw.bus->send(f), io::SendStatus::kOk);
+  ASSERT_EQ(raw.bus->send(f), can::SendStatus::kOk);
   ASSERT_TRUE(can::ok(can::encode(can::GaitPhase{6, 1.1, 0.6, false}, f)));
-  ASSERT_EQ(raw.bus->send(f), io::SendStatus::kOk);
+  ASSERT_EQ(raw.bus->send(f), can::SendStatus::kOk);
   ASSERT_TRUE(can::ok(can::encode(can::GaitAux{6, 0.0, 0.0, 0.1}, f)));
-  ASSERT_EQ(raw.bus->send(f), io::SendStatus::kOk);
+  ASSERT_EQ(raw.bus->send(f), can::SendStatus::kOk);
   legs->pump(100ms);
   GaitBroadcastMsg b{};
   ASSERT_TRUE(receive_message(*legs, leg_endpoint(2), b));
@@ -332,8 +332,8 @@ struct CanRig {
   hal::Time t{};
 
   bool init(std::string* why) {
-    brain_tx = open_transport(io::kBrainOnly);
-    legs_tx = open_transport(io::kAllLegsLocal);
+    brain_tx = open_transport(can::kBrainOnly);
+    legs_tx = open_transport(can::kAllLegsLocal);
     if (!brain_tx || !legs_tx) return false;
     robot = test::shipped_robot();
     robot.u_max = 0.025;  // as the in-process rig (node_fixture.hpp explains)
@@ -389,21 +389,21 @@ TEST(SocketCanTransport, TheRobotHomesStandsAndWalksOverRealFrames) {
   CanRig rig;
   ASSERT_TRUE(rig.init(&why)) << why;
   // a third socket records the session as candump (test code: drained every tick)
-  io::SocketCanOptions ro;
+  can::SocketCanOptions ro;
   ro.receive_buffer_bytes = 1 << 20;
-  auto rec = io::SocketCanBus::open("vcan0", ro);
+  auto rec = can::SocketCanBus::open("vcan0", ro);
   ASSERT_TRUE(rec.ok()) << rec.error;
   const char* dir = std::getenv("HEXPLORER_VM_OUT");
   const std::string path = std::string(dir != nullptr ? dir : "/tmp") + "/robot_over_can.log";
   std::ofstream log(path, std::ios::trunc);
   can::CandumpWriter writer(log);
-  io::Received r;
+  can::Received r;
   std::size_t recorded = 0, bus_errors = 0;
   auto drain = [&] {
     for (;;) {
       const auto s = rec.bus->receive(r, 0ns);
-      if (s == io::ReceiveStatus::kFrame) recorded += writer.write(io::to_log_record(r, "vcan0")) ? 1 : 0;
-      else if (s == io::ReceiveStatus::kBusError) ++bus_errors;
+      if (s == can::ReceiveStatus::kFrame) recorded += writer.write(can::to_log_record(r, "vcan0")) ? 1 : 0;
+      else if (s == can::ReceiveStatus::kBusError) ++bus_errors;
       else break;
     }
   };
@@ -500,16 +500,16 @@ struct FaultInjector {
     state ^= state << 17;
     return state;
   }
-  static io::FrameFault hook(can::Frame& f, void* context) {
+  static can::FrameFault hook(can::Frame& f, void* context) {
     auto& self = *static_cast<FaultInjector*>(context);
     const double u = static_cast<double>(self.next() >> 11) * 0x1.0p-53;
-    if (u >= self.p) return io::FrameFault::kNone;
+    if (u >= self.p) return can::FrameFault::kNone;
     const int kind = static_cast<int>(3.0 * u / self.p);
-    if (kind == 0) return io::FrameFault::kDrop;
-    if (kind == 1 || f.dlc == 0) return io::FrameFault::kDuplicate;
+    if (kind == 0) return can::FrameFault::kDrop;
+    if (kind == 1 || f.dlc == 0) return can::FrameFault::kDuplicate;
     const auto bit = static_cast<unsigned>(self.next() % (8u * f.dlc));
     f.data[bit / 8] = static_cast<std::uint8_t>(f.data[bit / 8] ^ (1u << (bit % 8)));
-    return io::FrameFault::kCorrupt;
+    return can::FrameFault::kCorrupt;
   }
 };
 
@@ -608,9 +608,9 @@ TEST(SocketCanTransport, ThirtyPercentFaultyFramesHaltSafelyWithAReason) {
 }
 
 TEST(SocketCanTransport, ErrorFramesReachTheTransportAsTheBusState) {
-  auto brain = open_transport(io::kBrainOnly);
+  auto brain = open_transport(can::kBrainOnly);
   ASSERT_TRUE(brain);
-  EXPECT_EQ(brain->bus_state(), io::BusState::kUnknown);
+  EXPECT_EQ(brain->bus_state(), can::BusState::kUnknown);
   const int fd = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);  // vcan raises none itself: write one
   ASSERT_GE(fd, 0);
   sockaddr_can addr{};
@@ -623,9 +623,9 @@ TEST(SocketCanTransport, ErrorFramesReachTheTransportAsTheBusState) {
   ASSERT_EQ(::write(fd, &cf, sizeof cf), static_cast<ssize_t>(sizeof cf));
   ::close(fd);
   brain->pump(1s);
-  EXPECT_EQ(brain->bus_state(), io::BusState::kBusOff);
+  EXPECT_EQ(brain->bus_state(), can::BusState::kBusOff);
   EXPECT_EQ(brain->statistics().bus_errors, 1u);
-  EXPECT_EQ(io::describe(brain->last_bus_error()), "bus-off (the controller stopped transmitting)");
+  EXPECT_EQ(can::describe(brain->last_bus_error()), "bus-off (the controller stopped transmitting)");
 }
 
 }  // namespace

@@ -17,9 +17,9 @@
 #include "hexplorer/control/leg_node.hpp"
 #include "hexplorer/control/transport.hpp"
 #include "hexplorer/hal/hal.hpp"
-#include "hexplorer/io/gait_builder.hpp"
-#include "hexplorer/io/plant.hpp"
-#include "hexplorer/io/robot_description.hpp"
+#include "hexplorer/gait/gait_builder.hpp"
+#include "hexplorer/plant/plant.hpp"
+#include "hexplorer/description/robot_description.hpp"
 
 namespace hexplorer::test {
 
@@ -29,7 +29,7 @@ namespace hexplorer::test {
 
 inline const RobotModel& shipped_robot() {
   static const RobotModel m = [] {
-    LoadResult r = load_robot_model(HEXPLORER_NODE_FIXTURE_MODEL);
+    description::LoadResult r = description::load_robot_model(HEXPLORER_NODE_FIXTURE_MODEL);
     return r ? *r.model : RobotModel{};
   }();
   return m;

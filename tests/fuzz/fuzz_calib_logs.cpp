@@ -11,7 +11,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "hexplorer/io/calib_logs.hpp"
+#include "hexplorer/calib/logs.hpp"
 
 namespace calib = hexplorer::calib;
 

@@ -3,8 +3,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "hexplorer/io/gait_builder.hpp"
-#include "hexplorer/io/robot_description.hpp"
+#include "hexplorer/gait/gait_builder.hpp"
+#include "hexplorer/description/robot_description.hpp"
 #include "hexplorer/kinematics/kinematics.hpp"
 #include "shipped_model.hpp"
 

@@ -10,8 +10,8 @@
 #include <new>
 
 #include "hexplorer/hal/hal.hpp"
-#include "hexplorer/io/plant.hpp"
-#include "hexplorer/io/robot_description.hpp"
+#include "hexplorer/plant/plant.hpp"
+#include "hexplorer/description/robot_description.hpp"
 #include "allocation_counter.hpp"
 
 using hexplorer::test::g_allocations;
@@ -25,7 +25,7 @@ namespace {
 using namespace std::chrono_literals;
 
 TEST(HalAllocation, TenThousandPlantCyclesAllocateNothing) {
-  LoadResult r = load_robot_model(HEXPLORER_SOURCE_DIR "/models/hexplorer.urdf");
+  description::LoadResult r = description::load_robot_model(HEXPLORER_SOURCE_DIR "/models/hexplorer.urdf");
   ASSERT_TRUE(r) << r.error.message();
   plant::PlantConfig cfg;
   cfg.initial_pose = plant::InitialPose::kMiddle;

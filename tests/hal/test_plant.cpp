@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "hexplorer/hal/hal.hpp"
-#include "hexplorer/io/plant.hpp"
-#include "hexplorer/io/robot_description.hpp"
+#include "hexplorer/plant/plant.hpp"
+#include "hexplorer/description/robot_description.hpp"
 #include "shipped_model.hpp"
 
 namespace hexplorer::plant {

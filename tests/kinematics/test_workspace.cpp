@@ -8,7 +8,7 @@
 #include <random>
 #include <sstream>
 
-#include "hexplorer/io/workspace_builder.hpp"
+#include "hexplorer/kinematics/workspace_builder.hpp"
 #include "hexplorer/kinematics/workspace.hpp"
 #include "leg_fixture.hpp"
 

@@ -1,4 +1,4 @@
-// The robot description (models/hexplorer.urdf) and its loader (hexplorer::urdf).
+// The robot description (models/hexplorer.urdf) and its loader (hexplorer::description).
 //
 // The shipped model: every RobotModel field against the file's own extension numbers, the
 // conventions (δ_i, ρ, axes), the encoder resolutions and the home pose.  Then one broken
@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 #include <tinyxml2.h>
 
-#include "hexplorer/io/robot_description.hpp"
+#include "hexplorer/description/robot_description.hpp"
 #include "hexplorer/kinematics/kinematics.hpp"
 
 namespace hexplorer {
@@ -66,8 +66,8 @@ Edit edit(const std::string& anchor, const std::string& from, const std::string&
 }
 
 /// Loads `xml` named "broken.urdf" and expects it rejected.
-LoadError rejected(const std::string& xml) {
-  const LoadResult r = load_robot_model_from_string(xml, "broken.urdf");
+description::LoadError rejected(const std::string& xml) {
+  const description::LoadResult r = description::load_robot_model_from_string(xml, "broken.urdf");
   EXPECT_FALSE(r.ok()) << "expected a rejection";
   EXPECT_EQ(r.error.file, "broken.urdf");
   return r.error;
@@ -144,7 +144,7 @@ std::map<std::string, double> shipped_inertial(const std::string& link) {
 
 /// The shipped model (an empty one, after a failed expectation, if it does not load).
 const RobotModel& shipped() {
-  static const LoadResult r = load_robot_model(kShipped);
+  static const description::LoadResult r = description::load_robot_model(kShipped);
   static const RobotModel empty{};
   EXPECT_TRUE(r.ok()) << r.error.message();
   return r.ok() ? *r.model : empty;
@@ -152,7 +152,7 @@ const RobotModel& shipped() {
 
 // ================================================================ the shipped model
 TEST(RobotDescription, ShippedModelLoads) {
-  const LoadResult r = load_robot_model(kShipped);
+  const description::LoadResult r = description::load_robot_model(kShipped);
   ASSERT_TRUE(r.ok()) << r.error.message();
   const RobotModel& m = *r.model;
   EXPECT_EQ(m.name, "hexplorer");
@@ -315,21 +315,21 @@ TEST(RobotDescription, HomePoseMatchesAssembleAndForwardKinematics) {
 
 // ================================================================ rejections
 TEST(RobotDescription, ErrorMessageFormat) {
-  const LoadError e{"models/x.urdf", 42, "<rpr> of leg 3", "R2 must be positive (got -0.1)"};
+  const description::LoadError e{"models/x.urdf", 42, "<rpr> of leg 3", "R2 must be positive (got -0.1)"};
   EXPECT_EQ(e.message(), "models/x.urdf:42: <rpr> of leg 3: R2 must be positive (got -0.1)");
-  const LoadError no_line{"a.urdf", 0, "", "cannot open the file"};
+  const description::LoadError no_line{"a.urdf", 0, "", "cannot open the file"};
   EXPECT_EQ(no_line.message(), "a.urdf: cannot open the file");
 }
 
 TEST(RobotDescription, RejectsMissingFile) {
-  const LoadResult r = load_robot_model(kData + "/does_not_exist.urdf");
+  const description::LoadResult r = description::load_robot_model(kData + "/does_not_exist.urdf");
   ASSERT_FALSE(r.ok());
   EXPECT_THAT(r.error.message(), HasSubstr("does_not_exist.urdf: cannot open the file"));
 }
 
 TEST(RobotDescription, RejectsMalformedXml) {
   const std::string path = kData + "/malformed.urdf";
-  const LoadResult r = load_robot_model(path);
+  const description::LoadResult r = description::load_robot_model(path);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error.file, path);
   EXPECT_EQ(r.error.line, 4);  // <link name="body"> is closed by </joint>
@@ -339,7 +339,7 @@ TEST(RobotDescription, RejectsMalformedXml) {
 
 TEST(RobotDescription, RejectsMissingMechanismElement) {
   const std::string path = kData + "/no_mechanism.urdf";
-  const LoadResult r = load_robot_model(path);
+  const description::LoadResult r = description::load_robot_model(path);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error.line, 2);
   EXPECT_EQ(r.error.element, "<robot>");
@@ -348,13 +348,13 @@ TEST(RobotDescription, RejectsMissingMechanismElement) {
 
 TEST(RobotDescription, RejectsAMechanismInAnotherNamespace) {
   const Edit e = edit("<hexplorer:mechanism xmlns", "https://hexplorer.dev/urdf", "https://example.com");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_THAT(err.reason, HasSubstr("no <hexplorer:mechanism"));
 }
 
 TEST(RobotDescription, RejectsMissingLeg) {
   const Edit e = edit("<leg index=\"5\"", "<leg index=\"5\" hip_joint=\"leg5_hip\"/>", "");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.element, "<hexplorer:mechanism>");
   EXPECT_EQ(err.line, line_of(e.xml, e.xml.find("<hexplorer:mechanism xmlns")));
   EXPECT_EQ(err.reason, "missing <leg index=\"5\">");
@@ -362,7 +362,7 @@ TEST(RobotDescription, RejectsMissingLeg) {
 
 TEST(RobotDescription, RejectsDuplicateLegIndex) {
   const Edit e = edit("<leg index=\"6\"", "index=\"6\"", "index=\"2\"");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.line, e.line);
   EXPECT_EQ(err.element, "<leg> 2");
   EXPECT_THAT(err.reason, HasSubstr("duplicate leg index 2 (first defined on line"));
@@ -370,21 +370,21 @@ TEST(RobotDescription, RejectsDuplicateLegIndex) {
 
 TEST(RobotDescription, RejectsLegIndexOutOfRange) {
   const Edit e = edit("<leg index=\"6\"", "index=\"6\"", "index=\"7\"");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.line, e.line);
   EXPECT_THAT(err.reason, HasSubstr("index must be an integer 1..6 (got \"7\")"));
 }
 
 TEST(RobotDescription, RejectsMissingHipJoint) {
   const Edit e = edit("<leg index=\"3\"", "hip_joint=\"leg3_hip\"", "hip_joint=\"leg3_hipp\"");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.message(), "broken.urdf:" + std::to_string(e.line) +
                                ": <leg> 3: hip_joint \"leg3_hipp\" is not a joint of this URDF");
 }
 
 TEST(RobotDescription, RejectsTwoLegsOnOneHip) {
   const Edit e = edit("<leg index=\"4\"", "hip_joint=\"leg4_hip\"", "hip_joint=\"leg1_hip\"");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.line, e.line);
   EXPECT_THAT(err.reason, HasSubstr("already used by another leg"));
 }
@@ -393,14 +393,14 @@ TEST(RobotDescription, RejectsNonPositiveLength) {
   // A per-leg override, as calibration writes them.
   const Edit e = edit("<leg index=\"3\"", "<leg index=\"3\" hip_joint=\"leg3_hip\"/>",
                       "<leg index=\"3\" hip_joint=\"leg3_hip\"><rpr R2=\"-0.1\"/></leg>");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.message(), "broken.urdf:" + std::to_string(e.line) +
                                ": <rpr> of leg 3: R2 must be positive (got -0.1)");
 }
 
 TEST(RobotDescription, RejectsZeroLengthInDefaults) {
   const Edit e = edit("<leg_defaults>", "R5=\"0.183\"", "R5=\"0\"");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.line, e.line);
   EXPECT_EQ(err.element, "<rpr> of <leg_defaults> (used by leg 1)");
   EXPECT_EQ(err.reason, "R5 must be positive (got 0)");
@@ -408,7 +408,7 @@ TEST(RobotDescription, RejectsZeroLengthInDefaults) {
 
 TEST(RobotDescription, RejectsANumberThatIsNot) {
   const Edit e = edit("<leg_defaults>", "R3=\"0.075\"", "R3=\"0.075m\"");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.line, e.line);
   EXPECT_EQ(err.reason, "R3 is not a number (got \"0.075m\")");
 }
@@ -416,7 +416,7 @@ TEST(RobotDescription, RejectsANumberThatIsNot) {
 TEST(RobotDescription, RejectsScrewLimitsOutOfOrder) {
   const Edit e = edit("<leg index=\"2\"", "<leg index=\"2\" hip_joint=\"leg2_hip\"/>",
                       "<leg index=\"2\" hip_joint=\"leg2_hip\"><screw name=\"L1\" min=\"0.11\"/></leg>");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.message(), "broken.urdf:" + std::to_string(e.line) +
                                ": <screw name=\"L1\"> of leg 2: min must be less than max "
                                "(got min 0.11, max 0.102)");
@@ -424,7 +424,7 @@ TEST(RobotDescription, RejectsScrewLimitsOutOfOrder) {
 
 TEST(RobotDescription, RejectsEqualScrewLimits) {
   const Edit e = edit("<screw name=\"L2\"", "max=\"0.091\"", "max=\"0.048\"");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.line, e.line);
   EXPECT_EQ(err.element, "<screw name=\"L2\"> of <leg_defaults> (used by leg 1)");
   EXPECT_THAT(err.reason, HasSubstr("min must be less than max"));
@@ -432,7 +432,7 @@ TEST(RobotDescription, RejectsEqualScrewLimits) {
 
 TEST(RobotDescription, RejectsHipLimitsOutOfOrder) {
   const Edit e = edit("<joint name=\"leg4_hip\"", "lower=\"-0.5235987756\"", "lower=\"0.6\"");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.line, e.line);
   EXPECT_EQ(err.element, "<joint leg4_hip>");
   EXPECT_EQ(err.reason,
@@ -443,7 +443,7 @@ TEST(RobotDescription, RejectsMechanismThatCannotAssembleAtHome) {
   // h moved far out: screw 2 at L2_min cannot reach the coupler.
   const Edit e = edit("<leg index=\"1\"", "<leg index=\"1\" hip_joint=\"leg1_hip\"/>",
                       "<leg index=\"1\" hip_joint=\"leg1_hip\"><rpr R4=\"0.6\"/></leg>");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.line, e.line);
   EXPECT_EQ(err.element, "<rpr> of leg 1");
   EXPECT_THAT(err.reason,
@@ -453,7 +453,7 @@ TEST(RobotDescription, RejectsMechanismThatCannotAssembleAtHome) {
 TEST(RobotDescription, RejectsThetaOriginDisagreeingWithExtension) {
   const Edit e = edit("<joint name=\"leg3_theta1\"", "xyz=\"-0.109 0 0.053\"",
                       "xyz=\"-0.109 0 0.06\"");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.message(), "broken.urdf:" + std::to_string(e.line) +
                                ": <joint leg3_theta1>: origin xyz (-0.109, 0, 0.06) disagrees "
                                "with <rpr> of leg 3: expected (R7, 0, R6) = (-0.109, 0, 0.053)");
@@ -463,7 +463,7 @@ TEST(RobotDescription, RejectsExtensionDisagreeingWithThetaOrigin) {
   // Calibration changed R1 of leg 5 but not the URDF: the θ2 joint origin now disagrees.
   const Edit e = edit("<leg index=\"5\"", "<leg index=\"5\" hip_joint=\"leg5_hip\"/>",
                       "<leg index=\"5\" hip_joint=\"leg5_hip\"><rpr R1=\"0.225\"/></leg>");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.element, "<joint leg5_theta2>");
   EXPECT_EQ(err.line, line_of(e.xml, e.xml.find("<origin", e.xml.find("name=\"leg5_theta2\""))));
   EXPECT_THAT(err.reason, HasSubstr("expected (R1, 0, 0) = (0.225, 0, 0)"));
@@ -471,7 +471,7 @@ TEST(RobotDescription, RejectsExtensionDisagreeingWithThetaOrigin) {
 
 TEST(RobotDescription, RejectsFootOriginDisagreeingWithR2) {
   const Edit e = edit("<joint name=\"leg6_foot_spring\"", "xyz=\"0 0 -0.276\"", "xyz=\"0 0 -0.27\"");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.line, e.line);
   EXPECT_EQ(err.element, "<joint leg6_foot_spring>");
   EXPECT_THAT(err.reason, HasSubstr("expected (0, 0, -R2) = (0, 0, -0.276)"));
@@ -483,7 +483,7 @@ TEST(RobotDescription, RejectsHipOriginDisagreeingWithRho) {
   const std::string rho = shipped_body_text("rho");
   const Edit e = edit("<joint name=\"leg1_hip\"", "xyz=\"" + rho + " 0 0\"",
                       "xyz=\"" + number_text(std::stod(rho) - 0.02) + " 0 0\"");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.line, e.line);
   EXPECT_EQ(err.element, "<joint leg1_hip>");
   EXPECT_THAT(err.reason, HasSubstr("disagrees with rho of <body>"));
@@ -491,21 +491,21 @@ TEST(RobotDescription, RejectsHipOriginDisagreeingWithRho) {
 
 TEST(RobotDescription, RejectsWrongJointAxis) {
   const Edit e = edit("<joint name=\"leg2_theta2\"", "xyz=\"0 -1 0\"", "xyz=\"0 1 0\"");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.line, e.line);
   EXPECT_EQ(err.reason, "axis must be (0, -1, 0) (got (0, 1, 0))");
 }
 
 TEST(RobotDescription, RejectsNegativeMass) {
   const Edit e = edit("<link name=\"leg2_shank\"", "<mass value=\"0.3\"/>", "<mass value=\"-0.3\"/>");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.message(), "broken.urdf:" + std::to_string(e.line) +
                                ": <link leg2_shank>: mass must be positive (got -0.3)");
 }
 
 TEST(RobotDescription, RejectsUnphysicalInertia) {
   const Edit e = edit("<link name=\"leg1_thigh\"", "izz=\"0.0003722\"", "izz=\"0.01\"");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.line, e.line);
   EXPECT_EQ(err.element, "<link leg1_thigh>");
   EXPECT_THAT(err.reason, HasSubstr("inertia is not physical"));
@@ -513,7 +513,7 @@ TEST(RobotDescription, RejectsUnphysicalInertia) {
 
 TEST(RobotDescription, RejectsUnknownAttribute) {
   const Edit e = edit("<screw name=\"L1\"", "mm_per_count=", "mm_per_cont=");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.line, line_of(e.xml, e.xml.find("<screw name=\"L1\"")));
   EXPECT_EQ(err.element, "<screw name=\"L1\"> of <leg_defaults>");
   EXPECT_THAT(err.reason, StartsWith("unknown attribute 'mm_per_cont' (allowed: name, min, max, "
@@ -523,7 +523,7 @@ TEST(RobotDescription, RejectsUnknownAttribute) {
 TEST(RobotDescription, RejectsUnknownAttributeOnALeg) {
   const Edit e = edit("<leg index=\"4\"", "<leg index=\"4\" hip_joint=\"leg4_hip\"/>",
                       "<leg index=\"4\" hip_joint=\"leg4_hip\"><rpr R8=\"0.1\"/></leg>");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.message(), "broken.urdf:" + std::to_string(e.line) +
                                ": <rpr> of leg 4: unknown attribute 'R8' (allowed: R1, R2, R3, "
                                "R4, R5, R6, R7)");
@@ -532,7 +532,7 @@ TEST(RobotDescription, RejectsUnknownAttributeOnALeg) {
 TEST(RobotDescription, RejectsUnknownElement) {
   const Edit e = edit("<leg_defaults>", "<encoder counts_per_rev=\"2048\"/>",
                       "<encoders counts_per_rev=\"2048\"/>");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.line, e.line);
   EXPECT_EQ(err.element, "<encoders> of <leg_defaults>");
   EXPECT_THAT(err.reason, HasSubstr("unknown element"));
@@ -541,7 +541,7 @@ TEST(RobotDescription, RejectsUnknownElement) {
 TEST(RobotDescription, RejectsMissingAttribute) {
   // No default and no override: nothing is silently defaulted.
   const Edit e = edit("<leg_defaults>", " preload=\"5\"", "");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.element, "<foot> of leg 1");
   EXPECT_EQ(err.line, line_of(e.xml, e.xml.find("<leg index=\"1\"")));
   EXPECT_THAT(err.reason, HasSubstr("missing attribute preload"));
@@ -549,7 +549,7 @@ TEST(RobotDescription, RejectsMissingAttribute) {
 
 TEST(RobotDescription, RejectsBadBoolean) {
   const Edit e = edit("<hip rad_per_count", "back_drivable=\"false\"", "back_drivable=\"no\"");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.line, e.line);
   EXPECT_EQ(err.reason, "back_drivable must be true or false (got \"no\")");
 }
@@ -559,7 +559,7 @@ TEST(RobotDescription, RejectsRingsInsideTheHipAxes) {
   const std::string rho = shipped_body_text("rho");
   const Edit e = edit("<body rho", "ring_radius=\"" + shipped_body_text("ring_radius") + "\"",
                       "ring_radius=\"" + number_text(std::stod(rho) - 0.01) + "\"");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.line, e.line);
   EXPECT_EQ(err.element, "<body>");
   EXPECT_THAT(err.reason, HasSubstr("must exceed rho"));
@@ -569,7 +569,7 @@ TEST(RobotDescription, ReportsUrdfdomErrorsWithTheirElement) {
   // A revolute joint without <limit>: urdfdom itself refuses it.
   const Edit e = edit("<joint name=\"leg2_theta1\"",
                       "<limit lower=\"-0.6\" upper=\"0.2\" effort=\"0\" velocity=\"10\"/>", "");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.element, "<joint leg2_theta1>");
   EXPECT_EQ(err.line, line_of(e.xml, e.xml.find("<joint name=\"leg2_theta1\"")));
   EXPECT_THAT(err.reason, HasSubstr("does not specify limits"));
@@ -577,7 +577,7 @@ TEST(RobotDescription, ReportsUrdfdomErrorsWithTheirElement) {
 
 TEST(RobotDescription, RejectsHomePoseOutsidePassiveJointLimits) {
   const Edit e = edit("<joint name=\"leg3_theta1\"", "lower=\"-0.6\"", "lower=\"-0.1\"");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.line, e.line);
   EXPECT_EQ(err.element, "<joint leg3_theta1>");
   // The home pose has θ1 ≈ −0.16 rad, now below the lower limit.
@@ -586,7 +586,7 @@ TEST(RobotDescription, RejectsHomePoseOutsidePassiveJointLimits) {
 
 TEST(RobotDescription, RejectsUnequalScrewMasses) {
   const Edit e = edit("<screw name=\"L2\"", "mass=\"0.12\"", "mass=\"0.13\"");
-  const LoadError err = rejected(e.xml);
+  const description::LoadError err = rejected(e.xml);
   // tinyxml2 knows the line an element starts on, not its attribute's.
   EXPECT_EQ(err.line, line_of(e.xml, e.xml.find("<screw name=\"L2\"")));
   EXPECT_EQ(err.element, "<screw name=\"L2\"> of <leg_defaults> (used by leg 1)");
@@ -595,9 +595,9 @@ TEST(RobotDescription, RejectsUnequalScrewMasses) {
 
 // ================================================================ writing
 TEST(RobotDescription, WriteUnchangedModelReproducesIt) {
-  const WriteResult w = write_robot_model(shipped(), shipped_text(), "out.urdf");
+  const description::WriteResult w = description::write_robot_model(shipped(), shipped_text(), "out.urdf");
   ASSERT_TRUE(w.ok()) << w.error.message();
-  const LoadResult r = load_robot_model_from_string(*w.xml, "out.urdf");
+  const description::LoadResult r = description::load_robot_model_from_string(*w.xml, "out.urdf");
   ASSERT_TRUE(r.ok()) << r.error.message();
   for (int i = 0; i < kNumLegs; ++i) {
     const auto k = static_cast<std::size_t>(i);
@@ -612,7 +612,7 @@ TEST(RobotDescription, WriteUnchangedModelReproducesIt) {
   EXPECT_EQ(w.xml->find("<rpr", w.xml->find("<leg index=")), std::string::npos);
   EXPECT_NE(w.xml->find("Hexplorer: six-legged"), std::string::npos);
   // Writing is idempotent.
-  const WriteResult again = write_robot_model(*r.model, *w.xml, "out.urdf");
+  const description::WriteResult again = description::write_robot_model(*r.model, *w.xml, "out.urdf");
   ASSERT_TRUE(again.ok()) << again.error.message();
   EXPECT_EQ(*again.xml, *w.xml);
 }
@@ -631,9 +631,9 @@ TEST(RobotDescription, WriteReloadRoundTripOfCalibratedLengths) {
   m.legs[5].geometry.L2_max = 0.0905;
   m.legs[0].geometry.R4 = 0.14 + 0.017;     // not bit-equal to 0.157: an override
   ASSERT_NE(m.legs[0].geometry.R4, d.at("rpr.R4"));
-  const WriteResult w = write_robot_model(m, shipped_text(), "calibrated.urdf");
+  const description::WriteResult w = description::write_robot_model(m, shipped_text(), "calibrated.urdf");
   ASSERT_TRUE(w.ok()) << w.error.message();
-  const LoadResult r = load_robot_model_from_string(*w.xml, "calibrated.urdf");
+  const description::LoadResult r = description::load_robot_model_from_string(*w.xml, "calibrated.urdf");
   ASSERT_TRUE(r.ok()) << r.error.message();
   for (int i = 0; i < kNumLegs; ++i) {
     SCOPED_TRACE("leg " + std::to_string(i + 1));
@@ -671,11 +671,11 @@ TEST(RobotDescription, WriteReloadRoundTripOfCalibratedLengths) {
   EXPECT_EQ(r.model->legs[0].geometry.R1, d.at("rpr.R1"));
 
   // Back to the defaults: the overrides disappear again.
-  const WriteResult back = write_robot_model(shipped(), *w.xml, "calibrated.urdf");
+  const description::WriteResult back = description::write_robot_model(shipped(), *w.xml, "calibrated.urdf");
   ASSERT_TRUE(back.ok()) << back.error.message();
   EXPECT_EQ(back.xml->find("<rpr", back.xml->find("<leg index=")), std::string::npos);
   EXPECT_EQ(back.xml->find("<screw", back.xml->find("<leg index=")), std::string::npos);
-  const LoadResult r2 = load_robot_model_from_string(*back.xml, "calibrated.urdf");
+  const description::LoadResult r2 = description::load_robot_model_from_string(*back.xml, "calibrated.urdf");
   ASSERT_TRUE(r2.ok()) << r2.error.message();
   EXPECT_EQ(r2.model->legs[1].geometry.R1, d.at("rpr.R1"));
 }
@@ -683,14 +683,14 @@ TEST(RobotDescription, WriteReloadRoundTripOfCalibratedLengths) {
 TEST(RobotDescription, WriteRefusesAModelThatCannotAssemble) {
   RobotModel m = shipped();
   m.legs[3].geometry.R4 = 0.6;
-  const WriteResult w = write_robot_model(m, shipped_text(), "bad.urdf");
+  const description::WriteResult w = description::write_robot_model(m, shipped_text(), "bad.urdf");
   ASSERT_FALSE(w.ok());
   EXPECT_EQ(w.error.element, "<rpr> of leg 4");
   EXPECT_THAT(w.error.reason, HasSubstr("cannot assemble at its home pose"));
 }
 
 TEST(RobotDescription, WriteRejectsABrokenOriginal) {
-  const WriteResult w = write_robot_model(shipped(), "<robot name=\"x\">", "orig.urdf");
+  const description::WriteResult w = description::write_robot_model(shipped(), "<robot name=\"x\">", "orig.urdf");
   ASSERT_FALSE(w.ok());
   EXPECT_THAT(w.error.message(), StartsWith("orig.urdf:"));
   EXPECT_THAT(w.error.reason, HasSubstr("malformed XML"));

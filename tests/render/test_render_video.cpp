@@ -1,5 +1,5 @@
 // The off-screen renderer (sim/render/), the H.264/MP4 encoder and the PNG writer
-// (sim/video/), and hexplorer-sim's --video/--snapshot: a few seconds of the kinematic
+// (sim/render/), and hexplorer-sim's --video/--snapshot: a few seconds of the kinematic
 // walk at 320×240, read back with libavformat/libavcodec.
 #include <gtest/gtest.h>
 
@@ -22,11 +22,11 @@ extern "C" {
 #include <libavformat/avformat.h>
 }
 
-#include "hexplorer/io/robot_description.hpp"
-#include "kinematic_simulation.hpp"
-#include "render/renderer.hpp"
-#include "video/png_writer.hpp"
-#include "video/video_encoder.hpp"
+#include "hexplorer/description/robot_description.hpp"
+#include "hexplorer/sim/kinematic_simulation.hpp"
+#include "hexplorer/render/renderer.hpp"
+#include "hexplorer/render/png_writer.hpp"
+#include "hexplorer/render/video_encoder.hpp"
 #include "shipped_model.hpp"
 
 namespace {
@@ -248,7 +248,7 @@ TEST(VideoTest, ExpectedFrameCountSizeCodecAndMotion) {
   Renderer r;
   std::string why;
   ASSERT_TRUE(r.init(robot(), small(false), &why)) << why;  // no overlay: differences are motion
-  hexplorer::video::VideoEncoder enc;
+  hexplorer::render::VideoEncoder enc;
   const std::string path = temp_path("walk.mp4").string();
   ASSERT_TRUE(enc.open(path, kW, kH, kFps, &why)) << why;
   const int n = static_cast<int>(std::lround(kSeconds * kFps));
@@ -294,7 +294,7 @@ TEST(VideoTest, ExpectedFrameCountSizeCodecAndMotion) {
 }
 
 TEST(VideoTest, RejectsOddSizesAndUnopenedWrites) {
-  hexplorer::video::VideoEncoder enc;
+  hexplorer::render::VideoEncoder enc;
   std::string why;
   EXPECT_FALSE(enc.open(temp_path("odd.mp4").string(), 321, 240, 30, &why));
   EXPECT_NE(why.find("even"), std::string::npos) << why;
@@ -336,7 +336,7 @@ TEST(VideoTest, ColourConversionIsBt601LimitedRange) {
   const Image im = synthetic_frame(w, h, 0, 7, true);
   std::vector<std::uint8_t> y(static_cast<std::size_t>(w * h)), u(static_cast<std::size_t>(w * h / 4)),
       v(static_cast<std::size_t>(w * h / 4));
-  hexplorer::video::bgrx_to_yuv420p(im.bgrx.data(), im.stride(), w, h, y.data(), w, u.data(), w / 2, v.data(), w / 2);
+  hexplorer::render::bgrx_to_yuv420p(im.bgrx.data(), im.stride(), w, h, y.data(), w, u.data(), w / 2, v.data(), w / 2);
   int worst = 0;
   for (int r = 0; r < h; ++r)
     for (int c = 0; c < w; ++c) {
@@ -368,9 +368,9 @@ TEST(VideoTest, PipelinedWriterDeliversEveryFrameInOrderAsTheSequentialOne) {
   const auto level = [](int k) { return 40 + (k * 37) % 170; };  // no two neighbours alike
   std::string files[2];
   for (int depth : {0, 2}) {
-    hexplorer::video::VideoOptions vo;
+    hexplorer::render::VideoOptions vo;
     vo.pipeline_depth = depth;
-    hexplorer::video::VideoEncoder enc;
+    hexplorer::render::VideoEncoder enc;
     std::string why;
     const std::string path = temp_path("order" + std::to_string(depth) + ".mp4").string();
     ASSERT_TRUE(enc.open(path, kW, kH, kFps, &why, vo)) << why;
@@ -402,9 +402,9 @@ TEST(VideoTest, AnEncoderErrorIsReportedAndLeavesNoFile) {
   const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
   for (int depth : {0, 2}) {
     const std::string path = temp_path("big" + std::to_string(depth) + ".mp4").string();
-    hexplorer::video::VideoOptions vo;
+    hexplorer::render::VideoOptions vo;
     vo.pipeline_depth = depth;
-    hexplorer::video::VideoEncoder enc;
+    hexplorer::render::VideoEncoder enc;
     std::string why;
     rlimit small = old;
     small.rlim_cur = 64 * 1024;
@@ -436,7 +436,7 @@ TEST(SnapshotTest, PngHasTheFrameSize) {
   ASSERT_TRUE(r.init(robot(), small(true), &why)) << why;
   ASSERT_TRUE(r.render(row_at(1.0), "", &why)) << why;
   const std::string path = temp_path("snap.png").string();
-  ASSERT_TRUE(hexplorer::video::write_png(path, r.frame(), &why)) << why;
+  ASSERT_TRUE(hexplorer::render::write_png(path, r.frame(), &why)) << why;
   int w = 0, h = 0;
   ASSERT_TRUE(png_size(path, w, h));
   EXPECT_EQ(w, kW);

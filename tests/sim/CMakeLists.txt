@@ -1,6 +1,6 @@
 # Closed-loop tests of the simulation backends (label: sim).
-hexplorer_test(test_kinematic_walk SOURCES test_kinematic_walk.cpp LIBS hexplorer::sim hexplorer::urdf LABELS sim)
-hexplorer_test(test_plant_walk SOURCES test_plant_walk.cpp LIBS hexplorer::sim hexplorer::urdf hexplorer::plot LABELS sim)
+hexplorer_test(test_kinematic_walk SOURCES test_kinematic_walk.cpp LIBS hexplorer::sim hexplorer::description LABELS sim)
+hexplorer_test(test_plant_walk SOURCES test_plant_walk.cpp LIBS hexplorer::sim hexplorer::description hexplorer::plot LABELS sim)
 if(TARGET hexplorer-sim)
   # The app checks of test_plant_walk run the real binary of this build.
   add_dependencies(test_plant_walk hexplorer-sim)
@@ -8,9 +8,9 @@ if(TARGET hexplorer-sim)
 endif()
 # The Bullet backend (sim/bullet/).
 find_package(nlohmann_json REQUIRED)
-hexplorer_test(test_bullet_world SOURCES test_bullet_world.cpp LIBS hexplorer::bullet_sim hexplorer::urdf LABELS sim)
+hexplorer_test(test_bullet_world SOURCES test_bullet_world.cpp LIBS hexplorer::bullet hexplorer::description LABELS sim)
 hexplorer_test(test_bullet_walk SOURCES test_bullet_walk.cpp
-               LIBS hexplorer::bullet_sim hexplorer::urdf nlohmann_json::nlohmann_json LABELS sim)
+               LIBS hexplorer::bullet hexplorer::description nlohmann_json::nlohmann_json LABELS sim)
 if(TARGET hexplorer-sim)
   add_dependencies(test_bullet_walk hexplorer-sim)
   target_compile_definitions(test_bullet_walk PRIVATE HEXPLORER_SIM_APP="$<TARGET_FILE:hexplorer-sim>")
@@ -18,4 +18,4 @@ endif()
 # Counts Bullet's own allocations too, so it includes Bullet's allocator header.
 pkg_check_modules(BULLET_FOR_TESTS REQUIRED IMPORTED_TARGET bullet)
 hexplorer_test(test_bullet_allocations SOURCES test_bullet_allocations.cpp
-               LIBS hexplorer::bullet_sim hexplorer::urdf PkgConfig::BULLET_FOR_TESTS LABELS sim)
+               LIBS hexplorer::bullet hexplorer::description PkgConfig::BULLET_FOR_TESTS LABELS sim)

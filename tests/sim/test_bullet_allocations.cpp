@@ -12,7 +12,7 @@
 #include <LinearMath/btAlignedAllocator.h>
 
 #include "allocation_counter.hpp"
-#include "bullet/bullet_simulation.hpp"
+#include "hexplorer/bullet/bullet_simulation.hpp"
 #include "shipped_model.hpp"
 
 namespace {
@@ -28,8 +28,8 @@ void counting_free(void* p) { std::free(p); }
 TEST(BulletAllocations, WalkingControlTicksAllocateNothing) {
   btAlignedAllocSetCustom(counting_alloc, counting_free);
   hexplorer::test::g_counting = false;
-  hexplorer::sim::BulletSimulation sim;
-  hexplorer::sim::BulletSimulationConfig c;
+  hexplorer::bullet::BulletSimulation sim;
+  hexplorer::bullet::BulletSimulationConfig c;
   c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
   c.homing_telemetry = false;
   std::string why;

@@ -34,16 +34,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "bullet/bullet_simulation.hpp"
+#include "hexplorer/bullet/bullet_simulation.hpp"
 #include "shipped_model.hpp"
-#include "walk_metrics.hpp"
+#include "hexplorer/sim/walk_metrics.hpp"
 
 namespace {
 
 using hexplorer::RobotModel;
 using hexplorer::gait::BodyInputs;
-using hexplorer::sim::BulletSimulation;
-using hexplorer::sim::BulletSimulationConfig;
+using hexplorer::bullet::BulletSimulation;
+using hexplorer::bullet::BulletSimulationConfig;
 using hexplorer::sim::TelemetryRow;
 namespace control = hexplorer::control;
 

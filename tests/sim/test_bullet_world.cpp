@@ -8,16 +8,16 @@
 #include <cmath>
 #include <cstdio>
 
-#include "body_motion.hpp"
-#include "bullet/bullet_world.hpp"
-#include "hexplorer/io/plant.hpp"
+#include "hexplorer/sim/body_motion.hpp"
+#include "hexplorer/bullet/bullet_world.hpp"
+#include "hexplorer/plant/plant.hpp"
 #include "shipped_model.hpp"
 
 namespace {
 
 using hexplorer::RobotModel;
-using hexplorer::sim::BulletWorld;
-using hexplorer::sim::BulletWorldConfig;
+using hexplorer::bullet::BulletWorld;
+using hexplorer::bullet::BulletWorldConfig;
 namespace plant = hexplorer::plant;
 namespace hal = hexplorer::hal;
 

@@ -17,11 +17,11 @@
 
 #include "hexplorer/gait/butterworth.hpp"
 #include "hexplorer/gait/duty_factor.hpp"
-#include "hexplorer/io/gait_builder.hpp"
-#include "hexplorer/io/robot_description.hpp"
-#include "kinematic_simulation.hpp"
+#include "hexplorer/gait/gait_builder.hpp"
+#include "hexplorer/description/robot_description.hpp"
+#include "hexplorer/sim/kinematic_simulation.hpp"
 #include "shipped_model.hpp"
-#include "walk_metrics.hpp"
+#include "hexplorer/sim/walk_metrics.hpp"
 
 namespace {
 

@@ -26,11 +26,11 @@
 
 #include <sys/wait.h>
 
-#include "body_motion.hpp"
-#include "hexplorer/io/plot.hpp"
-#include "hexplorer/io/robot_description.hpp"
-#include "kinematic_simulation.hpp"
-#include "plant_simulation.hpp"
+#include "hexplorer/sim/body_motion.hpp"
+#include "hexplorer/plot/plot.hpp"
+#include "hexplorer/description/robot_description.hpp"
+#include "hexplorer/sim/kinematic_simulation.hpp"
+#include "hexplorer/sim/plant_simulation.hpp"
 #include "shipped_model.hpp"
 
 namespace {

@@ -4,13 +4,13 @@
 // failed with the loader's message) instead of handing out an empty model.
 #include <stdexcept>
 
-#include "hexplorer/io/robot_description.hpp"
+#include "hexplorer/description/robot_description.hpp"
 
 namespace hexplorer::test {
 
 inline const RobotModel& shipped_robot() {
   static const RobotModel model = [] {
-    LoadResult r = load_robot_model(HEXPLORER_SOURCE_DIR "/models/hexplorer.urdf");
+    description::LoadResult r = description::load_robot_model(HEXPLORER_SOURCE_DIR "/models/hexplorer.urdf");
     if (!r) throw std::runtime_error(r.error.message());
     return *r.model;
   }();

@@ -72,7 +72,7 @@ inline constexpr SignalSpec kModeChange[] = {
     {"leg", 8, 8, false, K::kEnum, 1, 0, 0, 6, false, ""},
     {"reason", 16, 8, false, K::kEnum, 1, 0, 0, 11, false, ""},
 };
-// Remote leg I/O (io/can_leg_io.hpp): a host running the leg nodes drives dumb leg boards.
+// Remote leg I/O (hexplorer/can/can_leg_io.hpp): a host running the leg nodes drives dumb leg boards.
 // IO_CMD's node is the ADDRESSED board (the host sends it); the others are the board's.
 inline constexpr SignalSpec kIoCommand[] = {
     {"pwm1", 0, 16, true, K::kScaled, 5e-05, 0, -1.6384, 1.63835, false, ""},
@@ -618,7 +618,7 @@ constexpr double periodic_bits_per_second(bool worst) noexcept {
 /// Bus load of the periodic traffic at 1 Mbit/s, as a fraction.
 constexpr double periodic_bus_load(bool worst) noexcept { return periodic_bits_per_second(worst) / kBitrate; }
 
-/// Bits per second of the remote-I/O configuration (io/can_leg_io.hpp): IO_CMD, IO_COUNTS
+/// Bits per second of the remote-I/O configuration (hexplorer/can/can_leg_io.hpp): IO_CMD, IO_COUNTS
 /// and IO_STATE for each of the six legs at `rate_hz` (100: the leg nodes' tick), plus the
 /// E-stop and fault frames on event (not counted).  Nothing of the gait traffic runs then.
 constexpr double io_bits_per_second(bool worst, double rate_hz = 100.0) noexcept {

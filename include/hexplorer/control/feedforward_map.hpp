@@ -178,4 +178,7 @@ FeedforwardMapTpl<S> make_linear_feedforward_map(const S& dead_zone_forward, con
   return m;
 }
 
+/// The maps of the six legs, index 0..5 = legs 1..6.
+using RobotFeedforward = std::array<LegFeedforward, 6>;
+
 }  // namespace hexplorer::control

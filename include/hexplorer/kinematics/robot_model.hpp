@@ -2,7 +2,7 @@
 /// \file robot_model.hpp
 /// The immutable robot model: everything the kinematics, gait, controllers, simulation
 /// and renderer need to know about Hexplorer, filled once from `models/hexplorer.urdf`
-/// by `hexplorer::load_robot_model` (hexplorer::urdf, src/hal/) and never changed after.
+/// by `description::load_robot_model` (hexplorer::description, src/description/) and never changed after.
 /// Mutable per-leg state (warm starts, filter memory, phases) lives elsewhere, in the
 /// spirit of MuJoCo's mjModel/mjData.
 ///

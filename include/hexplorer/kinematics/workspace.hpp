@@ -6,7 +6,7 @@
 /// Real-time safe: templated on the scalar S, no allocation, no exceptions, every loop
 /// bounded by a compile-time constant.  The non-real-time side (the vertical planar
 /// boundary from the joint limits, slicing it at a height, the slice table) is
-/// `hexplorer/io/workspace_builder.hpp` (target hexplorer::kinematics).
+/// `hexplorer/kinematics/workspace_builder.hpp` (target hexplorer::kinematics).
 ///
 /// Frames and units.  Everything is in the leg frame {L} (thesis axes: x radial at θ3 = 0,
 /// y up, z = x × y), metres and radians.  A horizontal point is the pair p = (x, z) of a

@@ -1,0 +1,194 @@
+#pragma once
+/// \file bullet_simulation.hpp
+/// The Bullet backend of the simulation: the brain node and six leg nodes
+/// (include/hexplorer/control/) run unchanged on BulletLegHardware (the plant's drive,
+/// encoder and switch models over the btMultiBody of bullet_world.hpp) through the
+/// in-process transport.  Physics at 1 kHz, leg nodes at 100 Hz, brain at 10 Hz.
+///
+/// Same shape as PlantSimulation (plant_simulation.hpp: time line, telemetry columns,
+/// fault codes and fault injection are the same), with the body in the physics:
+///
+/// ### Bring-up
+///  1. on the stand: the base is held level with the lowest possible foot (the home pose,
+///     spring extended) `stand_clearance` above the ground; the brain homes the legs one
+///     at a time and stands them in the start pose, as on the plant (with
+///     `kinematic_stand`, the legs are posed at the drives' positions without dynamics);
+///  2. once the brain walks (zero command), the stand lowers the robot at `lower_speed`
+///     until every foot's contact switch has closed, then lets go;
+///  3. the robot settles for `settle_time`; the legs are then told to expect ground contact
+///     (LegNodeConfig::expect_ground_contact), and the walk's time line starts (t = 0).
+/// Rows of the bring-up have t < 0, as on the plant.
+///
+/// ### Fall detection
+/// From the release on: the body origin below `fall_height` above the ground, a tilt over
+/// `fall_tilt`, or the body's collider on the ground is a fall: `fell()`, `fall_time()`,
+/// `fall_reason()`.  A fall also halts the run (`halt()`, reason "fell: …").
+///
+/// ### Telemetry (SPEC §7, with the motor columns)
+///  - body_*: the base from the physics (body-frame origin, heading about y);
+///  - foot{i}_*: the lowest point of the foot's sphere in {W} (on the ground: y = 0);
+///  - foot{i}_contact: the foot's contact switch (spring compressed ≥ 1 mm);
+///  - leg{i}_L1/L2/theta3: the drives' true positions (the plant's);
+///  - stability_margin: of the polygon of the feet in contact, about the projected centre
+///    of mass of the whole multibody;
+///  - the rest as on the plant.
+#include <array>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hexplorer/bullet/bullet_hardware.hpp"
+#include "hexplorer/bullet/bullet_world.hpp"
+#include "hexplorer/control/brain_node.hpp"
+#include "hexplorer/control/leg_node.hpp"
+#include "hexplorer/control/transport.hpp"
+#include "hexplorer/hal/leg_hardware_component.hpp"
+#include "hexplorer/gait/gait_builder.hpp"
+#include "hexplorer/plant/plant.hpp"
+#include "hexplorer/sim/kinematic_simulation.hpp"  // Halt
+#include "hexplorer/sim/plant_simulation.hpp"      // PlantFault
+#include "hexplorer/sim/telemetry.hpp"
+
+namespace hexplorer::bullet {
+
+struct BulletSimulationConfig {
+  gait::GaitConfig gait{};
+  /// Seed, drive parameter ranges and power-on pose.  `support_load` is ignored: the
+  /// physics loads the drives.
+  plant::PlantConfig plant{};
+  /// The library's defaults.  (This backend once raised the screws' edge-watch allowance to
+  /// 100 counts because loaded support screws stalled with live encoders; the watch now
+  /// takes the load into account itself: LegNodeConfig::edge_watch_load.)
+  control::LegNodeConfig leg{};
+  control::BrainNodeConfig brain{};
+  BulletWorldConfig world{};
+  double u_max = 0.025;            ///< as PlantSimulationConfig::u_max [m/s]
+  /// Which open-loop map the legs' feed-forward uses on the ground, from the release on,
+  /// until calibrated (plant::ideal_feedforward): the loaded (support) friction or the
+  /// unloaded (transfer) one.  Loaded by default: on the ground a leg spends 70–80 % of its
+  /// time in support, and with the unloaded map support screws under the physics' loads
+  /// stayed below breakaway long enough for the encoder watch to fault them (rotation at
+  /// 0.05 rad/s and crab at 1 cm/s halted after 2.3–2.5 s; with the loaded map they walk
+  /// 6.6 and 9.7 s).  On the stand (homing, standing, lowering) the legs hang and their
+  /// drives are unloaded, so the legs use the unloaded map there whatever this says: with
+  /// the loaded map's dead zone (up to 0.06 duty wider) a 80 mm/s screw runs ≈ 4 mm/s where
+  /// the start-pose position loop asks 0.1 mm/s, limit-cycles ±23 µm around the target and
+  /// never meets the 5 µm arrival tolerance (the brain's stand timeout halted the bring-up).
+  bool loaded_feedforward = true;
+  /// At t = 0 (standing on the ground, settled) the maps are remade with each drive's
+  /// standing load from the physics (× `standing_load_factor`) added to its friction (a
+  /// self-locking drive's load only resists): what open-loop runs on the ground would
+  /// measure.  Without it a standing support screw's PWM sits just above the map's dead zone,
+  /// below the breakaway its load adds (5–16 N ≈ 0.01–0.05 duty), the screw stays put while
+  /// the height loop asks µm/s, and the encoder watch's map-predicted travel faulted a leg
+  /// 0.5–1.5 s after t = 0 with the 80 mm/s drives.
+  bool standing_load_feedforward = true;
+  double standing_load_factor = 1.0;
+  bool homing_telemetry = true;    ///< pass the bring-up rows (t < 0) to the sink
+  double max_bring_up = 400.0;     ///< [s]
+  double stand_clearance = 0.01;   ///< lowest foot above the ground on the stand [m]
+  /// Homing on the stand without dynamics (BulletWorld::set_kinematic_stand): ≈ 10× faster
+  /// bring-up; the hanging legs' weight then does not load the drives.
+  bool kinematic_stand = true;
+  double lower_speed = 0.02;       ///< the stand's lowering speed [m/s]
+  double settle_time = 1.0;        ///< standing after the release, before t = 0 [s]
+  double fall_height = 0.12;       ///< body origin below this above the ground: fell [m]
+  double fall_tilt = 0.349065850398866;  ///< tilt over this: fell [rad] (20°)
+  std::vector<sim::PlantFault> faults;
+};
+
+/// What the serial-chain emulation costs: the simulated chain's joints vs the drives'
+/// (FK of the plant's screws), sampled at every control tick from the release on.
+struct ChainFidelity {
+  double max_screw_error = 0.0;  ///< max |L(simulated θ1, θ2) − L_drive| [m]
+  double rms_screw_error = 0.0;  ///< [m]
+  double max_hip_error = 0.0;    ///< max |θ3 simulated − θ3 drive| [rad]
+  double max_foot_error = 0.0;   ///< max |foot(simulated chain) − foot(FK of the drives)| [m]
+  long samples = 0;
+};
+
+class BulletSimulation {
+ public:
+  BulletSimulation();
+  ~BulletSimulation();
+  BulletSimulation(const BulletSimulation&) = delete;
+  BulletSimulation& operator=(const BulletSimulation&) = delete;
+
+  /// Builds plant, physics (robot on the stand), nodes and transport; false with `why`.
+  bool init(const RobotModel& robot, const BulletSimulationConfig& config, std::string* why);
+
+  /// Homes, stands, lowers and settles the robot (rows to `sink` if `homing_telemetry`).
+  /// True once standing on the ground and walking; false on a halt or timeout.  Idempotent.
+  bool bring_up(const std::function<void(const sim::TelemetryRow&)>& sink);
+
+  /// One gait period (10 control ticks) with the raw command; `sink` after every tick.
+  void gait_tick(const gait::BodyInputs& raw, const std::function<void(const sim::TelemetryRow&)>& sink);
+
+  void inject(const sim::PlantFault& f);
+
+  double time() const;  ///< on the walk's time line [s]
+  double phi() const { return brain_.gait.phi; }
+  double start_phi() const { return phi0_; }
+  bool walking() const { return walking_; }
+  const sim::Halt& halt() const { return halt_; }
+  bool fell() const { return fell_; }
+  double fall_time() const { return fall_time_; }
+  const std::string& fall_reason() const { return fall_reason_; }
+  const sim::TelemetryRow& last_row() const { return row_; }
+  double homing_time() const { return homing_time_; }
+  double bring_up_time() const { return bring_up_time_; }
+  double first_fault_time() const { return first_fault_time_; }
+  double all_braked_time() const { return all_braked_time_; }
+  double gait_dt() const { return gait_.brain.dt; }
+  const RobotModel& robot() const { return robot_; }
+  const gait::GaitModels& gait_models() const { return gait_; }
+  const control::BrainNodeState& brain() const { return brain_; }
+  const control::LegNode& leg(int index) const { return *legs_[static_cast<std::size_t>(index - 1)]; }
+  const plant::Plant& plant() const { return *plant_; }
+  BulletWorld& world() { return *world_; }
+  const BulletWorld& world() const { return *world_; }
+  const ChainFidelity& fidelity() const { return fidelity_; }
+  /// The standing height the springs predict for the commanded support height: body
+  /// origin = −y_support + foot radius + spring extension under an equal share of the
+  /// weight carried by the springs [m].
+  double expected_standing_height() const;
+
+ private:
+  void step(const gait::BodyInputs& raw);
+  void fill_row();
+  void apply_due_faults();
+  void update_halt();
+  void check_fall();
+  static bool drop_filter(const control::Message& m, control::Endpoint to, void* self);
+
+  RobotModel robot_;
+  BulletSimulationConfig config_;
+  gait::GaitModels gait_;
+  std::unique_ptr<plant::Plant> plant_;
+  std::unique_ptr<BulletWorld> world_;
+  std::unique_ptr<control::InProcessTransport> tx_;
+  std::array<control::LegNodeModel, 6> leg_models_{};     ///< in use (the nodes point here)
+  std::array<control::LegNodeModel, 6> ground_models_{};  ///< from the release on (loaded_feedforward)
+  std::array<std::unique_ptr<hal::LegHardwareComponent>, 6> hw_{};
+  std::array<std::unique_ptr<control::LegNode>, 6> legs_{};
+  control::BrainNodeModel brain_model_;
+  control::BrainNodeState brain_;
+  std::array<LegKinematicState, 6> truth_kin_{};
+  std::array<bool, 7> silent_{};
+  std::vector<bool> fault_applied_;
+  hal::Time t_{}, t_walk0_{}, t_fk_{};
+  bool initialized_ = false, walking_ = false, bring_up_failed_ = false, released_ = false;
+  double phi0_ = 0.0;
+  double homing_time_ = 0.0, bring_up_time_ = 0.0;
+  double first_fault_time_, all_braked_time_;
+  bool fell_ = false;
+  double fall_time_;
+  std::string fall_reason_;
+  double screw_sq_sum_ = 0.0;
+  ChainFidelity fidelity_;
+  sim::Halt halt_;
+  sim::TelemetryRow row_;
+};
+
+}  // namespace hexplorer::bullet

@@ -1,0 +1,185 @@
+#pragma once
+/// \file plant_simulation.hpp
+/// The plant backend of the simulation: the brain node and six leg nodes
+/// (include/hexplorer/control/) run unchanged on the plant (include/hexplorer/plant/plant.hpp:
+/// PWM-driven motor, gearbox, encoder and switch models) through the in-process transport,
+/// with the body ON A STAND — the thesis's "swimming" (§5.4): every leg unloaded, no foot
+/// ever touches the ground, so no body motion results.
+///
+/// Same shape as KinematicSimulation: `init` from a RobotModel and a configuration,
+/// `gait_tick` advances one gait period (10 control ticks of 10 ms: brain first, then legs
+/// 1..6) with the raw command and calls the telemetry sink after every control tick;
+/// `time()`, `phi()`, `halt()`.
+///
+/// ### Bring-up and the time line
+/// Before the walk, the brain homes the legs ONE AT A TIME (§2.2.4, §5.1) and stands them
+/// in the start pose (the CWV centre at the support height, the kinematic simulation's
+/// initial pose); `bring_up` runs that (the first `gait_tick` calls it).  That is simulated
+/// time: `homing_time()` (Σ of the legs' homing durations, HomeResultMsg::duration) and
+/// `bring_up_time()` (power-on until the brain walks: homing, the hand-overs between legs,
+/// standing).  The time line of every public figure, telemetry row included, is the WALK's:
+/// t = 0 at the brain's first gait broadcast, the instant the kinematic simulation starts
+/// at; bring-up rows have t in [−bring_up_time(), 0).  With `homing_telemetry` false they
+/// are not passed to the sink.  Injected fault times are on the same line (seconds after
+/// the walk starts).
+///
+/// ### Telemetry (SPEC §7, WITH the motor columns)
+///  - body on a stand: the body frame is fixed, {B} = {W} shifted up by −y_support (body_x,
+///    body_z, body_yaw = 0, body_y = −y_support), so foot{i}_* in {W} are the body-fixed
+///    foot positions (a world frame whose origin is on the ground under the body);
+///  - foot{i}_*, leg{i}_L1/L2/theta3: the TRUE joint positions (the plant's, hip = the
+///    axle after the backlash) and forward kinematics of them — what the leg did, not what
+///    its controller believes;
+///  - foot{i}_contact: the plant's contact switch: always 0 on the stand;
+///  - leg{i}_support, leg{i}_phase: the leg node's gait phase (support/transfer, φ_Li);
+///  - stability_margin: of the support polygon of the legs the GAIT has in support (the
+///    margin the robot would have on the ground; on the stand nothing is supported);
+///  - phi, beta, alpha, cmd_*: the brain node's gait state (filtered, scaled command);
+///  - leg{i}_pwm1..3: the duties the plant applies {L1, L2, hip}; leg{i}_brake: 1 when the
+///    leg's motors are held (commanded brake, or the E-stop latch);
+///  - leg{i}_fault: the leg node's fault code, the number of control::FaultReason
+///    (messages.hpp), set while the leg is FAULTED, or HALTED on its own account:
+///        0 none (also: halted on the brain's order — the cause is the faulted leg's code,
+///          and the report's halt_reason)
+///        1 E-stop latched             2 limit switch outside homing
+///        3 encoder (count frozen while driven)
+///        4 kinematics (Newton / Jacobian / IK)   5 contact lost in support
+///        6 homing timeout             7 homing inconsistent (hip span)
+///        8 hardware (HAL) error       9 brain silent (the leg halted itself)
+///    (10 leg silent and 11 leg no answer are the brain's reasons: they appear in the
+///    report's halt_reason, never in a leg column.)
+///
+/// ### Fault injection (`PlantFault`, `--inject-fault T:LEG:KIND`)
+///  hip-encoder   the hip encoder's count freezes (Plant::inject_encoder_stuck, hip)
+///  screw-encoder the inner screw L1's encoder freezes
+///  l2-encoder    the outer screw L2's encoder freezes
+///  estop         the leg's E-stop switch is pressed (held)
+///  estop-wire    the leg's E-stop wire breaks (reads as pressed: fail-safe)
+///  silent        every message the leg SENDS is dropped by the transport from T on (its
+///                board's CAN transmitter dead): it still receives, so it obeys the halt;
+///                the brain halts on "leg silent" after two unanswered gait rounds.
+/// A fault halts the robot through the nodes' own logic (nothing here halts it): the leg
+/// detects it, reports it, the brain orders the safe halt, every leg brakes.
+#include <array>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hexplorer/control/brain_node.hpp"
+#include "hexplorer/control/leg_node.hpp"
+#include "hexplorer/control/transport.hpp"
+#include "hexplorer/hal/leg_hardware_component.hpp"
+#include "hexplorer/gait/gait_builder.hpp"
+#include "hexplorer/plant/plant.hpp"
+#include "hexplorer/sim/kinematic_simulation.hpp"  // Halt
+#include "hexplorer/sim/telemetry.hpp"
+
+namespace hexplorer::sim {
+
+enum class PlantFaultKind { kHipEncoder, kScrewEncoder, kL2Encoder, kEStop, kEStopWire, kSilent };
+
+const char* plant_fault_kind_name(PlantFaultKind k);
+
+struct PlantFault {
+  double time = 0.0;  ///< seconds after the walk starts (≥ 0)
+  int leg = 1;        ///< 1..6 (the thesis's numbering)
+  PlantFaultKind kind = PlantFaultKind::kHipEncoder;
+};
+
+/// Parses "T:LEG:KIND" (T seconds ≥ 0 after the walk starts, LEG 1..6, KIND one of
+/// hip-encoder, screw-encoder, l2-encoder, estop, estop-wire, silent); false with a
+/// message naming the offending part.
+bool parse_plant_fault(const std::string& text, PlantFault& out, std::string* why);
+
+struct PlantSimulationConfig {
+  gait::GaitConfig gait{};
+  plant::PlantConfig plant{};        ///< seed, drive parameter ranges, power-on pose
+  control::LegNodeConfig leg{};
+  control::BrainNodeConfig brain{};
+  /// Transfer-foot speed U_max for the gait (eq. 3.12) [m/s]; ≤ 0 keeps the robot model's.
+  /// Default 2.5 cm/s: the drives reach 5 cm/s at the foot, but the gait's three-stage
+  /// transfer peaks at ≈ 2.5 U_max (horizontal move in 40 % of the transfer, the 40 mm lift
+  /// in 30 %), so at the thesis's 5 cm/s transfers fall short and the phase runs away (§5.4).
+  double u_max = 0.025;
+  bool homing_telemetry = true;  ///< pass the bring-up rows (t < 0) to the sink
+  double max_bring_up = 400.0;   ///< give up bringing up after this [s] (the brain's own timeouts fire first)
+  std::vector<PlantFault> faults;
+};
+
+class PlantSimulation {
+ public:
+  PlantSimulation();
+  ~PlantSimulation();
+  PlantSimulation(const PlantSimulation&) = delete;
+  PlantSimulation& operator=(const PlantSimulation&) = delete;
+
+  /// Builds the plant (legs at their power-on pose, on the stand), the nodes and the
+  /// transport; false with `why` on a bad model or configuration.
+  bool init(const RobotModel& robot, const PlantSimulationConfig& config, std::string* why);
+
+  /// Homes (one leg at a time) and stands the robot until the brain walks; rows to `sink`
+  /// if `homing_telemetry`.  True once walking; false when the brain halted (see `halt()`)
+  /// or `max_bring_up` passed.  Idempotent.
+  bool bring_up(const std::function<void(const TelemetryRow&)>& sink);
+
+  /// One gait period (10 control ticks) with the raw command; `sink` after every control
+  /// tick.  Brings up first if needed.  After a halt the nodes keep running (braked): the
+  /// telemetry shows what a halted robot does.
+  void gait_tick(const gait::BodyInputs& raw, const std::function<void(const TelemetryRow&)>& sink);
+
+  /// Injects `f` now (ignores f.time).
+  void inject(const PlantFault& f);
+
+  double time() const;  ///< on the walk's time line [s]
+  double phi() const { return brain_.gait.phi; }
+  double start_phi() const { return phi0_; }
+  bool walking() const { return walking_; }
+  const Halt& halt() const { return halt_; }
+  const TelemetryRow& last_row() const { return row_; }
+  double homing_time() const { return homing_time_; }
+  double bring_up_time() const { return bring_up_time_; }
+  /// Walk time of the first leg entering FAULTED (NaN if none).
+  double first_fault_time() const { return first_fault_time_; }
+  /// Walk time from which every motor of all six legs has been braked without a break
+  /// (NaN while some motor runs).
+  double all_braked_time() const { return all_braked_time_; }
+  double gait_dt() const { return gait_.brain.dt; }
+  const RobotModel& robot() const { return robot_; }
+  const gait::GaitModels& gait_models() const { return gait_; }
+  const control::BrainNodeState& brain() const { return brain_; }
+  const control::LegNode& leg(int index) const { return *legs_[static_cast<std::size_t>(index - 1)]; }
+  const plant::Plant& plant() const { return *plant_; }
+
+ private:
+  void step(const gait::BodyInputs& raw);
+  void fill_row();
+  void apply_due_faults();
+  void update_halt();
+  static bool drop_filter(const control::Message& m, control::Endpoint to, void* self);
+
+  RobotModel robot_;
+  PlantSimulationConfig config_;
+  gait::GaitModels gait_;
+  std::unique_ptr<plant::Plant> plant_;
+  std::unique_ptr<control::InProcessTransport> tx_;
+  std::array<control::LegNodeModel, 6> leg_models_{};
+  std::array<std::unique_ptr<hal::LegHardwareComponent>, 6> hw_{};
+  std::array<std::unique_ptr<control::LegNode>, 6> legs_{};
+  control::BrainNodeModel brain_model_;
+  control::BrainNodeState brain_;
+  std::array<LegKinematicState, 6> truth_kin_{};
+  std::array<bool, 7> silent_{};  ///< by endpoint
+  std::vector<bool> fault_applied_;
+  hal::Time t_{};          ///< HAL time since power-on
+  hal::Time t_walk0_{};    ///< HAL time of the first broadcast
+  hal::Time t_fk_{};       ///< HAL time of the last truth FK (fill_row)
+  bool initialized_ = false, walking_ = false, bring_up_failed_ = false;
+  double phi0_ = 0.0;
+  double homing_time_ = 0.0, bring_up_time_ = 0.0;
+  double first_fault_time_, all_braked_time_;
+  Halt halt_;
+  TelemetryRow row_;
+};
+
+}  // namespace hexplorer::sim

@@ -1,0 +1,10 @@
+# hexplorer::description — the robot description (URDF + the <hexplorer:mechanism>
+# extension): loader and writer.  urdfdom reads the standard URDF, tinyxml2 the extension;
+# both stay PRIVATE: the public header names neither.
+find_package(urdfdom REQUIRED)  # no version file on Debian 12 (3.0.1)
+find_package(tinyxml2 REQUIRED)
+hexplorer_add_part(description SOURCES robot_description.cpp)
+target_link_libraries(hexplorer_description
+  PUBLIC hexplorer::kinematics
+  PRIVATE urdfdom::urdfdom_model tinyxml2::tinyxml2)
+hexplorer_part_dependencies(description PRIVATE "find_dependency(urdfdom)" "find_dependency(tinyxml2)")
