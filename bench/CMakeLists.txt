@@ -9,7 +9,6 @@ target_sources(hexplorer-bench PRIVATE bench_sim_step.cpp)
 target_link_libraries(hexplorer-bench PRIVATE hexplorer::bullet)  # bench_sim_step.cpp
 target_compile_definitions(hexplorer-bench PRIVATE
   HEXPLORER_MODEL="${PROJECT_SOURCE_DIR}/models/hexplorer.urdf")
-target_include_directories(hexplorer-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/kinematics)
 
 # KDL's serial-chain FK as a reference point, when Debian's liborocos-kdl-dev is present.
 find_package(orocos_kdl CONFIG QUIET)

@@ -10,7 +10,8 @@
 #include <kdl/frames.hpp>
 #include <kdl/jntarray.hpp>
 
-#include "leg_fixture.hpp"
+#include "hexplorer/kinematics/kinematics.hpp"
+#include "shipped_model.hpp"
 
 namespace hexplorer {
 namespace {
@@ -29,7 +30,7 @@ KDL::Chain serial_leg(const LegGeometry& g) {
 }
 
 void BM_KdlChainFkSolverPos(benchmark::State& state) {
-  const LegGeometry g = test::nominal_geometry();
+  const LegGeometry g = bench::shipped_robot().legs[0].geometry;
   const KDL::Chain chain = serial_leg(g);
   KDL::ChainFkSolverPos_recursive fk(chain);
   KDL::JntArray q(3);

@@ -7,7 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "leg_fixture.hpp"
+#include "hexplorer/kinematics/kinematics.hpp"
+#include "shipped_model.hpp"
 
 namespace hexplorer {
 namespace {
@@ -23,7 +24,7 @@ struct Trajectory {
 const Trajectory& support_loop() {
   static const Trajectory t = [] {
     Trajectory tr;
-    const LegGeometry g = test::nominal_geometry();
+    const LegGeometry g = bench::shipped_robot().legs[0].geometry;
     const double y = -0.235, a = 0.025, b = 0.03;  // inside the slice v ∈ [0.07, 0.145]
     const int n = 400;  // circumference ≈ 0.17 m → ≈ 0.43 mm per step
     for (int i = 0; i < n; ++i) {
@@ -41,7 +42,7 @@ const Trajectory& support_loop() {
 }
 
 void BM_ForwardKinematicsWarm(benchmark::State& state) {
-  const LegGeometry g = test::nominal_geometry();
+  const LegGeometry g = bench::shipped_robot().legs[0].geometry;
   const Trajectory& t = support_loop();
   LegKinematicState st;
   st.natural = t.start;
@@ -61,7 +62,7 @@ void BM_ForwardKinematicsWarm(benchmark::State& state) {
 BENCHMARK(BM_ForwardKinematicsWarm);
 
 void BM_ForwardKinematicsCold(benchmark::State& state) {
-  const LegGeometry g = test::nominal_geometry();
+  const LegGeometry g = bench::shipped_robot().legs[0].geometry;
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(0, 1);
   std::vector<JointCoords> qs;
@@ -85,7 +86,7 @@ void BM_ForwardKinematicsCold(benchmark::State& state) {
 BENCHMARK(BM_ForwardKinematicsCold);
 
 void BM_InverseKinematics(benchmark::State& state) {
-  const LegGeometry g = test::nominal_geometry();
+  const LegGeometry g = bench::shipped_robot().legs[0].geometry;
   const Trajectory& t = support_loop();
   std::size_t i = 0;
   JointCoords q;
@@ -99,7 +100,7 @@ void BM_InverseKinematics(benchmark::State& state) {
 BENCHMARK(BM_InverseKinematics);
 
 void BM_JointVelocities(benchmark::State& state) {
-  const LegGeometry g = test::nominal_geometry();
+  const LegGeometry g = bench::shipped_robot().legs[0].geometry;
   const Trajectory& t = support_loop();
   // Kinematic states along the loop, solved beforehand: this times eq. 4.20's inverse only.
   std::vector<LegKinematicState> states;

@@ -18,6 +18,7 @@ function(hexplorer_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
+add_subdirectory(architecture)
 add_subdirectory(kinematics)
 add_subdirectory(model)
 add_subdirectory(gait)
