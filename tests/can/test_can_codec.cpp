@@ -1,6 +1,7 @@
 // The header-only CAN codec (include/hexplorer/can/): golden frames computed by hand from
 // can/hexplorer.dbc, round trips over every signal's range, the out-of-range policy,
 // decode errors, the bus-load budget, and no allocation.
+#include "allocation_counter.hpp"  // first: it switches Eigen's no-malloc check on
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +9,6 @@
 #include <limits>
 #include <numbers>
 
-#include "allocation_counter.hpp"
 #include "hexplorer/can/protocol.hpp"
 
 namespace hexplorer::can {

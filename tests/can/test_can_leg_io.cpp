@@ -11,6 +11,7 @@
 //   - the real-time calls allocate nothing.
 //  CanLegIoVcan.* (in the VM of tests/can/vm/run-in-vm.sh, vcan0): the robot again, host
 //  and boards on two sockets of a real kernel bus.
+#include "allocation_counter.hpp"  // first: it switches Eigen's no-malloc check on
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,7 +19,6 @@
 #include <memory>
 #include <vector>
 
-#include "allocation_counter.hpp"
 #include "hexplorer/can/can_leg_io.hpp"
 #include "node_fixture.hpp"
 

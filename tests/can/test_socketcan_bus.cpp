@@ -4,6 +4,7 @@
 // them on the development kernel, which has no AF_CAN).  SocketCanBus needs vcan0 and
 // vcan1 up and vcan2 down: tests/can/vm/run-in-vm.sh boots a kernel that has them (ctest
 // SocketCanBusInVm).  Without them those tests fail with the open error — never skip.
+#include "allocation_counter.hpp"  // first: it switches Eigen's no-malloc check on
 #include <gtest/gtest.h>
 
 #include <net/if.h>
@@ -30,7 +31,6 @@
 #include <thread>
 #include <vector>
 
-#include "allocation_counter.hpp"
 #include "hexplorer/can/candump_log.hpp"
 #include "hexplorer/can/protocol.hpp"
 #include "hexplorer/can/socketcan_bus.hpp"

@@ -11,6 +11,7 @@
 //    decodes frame by frame.
 //
 // SocketCanTransportUnwrap runs anywhere (ctest SocketCanHost-like entry).
+#include "allocation_counter.hpp"  // first: it switches Eigen's no-malloc check on
 #include <gtest/gtest.h>
 
 #include <net/if.h>
@@ -30,7 +31,6 @@
 #include <memory>
 #include <string>
 
-#include "allocation_counter.hpp"
 #include "hexplorer/can/candump_log.hpp"
 #include "hexplorer/can/protocol.hpp"
 #include "hexplorer/can/socketcan_transport.hpp"

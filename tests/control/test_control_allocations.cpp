@@ -1,5 +1,6 @@
 // 10,000 updates of every control law (velocity PI, both velocity estimators, position PI,
 // body height; double and float) allocate nothing: counted by replacing operator new.
+#include "allocation_counter.hpp"  // first: it switches Eigen's no-malloc check on
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -10,7 +11,6 @@
 #include "hexplorer/control/position_pi.hpp"
 #include "hexplorer/control/velocity_estimator.hpp"
 #include "hexplorer/control/velocity_pi.hpp"
-#include "allocation_counter.hpp"
 
 using hexplorer::test::g_allocations;
 using hexplorer::test::g_counting;

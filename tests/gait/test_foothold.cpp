@@ -1,5 +1,6 @@
 // Foothold selection: Yoneda's circle (§3.1.6) and the reversed-input margin (§4.2.3):
 // foothold.hpp.  Also the real-time contract of the four support/transfer headers.
+#include "allocation_counter.hpp"  // first: it switches Eigen's no-malloc check on
 #include "hexplorer/gait/foothold.hpp"
 
 #include <atomic>
@@ -15,7 +16,6 @@
 #include "hexplorer/gait/support_velocity.hpp"
 #include "hexplorer/gait/temporal_margin.hpp"
 #include "hexplorer/gait/transfer_trajectory.hpp"
-#include "allocation_counter.hpp"
 
 using hexplorer::test::g_allocations;
 using hexplorer::test::g_counting;

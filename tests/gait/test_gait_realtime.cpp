@@ -1,5 +1,6 @@
 // Real-time contract of the gait laws: no heap allocation on the tick path.
 // Global operator new is replaced to count allocations inside a guarded scope.
+#include "allocation_counter.hpp"  // first: it switches Eigen's no-malloc check on
 #include <array>
 #include <atomic>
 #include <cstdlib>
@@ -14,7 +15,6 @@
 #include "hexplorer/gait/phase.hpp"
 #include "hexplorer/gait/relative_phase.hpp"
 #include "hexplorer/gait/stability_margin.hpp"
-#include "allocation_counter.hpp"
 
 using hexplorer::test::g_allocations;
 using hexplorer::test::g_counting;

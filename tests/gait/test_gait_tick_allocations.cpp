@@ -1,6 +1,7 @@
 // The 10 Hz gait tick (brain step, six leg steps with margins and footholds, the brain's
 // phase update) and the 100 Hz motion commands allocate nothing: counted by replacing the
 // global operator new for this test binary.
+#include "allocation_counter.hpp"  // first: it switches Eigen's no-malloc check on
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -8,7 +9,6 @@
 #include <new>
 
 #include "gait_fixture.hpp"
-#include "allocation_counter.hpp"
 
 using hexplorer::test::g_allocations;
 using hexplorer::test::g_counting;

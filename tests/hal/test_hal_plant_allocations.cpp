@@ -1,6 +1,7 @@
 // The 100 Hz HAL cycle over the plant (six LegHardwareComponents, read → write with ten
 // 1 kHz physics steps each) allocates nothing: counted by replacing the global operator new
 // for this test binary (the default array and nothrow forms call it), over 10,000 cycles.
+#include "allocation_counter.hpp"  // first: it switches Eigen's no-malloc check on
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -12,7 +13,6 @@
 #include "hexplorer/hal/hal.hpp"
 #include "hexplorer/plant/plant.hpp"
 #include "hexplorer/description/robot_description.hpp"
-#include "allocation_counter.hpp"
 
 using hexplorer::test::g_allocations;
 using hexplorer::test::g_counting;

@@ -4,6 +4,7 @@
 // through operator new nor through Bullet's own allocator (btAlignedAlloc, counted by
 // installing a custom allocator).  Without the solver's reserved contact arrays
 // (bullet_world.cpp) this found 20 allocations in 6 s: growth to new contact peaks.
+#include "allocation_counter.hpp"  // first: it switches Eigen's no-malloc check on
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -11,7 +12,6 @@
 
 #include <LinearMath/btAlignedAllocator.h>
 
-#include "allocation_counter.hpp"
 #include "hexplorer/bullet/bullet_simulation.hpp"
 #include "shipped_model.hpp"
 
