@@ -16,13 +16,13 @@ CommandSchedule CommandSchedule::constant(const gait::BodyInputs& I) {
 }
 
 gait::BodyInputs CommandSchedule::at(double t) const {
-  if (samples_.empty()) return {};
-  const CommandSample* cur = &samples_.front();
+  // Before the first row nothing has been asked: the robot holds still (zero command).
+  const CommandSample* cur = nullptr;
   for (const CommandSample& s : samples_) {
     if (s.t <= t) cur = &s;
     else break;
   }
-  return cur->I;
+  return cur ? cur->I : gait::BodyInputs{};
 }
 
 namespace {

@@ -22,7 +22,8 @@ class CommandSchedule {
   static bool load_csv(const std::string& path, CommandSchedule& out, std::string* why);
   static bool parse_csv(const std::string& text, const std::string& name, CommandSchedule& out,
                         std::string* why);
-  /// The command in force at time t (the last row with t_row ≤ t; the first row before it).
+  /// The command in force at time t: the last row with t_row ≤ t; before the first row, the
+  /// zero command (the robot stands still until the schedule begins).
   gait::BodyInputs at(double t) const;
   /// Time of the last row [s].
   double last_time() const { return samples_.empty() ? 0.0 : samples_.back().t; }
