@@ -19,6 +19,7 @@ function(hexplorer_test name)
 endfunction()
 
 add_subdirectory(architecture)
+add_subdirectory(cli)
 add_subdirectory(kinematics)
 add_subdirectory(model)
 add_subdirectory(gait)
