@@ -1,0 +1,53 @@
+#pragma once
+/// \file options.hpp
+/// Numeric command-line options that hold physical quantities: CLI11 validators that accept
+/// only a finite number inside a stated range, and say the range and unit in the help and in
+/// the error (header-only; needs CLI11, the apps' parser).
+///
+/// CLI::Range and CLI::PositiveNumber let NaN through (every comparison with NaN is false),
+/// and an infinite or 1e300 duration or speed is no quantity a robot meets: every numeric
+/// option of the apps uses these instead.
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace hexplorer::cli {
+
+/// "[lo, hi] unit" with numbers in shortest form (%g).
+inline std::string range_text(double lo, double hi, const std::string& unit) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "[%g, %g]", lo, hi);
+  return unit.empty() ? std::string(buf) : std::string(buf) + " " + unit;
+}
+
+/// A finite number x with lo ≤ x ≤ hi; the help shows "in [lo, hi] unit".
+inline CLI::Validator finite_in(double lo, double hi, const std::string& unit = "") {
+  const std::string range = range_text(lo, hi, unit);
+  return CLI::Validator(
+      [lo, hi, range](std::string& input) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(input, v)) return "'" + input + "' is not a number (want one in " + range + ")";
+        if (!std::isfinite(v)) return "'" + input + "' is not a finite number (want one in " + range + ")";
+        if (v < lo || v > hi) return input + " is outside " + range;
+        return std::string();
+      },
+      "in " + range);
+}
+
+/// A whole number n with lo ≤ n ≤ hi.
+inline CLI::Validator integer_in(std::int64_t lo, std::int64_t hi, const std::string& unit = "") {
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]" + (unit.empty() ? "" : " " + unit);
+  return CLI::Validator(
+      [lo, hi, range](std::string& input) -> std::string {
+        std::int64_t v = 0;
+        if (!CLI::detail::lexical_cast(input, v)) return "'" + input + "' is not a whole number (want one in " + range + ")";
+        if (v < lo || v > hi) return input + " is outside " + range;
+        return std::string();
+      },
+      "in " + range);
+}
+
+}  // namespace hexplorer::cli
