@@ -9,5 +9,4 @@ hexplorer_add_part(bullet SOURCES bullet_world.cpp bullet_hardware.cpp bullet_si
 target_link_libraries(hexplorer_bullet
   PUBLIC hexplorer::hexplorer hexplorer::sim hexplorer::plant hexplorer::control
   PRIVATE PkgConfig::BULLETPC fmt::fmt)
-hexplorer_part_dependencies(bullet PRIVATE "find_dependency(PkgConfig)" "find_dependency(fmt)"
-  "if(NOT TARGET PkgConfig::BULLETPC)\n  pkg_check_modules(BULLETPC REQUIRED IMPORTED_TARGET bullet)\nendif()")
+hexplorer_part_dependencies(bullet PRIVATE "find_dependency(fmt)" "hexplorer_find_pkg(BULLETPC bullet)")

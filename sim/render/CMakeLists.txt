@@ -9,7 +9,5 @@ hexplorer_add_part(render SOURCES renderer.cpp video_encoder.cpp png_writer.cpp)
 target_link_libraries(hexplorer_render
   PUBLIC hexplorer::hexplorer hexplorer::sim
   PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PkgConfig::RENDER_CAIRO)
-hexplorer_part_dependencies(render PRIVATE "find_dependency(PkgConfig)"
-  "if(NOT TARGET PkgConfig::OSMESA)\n  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)\nendif()"
-  "if(NOT TARGET PkgConfig::FFMPEG)\n  pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil)\nendif()"
-  "if(NOT TARGET PkgConfig::RENDER_CAIRO)\n  pkg_check_modules(RENDER_CAIRO REQUIRED IMPORTED_TARGET cairo)\nendif()")
+hexplorer_part_dependencies(render PRIVATE "hexplorer_find_pkg(OSMESA osmesa)"
+  "hexplorer_find_pkg(FFMPEG libavcodec libavformat libavutil)" "hexplorer_find_pkg(RENDER_CAIRO cairo)")

@@ -2,5 +2,4 @@
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 hexplorer_add_part(plot SOURCES plot.cpp)
 target_link_libraries(hexplorer_plot PRIVATE PkgConfig::CAIRO)
-hexplorer_part_dependencies(plot PRIVATE "find_dependency(PkgConfig)"
-  "if(NOT TARGET PkgConfig::CAIRO)\n  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)\nendif()")
+hexplorer_part_dependencies(plot PRIVATE "hexplorer_find_pkg(CAIRO cairo)")
