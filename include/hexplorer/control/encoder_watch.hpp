@@ -1,0 +1,287 @@
+#pragma once
+/// \file encoder_watch.hpp
+/// The encoder watch: tells a dead encoder from a live one on a driven joint, from the
+/// counts alone, once per control period (the leg node's kEncoder fault, leg_node.hpp).
+///
+/// Over the period just ended (driven by the previous commands), two rules; either gives a
+/// verdict (the joint, the rule, a figure):
+///  (a) the EDGE WATCH (fast).  The joint was asked to move at v_ref (support: the
+///      Jacobian's joint rate; transfer/standing: the position PI's velocity command; homing:
+///      the homing speed) and the PWM applied drives it at v_map (the feed-forward map, which
+///      is the steady speed including friction and the dead zone).  Bounds of its velocity:
+///      v_lo moves toward min(v_ref, v_map) no faster than the slowest motor lag τ_m
+///      (`motor_tau`) when that is above it and drops to it at once otherwise; v_hi mirrors
+///      it toward max(v_ref, v_map).  (A drive approaches its steady speed with a lag ≤ τ_m,
+///      and friction only stops it sooner, so v_lo ≤ v ≤ v_hi; a reversal is bounded by the
+///      deceleration from the old speed, not only by the new one.)  Their integrals since
+///      the last edge bound the travel: s_lo ≤ Δx ≤ s_hi.  With d the last edge's
+///      direction, a live encoder must have shown an edge once
+///          d = +1:  s_lo > n·res  (on past the next boundary)  or  −s_hi > b + n·res
+///                   (back through the gap b and the boundary just crossed);
+///          d = −1:  the mirror;   no edge yet: either way beyond b + n·res,
+///      n = `edge_counts` per joint (hip 1.2, screws 20 of their 1.1 µm counts).  At an
+///      edge the bounds restart from the boundary, the upper one a period's motion past it.
+///      With exact bounds the reach (the left sides over res) stays below 1 count; the
+///      margin n − 1 covers a map that overstates the speed by up to (n − 1)/n.
+///      LOADED (the foot's contact switch closed this tick or the last): the map holds the
+///      drive's friction and (on the ground) its standing load, not the load of the moment,
+///      and a self-locking drive's load only resists: it slows the drive by at most
+///      ΔF·v_nl/F_s (the speed–torque line, F_s = max_force, v_nl = max_speed; viscous
+///      friction only makes it less) and never reverses it.  So v_lo's target also takes
+///      v_slow = the map's speed moved toward zero by that (`load_speed`, from
+///      `load`), not past it (v_hi's likewise for reverse motion).  This is the
+///      bound, not a longer horizon: a loaded drive is held by its load for as long as its
+///      PI has not wound the PWM past the load (on the physics up to 240 ms), and an
+///      allowance in counts or time long enough for that would blunt the rule everywhere.
+///      The price: in a loaded leg a dead encoder is told only once the PI has wound the
+///      PWM past the largest load (Bullet, forward walk, leg 5 in support, all braked after:
+///      hip 100–130 ms with 2 N m (1 N m: 70–130 ms; none: 30–110 ms); L1 at ≤ 2 mm/s 240–570 ms
+///      with 80 N instead of 80–150 ms) — no fall in any case; on a stand (swimming, no
+///      contact) nothing changes.  Latency
+///      ≈ n·res/|v|: 41 ms for the hip at 0.09 rad/s, 79 ms at 0.047 rad/s; after a reversal
+///      add the gap and the deceleration.  No rule on the edges can beat res/|v| — a live
+///      encoder is silent that long (62 ms at 0.05 rad/s) — so a hip slower than
+///      ≈ 0.045 rad/s cannot be judged within 100 ms, nor any joint inside its backlash.
+///      `edge_reach_peak` keeps the largest reach of a run (the measured margin).
+///  (b) the STALL rule (slow, any speed): since its last count change, with G = backlash +
+///      `margin_counts` counts and P the open-loop travel the map predicts for the
+///      PWM applied (signed, through τ_m): driven above the dead zone + `duty_margin`
+///      for more than `stall_time` with P > G, or P > `travel_factor` × G.
+///      Loaded, P follows v_slow and only a PWM with v_slow ≠ 0 counts as driven (a loaded
+///      L2 held 240 ms at duty −0.21, where its map said 3 mm/s, tripped P > 1.5 G).
+///
+/// Model apart from state (`EncoderWatchModel` immutable, `EncoderWatchState` mutable);
+/// `encoder_watch_step` is the step.  Real-time safe: no allocation, no exceptions, no
+/// locks, one bounded loop over the three joints.  `make_encoder_watch_model` runs at
+/// configuration and may allocate (the reason string).
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "hexplorer/control/feedforward_map.hpp"
+#include "hexplorer/hal/leg_io.hpp"
+#include "hexplorer/kinematics/robot_model.hpp"
+
+namespace hexplorer::control {
+
+/// What a user chooses for the encoder watch, per joint {L1, L2, hip} where an array.
+struct EncoderWatchConfig {
+  double duty_margin = 0.10;   ///< above the map's dead-zone edge [duty]
+  double stall_time = 0.15;    ///< [s]
+  double travel_factor = 1.5;  ///< × G, G = backlash + margin counts
+  std::array<double, 3> margin_counts{400.0, 400.0, 2.0};  ///< counts in G {L1, L2, hip} (screws: 0.44 mm, a few ticks at full speed)
+  /// Edge watch (the fast rule): counts of EXPECTED motion with no edge {L1, L2, hip}, on
+  /// top of the backlash when the motion is against the last edge's direction.
+  std::array<double, 3> edge_counts{20.0, 20.0, 1.2};
+  /// Encoder watch of a LOADED leg (its foot's contact switch closed this tick or the last):
+  /// the largest load {L1 [N], L2 [N], hip [N m]} a drive may carry beyond what its map holds.
+  /// A self-locking drive's load only resists, so it slows the drive by at most
+  /// load × max_speed / max_force (the motor's speed–torque line) and never reverses it: the
+  /// lower bound of a driven joint's speed is the map's speed less that, not less than zero
+  /// (encoder_watch).  Measured on the Bullet physics (forward 0.01 m/s, seeds 1–8, 30 s):
+  /// support screw loads up to 150 N, up to 136 N off the standing load the maps hold (a
+  /// tripod taking over, touch-downs); hip up to 2.4 N m.  The smallest allowances with no
+  /// false fault: screws 60 N (peak reach up to 8.5 of the 20 counts; 45 N faulted a live L1
+  /// in 5 of 8 walks), hip 0.5 N m (peak 0.99 of 1.2 counts; none: up to 1.21, a fault in 1
+  /// of 8).  So 80 N (16 mm/s of the 80 mm/s screws; peak 0.4–0.7 counts).  The hip's 1 N m
+  /// chosen from those walks halted the 60 s scripted walk (translation with rotation, where
+  /// the hips carry the yaw) on a live hip in 5 of seeds 1–8; 1.5 N m none, so 2 N m
+  /// (0.107 rad/s of the 0.8 rad/s hip): seeds 1–16 of the scripted walk without a halt.
+  /// Larger costs latency for a dead encoder in a loaded leg (see encoder_watch); 0 = the map
+  /// bounds the speed.  Unused on a stand (no contact).
+  std::array<double, 3> load{80.0, 80.0, 2.0};
+};
+
+/// Immutable model of the watch over one leg's three joints {L1, L2, hip}.
+struct EncoderWatchModel {
+  std::array<double, 3> resolution{};  ///< joint units per count
+  std::array<double, 3> backlash{};    ///< [joint units]
+  /// The slowest a loaded drive can be below its map's speed: load × max_speed /
+  /// max_force [unit/s] (the speed–torque line; viscous friction only makes it less).
+  std::array<double, 3> load_speed{};
+  std::array<FeedforwardMap, 3> feedforward{};  ///< PWM → steady speed of each drive
+  double motor_tau = 0.05;  ///< upper bound of the drives' lag τ_m [s]
+  EncoderWatchConfig config;
+};
+
+/// Mutable state of the watch.
+struct EncoderWatchState {
+  std::array<std::int32_t, 3> last_count{};
+  std::array<double, 3> driven_time{}, predicted_travel{}, predicted_speed{};
+  bool counts_primed = false;
+  // Edge watch: lower and upper bounds of the joint's velocity and of its travel since the
+  // last edge; the direction of that edge (+1, −1; 0 none yet); the largest reach seen
+  // [counts] (what `edge_counts` is compared with; < 1 for a live encoder when the bounds
+  // hold).
+  std::array<double, 3> v_lo{}, v_hi{}, travel_lo{}, travel_hi{}, edge_reach_peak{};
+  std::array<std::int8_t, 3> edge_dir{};
+  bool contact_prev = false;  ///< the foot's contact switch at the last tick (a loaded leg)
+};
+
+/// Which rule judged a joint's encoder dead.
+enum class EncoderRule : std::uint8_t {
+  kNone = 0,
+  kEdge,         ///< (a): no edge although the joint must have crossed `edge_counts` cells
+  kStallTime,    ///< (b): driven for more than `stall_time` with P > G
+  kStallTravel,  ///< (b): P > `travel_factor` × G
+};
+
+/// The watch's verdict over one period: a joint judged dead, or none.
+struct EncoderVerdict {
+  EncoderRule rule = EncoderRule::kNone;
+  std::size_t joint = 0;  ///< 0 L1, 1 L2, 2 hip
+  /// kEdge: the reach × res [unit]; kStallTime: the driven time [s]; kStallTravel: |P| [unit].
+  double value = 0.0;
+  bool dead() const noexcept { return rule != EncoderRule::kNone; }
+};
+
+/// The slowest a drive loaded by `load` can run below its map's speed (the speed–torque
+/// line through max_speed and max_force; 0 for a drive without a stall force).
+inline double encoder_load_speed(double load, const ActuatorModel& drive) noexcept {
+  return drive.max_force > 0.0 ? load * drive.max_speed / drive.max_force : 0.0;
+}
+
+/// Builds the watch's model from its configuration, the three drives {L1, L2, hip}, their
+/// feed-forward maps and the upper bound τ_m of their lags.  False with the reason when a
+/// figure is invalid.
+inline bool make_encoder_watch_model(const EncoderWatchConfig& cfg, const std::array<ActuatorModel, 3>& drives,
+                                     const LegFeedforward& ff, double motor_tau, EncoderWatchModel& out,
+                                     std::string* why) {
+  auto fail = [&](const std::string& e) {
+    if (why != nullptr) *why = "encoder watch: " + e;
+    return false;
+  };
+  auto nonneg = [](double x) { return std::isfinite(x) && x >= 0.0; };
+  if (!nonneg(cfg.duty_margin)) return fail("duty_margin must be finite and >= 0");
+  if (!nonneg(cfg.stall_time)) return fail("stall_time must be finite and >= 0");
+  if (!nonneg(cfg.travel_factor)) return fail("travel_factor must be finite and >= 0");
+  if (!nonneg(motor_tau)) return fail("motor_tau must be finite and >= 0");
+  EncoderWatchModel m;
+  m.config = cfg;
+  m.motor_tau = motor_tau;
+  for (std::size_t j = 0; j < 3; ++j) {
+    const std::string joint = std::string(kJointNames[j]) + ": ";
+    const ActuatorModel& d = drives[j];
+    if (!(d.counts_per_unit > 0) || !std::isfinite(d.counts_per_unit))
+      return fail(joint + "counts_per_unit must be finite and > 0");
+    if (!nonneg(d.backlash)) return fail(joint + "backlash must be finite and >= 0");
+    if (!nonneg(cfg.margin_counts[j])) return fail(joint + "margin_counts must be finite and >= 0");
+    if (!nonneg(cfg.edge_counts[j])) return fail(joint + "edge_counts must be finite and >= 0");
+    if (!nonneg(cfg.load[j])) return fail(joint + "load must be finite and >= 0");
+    std::string w;
+    if (!is_valid_feedforward_map(ff.joint[j], &w)) return fail(joint + "feed-forward map: " + w);
+    m.resolution[j] = 1.0 / d.counts_per_unit;
+    m.backlash[j] = d.backlash;
+    m.load_speed[j] = encoder_load_speed(cfg.load[j], d);
+    m.feedforward[j] = ff.joint[j];
+  }
+  out = m;
+  return true;
+}
+
+/// Resets the watch (the first step then only takes the counts).
+inline void encoder_watch_reset(EncoderWatchState& st) noexcept { st = EncoderWatchState{}; }
+
+/// The watch over the period `dt` just ended.  `s`: the sensors read now; `applied`: the
+/// commands of that period (a released brake drives the joints unless the E-stop latch
+/// holds them); `v_reference`: the joint velocities the controller asked for over it
+/// [unit/s] (0 when braked).  With `armed` the first joint judged dead ends the step (its
+/// verdict returned, the state left as at the verdict); unarmed the watch keeps its bounds,
+/// timers and peak and returns no verdict.  Real-time safe.
+inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatchState& st, const hal::LegSensors& s,
+                                         const hal::LegCommands& applied, const std::array<double, 3>& v_reference,
+                                         double dt, bool armed) noexcept {
+  // Loaded over some of the period: its foot's contact switch closed now or at its start.
+  const bool loaded = s.foot_contact || st.contact_prev;
+  st.contact_prev = s.foot_contact;
+  if (!st.counts_primed) {
+    st.last_count = s.counts;
+    st.counts_primed = true;
+    return {};
+  }
+  const bool driven = !applied.brake && !s.estop_latched;
+  const double tau = m.motor_tau;
+  const double e = tau > 0.0 ? std::exp(-dt / tau) : 0.0;
+  for (std::size_t j = 0; j < 3; ++j) {
+    const FeedforwardMap& ff = m.feedforward[j];
+    const double u = applied.pwm[j];
+    const double v_map = feedforward_velocity(ff, u);
+    // Loaded, the drive runs anywhere between the map's speed and that less the speed its
+    // largest load takes off (toward zero, never past it: the load only resists).
+    const double slow = loaded ? m.load_speed[j] : 0.0;
+    const double v_slow = v_map > 0.0 ? std::fmax(v_map - slow, 0.0) : std::fmin(v_map + slow, 0.0);
+    // (a) The edge watch: bounds of the joint's velocity and of its travel since the last
+    // edge over the period just ended.
+    const std::int32_t dc = s.counts[j] - st.last_count[j];
+    double dS_lo = 0.0, dS_hi = 0.0;
+    if (driven) {
+      const double v_ref = v_reference[j];
+      const double lo_target = std::fmin(v_ref, std::fmin(v_map, v_slow));
+      const double hi_target = std::fmax(v_ref, std::fmax(v_map, v_slow));
+      // v_lo rises toward its target no faster than the slowest lag and drops at once;
+      // v_hi falls no faster than the slowest lag and rises at once (exact integrals of
+      // the first-order lag over the period).
+      auto bound = [&](double& v, double target, bool rising_slow, double& dS) {
+        if (rising_slow ? target > v : target < v) {
+          dS = target * dt + (v - target) * tau * (1.0 - e);
+          v = target + (v - target) * e;
+        } else {
+          v = target;
+          dS = target * dt;
+        }
+      };
+      bound(st.v_lo[j], lo_target, true, dS_lo);
+      bound(st.v_hi[j], hi_target, false, dS_hi);
+      st.travel_lo[j] += dS_lo;
+      st.travel_hi[j] += dS_hi;
+    } else {
+      st.v_lo[j] = st.v_hi[j] = 0.0;
+      st.travel_lo[j] = st.travel_hi[j] = 0.0;
+    }
+    if (dc != 0) {
+      // The edge came at some instant of the period: the joint is on the boundary or up to
+      // one period's motion past it (taken at its bound).
+      st.edge_dir[j] = dc > 0 ? 1 : -1;
+      st.travel_lo[j] = dc > 0 ? 0.0 : std::fmin(dS_lo, 0.0);
+      st.travel_hi[j] = dc > 0 ? std::fmax(dS_hi, 0.0) : 0.0;
+    } else if (driven) {
+      const double res = m.resolution[j], gap = m.backlash[j];
+      const double lo = st.travel_lo[j], hi = st.travel_hi[j];
+      double reach;  // counts, compared with edge_counts
+      if (st.edge_dir[j] > 0) reach = std::fmax(lo, -hi - gap) / res;
+      else if (st.edge_dir[j] < 0) reach = std::fmax(-hi, lo - gap) / res;
+      else reach = std::fmax(lo - gap, -hi - gap) / res;
+      if (reach > st.edge_reach_peak[j]) st.edge_reach_peak[j] = reach;
+      if (armed && reach > m.config.edge_counts[j]) return {EncoderRule::kEdge, j, reach * res};
+    }
+    // (b) The stall rule.
+    if (dc != 0 || !driven) {
+      st.last_count[j] = s.counts[j];
+      st.driven_time[j] = 0.0;
+      st.predicted_travel[j] = 0.0;
+      if (!driven) st.predicted_speed[j] = 0.0;
+      continue;
+    }
+    const double d0 = u >= 0.0 ? ff.forward.duty[0] : ff.reverse.duty[0];
+    // Loaded, only a PWM that moves the drive under its largest load counts (v_slow ≠ 0).
+    if (std::fabs(u) >= d0 + m.config.duty_margin && v_slow != 0.0) st.driven_time[j] += dt;
+    // The predicted speed follows the map (loaded: less its largest load) through the motor
+    // lag τ_m.
+    const double a = dt / (m.motor_tau + dt);
+    // Signed: a PWM that dithers across zero moves the joint back and forth in one cell.
+    st.predicted_speed[j] += a * (v_slow - st.predicted_speed[j]);
+    st.predicted_travel[j] += st.predicted_speed[j] * dt;
+    const double travel = std::fabs(st.predicted_travel[j]);
+    // No edge is due before the motor has crossed the backlash gap (the hip encoder is on
+    // the axle) and a few cells; then either rule fires.
+    const double gap = m.backlash[j] + m.config.margin_counts[j] * m.resolution[j];
+    const bool stalled = st.driven_time[j] > m.config.stall_time && travel > gap;
+    if (armed && (stalled || travel > m.config.travel_factor * gap))
+      return {stalled ? EncoderRule::kStallTime : EncoderRule::kStallTravel, j, stalled ? st.driven_time[j] : travel};
+  }
+  return {};
+}
+
+}  // namespace hexplorer::control

@@ -1,0 +1,171 @@
+#pragma once
+/// \file leg_node_model.hpp
+/// What a leg node is: the user's choices (`LegNodeConfig`) and the immutable model built
+/// from them, the robot model, the leg's gait model and its feed-forward maps
+/// (`LegNodeModel`, `make_leg_node_model`).  The state is leg_node_state.hpp's; the node,
+/// leg_node.hpp.  `make_leg_node_model` runs at configuration and may allocate.
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "hexplorer/control/encoder_watch.hpp"
+#include "hexplorer/control/feedforward_map.hpp"
+#include "hexplorer/control/position_pi.hpp"
+#include "hexplorer/control/velocity_estimator.hpp"
+#include "hexplorer/control/velocity_pi.hpp"
+#include "hexplorer/gait/leg_gait.hpp"
+#include "hexplorer/kinematics/forward_kinematics.hpp"
+#include "hexplorer/kinematics/inverse_kinematics.hpp"
+#include "hexplorer/kinematics/robot_model.hpp"
+
+namespace hexplorer::control {
+
+/// What a user chooses for a leg node (the rest comes from the robot and gait models).
+struct LegNodeConfig {
+  double dt = 0.01;                  ///< control period [s] (100 Hz)
+  // Homing (§2.2.4).
+  double screw_home_speed = 0.005;   ///< [m/s]: 43 mm of travel in 8.6 s
+  double hip_home_speed = 0.1;       ///< [rad/s]: 60° in 10.5 s
+  double screw_home_timeout = 15.0;  ///< stage 1 [s]
+  double hip_home_timeout = 15.0;    ///< each of stages 2 and 3 [s]
+  double hip_span_tolerance = 0.05;  ///< |measured − model θ3 span| [rad]
+  // Encoder watch (encoder_watch.hpp; EncoderWatchConfig documents each allowance).
+  double encoder_duty_margin = EncoderWatchConfig{}.duty_margin;      ///< EncoderWatchConfig::duty_margin
+  double encoder_stall_time = EncoderWatchConfig{}.stall_time;        ///< EncoderWatchConfig::stall_time
+  double encoder_travel_factor = EncoderWatchConfig{}.travel_factor;  ///< EncoderWatchConfig::travel_factor
+  std::array<double, 3> encoder_margin_counts = EncoderWatchConfig{}.margin_counts;  ///< EncoderWatchConfig::margin_counts
+  std::array<double, 3> edge_watch_counts = EncoderWatchConfig{}.edge_counts;        ///< EncoderWatchConfig::edge_counts
+  std::array<double, 3> edge_watch_load = EncoderWatchConfig{}.load;                 ///< EncoderWatchConfig::load
+  bool encoder_watch = true;  ///< false: the watch runs but faults nothing (read at every tick)
+  /// A transfer target's IK beyond a joint limit by more than this is a fault (kIkJointLimit);
+  /// less is rounding on the CWV boundary and is clamped {L1 [m], L2 [m], hip [rad]}.
+  std::array<double, 3> ik_limit_tolerance{5e-4, 5e-4, 0.005};
+  /// Transfer joint targets are kept this far inside the joint range {m, m, rad}: the
+  /// under-travel and IR switches sit exactly at the range ends, so a target on an end
+  /// would trip a switch (a fault outside homing) however well the joint arrives.
+  std::array<double, 3> target_clearance{3e-4, 3e-4, 0.01};
+  /// A joint reading (homed) further than this outside its range is impossible — the hard
+  /// stops sit 2 mm / 4° beyond the limits — so the reading is wrong: a fault
+  /// (kReadingOutOfRange) before the kinematics use it {L1 [m], L2 [m], hip [rad]}.
+  std::array<double, 3> reading_margin{3e-3, 3e-3, 0.08};
+  // Contact.
+  bool expect_ground_contact = false;  ///< false on a stand ("swimming")
+  double contact_debounce = 0.05;      ///< [s]
+  double contact_window_lo = 0.15, contact_window_hi = 0.85;  ///< φ_S window
+  // Brain link.
+  double brain_timeout = 0.35;  ///< no broadcast this long while walking → halt [s]
+  double fault_repeat = 0.1;    ///< fault report repeat period [s]
+  double heartbeat_period = 0.1;
+  // Support position feedback: the foot tracks the integral of eq. 3.26 from where the
+  // support began (the ground point's path in {L}), with a P term on the horizontal error.
+  double support_position_gain = 4.0;     ///< [1/s] (≤ 1/(4 τ_m) = 5: critically damped over the drive lag)
+  double support_correction_max = 0.01;   ///< bound of the correction's horizontal speed [m/s]
+  // Velocity PI (support and homing), {L1, L2, hip}.
+  std::array<double, 3> velocity_kp{10.0, 10.0, 1.0};   ///< [PWM per unit/s]
+  std::array<double, 3> velocity_ki{200.0, 200.0, 6.0}; ///< [PWM per unit]
+  std::array<double, 3> velocity_integral_limit{0.3, 0.3, 0.3};
+  // Position PI (standing, transfer).
+  double motor_tau = 0.05;  ///< upper bound of the drives' τ_m [s] (kp ≤ 1/(4 τ_m))
+  /// [unit/s], capped at 0.9 × the map's full-PWM speed (the cap is what binds with the
+  /// shipped drives: 80 mm/s screws, 0.8 rad/s hip).
+  std::array<double, 3> position_v_max{0.08, 0.08, 0.8};
+  /// [unit/s²]: a moving transfer target is chased with a lag of v²/(2 a_max).  Screws 0.5:
+  /// a transfer target that stops while the screw runs at 40 mm/s is met by a setpoint that
+  /// brakes over ≥ 80 ms (longer than the slowest drive lag, 50 ms), so the screw does not
+  /// coast 2 mm past it onto its under-travel switch (measured: 1.7 mm at 1 m/s²).
+  std::array<double, 3> position_a_max{0.5, 0.5, 5.0};
+  std::array<double, 3> position_tolerance{5e-6, 5e-6, 0.005};
+  std::array<double, 3> position_integral_band{5e-4, 5e-4, 0.02};
+  std::array<double, 3> position_integral_limit{2e-3, 2e-3, 0.03};
+  // Velocity estimators: accel PSD per joint.
+  std::array<double, 3> estimator_psd{7e-5, 7e-5, 0.01};
+  FkOptions fk{8, 1e-7};
+};
+
+/// Immutable model of one leg node.
+struct LegNodeModel {
+  int index = 1;                 ///< thesis leg number 1..6 (= transport endpoint)
+  LegGeometry geometry;
+  gait::LegGaitModel gait;
+  std::array<double, 3> resolution{};  ///< joint units per count {L1, L2, hip}
+  std::array<double, 3> backlash{};
+  /// The slowest a loaded drive can be below its map's speed: edge_watch_load × max_speed /
+  /// max_force [unit/s] (the speed–torque line; viscous friction only makes it less).
+  std::array<double, 3> load_speed{};
+  std::array<VelocityPiModel, 3> velocity{};
+  std::array<PositionPiModel, 3> position{};
+  std::array<EdgeKalmanModel, 3> estimator{};
+  JointCoords q_start{};               ///< start pose: the CWV centre at the support height
+  Vec3<double> p_start = Vec3<double>::Zero();
+  EncoderWatchModel watch;  ///< from `config` and the drives (make_leg_node_model)
+  LegNodeConfig config;
+};
+
+/// The encoder watch's part of a leg node's configuration.
+inline EncoderWatchConfig encoder_watch_config(const LegNodeConfig& c) noexcept {
+  EncoderWatchConfig w;
+  w.duty_margin = c.encoder_duty_margin;
+  w.stall_time = c.encoder_stall_time;
+  w.travel_factor = c.encoder_travel_factor;
+  w.margin_counts = c.encoder_margin_counts;
+  w.edge_counts = c.edge_watch_counts;
+  w.load = c.edge_watch_load;
+  return w;
+}
+
+/// Builds the model of leg `leg` from the robot model, its gait model and its feed-forward
+/// maps.  False with the reason when a map, a gain or the start pose is invalid.
+inline bool make_leg_node_model(const LegModel& leg, const gait::LegGaitModel& gait_model,
+                                const LegFeedforward& ff, const LegNodeConfig& cfg,
+                                LegNodeModel& out, std::string* why) {
+  auto fail = [&](const std::string& e) {
+    if (why != nullptr) *why = "leg " + std::to_string(leg.index) + ": " + e;
+    return false;
+  };
+  LegNodeModel m;
+  m.index = leg.index;
+  m.geometry = leg.geometry;
+  m.gait = gait_model;
+  m.config = cfg;
+  const ActuatorModel* acts[3] = {&leg.screw1, &leg.screw2, &leg.hip};
+  for (std::size_t j = 0; j < 3; ++j) {
+    if (!(acts[j]->counts_per_unit > 0)) return fail("counts_per_unit must be positive");
+    m.resolution[j] = 1.0 / acts[j]->counts_per_unit;
+    m.backlash[j] = acts[j]->backlash;
+    if (!(cfg.edge_watch_load[j] >= 0.0) || !std::isfinite(cfg.edge_watch_load[j]))
+      return fail("edge_watch_load must be finite and >= 0");
+    m.load_speed[j] = encoder_load_speed(cfg.edge_watch_load[j], *acts[j]);
+    VelocityPiModel& v = m.velocity[j];
+    v.feedforward = ff.joint[j];
+    v.kp = cfg.velocity_kp[j];
+    v.ki = cfg.velocity_ki[j];
+    v.integral_limit = cfg.velocity_integral_limit[j];
+    v.dt = cfg.dt;
+    std::string w;
+    if (!is_valid_velocity_pi(v, &w)) return fail(std::string(kJointNames[j]) + " velocity PI: " + w);
+    PositionPiModel& p = m.position[j];
+    p.feedforward = ff.joint[j];
+    p.motor_tau = cfg.motor_tau;
+    p.kp = 1.0 / (4.0 * cfg.motor_tau);
+    p.ki = 0.5 * p.kp * p.kp;
+    p.v_max = std::fmin(cfg.position_v_max[j], 0.9 * feedforward_max_speed(ff.joint[j]));
+    p.a_max = cfg.position_a_max[j];
+    p.tolerance = cfg.position_tolerance[j];
+    p.integral_band = cfg.position_integral_band[j];
+    p.integral_limit = cfg.position_integral_limit[j];
+    p.dt = cfg.dt;
+    if (!is_valid_position_pi(p, &w)) return fail(std::string(kJointNames[j]) + " position PI: " + w);
+    m.estimator[j] = make_edge_kalman(m.resolution[j], cfg.dt, cfg.estimator_psd[j]);
+  }
+  std::string w;
+  if (!make_encoder_watch_model(encoder_watch_config(cfg), {leg.screw1, leg.screw2, leg.hip}, ff, cfg.motor_tau,
+                                m.watch, &w))
+    return fail(w);
+  m.p_start = Vec3<double>(gait_model.centre(0), gait_model.y_support, gait_model.centre(1));
+  if (inverse_kinematics(m.geometry, m.p_start, m.q_start) != IkStatus::kOk)
+    return fail("the start pose (CWV centre at the support height) is not reachable");
+  out = m;
+  return true;
+}
+
+}  // namespace hexplorer::control

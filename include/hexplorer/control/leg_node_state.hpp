@@ -1,0 +1,113 @@
+#pragma once
+/// \file leg_node_state.hpp
+/// What a leg node holds: its mutable state (`LegNodeState`; the model is
+/// leg_node_model.hpp's), the reset to power-on, and the few helpers every mode uses
+/// (time between stamps, the braked command, entering a mode).  Real-time safe.
+#include <array>
+#include <cstdint>
+
+#include "hexplorer/control/encoder_watch.hpp"
+#include "hexplorer/control/leg_node_model.hpp"
+#include "hexplorer/control/messages.hpp"
+#include "hexplorer/control/position_pi.hpp"
+#include "hexplorer/control/velocity_estimator.hpp"
+#include "hexplorer/control/velocity_pi.hpp"
+#include "hexplorer/gait/leg_gait.hpp"
+#include "hexplorer/hal/clock.hpp"
+#include "hexplorer/hal/leg_io.hpp"
+#include "hexplorer/kinematics/forward_kinematics.hpp"
+
+namespace hexplorer::control {
+
+enum class HomingStage : std::uint8_t { kEStopReset, kScrews, kHipRetract, kHipProtract };
+
+/// Mutable state of one leg node.  The encoder watch's state is its base, so the watch's
+/// fields read as the node's (`st.edge_reach_peak`).
+struct LegNodeState : EncoderWatchState {
+  LegMode mode = LegMode::kUnhomed;
+  // The fault (kFaulted) or the reason of a halt (kHalted).
+  FaultReason fault = FaultReason::kNone;
+  FaultDetail fault_detail = FaultDetail::kNone;
+  std::uint8_t fault_joint = kNoJoint;
+  double fault_value = 0.0;
+  hal::Time fault_time{};
+  LegMode mode_at_fault = LegMode::kUnhomed;
+
+  hal::Time now{};
+  bool started = false;
+  hal::Time t_mode{};              ///< entry into the current mode
+  hal::Time t_stage{};             ///< entry into the current homing stage
+  hal::Time t_broadcast{};         ///< receipt of the last broadcast
+  hal::Time t_fault_sent{}, t_heartbeat{};
+
+  // Homing.
+  HomingStage stage = HomingStage::kEStopReset;
+  std::array<bool, 2> screw_done{};
+  std::array<double, 3> home_count{};  ///< count at the switch {L1, L2 under; hip over}
+  double hip_under_count = 0.0;
+  double homing_duration = 0.0;        ///< [s]
+  double hip_span = 0.0;               ///< measured [rad]
+  bool homed = false;
+
+  // Estimation and kinematics.
+  std::array<EdgeKalmanState, 3> estimator{};
+  std::array<double, 3> v_meas{};  ///< [unit/s]
+  JointCoords q{};
+  LegKinematicState kin{};
+
+  // Control.
+  std::array<VelocityPiState, 3> vpi{};
+  std::array<PositionPiState, 3> ppi{};
+  bool velocity_controlled = false;  ///< the last walking tick used velocity control
+  /// Support: where the foot should be — eq. 3.26 integrated from the foot at the start of
+  /// support (x, z; y is the height loop's), {L} [m].
+  Vec3<double> p_support_ref = Vec3<double>::Zero();
+  Vec3<double> v_LegFoot_cmd = Vec3<double>::Zero();  ///< the foot velocity commanded this tick
+  Vec3<double> qdot_ref = Vec3<double>::Zero();
+  JointCoords q_target{};
+  bool transfer_target_valid = false;  ///< the last walking tick commanded a transfer target (motion.p_target)
+
+  // Gait.
+  gait::LegGaitState gait{};
+  gait::LegMotionCommand motion{};
+  double phi_estimate = 0.0;
+  std::uint32_t last_tick = 0;
+  std::uint64_t broadcasts = 0, estimates_sent = 0;
+
+  /// The joint velocity the controller asked for this tick (0 when braked) [unit/s]: what the
+  /// encoder watch judges the next tick's counts by.
+  std::array<double, 3> v_reference{};
+
+  double no_contact_time = 0.0;
+  std::uint8_t prev_switches = 0;
+  bool estop_seen = false;
+  hal::LegCommands commands{};  ///< what the last update returned
+  std::uint32_t heartbeat_counter = 0;
+  std::uint64_t ticks = 0;
+};
+
+namespace detail_node {
+
+inline double seconds_between(hal::Time a, hal::Time b) noexcept { return hal::to_seconds(b - a); }
+
+inline hal::LegCommands braked() noexcept {
+  hal::LegCommands c;
+  c.brake = true;
+  return c;
+}
+
+inline void enter(LegNodeState& st, LegMode mode) noexcept {
+  st.mode = mode;
+  st.t_mode = st.now;
+}
+
+}  // namespace detail_node
+
+/// Resets the node to power-on (UNHOMED, braked).
+inline void leg_node_reset(const LegNodeModel& m, LegNodeState& st) noexcept {
+  st = LegNodeState{};
+  reset_to_home(m.geometry, st.kin);
+  st.commands = detail_node::braked();
+}
+
+}  // namespace hexplorer::control

@@ -1,0 +1,254 @@
+#pragma once
+/// \file leg_walking.hpp
+/// The leg node's WALKING mode (thesis §5.1, §5.2): at each broadcast (10 Hz) the gait step
+/// and the phase estimate back; at each control tick (100 Hz) the foot's motion in one of
+/// three regimes:
+///  - support (or planted): eq. 3.26 at the reference foot (eq. 3.26 integrated from the
+///    foot at the start of support) plus `support_position_gain` × the horizontal error
+///    (position feedback: the thesis had none), and the gait's body-height loop (§5.2.1, its
+///    vertical foot velocity) → joint velocities through the Jacobian (eq. 4.20), each rate
+///    toward the nearer end of its range at most (distance to `target_clearance` inside it)
+///    / τ_m (a foot put down outside the workspace at the support height is held there
+///    instead of driving a screw onto its switch) → velocity PI + feed-forward per joint;
+///  - late touch-down: a support that begins with the foot in the air (a squeezed transfer)
+///    first puts it on its foothold at the support height under position control, until it
+///    is down (contact, or at that height);
+///  - transfer: the foot target → closed-form IK (kept `target_clearance` inside the joint
+///    range) → position PI per joint.  At each broadcast the gait's transfer re-anchoring is
+///    moved from the measured foot to the target this node was commanding (see
+///    walking_broadcast_step), so a trailing foot does not pull its own target back.
+/// Real-time safe.
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "hexplorer/control/leg_faults.hpp"
+#include "hexplorer/control/leg_node_model.hpp"
+#include "hexplorer/control/leg_node_state.hpp"
+#include "hexplorer/control/leg_position_control.hpp"
+#include "hexplorer/control/messages.hpp"
+#include "hexplorer/control/position_pi.hpp"
+#include "hexplorer/control/transport.hpp"
+#include "hexplorer/control/velocity_pi.hpp"
+#include "hexplorer/gait/leg_gait.hpp"
+#include "hexplorer/hal/leg_io.hpp"
+#include "hexplorer/kinematics/inverse_kinematics.hpp"
+#include "hexplorer/kinematics/jacobian.hpp"
+
+namespace hexplorer::control {
+namespace detail_node {
+
+inline void start_walking(const LegNodeModel& m, LegNodeState& st) noexcept {
+  enter(st, LegMode::kWalking);
+  gait::leg_gait_reset(m.gait, st.gait, st.kin.p_LegFoot);
+  st.velocity_controlled = false;
+  position_pi_reset(st.ppi[0], st.q.L1);
+  position_pi_reset(st.ppi[1], st.q.L2);
+  position_pi_reset(st.ppi[2], st.q.theta3);
+  st.no_contact_time = 0.0;
+}
+
+/// Whether this tick is a late touch-down: a support that begins with the foot still in the
+/// air, more than the gait's early-touch-down height above the ground.
+inline bool late_touchdown(const LegNodeModel& m, const LegNodeState& st, bool contact) noexcept {
+  return st.motion.support && !st.motion.planted && !st.velocity_controlled && st.transfer_target_valid &&
+         !contact && st.kin.p_LegFoot(1) > m.gait.y_support - st.gait.I.heave + m.gait.early_touchdown_height;
+}
+
+/// Late touch-down, one tick: position control onto the foothold at the support height.
+inline hal::LegCommands walking_late_touchdown_step(const LegNodeModel& m, LegNodeState& st) noexcept {
+  hal::LegCommands cmd;
+  cmd.brake = false;
+  st.no_contact_time = 0.0;
+  const Vec3<double> p_end(st.gait.foothold(0), m.gait.y_support - st.gait.I.heave, st.gait.foothold(1));
+  JointCoords qt = st.q_target;
+  const IkStatus ik = inverse_kinematics(m.geometry, p_end, qt, st.q.theta3);
+  if (ik == IkStatus::kOk || ik == IkStatus::kOutsideLimits) {
+    st.q_target = inside_clearance(m, qt);
+  }
+  position_step(m, st, st.q_target, cmd);
+  return cmd;
+}
+
+/// Support, one tick: velocity control of the foot (eq. 3.26 + position feedback + the
+/// body-height loop) through the Jacobian (eq. 4.20); the contact check.
+inline hal::LegCommands walking_support_step(const LegNodeModel& m, LegNodeState& st, bool contact, double dt,
+                                             Transport& tx) noexcept {
+  hal::LegCommands cmd;
+  cmd.brake = false;
+  st.transfer_target_valid = false;
+  if (!st.velocity_controlled) {
+    for (auto& v : st.vpi) velocity_pi_reset(v);
+    st.p_support_ref = st.kin.p_LegFoot;
+  }
+  st.velocity_controlled = true;
+  // Position feedback in support (the thesis has none, §5.2.1): the foot velocity of eq.
+  // 3.26 at the REFERENCE foot, plus k_p × the horizontal error (bounded), so joint-rate
+  // errors (the coarse hip, its backlash, the PIs' transients) do not add up over a stroke;
+  // y keeps the gait's height loop.  The reference advances by the midpoint rule.
+  const gait::BodyInputs& I = st.gait.I;
+  const Vec3<double> v_ref = gait::support_foot_velocity(I, m.gait.delta, m.gait.rho, st.p_support_ref);
+  Vec3<double> corr = m.config.support_position_gain * (st.p_support_ref - st.kin.p_LegFoot);
+  corr(1) = 0.0;
+  const double cn = corr.norm();
+  if (cn > m.config.support_correction_max) corr *= m.config.support_correction_max / cn;
+  st.v_LegFoot_cmd = v_ref + corr;
+  st.v_LegFoot_cmd(1) = st.motion.v_LegFoot(1);
+  const Vec3<double> p_mid = st.p_support_ref + 0.5 * dt * v_ref;
+  st.p_support_ref += dt * gait::support_foot_velocity(I, m.gait.delta, m.gait.rho, p_mid);
+  st.p_support_ref(1) = st.kin.p_LegFoot(1);
+  if (joint_velocities(m.geometry, st.kin, st.v_LegFoot_cmd, st.qdot_ref) == JacobianStatus::kSingular) {
+    leg_node_fault(m, st, tx, FaultReason::kKinematics, kNoJoint, 0.0, FaultDetail::kJacobianSingular);
+    return braked();
+  }
+  // The joint ranges bound the support motion too: a joint rate toward the nearer end of
+  // its range is at most (distance to `target_clearance` inside that end) / τ_m, so the
+  // joint slows to a stop that far inside — and is pushed back if it is closer — instead
+  // of running onto its switch (a fault).  Inactive in the range's interior.  What it is
+  // for: a foot put down outside the workspace at the support height (on the physics a
+  // transfer foot trails its target outward and meets ground that is higher than planned,
+  // because the body sits lower on fewer legs; measured 4.5 mm beyond its foothold with
+  // the foothold itself at L1_min + 0.3 mm): the body-height loop then asks L1 to go below
+  // L_min (the switch faulted the leg within 0.2 s, halting 3 of 5 walks at 3.2 s).  Held,
+  // the foot stays a few millimetres above the support height until the stroke carries it
+  // back inside.
+  {
+    const LegGeometry& g = m.geometry;
+    const std::array<double, 3>& cl = m.config.target_clearance;
+    const double q[3] = {st.q.L1, st.q.L2, st.q.theta3};
+    const double lo[3] = {g.L1_min, g.L2_min, g.theta3_min}, hi[3] = {g.L1_max, g.L2_max, g.theta3_max};
+    const double tau = m.config.motor_tau;
+    for (std::size_t j = 0; j < 3; ++j) {
+      double& r = st.qdot_ref(static_cast<Eigen::Index>(j));
+      r = std::fmax(r, (lo[j] + cl[j] - q[j]) / tau);
+      r = std::fmin(r, (hi[j] - cl[j] - q[j]) / tau);
+    }
+  }
+  for (std::size_t j = 0; j < 3; ++j) {
+    st.v_reference[j] = st.qdot_ref(static_cast<Eigen::Index>(j));
+    cmd.pwm[j] = velocity_pi_step(m.velocity[j], st.vpi[j], st.v_reference[j], st.v_meas[j]).pwm;
+  }
+  // Contact: only where the gait expects the foot loaded.
+  const double phi_S = st.gait.phase.phi_S;
+  if (m.config.expect_ground_contact && !st.motion.planted && st.gait.phase.support &&
+      phi_S > m.config.contact_window_lo && phi_S < m.config.contact_window_hi && !contact) {
+    st.no_contact_time += dt;
+    if (st.no_contact_time > m.config.contact_debounce) {
+      leg_node_fault(m, st, tx, FaultReason::kContactLost, kNoJoint, st.no_contact_time);
+      return braked();
+    }
+  } else {
+    st.no_contact_time = 0.0;
+  }
+  return cmd;
+}
+
+/// Transfer, one tick: the foot target through the closed-form IK (eqs. 4.15–4.19) to the
+/// joints' position control (§5.2.2).
+inline hal::LegCommands walking_transfer_step(const LegNodeModel& m, LegNodeState& st, Transport& tx) noexcept {
+  hal::LegCommands cmd;
+  cmd.brake = false;
+  if (st.velocity_controlled) {
+    position_pi_reset(st.ppi[0], st.q.L1);
+    position_pi_reset(st.ppi[1], st.q.L2);
+    position_pi_reset(st.ppi[2], st.q.theta3);
+  }
+  st.velocity_controlled = false;
+  st.no_contact_time = 0.0;
+  st.transfer_target_valid = true;
+  JointCoords qt = st.q_target;
+  const IkStatus ik = inverse_kinematics(m.geometry, st.motion.p_target, qt, st.q.theta3);
+  if (ik == IkStatus::kUnreachable || ik == IkStatus::kInvalidInput) {
+    leg_node_fault(m, st, tx, FaultReason::kKinematics, kNoJoint, 0.0,
+                   ik == IkStatus::kUnreachable ? FaultDetail::kIkUnreachable : FaultDetail::kIkInvalidTarget);
+    return braked();
+  }
+  if (ik == IkStatus::kOutsideLimits) {
+    // A target on the CWV boundary lands on a limit only to rounding: clamp that.  More
+    // than `ik_limit_tolerance` beyond a limit is a target the leg must not chase (it
+    // would drive the joint onto its switch): a fault naming the joint and the excess.
+    const LegGeometry& g = m.geometry;
+    const double q[3] = {qt.L1, qt.L2, qt.theta3};
+    const double lo[3] = {g.L1_min, g.L2_min, g.theta3_min}, hi[3] = {g.L1_max, g.L2_max, g.theta3_max};
+    for (std::size_t j = 0; j < 3; ++j) {
+      const double excess = std::fmax(lo[j] - q[j], q[j] - hi[j]);
+      if (excess > m.config.ik_limit_tolerance[j]) {
+        leg_node_fault(m, st, tx, FaultReason::kKinematics, static_cast<std::uint8_t>(j), excess,
+                       FaultDetail::kIkJointLimit);
+        return braked();
+      }
+    }
+  }
+  qt = inside_clearance(m, qt);
+  st.q_target = qt;
+  position_step(m, st, qt, cmd);
+  return cmd;
+}
+
+/// One walking control tick: the gait's motion command, then its regime.
+inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, const hal::LegSensors& s,
+                                     double dt, Transport& tx) noexcept {
+  const double since = seconds_between(st.t_broadcast, st.now);
+  st.gait.since_broadcast = since;
+  const bool contact = s.foot_contact;
+  st.motion = gait::leg_motion_command(m.gait, st.gait, st.kin.p_LegFoot, since, contact);
+  // A leg whose support begins while its foot is still in the air — more than the gait's
+  // early-touch-down height above the ground — has a transfer to finish, not a ground point
+  // to hold: the drives trailed a transfer squeezed by a fast phase (plant start-up: 20 mm up
+  // and 8.6 mm beyond its foothold).  Switched to the support velocity there, the height loop
+  // lowers it where it is, outside the workspace at the ground (measured: L1 onto its
+  // under-travel switch 0.5 s later).  It keeps position control on the transfer's end — the
+  // foothold at the support height, inside the joint ranges — until it is down (its contact
+  // switch closed, or at that height); the support reference then starts where it landed.
+  // The foothold itself, not the transfer's last joint target: that is the re-anchored target
+  // of the last broadcast, and a broadcast after the trajectory's end re-anchors it on the
+  // foot wherever it is (measured on the physics: leg 1 in every cycle, its target frozen
+  // 9 mm above the support height — the foot hovered through its whole support phase and was
+  // dragged 53 mm along the ground whenever the body dipped onto it).  Contact ends it too:
+  // a foot on ground higher than planned is down, and position control on a fixed joint
+  // target would drag it along the ground as the body moves.
+  if (late_touchdown(m, st, contact)) return walking_late_touchdown_step(m, st);
+  if (st.motion.support) return walking_support_step(m, st, contact, dt, tx);
+  return walking_transfer_step(m, st, tx);
+}
+
+/// A gait broadcast received while walking: the gait step (eqs. 3.15–3.29), the phase
+/// estimate φ_i back to the brain (§5.1).
+inline void walking_broadcast_step(const LegNodeModel& m, LegNodeState& st, const hal::LegSensors& s,
+                                   const GaitBroadcastMsg& b, Transport& tx) noexcept {
+  const Endpoint me = leg_endpoint(m.index);
+  gait::GaitBroadcast gb;
+  gb.I = gait::BodyInputs{b.vx, b.vz, b.wy, b.heave};
+  gb.alpha = b.alpha;
+  gb.beta = b.beta;
+  gb.phi = b.phi;
+  gb.dt = b.dt;
+  gb.direction = b.direction;
+  gb.tick = b.tick;
+  const bool was_transfer = !st.gait.phase.support && st.transfer_target_valid;
+  const gait::LegGaitOutput o = gait::leg_gait_step(m.gait, st.gait, gb, st.kin.p_LegFoot, s.foot_contact);
+  // Transfer re-anchoring on the COMMAND, not on the lagging foot.  The gait re-anchors its
+  // three-stage target at each broadcast to the foot it is given (leg_gait.hpp:
+  // transfer_offset = foot − nominal).  With real drives the foot trails the target that
+  // moved on since the last broadcast, so anchoring to the measured foot pulls the target
+  // back to the foot ten times a second: a sawtooth that kept plant transfers to 5–7 mm of
+  // the 40 mm lift.  Mid-transfer (a transfer leg before and after this broadcast) the
+  // anchor is moved to the target this node was commanding, so the target is continuous
+  // and the position loop catches up; lift-off and touch-down still use the measured foot.
+  if (was_transfer && !o.support) st.gait.transfer_offset += st.motion.p_target - st.kin.p_LegFoot;
+  st.t_broadcast = st.now;
+  st.phi_estimate = o.phi_estimate;
+  st.last_tick = b.tick;
+  ++st.broadcasts;
+  PhaseEstimateMsg e{};
+  e.phi_estimate = o.phi_estimate;
+  e.tick = b.tick;
+  e.leg = static_cast<std::uint8_t>(m.index);
+  e.support = o.support;
+  send_message(tx, me, kBrainEndpoint, e);
+  ++st.estimates_sent;
+}
+
+}  // namespace detail_node
+}  // namespace hexplorer::control
