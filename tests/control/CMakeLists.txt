@@ -3,6 +3,7 @@ hexplorer_test(test_feedforward_map SOURCES test_feedforward_map.cpp LABELS unit
 hexplorer_test(test_velocity_pi SOURCES test_velocity_pi.cpp LABELS unit)
 hexplorer_test(test_velocity_estimator SOURCES test_velocity_estimator.cpp LABELS unit)
 hexplorer_test(test_position_pi SOURCES test_position_pi.cpp LABELS unit)
+hexplorer_test(test_encoder_watch SOURCES test_encoder_watch.cpp LABELS unit)
 hexplorer_test(test_body_height SOURCES test_body_height.cpp LABELS unit)
 hexplorer_test(test_control_allocations SOURCES test_control_allocations.cpp LABELS unit)
 hexplorer_test(test_transport SOURCES test_transport.cpp
