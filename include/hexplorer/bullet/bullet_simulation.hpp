@@ -57,32 +57,26 @@ struct BulletSimulationConfig {
   /// Seed, drive parameter ranges and power-on pose.  `support_load` is ignored: the
   /// physics loads the drives.
   plant::PlantConfig plant{};
-  /// The library's defaults.  (This backend once raised the screws' edge-watch allowance to
-  /// 100 counts because loaded support screws stalled with live encoders; the watch now
-  /// takes the load into account itself: LegNodeConfig::edge_watch_load.)
+  /// The library's defaults: the encoder watch's load allowance (LegNodeConfig::
+  /// edge_watch_load) covers the drives the physics loads.
   control::LegNodeConfig leg{};
   control::BrainNodeConfig brain{};
   BulletWorldConfig world{};
   double u_max = 0.025;            ///< as PlantSimulationConfig::u_max [m/s]
   /// Which open-loop map the legs' feed-forward uses on the ground, from the release on,
   /// until calibrated (plant::ideal_feedforward): the loaded (support) friction or the
-  /// unloaded (transfer) one.  Loaded by default: on the ground a leg spends 70–80 % of its
-  /// time in support, and with the unloaded map support screws under the physics' loads
-  /// stayed below breakaway long enough for the encoder watch to fault them (rotation at
-  /// 0.05 rad/s and crab at 1 cm/s halted after 2.3–2.5 s; with the loaded map they walk
-  /// 6.6 and 9.7 s).  On the stand (homing, standing, lowering) the legs hang and their
-  /// drives are unloaded, so the legs use the unloaded map there whatever this says: with
-  /// the loaded map's dead zone (up to 0.06 duty wider) a 80 mm/s screw runs ≈ 4 mm/s where
-  /// the start-pose position loop asks 0.1 mm/s, limit-cycles ±23 µm around the target and
-  /// never meets the 5 µm arrival tolerance (the brain's stand timeout halted the bring-up).
+  /// unloaded (transfer) one.  Loaded by default: on the ground a leg spends most of its
+  /// time in support, where the unloaded map leaves a loaded screw below breakaway.  On the
+  /// stand (homing, standing, lowering) the legs hang and their drives are unloaded, so the
+  /// legs use the unloaded map there whatever this says (with the loaded map's wider dead
+  /// zone a hanging screw limit-cycles about the start pose, never within its arrival
+  /// tolerance).
   bool loaded_feedforward = true;
   /// At t = 0 (standing on the ground, settled) the maps are remade with each drive's
   /// standing load from the physics (× `standing_load_factor`) added to its friction (a
   /// self-locking drive's load only resists): what open-loop runs on the ground would
-  /// measure.  Without it a standing support screw's PWM sits just above the map's dead zone,
-  /// below the breakaway its load adds (5–16 N ≈ 0.01–0.05 duty), the screw stays put while
-  /// the height loop asks µm/s, and the encoder watch's map-predicted travel faulted a leg
-  /// 0.5–1.5 s after t = 0 with the 80 mm/s drives.
+  /// measure, so a standing support screw's PWM clears the breakaway its load adds instead
+  /// of sitting just above the unloaded map's dead zone.
   bool standing_load_feedforward = true;
   double standing_load_factor = 1.0;
   bool homing_telemetry = true;    ///< pass the bring-up rows (t < 0) to the sink

@@ -68,9 +68,9 @@ struct BrainNodeConfig {
   double heartbeat_period = 0.1;
   /// Walking: the brain asks every leg for its state each tick ("send update", §5.1, 100 Hz)
   /// and a leg it has not heard from for this long is silent [s] (≤ 0: only the rounds
-  /// decide).  60 ms: five unanswered requests — one lost frame is routine on a busy bus,
-  /// five in a row are a dead board — so the halt comes ≤ 60 ms + two ticks after the
-  /// leg's last word, inside the 100 ms the CAN issue asks for.
+  /// decide).  Five unanswered requests: one lost frame is routine on a busy bus, five in a
+  /// row are a dead board; the halt comes ≤ silent_timeout + two ticks after the leg's last
+  /// word, within the 100 ms allowed for telling a dead board (docs/can-protocol.md).
   double silent_timeout = 0.06;
 };
 

@@ -2,58 +2,57 @@
 /// \file encoder_watch.hpp
 /// The encoder watch: tells a dead encoder from a live one on a driven joint, from the
 /// counts alone, once per control period (the leg node's kEncoder fault, leg_node.hpp).
+/// Why: the thesis robot lost leg 5's hip encoder in support (chapter 5, §5.4), and a hip
+/// count is 0.0031 rad (§2.2.4), so a live hip is silent for res/|v| between its edges.
 ///
 /// Over the period just ended (driven by the previous commands), two rules; either gives a
 /// verdict (the joint, the rule, a figure):
 ///  (a) the EDGE WATCH (fast).  The joint was asked to move at v_ref (support: the
 ///      Jacobian's joint rate; transfer/standing: the position PI's velocity command; homing:
-///      the homing speed) and the PWM applied drives it at v_map (the feed-forward map, which
-///      is the steady speed including friction and the dead zone).  Bounds of its velocity:
+///      the homing speed) and the PWM applied drives it at v_map (the feed-forward map, the
+///      steady speed including friction and the dead zone, §5.2.1).  Bounds of its velocity:
 ///      v_lo moves toward min(v_ref, v_map) no faster than the slowest motor lag τ_m
 ///      (`motor_tau`) when that is above it and drops to it at once otherwise; v_hi mirrors
 ///      it toward max(v_ref, v_map).  (A drive approaches its steady speed with a lag ≤ τ_m,
 ///      and friction only stops it sooner, so v_lo ≤ v ≤ v_hi; a reversal is bounded by the
-///      deceleration from the old speed, not only by the new one.)  Their integrals since
-///      the last edge bound the travel: s_lo ≤ Δx ≤ s_hi.  With d the last edge's
+///      deceleration from the old speed, not only by the new one.)  Their exact integrals
+///      since the last edge bound the travel: s_lo ≤ Δx ≤ s_hi.  With d the last edge's
 ///      direction, a live encoder must have shown an edge once
 ///          d = +1:  s_lo > n·res  (on past the next boundary)  or  −s_hi > b + n·res
 ///                   (back through the gap b and the boundary just crossed);
 ///          d = −1:  the mirror;   no edge yet: either way beyond b + n·res,
-///      n = `edge_counts` per joint (hip 1.2, screws 20 of their 1.1 µm counts).  At an
-///      edge the bounds restart from the boundary, the upper one a period's motion past it.
-///      With exact bounds the reach (the left sides over res) stays below 1 count; the
-///      margin n − 1 covers a map that overstates the speed by up to (n − 1)/n.
+///      n = `edge_counts` per joint.  At an edge the bounds restart from the boundary, the
+///      upper one a period's motion past it.  With exact bounds the reach (the left sides
+///      over res) stays below 1 count; the margin n − 1 covers a map that overstates the
+///      speed by up to (n − 1)/n.
 ///      LOADED (the foot's contact switch closed this tick or the last): the map holds the
 ///      drive's friction and (on the ground) its standing load, not the load of the moment,
 ///      and a self-locking drive's load only resists: it slows the drive by at most
 ///      ΔF·v_nl/F_s (the speed–torque line, F_s = max_force, v_nl = max_speed; viscous
 ///      friction only makes it less) and never reverses it.  So v_lo's target also takes
-///      v_slow = the map's speed moved toward zero by that (`load_speed`, from
-///      `load`), not past it (v_hi's likewise for reverse motion).  This is the
-///      bound, not a longer horizon: a loaded drive is held by its load for as long as its
-///      PI has not wound the PWM past the load (on the physics up to 240 ms), and an
-///      allowance in counts or time long enough for that would blunt the rule everywhere.
-///      The price: in a loaded leg a dead encoder is told only once the PI has wound the
-///      PWM past the largest load (Bullet, forward walk, leg 5 in support, all braked after:
-///      hip 100–130 ms with 2 N m (1 N m: 70–130 ms; none: 30–110 ms); L1 at ≤ 2 mm/s 240–570 ms
-///      with 80 N instead of 80–150 ms) — no fall in any case; on a stand (swimming, no
-///      contact) nothing changes.  Latency
-///      ≈ n·res/|v|: 41 ms for the hip at 0.09 rad/s, 79 ms at 0.047 rad/s; after a reversal
-///      add the gap and the deceleration.  No rule on the edges can beat res/|v| — a live
-///      encoder is silent that long (62 ms at 0.05 rad/s) — so a hip slower than
-///      ≈ 0.045 rad/s cannot be judged within 100 ms, nor any joint inside its backlash.
-///      `edge_reach_peak` keeps the largest reach of a run (the measured margin).
-///  (b) the STALL rule (slow, any speed): since its last count change, with G = backlash +
-///      `margin_counts` counts and P the open-loop travel the map predicts for the
-///      PWM applied (signed, through τ_m): driven above the dead zone + `duty_margin`
-///      for more than `stall_time` with P > G, or P > `travel_factor` × G.
-///      Loaded, P follows v_slow and only a PWM with v_slow ≠ 0 counts as driven (a loaded
-///      L2 held 240 ms at duty −0.21, where its map said 3 mm/s, tripped P > 1.5 G).
+///      v_slow = the map's speed moved toward zero by that (`load_speed`, from `load`), not
+///      past it (v_hi's likewise for reverse motion): a bound on the speed rather than a
+///      longer horizon, which would blunt the rule for unloaded joints too.  The price: in a
+///      loaded leg a dead encoder is told only once the PI has wound the PWM past the
+///      largest load.
+///      Latency ≈ n·res/|v| past the last edge, judged at the control ticks; after a reversal
+///      add the gap and the deceleration.  No rule on the edges can beat res/|v| (a live
+///      encoder is silent that long), so a hip slower than ≈ 0.045 rad/s cannot be judged
+///      within 100 ms, nor any joint inside its backlash.  `edge_reach_peak` keeps the
+///      largest reach of a run (the measured margin).
+///  (b) the STALL rule (slow, any speed): with G = backlash + `margin_counts` counts and P
+///      the open-loop travel the map predicts since the last count change — its speed
+///      follows the map's speed for the PWM applied (signed) through τ_m, a = dt/(τ_m + dt)
+///      per driven period without an edge, and P sums it × dt — a joint driven above the
+///      dead zone + `duty_margin` for more than `stall_time` with P > G, or with
+///      P > `travel_factor` × G.  Loaded, P follows v_slow and only a PWM with v_slow ≠ 0
+///      counts as driven (a load may hold the drive at any PWM its allowance covers).
 ///
 /// Model apart from state (`EncoderWatchModel` immutable, `EncoderWatchState` mutable);
 /// `encoder_watch_step` is the step.  Real-time safe: no allocation, no exceptions, no
 /// locks, one bounded loop over the three joints.  `make_encoder_watch_model` runs at
-/// configuration and may allocate (the reason string).
+/// configuration and may allocate (the reason string).  The tuned allowances and the runs
+/// that chose them: docs/tuning.md.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -68,29 +67,21 @@ namespace hexplorer::control {
 
 /// What a user chooses for the encoder watch, per joint {L1, L2, hip} where an array.
 struct EncoderWatchConfig {
-  double duty_margin = 0.10;   ///< above the map's dead-zone edge [duty]
-  double stall_time = 0.15;    ///< [s]
-  double travel_factor = 1.5;  ///< × G, G = backlash + margin counts
-  std::array<double, 3> margin_counts{400.0, 400.0, 2.0};  ///< counts in G {L1, L2, hip} (screws: 0.44 mm, a few ticks at full speed)
-  /// Edge watch (the fast rule): counts of EXPECTED motion with no edge {L1, L2, hip}, on
-  /// top of the backlash when the motion is against the last edge's direction.
+  double duty_margin = 0.10;   ///< stall rule: driven means |PWM| ≥ the map's dead-zone edge + this [duty]
+  double stall_time = 0.15;    ///< stall rule: driven this long with P > G [s]
+  double travel_factor = 1.5;  ///< stall rule: P > this × G whatever the time
+  /// Counts in G = backlash + margin (screws: 0.44 mm, a few ticks at full speed).
+  std::array<double, 3> margin_counts{400.0, 400.0, 2.0};
+  /// Edge watch: n, the counts of least motion with no edge {L1, L2, hip}, on top of the
+  /// backlash when the motion is against the last edge's direction (screws: 20 of their
+  /// 1.1 µm counts).
   std::array<double, 3> edge_counts{20.0, 20.0, 1.2};
-  /// Encoder watch of a LOADED leg (its foot's contact switch closed this tick or the last):
-  /// the largest load {L1 [N], L2 [N], hip [N m]} a drive may carry beyond what its map holds.
-  /// A self-locking drive's load only resists, so it slows the drive by at most
-  /// load × max_speed / max_force (the motor's speed–torque line) and never reverses it: the
-  /// lower bound of a driven joint's speed is the map's speed less that, not less than zero
-  /// (encoder_watch).  Measured on the Bullet physics (forward 0.01 m/s, seeds 1–8, 30 s):
-  /// support screw loads up to 150 N, up to 136 N off the standing load the maps hold (a
-  /// tripod taking over, touch-downs); hip up to 2.4 N m.  The smallest allowances with no
-  /// false fault: screws 60 N (peak reach up to 8.5 of the 20 counts; 45 N faulted a live L1
-  /// in 5 of 8 walks), hip 0.5 N m (peak 0.99 of 1.2 counts; none: up to 1.21, a fault in 1
-  /// of 8).  So 80 N (16 mm/s of the 80 mm/s screws; peak 0.4–0.7 counts).  The hip's 1 N m
-  /// chosen from those walks halted the 60 s scripted walk (translation with rotation, where
-  /// the hips carry the yaw) on a live hip in 5 of seeds 1–8; 1.5 N m none, so 2 N m
-  /// (0.107 rad/s of the 0.8 rad/s hip): seeds 1–16 of the scripted walk without a halt.
-  /// Larger costs latency for a dead encoder in a loaded leg (see encoder_watch); 0 = the map
-  /// bounds the speed.  Unused on a stand (no contact).
+  /// Load allowance of a LOADED leg: the largest load {L1 [N], L2 [N], hip [N m]} a drive
+  /// may carry beyond what its map holds.  A self-locking drive's load only resists, so it
+  /// slows the drive by at most load × max_speed / max_force (the motor's speed–torque line)
+  /// and never reverses it: the least speed of a driven joint is the map's speed less that,
+  /// not less than zero.  Larger costs latency for a dead encoder in a loaded leg; 0: the
+  /// map bounds the speed.  Unused on a stand (no contact).
   std::array<double, 3> load{80.0, 80.0, 2.0};
 };
 

@@ -24,17 +24,16 @@
 /// phase estimates and reporting (FaultMsg, repeated every `fault_repeat`):
 ///  - the E-stop latch set (outside the reset at the start of homing);
 ///  - a limit switch: any in READY/WALKING; one newly reached while STANDING;
-///  - an encoder (`encoder_watch`): (a) no edge although bounds of the joint's motion since
-///    the last edge (the controller's velocity reference and the map's speed for the PWM,
-///    through the slowest motor lag) say it must have crossed `edge_watch_counts` cells,
-///    plus the backlash after a reversal — the fast rule, ≈ 1.2·res/|v| (hip at 0.09 rad/s:
-///    41 ms); (b) a stall rule for any speed (driven above the dead zone for
+///  - an encoder (encoder_watch.hpp, `encoder_watch` to switch it off): (a) no edge although
+///    bounds of the joint's motion since the last edge (the controller's velocity reference
+///    and the map's speed for the PWM, through the slowest motor lag) say it must have
+///    crossed `edge_watch_counts` cells, plus the backlash after a reversal — the fast rule,
+///    ≈ n·res/|v|; (b) a stall rule for any speed (driven above the dead zone for
 ///    `encoder_stall_time`, or the map's open-loop travel past backlash + a margin).  In a
 ///    LOADED leg (its foot's contact switch closed) both take the map's speed less what the
 ///    largest load a self-locking drive may carry (`edge_watch_load`) takes off it: a loaded
-///    screw or hip legitimately stalls at a PWM its map says moves it (on the physics: screw
-///    loads up to 150 N, the hip's up to 2.4 N m), and no rule on the counts can tell that
-///    stall from a dead encoder until the PWM beats the load;
+///    screw or hip legitimately stalls at a PWM its map says moves it, and no rule on the
+///    counts can tell that stall from a dead encoder until the PWM beats the load;
 ///  - kinematics (kKinematics, with a FaultDetail): a joint reading more than
 ///    `reading_margin` outside its range (impossible: the hard stops are closer), Newton not
 ///    converging (the readings do not assemble), a singular Jacobian, an IK target outside

@@ -29,7 +29,7 @@ struct LegNodeConfig {
   double screw_home_timeout = 15.0;  ///< stage 1 [s]
   double hip_home_timeout = 15.0;    ///< each of stages 2 and 3 [s]
   double hip_span_tolerance = 0.05;  ///< |measured − model θ3 span| [rad]
-  // Encoder watch (encoder_watch.hpp; EncoderWatchConfig documents each allowance).
+  // Encoder watch: the defaults and their rules are EncoderWatchConfig's (encoder_watch.hpp).
   double encoder_duty_margin = EncoderWatchConfig{}.duty_margin;      ///< EncoderWatchConfig::duty_margin
   double encoder_stall_time = EncoderWatchConfig{}.stall_time;        ///< EncoderWatchConfig::stall_time
   double encoder_travel_factor = EncoderWatchConfig{}.travel_factor;  ///< EncoderWatchConfig::travel_factor
@@ -66,13 +66,13 @@ struct LegNodeConfig {
   std::array<double, 3> velocity_integral_limit{0.3, 0.3, 0.3};
   // Position PI (standing, transfer).
   double motor_tau = 0.05;  ///< upper bound of the drives' τ_m [s] (kp ≤ 1/(4 τ_m))
-  /// [unit/s], capped at 0.9 × the map's full-PWM speed (the cap is what binds with the
-  /// shipped drives: 80 mm/s screws, 0.8 rad/s hip).
+  /// [unit/s], capped at 0.9 × the map's full-PWM speed (headroom for the PI above the
+  /// feed-forward).
   std::array<double, 3> position_v_max{0.08, 0.08, 0.8};
-  /// [unit/s²]: a moving transfer target is chased with a lag of v²/(2 a_max).  Screws 0.5:
-  /// a transfer target that stops while the screw runs at 40 mm/s is met by a setpoint that
-  /// brakes over ≥ 80 ms (longer than the slowest drive lag, 50 ms), so the screw does not
-  /// coast 2 mm past it onto its under-travel switch (measured: 1.7 mm at 1 m/s²).
+  /// [unit/s²]: a moving transfer target is chased with a lag of v²/(2 a_max).  A target
+  /// that stops under a screw at 40 mm/s is met by a setpoint braking over v/a_max ≥ 80 ms,
+  /// longer than the slowest drive lag τ_m, so the screw does not coast past it onto its
+  /// under-travel switch (§5.2.2: no overshoot).
   std::array<double, 3> position_a_max{0.5, 0.5, 5.0};
   std::array<double, 3> position_tolerance{5e-6, 5e-6, 0.005};
   std::array<double, 3> position_integral_band{5e-4, 5e-4, 0.02};

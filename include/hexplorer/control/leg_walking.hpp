@@ -105,14 +105,10 @@ inline hal::LegCommands walking_support_step(const LegNodeModel& m, LegNodeState
   // The joint ranges bound the support motion too: a joint rate toward the nearer end of
   // its range is at most (distance to `target_clearance` inside that end) / τ_m, so the
   // joint slows to a stop that far inside — and is pushed back if it is closer — instead
-  // of running onto its switch (a fault).  Inactive in the range's interior.  What it is
-  // for: a foot put down outside the workspace at the support height (on the physics a
-  // transfer foot trails its target outward and meets ground that is higher than planned,
-  // because the body sits lower on fewer legs; measured 4.5 mm beyond its foothold with
-  // the foothold itself at L1_min + 0.3 mm): the body-height loop then asks L1 to go below
-  // L_min (the switch faulted the leg within 0.2 s, halting 3 of 5 walks at 3.2 s).  Held,
-  // the foot stays a few millimetres above the support height until the stroke carries it
-  // back inside.
+  // of running onto its switch (a fault).  Inactive in the range's interior.  Why: a foot
+  // put down outside the workspace at the support height (ground higher than planned)
+  // would otherwise have the body-height loop drive a screw below L_min; held, the foot
+  // stays a little above the support height until the stroke carries it back inside.
   {
     const LegGeometry& g = m.geometry;
     const std::array<double, 3>& cl = m.config.target_clearance;
@@ -195,19 +191,15 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
   st.motion = gait::leg_motion_command(m.gait, st.gait, st.kin.p_LegFoot, since, contact);
   // A leg whose support begins while its foot is still in the air — more than the gait's
   // early-touch-down height above the ground — has a transfer to finish, not a ground point
-  // to hold: the drives trailed a transfer squeezed by a fast phase (plant start-up: 20 mm up
-  // and 8.6 mm beyond its foothold).  Switched to the support velocity there, the height loop
-  // lowers it where it is, outside the workspace at the ground (measured: L1 onto its
-  // under-travel switch 0.5 s later).  It keeps position control on the transfer's end — the
-  // foothold at the support height, inside the joint ranges — until it is down (its contact
-  // switch closed, or at that height); the support reference then starts where it landed.
-  // The foothold itself, not the transfer's last joint target: that is the re-anchored target
-  // of the last broadcast, and a broadcast after the trajectory's end re-anchors it on the
-  // foot wherever it is (measured on the physics: leg 1 in every cycle, its target frozen
-  // 9 mm above the support height — the foot hovered through its whole support phase and was
-  // dragged 53 mm along the ground whenever the body dipped onto it).  Contact ends it too:
-  // a foot on ground higher than planned is down, and position control on a fixed joint
-  // target would drag it along the ground as the body moves.
+  // to hold (its drives trailed a transfer squeezed by a fast phase): switched to the
+  // support velocity there, the height loop would lower it where it is, outside the
+  // workspace at the ground.  It keeps position control on the transfer's end — the
+  // foothold itself at the support height, inside the joint ranges, not the transfer's
+  // last joint target (a broadcast after the trajectory's end re-anchors that on the foot
+  // wherever it is) — until it is down (its contact switch closed, or at that height); the
+  // support reference then starts where it landed.  Contact ends it too: a foot on ground
+  // higher than planned is down, and position control on a fixed joint target would drag
+  // it along the ground as the body moves.
   if (late_touchdown(m, st, contact)) return walking_late_touchdown_step(m, st);
   if (st.motion.support) return walking_support_step(m, st, contact, dt, tx);
   return walking_transfer_step(m, st, tx);
@@ -229,13 +221,13 @@ inline void walking_broadcast_step(const LegNodeModel& m, LegNodeState& st, cons
   const bool was_transfer = !st.gait.phase.support && st.transfer_target_valid;
   const gait::LegGaitOutput o = gait::leg_gait_step(m.gait, st.gait, gb, st.kin.p_LegFoot, s.foot_contact);
   // Transfer re-anchoring on the COMMAND, not on the lagging foot.  The gait re-anchors its
-  // three-stage target at each broadcast to the foot it is given (leg_gait.hpp:
+  // three-stage target (§5.2.2) at each broadcast to the foot it is given (leg_gait.hpp:
   // transfer_offset = foot − nominal).  With real drives the foot trails the target that
-  // moved on since the last broadcast, so anchoring to the measured foot pulls the target
-  // back to the foot ten times a second: a sawtooth that kept plant transfers to 5–7 mm of
-  // the 40 mm lift.  Mid-transfer (a transfer leg before and after this broadcast) the
-  // anchor is moved to the target this node was commanding, so the target is continuous
-  // and the position loop catches up; lift-off and touch-down still use the measured foot.
+  // moved on since the last broadcast, so anchoring to the measured foot would pull the
+  // target back to the foot ten times a second (a sawtooth that eats the lift).
+  // Mid-transfer (a transfer leg before and after this broadcast) the anchor is moved to the
+  // target this node was commanding, so the target is continuous and the position loop
+  // catches up; lift-off and touch-down still use the measured foot.
   if (was_transfer && !o.support) st.gait.transfer_offset += st.motion.p_target - st.kin.p_LegFoot;
   st.t_broadcast = st.now;
   st.phi_estimate = o.phi_estimate;

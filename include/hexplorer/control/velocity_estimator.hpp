@@ -123,9 +123,9 @@ using EdgeKalmanState = EdgeKalmanStateTpl<double>;
 using EdgeKalmanStatef = EdgeKalmanStateTpl<float>;
 
 /// A model for `resolution` [unit/count] sampled every `dt` [s], with edge jitter 0.1
-/// count.  The hip defaults (0.0031 rad, q = 0.01) were tuned on the synthetic trajectory of
-/// the test (q swept 0.003–0.2: smaller q trades delay for ripple); for a lead screw scale q
-/// by (speed range)², e.g. (0.025 / 0.3)² · 0.01 ≈ 7e-5 (m/s²)²·s.
+/// count.  A smaller accel PSD q trades delay for ripple (the hip's q = 0.01 at 0.0031 rad:
+/// LegNodeConfig::estimator_psd, docs/tuning.md); for a lead screw scale q by (speed
+/// range)², e.g. (0.025 / 0.3)² · 0.01 ≈ 7e-5 (m/s²)²·s.
 template <typename S>
 EdgeKalmanModelTpl<S> make_edge_kalman(const S& resolution, const S& dt, const S& accel_psd) {
   EdgeKalmanModelTpl<S> m;

@@ -216,10 +216,10 @@ GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
   // (φ_L ≤ β), and one swept in high above the ground needs ≈ 1 s at U_max to land; the
   // thesis's 0.6 Hz filter lets β rise by 0.1 in 0.3 s when a heading reversal passes
   // through low speed (§3.2).  A β below eq. 3.12's only makes transfers slower than
-  // U_max requires, so falls pass at once.  0.02/s: even through the heading limiter a
-  // 120° step dips the filtered speed by a third for half a second, and at 0.1/s the β
-  // that followed moved a landing foot's φ_T from 0.69 to 0.96 in one tick: its trajectory
-  // ended 14 mm above the ground while its neighbours lifted (three feet down, S_M 0.02).
+  // U_max requires, so falls pass at once.  `max_beta_rise` is slow enough that the dip of
+  // the filtered speed a 120° heading step causes (a third, for half a second, even
+  // through the heading limiter) cannot push a landing foot's φ_T to its end in one tick
+  // (the values tried: docs/tuning.md).
   const S beta_eq = duty_factor(I.vx, I.vz, I.wy, m.r_max, m.u_max);
   const S beta_cap = st.tick == 0 ? beta_eq : st.beta + m.max_beta_rise * m.dt;
   st.beta = value_of(beta_eq) < value_of(beta_cap) ? beta_eq : beta_cap;

@@ -502,8 +502,8 @@ LegMotionCommandTpl<S> leg_motion_command(const LegGaitModelTpl<S>& m, const Leg
   // the height loop lowers it at U_max.  Backwards (a reversed cycle speeding up: measured
   // 3 mm above the lift-off point) the held foot would hover there while its neighbours
   // lift, so it goes to the target in a straight line at the height loop's rate (U_max).
-  // (Tried forward as well: in the Bullet scripted walk a leg's hip, driven that slowly
-  // through its backlash, read as a frozen encoder.)
+  // Not forward: a hip driven that slowly through its backlash reads as a frozen encoder
+  // (docs/tuning.md).
   const double off_norm = value_of(st.transfer_offset.norm());
   const bool at_end = !(value_of(span) > 1e-9);
   S keep = S(1);
