@@ -1,5 +1,5 @@
-// Gait speed (issue: BM_GaitTick, one brain step plus six leg steps with margins and foot
-// planning, double, ≤ 3 µs median) and the workspace ray distance.
+// Gait speed (BM_GaitTick, one brain step plus six leg steps with margins and foot
+// planning, double; target ≤ 3 µs median) and the workspace ray distance.
 #include <benchmark/benchmark.h>
 
 #include <chrono>

@@ -1,5 +1,5 @@
-// Leg kinematics speed (issue: warm FK ≤ 60 ns, IK ≤ 100 ns, joint velocities ≤ 60 ns, one
-// leg, double).  Inputs are precomputed support trajectories at 100 Hz so the warm start
+// Leg kinematics speed (targets: warm FK ≤ 60 ns, IK ≤ 100 ns, joint velocities ≤ 60 ns,
+// one leg, double).  Inputs are precomputed support trajectories at 100 Hz so the warm start
 // sees what a leg controller sees: 0.5 mm of foot travel per call at U_max.
 #include <benchmark/benchmark.h>
 

@@ -175,7 +175,7 @@ void BM_RenderAndEncodeFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderAndEncodeFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The figure (target ≥ 60 frames/s): render plus encode as hexplorer-sim --video
+// The video's figure (target ≥ 60 frames/s): render plus encode as hexplorer-sim --video
 // runs them, a whole clip per iteration from open() to close() (the encoder's flush and
 // its last frames counted): 118 frames, the walk's 2 s forward and back.  Arg: frames
 // queued to the encoder's worker (0: none, the sequential figure; 2: --video's default,

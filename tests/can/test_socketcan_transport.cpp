@@ -471,7 +471,7 @@ TEST(SocketCanTransport, TheRobotHomesStandsAndWalksOverRealFrames) {
               recorded, path.c_str(), 100.0 * bits_walking / 4.0 / can::kBitrate);
 
   // §5.4 over the bus: leg 5's board dies mid-walk (no more frames).  The brain must halt
-  // naming leg 5 within 100 ms (the issue's bound; brain_node.hpp: its 100 Hz state
+  // naming leg 5 within 100 ms (the bound for a dead board; brain_node.hpp: its 100 Hz state
   // requests go unanswered for silent_timeout = 60 ms, + two ticks), and every other leg
   // must brake on the halt it receives over CAN — no deadlock, no leg walking on.
   const hal::Time t_dead = rig.t;
@@ -513,7 +513,7 @@ struct FaultInjector {
   }
 };
 
-// Issue 6, "Faults and bad input": with 1 % of the frames dropped, duplicated or corrupted,
+// Faults and bad input: with 1 % of the frames dropped, duplicated or corrupted,
 // the robot keeps walking or halts safely with a reason — never a hang (the brain ends in
 // WALKING or HALTED, never stuck on the way), never a leg walking on stale commands (a
 // walking leg has had a broadcast within its brain_timeout, every tick), and after a halt

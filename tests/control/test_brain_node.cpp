@@ -115,7 +115,7 @@ TEST(BrainNode, LegFiveHipEncoderDiesInSupportSafeHaltWithin100ms) {
   EXPECT_EQ(h.reason, FaultReason::kEncoder);
   EXPECT_EQ(h.joint, 2);  // the hip
   EXPECT_STREQ(fault_joint_name(h.joint), "hip");
-  // Every motor braked within 100 ms of the encoder's death (the requirement,
+  // Every motor braked within 100 ms of the encoder's death (the requirement,
   // counted from the failure itself, not from its detection).
   EXPECT_LE(t_braked - t_inject, 0.100 + 1e-9);
   EXPECT_LE(t_braked - t_fault, 0.010 + 1e-9);  // the halt: one brain tick after the report
@@ -286,11 +286,9 @@ TEST(BrainNode, CleanRunsRaiseNoEncoderOrKinematicsFault) {
 }
 
 // Clean walking on the plant (body on a stand): 6 plants × the three swimming commands,
-// two minutes each.  Before the transfer re-anchoring on the command, the drive speeds for
-// U_max and the support position loop, every one of these walks halted within 4–16 s (a
-// support leg at a limit switch after transfers that lifted 5–7 mm).  What still ends a
-// walk early is listed (the report): a phase run-away of the gait when a leg starts its
-// support on its CWV boundary.
+// two minutes each (the runs behind the transfer re-anchoring on the command and the
+// support position loop: docs/tuning.md).  What still ends a walk early is listed (the
+// report): a phase run-away of the gait when a leg starts its support on its CWV boundary.
 TEST(BrainNode, PlantWalksStayCleanForTwoMinutes) {
   const gait::BodyInputs cmds[] = {{0.01, 0.0, 0.0, 0.0}, {-0.01, -0.01, 0.0, 0.0}, {0.0, 0.0, 0.15, 0.0}};
   const char* names[] = {"vx", "vx_vz", "wy"};

@@ -187,7 +187,7 @@ TEST(Transport, LegSilentForTwoRoundsHaltsTheRobot) {
 }
 
 // A dead leg board (every message it sends is lost): the walking brain's 100 Hz state
-// requests go unanswered and it halts on the silence within 100 ms (the CAN issue's bound;
+// requests go unanswered and it halts on the silence within 100 ms (the bound for a dead board;
 // BrainNodeConfig::silent_timeout 60 ms + two ticks), naming the leg.
 bool drop_from_leg4(const Message& m, Endpoint /*to*/, void* /*context*/) { return m.source == leg_endpoint(4); }
 

@@ -478,7 +478,7 @@ TEST(RobotDescription, RejectsFootOriginDisagreeingWithR2) {
 }
 
 TEST(RobotDescription, RejectsHipOriginDisagreeingWithRho) {
-  // Leg 1 (δ_1 = 0) sits at ρ (1, 0, 0), the file's own ρ (0.22 when this test was written);
+  // Leg 1 (δ_1 = 0) sits at ρ (1, 0, 0), the shipped file's own ρ;
   // move it 2 cm inward.
   const std::string rho = shipped_body_text("rho");
   const Edit e = edit("<joint name=\"leg1_hip\"", "xyz=\"" + rho + " 0 0\"",
@@ -555,7 +555,7 @@ TEST(RobotDescription, RejectsBadBoolean) {
 }
 
 TEST(RobotDescription, RejectsRingsInsideTheHipAxes) {
-  // The rings (ring_radius 0.24 when this test was written) shrunk to 1 cm inside ρ (0.22).
+  // The rings (the shipped file's ring_radius) shrunk to 1 cm inside its ρ.
   const std::string rho = shipped_body_text("rho");
   const Edit e = edit("<body rho", "ring_radius=\"" + shipped_body_text("ring_radius") + "\"",
                       "ring_radius=\"" + number_text(std::stod(rho) - 0.01) + "\"");

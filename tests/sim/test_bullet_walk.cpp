@@ -11,14 +11,11 @@
 //  (e) the thesis's failure (§5.4): leg 5's hip encoder dies in support mid-walk → the
 //      brain halts naming leg 5, every motor brakes, and the robot stays standing; the
 //      same for its L1 encoder;
-//  (g) the walk: forward at 0.01 m/s for 60 s (three seeds): within 10 % of the
+//  (g) the reference walk: forward at 0.01 m/s for 60 s (three seeds): within 10 % of the
 //      command, no fall, no halt, support-foot slip ≤ 2 mm per step on average;
 //  (h) pure rotation (0.15 rad/s asked) for 30 s and crab walks on six headings for 20 s:
 //      no fall, no halt, S_M > 0 throughout.
-// (b) also asserts that transfer feet leave the ground (before the transfer re-anchoring on
-// the command they did not: ≤ 2.8 mm, a shuffle).  Until the load-aware encoder watch and the
-// leg node's range-end guard of the support rates, the merged controller walked only
-// ≈ 2–8 s on this physics (docs/simulation.md), so (b) walks 3 s.
+// (b) walks 3 s and also asserts that transfer feet leave the ground (step, not shuffle).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -155,9 +152,9 @@ TEST(BulletWalk, ShortForwardWalkMovesTheBodyForwardWithoutFalling) {
               1e3 * lift);
   ASSERT_GT(ideal, 0.01);  // the command did get through the filter
   EXPECT_GT(transfers, 3);  // the legs stepped
-  // The feet step, not shuffle: 10 mm is 3.5× the highest foot before the re-anchoring
-  // fix (2.8 mm) and a third of the 28 mm measured (the plan lifts the kinematic foot
-  // 40 mm, of which ≈ 3.6 mm only extends the loaded spring).
+  // The feet step, not shuffle: 10 mm is 3.5× the highest foot of a transfer re-anchored
+  // on the measured foot (2.8 mm, docs/tuning.md) and a third of the 28 mm measured (the
+  // plan lifts the kinematic foot 40 mm, of which ≈ 3.6 mm only extends the loaded spring).
   EXPECT_GT(lift, 0.010);
   // Forward within 20 % of the ideal (feet slip a little, the height loop bobs); sideways
   // and yaw drift small; the body stays within 5 mm of its standing height.
@@ -328,11 +325,9 @@ TEST(BulletWalk, LegFiveHipEncoderDiesInSupportRobotHaltsAndStaysStanding) {
   // Latency.  Leg 5 is loaded (its foot on the ground), so its watch allows for the largest
   // load the hip may carry (LegNodeConfig::edge_watch_load: a loaded self-locking hip
   // stalls with a live encoder at a PWM its map says moves it) and tells the dead encoder
-  // once the PI has wound the PWM past that: with 2 N m measured 100–130 ms to the halt over
-  // faults at 1.9–3.5 s and two seeds (1 N m: 70–130 ms, but live hips halted the scripted
-  // walk; none: 30–110 ms, which also faulted live hips in forward walks;
-  // docs/simulation.md).  The plant's ≤ 100 ms (test_brain_node, legs swimming)
-  // is for an unloaded leg.
+  // once the PI has wound the PWM past that: measured 100–130 ms to the halt over faults
+  // at 1.9–3.5 s and two seeds (the other allowances tried: docs/tuning.md).  The plant's
+  // ≤ 100 ms (test_brain_node, legs swimming) is for an unloaded leg.
   EXPECT_LE(sim.all_braked_time() - t_inject, 0.15);
 }
 
@@ -419,15 +414,13 @@ WalkSummary summarize(const std::vector<TelemetryRow>& rows) {
   return w;
 }
 
-// The walk: forward at 0.01 m/s for 60 s simulated on the physics, three plants
+// The reference walk: forward at 0.01 m/s for 60 s simulated on the physics, three plants
 // (seeds), each from its bring-up.  Measured (seeds 1–10): every walk the whole 60 s,
 // 0.609–0.622 m (the command: 0.6 m), S_M ≥ 0.38, support-foot slip 1.4–1.7 mm per step
-// on average (with the 7 warm-started PGS sweeps, seeds 1–3: 1.58–1.76 mm; with Bullet's
-// 10 cold sweeps 1.45–1.53, docs/simulation.md "Physics speed"), at most 6.7 mm in one step (the report's touch-down-to-switch-open figure:
-// 2.0–2.6 mm, see summarize).  Before the load-aware encoder watch, the range-end guard of
-// the support rates and the late support's foothold (leg_node.hpp), seeds 1, 3 and 4 halted
-// at 3.2 s on an L1 under-travel switch, and leg 1 was dragged ≈ 53 mm along the ground
-// once a cycle.  Wall time ≈ 4 s a seed on this machine.
+// on average (seeds 1–3: 1.58–1.76 mm, docs/simulation.md "Physics speed"), at most 6.7 mm
+// in one step (the report's touch-down-to-switch-open figure: 2.0–2.6 mm, see summarize).
+// What the leg node's support range guard and late touch-down are for: docs/tuning.md.
+// Wall time ≈ 4 s a seed on this machine.
 TEST(BulletWalk, SixtySecondsForwardWithinTenPercentWithoutFallHaltOrSlip) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     BulletSimulation sim;
@@ -612,10 +605,9 @@ TEST(BulletApp, HexplorerSimBackendBulletWritesTelemetryAndReport) {
 // The README's main job on the physics (the app's default backend): the 60 s scripted walk —
 // forward, crab at several headings, turn in place, translation with rotation and the
 // abrupt heading change — without a fall or a halt, S_M > 0 and three feet down throughout;
-// on the main job's plant (seed 1) and on two others whose drives differ.  With the hip's
-// load allowance at 1 N m, tuned on forward walks only, seeds 2 and 3 (and 5, 6, 7 of 1–8)
-// halted at 45–50 s, in the translation with rotation, on a live hip read as a frozen
-// encoder (LegNodeConfig::edge_watch_load).  Wall time ≈ 4 s a seed.
+// on the main job's plant (seed 1) and on two others whose drives differ.  The walk that
+// chose the hip's load allowance (LegNodeConfig::edge_watch_load, docs/tuning.md): the hips
+// carry the yaw in the translation with rotation.  Wall time ≈ 4 s a seed.
 TEST(BulletApp, ScriptedWalkWithHeadingChangeAndCombinedMotion) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("hexplorer_bullet_script_" + std::to_string(::getpid()));

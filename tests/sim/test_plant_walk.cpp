@@ -2,7 +2,7 @@
 // nodes on the plant's motor models, the body on a stand — the thesis's "swimming" (§5.4).
 //  (a) foot 1 in the leg-1 frame follows the kinematic simulation's trajectory (thesis
 //      Fig. 5.8, the real robot swimming, vs Fig. 5.9, the kinematic simulation) for the
-//      three commands of the issue; a PNG of both is written into the test's binary dir;
+//      three swimming commands; a PNG of both is written into the test's binary dir;
 //  (b) the thesis's failure: leg 5's hip encoder dies during support mid-walk → safe halt
 //      within 100 ms of the encoder's death, the halt names leg 5 and the encoder, every
 //      motor stays braked afterwards (telemetry), the app's report says so;
@@ -196,8 +196,8 @@ StrokeError stroke_error(const Trace& plant, const Trace& kin, double t0, double
   return out;
 }
 
-/// How well the plant's support strokes follow eq. 3.26's integral (gap of the issue: the
-/// support control had no position feedback): for each support run of the plant foot in
+/// How well the plant's support strokes follow eq. 3.26's integral (the thesis's support
+/// control has no position feedback, §5.2.1): for each support run of the plant foot in
 /// t ∈ [t0, t1], from `settle` s after touch-down, the foot's path against eq. 3.26
 /// integrated (midpoint rule, 100 Hz) from the foot's own position then, under the same
 /// filtered command; RMS of the horizontal (x, z) difference [m] and the largest end drift.
@@ -264,7 +264,7 @@ class Swimming : public ::testing::TestWithParam<SwimCase> {};
 
 // Window t ∈ [kT0, kT1] of the walk: from 0.5 s (the first broadcast's transients: the
 // legs leave the braked start pose) to 40 s (≈ 5 kinematic cycles at v_x = 0.01).  The plant
-// walk must run clean through it (it used to halt at 4–16 s: see the report).
+// walk must run clean through it.
 constexpr double kT0 = 0.5, kT1 = 40.0;
 // Tolerance of the stroke shapes: 2 mm ≈ twice the hip's backlash at the foot (0.01 rad at
 // ≈ 0.1 m, which the velocity loop on the axle encoder sees but cannot remove) plus a few
@@ -272,7 +272,7 @@ constexpr double kT0 = 0.5, kT1 = 40.0;
 constexpr double kStrokeTolerance = 0.002;
 // In pure rotation the support stroke is an arc about the body axis whose radial part
 // depends on where the foot landed: the plant's foot touches down ≈ 5 mm (in z) from the
-// kinematic one, which bends the x-arc by up to ≈ 3 mm over a stroke (measured 3.0 mm; 1.6 mm since transfers are held on their foothold).
+// kinematic one, which bends the x-arc by up to ≈ 3 mm over a stroke (measured 1.6 mm).
 // The support control itself is judged by the tracking below (eq. 3.26 from the plant's
 // own touch-down), which does not depend on the landing point.
 constexpr double kStrokeToleranceRotation = 0.004;
@@ -281,16 +281,15 @@ constexpr double kStrokeToleranceRotation = 0.004;
 constexpr double kSettle = 0.5;
 // Absolute RMS (no alignment): what is left is the phase offset of the plant's gait
 // against the kinematic one (its transfers land a few tenths of a second early or late, so
-// φ drifts) — measured 20.0, 24.9 and 18.6 mm over 40 s (v_x, v_x = v_z, ω_y) (it was 28–63 mm over 7 s when plant
-// transfers lifted only 5–7 mm); 30 mm bounds it.  The lift must reach 90 % of the
+// φ drifts) — measured 20.0, 24.9 and 18.6 mm over 40 s (v_x, v_x = v_z, ω_y); 30 mm
+// bounds it.  The lift must reach 90 % of the
 // kinematic one (measured 40.3–40.7 mm of 39.6–40.0 mm).
 constexpr double kAbsoluteTolerance = 0.030;
 // Support tracking against eq. 3.26's own integral from the plant foot at touch-down (where
 // a foot on the ground would stay): the position loop (leg_node.hpp, 4/s) holds it within
 // a few hip counts at the foot (0.0031 rad ≈ 0.3 mm at 0.1 m each) and below the backlash
 // the axle encoder cannot see (0.01 rad ≈ 1 mm): 1 mm, RMS and at the end of every stroke.
-// Measured from touch-down 0.17–0.39 mm RMS, end ≤ 0.39 mm; without the loop (velocity control only, the
-// thesis's) 0.81–1.30 mm RMS, end up to 1.69 mm.
+// Measured from touch-down 0.17–0.39 mm RMS, end ≤ 0.39 mm (without the loop: docs/tuning.md).
 constexpr double kTrackingTolerance = 0.001;
 
 TEST_P(Swimming, FootOneFollowsTheKinematicTrajectory) {
@@ -433,7 +432,7 @@ TEST(PlantFault, LegFiveHipEncoderDiesInSupportSafeHaltWithin100ms) {
   const double t_fault = sim.first_fault_time(), t_braked = sim.all_braked_time();
   ASSERT_TRUE(std::isfinite(t_fault));
   ASSERT_TRUE(std::isfinite(t_braked)) << "some motor still runs at the end";
-  // Within 100 ms of the encoder's death (the issue's requirement), the halt itself one
+  // Within 100 ms of the encoder's death (the requirement), the halt itself one
   // control tick after the detection.
   EXPECT_LE(t_braked - t_inject, 0.100 + 1e-9);
   EXPECT_LE(t_braked - t_fault, 0.010 + 1e-9);
