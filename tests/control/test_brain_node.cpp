@@ -139,7 +139,7 @@ TEST(BrainNode, LegFiveHipEncoderDiesInSupportSafeHaltWithin100ms) {
   EXPECT_EQ(rig.leg(5).state().mode, LegMode::kFaulted);
 }
 
-// The encoder watch's physics (leg_node.hpp, encoder_watch (a)): a dead encoder is told
+// The encoder watch's physics (encoder_watch.hpp, the edge watch (a)): a dead encoder is told
 // from a live one only once the joint must have crossed a count boundary, i.e. after
 // n·res/|v| of motion with no edge (n = edge_watch_counts, 1.2) — after a reversal also the
 // backlash gap and the deceleration.  The halt follows one brain tick later and the

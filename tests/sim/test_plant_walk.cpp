@@ -223,7 +223,7 @@ Tracking support_tracking(const Trace& plant, double t0, double t1, double settl
     // Touch-down: the first row of the run with the foot down — within the gait's early
     // touch-down height (3 mm) of the support height.  A support that begins with the foot
     // still in the air (start-up transfers squeezed beyond the drives) finishes its transfer
-    // under position control first (leg_node.hpp); the ground point exists from there.
+    // under position control first (leg_walking.hpp); the ground point exists from there.
     std::size_t td = k;
     while (td < e && plant.p[td].y() > kSupportHeight + kDownHeight) ++td;
     std::size_t a = td;
@@ -286,7 +286,7 @@ constexpr double kSettle = 0.5;
 // kinematic one (measured 40.3–40.7 mm of 39.6–40.0 mm).
 constexpr double kAbsoluteTolerance = 0.030;
 // Support tracking against eq. 3.26's own integral from the plant foot at touch-down (where
-// a foot on the ground would stay): the position loop (leg_node.hpp, 4/s) holds it within
+// a foot on the ground would stay): the position loop (leg_walking.hpp, 4/s) holds it within
 // a few hip counts at the foot (0.0031 rad ≈ 0.3 mm at 0.1 m each) and below the backlash
 // the axle encoder cannot see (0.01 rad ≈ 1 mm): 1 mm, RMS and at the end of every stroke.
 // Measured from touch-down 0.17–0.39 mm RMS, end ≤ 0.39 mm (without the loop: docs/tuning.md).
