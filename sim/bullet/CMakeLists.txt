@@ -5,7 +5,7 @@
 # PRIVATE: no public header includes it.
 pkg_check_modules(BULLETPC REQUIRED IMPORTED_TARGET bullet)
 find_package(fmt REQUIRED)
-hexplorer_add_part(bullet SOURCES bullet_world.cpp bullet_hardware.cpp bullet_simulation.cpp)
+hexplorer_add_part(bullet SOURCES bullet_world.cpp bullet_world_step.cpp bullet_hardware.cpp bullet_simulation.cpp)
 target_link_libraries(hexplorer_bullet
   PUBLIC hexplorer::hexplorer hexplorer::sim hexplorer::plant hexplorer::control
   PRIVATE PkgConfig::BULLETPC fmt::fmt)

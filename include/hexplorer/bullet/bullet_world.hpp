@@ -36,7 +36,8 @@
 ///
 /// ### Axes
 /// Bullet is z-up: Bullet (X, Y, Z) = thesis (x, −z, y), as the URDF.  The conversion is
-/// done in this file's implementation only; every public value is in thesis axes.
+/// done in the implementation's private header only (sim/bullet/bullet_world_impl.hpp);
+/// every public value is in thesis axes.
 ///
 /// ### The stand
 /// `hold_base` holds the base kinematically at a pose (the robot on a stand, or lowered by
