@@ -5,7 +5,7 @@
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil)
 pkg_check_modules(RENDER_CAIRO REQUIRED IMPORTED_TARGET cairo)
-hexplorer_add_part(render SOURCES renderer.cpp video_encoder.cpp png_writer.cpp)
+hexplorer_add_part(render SOURCES renderer.cpp scene.cpp overlay.cpp video_encoder.cpp png_writer.cpp)
 target_link_libraries(hexplorer_render
   PUBLIC hexplorer::hexplorer hexplorer::sim
   PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PkgConfig::RENDER_CAIRO)
