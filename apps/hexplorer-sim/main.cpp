@@ -229,6 +229,9 @@ int main(int argc, char** argv) {
     ro.width = width;
     ro.height = height;
     ro.title = fmt::format("Hexplorer  {} backend", backend);
+    // Feet and polygon from contact where the backend has a ground; the plant backend's
+    // robot hangs on a stand (no contact), so there they follow the gait phase, as its S_M.
+    ro.feet = plant_backend ? render::FootMarking::kGaitPhase : render::FootMarking::kContact;
     if (!renderer.init(sim_robot(), ro, &why)) return fail(why);
   }
   if (!video_path.empty() && !encoder.open(video_path, width, height, fps, &why)) return fail(why);

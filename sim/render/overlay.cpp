@@ -8,6 +8,7 @@
 #include <numbers>
 #include <string>
 
+#include "foot_marking.hpp"
 #include "palette.hpp"
 
 namespace hexplorer::render {
@@ -57,13 +58,15 @@ void draw_overlay(cairo_surface_t* surface, const RenderOptions& opt, const sim:
   }
   // Legend, bottom left.
   const double lx = pad, ly = opt.height - pad - 1.5 * lh;
-  const char* support = "support foot";
-  const char* transfer = "transfer foot";
-  const char* polygon = "support polygon";
+  // Red and blue feet and the polygon, named by the rule that picked them.
+  const FootLegend words = foot_legend(opt.feet);
+  const char* bearing = words.bearing;
+  const char* not_bearing = words.not_bearing;
+  const char* polygon = words.polygon;
   const char* com = "projected COM";
   cairo_text_extents_t e1, e2, e3, e4;
-  cairo_text_extents(cr, support, &e1);
-  cairo_text_extents(cr, transfer, &e2);
+  cairo_text_extents(cr, bearing, &e1);
+  cairo_text_extents(cr, not_bearing, &e2);
   cairo_text_extents(cr, polygon, &e3);
   cairo_text_extents(cr, com, &e4);
   const double sw = 1.6 * fs;  // swatch and gap
@@ -79,16 +82,16 @@ void draw_overlay(cairo_surface_t* surface, const RenderOptions& opt, const sim:
     cairo_show_text(cr, s);
     x += e.x_advance + fs;
   };
-  cairo_set_source_rgb(cr, kSupportFoot.r, kSupportFoot.g, kSupportFoot.b);
+  cairo_set_source_rgb(cr, kBearingFoot.r, kBearingFoot.g, kBearingFoot.b);
   cairo_arc(cr, x + 0.5 * fs, cy, 0.4 * fs, 0, 2 * kPi);
   cairo_fill(cr);
   x += sw;
-  label(support, e1);
-  cairo_set_source_rgb(cr, kTransferFoot.r, kTransferFoot.g, kTransferFoot.b);
+  label(bearing, e1);
+  cairo_set_source_rgb(cr, kFreeFoot.r, kFreeFoot.g, kFreeFoot.b);
   cairo_arc(cr, x + 0.5 * fs, cy, 0.4 * fs, 0, 2 * kPi);
   cairo_fill(cr);
   x += sw;
-  label(transfer, e2);
+  label(not_bearing, e2);
   cairo_set_source_rgba(cr, kPolygon.r, kPolygon.g, kPolygon.b, 0.4);
   cairo_rectangle(cr, x, cy - 0.4 * fs, fs, 0.8 * fs);
   cairo_fill_preserve(cr);

@@ -18,8 +18,8 @@ inline constexpr Rgb kBracket{0.50, 0.52, 0.55};
 inline constexpr Rgb kLink{0.20, 0.38, 0.70};
 inline constexpr Rgb kCoupler{0.12, 0.25, 0.50};
 inline constexpr Rgb kScrew{0.90, 0.68, 0.15};
-inline constexpr Rgb kSupportFoot{0.85, 0.10, 0.10};
-inline constexpr Rgb kTransferFoot{0.10, 0.45, 0.95};
+inline constexpr Rgb kBearingFoot{0.85, 0.10, 0.10};
+inline constexpr Rgb kFreeFoot{0.10, 0.45, 0.95};
 inline constexpr Rgb kPolygon{0.90, 0.20, 0.20};
 inline constexpr Rgb kCom{0.10, 0.10, 0.10};
 

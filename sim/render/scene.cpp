@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 
+#include "foot_marking.hpp"
 #include "hexplorer/gait/stability_margin.hpp"
 
 namespace hexplorer::render {
@@ -276,7 +277,7 @@ void Scene::draw_robot(const sim::TelemetryRow& row) {
       }
     }
     const Vector3d foot = o.foot;
-    color(lt.support ? kSupportFoot : kTransferFoot);
+    color(bears_the_robot(opt.feet, lt) ? kBearingFoot : kFreeFoot);
     sphere(foot + Vector3d(0, 0.016, 0), 0.016);
   }
 }
@@ -325,7 +326,7 @@ void Scene::draw_support_and_com(const sim::TelemetryRow& row) const {
   std::array<bool, gait::kMaxSupportFeet> in{};
   for (std::size_t k = 0; k < kNumLegs; ++k) {
     feet[k] = gait::GroundPoint<double>(row.legs[k].foot_W.x(), row.legs[k].foot_W.z());
-    in[k] = row.legs[k].contact;
+    in[k] = bears_the_robot(opt.feet, row.legs[k]);  // the red feet (draw_robot)
   }
   const gait::SupportPolygon<double> poly = gait::support_polygon(feet, in);
   const double y = 0.001;

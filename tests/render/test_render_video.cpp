@@ -22,8 +22,12 @@ extern "C" {
 #include <libavformat/avformat.h>
 }
 
+#include <Eigen/Geometry>
+
 #include "hexplorer/description/robot_description.hpp"
+#include "hexplorer/sim/body_motion.hpp"
 #include "hexplorer/sim/kinematic_simulation.hpp"
+#include "hexplorer/gait/stability_margin.hpp"
 #include "hexplorer/render/renderer.hpp"
 #include "hexplorer/render/png_writer.hpp"
 #include "hexplorer/render/video_encoder.hpp"
@@ -32,6 +36,7 @@ extern "C" {
 namespace {
 
 namespace fs = std::filesystem;
+using hexplorer::render::FootMarking;
 using hexplorer::render::Image;
 using hexplorer::render::RenderOptions;
 using hexplorer::render::Renderer;
@@ -230,6 +235,169 @@ TEST(RenderTest, FramesAreNotBlankDeterministicAndShowTheRobotMoving) {
   ASSERT_TRUE(ro.init(robot(), small(true), &why)) << why;
   ASSERT_TRUE(ro.render(row_at(2.0), "", &why)) << why;
   EXPECT_GT(changed_pixels(a, ro.frame()), 500);
+}
+
+/// A camera nearly straight above the body, far and narrow (nearly orthographic; still
+/// nearer than the fog's start), no overlay or shadow, and the world → pixel map of the
+/// renderer's camera (renderer.hpp: the eye at camera_distance from the target
+/// (body_x, 0.10, body_z), camera_elevation above the horizontal, camera_azimuth about it;
+/// perspective fov_y; pixel row 0 at the top).
+struct TopView {
+  RenderOptions opt;
+  explicit TopView(FootMarking feet) {
+    opt.width = 960;
+    opt.height = 720;
+    opt.overlay = false;
+    opt.shadows = false;
+    opt.camera_distance = 3.6;
+    opt.camera_elevation = 1.55;
+    opt.fov_y = 0.30;
+    opt.feet = feet;
+  }
+  Eigen::Vector2d pixel(const TelemetryRow& row, const Eigen::Vector3d& p_W) const {
+    const Eigen::Vector3d target(row.body_x, 0.10, row.body_z);
+    const double ce = std::cos(opt.camera_elevation), se = std::sin(opt.camera_elevation);
+    const Eigen::Vector3d eye =
+        target + opt.camera_distance * Eigen::Vector3d(ce * std::cos(opt.camera_azimuth), se,
+                                                       -ce * std::sin(opt.camera_azimuth));
+    const Eigen::Vector3d f = (target - eye).normalized();
+    const Eigen::Vector3d s = f.cross(Eigen::Vector3d::UnitY()).normalized();
+    const Eigen::Vector3d u = s.cross(f);
+    const Eigen::Vector3d d = p_W - eye;
+    const double F = 1.0 / std::tan(0.5 * opt.fov_y);
+    const double aspect = static_cast<double>(opt.width) / opt.height;
+    const double xn = F / aspect * s.dot(d) / f.dot(d), yn = F * u.dot(d) / f.dot(d);
+    return {0.5 * (xn + 1.0) * opt.width, 0.5 * (1.0 - yn) * opt.height};
+  }
+};
+
+/// Pixels of foot `k`'s sphere (radius 16 mm, resting on the foot point), within 0.8 of its
+/// drawn radius, that are the red foot's colour and the blue foot's: by hue, which no other
+/// part of the robot, the polygon's red outline (R/G 4.5) or the ground has.
+std::pair<int, int> red_and_blue_foot_pixels(const Image& im, const TopView& v, const TelemetryRow& row,
+                                             std::size_t k) {
+  const Eigen::Vector3d c = row.legs[k].foot_W + Eigen::Vector3d(0, 0.016, 0);
+  const Eigen::Vector2d pc = v.pixel(row, c);
+  const double r = 0.8 * (v.pixel(row, c + Eigen::Vector3d(0.016, 0, 0)) - pc).norm();
+  int red = 0, blue = 0;
+  for (int y = static_cast<int>(pc.y() - r); y <= static_cast<int>(pc.y() + r) + 1; ++y)
+    for (int x = static_cast<int>(pc.x() - r); x <= static_cast<int>(pc.x() + r) + 1; ++x) {
+      if (x < 0 || y < 0 || x >= im.width || y >= im.height) continue;
+      if ((Eigen::Vector2d(x + 0.5, y + 0.5) - pc).norm() > r) continue;
+      const auto p = im.rgb(x, y);
+      if (p[0] > 100 && p[0] > 6 * p[1] && p[0] > 6 * p[2]) ++red;  // the red foot: R/G 8.5
+      if (p[2] > 100 && p[2] > 6 * p[0]) ++blue;                    // the blue foot: B/R 9.5, links ≤ 4.2
+    }
+  return {red, blue};
+}
+
+bool bears(FootMarking m, const hexplorer::sim::LegTelemetry& l) {
+  return m == FootMarking::kContact ? l.contact : l.support;
+}
+
+/// The convex hull of the feet of `row` that bear the robot under `m`.
+hexplorer::gait::SupportPolygon<double> hull(const TelemetryRow& row, FootMarking m) {
+  std::array<hexplorer::gait::GroundPoint<double>, 6> feet{};
+  std::array<bool, 6> in{};
+  for (std::size_t k = 0; k < 6; ++k) {
+    feet[k] = hexplorer::gait::GroundPoint<double>(row.legs[k].foot_W.x(), row.legs[k].foot_W.z());
+    in[k] = bears(m, row.legs[k]);
+  }
+  return hexplorer::gait::support_polygon(feet, in);
+}
+
+/// Ground points on a 1 cm grid that nothing of the robot covers from above (outside the
+/// rings, away from every leg's plane and foot) and that lie off both hulls' outlines: a
+/// point must be tinted by the polygon's fill exactly when it is inside the hull of the
+/// feet the marking in use counts.  `telling` points are inside that hull and not the other
+/// marking's, or the reverse: there the two would draw different polygons.
+struct GroundCheck {
+  int checked = 0, mismatched = 0, telling = 0;  ///< telling: inside one hull, not the other
+};
+GroundCheck check_polygon_fill(const Image& im, const TopView& v, const TelemetryRow& row) {
+  using hexplorer::gait::signed_distance_to_polygon;
+  const hexplorer::RobotModel& R = robot();
+  const hexplorer::sim::BodyPose X{row.body_x, row.body_z, row.body_yaw, row.body_y};
+  const auto drawn = hull(row, v.opt.feet);
+  const auto other = hull(row, v.opt.feet == FootMarking::kContact ? FootMarking::kGaitPhase : FootMarking::kContact);
+  const auto dist = [](const hexplorer::gait::SupportPolygon<double>& P, const Eigen::Vector2d& q) {
+    return P.size >= 3 ? signed_distance_to_polygon(P, hexplorer::gait::GroundPoint<double>(q)) : -1.0;
+  };
+  GroundCheck g;
+  const Eigen::Vector2d body(row.body_x, row.body_z);
+  for (double dx = -0.45; dx <= 0.45; dx += 0.01)
+    for (double dz = -0.45; dz <= 0.45; dz += 0.01) {
+      const Eigen::Vector2d q = body + Eigen::Vector2d(dx, dz);
+      if ((q - body).norm() < 0.225) continue;  // rings (radius 0.2 m), box and hip axles
+      bool covered = false;
+      for (std::size_t k = 0; k < 6 && !covered; ++k) {
+        const Eigen::Vector3d hip3 = hexplorer::sim::world_from_body(
+            X, hexplorer::sim::body_from_leg(R.legs[k], R.rho, Eigen::Vector3d::Zero()));
+        const Eigen::Vector2d hip(hip3.x(), hip3.z()), foot(row.legs[k].foot_W.x(), row.legs[k].foot_W.z());
+        const Eigen::Vector2d e = (foot - hip).normalized();
+        const double t = std::clamp((q - hip).dot(e), 0.0, 0.32);  // the leg plane's mechanism
+        covered = (hip + t * e - q).norm() < 0.035 || (foot - q).norm() < 0.03;
+      }
+      const double a = dist(drawn, q), b = dist(other, q);
+      if (covered || std::abs(a) < 0.008 || std::abs(b) < 0.008) continue;  // the outlines
+      const Eigen::Vector2d px = v.pixel(row, Eigen::Vector3d(q.x(), 0.0, q.y()));
+      const int x = static_cast<int>(px.x()), y = static_cast<int>(px.y());
+      if (x < 0 || y < 0 || x >= im.width || y >= im.height) continue;
+      const auto p = im.rgb(x, y);
+      const bool tinted = p[0] > p[1] + 20;  // the fill (R, G) ≈ (229, 191), ground (230, 230)
+      ++g.checked;
+      if ((a > 0) != (b > 0)) ++g.telling;
+      if (tinted != (a > 0)) ++g.mismatched;
+    }
+  return g;
+}
+
+TEST(RenderTest, RedFeetAreExactlyTheFeetTheDrawnSupportPolygonIsBuiltFrom) {
+  // Rows of the walk whose support phase and contact disagree for some foot (a support
+  // foot not yet landed, a transfer foot not yet lifted), and the standing row with the
+  // two flags split into the two tripods each way.
+  std::vector<TelemetryRow> rows;
+  for (const TelemetryRow& r : walk()) {
+    bool differs = false;
+    for (const auto& l : r.legs) differs = differs || l.support != l.contact;
+    if (differs && (rows.empty() || r.t > rows.back().t + 0.1)) rows.push_back(r);
+  }
+  ASSERT_GE(rows.size(), 2u) << "the walk has too few rows where support and contact differ";
+  for (int tripod = 0; tripod < 2; ++tripod) {
+    TelemetryRow r = row_at(0.0);
+    for (std::size_t k = 0; k < 6; ++k) {
+      const bool in_tripod = k % 2 == static_cast<std::size_t>(tripod);
+      r.legs[k].support = tripod == 0 ? true : in_tripod;
+      r.legs[k].contact = tripod == 0 ? in_tripod : true;
+    }
+    rows.push_back(r);
+  }
+  for (FootMarking m : {FootMarking::kContact, FootMarking::kGaitPhase}) {
+    const TopView v(m);
+    Renderer r;
+    std::string why;
+    ASSERT_TRUE(r.init(robot(), v.opt, &why)) << why;
+    int differing_feet = 0, telling = 0;
+    for (const TelemetryRow& row : rows) {
+      ASSERT_TRUE(r.render(row, "", &why)) << why;
+      for (std::size_t k = 0; k < 6; ++k) {
+        const auto [red, blue] = red_and_blue_foot_pixels(r.frame(), v, row, k);
+        const bool in_polygon = bears(m, row.legs[k]);
+        if (row.legs[k].support != row.legs[k].contact) ++differing_feet;
+        EXPECT_TRUE(in_polygon ? red >= 3 && blue == 0 : blue >= 3 && red == 0)
+            << "t " << row.t << " leg " << k + 1 << (in_polygon ? " spans" : " is not in") << " the polygon, red "
+            << red << " px, blue " << blue << " px (support " << row.legs[k].support << ", contact "
+            << row.legs[k].contact << ")";
+      }
+      const GroundCheck g = check_polygon_fill(r.frame(), v, row);
+      EXPECT_GT(g.checked, 200) << "t " << row.t;
+      EXPECT_EQ(g.mismatched, 0) << "t " << row.t
+                                 << ": ground tinted outside the hull of the red feet, or bare inside it";
+      telling += g.telling;
+    }
+    EXPECT_GE(differing_feet, 8);
+    EXPECT_GT(telling, 100) << "too few ground points inside one hull and not the other";
+  }
 }
 
 TEST(RenderTest, RejectsBadSizes) {

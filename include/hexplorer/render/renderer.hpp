@@ -12,10 +12,13 @@
 ///    strut from m to the foot and the lead screws f–c and h–e.  The leg-plane points come
 ///    from forward kinematics of the row's (L1, L2, θ3) on the model's geometry, warm-started
 ///    per leg from the previous frame (cold start from the home pose after a jump in time);
-///  - the feet: red in support, blue in transfer;
-///  - the support polygon (convex hull of the feet in contact, as S_M uses it) on the
-///    ground and the projected centre of mass (the body axis, as the simulation takes it);
-///  - a text overlay (Cairo on the read-back frame): t, the command, β, α and S_M.
+///  - the feet: red if they bear the robot, blue if not, and on the ground the support
+///    polygon, the convex hull of exactly the red feet.  Which feet bear it is
+///    `RenderOptions::feet` (FootMarking): by default those in contact, the polygon the
+///    Bullet and kinematic backends compute S_M on;
+///  - the projected centre of mass (the body axis, as the simulation takes it);
+///  - a text overlay (Cairo on the read-back frame): t, the command, β, α and S_M, and a
+///    legend that names the FootMarking in use.
 /// The camera follows the body's position at a fixed world orientation, so turning shows;
 /// it is a pure function of the row (a snapshot equals the video frame at the same time).
 /// Because its height and orientation never change, the sky and the fogged ground plane
@@ -33,6 +36,15 @@
 
 namespace hexplorer::render {
 
+/// Which feet the renderer draws as bearing the robot: red, and the support polygon is
+/// their convex hull; the others are blue.  Foot colour and polygon follow the same one.
+enum class FootMarking {
+  kContact,    ///< the feet in contact (LegTelemetry::contact): the Bullet backend's spring
+               ///< switch, the kinematic backend's foot height; S_M's polygon in both
+  kGaitPhase,  ///< the feet in their support phase (LegTelemetry::support): for the plant
+               ///< backend, which has no ground (its contact flags stay clear)
+};
+
 struct RenderOptions {
   int width = 1280, height = 720;
   bool overlay = true;         ///< draw the text overlay
@@ -42,6 +54,7 @@ struct RenderOptions {
   double camera_azimuth = 2.2;    ///< of the eye about the target from +x toward −z [rad]
   double fov_y = 0.70;            ///< vertical field of view [rad]
   std::string title;           ///< first overlay line (e.g. the backend), may be empty
+  FootMarking feet = FootMarking::kContact;  ///< which feet are red and span the polygon
 };
 
 class Renderer {
