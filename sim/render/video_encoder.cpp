@@ -233,7 +233,12 @@ bool VideoEncoder::open(const std::string& path, int width, int height, int fps,
   d.stream->avg_frame_rate = d.enc->framerate;
   ret = avio_open(&d.fmt->pb, d.partial.c_str(), AVIO_FLAG_WRITE);
   if (ret < 0) return bad("cannot open " + d.partial + ": " + av_error(ret));
-  ret = avformat_write_header(d.fmt, nullptr);
+  // The index (moov) before the media (mdat), so a browser plays the file as it streams
+  // in: the muxer moves the index to the front when it writes the trailer.
+  AVDictionary* mux = nullptr;
+  av_dict_set(&mux, "movflags", "+faststart", 0);
+  ret = avformat_write_header(d.fmt, &mux);
+  av_dict_free(&mux);
   if (ret < 0) return bad("avformat_write_header: " + av_error(ret));
   d.pkt = av_packet_alloc();
   if (!d.pkt) return bad("out of memory");

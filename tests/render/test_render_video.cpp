@@ -499,6 +499,61 @@ std::string file_bytes(const std::string& path) {
   return out;
 }
 
+/// The types of the top-level boxes of an MP4 file's bytes, in file order (ISO/IEC 14496-12
+/// §4.2: a 32-bit big-endian size, the 4-character type; size 1: a 64-bit size follows;
+/// size 0: to the end of the file).  Empty if the boxes do not tile the file exactly.
+std::vector<std::string> mp4_top_level_boxes(const std::string& bytes) {
+  const auto be = [&](std::size_t at, int n) {
+    std::uint64_t v = 0;
+    for (int i = 0; i < n; ++i) v = (v << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(i)]);
+    return v;
+  };
+  std::vector<std::string> types;
+  std::size_t pos = 0;
+  while (pos + 8 <= bytes.size()) {
+    std::uint64_t size = be(pos, 4);
+    if (size == 1) {
+      if (pos + 16 > bytes.size()) return {};
+      size = be(pos + 8, 8);
+    } else if (size == 0) {
+      size = bytes.size() - pos;
+    }
+    if (size < 8 || size > bytes.size() - pos) return {};
+    types.push_back(bytes.substr(pos + 4, 4));
+    pos += static_cast<std::size_t>(size);
+  }
+  if (pos != bytes.size()) return {};
+  return types;
+}
+
+TEST(VideoTest, IndexPrecedesTheMediaSoTheFileStreams) {
+  constexpr int n = 45;
+  for (int depth : {0, 2}) {
+    hexplorer::render::VideoOptions vo;
+    vo.pipeline_depth = depth;
+    hexplorer::render::VideoEncoder enc;
+    std::string why;
+    const std::string path = temp_path("stream" + std::to_string(depth) + ".mp4").string();
+    ASSERT_TRUE(enc.open(path, kW, kH, kFps, &why, vo)) << why;
+    for (int k = 0; k < n; ++k)
+      ASSERT_TRUE(enc.write(synthetic_frame(kW, kH, 40 + 3 * k, static_cast<unsigned>(k)), &why)) << why;
+    ASSERT_TRUE(enc.close(&why)) << why;
+    const std::vector<std::string> boxes = mp4_top_level_boxes(file_bytes(path));
+    ASSERT_FALSE(boxes.empty()) << "depth " << depth << ": the top-level boxes do not tile the file";
+    EXPECT_EQ(boxes.front(), "ftyp");
+    const auto moov = std::find(boxes.begin(), boxes.end(), "moov");
+    const auto mdat = std::find(boxes.begin(), boxes.end(), "mdat");
+    ASSERT_NE(moov, boxes.end()) << "depth " << depth << ": no moov box";
+    ASSERT_NE(mdat, boxes.end()) << "depth " << depth << ": no mdat box";
+    EXPECT_LT(moov - boxes.begin(), mdat - boxes.begin()) << "depth " << depth << ": moov after mdat";
+    const VideoProbe p = probe(path);  // and the moved index still points at every frame
+    ASSERT_TRUE(p.error.empty()) << p.error;
+    EXPECT_EQ(p.header_frames, n);
+    EXPECT_EQ(p.decoded, n);
+    fs::remove(path);
+  }
+}
+
 TEST(VideoTest, ColourConversionIsBt601LimitedRange) {
   const int w = 64, h = 32;
   const Image im = synthetic_frame(w, h, 0, 7, true);
