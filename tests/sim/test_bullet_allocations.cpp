@@ -3,7 +3,7 @@
 // (the plant's drives, FK, Bullet) and the telemetry row — allocate nothing: neither
 // through operator new nor through Bullet's own allocator (btAlignedAlloc, counted by
 // installing a custom allocator).  Without the solver's reserved contact arrays
-// (bullet_world.cpp) this found 20 allocations in 6 s: growth to new contact peaks.
+// (bullet_world_impl.hpp) this found 20 allocations in 6 s: growth to new contact peaks.
 #include <gtest/gtest.h>
 
 #include <atomic>
