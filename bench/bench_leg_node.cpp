@@ -3,43 +3,81 @@
 // with the height loop, the Jacobian solve, three velocity PI + feed-forward loops, the
 // message poll), replaying 64 encoder samples recorded from a walking plant leg in support
 // (the replay wraps: the encoder watch and the brain timeout are off in the bench's model).
+// The walk is the robot runtime (control/robot_runtime.hpp) on the plant, body on a stand.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <memory>
+#include <string>
 #include <vector>
 
-#define HEXPLORER_NODE_FIXTURE_MODEL HEXPLORER_MODEL
-#include "../tests/control/node_fixture.hpp"
+#include "hexplorer/control/robot_runtime.hpp"
+#include "hexplorer/gait/gait_builder.hpp"
+#include "hexplorer/plant/plant.hpp"
+#include "shipped_model.hpp"
 
 namespace hexplorer {
 namespace {
 
+constexpr hal::Duration kPeriod = control::RobotRuntime::kPeriod;
+
 struct Recorded {
-  test::Rig rig;
+  std::unique_ptr<plant::Plant> plant;
+  control::RobotRuntime robot;  ///< after the plant: destroyed before it
+  hal::Time t{};
   control::LegNodeModel model;
   control::LegNodeState state;
   std::vector<hal::LegSensors> samples;
   int leg = 0;
   bool ok = false;
+
+  /// Steps the walk at v_x until `pred()` or `seconds` pass; true when `pred()` held.
+  template <typename Pred>
+  bool run_until(Pred pred, double seconds, double vx) {
+    for (long k = std::lround(seconds / 0.01); k > 0; --k) {
+      if (pred()) return true;
+      robot.step(t += kPeriod, gait::BodyInputs{vx, 0.0, 0.0, 0.0});
+    }
+    return pred();
+  }
 };
 
 Recorded& recorded() {
   static Recorded* r = [] {
     auto* x = new Recorded;
+    RobotModel model = bench::shipped_robot();
+    model.u_max = 0.025;  // as the plant simulation (plant_simulation.hpp explains)
+    gait::GaitModels gait;
     std::string why;
-    if (!x->rig.init({}, {}, &why) || !test::bring_up_walking(x->rig, 0.01)) return x;
-    x->rig.run_until([&] { return x->rig.brain.mode != control::BrainMode::kWalking; }, 1.0);
+    if (model.legs[0].index == 0 || !gait::make_gait_models(model, gait::GaitConfig{}, gait, &why)) return x;
+    x->plant = plant::Plant::create(model, plant::PlantConfig{}, &why);
+    if (!x->plant) return x;
+    x->plant->set_on_stand();
+    control::RobotRuntimeConfig c;
+    c.hardware = [x](int slot) { return std::make_unique<plant::PlantLegHardware>(*x->plant, slot); };
+    c.feedforward = [x](int slot) { return plant::ideal_feedforward(*x->plant, slot); };
+    if (!x->robot.init(model, gait, c, &why)) return x;
+    control::BrainNodeState& brain = x->robot.brain();
+    control::brain_node_request_home(brain);
+    control::brain_node_request_walk(brain);
+    const double vx = 0.01;
+    if (!x->run_until([&] { return brain.mode == control::BrainMode::kWalking || brain.mode == control::BrainMode::kHalted; },
+                      300.0, vx) ||
+        brain.mode != control::BrainMode::kWalking)
+      return x;
+    x->run_until([&] { return brain.mode != control::BrainMode::kWalking; }, 1.0, vx);
     for (int i = 1; i <= 6 && x->leg == 0; ++i)
-      if (x->rig.leg(i).state().motion.support && x->rig.leg(i).state().gait.phase.phi_S < 0.5) x->leg = i;
+      if (x->robot.leg(i).state().motion.support && x->robot.leg(i).state().gait.phase.phi_S < 0.5) x->leg = i;
     if (x->leg == 0) return x;
-    x->state = x->rig.leg(x->leg).state();
-    x->model = x->rig.leg_models[static_cast<std::size_t>(x->leg - 1)];
+    x->state = x->robot.leg(x->leg).state();
+    x->model = x->robot.leg_models()[static_cast<std::size_t>(x->leg - 1)];
     x->model.config.brain_timeout = 1e9;     // replay: no broadcasts
     x->model.config.encoder_watch = false;   // replay wraps around
     for (int k = 0; k < 64; ++k) {
-      x->rig.step();
-      x->samples.push_back(x->rig.leg(x->leg).sensors());
+      x->robot.step(x->t += kPeriod, gait::BodyInputs{vx, 0.0, 0.0, 0.0});
+      x->samples.push_back(x->robot.leg(x->leg).sensors());
     }
-    x->ok = x->rig.leg(x->leg).state().motion.support;
+    x->ok = x->robot.leg(x->leg).state().motion.support;
     return x;
   }();
   return *r;
@@ -55,11 +93,11 @@ void BM_LegNodeTick(benchmark::State& state) {
   hal::Time t = r.state.now;
   std::size_t i = 0;
   for (auto _ : state) {
-    t += test::Rig::kPeriod;
+    t += kPeriod;
     hal::LegSensors s = r.samples[i];
     s.stamp = t;
     i = (i + 1) % r.samples.size();
-    const hal::LegCommands c = control::leg_node_update(r.model, st, s, t, *r.rig.tx);
+    const hal::LegCommands c = control::leg_node_update(r.model, st, s, t, r.robot.transport());
     benchmark::DoNotOptimize(c);
   }
   if (!st.motion.support || st.mode != control::LegMode::kWalking) state.SkipWithError("left support");

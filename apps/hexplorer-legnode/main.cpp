@@ -1,7 +1,8 @@
-// hexplorer-legnode: the six leg boards, emulated.  Six leg nodes (control/leg_node.hpp) on
-// the plant backend (hexplorer/plant/plant.hpp: motors, screws, encoders, switches; body on a stand,
-// the legs swim), on a SocketCAN interface, so the distributed robot runs as separate
-// processes exchanging real frames with hexplorer-robot.
+// hexplorer-legnode: the six leg boards, emulated.  The robot runtime's six leg nodes
+// (control/robot_runtime.hpp, legs only: the brain is hexplorer-robot) on the plant backend
+// (hexplorer/plant/plant.hpp: motors, screws, encoders, switches; body on a stand, the legs
+// swim), on a SocketCAN interface, so the distributed robot runs as separate processes
+// exchanging real frames with hexplorer-robot.
 //
 // Runs until SIGINT/SIGTERM, --duration, or (--exit-after-halt S) once every leg has been
 // halted or faulted for S seconds — the end of a robot run.  Same real-time loop as the
@@ -10,13 +11,12 @@
 // all six legs are ready at the start pose, then the legs run in real time).
 #include <CLI/CLI.hpp>
 
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
 
-#include "hexplorer/control/leg_node.hpp"
+#include "hexplorer/control/robot_runtime.hpp"
 #include "hexplorer/hal/hal.hpp"
 #include "hexplorer/gait/gait_builder.hpp"
 #include "hexplorer/plant/plant.hpp"
@@ -73,20 +73,14 @@ int main(int argc, char** argv) {
   if (!opened.ok()) return fail(opened.error);
   can::SocketCanTransport& tx = *opened.transport;
 
-  std::array<control::LegNodeModel, 6> models{};
-  std::array<std::unique_ptr<hal::LegHardwareComponent>, 6> hw{};
-  std::array<std::unique_ptr<control::LegNode>, 6> legs{};
-  for (std::size_t k = 0; k < 6; ++k) {
-    const int i = static_cast<int>(k);
-    if (robot.legs[k].index != i + 1) return fail("leg slots are not in thesis order");
-    if (!control::make_leg_node_model(robot.legs[k], gait.legs[k], plant::ideal_feedforward(*plant, i, false), {},
-                                      models[k], &why))
-      return fail("leg " + std::to_string(i + 1) + ": " + why);
-    hw[k] = std::make_unique<hal::LegHardwareComponent>(std::make_unique<plant::PlantLegHardware>(*plant, i));
-    if (hw[k]->configure() != hal::LifecycleState::kInactive || hw[k]->activate() != hal::LifecycleState::kActive)
-      return fail("leg " + std::to_string(i + 1) + ": " + std::string(hw[k]->last_error()));
-    legs[k] = std::make_unique<control::LegNode>(models[k], *hw[k], tx);
-  }
+  control::RobotRuntimeConfig rc;
+  rc.brain_enabled = false;  // legs only: the brain is hexplorer-robot, across the bus
+  rc.transport = &tx;
+  rc.hardware = [&](int slot) { return std::make_unique<plant::PlantLegHardware>(*plant, slot); };
+  rc.feedforward = [&](int slot) { return plant::ideal_feedforward(*plant, slot, false); };
+  control::RobotRuntime runtime;
+  if (!runtime.init(robot, gait, rc, &why)) return fail(why);
+  const auto mode = [&](int index) { return runtime.leg(index).state().mode; };
 
   apps::install_stop_handlers();
   const apps::RealtimeSetup rt = no_rt ? apps::RealtimeSetup{} : apps::enter_realtime(priority);
@@ -109,16 +103,16 @@ int main(int argc, char** argv) {
         robot_base + static_cast<std::int64_t>(std::llround(static_cast<double>(apps::monotonic_ns() - wall_base) * scale))));
     const hal::Duration dt = last.time_since_epoch().count() == 0 ? period : now - last;
     last = now;
-    for (auto& l : legs) l->tick(now, dt);
+    runtime.step(now, gait::BodyInputs{}, dt);
     const double t = hal::to_seconds(now);
     if (duration > 0.0 && t >= duration) break;
     bool all_stopped = true;
-    for (const auto& l : legs)
-      all_stopped = all_stopped && (l->state().mode == control::LegMode::kHalted || l->state().mode == control::LegMode::kFaulted);
+    for (int i = 1; i <= 6; ++i)
+      all_stopped = all_stopped && (mode(i) == control::LegMode::kHalted || mode(i) == control::LegMode::kFaulted);
     if (scale != 1.0) {  // real time once every leg is at the start pose (or beyond)
       bool all_ready = true;
-      for (const auto& l : legs) {
-        const control::LegMode m = l->state().mode;
+      for (int i = 1; i <= 6; ++i) {
+        const control::LegMode m = mode(i);
         all_ready = all_ready && (m == control::LegMode::kReady || m == control::LegMode::kWalking ||
                                   m == control::LegMode::kHalted || m == control::LegMode::kFaulted);
       }
@@ -139,7 +133,7 @@ int main(int argc, char** argv) {
   // ---------------------------------------------------------------- summary (not real-time)
   int faulted = 0;
   for (std::size_t k = 0; k < 6; ++k) {
-    const auto& s = legs[k]->state();
+    const auto& s = runtime.leg(static_cast<int>(k) + 1).state();
     faulted += s.mode == control::LegMode::kFaulted;
     if (!quiet)
       std::printf("leg %zu: %s%s%s, %llu broadcasts, %llu estimates sent\n", k + 1, control::to_string(s.mode),

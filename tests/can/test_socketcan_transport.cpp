@@ -316,18 +316,18 @@ TEST(SocketCanTransport, LostPartsAndCorruptFramesAreDroppedAndCounted) {
 // ------------------------------------------------------------------ the robot over CAN
 
 /// The node-test rig (tests/control/node_fixture.hpp) with the brain and the legs on two
-/// SocketCAN transports instead of the in-process one; lock-step at 100 Hz, one thread.
+/// SocketCAN transports instead of the in-process one: the robot runtime with the brain on
+/// one socket and the legs on the other; lock-step at 100 Hz, one thread.
 struct CanRig {
-  static constexpr hal::Duration kPeriod = std::chrono::milliseconds(10);
+  static constexpr hal::Duration kPeriod = RobotRuntime::kPeriod;
   RobotModel robot;
   gait::GaitModels gait;
   std::unique_ptr<plant::Plant> plant;
   std::unique_ptr<SocketCanTransport> brain_tx, legs_tx;
-  std::array<LegNodeModel, 6> leg_models{};
-  std::array<std::unique_ptr<hal::LegHardwareComponent>, 6> hw{};
-  std::array<std::unique_ptr<LegNode>, 6> legs{};
-  BrainNodeModel brain_model;
-  BrainNodeState brain;
+  RobotRuntime runtime;  ///< after the plant and the transports: destroyed before them
+  const std::array<LegNodeModel, 6>& leg_models = runtime.leg_models();
+  std::array<LegNode*, 6> legs{};
+  BrainNodeState& brain = runtime.brain();
   gait::BodyInputs input{};
   hal::Time t{};
 
@@ -343,25 +343,20 @@ struct CanRig {
     plant = plant::Plant::create(robot, pc, why);
     if (!plant) return false;
     plant->set_on_stand();
-    for (std::size_t k = 0; k < 6; ++k) {
-      if (!make_leg_node_model(robot.legs[k], gait.legs[k], test::plant_feedforward(*plant, static_cast<int>(k)), {},
-                               leg_models[k], why))
-        return false;
-      hw[k] = std::make_unique<hal::LegHardwareComponent>(std::make_unique<plant::PlantLegHardware>(*plant, static_cast<int>(k)));
-      if (hw[k]->configure() != hal::LifecycleState::kInactive || hw[k]->activate() != hal::LifecycleState::kActive)
-        return false;
-      legs[k] = std::make_unique<LegNode>(leg_models[k], *hw[k], *legs_tx);
-    }
-    brain_model.brain = gait.brain;
-    brain_node_reset(brain_model, brain);
+    RobotRuntimeConfig rc;
+    rc.transport = legs_tx.get();
+    rc.brain_transport = brain_tx.get();
+    rc.hardware = [this](int slot) { return std::make_unique<plant::PlantLegHardware>(*plant, slot); };
+    rc.feedforward = [this](int slot) { return test::plant_feedforward(*plant, slot); };
+    if (!runtime.init(robot, gait, rc, why)) return false;
+    for (int i = 1; i <= 6; ++i) legs[static_cast<std::size_t>(i - 1)] = &runtime.leg(i);
     return true;
   }
   std::array<bool, 6> board_alive{true, true, true, true, true, true};  ///< false: that board is dead (silent)
   void step() {
     t += kPeriod;
-    brain_node_update(brain_model, brain, t, input, *brain_tx);
-    for (std::size_t k = 0; k < 6; ++k)
-      if (board_alive[k]) legs[k]->tick(t, kPeriod);
+    for (int i = 1; i <= 6; ++i) runtime.set_leg_enabled(i, board_alive[static_cast<std::size_t>(i - 1)]);
+    runtime.step(t, input);
   }
   template <typename Pred>
   bool run_until(Pred pred, double seconds, const std::function<void()>& each = {}) {

@@ -4,7 +4,8 @@ hexplorer_test(test_velocity_pi SOURCES test_velocity_pi.cpp LABELS unit)
 hexplorer_test(test_velocity_estimator SOURCES test_velocity_estimator.cpp LABELS unit)
 hexplorer_test(test_position_pi SOURCES test_position_pi.cpp LABELS unit)
 hexplorer_test(test_body_height SOURCES test_body_height.cpp LABELS unit)
-hexplorer_test(test_control_allocations SOURCES test_control_allocations.cpp LABELS unit)
+hexplorer_test(test_control_allocations SOURCES test_control_allocations.cpp
+  LIBS hexplorer::description hexplorer::gait LABELS unit)
 hexplorer_test(test_transport SOURCES test_transport.cpp
   LIBS hexplorer::plant hexplorer::description hexplorer::gait LABELS unit)
 hexplorer_test(test_leg_node SOURCES test_leg_node.cpp
@@ -12,4 +13,6 @@ hexplorer_test(test_leg_node SOURCES test_leg_node.cpp
 hexplorer_test(test_brain_node SOURCES test_brain_node.cpp
   LIBS hexplorer::plant hexplorer::description hexplorer::gait LABELS unit)
 hexplorer_test(test_fault_paths SOURCES test_fault_paths.cpp
+  LIBS hexplorer::plant hexplorer::description hexplorer::gait LABELS unit)
+hexplorer_test(test_robot_runtime SOURCES test_robot_runtime.cpp
   LIBS hexplorer::plant hexplorer::description hexplorer::gait LABELS unit)

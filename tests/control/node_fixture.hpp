@@ -1,8 +1,8 @@
 #pragma once
-// The robot in one process for the node tests and the bench: the shipped URDF, the plant
-// backend (on a stand unless told otherwise), six leg nodes on their HAL components, the
-// brain node and an in-process transport, stepped in lock-step at 100 Hz
-// (brain first, then legs 1..6, each 10 ms).
+// The robot in one process for the node tests: the shipped URDF, the plant backend (on a
+// stand unless told otherwise), and on it the robot runtime (control/robot_runtime.hpp:
+// six leg nodes on their HAL components, the brain node, an in-process transport), stepped
+// in lock-step at 100 Hz (brain first, then legs 1..6, each 10 ms).
 //
 // Feed-forward maps: DERIVED FROM THE PLANT'S OWN PARAMETERS (JointParams::breakaway_duty
 // and ::steady_speed, unloaded: the legs swim), i.e. what a perfect open-loop sweep
@@ -15,6 +15,7 @@
 
 #include "hexplorer/control/brain_node.hpp"
 #include "hexplorer/control/leg_node.hpp"
+#include "hexplorer/control/robot_runtime.hpp"
 #include "hexplorer/control/transport.hpp"
 #include "hexplorer/hal/hal.hpp"
 #include "hexplorer/gait/gait_builder.hpp"
@@ -23,13 +24,9 @@
 
 namespace hexplorer::test {
 
-#ifndef HEXPLORER_NODE_FIXTURE_MODEL
-#define HEXPLORER_NODE_FIXTURE_MODEL HEXPLORER_SOURCE_DIR "/models/hexplorer.urdf"
-#endif
-
 inline const RobotModel& shipped_robot() {
   static const RobotModel m = [] {
-    description::LoadResult r = description::load_robot_model(HEXPLORER_NODE_FIXTURE_MODEL);
+    description::LoadResult r = description::load_robot_model(HEXPLORER_SOURCE_DIR "/models/hexplorer.urdf");
     return r ? *r.model : RobotModel{};
   }();
   return m;
@@ -40,18 +37,23 @@ inline control::LegFeedforward plant_feedforward(const plant::Plant& plant, int 
   return plant::ideal_feedforward(plant, slot, loaded);
 }
 
+/// A control::RobotRuntime on the plant with its parts in reach of the tests: the transport
+/// (the rig's own, so a test can filter it), the leg models, components and nodes, the
+/// brain's state, and the clock `t`, which the rig owns (tests also drive components by
+/// hand at `t`).
 struct Rig {
-  static constexpr hal::Duration kPeriod = std::chrono::milliseconds(10);
+  static constexpr hal::Duration kPeriod = control::RobotRuntime::kPeriod;
 
   RobotModel robot;
   gait::GaitModels gait;
   std::unique_ptr<plant::Plant> plant;
   std::unique_ptr<control::InProcessTransport> tx = std::make_unique<control::InProcessTransport>();
-  std::array<control::LegNodeModel, 6> leg_models{};
-  std::array<std::unique_ptr<hal::LegHardwareComponent>, 6> hw{};
-  std::array<std::unique_ptr<control::LegNode>, 6> legs{};
-  control::BrainNodeModel brain_model;
-  control::BrainNodeState brain;
+  control::RobotRuntime runtime;  ///< after the plant and the transport: destroyed before them
+  const std::array<control::LegNodeModel, 6>& leg_models = runtime.leg_models();
+  std::array<hal::LegHardwareComponent*, 6> hw{};  ///< the runtime's, after init
+  std::array<control::LegNode*, 6> legs{};         ///< the runtime's, after init
+  const control::BrainNodeModel& brain_model = runtime.brain_model();
+  control::BrainNodeState& brain = runtime.brain();
   gait::BodyInputs input{};
   hal::Time t{};
   bool brain_enabled = true;
@@ -72,6 +74,7 @@ struct Rig {
   /// Builds everything; false with the reason.
   bool init(const plant::PlantConfig& pc = {}, const control::LegNodeConfig& lc = {},
             std::string* why = nullptr) {
+    runtime.clear();  // its components drive the plant about to be replaced
     robot = shipped_robot();
     if (robot.legs[0].index == 0) {
       if (why) *why = "could not load the shipped URDF";
@@ -82,37 +85,34 @@ struct Rig {
     plant = plant::Plant::create(robot, pc, why);
     if (!plant) return false;
     plant->set_on_stand();
-    for (int i = 0; i < 6; ++i) {
-      const std::size_t k = static_cast<std::size_t>(i);
-      if (robot.legs[k].index != i + 1) {
-        if (why) *why = "leg slots are not in thesis order";
-        return false;
-      }
-      if (!control::make_leg_node_model(robot.legs[k], gait.legs[k], plant_feedforward(*plant, i), lc,
-                                        leg_models[k], why))
-        return false;
-      hw[k] = std::make_unique<hal::LegHardwareComponent>(
-          make_hardware ? make_hardware(*plant, i) : std::make_unique<plant::PlantLegHardware>(*plant, i));
-      if (hw[k]->configure() != hal::LifecycleState::kInactive || hw[k]->activate() != hal::LifecycleState::kActive) {
-        if (why) *why = std::string(hw[k]->last_error());
-        return false;
-      }
-      legs[k] = std::make_unique<control::LegNode>(leg_models[k], *hw[k], *tx);
+    control::RobotRuntimeConfig rc;
+    rc.leg = lc;
+    rc.transport = tx.get();
+    rc.hardware = [this](int slot) {
+      return make_hardware ? make_hardware(*plant, slot) : std::make_unique<plant::PlantLegHardware>(*plant, slot);
+    };
+    rc.feedforward = [this](int slot) { return plant_feedforward(*plant, slot); };
+    rc.before_legs = [this](hal::Time now) {
+      if (before_legs) before_legs(now);
+    };
+    rc.after_legs = [this](hal::Time now) {
+      if (after_legs) after_legs(now);
+    };
+    if (!runtime.init(robot, gait, rc, why)) return false;
+    for (int i = 1; i <= 6; ++i) {
+      hw[static_cast<std::size_t>(i - 1)] = &runtime.hardware(i);
+      legs[static_cast<std::size_t>(i - 1)] = &runtime.leg(i);
     }
-    brain_model.brain = gait.brain;
-    control::brain_node_reset(brain_model, brain);
     return true;
   }
 
-  control::LegNode& leg(int index) { return *legs[static_cast<std::size_t>(index - 1)]; }
+  control::LegNode& leg(int index) { return runtime.leg(index); }
 
   /// 10 ms: the brain, then the six legs.
   void step() {
     t += kPeriod;
-    if (before_legs) before_legs(t);
-    if (brain_enabled) control::brain_node_update(brain_model, brain, t, input, *tx);
-    for (auto& l : legs) l->tick(t, kPeriod);
-    if (after_legs) after_legs(t);
+    runtime.set_brain_enabled(brain_enabled);
+    runtime.step(t, input);
   }
 
   /// Steps until `pred()` or `seconds` pass; true when `pred()` held.

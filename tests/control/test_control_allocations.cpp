@@ -1,5 +1,7 @@
 // 10,000 updates of every control law (velocity PI, both velocity estimators, position PI,
-// body height; double and float) allocate nothing: counted by replacing operator new.
+// body height; double and float), and 10,000 steps of the robot runtime (brain, six leg
+// nodes, their components, the in-process transport, the walk's bookkeeping) allocate
+// nothing: counted by replacing operator new.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -8,9 +10,12 @@
 
 #include "hexplorer/control/body_height.hpp"
 #include "hexplorer/control/position_pi.hpp"
+#include "hexplorer/control/robot_runtime.hpp"
 #include "hexplorer/control/velocity_estimator.hpp"
 #include "hexplorer/control/velocity_pi.hpp"
 #include "allocation_counter.hpp"
+#include "probe_leg.hpp"
+#include "shipped_model.hpp"
 
 using hexplorer::test::g_allocations;
 using hexplorer::test::g_counting;
@@ -67,6 +72,46 @@ TEST(ControlAllocations, TenThousandUpdatesAllocateNothing) {
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_TRUE(std::isfinite(a));
   EXPECT_TRUE(std::isfinite(b));
+}
+
+// The runtime on six probe legs (probe_leg.hpp): the brain asks to home and walk, leg 1
+// drives toward its home switch, its counts never move, its encoder watch faults it, the
+// brain halts the robot — the step's every part and a fault path, for 100 s of robot time.
+TEST(ControlAllocations, TenThousandRobotRuntimeStepsAllocateNothing) {
+  g_counting = false;
+  test::ProbeLog log;
+  RobotRuntimeConfig c;
+  c.hardware = [&](int slot) { return std::make_unique<test::ProbeLeg>(log, slot); };
+  c.feedforward = [](int) {
+    LegFeedforward ff;
+    for (auto& j : ff.joint) j = make_linear_feedforward_map(0.1, 0.05, 0.1, 0.05);
+    return ff;
+  };
+  int hooks = 0;
+  c.before_legs = [&](hal::Time) { ++hooks; };
+  c.after_legs = [&](hal::Time) { ++hooks; };
+  const RobotModel& robot = test::shipped_robot();
+  gait::GaitModels gait;
+  std::string why;
+  ASSERT_TRUE(gait::make_gait_models(robot, gait::GaitConfig{}, gait, &why)) << why;
+  RobotRuntime runtime;
+  ASSERT_TRUE(runtime.init(robot, gait, c, &why)) << why;
+  brain_node_request_home(runtime.brain());
+  brain_node_request_walk(runtime.brain());
+  runtime.start_walk(hal::Time{});
+  const gait::BodyInputs input{0.01, 0.0, 0.0, 0.0};
+  hal::Time t{};
+  g_allocations = 0;
+  g_counting = true;
+  for (int k = 0; k < 10000; ++k) runtime.step(t += RobotRuntime::kPeriod, input);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(hooks, 20000);
+  for (int n : log.reads) EXPECT_EQ(n, 10000);
+  EXPECT_EQ(runtime.brain().ticks, 10000u);
+  ASSERT_TRUE(runtime.halted());
+  EXPECT_EQ(runtime.halt_report().reason, FaultReason::kEncoder) << runtime.halt_reason();
+  EXPECT_EQ(runtime.halt_report().leg, 1);
 }
 
 }  // namespace

@@ -2,4 +2,4 @@
 hexplorer_test(test_hal_lifecycle SOURCES test_hal_lifecycle.cpp LABELS unit)
 hexplorer_test(test_plant SOURCES test_plant.cpp LIBS hexplorer::plant hexplorer::description LABELS unit)
 hexplorer_test(test_hal_plant_allocations SOURCES test_hal_plant_allocations.cpp
-  LIBS hexplorer::plant hexplorer::description LABELS unit)
+  LIBS hexplorer::plant hexplorer::description hexplorer::gait LABELS unit)
