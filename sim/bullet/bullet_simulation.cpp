@@ -13,7 +13,7 @@
 namespace hexplorer::bullet {
 
 namespace {
-constexpr hal::Duration kPeriod = std::chrono::milliseconds(10);
+constexpr hal::Duration kPeriod = control::RobotRuntime::kPeriod;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 std::size_t sz(int i) { return static_cast<std::size_t>(i); }
 
@@ -52,11 +52,12 @@ control::LegFeedforward feedforward_under_load(const plant::Plant& plant, int sl
 }
 }  // namespace
 
-BulletSimulation::BulletSimulation() : first_fault_time_(kNaN), all_braked_time_(kNaN), fall_time_(kNaN) {}
+BulletSimulation::BulletSimulation() : fall_time_(kNaN) {}
 BulletSimulation::~BulletSimulation() = default;
 
 bool BulletSimulation::init(const RobotModel& robot, const BulletSimulationConfig& config, std::string* why) {
   initialized_ = false;
+  runtime_.clear();  // its components drive the world and plant about to be replaced
   robot_ = robot;
   config_ = config;
   config_.plant.support_load = {0.0, 0.0, 0.0};  // the physics loads the drives
@@ -75,8 +76,8 @@ bool BulletSimulation::init(const RobotModel& robot, const BulletSimulationConfi
   if (!(config.stand_clearance >= 0.0) || !(config.lower_speed > 0.0) || !(config.settle_time >= 0.0) ||
       !(config.fall_height > 0.0) || !(config.fall_tilt > 0.0) || !(config.max_bring_up > 0.0))
     return fail("stand_clearance, settle_time must be >= 0; lower_speed, fall_height, fall_tilt, max_bring_up > 0");
-  for (const sim::PlantFault& f : config.faults)
-    if (f.leg < 1 || f.leg > 6 || !(f.time >= 0.0)) return fail("a fault needs a leg in 1..6 and a time >= 0");
+  std::string e;
+  if (!faults_.init(config.faults, &e)) return fail(e);
   if (!gait::make_gait_models(robot_, config.gait, gait_, why)) return false;
   plant_ = plant::Plant::create(robot_, config_.plant, why);
   if (!plant_) return false;
@@ -90,37 +91,30 @@ bool BulletSimulation::init(const RobotModel& robot, const BulletSimulationConfi
   if (!world_) return false;
   world_->hold_base(h_stand, 0.0);
   world_->set_kinematic_stand(config.kinematic_stand);
-  tx_ = std::make_unique<control::InProcessTransport>();
-  tx_->set_drop_filter(&BulletSimulation::drop_filter, this);
-  silent_ = {};
+  control::RobotRuntimeConfig rc;
+  rc.leg = config_.leg;
+  rc.brain = config.brain;
+  rc.hardware = [this](int slot) { return std::make_unique<BulletLegHardware>(*world_, *plant_, slot); };
+  // On the stand the drives are unloaded: the unloaded map; on the ground the chosen one.
+  rc.feedforward = [this](int slot) { return plant::ideal_feedforward(*plant_, slot, false); };
+  rc.braked = [this](int slot) { return plant_->brake_engaged(slot); };
+  rc.after_legs = [this](hal::Time t) { world_->advance(t); };  // also when no leg reads (all FINALIZED)
+  if (!runtime_.init(robot_, gait_, rc, &e)) return fail(e);
+  faults_.attach(*runtime_.in_process_transport());
   for (int i = 0; i < 6; ++i) {
     const std::size_t k = sz(i);
-    if (robot_.legs[k].index != i + 1) return fail("leg slots are not in thesis order");
-    // On the stand the drives are unloaded: the unloaded map; on the ground the chosen one.
-    if (!control::make_leg_node_model(robot_.legs[k], gait_.legs[k], plant::ideal_feedforward(*plant_, i, false),
-                                      config_.leg, leg_models_[k], why))
-      return false;
-    if (!control::make_leg_node_model(robot_.legs[k], gait_.legs[k],
-                                      plant::ideal_feedforward(*plant_, i, config.loaded_feedforward), config_.leg,
-                                      ground_models_[k], why))
-      return false;
-    hw_[k] = std::make_unique<hal::LegHardwareComponent>(std::make_unique<BulletLegHardware>(*world_, *plant_, i));
-    if (hw_[k]->configure() != hal::LifecycleState::kInactive || hw_[k]->activate() != hal::LifecycleState::kActive)
-      return fail(fmt::format("leg {}: {}", i + 1, hw_[k]->last_error()));
-    legs_[k] = std::make_unique<control::LegNode>(leg_models_[k], *hw_[k], *tx_);
+    if (!runtime_.make_leg_model(i + 1, plant::ideal_feedforward(*plant_, i, config.loaded_feedforward),
+                                 ground_models_[k], &e))
+      return fail(e);
     reset_to_home(robot_.legs[k].geometry, truth_kin_[k]);
   }
-  brain_model_.brain = gait_.brain;
-  brain_model_.config = config.brain;
-  control::brain_node_reset(brain_model_, brain_);
-  control::brain_node_request_home(brain_);
-  control::brain_node_request_walk(brain_);
-  fault_applied_.assign(config.faults.size(), false);
+  control::brain_node_request_home(runtime_.brain());
+  control::brain_node_request_walk(runtime_.brain());
   t_ = t_walk0_ = hal::Time{};
   walking_ = bring_up_failed_ = released_ = fell_ = false;
-  phi0_ = brain_.gait.phi;
+  phi0_ = runtime_.brain().gait.phi;
   homing_time_ = bring_up_time_ = 0.0;
-  first_fault_time_ = all_braked_time_ = fall_time_ = kNaN;
+  fall_time_ = kNaN;
   fall_reason_.clear();
   fidelity_ = ChainFidelity{};
   screw_sq_sum_ = 0.0;
@@ -139,43 +133,16 @@ double BulletSimulation::expected_standing_height() const {
   return -config_.gait.y_support + leg.foot.radius + (leg.foot.travel - compression);
 }
 
-bool BulletSimulation::drop_filter(const control::Message& m, control::Endpoint, void* self) {
-  const auto* s = static_cast<const BulletSimulation*>(self);
-  return m.source >= 1 && m.source <= 6 && s->silent_[m.source];
-}
-
 double BulletSimulation::time() const { return hal::to_seconds(t_ - t_walk0_); }
 
-void BulletSimulation::inject(const sim::PlantFault& f) {
-  const int slot = f.leg - 1;
-  switch (f.kind) {
-    case sim::PlantFaultKind::kHipEncoder: plant_->inject_encoder_stuck(slot, hal::Joint::kHip, true); break;
-    case sim::PlantFaultKind::kScrewEncoder: plant_->inject_encoder_stuck(slot, hal::Joint::kL1, true); break;
-    case sim::PlantFaultKind::kL2Encoder: plant_->inject_encoder_stuck(slot, hal::Joint::kL2, true); break;
-    case sim::PlantFaultKind::kEStop: plant_->inject_estop_pressed(slot, true); break;
-    case sim::PlantFaultKind::kEStopWire: plant_->inject_estop_wire_broken(slot, true); break;
-    case sim::PlantFaultKind::kSilent: silent_[sz(f.leg)] = true; break;
-  }
-}
-
-void BulletSimulation::apply_due_faults() {
-  if (!walking_) return;
-  const double t_next = hal::to_seconds(t_ + kPeriod - t_walk0_);
-  for (std::size_t k = 0; k < config_.faults.size(); ++k)
-    if (!fault_applied_[k] && config_.faults[k].time <= t_next + 1e-9) {
-      inject(config_.faults[k]);
-      fault_applied_[k] = true;
-    }
-}
+void BulletSimulation::inject(const sim::PlantFault& f) { faults_.inject(*plant_, f); }
 
 void BulletSimulation::step(const gait::BodyInputs& raw) {
-  apply_due_faults();
+  if (walking_) faults_.apply_due(*plant_, hal::to_seconds(t_ + kPeriod - t_walk0_));
   t_ += kPeriod;
-  control::brain_node_update(brain_model_, brain_, t_, raw, *tx_);
-  for (auto& l : legs_) l->tick(t_, kPeriod);
-  world_->advance(t_);  // also when no leg reads (all FINALIZED)
+  runtime_.step(t_, raw);  // brain, legs, then the physics (the after-legs hook)
   if (released_) check_fall();
-  if (walking_) update_halt();
+  if (walking_ && !halt_.halted && runtime_.halted()) halt_ = sim::brain_halt(runtime_);
 }
 
 void BulletSimulation::check_fall() {
@@ -200,31 +167,6 @@ void BulletSimulation::check_fall() {
   }
 }
 
-void BulletSimulation::update_halt() {
-  const double t = time();
-  if (std::isnan(first_fault_time_))
-    for (const auto& l : legs_)
-      if (l->state().mode == control::LegMode::kFaulted) {
-        first_fault_time_ = t;
-        break;
-      }
-  bool all = true;
-  for (int i = 0; i < 6; ++i) all = all && plant_->brake_engaged(i);
-  if (!all) all_braked_time_ = kNaN;
-  else if (std::isnan(all_braked_time_)) all_braked_time_ = t;
-  if (!halt_.halted && brain_.mode == control::BrainMode::kHalted) {
-    const control::HaltReport& h = brain_.halt;
-    halt_.halted = true;
-    halt_.leg = h.leg;
-    halt_.time = h.time - hal::to_seconds(t_walk0_);
-    const std::string joint =
-        h.joint != control::kNoJoint ? fmt::format(", joint {}", control::fault_joint_name(h.joint)) : std::string();
-    const std::string figure =
-        h.reason == control::FaultReason::kEncoder ? fmt::format(" (figure {:.3g})", h.value) : std::string();
-    halt_.reason = fmt::format("leg {}: {}{}{}", h.leg, control::to_string(h.reason), joint, figure);
-  }
-}
-
 bool BulletSimulation::bring_up(const std::function<void(const sim::TelemetryRow&)>& sink) {
   if (!initialized_) return false;
   if (walking_) return true;
@@ -234,12 +176,13 @@ bool BulletSimulation::bring_up(const std::function<void(const sim::TelemetryRow
   const long n = std::lround(config_.max_bring_up / 0.01);
   const gait::BodyInputs none{};
   enum class Phase { kHoming, kLowering, kSettling } phase = Phase::kHoming;
+  const control::BrainNodeState& brain = runtime_.brain();
   hal::Time t_release{};
   bool ok = false;
   for (long k = 0; k < n; ++k) {
     step(none);
-    if (brain_.mode == control::BrainMode::kHalted || fell_) break;
-    if (phase == Phase::kHoming && brain_.mode == control::BrainMode::kWalking) {
+    if (brain.mode == control::BrainMode::kHalted || fell_) break;
+    if (phase == Phase::kHoming && brain.mode == control::BrainMode::kWalking) {
       phase = Phase::kLowering;
       world_->set_kinematic_stand(false);
       world_->hold_base(world_->body().p_WB.y(), -config_.lower_speed);
@@ -253,8 +196,8 @@ bool BulletSimulation::bring_up(const std::function<void(const sim::TelemetryRow
         world_->release_base();
         released_ = true;
         // Standing on the feet: the drives are loaded from here on (the nodes keep pointing
-        // at leg_models_; contact is expected only once walking, below).
-        leg_models_ = ground_models_;
+        // at the runtime's leg models; contact is expected only once walking, below).
+        runtime_.leg_models() = ground_models_;
         t_release = t_;
         phase = Phase::kSettling;
       }
@@ -271,8 +214,8 @@ bool BulletSimulation::bring_up(const std::function<void(const sim::TelemetryRow
   t_walk0_ = t_;
   bring_up_time_ = hal::to_seconds(t_);
   homing_time_ = 0.0;
-  for (const control::HomeResultMsg& r : brain_.home_results) homing_time_ += r.duration;
-  phi0_ = brain_.gait.phi;
+  for (const control::HomeResultMsg& r : brain.home_results) homing_time_ += r.duration;
+  phi0_ = brain.gait.phi;
   if (ok && config_.standing_load_feedforward) {
     // Calibrated on the ground: the maps from here on include the loads the physics puts
     // on each drive while the robot stands (the body's weight through the legs).
@@ -284,30 +227,21 @@ bool BulletSimulation::bring_up(const std::function<void(const sim::TelemetryRow
                                                                 config_.plant.self_locking_lowering);
       control::LegNodeModel m;
       std::string why;
-      if (control::make_leg_node_model(robot_.legs[k], gait_.legs[k], ff, config_.leg, m, &why)) leg_models_[k] = m;
+      if (runtime_.make_leg_model(i + 1, ff, m, &why)) runtime_.leg_models()[k] = m;
     }
   }
   if (ok) {
     walking_ = true;
+    runtime_.start_walk(t_walk0_);
     // On the ground now: a support foot without contact is a fault from here on.
-    for (auto& m : leg_models_) m.config.expect_ground_contact = true;
+    for (auto& m : runtime_.leg_models()) m.config.expect_ground_contact = true;
   } else {
     bring_up_failed_ = true;
-    const control::HaltReport& h = brain_.halt;
-    halt_.halted = true;
-    halt_.time = 0.0;
     if (fell_) {
-      halt_.leg = 0;
-      halt_.reason = "bring-up: fell: " + fall_reason_;
-    } else if (h.halted) {
-      halt_.leg = h.leg;
-      halt_.reason = fmt::format("bring-up: leg {}: {}{}", h.leg, control::to_string(h.reason),
-                                 h.joint != control::kNoJoint
-                                     ? fmt::format(", joint {}", control::fault_joint_name(h.joint))
-                                     : std::string());
+      halt_ = sim::Halt{true, 0.0, "bring-up: fell: " + fall_reason_, 0};
     } else {
-      halt_.leg = 0;
-      halt_.reason = fmt::format("bring-up: not standing on the ground after {:.0f} s", config_.max_bring_up);
+      halt_ = sim::bring_up_halt(
+          runtime_, fmt::format("not standing on the ground after {:.0f} s", config_.max_bring_up));
     }
   }
   for (sim::TelemetryRow& r : rows) r.t -= bring_up_time_;
@@ -320,7 +254,7 @@ bool BulletSimulation::bring_up(const std::function<void(const sim::TelemetryRow
 void BulletSimulation::gait_tick(const gait::BodyInputs& raw, const std::function<void(const sim::TelemetryRow&)>& sink) {
   if (!initialized_) return;
   if (!walking_ && !bring_up(sink)) return;
-  for (int c = 0; c < brain_model_.config.control_per_gait; ++c) {
+  for (int c = 0; c < config_.brain.control_per_gait; ++c) {
     step(raw);
     fill_row();
     if (sink) sink(row_);
@@ -329,17 +263,18 @@ void BulletSimulation::gait_tick(const gait::BodyInputs& raw, const std::functio
 
 void BulletSimulation::fill_row() {
   const BodyState b = world_->body();
+  const control::BrainNodeState& brain = runtime_.brain();
   row_.t = walking_ || bring_up_failed_ ? time() : hal::to_seconds(t_);
-  row_.phi = brain_.gait.phi;
-  row_.beta = brain_.gait.beta;
-  row_.alpha = brain_.gait.alpha;
+  row_.phi = brain.gait.phi;
+  row_.beta = brain.gait.beta;
+  row_.alpha = brain.gait.alpha;
   row_.body_x = b.p_WB.x();
   row_.body_y = b.p_WB.y();
   row_.body_z = b.p_WB.z();
   row_.body_yaw = b.yaw;
-  row_.cmd_vx = brain_.gait.commanded.vx;
-  row_.cmd_vz = brain_.gait.commanded.vz;
-  row_.cmd_wy = brain_.gait.commanded.wy;
+  row_.cmd_vx = brain.gait.commanded.vx;
+  row_.cmd_vz = brain.gait.commanded.vz;
+  row_.cmd_wy = brain.gait.commanded.wy;
   std::array<gait::GroundPoint<double>, 6> feet{};
   std::array<bool, 6> contact{};
   const bool consecutive = t_ - t_fk_ == kPeriod;
@@ -372,7 +307,7 @@ void BulletSimulation::fill_row() {
           std::max(fidelity_.max_foot_error, (foot_from_modelling(leg.geometry, s) - truth_kin_[k].p_LegFoot).norm());
       ++fidelity_.samples;
     }
-    const control::LegNodeState& st = legs_[k]->state();
+    const control::LegNodeState& st = runtime_.leg(i + 1).state();
     sim::LegTelemetry& l = row_.legs[k];
     l.L1 = q.L1;
     l.L2 = q.L2;

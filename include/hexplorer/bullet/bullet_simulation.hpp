@@ -3,7 +3,8 @@
 /// The Bullet backend of the simulation: the brain node and six leg nodes
 /// (include/hexplorer/control/) run unchanged on BulletLegHardware (the plant's drive,
 /// encoder and switch models over the btMultiBody of bullet_world.hpp) through the
-/// in-process transport.  Physics at 1 kHz, leg nodes at 100 Hz, brain at 10 Hz.
+/// in-process transport — a control::RobotRuntime whose after-legs hook advances the
+/// physics.  Physics at 1 kHz, leg nodes at 100 Hz, brain at 10 Hz.
 ///
 /// Same shape as PlantSimulation (plant_simulation.hpp: time line, telemetry columns,
 /// fault codes and fault injection are the same), with the body in the physics:
@@ -42,12 +43,11 @@
 #include "hexplorer/bullet/bullet_world.hpp"
 #include "hexplorer/control/brain_node.hpp"
 #include "hexplorer/control/leg_node.hpp"
-#include "hexplorer/control/transport.hpp"
-#include "hexplorer/hal/leg_hardware_component.hpp"
+#include "hexplorer/control/robot_runtime.hpp"
 #include "hexplorer/gait/gait_builder.hpp"
 #include "hexplorer/plant/plant.hpp"
-#include "hexplorer/sim/kinematic_simulation.hpp"  // Halt
-#include "hexplorer/sim/plant_simulation.hpp"      // PlantFault
+#include "hexplorer/sim/fault_injection.hpp"
+#include "hexplorer/sim/halt.hpp"
 #include "hexplorer/sim/telemetry.hpp"
 
 namespace hexplorer::bullet {
@@ -128,7 +128,7 @@ class BulletSimulation {
   void inject(const sim::PlantFault& f);
 
   double time() const;  ///< on the walk's time line [s]
-  double phi() const { return brain_.gait.phi; }
+  double phi() const { return runtime_.brain().gait.phi; }
   double start_phi() const { return phi0_; }
   bool walking() const { return walking_; }
   const sim::Halt& halt() const { return halt_; }
@@ -138,13 +138,13 @@ class BulletSimulation {
   const sim::TelemetryRow& last_row() const { return row_; }
   double homing_time() const { return homing_time_; }
   double bring_up_time() const { return bring_up_time_; }
-  double first_fault_time() const { return first_fault_time_; }
-  double all_braked_time() const { return all_braked_time_; }
+  double first_fault_time() const { return runtime_.first_fault_time(); }
+  double all_braked_time() const { return runtime_.all_braked_time(); }
   double gait_dt() const { return gait_.brain.dt; }
   const RobotModel& robot() const { return robot_; }
   const gait::GaitModels& gait_models() const { return gait_; }
-  const control::BrainNodeState& brain() const { return brain_; }
-  const control::LegNode& leg(int index) const { return *legs_[static_cast<std::size_t>(index - 1)]; }
+  const control::BrainNodeState& brain() const { return runtime_.brain(); }
+  const control::LegNode& leg(int index) const { return runtime_.leg(index); }
   const plant::Plant& plant() const { return *plant_; }
   BulletWorld& world() { return *world_; }
   const BulletWorld& world() const { return *world_; }
@@ -157,31 +157,21 @@ class BulletSimulation {
  private:
   void step(const gait::BodyInputs& raw);
   void fill_row();
-  void apply_due_faults();
-  void update_halt();
   void check_fall();
-  static bool drop_filter(const control::Message& m, control::Endpoint to, void* self);
 
   RobotModel robot_;
   BulletSimulationConfig config_;
   gait::GaitModels gait_;
-  std::unique_ptr<plant::Plant> plant_;
-  std::unique_ptr<BulletWorld> world_;
-  std::unique_ptr<control::InProcessTransport> tx_;
-  std::array<control::LegNodeModel, 6> leg_models_{};     ///< in use (the nodes point here)
+  std::unique_ptr<plant::Plant> plant_;   ///< outlives the world and the runtime
+  std::unique_ptr<BulletWorld> world_;    ///< outlives the runtime (its backends drive it)
+  sim::FaultInjector faults_;             ///< outlives the runtime (its transport filters through it)
+  control::RobotRuntime runtime_;         ///< the nodes point at its leg models
   std::array<control::LegNodeModel, 6> ground_models_{};  ///< from the release on (loaded_feedforward)
-  std::array<std::unique_ptr<hal::LegHardwareComponent>, 6> hw_{};
-  std::array<std::unique_ptr<control::LegNode>, 6> legs_{};
-  control::BrainNodeModel brain_model_;
-  control::BrainNodeState brain_;
   std::array<LegKinematicState, 6> truth_kin_{};
-  std::array<bool, 7> silent_{};
-  std::vector<bool> fault_applied_;
   hal::Time t_{}, t_walk0_{}, t_fk_{};
   bool initialized_ = false, walking_ = false, bring_up_failed_ = false, released_ = false;
   double phi0_ = 0.0;
   double homing_time_ = 0.0, bring_up_time_ = 0.0;
-  double first_fault_time_, all_braked_time_;
   bool fell_ = false;
   double fall_time_;
   std::string fall_reason_;

@@ -15,6 +15,7 @@
 #include "hexplorer/sim/body_motion.hpp"
 #include "hexplorer/gait/gait_builder.hpp"
 #include "hexplorer/kinematics/kinematics.hpp"
+#include "hexplorer/sim/halt.hpp"
 #include "hexplorer/sim/telemetry.hpp"
 
 namespace hexplorer::sim {
@@ -22,14 +23,6 @@ namespace hexplorer::sim {
 struct KinematicSimulationConfig {
   gait::GaitConfig gait{};
   double control_rate = 100.0;  ///< leg controller rate [Hz]
-};
-
-/// Why a run stopped early.
-struct Halt {
-  bool halted = false;
-  double time = 0.0;
-  std::string reason;
-  int leg = 0;  ///< the leg at fault (1..6), 0 if none
 };
 
 class KinematicSimulation {

@@ -49,17 +49,12 @@
 ///    (10 leg silent and 11 leg no answer are the brain's reasons: they appear in the
 ///    report's halt_reason, never in a leg column.)
 ///
-/// ### Fault injection (`PlantFault`, `--inject-fault T:LEG:KIND`)
-///  hip-encoder   the hip encoder's count freezes (Plant::inject_encoder_stuck, hip)
-///  screw-encoder the inner screw L1's encoder freezes
-///  l2-encoder    the outer screw L2's encoder freezes
-///  estop         the leg's E-stop switch is pressed (held)
-///  estop-wire    the leg's E-stop wire breaks (reads as pressed: fail-safe)
-///  silent        every message the leg SENDS is dropped by the transport from T on (its
-///                board's CAN transmitter dead): it still receives, so it obeys the halt;
-///                the brain halts on "leg silent" after two unanswered gait rounds.
-/// A fault halts the robot through the nodes' own logic (nothing here halts it): the leg
-/// detects it, reports it, the brain orders the safe halt, every leg brakes.
+/// ### Fault injection (`PlantFault`, `--inject-fault T:LEG:KIND`: fault_injection.hpp)
+/// A fault halts the robot through the nodes' own logic (nothing here halts it).
+///
+/// The nodes, their components and the transport are a control::RobotRuntime on the
+/// plant's PlantLegHardware; this class adds the plant, the stand, the bring-up, the
+/// injected faults and the telemetry.
 #include <array>
 #include <functional>
 #include <memory>
@@ -68,29 +63,14 @@
 
 #include "hexplorer/control/brain_node.hpp"
 #include "hexplorer/control/leg_node.hpp"
-#include "hexplorer/control/transport.hpp"
-#include "hexplorer/hal/leg_hardware_component.hpp"
+#include "hexplorer/control/robot_runtime.hpp"
 #include "hexplorer/gait/gait_builder.hpp"
 #include "hexplorer/plant/plant.hpp"
-#include "hexplorer/sim/kinematic_simulation.hpp"  // Halt
+#include "hexplorer/sim/fault_injection.hpp"
+#include "hexplorer/sim/halt.hpp"
 #include "hexplorer/sim/telemetry.hpp"
 
 namespace hexplorer::sim {
-
-enum class PlantFaultKind { kHipEncoder, kScrewEncoder, kL2Encoder, kEStop, kEStopWire, kSilent };
-
-const char* plant_fault_kind_name(PlantFaultKind k);
-
-struct PlantFault {
-  double time = 0.0;  ///< seconds after the walk starts (≥ 0)
-  int leg = 1;        ///< 1..6 (the thesis's numbering)
-  PlantFaultKind kind = PlantFaultKind::kHipEncoder;
-};
-
-/// Parses "T:LEG:KIND" (T seconds ≥ 0 after the walk starts, LEG 1..6, KIND one of
-/// hip-encoder, screw-encoder, l2-encoder, estop, estop-wire, silent); false with a
-/// message naming the offending part.
-bool parse_plant_fault(const std::string& text, PlantFault& out, std::string* why);
 
 struct PlantSimulationConfig {
   gait::GaitConfig gait{};
@@ -132,7 +112,7 @@ class PlantSimulation {
   void inject(const PlantFault& f);
 
   double time() const;  ///< on the walk's time line [s]
-  double phi() const { return brain_.gait.phi; }
+  double phi() const { return runtime_.brain().gait.phi; }
   double start_phi() const { return phi0_; }
   bool walking() const { return walking_; }
   const Halt& halt() const { return halt_; }
@@ -140,46 +120,37 @@ class PlantSimulation {
   double homing_time() const { return homing_time_; }
   double bring_up_time() const { return bring_up_time_; }
   /// Walk time of the first leg entering FAULTED (NaN if none).
-  double first_fault_time() const { return first_fault_time_; }
+  double first_fault_time() const { return runtime_.first_fault_time(); }
   /// Walk time from which every motor of all six legs has been braked without a break
   /// (NaN while some motor runs).
-  double all_braked_time() const { return all_braked_time_; }
+  double all_braked_time() const { return runtime_.all_braked_time(); }
   double gait_dt() const { return gait_.brain.dt; }
   const RobotModel& robot() const { return robot_; }
   const gait::GaitModels& gait_models() const { return gait_; }
-  const control::BrainNodeState& brain() const { return brain_; }
-  const control::LegNode& leg(int index) const { return *legs_[static_cast<std::size_t>(index - 1)]; }
+  const control::BrainNodeState& brain() const { return runtime_.brain(); }
+  const control::LegNode& leg(int index) const { return runtime_.leg(index); }
   const plant::Plant& plant() const { return *plant_; }
 
  private:
   void step(const gait::BodyInputs& raw);
   void fill_row();
-  void apply_due_faults();
-  void update_halt();
-  static bool drop_filter(const control::Message& m, control::Endpoint to, void* self);
 
   RobotModel robot_;
   PlantSimulationConfig config_;
   gait::GaitModels gait_;
-  std::unique_ptr<plant::Plant> plant_;
-  std::unique_ptr<control::InProcessTransport> tx_;
-  std::array<control::LegNodeModel, 6> leg_models_{};
-  std::array<std::unique_ptr<hal::LegHardwareComponent>, 6> hw_{};
-  std::array<std::unique_ptr<control::LegNode>, 6> legs_{};
-  control::BrainNodeModel brain_model_;
-  control::BrainNodeState brain_;
+  std::unique_ptr<plant::Plant> plant_;  ///< outlives the runtime (its components brake it)
+  FaultInjector faults_;  ///< outlives the runtime (its transport filters through it)
+  control::RobotRuntime runtime_;
   std::array<LegKinematicState, 6> truth_kin_{};
-  std::array<bool, 7> silent_{};  ///< by endpoint
-  std::vector<bool> fault_applied_;
   hal::Time t_{};          ///< HAL time since power-on
   hal::Time t_walk0_{};    ///< HAL time of the first broadcast
   hal::Time t_fk_{};       ///< HAL time of the last truth FK (fill_row)
   bool initialized_ = false, walking_ = false, bring_up_failed_ = false;
   double phi0_ = 0.0;
   double homing_time_ = 0.0, bring_up_time_ = 0.0;
-  double first_fault_time_, all_braked_time_;
   Halt halt_;
   TelemetryRow row_;
 };
+
 
 }  // namespace hexplorer::sim
