@@ -1,6 +1,7 @@
 #include "hexplorer/sim/kinematic_simulation.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -63,6 +64,26 @@ bool KinematicSimulation::init(const RobotModel& robot, const KinematicSimulatio
   foothold_radius_ = rf;
   fill_row();
   return true;
+}
+
+double KinematicSimulation::fall_time() const { return std::numeric_limits<double>::quiet_NaN(); }
+
+const std::string& KinematicSimulation::fall_reason() const {
+  static const std::string none;
+  return none;
+}
+
+std::unique_ptr<Simulation> make_kinematic_simulation(const RobotModel& robot, const SimulationOptions& options,
+                                                      std::string* why) {
+  if (!options.faults.empty()) {
+    if (why) *why = "--inject-fault needs --backend plant or bullet";
+    return nullptr;
+  }
+  auto s = std::make_unique<KinematicSimulation>();
+  KinematicSimulationConfig config;
+  config.gait = options.gait;
+  if (!s->init(robot, config, why)) return nullptr;
+  return s;
 }
 
 Eigen::Vector3d KinematicSimulation::foot_world(std::size_t k) const {

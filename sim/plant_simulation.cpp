@@ -1,6 +1,7 @@
 #include "hexplorer/sim/plant_simulation.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -61,6 +62,13 @@ bool PlantSimulation::init(const RobotModel& robot, const PlantSimulationConfig&
 }
 
 double PlantSimulation::time() const { return hal::to_seconds(t_ - t_walk0_); }
+
+double PlantSimulation::fall_time() const { return std::numeric_limits<double>::quiet_NaN(); }
+
+const std::string& PlantSimulation::fall_reason() const {
+  static const std::string none;
+  return none;
+}
 
 void PlantSimulation::inject(const PlantFault& f) { faults_.inject(*plant_, f); }
 
@@ -123,6 +131,23 @@ void PlantSimulation::gait_tick(const gait::BodyInputs& raw,
     fill_row();
     if (sink) sink(row_);
   }
+}
+
+std::vector<ReportField> PlantSimulation::report_fields() const {
+  return node_report_fields(config_.plant.seed, config_.u_max, homing_time_, bring_up_time_, first_fault_time(),
+                            all_braked_time(), config_.faults);
+}
+
+std::string PlantSimulation::bring_up_plan() const { return "homing the legs one at a time, then standing..."; }
+
+std::string PlantSimulation::bring_up_summary() const {
+  return fmt::format("bring-up: homing {:.2f} s (sum over the legs), walking after {:.2f} s of simulated time",
+                     homing_time_, bring_up_time_);
+}
+
+std::unique_ptr<Simulation> make_plant_simulation(const RobotModel& robot, const SimulationOptions& options,
+                                                  std::string* why) {
+  return make_node_simulation<PlantSimulation, PlantSimulationConfig>(robot, options, why);
 }
 
 void PlantSimulation::fill_row() {

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,7 @@
 #include "hexplorer/description/robot_description.hpp"
 #include "hexplorer/sim/kinematic_simulation.hpp"
 #include "hexplorer/sim/plant_simulation.hpp"
+#include "hexplorer/sim/simulation.hpp"
 #include "record_log.hpp"
 #include "hexplorer/render/renderer.hpp"
 #include "hexplorer/render/png_writer.hpp"
@@ -43,6 +45,34 @@ namespace {
 int fail(const std::string& msg) {
   std::fprintf(stderr, "hexplorer-sim: %s\n", msg.c_str());
   return 2;
+}
+
+/// The backends by --backend name.
+struct Backend {
+  const char* name;
+  hexplorer::sim::SimulationFactory make;
+};
+constexpr Backend kBackends[] = {
+    {"kinematic", &hexplorer::sim::make_kinematic_simulation},
+    {"plant", &hexplorer::sim::make_plant_simulation},
+    {"bullet", &hexplorer::bullet::make_bullet_simulation},
+};
+
+std::vector<std::string> backend_names() {
+  std::vector<std::string> names;
+  for (const Backend& b : kBackends) names.emplace_back(b.name);
+  return names;
+}
+
+/// The simulation `backend` names, made from `options`; null with `why`.
+std::unique_ptr<hexplorer::sim::Simulation> make_simulation(const std::string& backend,
+                                                            const hexplorer::RobotModel& robot,
+                                                            const hexplorer::sim::SimulationOptions& options,
+                                                            std::string* why) {
+  for (const Backend& b : kBackends)
+    if (backend == b.name) return b.make(robot, options, why);
+  *why = "unknown backend '" + backend + "'";
+  return nullptr;
 }
 
 }  // namespace
@@ -68,7 +98,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> snapshot_specs;
   sim_app::RecordLogOptions rec;
   app.add_option("--model", model_path, "robot description (URDF)")->check(CLI::ExistingFile);
-  app.add_option("--backend", backend, "simulation backend: bullet (physics, the default), plant (motor models, on a stand) or kinematic (ideal joints)")->check(CLI::IsMember({"kinematic", "plant", "bullet"}));
+  app.add_option("--backend", backend, "simulation backend: bullet (physics, the default), plant (motor models, on a stand) or kinematic (ideal joints)")->check(CLI::IsMember(backend_names()));
   app.add_option("--vx", vx, "constant body velocity along x_B [m/s]");
   app.add_option("--vz", vz, "constant body velocity along z_B [m/s]");
   app.add_option("--wy", wy, "constant yaw rate [rad/s]");
@@ -136,7 +166,6 @@ int main(int argc, char** argv) {
     if (!sim::parse_plant_fault(f, pf, &err)) return fail(err);
     faults.push_back(pf);
   }
-  if (!faults.empty() && backend == "kinematic") return fail("--inject-fault needs --backend plant or bullet");
   int width = 0, height = 0;
   {
     char tail = 0;
@@ -178,47 +207,21 @@ int main(int argc, char** argv) {
   if (duration <= 0.0 && cycles <= 0) duration = schedule.last_time();
   if (duration <= 0.0 && cycles <= 0) return fail("the commands file ends at t = 0: give --duration");
 
-  sim::KinematicSimulationConfig config;
-  gait::parse_margin_method(margin, config.gait.margin);
-  gait::parse_foothold_method(foothold, config.gait.foothold);
-  config.gait.cwv_scale = cwv_scale;
-  config.gait.signed_period = signed_period;
-  const bool plant_backend = backend == "plant";
-  const bool bullet_backend = backend == "bullet";
-  const bool motor_backend = plant_backend || bullet_backend;  // telemetry with the motor columns
-  sim::KinematicSimulation kinematic;
-  sim::PlantSimulation plant;
-  bullet::BulletSimulation bullet;
-  if (bullet_backend) {
-    bullet::BulletSimulationConfig bc;
-    bc.gait = config.gait;
-    bc.plant.seed = seed;
-    bc.u_max = u_max;
-    bc.homing_telemetry = !no_homing_telemetry;
-    bc.faults = faults;
-    if (!bullet.init(*loaded.model, bc, &why)) return fail(why);
-  } else if (plant_backend) {
-    sim::PlantSimulationConfig pc;
-    pc.gait = config.gait;
-    pc.plant.seed = seed;
-    pc.u_max = u_max;
-    pc.homing_telemetry = !no_homing_telemetry;
-    pc.faults = faults;
-    if (!plant.init(*loaded.model, pc, &why)) return fail(why);
-  } else if (!kinematic.init(*loaded.model, config, &why)) {
-    return fail(why);
-  }
-  const auto sim_time = [&] { return bullet_backend ? bullet.time() : plant_backend ? plant.time() : kinematic.time(); };
-  const auto sim_phi = [&] { return bullet_backend ? bullet.phi() : plant_backend ? plant.phi() : kinematic.phi(); };
-  const auto sim_halt = [&]() -> const sim::Halt& {
-    return bullet_backend ? bullet.halt() : plant_backend ? plant.halt() : kinematic.halt();
-  };
-  const auto sim_robot = [&]() -> const RobotModel& {
-    return bullet_backend ? bullet.robot() : plant_backend ? plant.robot() : kinematic.robot();
-  };
+  sim::SimulationOptions options;
+  gait::parse_margin_method(margin, options.gait.margin);
+  gait::parse_foothold_method(foothold, options.gait.foothold);
+  options.gait.cwv_scale = cwv_scale;
+  options.gait.signed_period = signed_period;
+  options.seed = seed;
+  options.u_max = u_max;
+  options.homing_telemetry = !no_homing_telemetry;
+  options.faults = faults;
+  const std::unique_ptr<sim::Simulation> simulation = make_simulation(backend, *loaded.model, options, &why);
+  if (!simulation) return fail(why);
+  sim::Simulation& s = *simulation;
 
   sim::TelemetryWriter telemetry;
-  if (!telemetry_path.empty() && !telemetry.open(telemetry_path, motor_backend, &why)) return fail(why);
+  if (!telemetry_path.empty() && !telemetry.open(telemetry_path, s.motor_telemetry(), &why)) return fail(why);
 
   // Video and snapshots: frame k shows the row nearest k/fps (rows come at the control rate).
   const bool rendering = !video_path.empty() || !snapshots.empty();
@@ -229,7 +232,7 @@ int main(int argc, char** argv) {
     ro.width = width;
     ro.height = height;
     ro.title = fmt::format("Hexplorer  {} backend", backend);
-    if (!renderer.init(sim_robot(), ro, &why)) return fail(why);
+    if (!renderer.init(s.robot(), ro, &why)) return fail(why);
   }
   if (!video_path.empty() && !encoder.open(video_path, width, height, fps, &why)) return fail(why);
   const long n_frames = duration > 0.0 ? std::lround(duration * fps) : LONG_MAX;
@@ -294,45 +297,26 @@ int main(int argc, char** argv) {
     if (!plots_dir.empty()) rows.push_back(r);
   };
   const bool tty = !quiet && isatty(fileno(stderr));
-  if (bullet_backend) {
-    if (tty) std::fprintf(stderr, "homing the legs one at a time on the stand, then lowering onto the feet...\n");
-    bullet.bring_up(sink);
-    if (!quiet)
-      std::fprintf(stderr, "bring-up: homing %.2f s (sum over the legs), standing on the ground after %.2f s of "
-                   "simulated time\n", bullet.homing_time(), bullet.bring_up_time());
-    if (!metrics_started) sink(bullet.last_row());
-  } else if (plant_backend) {
-    if (tty) std::fprintf(stderr, "homing the legs one at a time, then standing...\n");
-    plant.bring_up(sink);
-    if (!quiet)
-      std::fprintf(stderr, "bring-up: homing %.2f s (sum over the legs), walking after %.2f s of simulated time\n",
-                   plant.homing_time(), plant.bring_up_time());
-    if (!metrics_started) sink(plant.last_row());
-  } else {
-    sink(kinematic.last_row());
-  }
+  if (tty && !s.bring_up_plan().empty()) std::fprintf(stderr, "%s\n", s.bring_up_plan().c_str());
+  s.bring_up(sink);
+  if (!quiet && !s.bring_up_summary().empty()) std::fprintf(stderr, "%s\n", s.bring_up_summary().c_str());
+  if (!metrics_started) sink(s.last_row());
   // A run with --cycles and no --duration is capped at an hour of simulated time.
   const double t_end = duration > 0.0 ? duration : 3600.0;
   int last_pct = -1;
-  while (sim_time() + 1e-9 < t_end) {
-    if (sim_halt().halted) {
-      // The plant's nodes keep running braked after a halt: show it for --after-halt.
+  while (s.time() + 1e-9 < t_end) {
+    if (s.halt().halted) {
+      // The nodes keep running braked after a halt: show it for --after-halt.
       // (Bullet: also after a fall, the robot lying where it fell.)
-      const bool brought_up = bullet_backend ? bullet.walking() : plant_backend && plant.walking();
-      if (!motor_backend || !brought_up || sim_time() + 1e-9 >= sim_halt().time + after_halt) break;
-    } else if (cycles > 0 && sim_phi() - (bullet_backend  ? bullet.start_phi()
-                                          : plant_backend ? plant.start_phi()
-                                                          : kinematic.start_phi()) >= cycles) {
+      if (!s.runs_after_halt() || s.time() + 1e-9 >= s.halt().time + after_halt) break;
+    } else if (cycles > 0 && s.phi() - s.start_phi() >= cycles) {
       break;
     }
-    const gait::BodyInputs in = schedule.at(sim_time());
-    if (bullet_backend) bullet.gait_tick(in, sink);
-    else if (plant_backend) plant.gait_tick(in, sink);
-    else kinematic.gait_tick(in, sink);
+    s.gait_tick(schedule.at(s.time()), sink);
     if (tty) {
-      const int pct = static_cast<int>(100.0 * sim_time() / t_end);
+      const int pct = static_cast<int>(100.0 * s.time() / t_end);
       if (pct != last_pct) {
-        std::fprintf(stderr, "\r[%-40s] %3d%%  t = %.1f s", std::string(static_cast<std::size_t>(std::clamp(pct, 0, 100) * 40 / 100), '#').c_str(), pct, sim_time());
+        std::fprintf(stderr, "\r[%-40s] %3d%%  t = %.1f s", std::string(static_cast<std::size_t>(std::clamp(pct, 0, 100) * 40 / 100), '#').c_str(), pct, s.time());
         last_pct = pct;
       }
     }
@@ -341,7 +325,7 @@ int main(int argc, char** argv) {
   if (rendering && have_prev) frame_sink(prev_row, true);
   if (!render_error.empty()) return fail("video: " + render_error);
   for (const Snapshot& sn : snapshots)
-    if (!sn.done) return fail(fmt::format("--snapshot at t = {} s: the run ended at t = {:.2f} s", sn.t, sim_time()));
+    if (!sn.done) return fail(fmt::format("--snapshot at t = {} s: the run ended at t = {:.2f} s", sn.t, s.time()));
   if (encoder.is_open()) {
     if (!encoder.close(&why)) return fail("video: " + why);
     if (!quiet) {
@@ -355,55 +339,27 @@ int main(int argc, char** argv) {
     }
   }
   const sim::WalkMetrics m = metrics.result();
-  const sim::Halt& h = sim_halt();
+  const sim::Halt& h = s.halt();
   if (!telemetry_path.empty() && !telemetry.close(&why)) return fail(why);
   if (!report_path.empty()) {
     std::string extra = fmt::format(
         R"({{"backend":"{}","margin":"{}","foothold":"{}","cwv_scale":{},"signed_period":{})",
         backend, margin, foothold, cwv_scale, signed_period ? "true" : "false");
-    const auto num = [](double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string("null"); };
-    if (bullet_backend) {
-      std::string fl;
-      for (const sim::PlantFault& f : faults)
-        fl += fmt::format(R"({}{{"time":{},"leg":{},"kind":"{}"}})", fl.empty() ? "" : ",", f.time, f.leg,
-                          sim::plant_fault_kind_name(f.kind));
-      const bullet::ChainFidelity& cf = bullet.fidelity();
-      extra += fmt::format(
-          R"(,"seed":{},"u_max":{},"homing_time":{},"bring_up_time":{},"first_fault_time":{},)"
-          R"("all_braked_time":{},"injected_faults":[{}],"fall_time":{},"fall_reason":"{}",)"
-          R"("standing_height_expected":{},"chain_max_screw_error":{},"chain_rms_screw_error":{},)"
-          R"("chain_max_hip_error":{},"chain_max_foot_error":{})",
-          seed, u_max, bullet.homing_time(), bullet.bring_up_time(), num(bullet.first_fault_time()),
-          num(bullet.all_braked_time()), fl, num(bullet.fall_time()), bullet.fall_reason(),
-          bullet.expected_standing_height(), cf.max_screw_error, cf.rms_screw_error, cf.max_hip_error,
-          cf.max_foot_error);
-    }
-    if (plant_backend) {
-      std::string fl;
-      for (const sim::PlantFault& f : faults)
-        fl += fmt::format(R"({}{{"time":{},"leg":{},"kind":"{}"}})", fl.empty() ? "" : ",", f.time, f.leg,
-                          sim::plant_fault_kind_name(f.kind));
-      extra += fmt::format(
-          R"(,"seed":{},"u_max":{},"homing_time":{},"bring_up_time":{},"first_fault_time":{},)"
-          R"("all_braked_time":{},"injected_faults":[{}])",
-          seed, u_max, plant.homing_time(), plant.bring_up_time(), num(plant.first_fault_time()),
-          num(plant.all_braked_time()), fl);
-    }
+    for (const sim::ReportField& f : s.report_fields()) extra += fmt::format(R"(,"{}":{})", f.key, f.json);
     extra += "}";
-    if (!sim::write_report(report_path, m, bullet_backend && bullet.fell(), h.halted, h.time, h.reason, h.leg, extra, &why))
+    if (!sim::write_report(report_path, m, s.fell(), h.halted, h.time, h.reason, h.leg, extra, &why))
       return fail(why);
   }
   if (!plots_dir.empty()) {
     const std::string title = fmt::format("{} backend, margin {}, foothold {}", backend, margin, foothold);
-    if (!sim::write_gait_plots(plots_dir, rows, motor_backend ? sim_robot() : *loaded.model, title, &why))
+    if (!sim::write_gait_plots(plots_dir, rows, s.robot(), title, &why))
       return fail(why);
   }
   if (!quiet)
     std::printf("t = %.2f s  distance %.4f m  rotation %.4f rad  cycles %.2f  S_M min %.3f mean %.3f%s\n",
                 m.duration, m.distance_m, m.rotation_rad, m.cycles, m.min_stability_margin,
                 m.mean_stability_margin, h.halted ? ("  HALTED: " + h.reason).c_str() : "");
-  if (bullet_backend && bullet.fell())
-    std::fprintf(stderr, "hexplorer-sim: the robot FELL at t = %.2f s: %s\n", bullet.fall_time(),
-                 bullet.fall_reason().c_str());
+  if (s.fell())
+    std::fprintf(stderr, "hexplorer-sim: the robot FELL at t = %.2f s: %s\n", s.fall_time(), s.fall_reason().c_str());
   return h.halted ? 1 : 0;
 }

@@ -261,6 +261,34 @@ void BulletSimulation::gait_tick(const gait::BodyInputs& raw, const std::functio
   }
 }
 
+std::vector<sim::ReportField> BulletSimulation::report_fields() const {
+  std::vector<sim::ReportField> f = sim::node_report_fields(config_.plant.seed, config_.u_max, homing_time_,
+                                                            bring_up_time_, first_fault_time(), all_braked_time(),
+                                                            config_.faults);
+  f.push_back({"fall_time", sim::json_number(fall_time_)});
+  f.push_back({"fall_reason", sim::json_string(fall_reason_)});
+  f.push_back({"standing_height_expected", fmt::format("{}", expected_standing_height())});
+  f.push_back({"chain_max_screw_error", fmt::format("{}", fidelity_.max_screw_error)});
+  f.push_back({"chain_rms_screw_error", fmt::format("{}", fidelity_.rms_screw_error)});
+  f.push_back({"chain_max_hip_error", fmt::format("{}", fidelity_.max_hip_error)});
+  f.push_back({"chain_max_foot_error", fmt::format("{}", fidelity_.max_foot_error)});
+  return f;
+}
+
+std::string BulletSimulation::bring_up_plan() const {
+  return "homing the legs one at a time on the stand, then lowering onto the feet...";
+}
+
+std::string BulletSimulation::bring_up_summary() const {
+  return fmt::format("bring-up: homing {:.2f} s (sum over the legs), standing on the ground after {:.2f} s of "
+                     "simulated time", homing_time_, bring_up_time_);
+}
+
+std::unique_ptr<sim::Simulation> make_bullet_simulation(const RobotModel& robot, const sim::SimulationOptions& options,
+                                                        std::string* why) {
+  return sim::make_node_simulation<BulletSimulation, BulletSimulationConfig>(robot, options, why);
+}
+
 void BulletSimulation::fill_row() {
   const BodyState b = world_->body();
   const control::BrainNodeState& brain = runtime_.brain();

@@ -6,8 +6,8 @@
 /// in-process transport — a control::RobotRuntime whose after-legs hook advances the
 /// physics.  Physics at 1 kHz, leg nodes at 100 Hz, brain at 10 Hz.
 ///
-/// Same shape as PlantSimulation (plant_simulation.hpp: time line, telemetry columns,
-/// fault codes and fault injection are the same), with the body in the physics:
+/// A sim::Simulation like PlantSimulation (plant_simulation.hpp: time line, telemetry
+/// columns, fault codes and fault injection are the same), with the body in the physics:
 ///
 /// ### Bring-up
 ///  1. on the stand: the base is held level with the lowest possible foot (the home pose,
@@ -48,6 +48,7 @@
 #include "hexplorer/plant/plant.hpp"
 #include "hexplorer/sim/fault_injection.hpp"
 #include "hexplorer/sim/halt.hpp"
+#include "hexplorer/sim/simulation.hpp"
 #include "hexplorer/sim/telemetry.hpp"
 
 namespace hexplorer::bullet {
@@ -108,7 +109,7 @@ struct ChainFidelity {
   long samples = 0;
 };
 
-class BulletSimulation {
+class BulletSimulation final : public sim::Simulation {
  public:
   BulletSimulation();
   ~BulletSimulation();
@@ -120,29 +121,37 @@ class BulletSimulation {
 
   /// Homes, stands, lowers and settles the robot (rows to `sink` if `homing_telemetry`).
   /// True once standing on the ground and walking; false on a halt or timeout.  Idempotent.
-  bool bring_up(const std::function<void(const sim::TelemetryRow&)>& sink);
+  bool bring_up(const std::function<void(const sim::TelemetryRow&)>& sink) override;
 
   /// One gait period (10 control ticks) with the raw command; `sink` after every tick.
-  void gait_tick(const gait::BodyInputs& raw, const std::function<void(const sim::TelemetryRow&)>& sink);
+  void gait_tick(const gait::BodyInputs& raw, const std::function<void(const sim::TelemetryRow&)>& sink) override;
 
   void inject(const sim::PlantFault& f);
 
-  double time() const;  ///< on the walk's time line [s]
-  double phi() const { return runtime_.brain().gait.phi; }
-  double start_phi() const { return phi0_; }
-  bool walking() const { return walking_; }
-  const sim::Halt& halt() const { return halt_; }
-  bool fell() const { return fell_; }
-  double fall_time() const { return fall_time_; }
-  const std::string& fall_reason() const { return fall_reason_; }
-  const sim::TelemetryRow& last_row() const { return row_; }
+  double time() const override;  ///< on the walk's time line [s]
+  double phi() const override { return runtime_.brain().gait.phi; }
+  double start_phi() const override { return phi0_; }
+  bool walking() const override { return walking_; }
+  /// Once brought up the nodes keep running (braked) after a halt or a fall.
+  bool runs_after_halt() const override { return walking_; }
+  const sim::Halt& halt() const override { return halt_; }
+  bool fell() const override { return fell_; }
+  double fall_time() const override { return fall_time_; }
+  const std::string& fall_reason() const override { return fall_reason_; }
+  const sim::TelemetryRow& last_row() const override { return row_; }
   double homing_time() const { return homing_time_; }
   double bring_up_time() const { return bring_up_time_; }
   double first_fault_time() const { return runtime_.first_fault_time(); }
   double all_braked_time() const { return runtime_.all_braked_time(); }
   double gait_dt() const { return gait_.brain.dt; }
-  const RobotModel& robot() const { return robot_; }
-  const gait::GaitModels& gait_models() const { return gait_; }
+  const RobotModel& robot() const override { return robot_; }
+  const gait::GaitModels& gait_models() const override { return gait_; }
+  bool motor_telemetry() const override { return true; }
+  /// The plant's fields (sim::node_report_fields), fall_time, fall_reason,
+  /// standing_height_expected and the chain fidelity (chain_*).
+  std::vector<sim::ReportField> report_fields() const override;
+  std::string bring_up_plan() const override;
+  std::string bring_up_summary() const override;
   const control::BrainNodeState& brain() const { return runtime_.brain(); }
   const control::LegNode& leg(int index) const { return runtime_.leg(index); }
   const plant::Plant& plant() const { return *plant_; }
@@ -180,5 +189,10 @@ class BulletSimulation {
   sim::Halt halt_;
   sim::TelemetryRow row_;
 };
+
+/// The Bullet backend from the common options (gait, seed, U_max, homing telemetry,
+/// faults; the rest BulletSimulationConfig's defaults).
+std::unique_ptr<sim::Simulation> make_bullet_simulation(const RobotModel& robot, const sim::SimulationOptions& options,
+                                                        std::string* why);
 
 }  // namespace hexplorer::bullet

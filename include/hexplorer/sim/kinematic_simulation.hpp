@@ -10,12 +10,15 @@
 /// nothing here pins it.
 #include <array>
 #include <functional>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "hexplorer/sim/body_motion.hpp"
 #include "hexplorer/gait/gait_builder.hpp"
 #include "hexplorer/kinematics/kinematics.hpp"
 #include "hexplorer/sim/halt.hpp"
+#include "hexplorer/sim/simulation.hpp"
 #include "hexplorer/sim/telemetry.hpp"
 
 namespace hexplorer::sim {
@@ -25,7 +28,9 @@ struct KinematicSimulationConfig {
   double control_rate = 100.0;  ///< leg controller rate [Hz]
 };
 
-class KinematicSimulation {
+/// As a `Simulation`: nothing to bring up (it walks from t = 0), no motor columns, no
+/// report fields of its own; it never falls and stops at a halt.
+class KinematicSimulation final : public Simulation {
  public:
   /// Sets up the robot standing with every foot at its workspace centre at the support
   /// height; false with `why` on a bad model or configuration.
@@ -34,17 +39,28 @@ class KinematicSimulation {
   /// One gait tick: brain step with the raw command, six leg gait steps, the brain's
   /// phase update, then the control ticks up to the next gait tick.  Calls `sink` with a
   /// telemetry row after every control tick.  Does nothing once halted.
-  void gait_tick(const gait::BodyInputs& raw, const std::function<void(const TelemetryRow&)>& sink);
+  void gait_tick(const gait::BodyInputs& raw, const std::function<void(const TelemetryRow&)>& sink) override;
 
-  double time() const { return t_; }
-  double phi() const { return brain_.phi; }
-  double start_phi() const { return phi0_; }
+  /// Nothing to do: the robot stands in the start pose from `init` on.  True.
+  bool bring_up(const TelemetrySink&) override { return true; }
+  double time() const override { return t_; }
+  double phi() const override { return brain_.phi; }
+  double start_phi() const override { return phi0_; }
+  bool walking() const override { return true; }
+  bool runs_after_halt() const override { return false; }
   const BodyPose& pose() const { return pose_; }
-  const Halt& halt() const { return halt_; }
-  const TelemetryRow& last_row() const { return row_; }
-  const gait::GaitModels& gait_models() const { return models_; }
+  const Halt& halt() const override { return halt_; }
+  bool fell() const override { return false; }
+  double fall_time() const override;
+  const std::string& fall_reason() const override;
+  const TelemetryRow& last_row() const override { return row_; }
+  const gait::GaitModels& gait_models() const override { return models_; }
   const gait::LegGaitState& leg_state(int i) const { return legs_[static_cast<std::size_t>(i)]; }
-  const RobotModel& robot() const { return robot_; }
+  const RobotModel& robot() const override { return robot_; }
+  bool motor_telemetry() const override { return false; }
+  std::vector<ReportField> report_fields() const override { return {}; }
+  std::string bring_up_plan() const override { return {}; }
+  std::string bring_up_summary() const override { return {}; }
   double gait_dt() const { return models_.brain.dt; }
   double foothold_radius() const { return foothold_radius_; }
 
@@ -71,5 +87,10 @@ class KinematicSimulation {
   Halt halt_;
   TelemetryRow row_;
 };
+
+/// The kinematic backend from the common options (`options.gait`; faults are refused:
+/// ideal joints have no encoders, switches or transport to break).
+std::unique_ptr<Simulation> make_kinematic_simulation(const RobotModel& robot, const SimulationOptions& options,
+                                                      std::string* why);
 
 }  // namespace hexplorer::sim

@@ -6,7 +6,7 @@
 /// with the body ON A STAND — the thesis's "swimming" (§5.4): every leg unloaded, no foot
 /// ever touches the ground, so no body motion results.
 ///
-/// Same shape as KinematicSimulation: `init` from a RobotModel and a configuration,
+/// A `Simulation` (simulation.hpp): `init` from a RobotModel and a configuration,
 /// `gait_tick` advances one gait period (10 control ticks of 10 ms: brain first, then legs
 /// 1..6) with the raw command and calls the telemetry sink after every control tick;
 /// `time()`, `phi()`, `halt()`.
@@ -68,6 +68,7 @@
 #include "hexplorer/plant/plant.hpp"
 #include "hexplorer/sim/fault_injection.hpp"
 #include "hexplorer/sim/halt.hpp"
+#include "hexplorer/sim/simulation.hpp"
 #include "hexplorer/sim/telemetry.hpp"
 
 namespace hexplorer::sim {
@@ -87,7 +88,7 @@ struct PlantSimulationConfig {
   std::vector<PlantFault> faults;
 };
 
-class PlantSimulation {
+class PlantSimulation final : public Simulation {
  public:
   PlantSimulation();
   ~PlantSimulation();
@@ -101,22 +102,27 @@ class PlantSimulation {
   /// Homes (one leg at a time) and stands the robot until the brain walks; rows to `sink`
   /// if `homing_telemetry`.  True once walking; false when the brain halted (see `halt()`)
   /// or `max_bring_up` passed.  Idempotent.
-  bool bring_up(const std::function<void(const TelemetryRow&)>& sink);
+  bool bring_up(const std::function<void(const TelemetryRow&)>& sink) override;
 
   /// One gait period (10 control ticks) with the raw command; `sink` after every control
   /// tick.  Brings up first if needed.  After a halt the nodes keep running (braked): the
   /// telemetry shows what a halted robot does.
-  void gait_tick(const gait::BodyInputs& raw, const std::function<void(const TelemetryRow&)>& sink);
+  void gait_tick(const gait::BodyInputs& raw, const std::function<void(const TelemetryRow&)>& sink) override;
 
   /// Injects `f` now (ignores f.time).
   void inject(const PlantFault& f);
 
-  double time() const;  ///< on the walk's time line [s]
-  double phi() const { return runtime_.brain().gait.phi; }
-  double start_phi() const { return phi0_; }
-  bool walking() const { return walking_; }
-  const Halt& halt() const { return halt_; }
-  const TelemetryRow& last_row() const { return row_; }
+  double time() const override;  ///< on the walk's time line [s]
+  double phi() const override { return runtime_.brain().gait.phi; }
+  double start_phi() const override { return phi0_; }
+  bool walking() const override { return walking_; }
+  /// Once brought up the nodes keep running (braked) after a halt.
+  bool runs_after_halt() const override { return walking_; }
+  const Halt& halt() const override { return halt_; }
+  bool fell() const override { return false; }  ///< on the stand: never
+  double fall_time() const override;
+  const std::string& fall_reason() const override;
+  const TelemetryRow& last_row() const override { return row_; }
   double homing_time() const { return homing_time_; }
   double bring_up_time() const { return bring_up_time_; }
   /// Walk time of the first leg entering FAULTED (NaN if none).
@@ -125,8 +131,14 @@ class PlantSimulation {
   /// (NaN while some motor runs).
   double all_braked_time() const { return runtime_.all_braked_time(); }
   double gait_dt() const { return gait_.brain.dt; }
-  const RobotModel& robot() const { return robot_; }
-  const gait::GaitModels& gait_models() const { return gait_; }
+  const RobotModel& robot() const override { return robot_; }
+  const gait::GaitModels& gait_models() const override { return gait_; }
+  bool motor_telemetry() const override { return true; }
+  /// seed, u_max, homing_time, bring_up_time, first_fault_time, all_braked_time,
+  /// injected_faults.
+  std::vector<ReportField> report_fields() const override;
+  std::string bring_up_plan() const override;
+  std::string bring_up_summary() const override;
   const control::BrainNodeState& brain() const { return runtime_.brain(); }
   const control::LegNode& leg(int index) const { return runtime_.leg(index); }
   const plant::Plant& plant() const { return *plant_; }
@@ -152,5 +164,9 @@ class PlantSimulation {
   TelemetryRow row_;
 };
 
+/// The plant backend from the common options (gait, seed, U_max, homing telemetry, faults;
+/// the rest PlantSimulationConfig's defaults).
+std::unique_ptr<Simulation> make_plant_simulation(const RobotModel& robot, const SimulationOptions& options,
+                                                  std::string* why);
 
 }  // namespace hexplorer::sim
