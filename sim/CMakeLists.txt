@@ -1,11 +1,11 @@
 # hexplorer::sim — the Simulation interface and the simulations that need no physics engine
-# (kinematic, plant), halts and fault injection, the command schedule, telemetry CSV, report
-# JSON, walk metrics and the walk's plots.  fmt and
+# (kinematic, plant), halts and fault injection, the brain's command input (schedule, live
+# input), telemetry CSV, report JSON, walk metrics and the walk's plots.  fmt and
 # nlohmann-json stay PRIVATE: no public header includes them.
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 hexplorer_add_part(sim SOURCES command_schedule.cpp kinematic_simulation.cpp telemetry.cpp walk_metrics.cpp
-                   simulation.cpp halt.cpp fault_injection.cpp
+                   simulation.cpp halt.cpp fault_injection.cpp live_input.cpp
                    gait_plots.cpp plant_simulation.cpp)
 target_link_libraries(hexplorer_sim PUBLIC hexplorer::hexplorer hexplorer::gait hexplorer::plant hexplorer::control
   PRIVATE hexplorer::plot fmt::fmt nlohmann_json::nlohmann_json)

@@ -35,7 +35,7 @@
 #include "hexplorer/gait/gait_builder.hpp"
 #include "hexplorer/description/robot_description.hpp"
 #include "hexplorer/can/socketcan_transport.hpp"
-#include "live_input.hpp"
+#include "hexplorer/sim/live_input.hpp"
 #include "realtime_loop.hpp"
 
 using namespace hexplorer;
@@ -143,13 +143,13 @@ int main(int argc, char** argv) {
   }
 
   // Live input: a reader thread (SCHED_OTHER: created before the loop's SCHED_FIFO).
-  apps::InputMailbox mailbox;
+  sim::InputMailbox mailbox;
   std::atomic<bool> stop_input{false}, input_done{false};
   std::thread input_reader;
   if (use_stdin)
-    input_reader = std::thread([&] { apps::run_line_reader(0, "stdin", mailbox, stop_input, input_done, stderr); });
+    input_reader = std::thread([&] { sim::run_line_reader(0, "stdin", mailbox, stop_input, input_done, stderr, "hexplorer-robot"); });
   else if (joystick_fd >= 0)
-    input_reader = std::thread([&] { apps::run_joystick_reader(joystick_fd, apps::JoystickMap{}, mailbox, stop_input); });
+    input_reader = std::thread([&] { sim::run_joystick_reader(joystick_fd, sim::JoystickMap{}, mailbox, stop_input); });
 
   apps::install_stop_handlers();
   const apps::RealtimeSetup rt = no_rt ? apps::RealtimeSetup{} : apps::enter_realtime(priority);

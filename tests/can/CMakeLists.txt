@@ -123,9 +123,6 @@ if(TARGET hexplorer-robot AND TARGET hexplorer-legnode)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 120
       -- ${CMAKE_CURRENT_SOURCE_DIR}/robot_bus_off.sh ${CMAKE_BINARY_DIR} vcan0)
   set_tests_properties(CanRobotHaltsOnBusOffInVm PROPERTIES LABELS can TIMEOUT 180)
-  # the robot's live input (stdin lines, the joystick API, the mailbox), through pipes
-  hexplorer_test(test_robot_input SOURCES test_robot_input.cpp LABELS unit)  # one label: the helper takes one
-  target_include_directories(test_robot_input PRIVATE ${PROJECT_SOURCE_DIR}/apps/hexplorer-robot)
   # a missing interface is a clear error naming it, before any real-time set-up
   add_test(NAME CanRobotMissingInterface COMMAND hexplorer-robot --can hxnope0 --duration 1 --no-rt)
   add_test(NAME CanLegnodeMissingInterface COMMAND hexplorer-legnode --can hxnope0 --no-rt)

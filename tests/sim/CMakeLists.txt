@@ -1,3 +1,5 @@
+# The live supervisory input (stdin lines, the joystick API, the mailbox), through pipes.
+hexplorer_test(test_live_input SOURCES test_live_input.cpp LIBS hexplorer::sim LABELS unit)
 # Closed-loop tests of the simulation backends (label: sim).
 hexplorer_test(test_kinematic_walk SOURCES test_kinematic_walk.cpp LIBS hexplorer::sim hexplorer::description LABELS sim)
 hexplorer_test(test_plant_walk SOURCES test_plant_walk.cpp LIBS hexplorer::sim hexplorer::description hexplorer::plot LABELS sim)

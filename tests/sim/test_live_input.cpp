@@ -1,6 +1,6 @@
-// hexplorer-robot's live supervisory input (apps/hexplorer-robot/live_input.hpp): command
-// lines from standard input, the Linux joystick API, and the lock-free mailbox between the
-// reader thread and the real-time loop.  The readers are driven through pipes, as they
+// The live supervisory input (include/hexplorer/sim/live_input.hpp, hexplorer-robot's
+// --stdin and --joystick): command lines from standard input, the Linux joystick API, and
+// the lock-free mailbox between the reader thread and the real-time loop.  The readers are driven through pipes, as they
 // would be by a terminal or /dev/input/js0.
 #include <gtest/gtest.h>
 
@@ -12,9 +12,9 @@
 #include <string>
 #include <thread>
 
-#include "live_input.hpp"
+#include "hexplorer/sim/live_input.hpp"
 
-namespace hexplorer::apps {
+namespace hexplorer::sim {
 namespace {
 
 TEST(RobotInput, CommandLines) {
@@ -74,7 +74,7 @@ TEST(RobotInput, LineReaderPublishesCommandsReportsBadLinesAndStopsOnQuit) {
   char err_buf[256] = {};
   std::FILE* err = fmemopen(err_buf, sizeof err_buf, "w");
   ASSERT_NE(err, nullptr);
-  const int published = run_line_reader(fds[0], "stdin", box, stop, done, err);
+  const int published = run_line_reader(fds[0], "stdin", box, stop, done, err, "hexplorer-robot");
   std::fclose(err);
   EXPECT_EQ(published, 2);  // the line after "quit" is never read as a command
   EXPECT_TRUE(done);
@@ -94,13 +94,13 @@ TEST(RobotInput, LineReaderEndsAtEndOfFileAndOnStop) {
   ::close(fds[1]);
   InputMailbox box;
   std::atomic<bool> stop{false}, done{false};
-  EXPECT_EQ(run_line_reader(fds[0], "stdin", box, stop, done, stderr), 1);
+  EXPECT_EQ(run_line_reader(fds[0], "stdin", box, stop, done, stderr, "hexplorer-robot"), 1);
   EXPECT_TRUE(done);
   ::close(fds[0]);
   // an open, silent input: the reader returns within its 100 ms poll once stopped
   ASSERT_EQ(::pipe(fds), 0);
   std::atomic<bool> done2{false};
-  std::thread t([&] { run_line_reader(fds[0], "stdin", box, stop, done2, stderr); });
+  std::thread t([&] { run_line_reader(fds[0], "stdin", box, stop, done2, stderr, "hexplorer-robot"); });
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   stop = true;
   t.join();
@@ -140,4 +140,4 @@ TEST(RobotInput, JoystickEventsDriveTheInputThroughTheMap) {
 }
 
 }  // namespace
-}  // namespace hexplorer::apps
+}  // namespace hexplorer::sim
