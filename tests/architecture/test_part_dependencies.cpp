@@ -49,7 +49,7 @@ const std::vector<Part>& parts() {
       {"cli", {"src/cli"}, "hexplorer::cli", {}, {"std", "cli11"}, {"std", "posix"}},
       {"plot", {"src/plot"}, "hexplorer::plot", {"cli"}, {"std"}, {"std", "cairo"}},
       {"sim", {"sim"}, "hexplorer::sim", {"kinematics", "gait", "hal", "control", "plant", "plot", "description", "cli"},
-       {"std", "eigen"}, {"std", "eigen", "fmt", "json"}},
+       {"std", "eigen", "posix"}, {"std", "eigen", "fmt", "json", "posix"}},
       {"bullet", {"sim/bullet"}, "hexplorer::bullet", {"kinematics", "gait", "hal", "control", "plant", "sim"},
        {"std", "eigen"}, {"std", "eigen", "fmt", "bullet"}},
       {"render", {"sim/render"}, "hexplorer::render", {"kinematics", "gait", "sim", "cli"}, {"std", "eigen"},
