@@ -4,10 +4,13 @@
 #include "hexplorer/can/candump_log.hpp"
 #include "hexplorer/can/protocol.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <istream>
 #include <map>
 #include <sstream>
 #include <system_error>
@@ -37,8 +40,8 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
+void split(std::string_view line, std::vector<std::string_view>& out) {
+  out.clear();
   std::size_t start = 0;
   for (;;) {
     const std::size_t comma = line.find(',', start);
@@ -47,7 +50,6 @@ std::vector<std::string_view> split(std::string_view line) {
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
-  return out;
 }
 
 bool parse_double(std::string_view s, double& v) {
@@ -70,26 +72,57 @@ std::string shortest(double v) {
   return std::string(buf.data(), r.ptr);
 }
 
+/// The lines of a text or of a stream, one at a time: a file is read through a line buffer,
+/// never held whole (a log of millions of rows costs its samples, not its text).
+class Lines {
+ public:
+  explicit Lines(std::string_view text) : text_(text) {}
+  explicit Lines(std::istream& in) : in_(&in) {}
+
+  /// The next line without its '\n' (valid until the next call); false at the end.
+  bool next(std::string_view& line) {
+    if (in_ != nullptr) {
+      if (!std::getline(*in_, buffer_)) return false;
+      line = buffer_;
+      return true;
+    }
+    if (pos_ >= text_.size()) return false;
+    const std::size_t nl = text_.find('\n', pos_);
+    const std::size_t end = nl == std::string_view::npos ? text_.size() : nl;
+    line = text_.substr(pos_, end - pos_);
+    pos_ = nl == std::string_view::npos ? text_.size() : nl + 1;
+    return true;
+  }
+  /// The stream failed other than by ending (a read error).
+  bool bad() const { return in_ != nullptr && in_->bad(); }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_ = 0;
+  std::istream* in_ = nullptr;
+  std::string buffer_;
+};
+
 /// A CSV table being read: the column index of each required name, then rows.
 class Reader {
  public:
-  Reader(const std::string& text, const std::string& name) : in_(text), name_(name) {}
+  Reader(Lines& lines, const std::string& name) : lines_(lines), name_(name) {}
 
   /// Reads the header; false with `err` set.
   bool header(const std::vector<std::string>& required, LogError& err) {
-    std::string line;
-    while (std::getline(in_, line)) {
+    std::string_view line;
+    while (lines_.next(line)) {
       ++line_no_;
       const std::string_view t = trim(line);
       if (t.empty() || t.front() == '#') continue;
-      const auto cols = split(t);
+      split(t, cols_);
       std::map<std::string, int, std::less<>> seen;
-      for (std::size_t i = 0; i < cols.size(); ++i) {
-        if (cols[i].empty()) return fail(err, "header: column " + std::to_string(i + 1) + " has no name");
-        if (!seen.emplace(std::string(cols[i]), static_cast<int>(i)).second)
-          return fail(err, "header: column '" + std::string(cols[i]) + "' appears twice");
+      for (std::size_t i = 0; i < cols_.size(); ++i) {
+        if (cols_[i].empty()) return fail(err, "header: column " + std::to_string(i + 1) + " has no name");
+        if (!seen.emplace(std::string(cols_[i]), static_cast<int>(i)).second)
+          return fail(err, "header: column '" + std::string(cols_[i]) + "' appears twice");
       }
-      n_cols_ = cols.size();
+      n_cols_ = cols_.size();
       std::string missing;
       for (const auto& r : required) {
         const auto it = seen.find(r);
@@ -108,24 +141,31 @@ class Reader {
       }
       return true;
     }
+    if (lines_.bad()) return fail(err, "read error");
     err = LogError{name_, 0, "empty log: no header line"};
     return false;
   }
 
-  /// Next data row's required fields; false at the end (err.reason empty) or on error.
+  /// Next data row's required fields (views into the current line); false at the end
+  /// (err.reason empty) or on error.
   bool row(std::vector<std::string_view>& fields, LogError& err) {
-    while (std::getline(in_, current_)) {
+    std::string_view line;
+    while (lines_.next(line)) {
       ++line_no_;
-      const std::string_view t = trim(current_);
+      const std::string_view t = trim(line);
       if (t.empty() || t.front() == '#') continue;
-      const auto cols = split(t);
-      if (cols.size() != n_cols_)
+      split(t, cols_);
+      if (cols_.size() != n_cols_)
         return fail(err, "expected " + std::to_string(n_cols_) + " fields as in the header, got " +
-                             std::to_string(cols.size()));
+                             std::to_string(cols_.size()));
+      if (++rows_ > kMaxLogRows)
+        return fail(err, "more than " + std::to_string(kMaxLogRows) +
+                             " data rows (the readers' ceiling, docs/calibration.md): split or decimate the log");
       fields.clear();
-      for (int i : index_) fields.push_back(cols[static_cast<std::size_t>(i)]);
+      for (int i : index_) fields.push_back(cols_[static_cast<std::size_t>(i)]);
       return true;
     }
+    if (lines_.bad()) return fail(err, "read error");
     err = LogError{};
     return false;
   }
@@ -137,10 +177,11 @@ class Reader {
   int line() const { return line_no_; }
 
  private:
-  std::istringstream in_;
+  Lines& lines_;
   std::string name_;
-  std::string current_;
+  std::vector<std::string_view> cols_;
   int line_no_ = 0;
+  std::size_t rows_ = 0;
   std::size_t n_cols_ = 0;
   std::vector<int> index_;
 };
@@ -161,26 +202,56 @@ bool field_leg(Reader& r, std::string_view s, int& leg, LogError& err) {
   return true;
 }
 
-bool read_text(const std::string& path, std::string& text, LogError& err) {
-  std::ifstream f(path, std::ios::binary);
+bool open(const std::string& path, std::ifstream& f, LogError& err) {
+  f.open(path, std::ios::binary);
   if (!f) {
     err = LogError{path, 0, "cannot open the file"};
     return false;
   }
-  std::ostringstream s;
-  s << f.rdbuf();
-  text = s.str();
   return true;
 }
 
-}  // namespace
+/// The last row of each (leg, joint) series: time, count and line.
+struct SeriesEnd {
+  bool seen = false;
+  int tick = 0;
+  double t = 0.0;
+  std::int64_t count = 0;
+  int line = 0;
+};
+using SeriesEnds = std::array<std::array<SeriesEnd, 3>, 6>;
 
-JointRunResult parse_joint_run_csv(const std::string& text, const std::string& name) {
+std::string unit_of(control::Joint j) { return j == control::Joint::kTheta3 ? "rad" : "m"; }
+
+/// Empty if the step from `prev` to `count` over `dt` is one the drive can make; otherwise
+/// why not (the step, the interval and the limit).
+std::string step_error(const EncoderStepLimits& limits, int leg, control::Joint joint, const SeriesEnd& prev,
+                       std::int64_t count, double dt) {
+  if (!limits.checks(leg, joint)) return {};
+  // In double: two arbitrary 64-bit counts may differ by more than an int64 holds.
+  const double step = std::abs(static_cast<double>(count) - static_cast<double>(prev.count));
+  const double limit = limits.max_step(leg, joint, dt);
+  if (step <= limit) return {};
+  const auto l = static_cast<std::size_t>(leg - 1);
+  const auto j = static_cast<std::size_t>(joint);
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "encoder step of %.0f counts in %.4g s since line %d (leg %d %s): more than the drive can move, at most "
+                "%.0f counts (%s x its no-load speed %s %s/s x %.0f counts/%s x the interval, + %.1f counts of "
+                "backlash and quantization)",
+                step, dt, prev.line, leg, joint_log_name(joint), std::floor(limit),
+                shortest(limits.speed_margin).c_str(), shortest(limits.max_speed[l][j]).c_str(),
+                unit_of(joint).c_str(), limits.counts_per_unit[l][j], unit_of(joint).c_str(),
+                limits.slack_counts(leg, joint));
+  return buf;
+}
+
+JointRunResult parse_joint_run_csv_lines(Lines& lines, const std::string& name, const EncoderStepLimits& limits) {
   JointRunResult res;
-  Reader r(text, name);
+  Reader r(lines, name);
   if (!r.header({"t", "leg", "pwm", "count", "joint"}, res.error)) return res;
   std::vector<JointRunSample> out;
-  std::map<std::pair<int, int>, double> last_t;
+  SeriesEnds last{};
   std::vector<std::string_view> f;
   while (r.row(f, res.error)) {
     JointRunSample s;
@@ -206,14 +277,20 @@ JointRunResult parse_joint_run_csv(const std::string& text, const std::string& n
       r.fail(res.error, "field 'joint': unknown joint '" + std::string(f[4]) + "' (expected L1, L2 or theta3)");
       return res;
     }
-    const auto key = std::make_pair(s.leg, static_cast<int>(s.joint));
-    const auto it = last_t.find(key);
-    if (it != last_t.end() && s.t < it->second) {
+    SeriesEnd& prev = last[static_cast<std::size_t>(s.leg - 1)][static_cast<std::size_t>(s.joint)];
+    if (prev.seen && s.t < prev.t) {
       r.fail(res.error, "field 't': time goes backwards for leg " + std::to_string(s.leg) + " " +
-                            joint_log_name(s.joint) + " (" + shortest(s.t) + " after " + shortest(it->second) + ")");
+                            joint_log_name(s.joint) + " (" + shortest(s.t) + " after " + shortest(prev.t) + ")");
       return res;
     }
-    last_t[key] = s.t;
+    if (prev.seen) {
+      const std::string why = step_error(limits, s.leg, s.joint, prev, s.count, s.t - prev.t);
+      if (!why.empty()) {
+        r.fail(res.error, "field 'count': " + why);
+        return res;
+      }
+    }
+    prev = SeriesEnd{true, 0, s.t, s.count, s.line};
     out.push_back(s);
   }
   if (!res.error.reason.empty()) return res;
@@ -225,9 +302,9 @@ JointRunResult parse_joint_run_csv(const std::string& text, const std::string& n
   return res;
 }
 
-GeometryLogResult parse_geometry_csv(const std::string& text, const std::string& name) {
+GeometryLogResult parse_geometry_csv_lines(Lines& lines, const std::string& name) {
   GeometryLogResult res;
-  Reader r(text, name);
+  Reader r(lines, name);
   static const std::vector<std::string> kCols{"t", "leg", "L1", "L2", "theta3", "foot_x", "foot_y", "foot_z"};
   if (!r.header(kCols, res.error)) return res;
   std::vector<GeometrySample> out;
@@ -264,29 +341,23 @@ GeometryLogResult parse_geometry_csv(const std::string& text, const std::string&
   return res;
 }
 
-JointRunResult read_joint_run_csv(const std::string& path) {
+JointRunResult parse_joint_run_candump_lines(Lines& lines, const std::string& name, const EncoderStepLimits& limits) {
   JointRunResult res;
-  std::string text;
-  if (!read_text(path, text, res.error)) return res;
-  return parse_joint_run_csv(text, path);
-}
-
-JointRunResult parse_joint_run_candump(const std::string& text, const std::string& name) {
-  JointRunResult res;
-  std::istringstream in(text);
-  std::string line;
+  std::string_view line;
   int line_no = 0;
+  std::size_t frames = 0;
   bool have_t0 = false;
   std::int64_t sec0 = 0;
   std::uint32_t usec0 = 0;
-  // Per (leg, joint): the last tick and time, to tell lost frames and time going backwards.
-  std::map<std::pair<int, int>, std::pair<int, double>> last;
+  // Per (leg, joint): the last tick, time and count, to tell lost frames, time going
+  // backwards and impossible encoder steps.
+  SeriesEnds last{};
   std::vector<JointRunSample> out;
   auto fail = [&](const std::string& why) {
     res.error = LogError{name, line_no, why};
     return res;
   };
-  while (std::getline(in, line)) {
+  while (lines.next(line)) {
     ++line_no;
     if (trim(line).empty()) continue;
     can::LogRecord rec;
@@ -303,6 +374,9 @@ JointRunResult parse_joint_run_candump(const std::string& text, const std::strin
                   std::to_string(m->dlc));
     if (!can::ok(st)) return fail(frame + ": joint " + "outside 0..2 (L1, L2, hip)");
     if (std::abs(jr.pwm) > 1.0) return fail(frame + ": duty " + shortest(jr.pwm) + " outside [-1, 1]");
+    if (++frames > kMaxLogRows)
+      return fail("more than " + std::to_string(kMaxLogRows) +
+                  " JOINT_RUN frames (the readers' ceiling, docs/calibration.md): split the log");
     if (!have_t0) {
       sec0 = rec.seconds;
       usec0 = rec.microseconds;
@@ -317,21 +391,25 @@ JointRunResult parse_joint_run_candump(const std::string& text, const std::strin
     s.pwm = jr.pwm;
     s.count = jr.count;
     s.line = line_no;
-    const auto key = std::make_pair(s.leg, static_cast<int>(s.joint));
-    const auto it = last.find(key);
-    if (it != last.end()) {
-      if (s.t < it->second.second)
-        return fail(frame + ": time goes backwards (" + shortest(s.t) + " s after " + shortest(it->second.second) +
+    SeriesEnd& prev = last[static_cast<std::size_t>(s.leg - 1)][static_cast<std::size_t>(s.joint)];
+    if (prev.seen) {
+      if (s.t < prev.t)
+        return fail(frame + ": time goes backwards (" + shortest(s.t) + " s after " + shortest(prev.t) +
                     " s of the same joint)");
-      const int expect = (it->second.first + 1) & 0xFF;
+      const int expect = (prev.tick + 1) & 0xFF;
       if (jr.tick != expect)
-        return fail(frame + ": tick " + std::to_string(jr.tick) + " after " + std::to_string(it->second.first) +
-                    ": " + std::to_string((jr.tick - expect + 256) % 256) +
+        return fail(frame + ": tick " + std::to_string(jr.tick) + " after " + std::to_string(prev.tick) + ": " +
+                    std::to_string((jr.tick - expect + 256) % 256) +
                     " frame(s) lost (the PWM between them is unknown; record again)");
+      // Consecutive ticks of the leg are a frame period apart whatever the capture stamped.
+      const std::string step = step_error(limits, s.leg, s.joint, prev, s.count,
+                                          std::max(s.t - prev.t, limits.frame_period));
+      if (!step.empty()) return fail(frame + ": " + step);
     }
-    last[key] = {jr.tick, s.t};
+    prev = SeriesEnd{true, jr.tick, s.t, s.count, s.line};
     out.push_back(s);
   }
+  if (lines.bad()) return fail("read error");
   if (out.empty()) {
     res.error = LogError{name, 0, "no JOINT_RUN frames (identifiers 0x341..0x346) in the candump log"};
     return res;
@@ -340,13 +418,84 @@ JointRunResult parse_joint_run_candump(const std::string& text, const std::strin
   return res;
 }
 
-JointRunResult read_joint_run_log(const std::string& path) {
+}  // namespace
+
+bool EncoderStepLimits::checks(int leg, control::Joint joint) const noexcept {
+  if (!enabled || leg < 1 || leg > 6) return false;
+  const auto l = static_cast<std::size_t>(leg - 1);
+  const auto j = static_cast<std::size_t>(joint);
+  return j < 3 && max_speed[l][j] > 0.0 && counts_per_unit[l][j] > 0.0;
+}
+
+double EncoderStepLimits::slack_counts(int leg, control::Joint joint) const noexcept {
+  const auto l = static_cast<std::size_t>(leg - 1);
+  const auto j = static_cast<std::size_t>(joint);
+  return backlash[l][j] * counts_per_unit[l][j] + 1.0;
+}
+
+double EncoderStepLimits::max_step(int leg, control::Joint joint, double dt) const noexcept {
+  const auto l = static_cast<std::size_t>(leg - 1);
+  const auto j = static_cast<std::size_t>(joint);
+  return speed_margin * max_speed[l][j] * counts_per_unit[l][j] * dt + slack_counts(leg, joint);
+}
+
+EncoderStepLimits encoder_step_limits(const RobotModel& model, double speed_margin) {
+  EncoderStepLimits e;
+  e.enabled = true;
+  e.speed_margin = speed_margin;
+  for (std::size_t l = 0; l < 6; ++l) {
+    const LegModel& leg = model.legs[l];
+    const ActuatorModel* d[3] = {&leg.screw1, &leg.screw2, &leg.hip};
+    for (std::size_t j = 0; j < 3; ++j) {
+      e.max_speed[l][j] = d[j]->max_speed;
+      e.counts_per_unit[l][j] = d[j]->counts_per_unit;
+      e.backlash[l][j] = d[j]->backlash;
+    }
+  }
+  return e;
+}
+
+JointRunResult parse_joint_run_csv(const std::string& text, const std::string& name,
+                                   const EncoderStepLimits& limits) {
+  Lines lines{std::string_view(text)};
+  return parse_joint_run_csv_lines(lines, name, limits);
+}
+
+GeometryLogResult parse_geometry_csv(const std::string& text, const std::string& name) {
+  Lines lines{std::string_view(text)};
+  return parse_geometry_csv_lines(lines, name);
+}
+
+JointRunResult read_joint_run_csv(const std::string& path, const EncoderStepLimits& limits) {
   JointRunResult res;
-  std::string text;
-  if (!read_text(path, text, res.error)) return res;
-  const std::size_t first = text.find_first_not_of(" \t\r\n");
-  if (first != std::string::npos && text[first] == '(') return parse_joint_run_candump(text, path);
-  return parse_joint_run_csv(text, path);
+  std::ifstream f;
+  if (!open(path, f, res.error)) return res;
+  Lines lines(f);
+  return parse_joint_run_csv_lines(lines, path, limits);
+}
+
+JointRunResult parse_joint_run_candump(const std::string& text, const std::string& name,
+                                       const EncoderStepLimits& limits) {
+  Lines lines{std::string_view(text)};
+  return parse_joint_run_candump_lines(lines, name, limits);
+}
+
+JointRunResult read_joint_run_log(const std::string& path, const EncoderStepLimits& limits) {
+  JointRunResult res;
+  std::ifstream f;
+  if (!open(path, f, res.error)) return res;
+  // The first character that is not white space tells the form; then read from the start.
+  char c = 0;
+  bool candump = false;
+  while (f.get(c))
+    if (c != ' ' && c != '\t' && c != '\r' && c != '\n') {
+      candump = c == '(';
+      break;
+    }
+  f.clear();
+  f.seekg(0);
+  Lines lines(f);
+  return candump ? parse_joint_run_candump_lines(lines, path, limits) : parse_joint_run_csv_lines(lines, path, limits);
 }
 
 bool format_joint_run_candump(const std::vector<JointRunSample>& samples, std::string& out, std::string* error,
@@ -388,9 +537,10 @@ bool format_joint_run_candump(const std::vector<JointRunSample>& samples, std::s
 
 GeometryLogResult read_geometry_csv(const std::string& path) {
   GeometryLogResult res;
-  std::string text;
-  if (!read_text(path, text, res.error)) return res;
-  return parse_geometry_csv(text, path);
+  std::ifstream f;
+  if (!open(path, f, res.error)) return res;
+  Lines lines(f);
+  return parse_geometry_csv_lines(lines, path);
 }
 
 std::string format_joint_run_csv(const std::vector<JointRunSample>& samples) {

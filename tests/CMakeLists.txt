@@ -15,7 +15,20 @@ function(hexplorer_test name)
   target_compile_definitions(${name} PRIVATE
     HEXPLORER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HEXPLORER_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  list(LENGTH T_LABELS n_labels)
+  if(n_labels LESS_EQUAL 1)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  else()
+    # Several labels (LABELS calib robustness): gtest_discover_tests hands its PROPERTIES on as
+    # one flat list, which splits a list value, so the labels are set on the discovered tests
+    # (the ${name}_TESTS list its script defines) by a script ctest includes after it.
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    set(labels_script "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+    file(WRITE "${labels_script}" "foreach(t IN LISTS ${name}_TESTS)\n"
+                                  "  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${T_LABELS}\")\n"
+                                  "endforeach()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_script}")
+  endif()
 endfunction()
 
 add_subdirectory(architecture)

@@ -6,6 +6,10 @@ hexplorer_test(test_calib_pwm SOURCES test_calib_pwm.cpp
   LIBS hexplorer::calib hexplorer::plant hexplorer::description hexplorer::control LABELS calib)
 hexplorer_test(test_calib_roundtrip SOURCES test_calib_roundtrip.cpp
   LIBS hexplorer::calib hexplorer::plant hexplorer::description hexplorer::control LABELS calib)
+# The logs a careless user gives (a fit that does not fit, an impossible encoder step, a knot
+# without data, a log above the ceiling): label robustness as well.
+hexplorer_test(test_calib_log_robustness SOURCES test_calib_log_robustness.cpp
+  LIBS hexplorer::calib hexplorer::description LABELS calib robustness)
 if(HEXPLORER_BUILD_APPS)
   hexplorer_test(test_calibrate_app SOURCES test_calibrate_app.cpp
     LIBS hexplorer::calib hexplorer::plant hexplorer::description hexplorer::control LABELS calib)

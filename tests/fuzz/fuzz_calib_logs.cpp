@@ -4,7 +4,9 @@
 //  - no crash, no exception escapes, no undefined behaviour (errors are `file:line: reason`);
 //  - what a reader accepts, the matching writer writes back to text the reader reads to the
 //    same samples (CSV: exactly — shortest round-trip numbers; candump: the same legs,
-//    joints and counts, times within 1 µs, duties within half a 5e-5 step).
+//    joints and counts, times within 1 µs, duties within half a 5e-5 step);
+//  - the joint-run readers given encoder step limits (the shipped drives') accept only what
+//    they accept without, to the same samples.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -17,8 +19,35 @@ namespace calib = hexplorer::calib;
 
 namespace {
 
+/// The shipped description's drives on every leg (models/hexplorer.urdf), without loading it.
+calib::EncoderStepLimits shipped_limits() {
+  calib::EncoderStepLimits l;
+  l.enabled = true;
+  for (std::size_t leg = 0; leg < 6; ++leg) {
+    l.max_speed[leg] = {0.08, 0.08, 0.8};
+    l.counts_per_unit[leg] = {1.0 / 1.1e-6, 1.0 / 1.1e-6, 1.0 / 0.0031};
+    l.backlash[leg] = {0.0, 0.0, 0.01};
+  }
+  return l;
+}
+
+/// A limited read accepts a subset of the unlimited one's inputs, to the same samples.
+void check_limited(const calib::JointRunResult& limited, const calib::JointRunResult& unlimited) {
+  if (!limited.ok()) {
+    if (limited.error.reason.empty()) std::abort();
+    return;
+  }
+  if (!unlimited.ok() || unlimited.samples->size() != limited.samples->size()) std::abort();
+  for (std::size_t i = 0; i < limited.samples->size(); ++i) {
+    const auto& a = (*limited.samples)[i];
+    const auto& b = (*unlimited.samples)[i];
+    if (a.t != b.t || a.count != b.count || a.line != b.line) std::abort();
+  }
+}
+
 void check_joint_csv(const std::string& text) {
   const calib::JointRunResult r = calib::parse_joint_run_csv(text, "fuzz.csv");
+  check_limited(calib::parse_joint_run_csv(text, "fuzz.csv", shipped_limits()), r);
   if (!r.ok()) {
     if (r.error.reason.empty()) std::abort();
     return;
@@ -51,6 +80,7 @@ void check_geometry_csv(const std::string& text) {
 
 void check_candump(const std::string& text) {
   const calib::JointRunResult r = calib::parse_joint_run_candump(text, "fuzz.log");
+  check_limited(calib::parse_joint_run_candump(text, "fuzz.log", shipped_limits()), r);
   if (!r.ok()) {
     if (r.error.reason.empty()) std::abort();
     return;

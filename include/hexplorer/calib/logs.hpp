@@ -24,6 +24,12 @@
 ///
 /// Every error names the file and line: "run.csv:17: field 'leg': unknown leg '7' (legs
 /// are 1..6)".  No function here throws.
+///
+/// Memory: files are read a line at a time (never held whole) into the samples below, 64
+/// bytes a geometry row and 40 a joint-run row; a log of more than kMaxLogRows data rows is
+/// refused, so reading one costs at most 640 MB (docs/calibration.md).
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -32,8 +38,17 @@
 #include <Eigen/Core>
 
 #include "hexplorer/control/feedforward_map.hpp"
+#include "hexplorer/kinematics/robot_model.hpp"
 
 namespace hexplorer::calib {
+
+/// The most data rows (CSV) or JOINT_RUN frames (candump) one log may hold.
+inline constexpr std::size_t kMaxLogRows = 10'000'000;
+
+/// How much faster than its no-load speed (ActuatorModel::max_speed) a drive is taken to be
+/// able to move: the supply above nominal, the motor's tolerance and a log's time stamps off
+/// by a tenth of an interval (≈ 10 % each), with room to spare.
+inline constexpr double kDriveSpeedMargin = 1.5;
 
 /// Why a log was rejected: "file:line: reason" (line 0: the file as a whole).
 struct LogError {
@@ -53,12 +68,12 @@ struct JointRunSample {
   int line = 0;              ///< source line (for messages)
 };
 
-/// One row of a geometry run.
+/// One row of a geometry run (the two ints last: 64 bytes a row).
 struct GeometrySample {
   double t = 0.0;                                    ///< [s]
-  int leg = 1;                                       ///< 1..6
   double L1 = 0.0, L2 = 0.0, theta3 = 0.0;           ///< joint readings [m, m, rad]
   Eigen::Vector3d p_LegFoot = Eigen::Vector3d::Zero();  ///< measured foot in {L} [m]
+  int leg = 1;                                       ///< 1..6
   int line = 0;                                      ///< source line (for messages)
 };
 
@@ -72,9 +87,37 @@ struct LogResult {
 using JointRunResult = LogResult<JointRunSample>;
 using GeometryLogResult = LogResult<GeometrySample>;
 
-/// Reads an open-loop joint run from `path` / from CSV text (`name` stands for the file).
-JointRunResult read_joint_run_csv(const std::string& path);
-JointRunResult parse_joint_run_csv(const std::string& text, const std::string& name);
+/// The largest step of a drive's encoder count between two consecutive rows of its series
+/// that a log may hold: the drive at `speed_margin` × its no-load speed over the interval,
+/// plus its backlash (the joint side may cross the gap at once) and one count (two quantized
+/// readings differ by less than one count more than the motion).  A larger step is not a
+/// motion but a malformed row (an encoder glitch, a logger or file fault): the readers refuse
+/// it with "file:line: ..." naming the step, the interval and the limit.
+struct EncoderStepLimits {
+  bool enabled = false;  ///< false: no check (a reader given no robot description)
+  /// Per leg (index leg − 1) and joint {L1, L2, θ3}, from the description; a drive without
+  /// a positive speed or resolution is not checked.
+  std::array<std::array<double, 3>, kNumLegs> max_speed{};        ///< [m/s | rad/s]
+  std::array<std::array<double, 3>, kNumLegs> counts_per_unit{};  ///< [counts/m | counts/rad]
+  std::array<std::array<double, 3>, kNumLegs> backlash{};         ///< [m | rad]
+  double speed_margin = kDriveSpeedMargin;
+  /// A leg sends one JOINT_RUN frame a control tick (100 Hz): in a candump log consecutive
+  /// frames of a joint are at least this apart whatever the capture stamped (an adapter may
+  /// stamp frames in batches) [s].
+  double frame_period = 0.01;
+
+  bool checks(int leg, control::Joint joint) const noexcept;
+  double slack_counts(int leg, control::Joint joint) const noexcept;  ///< backlash + 1 [counts]
+  double max_step(int leg, control::Joint joint, double dt) const noexcept;  ///< [counts] over dt [s]
+};
+/// The limits of `model`'s drives.
+EncoderStepLimits encoder_step_limits(const RobotModel& model, double speed_margin = kDriveSpeedMargin);
+
+/// Reads an open-loop joint run from `path` / from CSV text (`name` stands for the file);
+/// encoder steps checked against `limits` (default: none).
+JointRunResult read_joint_run_csv(const std::string& path, const EncoderStepLimits& limits = {});
+JointRunResult parse_joint_run_csv(const std::string& text, const std::string& name,
+                                   const EncoderStepLimits& limits = {});
 
 /// Reads an open-loop joint run from a candump log of the CAN protocol (can/hexplorer.dbc):
 /// the JOINT_RUN_LEGn frames (0x341..0x346), decoded with the protocol's codec; every other
@@ -82,11 +125,13 @@ JointRunResult parse_joint_run_csv(const std::string& text, const std::string& n
 /// identifiers the protocol does not use (other devices on the bus).  t is the capture's
 /// timestamp minus the first frame's.  Errors name the log line: a malformed line, a JOINT_RUN
 /// frame of the wrong length or with a joint outside 0..2, a |pwm| above 1, time going
-/// backwards, a lost frame (the tick counter skips), or no JOINT_RUN frame at all.
-JointRunResult parse_joint_run_candump(const std::string& text, const std::string& name);
+/// backwards, a lost frame (the tick counter skips), an encoder step beyond `limits`, or no
+/// JOINT_RUN frame at all.
+JointRunResult parse_joint_run_candump(const std::string& text, const std::string& name,
+                                       const EncoderStepLimits& limits = {});
 /// Reads a joint run in either form: a file whose first non-blank line starts with '(' is a
 /// candump log, anything else CSV.
-JointRunResult read_joint_run_log(const std::string& path);
+JointRunResult read_joint_run_log(const std::string& path, const EncoderStepLimits& limits = {});
 /// The candump form of `samples` (JOINT_RUN frames on `interface`, timestamps
 /// `epoch_s` + t, each (leg, joint) series' tick counting from 0); false with `error` when a
 /// sample cannot be carried (|pwm| > 1.6384 or a count beyond 32 bits).
