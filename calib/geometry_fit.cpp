@@ -3,6 +3,7 @@
 #include "hexplorer/calib/geometry_fit.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
@@ -35,11 +36,14 @@ LegGeometryTpl<T> geometry_with(const LegGeometry& base, const T* p) {
 /// converged solution of this sample (kept across evaluations); it is offset by 1 µm so
 /// Newton always takes at least one step: a Jet's derivatives are carried only by the
 /// iterations (one step from near the solution gives dx/dp = −J⁻¹ ∂φ/∂p to O(1e-6)).
+/// Failed evaluations (FK not converged, or on the other assembly branch) are counted in
+/// `failures` when given, for the message of a pass that did not converge.
 struct FootResidual {
   const LegGeometry* base;
   double L1, L2, theta3;
   Eigen::Vector3d p_measured;
   mutable NaturalCoords warm;
+  std::atomic<int>* failures = nullptr;
 
   template <typename T>
   bool operator()(const T* p, T* r) const {
@@ -50,9 +54,12 @@ struct FootResidual {
     const JointCoordsTpl<T> q{T(L1) + p[7], T(L2) + p[8], T(theta3) + p[9]};
     FkOptions o;
     o.max_iterations = 12;
-    if (!forward_kinematics(g, q, st, o).converged()) return false;
     // Reject a solution on another assembly branch (a trial step far out).
-    if (value_of(actuation_determinant(g, st.natural)) * base->assembly_sign <= 0.0) return false;
+    if (!forward_kinematics(g, q, st, o).converged() ||
+        value_of(actuation_determinant(g, st.natural)) * base->assembly_sign <= 0.0) {
+      if (failures != nullptr) failures->fetch_add(1, std::memory_order_relaxed);
+      return false;
+    }
     warm = NaturalCoords{value_of(st.natural.vc), value_of(st.natural.ve), value_of(st.natural.wc),
                          value_of(st.natural.we)};
     for (int i = 0; i < 3; ++i) r[i] = T(p_measured(i)) - st.p_LegFoot(i);
@@ -135,6 +142,17 @@ struct Fit {
   ceres::Problem::Options po;
   std::unique_ptr<ceres::Problem> problem;
   std::vector<ceres::ResidualBlockId> blocks;
+  std::vector<const FootResidual*> residuals;  ///< owned by the problem's cost functions
+  std::atomic<int> failures{0};                ///< failed residual evaluations
+};
+
+/// How a pass of the solver ended.
+struct PassReport {
+  int iterations = 0;
+  ceres::TerminationType termination = ceres::FAILURE;
+  std::string message;
+  int failed_evaluations = 0;  ///< residuals that failed, at trial steps (rejected) or at iterates
+  bool converged() const { return termination == ceres::CONVERGENCE; }
 };
 
 void build(Fit& f, const LegGeometry& base, const std::vector<const GeometrySample*>& rows,
@@ -142,9 +160,12 @@ void build(Fit& f, const LegGeometry& base, const std::vector<const GeometrySamp
            const std::array<bool, kNumGeometryParams>& held) {
   f.problem = std::make_unique<ceres::Problem>();
   f.blocks.clear();
+  f.residuals.clear();
   for (std::size_t i = 0; i < rows.size(); ++i) {
     if (!use[i]) continue;
-    auto* fr = new FootResidual{&base, rows[i]->L1, rows[i]->L2, rows[i]->theta3, rows[i]->p_LegFoot, warm[i]};
+    auto* fr = new FootResidual{&base, rows[i]->L1, rows[i]->L2, rows[i]->theta3, rows[i]->p_LegFoot, warm[i],
+                                &f.failures};
+    f.residuals.push_back(fr);
     auto* cost = new ceres::AutoDiffCostFunction<FootResidual, 3, kNumGeometryParams>(fr);
     f.blocks.push_back(f.problem->AddResidualBlock(cost, huber > 0 ? new ceres::HuberLoss(huber) : nullptr, p));
   }
@@ -159,7 +180,7 @@ void build(Fit& f, const LegGeometry& base, const std::vector<const GeometrySamp
   }
 }
 
-int solve(Fit& f, int max_iterations) {
+PassReport solve(Fit& f, int max_iterations) {
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = max_iterations;
@@ -169,8 +190,32 @@ int solve(Fit& f, int max_iterations) {
   so.num_threads = 2;
   so.logging_type = ceres::SILENT;
   ceres::Solver::Summary sum;
+  f.failures = 0;
   ceres::Solve(so, f.problem.get(), &sum);
-  return static_cast<int>(sum.iterations.size());
+  return PassReport{static_cast<int>(sum.iterations.size()), sum.termination_type, sum.message, f.failures.load()};
+}
+
+/// Whether every residual of the problem evaluates at its parameters, the residuals' warm
+/// starts left as they were (so the covariance, evaluated next, is not changed by asking).
+bool evaluates(Fit& f) {
+  std::vector<NaturalCoords> saved;
+  saved.reserve(f.residuals.size());
+  for (const FootResidual* r : f.residuals) saved.push_back(r->warm);
+  double cost = 0.0;
+  const bool ok = f.problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
+  for (std::size_t i = 0; i < f.residuals.size(); ++i) f.residuals[i]->warm = saved[i];
+  return ok && std::isfinite(cost);
+}
+
+/// Ceres's Huber ρ(s) of a squared residual norm s at scale b.
+double huber(double s, double b) { return s <= b * b ? s : 2.0 * b * std::sqrt(s) - b * b; }
+
+/// Upper 99.9 % point of χ² with ν degrees of freedom (Wilson–Hilferty; within 0.5 % for ν ≥ 30).
+double chi2_999(double nu) {
+  constexpr double z = 3.090232306167813;  // standard normal 99.9 % point
+  const double a = 2.0 / (9.0 * nu);
+  const double c = 1.0 - a + z * std::sqrt(a);
+  return nu * c * c * c;
 }
 
 /// Observability: singular values of the column-scaled Jacobian at p over the rows in use
@@ -180,10 +225,12 @@ bool check_observability(const LegGeometry& base, const std::vector<const Geomet
                          const std::vector<NaturalCoords>& warm, const std::vector<bool>& use,
                          const GeometryParams& p, std::array<bool, kNumGeometryParams>& held,
                          std::array<bool, kNumGeometryParams>& unobservable, double tol,
-                         const double range[3], const LegModel& leg, std::string& note) {
+                         const double range[3], const LegModel& leg, std::string& note,
+                         double& quantization_variance) {
   // JᵀJ accumulated directly (10×10).
   Eigen::Matrix<double, kNumGeometryParams, kNumGeometryParams> H =
       Eigen::Matrix<double, kNumGeometryParams, kNumGeometryParams>::Zero();
+  int n_rows = 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     if (!use[i]) continue;
     FootResidual fr{&base, rows[i]->L1, rows[i]->L2, rows[i]->theta3, rows[i]->p_LegFoot, warm[i]};
@@ -194,7 +241,16 @@ bool check_observability(const LegGeometry& base, const std::vector<const Geomet
     double* jac[1] = {J.data()};
     if (!cost.Evaluate(params, r, jac)) continue;
     H += J.transpose() * J;
+    ++n_rows;
   }
+  // The readings are quantized to their encoders (uniform over a count: variance 1/12
+  // count²); through ∂p/∂q_j (the offset columns) that is foot variance the fit cannot
+  // remove, the mean over the rows [m²].
+  const double cpu[3] = {leg.screw1.counts_per_unit, leg.screw2.counts_per_unit, leg.hip.counts_per_unit};
+  quantization_variance = 0.0;
+  for (int j = 0; j < 3; ++j)
+    if (cpu[j] > 0.0 && n_rows > 0)
+      quantization_variance += H(7 + j, 7 + j) / n_rows / (12.0 * cpu[j] * cpu[j]);
   bool any = false;
   for (int round = 0; round < kNumGeometryParams; ++round) {
     std::vector<int> free;
@@ -267,10 +323,101 @@ bool apply_geometry_params(const GeometryParams& p, LegModel& leg) {
   return true;
 }
 
+namespace {
+
+const char* termination_name(ceres::TerminationType t) {
+  switch (t) {
+    case ceres::CONVERGENCE: return "CONVERGENCE";
+    case ceres::NO_CONVERGENCE: return "NO_CONVERGENCE";
+    case ceres::FAILURE: return "FAILURE";
+    case ceres::USER_SUCCESS: return "USER_SUCCESS";
+    case ceres::USER_FAILURE: return "USER_FAILURE";
+  }
+  return "?";
+}
+
+std::string mm(double v, int prec = 3) { return fmt(v * 1e3, prec) + " mm"; }
+
+std::string sci(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+/// The acceptance checks of a finished fit (docs/calibration.md, "Acceptance"): each failed
+/// one as "check: measured value, bound", a line each; empty if the fit is accepted.
+std::string acceptance(const LegGeometryFit& fit, const PassReport pass[2], bool evaluates_at_fit,
+                       const LegModel& leg, const GeometryFitOptions& o) {
+  std::vector<std::string> why;
+  // A residual that fails at a trial step only rejects that step (Ceres shrinks its trust
+  // region); one that fails at an iterate ends the pass in FAILURE, and the solution must
+  // evaluate everywhere.
+  for (int k = 0; k < 2; ++k)
+    if (!pass[k].converged())
+      why.push_back("Ceres pass " + std::to_string(k + 1) + " ended " + termination_name(pass[k].termination) +
+                    " after " + std::to_string(pass[k].iterations) + " iterations, " +
+                    std::to_string(pass[k].failed_evaluations) +
+                    " residual evaluations failed (FK not converged or on the other assembly branch) (" +
+                    pass[k].message + "); required: CONVERGENCE");
+  if (!evaluates_at_fit)
+    why.push_back("Ceres cannot evaluate every inlier's residual at the fitted parameters (FK does not converge "
+                  "there); required: all");
+  if (!(fit.robust_cost_after < fit.robust_cost_before))
+    why.push_back("robust cost " + sci(fit.robust_cost_after * 1e6) + " mm² after the fit, not below the nominal "
+                  "model's " + sci(fit.robust_cost_before * 1e6) + " mm²");
+  if (!(fit.rms_after <= fit.rms_bound))
+    why.push_back("foot RMS " + mm(fit.rms_after, 4) + " above " + mm(fit.rms_bound, 4) + ", the most that " +
+                  mm(o.measurement_noise, 4) + " of measurement noise per axis (--noise) and " +
+                  mm(std::sqrt(fit.quantization_variance), 4) + " of reading quantization give (chi-square 99.9 %, x" +
+                  fmt(o.noise_tolerance, 2) + "): wrong units (metres), a wrong leg or model, or a noisier "
+                  "measurement than stated");
+  const double share = fit.samples > 0 ? static_cast<double>(fit.unconverged) / fit.samples : 1.0;
+  if (share > o.max_unassembled_fraction)
+    why.push_back(std::to_string(fit.unconverged) + " of " + std::to_string(fit.samples) + " samples (" +
+                  fmt(100.0 * share, 1) + " %) do not assemble on the nominal or the fitted model, at most " +
+                  fmt(100.0 * o.max_unassembled_fraction, 1) + " % allowed");
+  const LegGeometry& g = leg.geometry;
+  const double range[3] = {g.L1_max - g.L1_min, g.L2_max - g.L2_min, g.theta3_max - g.theta3_min};
+  for (int k = 0; k < kNumGeometryParams; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (fit.held[i]) continue;
+    const double v = fit.after[i], v0 = fit.before[i];
+    if (k < 7) {
+      // R1..R5 are link lengths; R6, R7 place the pivot (either sign).
+      const bool positive = k >= 5 || v > 0.0;
+      if (!positive || !(std::abs(v - v0) <= o.max_length_change))
+        why.push_back(std::string(kParamNames[i]) + " = " + mm(v) + " outside its bounds (" +
+                      (k < 5 ? "positive, " : "") + "within " + mm(o.max_length_change, 1) + " of the nominal " +
+                      mm(v0) + ")");
+    } else {
+      const int j = k - 7;
+      if (!(std::abs(v) <= range[j])) {
+        const bool hip = j == 2;
+        const double s = hip ? 180.0 / 3.14159265358979323846 : 1e3;
+        const char* u = hip ? " deg" : " mm";
+        why.push_back(std::string(kParamNames[i]) + " = " + fmt(v * s, 3) + u + " outside +-" +
+                      fmt(range[j] * s, 3) + u + " (the " + (hip ? "hip's range" : j == 0 ? "L1 stroke" : "L2 stroke") +
+                      ")");
+      }
+    }
+  }
+  std::string out;
+  for (const auto& w : why) out += "\n  " + w;
+  return out;
+}
+
+}  // namespace
+
 GeometryFitResult fit_geometry(const RobotModel& nominal, const std::vector<GeometrySample>& samples,
                                const GeometryFitOptions& options) {
   GeometryFitResult res;
   res.model = nominal;
+  if (!(options.measurement_noise > 0.0) || !(options.noise_tolerance >= 1.0) ||
+      options.max_samples_per_leg < options.min_samples) {
+    res.error = "options: measurement noise must be positive, the noise tolerance at least 1 and the sample "
+                "ceiling at least min_samples (" + std::to_string(options.min_samples) + ")";
+    return res;
+  }
   std::array<LegData, kNumLegs> by_leg;
   for (const auto& s : samples)
     if (s.leg >= 1 && s.leg <= kNumLegs) by_leg[static_cast<std::size_t>(s.leg - 1)].rows.push_back(&s);
@@ -298,15 +445,29 @@ GeometryFitResult fit_geometry(const RobotModel& nominal, const std::vector<Geom
     }
     LegGeometryFit fit;
     fit.leg = leg_no;
-    fit.samples = static_cast<int>(rows_all.size());
+    fit.log_samples = static_cast<int>(rows_all.size());
     fit.before = geometry_params_of(leg);
     fit.counts_per_unit[0] = leg.screw1.counts_per_unit;
     fit.counts_per_unit[1] = leg.screw2.counts_per_unit;
     fit.counts_per_unit[2] = leg.hip.counts_per_unit;
     for (GeometryParam h : options.fixed) fit.held[static_cast<std::size_t>(h)] = true;
 
+    // Above the ceiling, an evenly spaced subset in log order (the first row, the home pose,
+    // included): the fit's memory and time grow with its samples.
+    std::vector<const GeometrySample*> decimated;
+    const auto ceiling = static_cast<std::size_t>(options.max_samples_per_leg);
+    if (rows_all.size() > ceiling) {
+      decimated.reserve(ceiling);
+      for (std::size_t k = 0; k < ceiling; ++k) decimated.push_back(rows_all[k * rows_all.size() / ceiling]);
+      fit.note = who + ": " + std::to_string(rows_all.size()) + " samples, above the ceiling of " +
+                 std::to_string(ceiling) + " a leg: fitting an evenly spaced " + std::to_string(ceiling) +
+                 " of them (--max-samples)";
+      res.notes.push_back(fit.note);
+    }
+    const std::vector<const GeometrySample*>& rows = decimated.empty() ? rows_all : decimated;
+    fit.samples = static_cast<int>(rows.size());
+
     // Initial warm starts: assemble at the nominal model (continuation from home).
-    const std::vector<const GeometrySample*>& rows = rows_all;
     std::vector<NaturalCoords> warm(rows.size());
     std::vector<bool> use(rows.size(), true);
     std::vector<Eigen::Vector3d> r0(rows.size(), Eigen::Vector3d::Zero());
@@ -335,7 +496,8 @@ GeometryFitResult fit_geometry(const RobotModel& nominal, const std::vector<Geom
 
     // Observability at the nominal point.
     if (!check_observability(leg.geometry, rows, warm, use, fit.before, fit.held, fit.unobservable,
-                             options.rank_tolerance, range, leg, fit.observability_note) &&
+                             options.rank_tolerance, range, leg, fit.observability_note,
+                             fit.quantization_variance) &&
         !options.hold_unobservable) {
       errors += (errors.empty() ? "" : "\n") + who + ": too little excitation: " + fit.observability_note +
                 " (hold them with --fix NAME or --hold-unobservable)";
@@ -344,9 +506,12 @@ GeometryFitResult fit_geometry(const RobotModel& nominal, const std::vector<Geom
 
     // Pass 1: Huber at the initial scale on every sample.
     GeometryParams p = fit.before;
+    PassReport pass[2];
     Fit f1;
     build(f1, leg.geometry, rows, warm, use, options.initial_loss_scale, p.data(), fit.held);
-    fit.iterations = solve(f1, options.max_iterations);
+    pass[0] = solve(f1, options.max_iterations);
+    f1.problem.reset();  // its warm starts are not used again
+    fit.iterations = pass[0].iterations;
 
     // Residuals after pass 1, robust σ, outliers.
     std::vector<Eigen::Vector3d> r1(rows.size(), Eigen::Vector3d::Zero());
@@ -371,12 +536,14 @@ GeometryFitResult fit_geometry(const RobotModel& nominal, const std::vector<Geom
       }
 
     // Pass 2: inliers, Huber at 2σ.
+    const double huber2 = 2.0 * std::max(sig, 1e-9);
     Fit f2;
-    build(f2, leg.geometry, rows, warm1, use, 2.0 * std::max(sig, 1e-9), p.data(), fit.held);
-    fit.iterations += solve(f2, options.max_iterations);
+    build(f2, leg.geometry, rows, warm1, use, huber2, p.data(), fit.held);
+    pass[1] = solve(f2, options.max_iterations);
+    fit.iterations += pass[1].iterations;
     fit.after = p;
 
-    // Final residuals and σ.
+    // Final residuals and σ; an inlier that no longer assembles is counted as such.
     fit.residual_before.assign(rows.size(), 0.0);
     fit.residual_after.assign(rows.size(), 0.0);
     double ss0 = 0, ss1 = 0;
@@ -386,11 +553,18 @@ GeometryFitResult fit_geometry(const RobotModel& nominal, const std::vector<Geom
       fit.residual_before[i] = r0[i].norm();
       Eigen::Vector3d foot;
       NaturalCoords x = warm1[i];
-      if (foot_at(leg.geometry, p, *rows[i], x, foot)) r2[i] = rows[i]->p_LegFoot - foot;
+      if (foot_at(leg.geometry, p, *rows[i], x, foot)) {
+        r2[i] = rows[i]->p_LegFoot - foot;
+      } else if (use[i]) {
+        use[i] = false;
+        ++fit.unconverged;
+      }
       fit.residual_after[i] = r2[i].norm();
       if (use[i]) {
         ss0 += r0[i].squaredNorm();
         ss1 += r2[i].squaredNorm();
+        fit.robust_cost_before += 0.5 * huber(r0[i].squaredNorm(), huber2);
+        fit.robust_cost_after += 0.5 * huber(r2[i].squaredNorm(), huber2);
         ++n_in;
       }
     }
@@ -399,11 +573,24 @@ GeometryFitResult fit_geometry(const RobotModel& nominal, const std::vector<Geom
     sig = robust_sigma(r2, use);
     fit.robust_sigma = sig;
 
-    // Covariance (unit-variance residuals assumed by Ceres: scale by the residual variance).
     int n_free = 0;
     for (bool h : fit.held) n_free += h ? 0 : 1;
     const double dof = std::max(3.0 * n_in - n_free, 1.0);
-    const double s2 = ss1 / dof;
+
+    // Acceptance: Σ|r|² of noise of per-axis variance s² = (3σ² + q²)/3 is s² χ²(dof), so the
+    // RMS over n_in inliers stays below s √(χ²₀.₉₉₉(dof) / n_in) in all but 0.1 % of logs;
+    // the stated σ is trusted to `noise_tolerance`.
+    const double s2 = (3.0 * options.measurement_noise * options.measurement_noise + fit.quantization_variance) / 3.0;
+    fit.rms_bound = options.noise_tolerance * std::sqrt(s2 * chi2_999(dof) / std::max(n_in, 1));
+    // (ceres::Covariance does not check its own evaluation: it must not run where one fails.)
+    const std::string refused = acceptance(fit, pass, evaluates(f2), leg, options);
+    if (!refused.empty()) {
+      errors += (errors.empty() ? "" : "\n") + who + ": the fit is refused (docs/calibration.md, Acceptance):" + refused;
+      continue;
+    }
+
+    // Covariance (unit-variance residuals assumed by Ceres: scale by the residual variance).
+    const double var = ss1 / dof;
     ceres::Covariance::Options co;
     co.algorithm_type = ceres::DENSE_SVD;
     co.null_space_rank = -1;
@@ -416,7 +603,7 @@ GeometryFitResult fit_geometry(const RobotModel& nominal, const std::vector<Geom
       cov.GetCovarianceBlock(p.data(), p.data(), C);
       for (int k = 0; k < kNumGeometryParams; ++k)
         fit.sigma[static_cast<std::size_t>(k)] =
-            fit.held[static_cast<std::size_t>(k)] ? 0.0 : std::sqrt(std::max(C[k * kNumGeometryParams + k], 0.0) * s2);
+            fit.held[static_cast<std::size_t>(k)] ? 0.0 : std::sqrt(std::max(C[k * kNumGeometryParams + k], 0.0) * var);
     }
 
     // Weakly observable parameters: σ above target.

@@ -32,7 +32,9 @@ std::string geometry_summary(const GeometryFitResult& r) {
     s += "leg " + std::to_string(f.leg) + ": " + std::to_string(f.samples) + " samples, " +
          std::to_string(f.outliers) + " outliers, " + std::to_string(f.unconverged) + " unassembled; foot RMS " +
          fmt("%.3f", f.rms_before * 1e3) + " mm -> " + fmt("%.4f", f.rms_after * 1e3) + " mm (robust sigma " +
-         fmt("%.4f", f.robust_sigma * 1e3) + " mm per axis)\n";
+         fmt("%.4f", f.robust_sigma * 1e3) + " mm per axis; accepted up to " + fmt("%.4f", f.rms_bound * 1e3) +
+         " mm)\n";
+    if (!f.note.empty()) s += "  " + f.note + "\n";
     s += "  parameter       before        after       change        sigma\n";
     for (int k = 0; k < kNumGeometryParams; ++k) {
       const auto i = static_cast<std::size_t>(k);

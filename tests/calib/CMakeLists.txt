@@ -10,6 +10,8 @@ hexplorer_test(test_calib_roundtrip SOURCES test_calib_roundtrip.cpp
 # without data, a log above the ceiling): label robustness as well.
 hexplorer_test(test_calib_log_robustness SOURCES test_calib_log_robustness.cpp
   LIBS hexplorer::calib hexplorer::description LABELS calib robustness)
+hexplorer_test(test_calib_geometry_acceptance SOURCES test_calib_geometry_acceptance.cpp
+  LIBS hexplorer::calib hexplorer::description hexplorer::plant LABELS calib robustness)
 if(HEXPLORER_BUILD_APPS)
   hexplorer_test(test_calibrate_app SOURCES test_calibrate_app.cpp
     LIBS hexplorer::calib hexplorer::plant hexplorer::description hexplorer::control LABELS calib)

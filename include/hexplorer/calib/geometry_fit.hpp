@@ -22,6 +22,18 @@
 /// observe them.  By default that is an error (no result); with
 /// `hold_unobservable` those parameters are held at their nominal values and the rest fitted.
 ///
+/// Acceptance (docs/calibration.md): a fit that does not fit is refused, with each failed
+/// check's measured value and bound in the error: both solver passes must end in Ceres's
+/// CONVERGENCE and every inlier's residual evaluate at the fitted parameters (a residual that
+/// fails at a trial step only rejects the step); the robust cost must fall below the
+/// nominal model's; the foot RMS must be what the stated measurement noise and the readings'
+/// quantization can give (a χ² test, see `noise_tolerance`); at most
+/// `max_unassembled_fraction` of the samples may fail to assemble; R1..R5 stay positive,
+/// every R within `max_length_change` of nominal, every zero offset within its joint's range.
+///
+/// Memory and time grow with the samples a leg: above `max_samples_per_leg` an evenly spaced
+/// subset is fitted (named in LegGeometryFit::note).
+///
 /// Not real-time: allocates, runs an optimiser.  No function here throws.
 #include <array>
 #include <string>
@@ -67,6 +79,21 @@ struct GeometryFitOptions {
   int max_iterations = 100;
   /// Fewer samples than this for a leg is an error (too little data to fit 10 parameters).
   int min_samples = 30;
+  /// The most samples of a leg fitted; above it an evenly spaced subset.  The fit's memory
+  /// grows with its samples (docs/calibration.md: the ceiling); far fewer already put the
+  /// observable parameters' σ below their targets.
+  int max_samples_per_leg = 100000;
+  /// Per-axis standard deviation of the foot measurement [m] (a touch probe or motion
+  /// capture; the recorder's default).
+  double measurement_noise = 1e-4;
+  /// The foot RMS after the fit may exceed what `measurement_noise` and the readings'
+  /// quantization give at 99.9 % (χ²) by this factor: the stated noise is trusted to 25 %.
+  double noise_tolerance = 1.25;
+  /// Bounds of an accepted fit: each R within this of nominal [m] (the description is a
+  /// drawing, off by millimetres, not centimetres), and the share of samples that may fail
+  /// to assemble (readings no leg of this geometry can have).
+  double max_length_change = 10e-3;
+  double max_unassembled_fraction = 0.01;
   /// Legs to fit (1..6); empty: every leg present in the samples.
   std::vector<int> legs;
 };
@@ -74,7 +101,9 @@ struct GeometryFitOptions {
 /// The fit of one leg.
 struct LegGeometryFit {
   int leg = 1;
-  int samples = 0;   ///< rows of this leg in the log
+  int log_samples = 0;  ///< rows of this leg in the log
+  int samples = 0;      ///< rows fitted (all, or an evenly spaced max_samples_per_leg)
+  std::string note;     ///< set when the rows were decimated: how many of how many
   int outliers = 0;  ///< rows dropped as gross outliers
   int unconverged = 0;  ///< rows whose FK did not converge at the nominal model (dropped)
   GeometryParams before{};  ///< nominal values (offsets 0)
@@ -84,8 +113,12 @@ struct LegGeometryFit {
   std::array<bool, kNumGeometryParams> unobservable{};  ///< found unobservable from this log
   double counts_per_unit[3] = {0, 0, 0};  ///< L1, L2 [counts/m], θ3 [counts/rad] (for offsets in counts)
   double rms_before = 0.0, rms_after = 0.0;  ///< RMS foot residual norm over inliers [m]
+  double rms_bound = 0.0;                    ///< the most rms_after may be (acceptance) [m]
+  double quantization_variance = 0.0;        ///< mean foot variance from quantized readings [m²]
+  /// ½ Σ Huber(|r|², 2σ) over the final inliers (the second pass's cost) at nominal and fitted [m²].
+  double robust_cost_before = 0.0, robust_cost_after = 0.0;
   double robust_sigma = 0.0;                 ///< robust per-axis σ of the final residuals [m]
-  /// Foot residual norms per sample, before and after (all samples, in log order) [m].
+  /// Foot residual norms per sample, before and after (the fitted samples, in log order) [m].
   std::vector<double> residual_before, residual_after;
   std::vector<bool> is_outlier;
   /// Fitted, but with σ above its target (GeometryFitOptions::*_sigma_target).
@@ -99,6 +132,7 @@ struct LegGeometryFit {
 struct GeometryFitResult {
   bool ok = false;
   std::string error;  ///< when !ok: why (e.g. the unobservable parameters and the motion)
+  std::vector<std::string> notes;  ///< legs whose samples were decimated (LegGeometryFit::note), ok or not
   std::vector<LegGeometryFit> legs;
   /// `nominal` with the fitted R1..R7 and shifted screw ranges of each fitted leg (home
   /// pose re-assembled).  Hip offsets are not in it (see the file comment).
