@@ -244,6 +244,33 @@ void knot_residuals(JointPwmFit& fit) {
   fit.rms = n > 0 ? std::sqrt(ss / n) : 0.0;
 }
 
+/// The acceptance checks of a fitted map (docs/calibration.md, "Acceptance"): each failed one
+/// on its own line, "check: measured value, bound"; empty if the map is accepted.
+std::string acceptance(const JointPwmFit& fit, const ActuatorModel& drive, const PwmFitOptions& opt) {
+  std::string why;
+  const std::string u = unit_of(fit.joint);
+  for (int dir = 0; dir < 2; ++dir)
+    for (std::size_t k = 0; k < fit.knots[static_cast<std::size_t>(dir)].size(); ++k) {
+      const KnotResidual& q = fit.knots[static_cast<std::size_t>(dir)][k];
+      const std::string knot = std::string(dir == 0 ? "forward" : "reverse") + " knot " + std::to_string(k) +
+                               " (|duty| " + g(q.duty) + ")";
+      if (!(q.support >= opt.min_knot_support))
+        why += "\n  " + knot + ": support " + g(q.support) + " observations, at least " + g(opt.min_knot_support) +
+               " needed: run the joint at PWM levels near it (its speed is otherwise extrapolated)";
+      if (drive.max_speed > 0.0 && !(q.speed <= opt.speed_margin * drive.max_speed))
+        why += "\n  " + knot + ": speed " + g(q.speed) + " " + u + ", above " + g(opt.speed_margin) +
+               " x the drive's no-load speed " + g(drive.max_speed) + " " + u + " (the robot description)";
+    }
+  if (!(fit.rms < fit.rms_nominal))
+    why += "\n  residual RMS " + g(fit.rms) + " " + u + ", not below the nominal linear map's " + g(fit.rms_nominal) +
+           " " + u;
+  if (drive.max_speed > 0.0 && !(fit.rms <= opt.max_rms_fraction * drive.max_speed))
+    why += "\n  residual RMS " + g(fit.rms) + " " + u + ", above " + g(100.0 * opt.max_rms_fraction) +
+           " % of the no-load speed (" + g(opt.max_rms_fraction * drive.max_speed) + " " + u +
+           "): the joint does not follow one map (an encoder or logging fault?)";
+  return why;
+}
+
 bool fit_series(const Series& s, const ActuatorModel& drive, const PwmFitOptions& opt, JointPwmFit& fit,
                 std::string& err) {
   const int K = opt.knots;
@@ -371,6 +398,23 @@ bool fit_series(const Series& s, const ActuatorModel& drive, const PwmFitOptions
     }
   }
   knot_residuals(fit);
+  {
+    const control::FeedforwardMap nominal = control::make_linear_feedforward_map(0.0, vmax, 0.0, vmax);
+    double ss = 0;
+    int n = 0;
+    for (const auto& o : fit.observations) {
+      if (o.pwm == 0.0) continue;
+      const double e = o.velocity - control::feedforward_velocity(nominal, o.pwm);
+      ss += e * e;
+      ++n;
+    }
+    fit.rms_nominal = n > 0 ? std::sqrt(ss / n) : 0.0;
+  }
+  const std::string refused = acceptance(fit, drive, opt);
+  if (!refused.empty()) {
+    err = who(s) + ": the map is refused (docs/calibration.md, Acceptance):" + refused;
+    return false;
+  }
   return true;
 }
 

@@ -12,6 +12,8 @@ hexplorer_test(test_calib_log_robustness SOURCES test_calib_log_robustness.cpp
   LIBS hexplorer::calib hexplorer::description LABELS calib robustness)
 hexplorer_test(test_calib_geometry_acceptance SOURCES test_calib_geometry_acceptance.cpp
   LIBS hexplorer::calib hexplorer::description hexplorer::plant LABELS calib robustness)
+hexplorer_test(test_calib_pwm_acceptance SOURCES test_calib_pwm_acceptance.cpp
+  LIBS hexplorer::calib hexplorer::plant hexplorer::description hexplorer::control LABELS calib robustness)
 if(HEXPLORER_BUILD_APPS)
   hexplorer_test(test_calibrate_app SOURCES test_calibrate_app.cpp
     LIBS hexplorer::calib hexplorer::plant hexplorer::description hexplorer::control LABELS calib)

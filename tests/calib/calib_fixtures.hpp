@@ -65,4 +65,18 @@ inline std::vector<calib::JointRunSample> record_open_loop(plant::Plant& plant, 
   return calib::record_open_loop(plant, slot, joint, p);
 }
 
+/// The same on a fresh plant (seed `seed`, joints mid-range, on its stand): one joint's run.
+inline std::vector<calib::JointRunSample> record_on_stand(const RobotModel& model, int slot, control::Joint joint,
+                                                          const std::vector<double>& levels, double distance,
+                                                          std::uint64_t seed = 1) {
+  plant::PlantConfig cfg;
+  cfg.seed = seed;
+  cfg.initial_pose = plant::InitialPose::kMiddle;
+  std::string why;
+  const auto p = plant::Plant::create(model, cfg, &why);
+  if (!p) throw std::runtime_error(why);
+  p->set_on_stand();
+  return record_open_loop(*p, slot, joint, levels, distance, 2.0);
+}
+
 }  // namespace calib_test

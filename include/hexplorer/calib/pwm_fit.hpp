@@ -23,6 +23,12 @@
 /// and support per knot.  Units: m/s for L1, L2 and rad/s for θ3; positions from counts via
 /// the model's `counts_per_unit`.
 ///
+/// Acceptance (docs/calibration.md): a map that does not fit is refused, each failed check
+/// with its measured value and bound in the error: every knot needs data (`min_knot_support`),
+/// no knot may be faster than the drive (`speed_margin` × its no-load speed), and the RMS of
+/// the observations against the map must be below the nominal linear map's and at most
+/// `max_rms_fraction` of the no-load speed.
+///
 /// Not real-time: allocates, runs an optimiser.  No function here throws.
 #include <array>
 #include <string>
@@ -45,6 +51,15 @@ struct PwmFitOptions {
   double smoothing = 0.02;       ///< weight of the second-difference prior on knot speeds
   int min_segment_rows = 4;      ///< shorter segments are ignored
   int min_segments_per_branch = 2;  ///< fewer moving segments in a direction: an error
+  /// Each knot's support (Σ of its hat weights over the observations) must reach this: half
+  /// an observation, a segment halfway from a neighbouring knot.  Below it the knot's speed
+  /// is the smoothness prior's extrapolation, not a measurement.
+  double min_knot_support = 0.5;
+  /// No knot may be faster than this × the drive's no-load speed (ActuatorModel::max_speed).
+  double speed_margin = kDriveSpeedMargin;
+  /// The observations' RMS against the map may be at most this × the no-load speed: a drive
+  /// scattering by more follows no monotone map (docs/calibration.md).
+  double max_rms_fraction = 0.05;
 };
 
 /// One constant-PWM segment as the fit saw it.
@@ -68,6 +83,7 @@ struct JointPwmFit {
   std::array<std::vector<KnotResidual>, 2> knots;  ///< forward, reverse
   double tau = 0.0;        ///< fitted time constant [s] (kTrace)
   double rms = 0.0;        ///< RMS of observation − map over moving segments [unit/s]
+  double rms_nominal = 0.0;  ///< the same against the nominal linear map (acceptance) [unit/s]
   int rows = 0, segments = 0;
   std::vector<PwmObservation> observations;
   /// For plots (kTrace): time, velocity by finite differences of counts (10-row window),
