@@ -4,9 +4,12 @@
 //   hexplorer-calibrate pwm-map LOG... -o FILE      (LOG: CSV or a candump log of JOINT_RUN frames)
 //       [--model URDF] [--base FF.yaml] [--method trace|thesis]
 //   hexplorer-calibrate geometry LOG... --model URDF -o URDF [--fix R5,dtheta3] [--hold-unobservable]
+//       [--noise SIGMA] [--max-samples N]
 //
 // A summary table goes to stdout, a PNG of each fit next to the output (or into --plots DIR).
-// Bad input: a message on stderr ("file:line: reason"), exit status 1, and no output file.
+// Bad input — a malformed line ("file:line: reason"), or a fit that does not fit (the
+// acceptance checks of docs/calibration.md) — a message on stderr, exit status 1, and no
+// output file.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -60,11 +63,14 @@ int main(int argc, char** argv) {
   std::vector<std::string> logs;
   std::string out, model_path = HEXPLORER_DEFAULT_MODEL, base, method = "trace", plots_dir;
   int knots = 6;
+  calib::GeometryFitOptions geo_options;
   bool no_plots = false, hold = false, quiet = false;
   std::vector<std::string> fix;
 
+  const std::string ceiling = "; a log holds at most " + std::to_string(calib::kMaxLogRows) + " rows";
   auto* pwm = app.add_subcommand("pwm-map", "fit per-joint PWM->velocity maps from open-loop runs "
-                                            "(CSV t,leg,pwm,count,joint, or candump logs of JOINT_RUN frames) and write the feed-forward YAML");
+                                            "(CSV t,leg,pwm,count,joint, or candump logs of JOINT_RUN frames) and write the feed-forward YAML" +
+                                            ceiling + "; an encoder step faster than the drive can move is an error");
   pwm->add_option("LOG", logs, "open-loop run logs (CSV, or candump: a first line starting with '(')")->required()->check(CLI::ExistingFile);
   pwm->add_option("-o,--output", out, "feed-forward file to write (YAML)")->required();
   pwm->add_option("--model", model_path, "robot description (encoder resolutions, nominal speeds)")
@@ -76,13 +82,22 @@ int main(int argc, char** argv) {
   pwm->add_option("--knots", knots, "knots per branch, dead-zone edge included (2..16)")->check(CLI::Range(2, 16));
 
   auto* geo = app.add_subcommand("geometry", "fit R1..R7 and encoder zero offsets per leg from geometry runs "
-                                             "(CSV t,leg,L1,L2,theta3,foot_x,foot_y,foot_z) and write the URDF");
+                                             "(CSV t,leg,L1,L2,theta3,foot_x,foot_y,foot_z) and write the URDF" +
+                                             ceiling + " (64 bytes each in memory)");
   geo->add_option("LOG", logs, "geometry run logs (CSV)")->required()->check(CLI::ExistingFile);
   geo->add_option("--model", model_path, "robot description the logs were recorded with (the nominal)")
       ->required()->check(CLI::ExistingFile);
   geo->add_option("-o,--output", out, "updated robot description to write (URDF)")->required();
   geo->add_option("--fix", fix, "parameters to hold at nominal (R1..R7, dL1, dL2, dtheta3)")->delimiter(',');
   geo->add_flag("--hold-unobservable", hold, "hold parameters the log cannot observe instead of failing");
+  geo->add_option("--noise", geo_options.measurement_noise,
+                  "per-axis standard deviation of the foot measurement [m]; the fit is refused when its foot RMS "
+                  "is more than this noise and the readings' quantization can give")
+      ->capture_default_str()->check(CLI::Range(1e-7, 0.01));
+  geo->add_option("--max-samples", geo_options.max_samples_per_leg,
+                  "the most samples of a leg fitted (about 2.4 kB each while fitting: 100000 take 250 MB); above "
+                  "it an evenly spaced subset")
+      ->capture_default_str()->check(CLI::Range(geo_options.min_samples, 10000000));
 
   for (auto* sc : {pwm, geo}) {
     sc->add_option("--plots", plots_dir, "directory for the PNGs (default: beside the output)");
@@ -97,10 +112,14 @@ int main(int argc, char** argv) {
 
   if (pwm->parsed()) {
     std::vector<calib::JointRunSample> all;
+    const calib::EncoderStepLimits limits = calib::encoder_step_limits(model);
     for (const auto& l : logs) {
-      const calib::JointRunResult r = calib::read_joint_run_log(l);
+      calib::JointRunResult r = calib::read_joint_run_log(l, limits);
       if (!r) return fail(r.error.message());
-      all.insert(all.end(), r.samples->begin(), r.samples->end());
+      if (all.size() + r.samples->size() > calib::kMaxLogRows)
+        return fail(l + ": the logs hold more than " + std::to_string(calib::kMaxLogRows) + " rows together");
+      if (all.empty()) all = std::move(*r.samples);
+      else all.insert(all.end(), r.samples->begin(), r.samples->end());
     }
     calib::PwmFitOptions o;
     o.method = method == "thesis" ? calib::PwmFitMethod::kThesis : calib::PwmFitMethod::kTrace;
@@ -133,11 +152,14 @@ int main(int argc, char** argv) {
   // geometry
   std::vector<calib::GeometrySample> all;
   for (const auto& l : logs) {
-    const calib::GeometryLogResult r = calib::read_geometry_csv(l);
+    calib::GeometryLogResult r = calib::read_geometry_csv(l);
     if (!r) return fail(r.error.message());
-    all.insert(all.end(), r.samples->begin(), r.samples->end());
+    if (all.size() + r.samples->size() > calib::kMaxLogRows)
+      return fail(l + ": the logs hold more than " + std::to_string(calib::kMaxLogRows) + " rows together");
+    if (all.empty()) all = std::move(*r.samples);
+    else all.insert(all.end(), r.samples->begin(), r.samples->end());
   }
-  calib::GeometryFitOptions o;
+  calib::GeometryFitOptions o = geo_options;
   o.hold_unobservable = hold;
   for (const auto& f : fix) {
     calib::GeometryParam p{};
@@ -146,6 +168,7 @@ int main(int argc, char** argv) {
     o.fixed.push_back(p);
   }
   const calib::GeometryFitResult fit = calib::fit_geometry(model, all, o);
+  for (const auto& n : fit.notes) std::cerr << "hexplorer-calibrate: note: " << n << "\n";
   if (!fit.ok) return fail(fit.error);
   std::string xml;
   if (!read_file(model_path, xml)) return fail(model_path + ": cannot read the file");

@@ -15,10 +15,16 @@ hexplorer_test(test_calib_geometry_acceptance SOURCES test_calib_geometry_accept
 hexplorer_test(test_calib_pwm_acceptance SOURCES test_calib_pwm_acceptance.cpp
   LIBS hexplorer::calib hexplorer::plant hexplorer::description hexplorer::control LABELS calib robustness)
 if(HEXPLORER_BUILD_APPS)
-  hexplorer_test(test_calibrate_app SOURCES test_calibrate_app.cpp
-    LIBS hexplorer::calib hexplorer::plant hexplorer::description hexplorer::control LABELS calib)
-  target_compile_definitions(test_calibrate_app PRIVATE
-    HEXPLORER_CALIBRATE_EXE="$<TARGET_FILE:hexplorer-calibrate>" HEXPLORER_SIM_EXE="$<TARGET_FILE:hexplorer-sim>")
-  add_dependencies(test_calibrate_app hexplorer-calibrate hexplorer-sim)
+  foreach(t IN ITEMS test_calibrate_app test_calibrate_app_robustness)
+    set(labels calib)
+    if(t STREQUAL "test_calibrate_app_robustness")
+      set(labels calib robustness)
+    endif()
+    hexplorer_test(${t} SOURCES ${t}.cpp
+      LIBS hexplorer::calib hexplorer::plant hexplorer::description hexplorer::control LABELS ${labels})
+    target_compile_definitions(${t} PRIVATE
+      HEXPLORER_CALIBRATE_EXE="$<TARGET_FILE:hexplorer-calibrate>" HEXPLORER_SIM_EXE="$<TARGET_FILE:hexplorer-sim>")
+    add_dependencies(${t} hexplorer-calibrate hexplorer-sim)
+  endforeach()
 endif()
 hexplorer_test(test_feedforward_file SOURCES test_feedforward_file.cpp LIBS hexplorer::calib LABELS unit)

@@ -1,62 +1,18 @@
 // hexplorer-calibrate end to end: logs written to CSV, the app run, its outputs loaded by the
 // library's own loaders; bad input gets a clear error, exit status 1 and no output file.
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 
+#include "app_runner.hpp"
 #include "calib_fixtures.hpp"
 #include "hexplorer/calib/feedforward_file.hpp"
 
 namespace fs = std::filesystem;
 using namespace hexplorer;
 using namespace calib_test;
-
-namespace {
-
-fs::path temp_dir(const char* name) {
-  const fs::path d = fs::temp_directory_path() / (std::string("hexplorer-calib-") + name + "-" +
-                                                   std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
-
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-/// Runs `exe args`; returns the exit status, stdout+stderr in `out` (kept in dir/`capture`).
-int run_exe(const char* exe, const std::string& args, std::string& out, const fs::path& dir, const char* capture) {
-  const fs::path log = dir / capture;
-  const std::string cmd = std::string(exe) + " " + args + " > " + log.string() + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  out = read(log);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-/// hexplorer-calibrate, and hexplorer-sim.
-int run(const std::string& args, std::string& out, const fs::path& dir) {
-  return run_exe(HEXPLORER_CALIBRATE_EXE, args, out, dir, "app.out");
-}
-int run_sim(const std::string& args, std::string& out, const fs::path& dir) {
-  return run_exe(HEXPLORER_SIM_EXE, args, out, dir, "sim.out");
-}
-
-const std::string kModel = std::string(HEXPLORER_SOURCE_DIR) + "/models/hexplorer.urdf";
-
-}  // namespace
 
 TEST(CalibrateApp, GeometryEndToEnd) {
   const fs::path d = temp_dir("geo");
