@@ -10,7 +10,7 @@ int main(int argc, char** argv) {
   hexplorer::LegGeometry g;
 #ifdef CONSUMER_HAS_URDF
   if (argc < 2) return 2;
-  const auto loaded = description::load_robot_model(argv[1]);
+  const auto loaded = hexplorer::description::load_robot_model(argv[1]);
   if (!loaded.ok()) {
     std::fprintf(stderr, "%s\n", loaded.error.message().c_str());
     return 1;
