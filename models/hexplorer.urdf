@@ -119,7 +119,7 @@
     <child link="leg1_shank"/>
     <origin xyz="0.222 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-0.4" upper="0.8" effort="0" velocity="10"/>
+    <limit lower="-0.6" upper="0.8" effort="0" velocity="10"/>
   </joint>
   <!-- Coupler c-e (R5, along X) and the foot strut (R2, along -Z). -->
   <link name="leg1_shank">
@@ -232,7 +232,7 @@
     <child link="leg2_shank"/>
     <origin xyz="0.222 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-0.4" upper="0.8" effort="0" velocity="10"/>
+    <limit lower="-0.6" upper="0.8" effort="0" velocity="10"/>
   </joint>
   <!-- Coupler c-e (R5, along X) and the foot strut (R2, along -Z). -->
   <link name="leg2_shank">
@@ -345,7 +345,7 @@
     <child link="leg3_shank"/>
     <origin xyz="0.222 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-0.4" upper="0.8" effort="0" velocity="10"/>
+    <limit lower="-0.6" upper="0.8" effort="0" velocity="10"/>
   </joint>
   <!-- Coupler c-e (R5, along X) and the foot strut (R2, along -Z). -->
   <link name="leg3_shank">
@@ -458,7 +458,7 @@
     <child link="leg4_shank"/>
     <origin xyz="0.222 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-0.4" upper="0.8" effort="0" velocity="10"/>
+    <limit lower="-0.6" upper="0.8" effort="0" velocity="10"/>
   </joint>
   <!-- Coupler c-e (R5, along X) and the foot strut (R2, along -Z). -->
   <link name="leg4_shank">
@@ -571,7 +571,7 @@
     <child link="leg5_shank"/>
     <origin xyz="0.222 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-0.4" upper="0.8" effort="0" velocity="10"/>
+    <limit lower="-0.6" upper="0.8" effort="0" velocity="10"/>
   </joint>
   <!-- Coupler c-e (R5, along X) and the foot strut (R2, along -Z). -->
   <link name="leg5_shank">
@@ -684,7 +684,7 @@
     <child link="leg6_shank"/>
     <origin xyz="0.222 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-0.4" upper="0.8" effort="0" velocity="10"/>
+    <limit lower="-0.6" upper="0.8" effort="0" velocity="10"/>
   </joint>
   <!-- Coupler c-e (R5, along X) and the foot strut (R2, along -Z). -->
   <link name="leg6_shank">
