@@ -7,6 +7,8 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
+#include <utility>
 #include <sstream>
 #include <string>
 
@@ -140,6 +142,18 @@ std::map<std::string, double> shipped_inertial(const std::string& link) {
   std::istringstream xyz(in->FirstChildElement("origin")->Attribute("xyz"));
   xyz >> out["X"] >> out["Y"] >> out["Z"];
   return out;
+}
+
+// The <limit lower upper> of a joint of the shipped file, read independently of the loader.
+std::pair<double, double> shipped_limit(const std::string& joint) {
+  tinyxml2::XMLDocument doc;
+  EXPECT_EQ(doc.Parse(shipped_text().c_str()), tinyxml2::XML_SUCCESS);
+  const tinyxml2::XMLElement* j = doc.RootElement()->FirstChildElement("joint");
+  while (j && joint != j->Attribute("name")) j = j->NextSiblingElement("joint");
+  EXPECT_NE(j, nullptr) << "no joint " << joint;
+  if (j == nullptr) return {0.0, 0.0};
+  const tinyxml2::XMLElement* l = j->FirstChildElement("limit");
+  return {l->DoubleAttribute("lower"), l->DoubleAttribute("upper")};
 }
 
 /// The shipped model (an empty one, after a failed expectation, if it does not load).
@@ -311,6 +325,86 @@ TEST(RobotDescription, HomePoseMatchesAssembleAndForwardKinematics) {
     EXPECT_NEAR(j.L1, g.L1_min, 1e-9);
     EXPECT_NEAR(j.L2, g.L2_min, 1e-9);
   }
+}
+
+TEST(RobotDescription, ShippedJointBoxStaysWithinTheModellingJointLimits) {
+  // The reported ranges, against the file's limits and against an independent 2 mm grid of
+  // the joint box assembled pose by pose on the leg's branch.
+  for (const LegModel& leg : shipped().legs) {
+    SCOPED_TRACE("leg " + std::to_string(leg.index));
+    const LegGeometry& g = leg.geometry;
+    const std::optional<description::ModellingJointRanges> r = description::modelling_joint_ranges(g);
+    ASSERT_TRUE(r.has_value());
+    const std::string i = std::to_string(leg.index);
+    const auto [t1_lower, t1_upper] = shipped_limit("leg" + i + "_theta1");
+    const auto [t2_lower, t2_upper] = shipped_limit("leg" + i + "_theta2");
+    EXPECT_GE(r->theta1_min.value, t1_lower);
+    EXPECT_LE(r->theta1_max.value, t1_upper);
+    EXPECT_GE(r->theta2_rel_min.value, t2_lower);
+    EXPECT_LE(r->theta2_rel_max.value, t2_upper);
+    // The nominal leg's ranges (docs/robot-description.md): each extreme at a corner.
+    EXPECT_NEAR(r->theta1_min.value, -0.1604, 1e-4);
+    EXPECT_NEAR(r->theta1_max.value, 0.1321, 1e-4);
+    EXPECT_NEAR(r->theta2_rel_min.value, -0.3880, 1e-4);
+    EXPECT_NEAR(r->theta2_rel_max.value, 0.2586, 1e-4);
+    EXPECT_EQ(r->theta2_rel_min.L1, g.L1_max);
+    EXPECT_EQ(r->theta2_rel_min.L2, g.L2_min);
+    EXPECT_EQ(r->theta1_max.L1, g.L1_max);
+    EXPECT_EQ(r->theta1_max.L2, g.L2_max);
+    // The closest approach: θ2 − θ1 to its lower limit.
+    EXPECT_NEAR(r->theta2_rel_min.value - t2_lower, -0.3880 - t2_lower, 1e-4);
+    const auto angles = [&](double L1, double L2) {
+      NaturalCoords n;
+      EXPECT_TRUE(assemble(g, L1, L2, n)) << L1 << ", " << L2;
+      const ModellingCoords q = modelling_from_natural(g, n, 0.0);
+      return std::pair<double, double>{q.theta1, q.theta2 - q.theta1};
+    };
+    // Each extreme is the value at its pose …
+    EXPECT_NEAR(angles(r->theta2_rel_min.L1, r->theta2_rel_min.L2).second, r->theta2_rel_min.value, 1e-9);
+    EXPECT_NEAR(angles(r->theta1_max.L1, r->theta1_max.L2).first, r->theta1_max.value, 1e-9);
+    // … and no pose of the box goes beyond it.
+    for (int a = 0; a <= 20; ++a) {
+      for (int b = 0; b <= 20; ++b) {
+        const double L1 = g.L1_min + (g.L1_max - g.L1_min) * a / 20.0;
+        const double L2 = g.L2_min + (g.L2_max - g.L2_min) * b / 20.0;
+        const auto [t1, t21] = angles(L1, L2);
+        EXPECT_GE(t1, r->theta1_min.value - 1e-9);
+        EXPECT_LE(t1, r->theta1_max.value + 1e-9);
+        EXPECT_GE(t21, r->theta2_rel_min.value - 1e-9);
+        EXPECT_LE(t21, r->theta2_rel_max.value + 1e-9);
+      }
+    }
+  }
+}
+
+TEST(RobotDescription, ModellingJointRangesFindAnExtremeInsideAnEdge) {
+  // A leg (not Hexplorer's) whose θ2 − θ1 peaks inside the edge L1 = L1_min: the reported
+  // maximum is no lower than a 1 µm walk along that edge finds, and sits where it does.
+  LegGeometry g;
+  g.R1 = 0.158, g.R2 = 0.276, g.R3 = -0.021, g.R4 = 0.219, g.R5 = 0.228, g.R6 = 0.019, g.R7 = -0.003;
+  g.L1_min = 0.076, g.L1_max = 0.116, g.L2_min = 0.061, g.L2_max = 0.117;
+  g.theta3_min = -0.5, g.theta3_max = 0.5;
+  ASSERT_TRUE(assemble_home(g));
+  const std::optional<description::ModellingJointRanges> r = description::modelling_joint_ranges(g);
+  ASSERT_TRUE(r.has_value());
+  NaturalCoords x = g.home;
+  FkOptions o;
+  o.max_iterations = 20;
+  o.tolerance = 1e-14;
+  double best = -1e9, best_L2 = 0.0;
+  const int n = 56000;
+  for (int k = 0; k <= n; ++k) {
+    const double L2 = g.L2_min + (g.L2_max - g.L2_min) * k / n;
+    ASSERT_TRUE(solve_natural(g, g.L1_min, L2, x, o).converged());
+    const ModellingCoords q = modelling_from_natural(g, x, 0.0);
+    if (q.theta2 - q.theta1 > best) best = q.theta2 - q.theta1, best_L2 = L2;
+  }
+  ASSERT_GT(best_L2, g.L2_min + 0.01);  // well inside the edge
+  ASSERT_LT(best_L2, g.L2_max - 0.001);
+  EXPECT_EQ(r->theta2_rel_max.L1, g.L1_min);
+  EXPECT_NEAR(r->theta2_rel_max.L2, best_L2, 2e-6);
+  EXPECT_GE(r->theta2_rel_max.value, best - 1e-13);
+  EXPECT_LE(r->theta2_rel_max.value, best + 1e-10);
 }
 
 // ================================================================ rejections
@@ -584,6 +678,31 @@ TEST(RobotDescription, RejectsHomePoseOutsidePassiveJointLimits) {
   EXPECT_THAT(err.reason, HasSubstr("the home pose has θ1 = "));
 }
 
+TEST(RobotDescription, RejectsAJointBoxLeavingTheCouplerJointLimit) {
+  // θ2 − θ1 reaches −0.388 rad at full L1, short L2: a lower limit of −0.38 admits the home
+  // pose but not the whole box.
+  const Edit e = edit("<joint name=\"leg3_theta2\"", "lower=\"-0.6\"", "lower=\"-0.38\"");
+  const description::LoadError err = rejected(e.xml);
+  EXPECT_EQ(err.line, e.line);
+  EXPECT_EQ(err.element, "<joint leg3_theta2>");
+  EXPECT_THAT(err.reason, StartsWith("θ2 − θ1 reaches -0.388"));
+  EXPECT_THAT(err.reason, HasSubstr(" rad at L1 = 0.102, L2 = 0.048 m, below the lower limit -0.38 by 0.008"));
+  EXPECT_THAT(err.reason, HasSubstr("the joint box L1 ∈ [0.059, 0.102], L2 ∈ [0.048, 0.091] must stay "
+                                    "within the joint limits [-0.38, 0.8]"));
+}
+
+TEST(RobotDescription, RejectsALegWhoseJointBoxLeavesTheThighJointLimit) {
+  // Leg 4's screw 2 made 3 cm longer: θ1 reaches 0.209 rad at the far corner, past 0.2.
+  const Edit e = edit("<leg index=\"4\"", "<leg index=\"4\" hip_joint=\"leg4_hip\"/>",
+                      "<leg index=\"4\" hip_joint=\"leg4_hip\"><screw name=\"L2\" max=\"0.121\"/></leg>");
+  const description::LoadError err = rejected(e.xml);
+  EXPECT_EQ(err.element, "<joint leg4_theta1>");
+  EXPECT_EQ(err.line, line_of(e.xml, e.xml.find("<limit", e.xml.find("name=\"leg4_theta1\""))));
+  EXPECT_THAT(err.reason, StartsWith("θ1 reaches 0.209"));
+  EXPECT_THAT(err.reason, HasSubstr(" rad at L1 = 0.102, L2 = 0.121 m, above the upper limit 0.2 by 0.009"));
+  EXPECT_THAT(err.reason, HasSubstr("L2 ∈ [0.048, 0.121]"));
+}
+
 TEST(RobotDescription, RejectsUnequalScrewMasses) {
   const Edit e = edit("<screw name=\"L2\"", "mass=\"0.12\"", "mass=\"0.13\"");
   const description::LoadError err = rejected(e.xml);
@@ -687,6 +806,21 @@ TEST(RobotDescription, WriteRefusesAModelThatCannotAssemble) {
   ASSERT_FALSE(w.ok());
   EXPECT_EQ(w.error.element, "<rpr> of leg 4");
   EXPECT_THAT(w.error.reason, HasSubstr("cannot assemble at its home pose"));
+}
+
+TEST(RobotDescription, WriteRefusesACalibrationThatTakesTheJointBoxPastALimit) {
+  // R1 of leg 2 calibrated 1.4 mm longer turns the coupler 14 mrad further: with a lower
+  // limit of −0.4 on θ2 − θ1 the calibrated leg's box leaves it, and the writer says so.
+  const Edit tight = edit("<joint name=\"leg2_theta2\"", "lower=\"-0.6\"", "lower=\"-0.4\"");
+  ASSERT_TRUE(description::load_robot_model_from_string(tight.xml, "tight.urdf").ok());
+  RobotModel m = shipped();
+  m.legs[1].geometry.R1 = 0.2234;
+  const description::WriteResult w = description::write_robot_model(m, tight.xml, "tight.urdf");
+  ASSERT_FALSE(w.ok());
+  EXPECT_EQ(w.error.line, tight.line);
+  EXPECT_EQ(w.error.element, "<joint leg2_theta2>");
+  EXPECT_THAT(w.error.reason, StartsWith("θ2 − θ1 reaches -0.4015"));
+  EXPECT_THAT(w.error.reason, HasSubstr("below the lower limit -0.4 by 0.0015"));
 }
 
 TEST(RobotDescription, WriteRejectsABrokenOriginal) {

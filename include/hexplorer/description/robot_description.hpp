@@ -75,6 +75,27 @@ struct WriteResult {
 WriteResult write_robot_model(const RobotModel& model, const std::string& original_xml,
                               const std::string& name_for_messages = "<string>");
 
+/// One extreme of a modelling joint over a leg's joint box, and the pose where it is reached.
+struct JointExtreme {
+  double value = 0.0;         ///< the joint's value [rad]
+  double L1 = 0.0, L2 = 0.0;  ///< the screw lengths of the pose [m]
+};
+
+/// What the passive modelling joints of one leg reach — the URDF's leg{i}_theta1 (θ1) and
+/// leg{i}_theta2 (θ2 − θ1) — over its joint box [L1_min, L1_max] × [L2_min, L2_max] on the
+/// leg's assembly branch (the hip angle θ3 moves neither).  The loader rejects a leg whose
+/// ranges leave those joints' URDF limits.
+struct ModellingJointRanges {
+  JointExtreme theta1_min, theta1_max;          ///< θ1
+  JointExtreme theta2_rel_min, theta2_rel_max;  ///< θ2 − θ1
+};
+
+/// The ranges of an assembled leg (`assemble_home()` done, as in every loaded model):
+/// extremes on the box's edges, to 1e-12 m in the screw lengths, checked against a 1 mm grid.
+/// Empty when a pose of the box does not assemble on the leg's branch.  Not real-time (a
+/// few thousand Newton solves).
+std::optional<ModellingJointRanges> modelling_joint_ranges(const LegGeometry& g);
+
 /// The XML namespace of the extension element.
 inline constexpr const char* kMechanismNamespace = "https://hexplorer.dev/urdf";
 
