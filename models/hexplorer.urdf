@@ -5,6 +5,11 @@
   through hexplorer::description::load_robot_model (src/description/robot_description.cpp).
   Format and every number explained in docs/robot-description.md.
 
+  Masses: every link's <inertial> is complete. The lead screws (0.12 kg each: motor,
+  screw and nut) are point masses in the hip links and shanks, half at each end; those
+  links' numbers are the sums (parallel-axis theorem) in shortest round-trip form, hence
+  the long decimals. 8.94 kg in all (docs/robot-description.md, "Masses").
+
   Axes: URDF is z-up. Thesis axes (x radial, y up, z = x × y) map to URDF as
   X = x, Y = -z, Z = y; a rotation about thesis +y by θ is a URDF yaw +θ.
   Units: SI (m, kg, rad, s, N, N m).
@@ -69,12 +74,13 @@
     <axis xyz="0 0 1"/>
     <limit lower="-0.5235987756" upper="0.5235987756" effort="15" velocity="0.8"/>
   </joint>
-  <!-- Hip axle, leg bracket carrying the screw pivots f, h and the R1 pivot (R7, R6). -->
+  <!-- Hip axle, leg bracket carrying the screw pivots f, h and the R1 pivot (R7, R6)
+       (0.25 kg), and half of each lead screw: 0.06 kg at f = (R3, 0, 0), 0.06 kg at h = (R4, 0, 0). -->
   <link name="leg1_hip_link">
     <inertial>
-      <origin xyz="0.04016 0 0.0195" rpy="0 0 0"/>
-      <mass value="0.25"/>
-      <inertia ixx="0.0002278" ixy="0" ixz="0.0002748" iyy="0.002069" iyz="0" izz="0.00185"/>
+      <origin xyz="0.06475675675675677 0 0.013175675675675673" rpy="0 0 0"/>
+      <mass value="0.37"/>
+      <inertia ixx="0.00025863108108108103" ixy="0" ixz="0.0003947091891891892" iyy="0.002767905589189189" iyz="0" izz="0.002518074508108108"/>
     </inertial>
     <visual>
       <origin xyz="0.085 0 0" rpy="0 1.5707963268 0"/>
@@ -121,12 +127,13 @@
     <axis xyz="0 -1 0"/>
     <limit lower="-0.6" upper="0.8" effort="0" velocity="10"/>
   </joint>
-  <!-- Coupler c-e (R5, along X) and the foot strut (R2, along -Z). -->
+  <!-- Coupler c-e (R5, along X) and the foot strut (R2, along -Z) (0.30 kg), and the other
+       half of each lead screw: 0.06 kg at c = (-R5/2, 0, 0), 0.06 kg at e = (R5/2, 0, 0). -->
   <link name="leg1_shank">
     <inertial>
-      <origin xyz="0 0 -0.0843" rpy="0 0 0"/>
-      <mass value="0.3"/>
-      <inertia ixx="0.002613" ixy="0" ixz="0" iyy="0.003095" iyz="0" izz="0.0004932"/>
+      <origin xyz="0 0 -0.06021428571428571" rpy="0 0 0"/>
+      <mass value="0.42"/>
+      <inertia ixx="0.0032221277142857148" ixy="0" ixz="-5.421010862427522e-20" iyy="0.004708797714285715" iyz="0" izz="0.00149787"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 1.5707963268 0"/>
@@ -182,12 +189,13 @@
     <axis xyz="0 0 1"/>
     <limit lower="-0.5235987756" upper="0.5235987756" effort="15" velocity="0.8"/>
   </joint>
-  <!-- Hip axle, leg bracket carrying the screw pivots f, h and the R1 pivot (R7, R6). -->
+  <!-- Hip axle, leg bracket carrying the screw pivots f, h and the R1 pivot (R7, R6)
+       (0.25 kg), and half of each lead screw: 0.06 kg at f = (R3, 0, 0), 0.06 kg at h = (R4, 0, 0). -->
   <link name="leg2_hip_link">
     <inertial>
-      <origin xyz="0.04016 0 0.0195" rpy="0 0 0"/>
-      <mass value="0.25"/>
-      <inertia ixx="0.0002278" ixy="0" ixz="0.0002748" iyy="0.002069" iyz="0" izz="0.00185"/>
+      <origin xyz="0.06475675675675677 0 0.013175675675675673" rpy="0 0 0"/>
+      <mass value="0.37"/>
+      <inertia ixx="0.00025863108108108103" ixy="0" ixz="0.0003947091891891892" iyy="0.002767905589189189" iyz="0" izz="0.002518074508108108"/>
     </inertial>
     <visual>
       <origin xyz="0.085 0 0" rpy="0 1.5707963268 0"/>
@@ -234,12 +242,13 @@
     <axis xyz="0 -1 0"/>
     <limit lower="-0.6" upper="0.8" effort="0" velocity="10"/>
   </joint>
-  <!-- Coupler c-e (R5, along X) and the foot strut (R2, along -Z). -->
+  <!-- Coupler c-e (R5, along X) and the foot strut (R2, along -Z) (0.30 kg), and the other
+       half of each lead screw: 0.06 kg at c = (-R5/2, 0, 0), 0.06 kg at e = (R5/2, 0, 0). -->
   <link name="leg2_shank">
     <inertial>
-      <origin xyz="0 0 -0.0843" rpy="0 0 0"/>
-      <mass value="0.3"/>
-      <inertia ixx="0.002613" ixy="0" ixz="0" iyy="0.003095" iyz="0" izz="0.0004932"/>
+      <origin xyz="0 0 -0.06021428571428571" rpy="0 0 0"/>
+      <mass value="0.42"/>
+      <inertia ixx="0.0032221277142857148" ixy="0" ixz="-5.421010862427522e-20" iyy="0.004708797714285715" iyz="0" izz="0.00149787"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 1.5707963268 0"/>
@@ -295,12 +304,13 @@
     <axis xyz="0 0 1"/>
     <limit lower="-0.5235987756" upper="0.5235987756" effort="15" velocity="0.8"/>
   </joint>
-  <!-- Hip axle, leg bracket carrying the screw pivots f, h and the R1 pivot (R7, R6). -->
+  <!-- Hip axle, leg bracket carrying the screw pivots f, h and the R1 pivot (R7, R6)
+       (0.25 kg), and half of each lead screw: 0.06 kg at f = (R3, 0, 0), 0.06 kg at h = (R4, 0, 0). -->
   <link name="leg3_hip_link">
     <inertial>
-      <origin xyz="0.04016 0 0.0195" rpy="0 0 0"/>
-      <mass value="0.25"/>
-      <inertia ixx="0.0002278" ixy="0" ixz="0.0002748" iyy="0.002069" iyz="0" izz="0.00185"/>
+      <origin xyz="0.06475675675675677 0 0.013175675675675673" rpy="0 0 0"/>
+      <mass value="0.37"/>
+      <inertia ixx="0.00025863108108108103" ixy="0" ixz="0.0003947091891891892" iyy="0.002767905589189189" iyz="0" izz="0.002518074508108108"/>
     </inertial>
     <visual>
       <origin xyz="0.085 0 0" rpy="0 1.5707963268 0"/>
@@ -347,12 +357,13 @@
     <axis xyz="0 -1 0"/>
     <limit lower="-0.6" upper="0.8" effort="0" velocity="10"/>
   </joint>
-  <!-- Coupler c-e (R5, along X) and the foot strut (R2, along -Z). -->
+  <!-- Coupler c-e (R5, along X) and the foot strut (R2, along -Z) (0.30 kg), and the other
+       half of each lead screw: 0.06 kg at c = (-R5/2, 0, 0), 0.06 kg at e = (R5/2, 0, 0). -->
   <link name="leg3_shank">
     <inertial>
-      <origin xyz="0 0 -0.0843" rpy="0 0 0"/>
-      <mass value="0.3"/>
-      <inertia ixx="0.002613" ixy="0" ixz="0" iyy="0.003095" iyz="0" izz="0.0004932"/>
+      <origin xyz="0 0 -0.06021428571428571" rpy="0 0 0"/>
+      <mass value="0.42"/>
+      <inertia ixx="0.0032221277142857148" ixy="0" ixz="-5.421010862427522e-20" iyy="0.004708797714285715" iyz="0" izz="0.00149787"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 1.5707963268 0"/>
@@ -408,12 +419,13 @@
     <axis xyz="0 0 1"/>
     <limit lower="-0.5235987756" upper="0.5235987756" effort="15" velocity="0.8"/>
   </joint>
-  <!-- Hip axle, leg bracket carrying the screw pivots f, h and the R1 pivot (R7, R6). -->
+  <!-- Hip axle, leg bracket carrying the screw pivots f, h and the R1 pivot (R7, R6)
+       (0.25 kg), and half of each lead screw: 0.06 kg at f = (R3, 0, 0), 0.06 kg at h = (R4, 0, 0). -->
   <link name="leg4_hip_link">
     <inertial>
-      <origin xyz="0.04016 0 0.0195" rpy="0 0 0"/>
-      <mass value="0.25"/>
-      <inertia ixx="0.0002278" ixy="0" ixz="0.0002748" iyy="0.002069" iyz="0" izz="0.00185"/>
+      <origin xyz="0.06475675675675677 0 0.013175675675675673" rpy="0 0 0"/>
+      <mass value="0.37"/>
+      <inertia ixx="0.00025863108108108103" ixy="0" ixz="0.0003947091891891892" iyy="0.002767905589189189" iyz="0" izz="0.002518074508108108"/>
     </inertial>
     <visual>
       <origin xyz="0.085 0 0" rpy="0 1.5707963268 0"/>
@@ -460,12 +472,13 @@
     <axis xyz="0 -1 0"/>
     <limit lower="-0.6" upper="0.8" effort="0" velocity="10"/>
   </joint>
-  <!-- Coupler c-e (R5, along X) and the foot strut (R2, along -Z). -->
+  <!-- Coupler c-e (R5, along X) and the foot strut (R2, along -Z) (0.30 kg), and the other
+       half of each lead screw: 0.06 kg at c = (-R5/2, 0, 0), 0.06 kg at e = (R5/2, 0, 0). -->
   <link name="leg4_shank">
     <inertial>
-      <origin xyz="0 0 -0.0843" rpy="0 0 0"/>
-      <mass value="0.3"/>
-      <inertia ixx="0.002613" ixy="0" ixz="0" iyy="0.003095" iyz="0" izz="0.0004932"/>
+      <origin xyz="0 0 -0.06021428571428571" rpy="0 0 0"/>
+      <mass value="0.42"/>
+      <inertia ixx="0.0032221277142857148" ixy="0" ixz="-5.421010862427522e-20" iyy="0.004708797714285715" iyz="0" izz="0.00149787"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 1.5707963268 0"/>
@@ -521,12 +534,13 @@
     <axis xyz="0 0 1"/>
     <limit lower="-0.5235987756" upper="0.5235987756" effort="15" velocity="0.8"/>
   </joint>
-  <!-- Hip axle, leg bracket carrying the screw pivots f, h and the R1 pivot (R7, R6). -->
+  <!-- Hip axle, leg bracket carrying the screw pivots f, h and the R1 pivot (R7, R6)
+       (0.25 kg), and half of each lead screw: 0.06 kg at f = (R3, 0, 0), 0.06 kg at h = (R4, 0, 0). -->
   <link name="leg5_hip_link">
     <inertial>
-      <origin xyz="0.04016 0 0.0195" rpy="0 0 0"/>
-      <mass value="0.25"/>
-      <inertia ixx="0.0002278" ixy="0" ixz="0.0002748" iyy="0.002069" iyz="0" izz="0.00185"/>
+      <origin xyz="0.06475675675675677 0 0.013175675675675673" rpy="0 0 0"/>
+      <mass value="0.37"/>
+      <inertia ixx="0.00025863108108108103" ixy="0" ixz="0.0003947091891891892" iyy="0.002767905589189189" iyz="0" izz="0.002518074508108108"/>
     </inertial>
     <visual>
       <origin xyz="0.085 0 0" rpy="0 1.5707963268 0"/>
@@ -573,12 +587,13 @@
     <axis xyz="0 -1 0"/>
     <limit lower="-0.6" upper="0.8" effort="0" velocity="10"/>
   </joint>
-  <!-- Coupler c-e (R5, along X) and the foot strut (R2, along -Z). -->
+  <!-- Coupler c-e (R5, along X) and the foot strut (R2, along -Z) (0.30 kg), and the other
+       half of each lead screw: 0.06 kg at c = (-R5/2, 0, 0), 0.06 kg at e = (R5/2, 0, 0). -->
   <link name="leg5_shank">
     <inertial>
-      <origin xyz="0 0 -0.0843" rpy="0 0 0"/>
-      <mass value="0.3"/>
-      <inertia ixx="0.002613" ixy="0" ixz="0" iyy="0.003095" iyz="0" izz="0.0004932"/>
+      <origin xyz="0 0 -0.06021428571428571" rpy="0 0 0"/>
+      <mass value="0.42"/>
+      <inertia ixx="0.0032221277142857148" ixy="0" ixz="-5.421010862427522e-20" iyy="0.004708797714285715" iyz="0" izz="0.00149787"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 1.5707963268 0"/>
@@ -634,12 +649,13 @@
     <axis xyz="0 0 1"/>
     <limit lower="-0.5235987756" upper="0.5235987756" effort="15" velocity="0.8"/>
   </joint>
-  <!-- Hip axle, leg bracket carrying the screw pivots f, h and the R1 pivot (R7, R6). -->
+  <!-- Hip axle, leg bracket carrying the screw pivots f, h and the R1 pivot (R7, R6)
+       (0.25 kg), and half of each lead screw: 0.06 kg at f = (R3, 0, 0), 0.06 kg at h = (R4, 0, 0). -->
   <link name="leg6_hip_link">
     <inertial>
-      <origin xyz="0.04016 0 0.0195" rpy="0 0 0"/>
-      <mass value="0.25"/>
-      <inertia ixx="0.0002278" ixy="0" ixz="0.0002748" iyy="0.002069" iyz="0" izz="0.00185"/>
+      <origin xyz="0.06475675675675677 0 0.013175675675675673" rpy="0 0 0"/>
+      <mass value="0.37"/>
+      <inertia ixx="0.00025863108108108103" ixy="0" ixz="0.0003947091891891892" iyy="0.002767905589189189" iyz="0" izz="0.002518074508108108"/>
     </inertial>
     <visual>
       <origin xyz="0.085 0 0" rpy="0 1.5707963268 0"/>
@@ -686,12 +702,13 @@
     <axis xyz="0 -1 0"/>
     <limit lower="-0.6" upper="0.8" effort="0" velocity="10"/>
   </joint>
-  <!-- Coupler c-e (R5, along X) and the foot strut (R2, along -Z). -->
+  <!-- Coupler c-e (R5, along X) and the foot strut (R2, along -Z) (0.30 kg), and the other
+       half of each lead screw: 0.06 kg at c = (-R5/2, 0, 0), 0.06 kg at e = (R5/2, 0, 0). -->
   <link name="leg6_shank">
     <inertial>
-      <origin xyz="0 0 -0.0843" rpy="0 0 0"/>
-      <mass value="0.3"/>
-      <inertia ixx="0.002613" ixy="0" ixz="0" iyy="0.003095" iyz="0" izz="0.0004932"/>
+      <origin xyz="0 0 -0.06021428571428571" rpy="0 0 0"/>
+      <mass value="0.42"/>
+      <inertia ixx="0.0032221277142857148" ixy="0" ixz="-5.421010862427522e-20" iyy="0.004708797714285715" iyz="0" izz="0.00149787"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 1.5707963268 0"/>
@@ -748,8 +765,8 @@
     <gait u_max="0.05"/>
     <leg_defaults>
       <rpr R1="0.222" R2="0.276" R3="0.075" R4="0.157" R5="0.183" R6="0.053" R7="-0.109"/>
-      <screw name="L1" min="0.059" max="0.102" mm_per_count="0.0011" max_speed="0.08" max_force="400" backlash="0" mass="0.12" back_drivable="false"/>
-      <screw name="L2" min="0.048" max="0.091" mm_per_count="0.0011" max_speed="0.08" max_force="400" backlash="0" mass="0.12" back_drivable="false"/>
+      <screw name="L1" min="0.059" max="0.102" mm_per_count="0.0011" max_speed="0.08" max_force="400" backlash="0" back_drivable="false"/>
+      <screw name="L2" min="0.048" max="0.091" mm_per_count="0.0011" max_speed="0.08" max_force="400" backlash="0" back_drivable="false"/>
       <hip rad_per_count="0.0031" backlash="0.01" back_drivable="false"/>
       <encoder counts_per_rev="2048"/>
       <foot stiffness="2500" preload="5"/>

@@ -257,20 +257,12 @@ bool BulletWorld::Impl::build(std::string* why) {
   double worst_off = 0.0;
   for (int i = 0; i < kNumLegs; ++i) {
     const LegModel& L = model.legs[sz(i)];
-    const LegGeometry& g = L.geometry;
     LinkProps& p = props[sz(i)];
     p.hip = MassProps::from(L.hip_link);
     p.thigh = MassProps::from(L.thigh);
     p.shank = MassProps::from(L.shank);
     p.foot = MassProps::from(L.foot_link);
-    // Screw masses: half at the fixed ends f = (R3, 0), h = (R4, 0) of the hip link (leg
-    // plane (v, w) = Bullet (X, Z)), half at the coupler ends c, e = ∓ R5/2 along the
-    // shank's X.
-    const double half = 0.5 * L.screw_mass;
-    p.hip.add_point(half, Eigen::Vector3d(g.R3, 0, 0));
-    p.hip.add_point(half, Eigen::Vector3d(g.R4, 0, 0));
-    p.shank.add_point(half, Eigen::Vector3d(-0.5 * g.R5, 0, 0));
-    p.shank.add_point(half, Eigen::Vector3d(0.5 * g.R5, 0, 0));
+    // The lead screws are in the description's hip-link and shank inertials.
     for (const MassProps* m : {&p.hip, &p.thigh, &p.shank, &p.foot}) {
       if (!(m->m > 0.0) || !(m->I(0, 0) > 0.0) || !(m->I(1, 1) > 0.0) || !(m->I(2, 2) > 0.0))
         return fail("leg " + std::to_string(L.index) + ": every link needs a positive mass and inertia");

@@ -23,7 +23,7 @@ const std::vector<std::string>& allowed_for(const std::string& kind) {
   static const std::map<std::string, std::vector<std::string>> table = {
       {"rpr", {"R1", "R2", "R3", "R4", "R5", "R6", "R7"}},
       {"screw",
-       {"name", "min", "max", "mm_per_count", "max_speed", "max_force", "backlash", "mass",
+       {"name", "min", "max", "mm_per_count", "max_speed", "max_force", "backlash",
         "back_drivable"}},
       {"hip", {"rad_per_count", "backlash", "back_drivable"}},
       {"encoder", {"counts_per_rev"}},
@@ -178,6 +178,11 @@ std::map<std::string, const XMLElement*> MechanismReader::leg_children(
         report_.fail(c, desc, std::string("screw name must be L1 or L2 (got \"") + n + "\")");
       key = "screw " + std::string(n);
       desc = "<screw name=\"" + std::string(n) + "\"> of " + owner;
+      if (c->Attribute("mass"))
+        report_.fail(c, desc,
+                     "a screw has no mass attribute: its mass belongs in the URDF link inertials, "
+                     "half in the hip link at its fixed end, half in the shank at its coupler end "
+                     "(docs/robot-description.md, \"Masses\")");
     } else if (tag != "rpr" && tag != "hip" && tag != "encoder" && tag != "foot") {
       report_.fail(c, desc, "unknown element (allowed in " + owner +
                                 ": <rpr>, <screw>, <hip>, <encoder>, <foot>)");
@@ -335,14 +340,9 @@ std::string MechanismReader::read_leg(Parsed& p, int index) {
     a.max_force = s.positive("max_force");
     a.backlash = s.non_negative("backlash");
     a.back_drivable = s.boolean("back_drivable");
-    return s.positive("mass");
   };
-  const double m1 = screw(s1, g.L1_min, g.L1_max, leg.screw1);
-  const double m2 = screw(s2, g.L2_min, g.L2_max, leg.screw2);
-  if (m1 != m2)
-    s2.fail_at("mass", "the two screws' masses must be equal (RobotModel keeps one "
-                       "screw_mass; got L1 " + fmt(m1) + ", L2 " + fmt(m2) + ")");
-  leg.screw_mass = m1;
+  screw(s1, g.L1_min, g.L1_max, leg.screw1);
+  screw(s2, g.L2_min, g.L2_max, leg.screw2);
 
   leg.hip.counts_per_unit = 1.0 / hip.positive("rad_per_count");
   leg.hip.counts_per_motor_rev = counts_per_rev;

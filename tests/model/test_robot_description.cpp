@@ -4,13 +4,15 @@
 // conventions (δ_i, ρ, axes), the encoder resolutions and the home pose.  Then one broken
 // description per validation rule, asserting the message's file, line, element and
 // reason.  Then write → reload round trips.
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <optional>
-#include <utility>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -241,7 +243,6 @@ TEST(RobotDescription, EveryLegMatchesTheExtension) {
     EXPECT_DOUBLE_EQ(leg.hip.backlash, d.at("hip.backlash"));
     EXPECT_DOUBLE_EQ(leg.hip.max_speed, 0.8);   // URDF <limit velocity>
     EXPECT_DOUBLE_EQ(leg.hip.max_force, 15.0);  // URDF <limit effort>
-    EXPECT_DOUBLE_EQ(leg.screw_mass, d.at("screw.L1.mass"));
     EXPECT_DOUBLE_EQ(leg.foot.stiffness, d.at("foot.stiffness"));
     EXPECT_DOUBLE_EQ(leg.foot.preload, d.at("foot.preload"));
     EXPECT_DOUBLE_EQ(leg.foot.travel, 0.01);   // ≈ 1 cm (§2.1, Fig. 2.5)
@@ -251,17 +252,72 @@ TEST(RobotDescription, EveryLegMatchesTheExtension) {
     EXPECT_EQ(leg.home_L1, g.L1_min);
     EXPECT_EQ(leg.home_L2, g.L2_min);
     EXPECT_EQ(leg.home_theta3, g.theta3_max);
-    // About 1 kg a leg with the screws.
+    // About 1 kg a leg with the screws (they are in the hip link and the shank).
     const double leg_mass = leg.hip_link.mass + leg.thigh.mass + leg.shank.mass +
-                            leg.foot_link.mass + 2 * leg.screw_mass;
+                            leg.foot_link.mass;
     EXPECT_NEAR(leg_mass, 1.0, 0.05);
   }
+}
+
+TEST(RobotDescription, LeadScrewsAreInTheHipLinkAndShankInertials) {
+  // Each link: its own part (the numbers of docs/robot-description.md, "Masses") plus half
+  // of each 0.12 kg screw as a point mass at the screw's end, by the parallel-axis theorem,
+  // in URDF axes (the leg plane's (v, w) is URDF (X, Z)).
+  const auto compose = [](double m, const Eigen::Vector3d& com, const Eigen::Matrix3d& I,
+                          const std::array<Eigen::Vector3d, 2>& points) {
+    const double mp = 0.06;
+    const auto shift = [](double mass, const Eigen::Vector3d& r) {
+      return Eigen::Matrix3d(mass * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose()));
+    };
+    double M = m;
+    Eigen::Vector3d c = com;
+    Eigen::Matrix3d J = I;
+    for (const Eigen::Vector3d& p : points) {
+      const double M2 = M + mp;
+      const Eigen::Vector3d c2 = (M * c + mp * p) / M2;
+      J = J + shift(M, c - c2) + shift(mp, p - c2);
+      M = M2, c = c2;
+    }
+    return std::tuple<double, Eigen::Vector3d, Eigen::Matrix3d>{M, c, J};
+  };
+  const auto expect_inertial = [](const std::string& link, double m, const Eigen::Vector3d& c,
+                                  const Eigen::Matrix3d& I) {
+    SCOPED_TRACE(link);
+    const auto f = shipped_inertial(link);
+    EXPECT_NEAR(f.at("mass"), m, 1e-15);
+    EXPECT_NEAR(f.at("X"), c.x(), 1e-15);
+    EXPECT_NEAR(f.at("Y"), c.y(), 1e-15);
+    EXPECT_NEAR(f.at("Z"), c.z(), 1e-15);
+    EXPECT_NEAR(f.at("ixx"), I(0, 0), 1e-15);
+    EXPECT_NEAR(f.at("ixy"), I(0, 1), 1e-15);
+    EXPECT_NEAR(f.at("ixz"), I(0, 2), 1e-15);
+    EXPECT_NEAR(f.at("iyy"), I(1, 1), 1e-15);
+    EXPECT_NEAR(f.at("iyz"), I(1, 2), 1e-15);
+    EXPECT_NEAR(f.at("izz"), I(2, 2), 1e-15);
+  };
+  const auto d = shipped_defaults();
+  const double R3 = d.at("rpr.R3"), R4 = d.at("rpr.R4"), R5 = d.at("rpr.R5");
+  Eigen::Matrix3d bracket, strut;
+  bracket << 0.0002278, 0, 0.0002748, 0, 0.002069, 0, 0.0002748, 0, 0.00185;
+  strut << 0.002613, 0, 0, 0, 0.003095, 0, 0, 0, 0.0004932;
+  // hip link: the 0.25 kg bracket, screw 1's end at f = (R3, 0), screw 2's at h = (R4, 0).
+  const auto [mh, ch, Ih] = compose(0.25, Eigen::Vector3d(0.04016, 0, 0.0195), bracket,
+                                    {Eigen::Vector3d(R3, 0, 0), Eigen::Vector3d(R4, 0, 0)});
+  // shank: the 0.30 kg coupler and strut, the screws' other ends at c, e = ∓R5/2 along X.
+  const auto [ms, cs, Is] = compose(0.3, Eigen::Vector3d(0, 0, -0.0843), strut,
+                                    {Eigen::Vector3d(-0.5 * R5, 0, 0), Eigen::Vector3d(0.5 * R5, 0, 0)});
+  for (int i = 1; i <= kNumLegs; ++i) {
+    expect_inertial("leg" + std::to_string(i) + "_hip_link", mh, ch, Ih);
+    expect_inertial("leg" + std::to_string(i) + "_shank", ms, cs, Is);
+  }
+  EXPECT_DOUBLE_EQ(mh, 0.37);
+  EXPECT_DOUBLE_EQ(ms, 0.42);
 }
 
 TEST(RobotDescription, InertialsAreInThesisAxes) {
   // URDF (X, Y, Z) → thesis (x, y, z) = (X, Z, −Y).
   const LegModel& leg = shipped().legs[0];
-  // hip link: URDF com (0.04016, 0, 0.0195), ixz = 0.0002748, iyy 0.002069, izz 0.00185.
+  // hip link: URDF com (0.0648, 0, 0.0132), ixz = 0.000395, iyy 0.00277, izz 0.00252.
   const auto h = shipped_inertial("leg1_hip_link");
   ASSERT_NE(h.at("Z"), 0.0);    // the mapping is visible only off the X axis …
   ASSERT_NE(h.at("ixz"), 0.0);  // … and with a product of inertia
@@ -591,10 +647,10 @@ TEST(RobotDescription, RejectsWrongJointAxis) {
 }
 
 TEST(RobotDescription, RejectsNegativeMass) {
-  const Edit e = edit("<link name=\"leg2_shank\"", "<mass value=\"0.3\"/>", "<mass value=\"-0.3\"/>");
+  const Edit e = edit("<link name=\"leg2_shank\"", "<mass value=\"0.42\"/>", "<mass value=\"-0.42\"/>");
   const description::LoadError err = rejected(e.xml);
   EXPECT_EQ(err.message(), "broken.urdf:" + std::to_string(e.line) +
-                               ": <link leg2_shank>: mass must be positive (got -0.3)");
+                               ": <link leg2_shank>: mass must be positive (got -0.42)");
 }
 
 TEST(RobotDescription, RejectsUnphysicalInertia) {
@@ -703,13 +759,16 @@ TEST(RobotDescription, RejectsALegWhoseJointBoxLeavesTheThighJointLimit) {
   EXPECT_THAT(err.reason, HasSubstr("L2 ∈ [0.048, 0.121]"));
 }
 
-TEST(RobotDescription, RejectsUnequalScrewMasses) {
-  const Edit e = edit("<screw name=\"L2\"", "mass=\"0.12\"", "mass=\"0.13\"");
+TEST(RobotDescription, RejectsAScrewMass) {
+  // The screws' masses are in the link inertials: a mass on <screw> would count them twice
+  // (or not at all), so it is refused with where they belong.
+  const Edit e = edit("<screw name=\"L2\"", "backlash=\"0\"", "backlash=\"0\" mass=\"0.12\"");
   const description::LoadError err = rejected(e.xml);
   // tinyxml2 knows the line an element starts on, not its attribute's.
   EXPECT_EQ(err.line, line_of(e.xml, e.xml.find("<screw name=\"L2\"")));
-  EXPECT_EQ(err.element, "<screw name=\"L2\"> of <leg_defaults> (used by leg 1)");
-  EXPECT_THAT(err.reason, HasSubstr("masses must be equal"));
+  EXPECT_EQ(err.element, "<screw name=\"L2\"> of <leg_defaults>");
+  EXPECT_THAT(err.reason, StartsWith("a screw has no mass attribute: its mass belongs in the URDF "
+                                     "link inertials"));
 }
 
 // ================================================================ writing

@@ -8,7 +8,10 @@ if(TARGET hexplorer-sim)
 endif()
 # The Bullet backend (sim/bullet/).
 find_package(nlohmann_json REQUIRED)
-hexplorer_test(test_bullet_world SOURCES test_bullet_world.cpp LIBS hexplorer::bullet hexplorer::description LABELS sim)
+# test_bullet_world reads the URDF's masses itself with tinyxml2, independently of the loader.
+find_package(tinyxml2 REQUIRED)
+hexplorer_test(test_bullet_world SOURCES test_bullet_world.cpp
+               LIBS hexplorer::bullet hexplorer::description tinyxml2::tinyxml2 LABELS sim)
 hexplorer_test(test_bullet_walk SOURCES test_bullet_walk.cpp
                LIBS hexplorer::bullet hexplorer::description nlohmann_json::nlohmann_json LABELS sim)
 if(TARGET hexplorer-sim)

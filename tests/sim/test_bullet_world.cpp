@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <tinyxml2.h>
+
 #include "hexplorer/sim/body_motion.hpp"
 #include "hexplorer/bullet/bullet_world.hpp"
 #include "hexplorer/plant/plant.hpp"
@@ -31,6 +33,29 @@ std::unique_ptr<plant::Plant> braked_plant(plant::InitialPose pose) {
   auto p = plant::Plant::create(robot(), pc, &why);
   EXPECT_TRUE(p) << why;
   return p;
+}
+
+TEST(BulletWorld, MultibodyMassIsTheUrdfs) {
+  // Every link's <inertial><mass> in the shipped URDF, read as written: what any URDF tool
+  // (check_urdf, pybullet, MuJoCo, Pinocchio) weighs.  The simulation adds nothing to it.
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.LoadFile(HEXPLORER_SOURCE_DIR "/models/hexplorer.urdf"), tinyxml2::XML_SUCCESS);
+  double urdf_mass = 0.0;
+  int links = 0;
+  for (const tinyxml2::XMLElement* l = doc.RootElement()->FirstChildElement("link"); l;
+       l = l->NextSiblingElement("link")) {
+    const tinyxml2::XMLElement* in = l->FirstChildElement("inertial");
+    ASSERT_NE(in, nullptr) << l->Attribute("name");
+    urdf_mass += in->FirstChildElement("mass")->DoubleAttribute("value");
+    ++links;
+  }
+  EXPECT_EQ(links, 1 + 6 * 4);
+  EXPECT_NEAR(urdf_mass, 8.94, 1e-9);  // docs/robot-description.md, "Masses"
+  auto p = braked_plant(plant::InitialPose::kMiddle);
+  std::string why;
+  auto w = BulletWorld::create(robot(), *p, BulletWorldConfig{}, 0.40, &why);
+  ASSERT_TRUE(w) << why;
+  EXPECT_NEAR(w->total_mass(), urdf_mass, 1e-12);
 }
 
 TEST(BulletWorld, BrakedRobotLoweredOntoItsFeetStands) {

@@ -20,11 +20,12 @@
 /// self-locking drive.  The foot's contact switch sets the plant's loaded/unloaded
 /// friction (`Plant::set_loaded`) and its contact sensor.
 ///
-/// Screw inertia: each screw's mass (motor, screw, nut) is lumped half into the hip link
-/// at its fixed end (f or h) and half into the shank at its coupler end (c or e).
+/// Mass properties: the description's link inertials as they are, which include each
+/// screw's mass (motor, screw, nut), half in the hip link at its fixed end (f or h) and half
+/// in the shank at its coupler end (c or e); nothing is lumped in here.
 /// Bullet's links take a diagonal inertia, so hip link, thigh and shank get link frames
-/// along their principal axes (with the screws lumped in, the hip link's products of
-/// inertia reach 1.5× its smallest moment: they are not negligible).
+/// along their principal axes (with the screws in, the hip link's products of inertia
+/// reach 1.5× its smallest moment: they are not negligible).
 ///
 /// ### The foot
 /// A prismatic joint along the shank strut with q = 0 fully compressed (the kinematic foot

@@ -57,9 +57,8 @@ struct LegModel {
   double home_L1 = 0.0, home_L2 = 0.0, home_theta3 = 0.0;
   ActuatorModel screw1, screw2, hip;  ///< L1, L2 and θ3 drives
   Inertial thigh;               ///< the fixed-length R1 link
-  Inertial shank;               ///< coupler + foot strut (R5, R2)
-  Inertial hip_link;            ///< hip axle and bracket
-  double screw_mass = 0.0;      ///< each lead screw with its nut and motor [kg]
+  Inertial shank;               ///< coupler + foot strut (R5, R2), with the screws' coupler ends
+  Inertial hip_link;            ///< hip axle and bracket, with the screws' fixed ends
   FootSpring foot;
   Inertial foot_link;           ///< the sprung foot below the spring (sphere and plunger)
 };
@@ -77,12 +76,11 @@ struct RobotModel {
   /// Transfer-foot speed limit U_max (thesis §3.1.3, 5 cm/s) [m/s].
   double u_max = 0.05;
 
-  /// Total mass [kg].
+  /// Total mass [kg]: the links' (the lead screws are in the hip links and shanks).
   double total_mass() const {
     double m = body.mass;
     for (const auto& leg : legs)
-      m += leg.thigh.mass + leg.shank.mass + leg.hip_link.mass + leg.foot_link.mass +
-           2.0 * leg.screw_mass;
+      m += leg.thigh.mass + leg.shank.mass + leg.hip_link.mass + leg.foot_link.mass;
     return m;
   }
 };
