@@ -414,6 +414,27 @@ TEST(CanBusLoad, FrameTimesAndBudget) {
   EXPECT_LT(io_bits_per_second(true) / kBitrate, 0.30);
 }
 
+TEST(CanBusLoad, CycleTimesAreTheRates) {
+  // A message of the walking budget runs at its cycle rate; one outside it (rate 0) is on
+  // event or periodic in another configuration.  docs/can-protocol.md's rates:
+  for (const MessageSpec& m : kMessages) {
+    SCOPED_TRACE(m.name);
+    if (m.rate_hz > 0) {
+      EXPECT_EQ(m.rate_hz, m.cycle_hz);
+    }
+    EXPECT_EQ(cycle_time_ms(m), m.cycle_hz > 0 ? static_cast<int>(1000 / m.cycle_hz) : 0);
+  }
+  for (MessageId id : {MessageId::kIoCommand, MessageId::kIoCounts, MessageId::kIoState, MessageId::kSendUpdate,
+                       MessageId::kLegJoints, MessageId::kLegFoot, MessageId::kJointRun})
+    EXPECT_EQ(cycle_time_ms(spec(id)), 10) << spec(id).name;  // 100 Hz, the leg nodes' tick
+  for (MessageId id : {MessageId::kGaitInput, MessageId::kGaitPhase, MessageId::kGaitAux, MessageId::kPhaseEstimate,
+                       MessageId::kHeartbeat})
+    EXPECT_EQ(cycle_time_ms(spec(id)), 100) << spec(id).name;  // 10 Hz, the gait loop
+  for (MessageId id : {MessageId::kEStop, MessageId::kFault, MessageId::kModeChange, MessageId::kHomeCommand,
+                       MessageId::kHomeResult, MessageId::kHomeCounts})
+    EXPECT_EQ(cycle_time_ms(spec(id)), 0) << spec(id).name;  // on event
+}
+
 // ------------------------------------------------------------------ real time
 
 TEST(CanRealTime, EncodeDecodeAllocatesNothing) {

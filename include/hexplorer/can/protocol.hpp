@@ -42,7 +42,10 @@ struct MessageSpec {
   std::uint8_t first_node;   ///< nodes that send it: first_node..last_node
   std::uint8_t last_node;
   std::uint8_t dlc;          ///< fixed payload length; any other DLC is rejected
-  double rate_hz;            ///< periodic rate per sending node (0: on event) — the bus-load budget
+  double rate_hz;            ///< periodic rate per sending node while walking (0: on event, or
+                             ///< not sent while walking) — the bus-load budget
+  double cycle_hz;           ///< periodic rate per sending node whenever it is sent periodically,
+                             ///< in any configuration (0: on event) — the DBC's GenMsgCycleTime
   const SignalSpec* signals;
   std::uint8_t num_signals;
 };
@@ -171,40 +174,53 @@ constexpr std::uint8_t count(const SignalSpec (&)[N]) noexcept { return static_c
 
 /// Every message, in identifier (= priority) order.
 inline constexpr std::array<MessageSpec, kNumMessages> kMessages{{
-    {MessageId::kEStop, "ESTOP", 0x010, 1, 6, 1, 0, signals::kEStop, signals::count(signals::kEStop)},
-    {MessageId::kFault, "FAULT", 0x020, 1, 6, 8, 0, signals::kFault, signals::count(signals::kFault)},
-    {MessageId::kModeChange, "MODE_CHANGE", 0x030, 0, 0, 3, 0, signals::kModeChange,
+    {MessageId::kEStop, "ESTOP", 0x010, 1, 6, 1, 0, 0, signals::kEStop, signals::count(signals::kEStop)},
+    {MessageId::kFault, "FAULT", 0x020, 1, 6, 8, 0, 0, signals::kFault, signals::count(signals::kFault)},
+    {MessageId::kModeChange, "MODE_CHANGE", 0x030, 0, 0, 3, 0, 0, signals::kModeChange,
      signals::count(signals::kModeChange)},
     // remote leg I/O: rate 0 in the walking budget — it replaces the gait traffic (a host
-    // runs the nodes); its own budget is io_bits_per_second()
-    {MessageId::kIoCommand, "IO_CMD", 0x0C0, 1, 6, 8, 0, signals::kIoCommand, signals::count(signals::kIoCommand)},
-    {MessageId::kIoCounts, "IO_COUNTS", 0x0D0, 1, 6, 8, 0, signals::kIoCounts, signals::count(signals::kIoCounts)},
-    {MessageId::kIoState, "IO_STATE", 0x0E0, 1, 6, 3, 0, signals::kIoState, signals::count(signals::kIoState)},
-    {MessageId::kGaitInput, "GAIT_INPUT", 0x100, 0, 0, 7, 10, signals::kGaitInput,
+    // runs the nodes); its own budget is io_bits_per_second(), at the leg nodes' 100 Hz
+    {MessageId::kIoCommand, "IO_CMD", 0x0C0, 1, 6, 8, 0, 100, signals::kIoCommand,
+     signals::count(signals::kIoCommand)},
+    {MessageId::kIoCounts, "IO_COUNTS", 0x0D0, 1, 6, 8, 0, 100, signals::kIoCounts,
+     signals::count(signals::kIoCounts)},
+    {MessageId::kIoState, "IO_STATE", 0x0E0, 1, 6, 3, 0, 100, signals::kIoState,
+     signals::count(signals::kIoState)},
+    {MessageId::kGaitInput, "GAIT_INPUT", 0x100, 0, 0, 7, 10, 10, signals::kGaitInput,
      signals::count(signals::kGaitInput)},
-    {MessageId::kGaitPhase, "GAIT_PHASE", 0x101, 0, 0, 8, 10, signals::kGaitPhase,
+    {MessageId::kGaitPhase, "GAIT_PHASE", 0x101, 0, 0, 8, 10, 10, signals::kGaitPhase,
      signals::count(signals::kGaitPhase)},
-    {MessageId::kGaitAux, "GAIT_AUX", 0x102, 0, 0, 7, 10, signals::kGaitAux, signals::count(signals::kGaitAux)},
-    {MessageId::kPhaseEstimate, "PHASE_EST", 0x110, 1, 6, 6, 10, signals::kPhaseEstimate,
+    {MessageId::kGaitAux, "GAIT_AUX", 0x102, 0, 0, 7, 10, 10, signals::kGaitAux,
+     signals::count(signals::kGaitAux)},
+    {MessageId::kPhaseEstimate, "PHASE_EST", 0x110, 1, 6, 6, 10, 10, signals::kPhaseEstimate,
      signals::count(signals::kPhaseEstimate)},
-    {MessageId::kSendUpdate, "SEND_UPDATE", 0x180, 0, 0, 2, 100, signals::kSendUpdate,
+    {MessageId::kSendUpdate, "SEND_UPDATE", 0x180, 0, 0, 2, 100, 100, signals::kSendUpdate,
      signals::count(signals::kSendUpdate)},
-    {MessageId::kLegJoints, "LEG_JOINTS", 0x200, 1, 6, 8, 100, signals::kLegJoints,
+    {MessageId::kLegJoints, "LEG_JOINTS", 0x200, 1, 6, 8, 100, 100, signals::kLegJoints,
      signals::count(signals::kLegJoints)},
-    {MessageId::kLegFoot, "LEG_FOOT", 0x210, 1, 6, 8, 100, signals::kLegFoot, signals::count(signals::kLegFoot)},
-    {MessageId::kHomeCommand, "HOME_CMD", 0x300, 0, 0, 1, 0, signals::kHomeCommand,
+    {MessageId::kLegFoot, "LEG_FOOT", 0x210, 1, 6, 8, 100, 100, signals::kLegFoot,
+     signals::count(signals::kLegFoot)},
+    {MessageId::kHomeCommand, "HOME_CMD", 0x300, 0, 0, 1, 0, 0, signals::kHomeCommand,
      signals::count(signals::kHomeCommand)},
-    {MessageId::kHomeResult, "HOME_RESULT", 0x310, 1, 6, 7, 0, signals::kHomeResult,
+    {MessageId::kHomeResult, "HOME_RESULT", 0x310, 1, 6, 7, 0, 0, signals::kHomeResult,
      signals::count(signals::kHomeResult)},
-    {MessageId::kHomeCounts, "HOME_COUNTS", 0x320, 1, 6, 8, 0, signals::kHomeCounts,
+    {MessageId::kHomeCounts, "HOME_COUNTS", 0x320, 1, 6, 8, 0, 0, signals::kHomeCounts,
      signals::count(signals::kHomeCounts)},
-    // rate 0: not in the walking budget — sent only during open-loop runs, gait stopped
-    {MessageId::kJointRun, "JOINT_RUN", 0x340, 1, 6, 8, 0, signals::kJointRun, signals::count(signals::kJointRun)},
-    {MessageId::kHeartbeat, "HEARTBEAT", 0x700, 0, 6, 4, 10, signals::kHeartbeat,
+    // rate 0: not in the walking budget — sent only during open-loop runs, gait stopped,
+    // then at the leg nodes' 100 Hz
+    {MessageId::kJointRun, "JOINT_RUN", 0x340, 1, 6, 8, 0, 100, signals::kJointRun,
+     signals::count(signals::kJointRun)},
+    {MessageId::kHeartbeat, "HEARTBEAT", 0x700, 0, 6, 4, 10, 10, signals::kHeartbeat,
      signals::count(signals::kHeartbeat)},
 }};
 
 constexpr const MessageSpec& spec(MessageId m) noexcept { return kMessages[static_cast<std::size_t>(m)]; }
+
+/// The cycle time [ms] of a message sent periodically (the DBC's GenMsgCycleTime), 0 for
+/// one sent on event.
+constexpr int cycle_time_ms(const MessageSpec& m) noexcept {
+  return m.cycle_hz > 0 ? static_cast<int>(1000.0 / m.cycle_hz + 0.5) : 0;
+}
 
 /// Identifier of message `m` sent by `node` (the caller checks the node range).
 constexpr std::uint16_t can_id(MessageId m, std::uint8_t node) noexcept {
