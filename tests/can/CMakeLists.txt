@@ -4,13 +4,15 @@ hexplorer_test(test_candump_log SOURCES test_candump_log.cpp LIBS hexplorer::can
 
 # A real client checks the protocol: can_capture writes a candump log of our own frames and
 # what our decoder reads from them; check_with_cantools.py decodes the log with Python
-# cantools (installed from PyPI into its own virtualenv) and our DBC and compares.
+# cantools (installed from PyPI into its own virtualenv) and our DBC and compares, and checks
+# the DBC's cycle times against the protocol's (can_capture writes those from protocol.hpp).
 add_executable(can_capture can_capture.cpp)
 hexplorer_warnings(can_capture)
 target_link_libraries(can_capture PRIVATE hexplorer::hexplorer hexplorer::can)
 set(_capture ${CMAKE_CURRENT_BINARY_DIR}/capture.log)
 set(_expected ${CMAKE_CURRENT_BINARY_DIR}/capture.expected)
-add_test(NAME CanCaptureWrite COMMAND can_capture ${_capture} ${_expected})
+set(_cycles ${CMAKE_CURRENT_BINARY_DIR}/capture.cycles)
+add_test(NAME CanCaptureWrite COMMAND can_capture ${_capture} ${_expected} ${_cycles})
 set_tests_properties(CanCaptureWrite PROPERTIES LABELS can FIXTURES_SETUP can_capture)
 
 find_package(Python3 COMPONENTS Interpreter)
@@ -18,7 +20,7 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME CanDbcCantoolsCrossCheck
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_with_cantools.py
       --dbc ${PROJECT_SOURCE_DIR}/can/hexplorer.dbc --log ${_capture} --expected ${_expected}
-      --venv ${CMAKE_CURRENT_BINARY_DIR}/cantools-venv)
+      --cycle-times ${_cycles} --venv ${CMAKE_CURRENT_BINARY_DIR}/cantools-venv)
 else()
   # never a silent skip: without Python the cross-check fails with a reason
   add_test(NAME CanDbcCantoolsCrossCheck

@@ -1,12 +1,15 @@
 // Writes a candump log of our own frames — every message of the protocol from every node it
 // has, at each signal's minimum and maximum, at its "not available" code, at random values
 // in range, and one gait cycle of typed traffic — and beside it what OUR decoder reads from
-// each frame, for check_with_cantools.py to compare with Python cantools and the DBC.
+// each frame, for check_with_cantools.py to compare with Python cantools and the DBC; and
+// the protocol's cycle time of every message, for the DBC's GenMsgCycleTime.
 //
-//   can_capture OUT.log OUT.expected
+//   can_capture OUT.log OUT.expected [OUT.cycles]
 //
 // OUT.expected: one line per frame, "<line> <DBC message name> <dlc> <signal>=<value> …"
-// (values %.17g; "nan" for not available).  Exit status 0 on success.
+// (values %.17g; "nan" for not available).  OUT.cycles: one line per DBC message,
+// "<DBC message name> <identifier> <cycle time ms>" (cycle_time_ms of protocol.hpp; 0: on
+// event).  Exit status 0 on success.
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -68,9 +71,20 @@ double pick(const SignalSpec& s, Pick p, Lcg& rng) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: %s OUT.log OUT.expected\n", argv[0]);
+  if (argc != 3 && argc != 4) {
+    std::fprintf(stderr, "usage: %s OUT.log OUT.expected [OUT.cycles]\n", argv[0]);
     return 2;
+  }
+  if (argc == 4) {
+    std::ofstream cycles(argv[3], std::ios::trunc);
+    for (const MessageSpec& m : kMessages)
+      for (int node = m.first_node; node <= m.last_node; ++node)
+        cycles << dbc_name(m, node) << ' ' << can_id(m.message, static_cast<std::uint8_t>(node)) << ' '
+               << cycle_time_ms(m) << '\n';
+    if (!cycles) {
+      std::fprintf(stderr, "can_capture: %s: write failed\n", argv[3]);
+      return 1;
+    }
   }
   std::vector<Frame> frames;
   Lcg rng;

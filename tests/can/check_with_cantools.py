@@ -2,13 +2,16 @@
 """Decode a candump capture of our own frames with Python cantools and can/hexplorer.dbc,
 and compare every signal with what our C++ decoder read (the .expected file written by
 can_capture beside the log).  Also re-encodes each frame with cantools and compares the
-bytes, and checks that the DBC holds exactly the messages the capture covers.
+bytes, and checks that the DBC holds exactly the messages the capture covers.  With
+--cycle-times (written by can_capture from include/hexplorer/can/protocol.hpp), also checks
+that the cycle time cantools reads for every DBC message (GenMsgCycleTime) is the protocol's.
 
 cantools is installed from PyPI into this test's own virtualenv (--venv).  If it cannot be
 installed (PyPI unreachable), the test FAILS with a message saying so: it never skips.
 
 usage: check_with_cantools.py --dbc can/hexplorer.dbc --log capture.log
-                              --expected capture.expected --venv DIR
+                              --expected capture.expected [--cycle-times capture.cycles]
+                              --venv DIR
 """
 import argparse
 import math
@@ -122,12 +125,42 @@ def check(args):
     missing = sorted({m.name for m in db.messages} - seen)
     if missing and not args.allow_missing:
         errors.append(f"DBC messages absent from the capture: {missing}")
+    cycles_checked = check_cycle_times(db, args.cycle_times, errors) if args.cycle_times else 0
     if errors:
         for e in errors[:50]:
             print(e, file=sys.stderr)
         fail(f"{len(errors)} mismatch(es) between cantools + {args.dbc} and our decoder")
     print(f"OK: {len(frames)} frames, {len(seen)} messages, {signals_checked} signals: "
-          f"cantools + DBC agree with our decoder")
+          f"cantools + DBC agree with our decoder"
+          + (f"; {cycles_checked} cycle times agree with the protocol" if args.cycle_times else ""))
+
+
+def check_cycle_times(db, path, errors):
+    """Every DBC message's cycle time as cantools reads it (GenMsgCycleTime; None or 0: not
+    periodic) against the protocol's, one line "<name> <id> <ms>" per message in `path`."""
+    want = {}
+    with open(path) as f:
+        for lineno, line in enumerate(f, 1):
+            parts = line.split()
+            if len(parts) != 3:
+                fail(f"{path}:{lineno}: malformed line")
+            want[parts[0]] = (int(parts[1]), int(parts[2]))
+    if not want:
+        fail(f"{path}: no messages")
+    for msg in db.messages:
+        if msg.name not in want:
+            errors.append(f"{path}: the protocol has no message {msg.name} (DBC 0x{msg.frame_id:03X})")
+            continue
+        frame_id, ms = want.pop(msg.name)
+        got = msg.cycle_time or 0
+        if msg.frame_id != frame_id:
+            errors.append(f"{msg.name}: DBC id 0x{msg.frame_id:03X}, protocol 0x{frame_id:03X}")
+        if got != ms:
+            errors.append(f"{msg.name}: DBC cycle time {msg.cycle_time!r} ms, protocol {ms} ms"
+                          + (" (on event)" if ms == 0 else f" ({1000 / ms:g} Hz)"))
+    for name, (frame_id, _) in sorted(want.items()):
+        errors.append(f"{path}: protocol message {name} (0x{frame_id:03X}) is not in the DBC")
+    return len(db.messages)
 
 
 def main():
@@ -136,6 +169,7 @@ def main():
     ap.add_argument("--log", required=True)
     ap.add_argument("--expected", required=True)
     ap.add_argument("--venv", required=True)
+    ap.add_argument("--cycle-times", help="the protocol's cycle time of each message (can_capture)")
     ap.add_argument("--allow-missing", action="store_true",
                     help="a live capture: not every DBC message need appear in it")
     ap.add_argument("--inside", action="store_true", help=argparse.SUPPRESS)
@@ -146,7 +180,8 @@ def main():
     py = ensure_cantools(args.venv)
     r = subprocess.run([py, os.path.abspath(__file__), "--inside", "--dbc", args.dbc, "--log", args.log,
                         "--expected", args.expected, "--venv", args.venv]
-                       + (["--allow-missing"] if args.allow_missing else []))
+                       + (["--allow-missing"] if args.allow_missing else [])
+                       + (["--cycle-times", args.cycle_times] if args.cycle_times else []))
     sys.exit(r.returncode)
 
 
