@@ -20,8 +20,9 @@ namespace {
 // vanishes: no point inside the box is an extremum, and the extremes (the box is compact)
 // lie on its boundary.  On an edge they are at a corner or where the derivative along the
 // edge vanishes: each edge is sampled every kEdgeStep (172 samples over the 43 mm stroke;
-// an extremum of these smooth angles cannot hide between samples that close) and the best
-// sample inside it refined by golden-section search over its two neighbouring intervals,
+// the angles bend on the scale of the links, tens of centimetres, so between a sample's
+// neighbours an angle has one extremum at most) and the best sample inside it refined by
+// golden-section search over its two neighbouring intervals,
 // to kRefineTol in the screw lengths.  Every pose is solved to kSolveTol (the loop
 // closure's residual as a length), so an angle is good to ≈ 1e-13 rad.  A grid over the
 // whole box (kGridStep) checks the premise: should a grid pose go beyond the boundary's
