@@ -57,6 +57,7 @@ const std::vector<Part>& parts() {
       {"calib", {"calib"}, "hexplorer::calib",
        {"kinematics", "gait", "hal", "control", "plant", "can", "plot", "description", "cli"}, {"std", "eigen"},
        {"std", "eigen", "fmt", "ceres", "yaml"}},
+      {"campaign", {"src/campaign"}, "hexplorer::campaign", {"sim", "plot"}, {"std"}, {"std", "json", "posix"}},
   };
   return p;
 }

@@ -1,0 +1,314 @@
+// Manifests (campaign/manifest.hpp, generate.hpp), the command line a run determines
+// (command_line.hpp) and results lines (results.hpp): what goes in comes back exactly, and
+// what is wrong is refused with its file, line and field.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "hexplorer/campaign/command_line.hpp"
+#include "hexplorer/campaign/generate.hpp"
+#include "hexplorer/campaign/manifest.hpp"
+#include "hexplorer/campaign/results.hpp"
+#include "hexplorer/campaign/summary.hpp"
+#include "hexplorer/sim/command_schedule.hpp"
+
+namespace {
+
+using namespace hexplorer::campaign;
+namespace campaign = hexplorer::campaign;  // (testing::Test has a Run too)
+
+const std::string kGood =
+    R"({"id":"a","backend":"kinematic","duration":30,"start":"bring-up","commands":{"vx":0.01,"vz":0,"wy":0,"heave":0},"world":{},"faults":[],"seed":1})";
+
+std::string sub(std::string s, const std::string& from, const std::string& to) {
+  const std::size_t k = s.find(from);
+  EXPECT_NE(k, std::string::npos) << from;
+  return k == std::string::npos ? s : s.replace(k, from.size(), to);
+}
+std::string with(const std::string& from, const std::string& to) { return sub(kGood, from, to); }
+
+std::string parse_error(const std::string& text) {
+  std::vector<campaign::Run> runs;
+  std::string why;
+  EXPECT_FALSE(parse_manifest(text, "runs.jsonl", runs, &why)) << text;
+  return why;
+}
+
+TEST(CampaignManifest, GeneratedManifestsParseBackToTheSameRuns) {
+  RandomOptions ro;
+  ro.runs = 200;
+  ro.seed = 7;
+  ro.fault_share = 0.3;
+  ro.run.backend = "bullet";
+  ro.world = world_field_names();
+  std::vector<campaign::Run> random;
+  std::string why;
+  ASSERT_TRUE(generate_random(ro, random, &why)) << why;
+  GridOptions go;
+  go.speeds = {0.0, 0.005, 0.02};
+  go.yaw_rates = {0.0, -0.05};
+  go.frictions = {0.3, 1.2};
+  go.mass_scales = {0.8};
+  std::vector<campaign::Run> grid;
+  ASSERT_TRUE(generate_grid(go, grid, &why)) << why;
+  for (const std::vector<campaign::Run>* runs : {&random, &grid}) {
+    const std::string text = manifest_text(*runs);
+    std::vector<campaign::Run> back;
+    ASSERT_TRUE(parse_manifest(text, "runs.jsonl", back, &why)) << why;
+    ASSERT_EQ(back.size(), runs->size());
+    for (std::size_t k = 0; k < back.size(); ++k) {
+      EXPECT_EQ(back[k], (*runs)[k]) << run_to_json((*runs)[k]);
+      EXPECT_EQ(back[k].line, static_cast<int>(k) + 1);
+    }
+    EXPECT_EQ(manifest_text(back), text);
+  }
+  // The draws used every kind of command and world field at least once.
+  int schedules = 0, stops = 0, turning = 0, faulted = 0, noisy = 0;
+  for (const campaign::Run& r : random) {
+    schedules += r.schedule;
+    for (const CommandRow& c : r.commands) {
+      stops += r.schedule && c.vx == 0.0 && c.vz == 0.0 && c.wy == 0.0;
+      turning += c.wy != 0.0;
+    }
+    faulted += !r.faults.empty();
+    noisy += r.world.sensor_noise.value_or(false);
+    EXPECT_TRUE(r.world.friction && r.world.mass_scale && r.world.payload && r.world.drive_spread && r.world.gravity);
+  }
+  EXPECT_GT(schedules, 50);
+  EXPECT_GT(stops, 20);
+  EXPECT_GT(turning, 20);
+  EXPECT_GT(faulted, 20);
+  EXPECT_GT(noisy, 50);
+}
+
+TEST(CampaignManifest, GridCoversEveryHeading) {
+  for (const double step : {30.0, 45.0, 7.0, 360.0}) {
+    GridOptions go;
+    go.heading_step_deg = step;
+    go.speeds = {0.01, 0.03};
+    go.yaw_rates = {0.0, 0.1};
+    go.run.backend = "kinematic";
+    std::vector<campaign::Run> runs;
+    std::string why;
+    ASSERT_TRUE(generate_grid(go, runs, &why)) << why;
+    const int headings = static_cast<int>(std::ceil(360.0 / step));
+    ASSERT_EQ(runs.size(), static_cast<std::size_t>(headings * 2 * 2)) << step;
+    std::set<std::tuple<long, long, long>> seen;  // (heading in 0.1°, speed in 10 µm/s, yaw rate in mrad/s)
+    for (const campaign::Run& r : runs) {
+      ASSERT_FALSE(r.schedule);
+      const CommandRow& c = r.commands[0];
+      seen.insert({std::lround(heading_deg(c) * 10.0) % 3600, std::lround(speed(c) * 1e5), std::lround(c.wy * 1e3)});
+      EXPECT_EQ(r.seed, go.seed);
+      EXPECT_TRUE(r.world.empty());
+    }
+    for (int h = 0; h < headings; ++h)
+      for (const long s : {1000L, 3000L})
+        for (const long w : {0L, 100L})
+          EXPECT_TRUE(seen.count({std::lround(h * step * 10.0), s, w}))
+              << "step " << step << ": heading " << h * step << " speed " << s << " yaw " << w;
+  }
+}
+
+TEST(CampaignManifest, RandomIsDeterministicForASeed) {
+  RandomOptions ro;
+  ro.runs = 50;
+  ro.seed = 12345;
+  std::vector<campaign::Run> a, b, c;
+  std::string why;
+  ASSERT_TRUE(generate_random(ro, a, &why)) << why;
+  ASSERT_TRUE(generate_random(ro, b, &why)) << why;
+  EXPECT_EQ(manifest_text(a), manifest_text(b));
+  ro.seed = 12346;
+  ASSERT_TRUE(generate_random(ro, c, &why)) << why;
+  EXPECT_NE(manifest_text(a), manifest_text(c));
+  // A seed's commands do not depend on which world fields are drawn.
+  ro.seed = 12345;
+  ro.world.clear();
+  std::vector<campaign::Run> d;
+  ASSERT_TRUE(generate_random(ro, d, &why)) << why;
+  ASSERT_EQ(d.size(), a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(d[k].commands, a[k].commands);
+    EXPECT_EQ(d[k].seed, a[k].seed);
+    EXPECT_TRUE(d[k].world.empty());
+  }
+}
+
+TEST(CampaignManifest, MalformedLinesAreRefusedWithFileLineAndField) {
+  struct Case {
+    std::string line, want;
+  };
+  const std::vector<Case> cases = {
+      {with(R"("world":{})", R"("world":{"friction":1.5})"), "field 'world.friction': 1.5 is outside [0.3, 1.2]"},
+      {with(R"("world":{})", R"("world":{"mass_scale":0.5})"), "field 'world.mass_scale': 0.5 is outside [0.8, 1.25]"},
+      {with(R"("world":{})", R"("world":{"frction":1})"), "field 'world.frction': unknown field"},
+      {with(R"("world":{})", R"("world":{"payload":[1,2]})"), "field 'world.payload': wants [kg, x, z]"},
+      {with(R"("world":{})", R"("world":{"payload":[1,0.5,0]})"), "field 'world.payload[1]': 0.5 is outside [-0.1, 0.1] m"},
+      {with(R"("world":{})", R"("world":{"sensor_noise":1})"), "field 'world.sensor_noise': wants true or false"},
+      {with(R"("duration":30)", R"("duration":0)"), "field 'duration': 0 is outside [0.1, 3600] s"},
+      {with(R"("duration":30)", R"("duration":"30")"), "field 'duration': wants a number, got string"},
+      {with(R"("backend":"kinematic")", R"("backend":"mujoco")"), "field 'backend': 'mujoco' is not kinematic, plant or bullet"},
+      {with(R"("start":"bring-up")", R"("start":"sitting")"), "field 'start': 'sitting' is neither bring-up nor standing"},
+      {with(R"("id":"a")", R"("id":"../x")"), "field 'id': '../x' is not a run id"},
+      {with(R"("seed":1)", R"("seed":-1)"), "field 'seed': wants a whole number >= 0"},
+      {with(R"("seed":1)", R"("seed":1.5)"), "field 'seed': wants a whole number >= 0"},
+      {with(R"(,"seed":1)", ""), "field 'seed': missing"},
+      {with(R"(,"heave":0})", "}"), "field 'commands.heave': missing"},
+      {with(R"("vx":0.01)", R"("vx":0.5)"), "field 'commands.vx': 0.5 is outside [-0.1, 0.1] m/s"},
+      {with(R"("commands":{"vx":0.01,"vz":0,"wy":0,"heave":0})", R"("commands":[{"t":0,"vx":0,"vz":0,"wy":0},{"t":0,"vx":0,"vz":0,"wy":0.1}])"),
+       "field 'commands[1].t': 0 s does not increase"},
+      {with(R"("commands":{"vx":0.01,"vz":0,"wy":0,"heave":0})", R"("commands":[{"t":31,"vx":0,"vz":0,"wy":0}])"),
+       "field 'commands[0].t': 31 s is not before the end of the run"},
+      {with(R"("commands":{"vx":0.01,"vz":0,"wy":0,"heave":0})", R"("commands":[{"t":0,"vx":0,"vz":0,"wy":2}])"),
+       "field 'commands[0].wy': 2 is outside [-0.5, 0.5] rad/s"},
+      {with(R"("commands":{"vx":0.01,"vz":0,"wy":0,"heave":0})", R"("commands":"forward")"), "field 'commands': wants a constant"},
+      {with(R"("faults":[])", R"("faults":["1:2:hip-encoder"])"), "field 'faults': the kinematic backend has no drives"},
+      {sub(with(R"("backend":"kinematic")", R"("backend":"plant")"), R"("faults":[])", R"("faults":["1:7:estop"])"),
+       "field 'faults[0]': --inject-fault '1:7:estop': the leg 7 is not in 1..6"},
+      {with(R"("faults":[])", R"("faults":[], "extra":1)"), "field 'extra': unknown field"},
+      {R"({"id":"a",)", "not JSON"},
+      {"[1,2]", "a run is a JSON object"},
+  };
+  for (const Case& c : cases) {
+    // The bad line is the third (a good line, a blank line, then it).
+    const std::string other = with(R"("id":"a")", R"("id":"first")");
+    const std::string why = parse_error(other + "\n\n" + c.line + "\n");
+    EXPECT_EQ(why.rfind("runs.jsonl:3: ", 0), 0u) << why;
+    EXPECT_NE(why.find(c.want), std::string::npos) << "got: " << why << "\nwant: " << c.want;
+  }
+  EXPECT_EQ(parse_error(kGood + "\n" + kGood + "\n"),
+            "runs.jsonl:2: field 'id': 'a' is the id of line 1 too (ids are unique)");
+  EXPECT_EQ(parse_error("\n\n"), "runs.jsonl: no runs (a manifest is one JSON object a line)");
+}
+
+TEST(CampaignManifest, TheExampleOfTheDocsIsTheMessage) {
+  EXPECT_EQ(parse_error(std::string(11, '\n') + with(R"("world":{})", R"("world":{"friction":1.5})")),
+            "runs.jsonl:12: field 'world.friction': 1.5 is outside [0.3, 1.2]");
+}
+
+TEST(CampaignCommandLine, ARunDeterminesItsArgumentsExactly) {
+  std::vector<campaign::Run> runs;
+  std::string why;
+  const std::string line =
+      R"({"id":"w","backend":"bullet","duration":12.5,"start":"standing","commands":{"vx":-0.0123,"vz":0.004,"wy":-0.05,"heave":0.01},)"
+      R"("world":{"friction":0.45,"mass_scale":1.1,"payload":[1.5,-0.02,0.03],"drive_spread":0.1,"sensor_noise":true,"gravity":9.81},)"
+      R"("faults":["5.5:5:hip-encoder","8:2:silent"],"seed":42})";
+  ASSERT_TRUE(parse_manifest(line, "m", runs, &why)) << why;
+  const std::vector<std::string> want = {
+      "--backend=bullet", "--duration=12.5", "--vx=-0.0123", "--vz=0.004", "--wy=-0.05", "--heave=0.01", "--seed=42",
+      "--start=standing", "--friction=0.45", "--mass-scale=1.1", "--payload=1.5:-0.02:0.03", "--drive-spread=0.1",
+      "--sensor-noise", "--gravity=9.81", "--inject-fault=5.5:5:hip-encoder", "--inject-fault=8:2:silent",
+      "--report=report.json", "--telemetry=telemetry.csv"};
+  EXPECT_EQ(sim_arguments(runs[0], true), want);
+  EXPECT_EQ(commands_csv(runs[0]), "");
+  // The defaults pass no flag: bring-up, an empty world, sensor noise off.
+  ASSERT_TRUE(parse_manifest(with(R"("world":{})", R"("world":{"sensor_noise":false})"), "m", runs, &why)) << why;
+  EXPECT_EQ(sim_arguments(runs[0], false),
+            (std::vector<std::string>{"--backend=kinematic", "--duration=30", "--vx=0.01", "--vz=0", "--wy=0", "--heave=0",
+                                      "--seed=1", "--report=report.json"}));
+  EXPECT_EQ(shell_line("/opt/hexplorer sim", {"--a=1", "it's"}), "'/opt/hexplorer sim' --a=1 'it'\\''s'");
+}
+
+TEST(CampaignCommandLine, AScheduleBecomesACommandsFileTheSimulationReadsExactly) {
+  std::vector<campaign::Run> runs;
+  std::string why;
+  ASSERT_TRUE(parse_manifest(with(R"("commands":{"vx":0.01,"vz":0,"wy":0,"heave":0})",
+                                  R"("commands":[{"t":0,"vx":0.01,"vz":0,"wy":0},{"t":7.3,"vx":-0.0071,"vz":0.0071,"wy":0.1,"heave":0.002},{"t":20.01,"vx":0,"vz":0,"wy":0}])"),
+                             "m", runs, &why))
+      << why;
+  const campaign::Run& r = runs[0];
+  const std::vector<std::string> args = sim_arguments(r, false);
+  EXPECT_EQ(args[2], "--commands=commands.csv");
+  hexplorer::sim::CommandSchedule s;
+  ASSERT_TRUE(hexplorer::sim::CommandSchedule::parse_csv(commands_csv(r), "commands.csv", s, &why)) << why;
+  ASSERT_EQ(s.samples().size(), r.commands.size());
+  for (std::size_t k = 0; k < r.commands.size(); ++k) {
+    EXPECT_EQ(s.samples()[k].t, r.commands[k].t);
+    EXPECT_EQ(s.samples()[k].I.vx, r.commands[k].vx);
+    EXPECT_EQ(s.samples()[k].I.vz, r.commands[k].vz);
+    EXPECT_EQ(s.samples()[k].I.wy, r.commands[k].wy);
+    EXPECT_EQ(s.samples()[k].I.heave, r.commands[k].heave);
+  }
+  // Plotted by the command in force longest: 7.3 .. 20.01 s.
+  EXPECT_EQ(dominant_command(r), r.commands[1]);
+}
+
+TEST(CampaignResults, ALineRoundTripsAndATornLastLineIsLeftOut) {
+  std::vector<campaign::Run> runs;
+  std::string why;
+  ASSERT_TRUE(parse_manifest(kGood, "m", runs, &why)) << why;
+  Result r;
+  r.id = "a";
+  r.run = runs[0];
+  r.exit = {Exit::Kind::kSignal, 11};
+  r.wall_s = 1.25;
+  r.cpu_s = 1.5;
+  r.report_json = R"({"distance_m":0.2,"min_stability_margin":0.31,"fell":false,"halted":true,"halt_reason":"leg 3: hip encoder","min_support_legs":3})";
+  r.command = "sim --backend=kinematic";
+  r.dir = "a";
+  r.files = {{"report", "a/report.json"}, {"stderr", "a/stderr.txt"}};
+  const std::string line = result_to_json(r);
+  Result back;
+  ASSERT_TRUE(parse_result(line, back, &why)) << why;
+  EXPECT_EQ(back.exit, r.exit);
+  EXPECT_EQ(back.exit.text(), "signal 11");
+  EXPECT_EQ(back.wall_s, 1.25);
+  EXPECT_EQ(back.run, r.run);
+  EXPECT_EQ(back.files, r.files);
+  EXPECT_TRUE(back.report.present && back.report.halted);
+  EXPECT_EQ(back.report.halt_reason, "leg 3: hip encoder");
+  EXPECT_EQ(back.report.min_support_legs, 3);
+  EXPECT_FALSE(back.report.max_support_slip_m);
+  EXPECT_EQ(result_to_json(back), line);
+
+  Result t = r;
+  t.id = t.run.id = "b";
+  t.exit = {Exit::Kind::kTimeout, 0};
+  const std::string second = result_to_json(t);
+  std::vector<Result> rs;
+  std::size_t torn = 0;
+  ASSERT_TRUE(parse_results(line + "\n" + second.substr(0, 40), "results.jsonl", rs, &torn, &why)) << why;
+  EXPECT_EQ(rs.size(), 1u);
+  EXPECT_EQ(torn, 40u);
+  ASSERT_TRUE(parse_results(line + "\n" + second + "\n", "results.jsonl", rs, &torn, &why)) << why;
+  EXPECT_EQ(rs.size(), 2u);
+  EXPECT_EQ(torn, 0u);
+  EXPECT_EQ(rs[1].exit.text(), "timeout");
+  // Not at the end, a bad line is an error.
+  EXPECT_FALSE(parse_results(second.substr(0, 40) + "\n" + line + "\n", "results.jsonl", rs, &torn, &why));
+  EXPECT_EQ(why.rfind("results.jsonl:1: not JSON", 0), 0u) << why;
+}
+
+TEST(CampaignSummary, TheCleanRuleAsDocumented) {
+  std::vector<campaign::Run> runs;
+  std::string why;
+  ASSERT_TRUE(parse_manifest(kGood, "m", runs, &why)) << why;
+  Result r;
+  r.id = "a";
+  r.run = runs[0];
+  const auto outcome = [&](const std::string& report, Exit e = {}) {
+    r.report_json = report;
+    r.report = report_facts(report);
+    r.exit = e;
+    return classify(r);
+  };
+  EXPECT_EQ(outcome(R"({"min_stability_margin":0.2,"fell":false,"halted":false})"), Outcome::kClean);
+  EXPECT_EQ(outcome(R"({"min_stability_margin":0.2,"min_support_legs":3,"mean_support_slip_m":0.002,"max_support_slip_m":0.008})"), Outcome::kClean);
+  EXPECT_EQ(outcome(R"({"min_stability_margin":0.0})"), Outcome::kMarginal);
+  EXPECT_EQ(outcome(R"({"min_stability_margin":0.2,"min_support_legs":2})"), Outcome::kMarginal);
+  EXPECT_EQ(outcome(R"({"min_stability_margin":0.2,"mean_support_slip_m":0.0021})"), Outcome::kMarginal);
+  EXPECT_EQ(outcome(R"({"min_stability_margin":0.2,"halted":true,"halt_reason":"x"})", {Exit::Kind::kCode, 1}),
+            Outcome::kHalted);
+  EXPECT_EQ(outcome(R"({"min_stability_margin":0.2,"fell":true,"halted":true})", {Exit::Kind::kCode, 1}),
+            Outcome::kFell);
+  EXPECT_EQ(outcome("null", {Exit::Kind::kCode, 2}), Outcome::kError);
+  EXPECT_EQ(outcome(R"({"min_stability_margin":0.2,"interrupted":true})", {Exit::Kind::kCode, 130}), Outcome::kError);
+  EXPECT_EQ(outcome("null", {Exit::Kind::kTimeout, 0}), Outcome::kTimeout);
+  EXPECT_EQ(outcome("null", {Exit::Kind::kSignal, 6}), Outcome::kCrash);
+}
+
+}  // namespace
