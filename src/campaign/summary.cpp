@@ -88,10 +88,12 @@ Outcome classify(const Result& r, std::string* detail, const CleanRule& rule) {
     return say(Outcome::kError, exit_detail(r) + (!f.present ? ", no report" : f.interrupted ? ", interrupted" : ""));
   if (!f.min_stability_margin || !(*f.min_stability_margin > 0.0))
     return say(Outcome::kMarginal, "min S_M " + opt_fixed(f.min_stability_margin, 3) + " <= 0");
-  if (f.min_support_legs && *f.min_support_legs < rule.min_support_legs)
+  // The plant backend holds the body on a stand: no foot touches a ground, none can slip.
+  const bool ground = r.run.backend != "plant";
+  if (ground && f.min_support_legs && *f.min_support_legs < rule.min_support_legs)
     return say(Outcome::kMarginal, std::to_string(*f.min_support_legs) + " feet down at a tick (want >= " +
                                        std::to_string(rule.min_support_legs) + ")");
-  if (f.mean_support_slip_m && *f.mean_support_slip_m > rule.max_mean_slip_m)
+  if (ground && f.mean_support_slip_m && *f.mean_support_slip_m > rule.max_mean_slip_m)
     return say(Outcome::kMarginal, "slip " + fixed(*f.mean_support_slip_m * 1e3, 2) + " mm a step (want <= " +
                                        fixed(rule.max_mean_slip_m * 1e3, 1) + " mm)");
   return say(Outcome::kClean, "");
@@ -208,7 +210,8 @@ std::string summary_markdown(const CampaignResults& c, const SummaryOptions& o) 
   if (c.torn > 0) md += "; " + std::to_string(c.torn) + " torn last lines left out";
   md += ".\n\n";
   md += "A run is **clean** when its process exited 0, its report says it neither fell nor halted, its smallest "
-        "stability margin S_M was above 0, and, where the report carries them, at least " +
+        "stability margin S_M was above 0, and, where the report carries them and the robot walks on a ground (not the "
+        "plant backend's stand), at least " +
         std::to_string(rule.min_support_legs) + " feet were down at every tick (`min_support_legs`) and the feet "
         "slipped at most " + fixed(rule.max_mean_slip_m * 1e3, 1) + " mm a step on average (`mean_support_slip_m`). "
         "*Marginal*: exit 0, "

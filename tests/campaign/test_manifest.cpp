@@ -305,6 +305,11 @@ TEST(CampaignSummary, TheCleanRuleAsDocumented) {
             Outcome::kHalted);
   EXPECT_EQ(outcome(R"({"min_stability_margin":0.2,"fell":true,"halted":true})", {Exit::Kind::kCode, 1}),
             Outcome::kFell);
+  // On the plant's stand no foot is down and none slips: the feet and slip bounds do not apply.
+  r.run.backend = "plant";
+  EXPECT_EQ(outcome(R"({"min_stability_margin":0.2,"min_support_legs":0,"mean_support_slip_m":0})"), Outcome::kClean);
+  r.run.backend = "bullet";
+  EXPECT_EQ(outcome(R"({"min_stability_margin":0.2,"min_support_legs":0})"), Outcome::kMarginal);
   EXPECT_EQ(outcome("null", {Exit::Kind::kCode, 2}), Outcome::kError);
   EXPECT_EQ(outcome(R"({"min_stability_margin":0.2,"interrupted":true})", {Exit::Kind::kCode, 130}), Outcome::kError);
   EXPECT_EQ(outcome("null", {Exit::Kind::kTimeout, 0}), Outcome::kTimeout);

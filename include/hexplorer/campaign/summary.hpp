@@ -5,7 +5,8 @@
 /// compiled: target hexplorer::campaign, src/campaign/summary.cpp).
 ///
 /// A run is clean when its process exited 0, its report says it neither fell nor halted, its
-/// smallest stability margin S_M was above 0, and — where the report carries the keys — at
+/// smallest stability margin S_M was above 0, and — where the report carries the keys and
+/// the robot walks on a ground (every backend but plant, whose body is on a stand) — at
 /// least 3 feet were down at every control tick (`min_support_legs`) and the feet slipped at
 /// most 2 mm a step on average (`mean_support_slip_m`).  A tripod is the fewest feet a
 /// statically stable gait stands on (thesis §3.1.4); a foot that slides further is no longer
