@@ -10,6 +10,12 @@
 
 namespace hexplorer::campaign {
 
+/// False, with "field 'f': reason" in `why`: the manifest's and the results' messages.
+inline bool bad(std::string* why, const std::string& field, const std::string& reason) {
+  if (why) *why = "field '" + field + "': " + reason;
+  return false;
+}
+
 /// Parses `text`; false with the parser's message without its "[json.exception...]" prefix.
 template <class Json>
 bool parse_json(const std::string& text, Json& out, std::string* why) {

@@ -18,10 +18,6 @@ namespace {
 using json = nlohmann::json;
 using ordered_json = nlohmann::ordered_json;
 
-bool bad(std::string* why, const std::string& field, const std::string& reason) {
-  if (why) *why = "field '" + field + "': " + reason;
-  return false;
-}
 
 std::string range_text(const Range& r) {
   std::string s = "[";

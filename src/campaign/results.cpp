@@ -15,10 +15,6 @@ namespace {
 using json = nlohmann::json;
 using ordered_json = nlohmann::ordered_json;
 
-bool bad(std::string* why, const std::string& field, const std::string& reason) {
-  if (why) *why = "field '" + field + "': " + reason;
-  return false;
-}
 
 std::optional<double> number_at(const json& j, const char* key) {
   const auto it = j.find(key);

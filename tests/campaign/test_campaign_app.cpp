@@ -158,60 +158,47 @@ TEST(CampaignApp, SixKinematicRunsTwoAtATimeGiveSixResultsAndARerunSkipsThemAll)
   fs::remove_all(dir);
 }
 
+/// One run "x" on the fake simulation `body` (a shell script) with `extra` options: its result.
+json fake_run(const fs::path& dir, const std::string& body, const std::vector<std::string>& extra = {}) {
+  const fs::path fake = script(dir, "fake.sh", body);
+  write(dir / "runs.jsonl", run_line("x"));
+  std::vector<std::string> args{"run", (dir / "runs.jsonl").string(), "--out", (dir / "out").string(), "--sim",
+                                fake.string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  std::string out;
+  EXPECT_EQ(campaign(args, out, dir), 0) << out;
+  const std::vector<json> results = lines_of(dir / "out" / "results.jsonl");
+  EXPECT_EQ(results.size(), 1u) << out;
+  return results.empty() ? json() : results[0];
+}
+
 TEST(CampaignApp, AHungRunIsKilledAtItsTimeLimitAndRecordedAsTimeout) {
   const fs::path dir = temp_dir("hang");
-  const fs::path fake = script(dir, "hang.sh", "echo started >&2\nexec sleep 30\n");
-  write(dir / "runs.jsonl", run_line("hung"));
-  std::string out;
   const auto t0 = Clock::now();
-  ASSERT_EQ(campaign({"run", (dir / "runs.jsonl").string(), "--out", (dir / "out").string(), "--sim", fake.string(),
-                      "--time-limit", "0.5"},
-                     out, dir),
-            0)
-      << out;
-  const double took = std::chrono::duration<double>(Clock::now() - t0).count();
-  const std::vector<json> results = lines_of(dir / "out" / "results.jsonl");
-  ASSERT_EQ(results.size(), 1u);
-  EXPECT_EQ(results[0]["exit"], "timeout");
-  EXPECT_GE(results[0]["wall_s"].get<double>(), 0.5);
-  EXPECT_LT(took, 5.0);
-  EXPECT_TRUE(results[0]["report"].is_null());
-  EXPECT_EQ(read(dir / "out" / "hung" / "stderr.txt"), "started\n");
+  const json r = fake_run(dir, "echo started >&2\nexec sleep 30\n", {"--time-limit", "0.5"});
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 5.0);
+  EXPECT_EQ(r["exit"], "timeout");
+  EXPECT_GE(r["wall_s"].get<double>(), 0.5);
+  EXPECT_TRUE(r["report"].is_null());
+  EXPECT_EQ(read(dir / "out" / "x" / "stderr.txt"), "started\n");
   fs::remove_all(dir);
 }
 
 TEST(CampaignApp, ARunThatIgnoresSigtermIsKilledTwoSecondsLater) {
   const fs::path dir = temp_dir("stubborn");
-  const fs::path fake = script(dir, "stubborn.sh", "trap '' TERM\nexec sleep 30\n");
-  write(dir / "runs.jsonl", run_line("stubborn"));
-  std::string out;
-  ASSERT_EQ(campaign({"run", (dir / "runs.jsonl").string(), "--out", (dir / "out").string(), "--sim", fake.string(),
-                      "--time-limit", "0.2"},
-                     out, dir),
-            0)
-      << out;
-  const std::vector<json> results = lines_of(dir / "out" / "results.jsonl");
-  ASSERT_EQ(results.size(), 1u);
-  EXPECT_EQ(results[0]["exit"], "timeout");
-  EXPECT_GE(results[0]["wall_s"].get<double>(), 2.2);
-  EXPECT_LT(results[0]["wall_s"].get<double>(), 4.0);
+  const json r = fake_run(dir, "trap '' TERM\nexec sleep 30\n", {"--time-limit", "0.2"});
+  EXPECT_EQ(r["exit"], "timeout");
+  EXPECT_GE(r["wall_s"].get<double>(), 2.2);
+  EXPECT_LT(r["wall_s"].get<double>(), 4.0);
   fs::remove_all(dir);
 }
 
 TEST(CampaignApp, ACrashingRunIsRecordedWithItsSignal) {
   const fs::path dir = temp_dir("crash");
-  const fs::path fake = script(dir, "crash.sh", "echo 'about to crash' >&2\nkill -SEGV $$\n");
-  write(dir / "runs.jsonl", run_line("boom"));
-  std::string out;
-  ASSERT_EQ(campaign({"run", (dir / "runs.jsonl").string(), "--out", (dir / "out").string(), "--sim", fake.string()},
-                     out, dir),
-            0)
-      << out;
-  const std::vector<json> results = lines_of(dir / "out" / "results.jsonl");
-  ASSERT_EQ(results.size(), 1u);
-  EXPECT_EQ(results[0]["exit"], "signal 11");
-  EXPECT_TRUE(results[0]["report"].is_null());
-  EXPECT_EQ(read(dir / "out" / "boom" / "stderr.txt"), "about to crash\n");
+  const json r = fake_run(dir, "echo 'about to crash' >&2\nkill -SEGV $$\n");
+  EXPECT_EQ(r["exit"], "signal 11");
+  EXPECT_TRUE(r["report"].is_null());
+  EXPECT_EQ(read(dir / "out" / "x" / "stderr.txt"), "about to crash\n");
   fs::remove_all(dir);
 }
 
