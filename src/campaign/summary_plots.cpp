@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <filesystem>
+#include <utility>
 
 #include "hexplorer/plot/plot.hpp"
 
@@ -54,6 +55,18 @@ struct Scatter {
   }
 };
 
+/// y limits [lo, hi] of `y` (and 0) with room above for the legend (top right).
+std::pair<double, double> with_legend_room(const std::array<std::vector<double>, kOutcomes>& y) {
+  double lo = 0.0, hi = 0.0;
+  for (const auto& v : y)
+    for (double x : v) {
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+  const double span = std::max(hi - lo, 1e-3);
+  return {lo - 0.05 * span, hi + 0.4 * span};
+}
+
 /// An axes with nothing to show says so instead of drawing empty.
 void say_empty(plot::Axes& ax, const std::string& text) {
   ax.xlim(0.0, 1.0).ylim(0.0, 1.0).legend(plot::LegendPosition::kNone);
@@ -72,7 +85,7 @@ bool write_summary_plots(const std::vector<Result>& results, const std::string& 
     return false;
   }
   Scatter hs, hm, fw, fm;
-  double top_speed = 0.0;
+  double top_speed = 0.0;  // the speed axis starts at 0
   for (const Result& r : results) {
     const Outcome o = classify(r, nullptr, rule);
     const CommandRow c = dominant_command(r.run);
@@ -90,7 +103,7 @@ bool write_summary_plots(const std::vector<Result>& results, const std::string& 
     fig.suptitle("Outcome against the command (" + std::to_string(results.size()) + " runs)");
     plot::Axes& a = fig.axes(0, 0);
     a.title("Heading and speed").xlabel("heading atan2(v_z, v_x) [deg]").ylabel("speed [m/s]").xlim(-10.0, 370.0);
-    a.ylim(0.0, std::max(1e-3, 1.1 * top_speed));
+    a.ylim(0.0, std::max(1e-3, 1.4 * top_speed));
     a.xticks({0, 60, 120, 180, 240, 300, 360}, {"0", "60", "120", "180", "240", "300", "360"});
     hs.draw(a);
     plot::Axes& b = fig.axes(0, 1);
@@ -98,6 +111,8 @@ bool write_summary_plots(const std::vector<Result>& results, const std::string& 
     b.xticks({0, 60, 120, 180, 240, 300, 360}, {"0", "60", "120", "180", "240", "300", "360"});
     if (hm.empty()) say_empty(b, "no run left a report with S_M");
     else {
+      const auto [lo, hi] = with_legend_room(hm.y);
+      b.ylim(lo, hi);
       hm.draw(b);
       b.hline(0.0, {.color = plot::kGrey, .width = 1.0, .dash = plot::Dash::kDashed});
     }
@@ -117,11 +132,16 @@ bool write_summary_plots(const std::vector<Result>& results, const std::string& 
       say_empty(b, "no run sets world.friction");
     } else {
       a.xlim(ranges::kFriction.lo - 0.05, ranges::kFriction.hi + 0.05)
-          .ylim(ranges::kMassScale.lo - 0.05, ranges::kMassScale.hi + 0.05);
+          .ylim(ranges::kMassScale.lo - 0.05, ranges::kMassScale.hi + 0.2);
       fw.draw(a);
       b.xlim(ranges::kFriction.lo - 0.05, ranges::kFriction.hi + 0.05);
-      if (fm.empty()) say_empty(b, "no such run left a report with S_M");
-      else fm.draw(b);
+      if (fm.empty()) {
+        say_empty(b, "no such run left a report with S_M");
+      } else {
+        const auto [lo, hi] = with_legend_room(fm.y);
+        b.ylim(lo, hi);
+        fm.draw(b);
+      }
     }
     const std::string path = (fs::path(dir) / "outcome_world.png").string();
     if (!fig.save_png(path, why)) return false;
