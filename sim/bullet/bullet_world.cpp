@@ -85,16 +85,13 @@ bool BulletWorld::Impl::build(std::string* why) {
                                                              collision_config.get());
   world->setGravity(btVector3(0, 0, static_cast<btScalar>(-config.gravity)));
   // Only active colliders get their bounding box updated each step: the links that never
-  // collide are parked in DISABLE_SIMULATION below (bit-identical results, 1.2 % fewer
-  // instructions a walking step).
+  // collide are parked in DISABLE_SIMULATION below (bit-identical results, fewer
+  // instructions a step: docs/simulation.md, "Physics speed").
   world->setForceUpdateAllAabbs(false);
-  // 7 PGS sweeps with warm-started normal rows (BulletWorldConfig): the last sweep's largest
-  // change 3.2 N RMS over a walk, against 6.2 N with Bullet's default 10 cold sweeps and the
-  // old two-point feet; 9 % fewer instructions a walking step with the feet below.  What it
-  // costs: forward slip 1.58-1.76 mm a step (was 1.45-1.53; friction rows start cold and get
-  // 3 sweeps fewer).  7 cold sweeps converge as far (3.3 N) but the scripted walk lost 2 of
-  // seeds 1-8 to leg 3's support contact flicker at 56.9 s (main shows it too under a 1e-6
-  // change of gravity); warm, none of 1-16 halted (docs/simulation.md, "Physics speed").
+  // 7 PGS sweeps with warm-started normal rows (BulletWorldConfig): Bullet warm-starts only
+  // the normal rows, so the friction rows get 3 sweeps fewer than Bullet's default 10 and
+  // the support feet slip a little more.  The sweeps tried, warm and cold, their
+  // convergence, cost and slip: docs/tuning.md, solver_iterations.
   if (config.articulated_warm_start > 0.0) {
     world->getSolverInfo().m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
     world->getSolverInfo().m_articulatedWarmstartingFactor = static_cast<btScalar>(config.articulated_warm_start);
@@ -255,12 +252,11 @@ bool BulletWorld::Impl::build(std::string* why) {
         // A convex shape of one sphere, not a compound with a sphere child: on the plane it
         // keeps one contact point.  Bullet sizes a manifold's breaking threshold from the
         // shape's bounds (2 % of their radius): 0.52 mm for the compound, so a rolling foot's
-        // new point landed beside the old one and both shared the load (4.6 % of the foot
-        // manifolds held two points 0.5 mm apart, which also slowed the PGS: 6.2 N RMS last-
-        // sweep change at 10 sweeps); 1.9 mm for this shape (its bounds hold Bullet's 4 cm
-        // convex margin), so the new point replaces the old (0.9 N at 10 sweeps, 4 % fewer
-        // instructions a walking step).  The extra 1.4 mm only keeps speculative points of a
-        // foot just above the ground, whose normal rows act only against penetration.
+        // new point lands beside the old one and both share the load, two nearly equal rows
+        // that slow the PGS; 1.9 mm for this shape (its bounds hold Bullet's 4 cm convex
+        // margin), so the new point replaces the old.  The extra 1.4 mm only keeps
+        // speculative points of a foot just above the ground, whose normal rows act only
+        // against penetration.  The shapes measured: docs/tuning.md, the foot collider.
         const btVector3 centre = legs[sz(i)].sphere_local;
         const btScalar radius = static_cast<btScalar>(model.legs[sz(i)].foot.radius);
         foot_shapes[sz(i)] = std::make_unique<btMultiSphereShape>(&centre, &radius, 1);

@@ -41,7 +41,7 @@ inline std::size_t sz(int i) { return static_cast<std::size_t>(i); }
 
 /// Bullet's multibody solver with its contact work arrays reserved up front: they only
 /// grow, to the peak number of contact rows, so without this a run allocates whenever a new
-/// peak of contact points appears (measured: a few times in its first seconds walking).
+/// peak of contact points appears (a few times in its first seconds walking).
 /// Sized for every manifold of the robot full (4 points each) with a margin.
 class ReservedMultiBodySolver : public btMultiBodyConstraintSolver {
  public:
@@ -67,8 +67,7 @@ class ReservedMultiBodySolver : public btMultiBodyConstraintSolver {
 /// transforms, which only continuous collision detection and the motion-state
 /// interpolation of btRigidBody read: neither applies to multibody links (discrete
 /// collision uses the world transforms that integrateTransforms sets).  Bit-identical
-/// results (a 4 s walk's telemetry compared digit for digit), 2.4 % fewer instructions a
-/// walking step.
+/// results, fewer instructions a step (docs/simulation.md, "Physics speed").
 class MultiBodyWorldWithoutPrediction : public btMultiBodyDynamicsWorld {
  public:
   using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;

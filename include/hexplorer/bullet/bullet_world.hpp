@@ -10,11 +10,11 @@
 /// the closed RPR loop: the lead screws are emulated through the leg kinematics.  At each
 /// step the plant integrates its drives (PWM → motor → gearbox, friction, backlash,
 /// self-locking screws, brakes, stops) to the true joint positions (L1, L2, θ3); forward
-/// kinematics maps (L1, L2) to (θ1, θ2); one `btMultiBodyJointMotor` per modelling joint
-/// (position + velocity target, implicit, impulse-limited) makes the chain follow.  Because
-/// every Hexplorer drive is non-back-drivable (self-locking screws; the hip gearbox), the
-/// physics never moves a drive: it only loads it.  The motors' impulses give the
-/// generalized forces τ = (τ_θ1, τ_θ2) the screws exert, and the screw forces are
+/// kinematics maps (L1, L2) to (θ1, θ2); the drives (`DriveModel`: explicit PD torques, or
+/// one `btMultiBodyJointMotor` per modelling joint) make the chain follow their position and
+/// velocity targets.  Because every Hexplorer drive is non-back-drivable (self-locking
+/// screws; the hip gearbox), the physics never moves a drive: it only loads it.  What the
+/// drives apply is the generalized force τ = (τ_θ1, τ_θ2) the screws exert; their forces are
 /// F = M⁻ᵀ τ (M = ∂(L1, L2)/∂(θ1, θ2), jacobian.hpp); −F and −τ_hip go back to the plant
 /// as its joint loads (`Plant::set_joint_load`), where they add to the friction of a
 /// self-locking drive.  The foot's contact switch sets the plant's loaded/unloaded
@@ -81,17 +81,16 @@ struct BulletWorldConfig {
   /// the multibody, measured on the first step, leg in the air): K = k_frac m / h²,
   /// C = c_frac m / h.  Semi-implicit Euler on one joint is stable while
   /// 2 c_frac + k_frac < 4; the coupling between a leg's joints halves that here
-  /// ((1.0, 0.5) already blew up with legs in the air), so the defaults (0.4, 0.4) sit at
+  /// ((1.0, 0.5) blows up with the legs in the air), so the defaults (0.4, 0.4) sit at
   /// ≈ 60 % of the limit.  Stiffer is more faithful (docs/simulation.md).
   double pd_stiffness_fraction = 0.4;
   double pd_damping_fraction = 0.4;
   /// Friction coefficient of a foot on the ground (the ground's is 1; Bullet multiplies).
   double foot_friction = 0.8;
   /// PGS iterations of Bullet's multibody solver (at most), and the squared residual below
-  /// which it stops early.  7 with the articulated warm start below: the last sweep's largest
-  /// change is 3.2 N RMS over a walk (with the single-point feet; Bullet's default 10 without
-  /// warm start and the two-point compound feet gave 6.2 N), for 3 sweeps fewer
-  /// (docs/simulation.md, "Physics speed").
+  /// which it stops early.  7 with the articulated warm start below: 3 sweeps fewer than
+  /// Bullet's default 10 cold ones, with every `sim` test and the scripted walk's seeds 1–16
+  /// passing (the sweeps tried, their convergence, cost and slip: docs/tuning.md).
   int solver_iterations = 7;
   double solver_residual = 1e-9;
   /// Bullet's articulated warm starting (SOLVER_USE_ARTICULATED_WARMSTARTING): a contact's
