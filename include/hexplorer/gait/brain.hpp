@@ -194,8 +194,8 @@ GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
   // heading is limited the same way above (not in the thesis), so the support feet move
   // the way the sequence assumes: footholds placed for one heading that the body then
   // leaves at 3.5 rad/s (the filter's speed through a 120° step) end up on the wrong side
-  // of their workspaces, and the phase races to lift them (measured: 0.13–0.29 cycles in a
-  // tick, two feet on the ground).  The body turns onto the new heading in a curve of the
+  // of their workspaces, and the phase races to lift them (the measurement:
+  // docs/tuning.md, max_alpha_rate).  The body turns onto the new heading in a curve of the
   // filtered speed instead of passing through the filter's slow diagonal.
   // (No heading — standing, or a turn on the spot with the filter's residue — holds α.)
   const S alpha_target = direction > 0 ? (heading_valid ? st.heading : st.alpha)
@@ -243,8 +243,8 @@ GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
 /// Speed governor (not in the thesis).  When the command changes (a heading step, a yaw
 /// rate that stops), support feet placed for the old command can find their boundary close
 /// under the new one; each asks for the phase rate that lifts it in time, the maximum races
-/// (measured in the 60 s scripted walk: 0.07, 0.10, 0.21 cycles in successive ticks, ten
-/// times the walk's rate), every transfer is squeezed and for a tick two feet are down.
+/// (the measurement: docs/tuning.md, max_transfer_step), every transfer is squeezed and for
+/// a tick two feet are down.
 /// So the advance is capped at Δφ ≤ max(f (1 − β), min_phase_cap) — no transfer shorter than
 /// 1/f ticks — and the body is slowed for the next tick in proportion, s ← s · cap / asked
 /// (not below governor_floor): a support leg's need scales with the body's speed, so the one

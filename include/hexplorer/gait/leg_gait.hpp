@@ -32,8 +32,8 @@ inline constexpr int kWorkspaceVertices = 8;
 
 /// How far past a phase boundary a leg asks φ to go when it switches on a tick [cycles]:
 /// 1e-5 ≈ 37 µs of a 3.7 s cycle — ten steps of GAIT_PHASE's Q20 φ on the CAN bus and ≈ 40
-/// of a float's at φ = 20, so the switch survives the broadcast's rounding (with 1e-9 a
-/// leg behind CAN, or in float, stayed in support a tick longer than the brain's legs).
+/// of a float's at φ = 20, so the switch survives the broadcast's rounding (a smaller
+/// nudge: docs/tuning.md, kPhaseNudge).
 inline constexpr double kPhaseNudge = 1e-5;
 
 namespace detail_leg {
@@ -245,13 +245,13 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
     MarginResultTpl<S> mr =
         temporal_margin(m.margin, motion, m.cwv, p_xz, m.horizon, value_of(m.boundary_tolerance));
     // A foot outside the CWV UPSTREAM — it begins its support beyond the foothold's boundary,
-    // because the drives trailing a fast transfer bent its path (plant start-up: 8.6 mm beyond
-    // the foothold, 20 mm up) — is moving into the CWV, not out of it.  Taken as outside it
-    // would ask φ to skip its whole support (φ += β − φ_L), the governor would slow the body
-    // to its floor, and the foot would stay out there while it lowers (a screw on its
-    // under-travel switch).  Its margin is that of the boundary point it is entering through:
-    // the closest point of the CWV, if the motion there points inward.  Downstream (moving
-    // out) that point is outside as well, and the leg is at its boundary as before.
+    // because the drives trailing a fast transfer bent its path (at the plant's start-up, for
+    // one) — is moving into the CWV, not out of it.  Taken as outside it, it would ask φ to skip
+    // its whole support (φ += β − φ_L), the governor would slow the body to its floor, and the
+    // foot would stay out there while it lowers (a screw on its under-travel switch).  Its margin
+    // is that of the boundary point it is entering through: the closest point of the CWV, if the
+    // motion there points inward.  Downstream (moving out) that point is outside as well, and the
+    // leg is at its boundary as before.
     if (mr.outside) {
       const Vec2<S> q = detail_leg::closest_in_polygon(m.cwv, p_xz);
       const MarginResultTpl<S> mq =
@@ -392,18 +392,17 @@ using LegMotionCommand = LegMotionCommandTpl<double>;
 /// Where on the transfer phase φ_T the trajectory starts: forward, at the lift-off's φ_T;
 /// in a reversed cycle (signed period), 1 − touchdown_phase after it.
 ///
-/// The reversed cycle mirrors the forward one.  Forward the foot lifts at once and is down
-/// by touchdown_phase, a tenth of the transfer before its support, so the gait's 10 Hz steps
-/// of φ never leave fewer feet down than legs in support.  Run backwards, the same map
-/// would have the foot wait on its foothold for that tenth — at the boundary it has just
-/// reached, where it can neither stay planted (it would run out of its workspace) nor be
-/// held (it would drag) — and come down only as its support begins (measured: the leg
-/// re-entering support backwards with its foot 16 mm up while its neighbours lifted, two
-/// feet down).  Backwards the trajectory therefore lifts at φ_T = 1 at once and is down on
-/// the lift-off point a tenth early, at φ_T_start + 1 − touchdown_phase; from there the
-/// foot is planted and moves with the ground (inward: backwards, the lift-off point is
-/// upstream).  The path is the same curve traversed the other way; at a reversal the
-/// re-anchoring offset absorbs the change of map.
+/// The reversed cycle mirrors the forward one.  Forward the foot lifts at once and is down by
+/// touchdown_phase, a tenth of the transfer before its support, so the gait's 10 Hz steps of
+/// φ never leave fewer feet down than legs in support.  Run backwards, the same map would
+/// have the foot wait on its foothold for that tenth — at the boundary it has just reached,
+/// where it can neither stay planted (it would run out of its workspace) nor be held (it
+/// would drag) — and come down only as its support begins, while its neighbours lift
+/// (docs/tuning.md, the reversed trajectory).  Backwards the trajectory therefore lifts at
+/// φ_T = 1 at once and is down on the lift-off point a tenth early, at
+/// φ_T_start + 1 − touchdown_phase; from there the foot is planted and moves with the ground
+/// (inward: backwards, the lift-off point is upstream).  The path is the same curve traversed the
+/// other way; at a reversal the re-anchoring offset absorbs the change of map.
 template <typename S>
 S trajectory_begin(const LegGaitModelTpl<S>& m, const LegGaitStateTpl<S>& st) {
   return st.direction > 0 ? st.phi_T_start : st.phi_T_start + (S(1) - m.touchdown_phase);
@@ -462,11 +461,10 @@ LegMotionCommandTpl<S> leg_motion_command(const LegGaitModelTpl<S>& m, const Leg
   // whose trajectory has run to its end (φ_T ≥ touchdown_phase, the wait on the foothold)
   // once its foot IS on that final target — the foothold at support height — to within
   // `planted_tolerance`: from there it moves with the ground.  With ideal joints the foot is
-  // always on the target then; real drives trail it (on the plant at the end of a transfer:
-  // 6 mm up and 2.5–3.4 mm short), and switching them to the support velocity where they were
-  // started every stroke that far short — shorter strokes, a faster φ than the kinematic
-  // gait's (42 instead of 43 ticks per support in rotation), the first one at start-up 15 mm
-  // up and 30 mm short.  Until it arrives the position loop keeps taking it there.
+  // always on the target then; real drives trail it, and a foot switched to the support
+  // velocity wherever it is starts every stroke short of its foothold: shorter strokes, a
+  // faster φ than the kinematic gait's (docs/tuning.md, planted_tolerance).  Until it
+  // arrives the position loop keeps taking it there.
   // (The arrival is judged at the broadcasts and latched, leg_gait_step: once planted the
   // foot leaves the foothold with the ground.)
   // Backwards (signed period) the same holds mirrored: the trajectory ends on the lift-off
@@ -496,14 +494,13 @@ LegMotionCommandTpl<S> leg_motion_command(const LegGaitModelTpl<S>& m, const Leg
   // phase by its end (the foothold forward, the lift-off point backwards).
   const bool fwd = st.direction > 0;
   const S span = fwd ? S(1) - st.phi_T_anchor : st.phi_T_anchor;
-  // No span left: the broadcast found the trajectory already at its end with the foot off
-  // its final target (φ stepped further than the 100 Hz extrapolation of its rate).
-  // Forward the offset is held: the foot waits where it is, and once its support begins
-  // the height loop lowers it at U_max.  Backwards (a reversed cycle speeding up: measured
-  // 3 mm above the lift-off point) the held foot would hover there while its neighbours
-  // lift, so it goes to the target in a straight line at the height loop's rate (U_max).
-  // Not forward: a hip driven that slowly through its backlash reads as a frozen encoder
-  // (docs/tuning.md).
+  // No span left: the broadcast found the trajectory already at its end with the foot off its
+  // final target (φ stepped further than the 100 Hz extrapolation of its rate).  Forward the
+  // offset is held: the foot waits where it is, and once its support begins the height loop
+  // lowers it at U_max.  Backwards (a reversed cycle speeding up) the held foot would hover
+  // above the lift-off point while its neighbours lift, so it goes to the target in a
+  // straight line at the height loop's rate (U_max).  Not forward: a hip driven that slowly
+  // through its backlash reads as a frozen encoder (docs/tuning.md).
   const double off_norm = value_of(st.transfer_offset.norm());
   const bool at_end = !(value_of(span) > 1e-9);
   S keep = S(1);
