@@ -41,6 +41,21 @@ std::string fmt(const char* f, double v) {
 
 std::string mm(double metres) { return fmt("%.1f", metres * 1e3); }
 
+/// The model's path as the generated text shows it: relative to the working directory when
+/// the file lies inside it (the repository root, where docs/geometry.md is regenerated), else
+/// its file name, so the document never holds a path of one machine.
+std::string shown_path(const std::string& model) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path file = fs::weakly_canonical(fs::absolute(model, ec), ec);
+  const fs::path cwd = fs::weakly_canonical(fs::current_path(ec), ec);
+  if (!ec) {
+    const fs::path rel = file.lexically_relative(cwd);
+    if (!rel.empty() && *rel.begin() != "..") return rel.generic_string();
+  }
+  return fs::path(model).filename().string();
+}
+
 struct Inputs {
   LegGeometry g;
   std::string source;
@@ -56,7 +71,7 @@ bool load(const std::string& model, int leg, Inputs& in, std::string& err) {
   const LegModel& lm = r.model->legs[static_cast<std::size_t>(leg - 1)];
   in.g = lm.geometry;
   in.home_theta3 = lm.home_theta3;
-  in.source = model;
+  in.source = shown_path(model);
   return true;
 }
 
