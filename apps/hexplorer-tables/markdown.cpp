@@ -297,7 +297,7 @@ struct Writer {
           1e3 * 0.5 * ge.stroke * ge.radius, 1e3 * ge.radius,
           1e3 * ge.radius * (1.0 - std::cos(0.5 * ge.stroke)), 1e3 * cwv_depth,
           pct(a_quad.m.rotation_rad, a_exact.m.rotation_rad), ge.stroke));
-      w("Nothing in the library was tuned to change this; the table above is the library as it is.\n\n");
+      w("Nothing in the library is tuned to change this; the table above is the library as it is.\n\n");
     } else {
       w("(a) holds: see Table 4.3 and the stroke geometry below.\n\n");
     }
@@ -405,11 +405,11 @@ struct Writer {
       w("### Start-up drag\n\n");
       w(fmt::format(
           "No foot on the ground moves more than 5 mm in one control tick in any run (worst "
-          "{:.2f} mm, {}): the wrap-back of φ_L at start-up that used to drag a foot to its "
-          "foothold is handled (a support leg whose φ_L runs back past 0 stays in support).\n\n",
+          "{:.2f} mm, {}): a support leg whose φ_L runs back past 0 at start-up stays in "
+          "support, so the wrap-back of φ_L drags no foot to its foothold.\n\n",
           1e3 * worst, where));
     } else {
-      w("### Start-up artefact (a library bug, reported, not fixed here)\n\n");
+      w("### Start-up artefact (a library bug)\n\n");
       w(fmt::format(
           "While the filtered command rises from standing, β falls and ψ_i(β) (eq. 3.18) moves, "
           "so a leg early in its support phase can find φ_L wrapped back into the end of the "
@@ -420,7 +420,7 @@ struct Writer {
           "first second, in the runs with {} (more than 5 mm in a tick), and lets the leg start "
           "its first stroke on its foothold early. It is confined to the start-up transient and "
           "occurs alike for every margin and foothold method; we have not quantified its effect "
-          "on the 5-cycle totals (that needs the fix). In the other runs the largest move per "
+          "on the 5-cycle totals (that needs the bug removed). In the other runs the largest move per "
           "tick of a foot on the ground is ≤ {:.1f} mm.\n\n",
           1e3 * worst, where, affected, 1e3 * others));
     }
