@@ -22,13 +22,12 @@ load_before=$(cut -d' ' -f1-3 /proc/loadavg)
   --benchmark_report_aggregates_only=false --benchmark_format=json --benchmark_out="$tmp/bench.json" \
   --benchmark_out_format=json > "$tmp/stdout.json"
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)
-commit=$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)
-dirty=$(git -C "$root" status --porcelain 2>/dev/null | grep -q . && echo " (with uncommitted changes)" || true)
+dirty=$(git -C "$root" status --porcelain 2>/dev/null | grep -q . && echo ", with uncommitted changes" || true)
 cpu_model=$(awk -F': ' '/^model name/{print $2; exit}' /proc/cpuinfo)
 python3 - "$tmp/bench.json" "$root/docs/benchmarks.md.tmp" "$reps" "$load_before" "$load_after" \
-  "$commit$dirty" "$cpu_model" <<'PY'
+  "$dirty" "$cpu_model" <<'PY'
 import json, statistics, sys
-src, out, reps, load_before, load_after, commit, cpu_model = sys.argv[1:8]
+src, out, reps, load_before, load_after, dirty, cpu_model = sys.argv[1:8]
 d = json.load(open(src))
 ctx = d["context"]
 runs = {}
@@ -60,7 +59,7 @@ lines.append("that matters). What each benchmark measures is in its source file'
 lines.append("")
 lines.append(f"- machine: {cpu_model}, {ctx.get('num_cpus')} CPUs at {ctx.get('mhz_per_cpu')} MHz; "
              f"load average before {load_before}, after {load_after}")
-lines.append(f"- code: commit {commit}, Release build; repetitions: {reps}; run {ctx.get('date')}")
+lines.append(f"- code: the repository's Release build{dirty}; repetitions: {reps}; run {ctx.get('date')}")
 lines.append("  (Google Benchmark calls its own library a debug build: Debian's package; it does not time itself)")
 lines.append("")
 lines.append("| benchmark | real time, median [min, max] | CPU time, median [min, max] | counters (median) |")
