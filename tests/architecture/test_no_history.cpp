@@ -266,9 +266,8 @@ TEST(NoHistory, TheRulesTellHistoryFromItsLookalikes) {
 }
 
 TEST(NoHistory, ProseNamesNoCommit) {
-  const auto found = scan([](const fs::path& rel, const std::string& line, const std::string& prose) {
+  const auto found = scan([](const fs::path&, const std::string&, const std::string& prose) {
     std::vector<std::string> w;
-    if (is_benchmark_provenance(rel, line)) return w;
     for (const auto& t : hash_tokens(prose)) w.push_back("commit-hash-like token " + t);
     return w;
   });
