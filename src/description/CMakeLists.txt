@@ -8,6 +8,7 @@ hexplorer_add_part(description SOURCES
   robot_description.cpp  # load_robot_model*: runs the readers and the validation
   urdf_reader.cpp        # urdfdom: links, joints, limits, inertials
   mechanism_reader.cpp   # tinyxml2: the <hexplorer:mechanism> extension element
+  number_ranges.cpp      # the physical range of every number
   validation.cpp         # the assembled mechanism against the URDF's joint limits
   writer.cpp)            # write_robot_model
 target_link_libraries(hexplorer_description

@@ -117,6 +117,28 @@ struct Parsed {
   std::array<Blame, kNumLegs> rpr{};
 };
 
+// ------------------------------------------------------------------ number_ranges.cpp
+/// The physical range of one description number (docs/robot-description.md, "Number
+/// ranges"): [lo, hi], or (lo, hi] when `lo_open`.
+struct NumberRange {
+  double lo = 0.0, hi = 0.0;
+  bool lo_open = false;
+  const char* unit = "";
+  const char* why = "";
+};
+
+/// Rejects `v` (of `attribute` of `element`, written at `where`) if it is subnormal or
+/// outside `r`.  Throws Rejection.
+void check_range(const Reporter& report, const XMLElement* where, const std::string& element,
+                 const std::string& attribute, double v, const NumberRange& r);
+
+/// Checks every number of the standard URDF elements <origin>, <axis>, <inertia>,
+/// <dynamics>, <cylinder>, <sphere>, <box>, <mesh> and <color> under `robot` (not the
+/// extension): finite, normal and in range; those of <mass> and <limit> finite and normal
+/// (their ranges follow their sign checks in the URDF reader).  Runs before urdfdom, which would otherwise read NaN or
+/// refuse a subnormal without naming the attribute.  Throws Rejection.
+void check_urdf_numbers(const Reporter& report, const XMLElement* robot);
+
 // ------------------------------------------------------------------ urdf_reader.cpp
 /// The standard part of the description, read with urdfdom; line numbers from tinyxml2.
 class UrdfReader {
@@ -146,6 +168,8 @@ class UrdfReader {
     Blame blame;
   };
   Limit limit(const std::string& joint) const;
+  /// The <origin> of a joint, and how messages name the joint.
+  Blame origin(const std::string& joint) const;
 
  private:
   const XMLElement* joint_element(const std::string& name) const;
@@ -162,6 +186,10 @@ class UrdfReader {
                      const std::string& formula, int leg) const;
   void expect_origin_hip(const urdf::Joint& hip, double rho, double delta) const;
   void expect_limits(const urdf::Joint& j) const;
+  /// A passive joint's <limit effort velocity> (theta1, theta2, the foot spring).
+  void check_passive_drive(const urdf::Joint& j) const;
+  /// The <sphere> of a link's `n`-th <collision> (or the best element there is).
+  const XMLElement* collision_sphere(const std::string& link, std::size_t n) const;
   Inertial read_inertial(const std::string& link) const;
   /// The rpy of a joint's <origin> as written (δ_i is its yaw, kept verbatim).
   std::array<double, 3> written_rpy(const std::string& joint) const;
@@ -194,7 +222,9 @@ class MechanismReader {
   /// Children of <leg_defaults> or <leg>, keyed "rpr", "screw L1", "screw L2", "hip", …
   std::map<std::string, const XMLElement*> leg_children(const XMLElement* parent,
                                                         const std::string& owner) const;
-  double positive_attr(const XMLElement* e, const std::string& desc, const char* name) const;
+  /// A positive attribute of <body> or <gait>, within `range`.
+  double positive_attr(const XMLElement* e, const std::string& desc, const char* name,
+                       const NumberRange& range) const;
 
   const Reporter& report_;
   XMLElement* robot_;

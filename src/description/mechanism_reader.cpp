@@ -13,6 +13,25 @@
 namespace hexplorer::description::detail {
 namespace {
 
+// The physical ranges of the extension's numbers (docs/robot-description.md, "Number ranges").
+constexpr NumberRange kBodySize{0.0, 1.0, true, "m", "the robot is under 1 m across"};
+constexpr NumberRange kUmax{0.0, 0.5, true, "m/s", "a walking foot; the thesis uses 0.05 (§3.1.3)"};
+constexpr NumberRange kRLength{0.0, 1.0, true, "m", "a link of a leg under 1 m long"};
+constexpr NumberRange kRCoord{-1.0, 1.0, false, "m", "a pivot within 1 m of the hip axis"};
+constexpr NumberRange kScrewLength{0.0, 1.0, true, "m", "a lead screw under 1 m long"};
+constexpr NumberRange kMmPerCount{1e-4, 100.0, false, "mm/count",
+                                  "1e-7 to 1e-1 m/count: finer than any encoder, coarser is no encoder"};
+constexpr NumberRange kScrewSpeed{0.0, 0.5, true, "m/s", "a lead screw's no-load speed"};
+constexpr NumberRange kScrewForce{0.0, 1e4, true, "N", "a lead screw's stall force"};
+constexpr NumberRange kScrewBacklash{0.0, 0.01, false, "m", "a worn lead screw's dead band"};
+constexpr NumberRange kRadPerCount{1e-7, 0.1, false, "rad/count",
+                                   "finer than any encoder, coarser is no encoder"};
+constexpr NumberRange kHipBacklash{0.0, 0.2, false, "rad", "a worn gearbox's dead band"};
+constexpr NumberRange kCountsPerRev{1.0, 1e6, false, "counts", "a quadrature encoder"};
+constexpr NumberRange kStiffness{10.0, 1e6, false, "N/m",
+                                 "a foot spring between a slack rubber band and a rigid foot"};
+constexpr NumberRange kPreload{0.0, 500.0, false, "N", "below five times the robot's weight"};
+
 std::string join(const std::vector<std::string>& names) {
   std::string s;
   for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
@@ -97,6 +116,12 @@ class Group {
   double positive(const std::string& name) const {
     const double v = num(name);
     if (!(v > 0.0)) fail_at(name, name + " must be positive (got " + fmt(v) + ")");
+    return v;
+  }
+  /// `v` (the value of `name`) checked against its physical range.
+  double ranged(const std::string& name, double v, const NumberRange& r) const {
+    const Value& val = get(name);
+    check_range(report_, val.where, desc(val.from_defaults), name, v, r);
     return v;
   }
   double non_negative(const std::string& name) const {
@@ -197,13 +222,14 @@ std::map<std::string, const XMLElement*> MechanismReader::leg_children(
 }
 
 double MechanismReader::positive_attr(const XMLElement* e, const std::string& desc,
-                                      const char* name) const {
+                                      const char* name, const NumberRange& range) const {
   const char* t = e->Attribute(name);
   if (!t) report_.fail(e, desc, std::string("missing attribute ") + name);
   const auto v = parse_double(t);
   if (!v) report_.fail(e, desc, std::string(name) + " is not a number (got \"" + t + "\")");
   if (!(*v > 0.0))
     report_.fail(e, desc, std::string(name) + " must be positive (got " + fmt(*v) + ")");
+  check_range(report_, e, desc, name, *v, range);
   return *v;
 }
 
@@ -271,14 +297,14 @@ void MechanismReader::read_robot(Parsed& p) {
   check_attributes(body, "<body>", {"rho", "ring_radius", "ring_separation"});
   check_attributes(gait, "<gait>", {"u_max"});
   RobotModel& m = p.model;
-  m.rho = positive_attr(body, "<body>", "rho");
-  m.ring_radius = positive_attr(body, "<body>", "ring_radius");
-  m.ring_separation = positive_attr(body, "<body>", "ring_separation");
+  m.rho = positive_attr(body, "<body>", "rho", kBodySize);
+  m.ring_radius = positive_attr(body, "<body>", "ring_radius", kBodySize);
+  m.ring_separation = positive_attr(body, "<body>", "ring_separation", kBodySize);
   if (!(m.ring_radius > m.rho))
     report_.fail(body, "<body>",
                  "ring_radius (" + fmt(m.ring_radius) + ") must exceed rho (" + fmt(m.rho) +
                      "): the hip bearings sit in the rings");
-  m.u_max = positive_attr(gait, "<gait>", "u_max");
+  m.u_max = positive_attr(gait, "<gait>", "u_max", kUmax);
 
   defaults_.clear();
   hip_joints_.clear();
@@ -318,39 +344,42 @@ std::string MechanismReader::read_leg(Parsed& p, int index) {
 
   // Fig. 4.4: R1, R2, R5 are lengths; R3, R4 (screw pivots f, h) and R6, R7 (the R1
   // pivot) are coordinates in the leg plane and may have either sign.
-  g.R1 = rpr.positive("R1");
-  g.R2 = rpr.positive("R2");
-  g.R3 = rpr.num("R3");
-  g.R4 = rpr.num("R4");
-  g.R5 = rpr.positive("R5");
-  g.R6 = rpr.num("R6");
-  g.R7 = rpr.num("R7");
+  g.R1 = rpr.ranged("R1", rpr.positive("R1"), kRLength);
+  g.R2 = rpr.ranged("R2", rpr.positive("R2"), kRLength);
+  g.R3 = rpr.ranged("R3", rpr.num("R3"), kRCoord);
+  g.R4 = rpr.ranged("R4", rpr.num("R4"), kRCoord);
+  g.R5 = rpr.ranged("R5", rpr.positive("R5"), kRLength);
+  g.R6 = rpr.ranged("R6", rpr.num("R6"), kRCoord);
+  g.R7 = rpr.ranged("R7", rpr.num("R7"), kRCoord);
   p.rpr[k] = rpr.blame();
 
   const int counts_per_rev = enc.positive_int("counts_per_rev");
+  enc.ranged("counts_per_rev", counts_per_rev, kCountsPerRev);
   auto screw = [&](const Group& s, double& lo, double& hi, ActuatorModel& a) {
-    lo = s.positive("min");
-    hi = s.positive("max");
+    lo = s.ranged("min", s.positive("min"), kScrewLength);
+    hi = s.ranged("max", s.positive("max"), kScrewLength);
     if (!(lo < hi))
       s.fail_pair("min", "max",
                   "min must be less than max (got min " + fmt(lo) + ", max " + fmt(hi) + ")");
-    a.counts_per_unit = 1.0 / (s.positive("mm_per_count") * 1e-3);
+    a.counts_per_unit =
+        1.0 / (s.ranged("mm_per_count", s.positive("mm_per_count"), kMmPerCount) * 1e-3);
     a.counts_per_motor_rev = counts_per_rev;
-    a.max_speed = s.positive("max_speed");
-    a.max_force = s.positive("max_force");
-    a.backlash = s.non_negative("backlash");
+    a.max_speed = s.ranged("max_speed", s.positive("max_speed"), kScrewSpeed);
+    a.max_force = s.ranged("max_force", s.positive("max_force"), kScrewForce);
+    a.backlash = s.ranged("backlash", s.non_negative("backlash"), kScrewBacklash);
     a.back_drivable = s.boolean("back_drivable");
   };
   screw(s1, g.L1_min, g.L1_max, leg.screw1);
   screw(s2, g.L2_min, g.L2_max, leg.screw2);
 
-  leg.hip.counts_per_unit = 1.0 / hip.positive("rad_per_count");
+  leg.hip.counts_per_unit =
+      1.0 / hip.ranged("rad_per_count", hip.positive("rad_per_count"), kRadPerCount);
   leg.hip.counts_per_motor_rev = counts_per_rev;
-  leg.hip.backlash = hip.non_negative("backlash");
+  leg.hip.backlash = hip.ranged("backlash", hip.non_negative("backlash"), kHipBacklash);
   leg.hip.back_drivable = hip.boolean("back_drivable");
 
-  leg.foot.stiffness = foot.positive("stiffness");
-  leg.foot.preload = foot.non_negative("preload");
+  leg.foot.stiffness = foot.ranged("stiffness", foot.positive("stiffness"), kStiffness);
+  leg.foot.preload = foot.ranged("preload", foot.non_negative("preload"), kPreload);
   return hip_joint;
 }
 

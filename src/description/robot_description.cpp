@@ -7,6 +7,7 @@
 // exception leaves the API.
 #include "hexplorer/description/robot_description.hpp"
 
+#include <cmath>
 #include <exception>
 #include <fstream>
 #include <sstream>
@@ -41,6 +42,28 @@ std::string tinyxml_reason(const tinyxml2::XMLDocument& doc) {
   return r;
 }
 
+/// Legs at least 30° apart about the body axis: the thesis robot's six sit 60° apart
+/// (axi-symmetric, §2.1); half that still leaves each hip bearing its own place in the
+/// rings and any calibrated δ_i, and refuses a leg written twice or two in one slot.
+constexpr double kMinLegSpacing = 3.14159265358979323846 / 6.0;  // [rad]
+
+void check_leg_spacing(const Parsed& p, int index, const UrdfReader& urdf,
+                       const Reporter& report) {
+  constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+  const double d = p.model.legs[static_cast<std::size_t>(index - 1)].delta;
+  for (int j = 1; j < index; ++j) {
+    const double e = p.model.legs[static_cast<std::size_t>(j - 1)].delta;
+    const double r = std::remainder(d - e, kTwoPi);
+    if (std::abs(r) < kMinLegSpacing) {
+      const Blame b = urdf.origin(p.joints[static_cast<std::size_t>(index - 1)].hip);
+      report.fail(b.where, b.element,
+                  "origin yaw δ = " + fmt(d) + " rad puts leg " + std::to_string(index) + " " +
+                      fmt(std::abs(r)) + " rad from leg " + std::to_string(j) + " (δ = " +
+                      fmt(e) + "): legs must be at least π/6 rad (30°) apart");
+    }
+  }
+}
+
 }  // namespace
 
 Parsed parse(const std::string& xml, const std::string& name, tinyxml2::XMLDocument& doc) {
@@ -63,6 +86,7 @@ Parsed parse(const std::string& xml, const std::string& name, tinyxml2::XMLDocum
     const std::string hip_joint = mechanism.read_leg(p, i);
     const auto k = static_cast<std::size_t>(i - 1);
     p.joints[k] = urdf.read_leg(i, p.leg_elements[k], hip_joint, p.model.rho, p.model.legs[k]);
+    check_leg_spacing(p, i, urdf, report);
     validate_leg(p, i, urdf, report);
   }
   p.model.body = urdf.body_inertial();

@@ -18,6 +18,20 @@
 namespace hexplorer::description::detail {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
+// The ranges of the numbers urdfdom reads and this file checks after their sign
+// (docs/robot-description.md, "Number ranges").
+constexpr NumberRange kMass{0.001, 50.0, false, "kg", "a link of a 9 kg walking robot"};
+constexpr NumberRange kJointAngle{-kPi, kPi, false, "rad",
+                                  "a joint limit beyond half a turn either way means none"};
+constexpr NumberRange kHipEffort{0.0, 500.0, true, "N m", "a hip gearmotor's stall torque"};
+constexpr NumberRange kHipSpeed{0.0, 10.0, true, "rad/s", "a hip gearmotor's no-load speed"};
+constexpr NumberRange kPassiveEffort{0.0, 500.0, false, "N m", "a passive joint transmits no drive"};
+constexpr NumberRange kPassiveSpeed{0.0, 100.0, false, "rad/s or m/s", "an envelope for simulators"};
+constexpr NumberRange kTravel{0.0, 0.1, true, "m", "the foot spring's travel, about 1 cm (§2.1)"};
+constexpr NumberRange kFootRadius{0.0, 0.1, true, "m", "a foot pad, smaller than the leg"};
+
 // ------------------------------------------------------------------ axes: the one place
 // URDF is z-up; the thesis has y up.  thesis (x, y, z) = (X, Z, −Y), i.e. p_thesis = C p_urdf.
 // Every URDF vector or tensor that enters RobotModel goes through these two functions.
@@ -111,6 +125,7 @@ UrdfReader::UrdfReader(const Reporter& report, const XMLElement* robot, const st
     if (tag == "joint") joint_elements_[name] = e;
     if (tag == "link") link_elements_[name] = e;
   }
+  check_urdf_numbers(report_, robot);
   std::string errors;
   urdf_ = parse_urdf_quietly(xml, errors);
   if (!urdf_) reject_urdf(errors);
@@ -212,11 +227,28 @@ void UrdfReader::expect_origin_hip(const urdf::Joint& hip, double rho, double de
 
 void UrdfReader::expect_limits(const urdf::Joint& j) const {
   const auto& lim = j.limits;
-  if (!lim) report_.fail(joint_element(j.name), "<joint " + j.name + ">", "missing <limit>");
+  const std::string desc = "<joint " + j.name + ">";
+  if (!lim) report_.fail(joint_element(j.name), desc, "missing <limit>");
+  const XMLElement* le = joint_child(j.name, "limit");
   if (!(lim->lower < lim->upper))
-    report_.fail(joint_child(j.name, "limit"), "<joint " + j.name + ">",
+    report_.fail(le, desc,
                  "limit lower must be less than upper (got lower " + fmt(lim->lower) +
                      ", upper " + fmt(lim->upper) + ")");
+  if (j.type == urdf::Joint::REVOLUTE) {
+    check_range(report_, le, desc, "limit lower", lim->lower, kJointAngle);
+    check_range(report_, le, desc, "limit upper", lim->upper, kJointAngle);
+  }
+}
+
+void UrdfReader::check_passive_drive(const urdf::Joint& j) const {
+  const XMLElement* le = joint_child(j.name, "limit");
+  const std::string desc = "<joint " + j.name + ">";
+  check_range(report_, le, desc, "limit effort", j.limits->effort, kPassiveEffort);
+  check_range(report_, le, desc, "limit velocity", j.limits->velocity, kPassiveSpeed);
+}
+
+Blame UrdfReader::origin(const std::string& joint) const {
+  return Blame{joint_child(joint, "origin"), "<joint " + joint + ">"};
 }
 
 Inertial UrdfReader::read_inertial(const std::string& link) const {
@@ -230,6 +262,7 @@ Inertial UrdfReader::read_inertial(const std::string& link) const {
   const XMLElement* me = ie ? ie->FirstChildElement("mass") : nullptr;
   if (!(in.mass > 0.0))
     report_.fail(me ? me : le, desc, "mass must be positive (got " + fmt(in.mass) + ")");
+  check_range(report_, me ? me : le, desc, "mass value", in.mass, kMass);
   Eigen::Matrix3d I_in;
   I_in << in.ixx, in.ixy, in.ixz,  //
       in.ixy, in.iyy, in.iyz,      //
@@ -251,6 +284,19 @@ Inertial UrdfReader::read_inertial(const std::string& link) const {
                                            in.origin.position.z));
   out.inertia = inertia_to_thesis_axes(R * I_in * R.transpose());
   return out;
+}
+
+const XMLElement* UrdfReader::collision_sphere(const std::string& link, std::size_t n) const {
+  const XMLElement* le = link_element(link);
+  std::size_t i = 0;
+  for (const XMLElement* c = le ? le->FirstChildElement("collision") : nullptr; c;
+       c = c->NextSiblingElement("collision"), ++i) {
+    if (i != n) continue;
+    const XMLElement* g = c->FirstChildElement("geometry");
+    const XMLElement* s = g ? g->FirstChildElement("sphere") : nullptr;
+    return s ? s : c;
+  }
+  return le;
 }
 
 Inertial UrdfReader::body_inertial() const { return read_inertial(urdf_->getRoot()->name); }
@@ -292,6 +338,10 @@ LegJoints UrdfReader::read_leg(int index, const XMLElement* leg_element,
     report_.fail(joint_child(hip_name, "limit"), hd,
                  "limit velocity (the hip's full-PWM speed) must be positive (got " +
                      fmt(hip.limits->velocity) + ")");
+  check_range(report_, joint_child(hip_name, "limit"), hd, "limit effort", hip.limits->effort,
+              kHipEffort);
+  check_range(report_, joint_child(hip_name, "limit"), hd, "limit velocity",
+              hip.limits->velocity, kHipSpeed);
   g.theta3_min = hip.limits->lower;
   g.theta3_max = hip.limits->upper;
   leg.hip.max_speed = hip.limits->velocity;
@@ -316,6 +366,7 @@ LegJoints UrdfReader::read_leg(int index, const XMLElement* leg_element,
   expect_no_rotation(t1);
   expect_origin(t1, g.R7, 0.0, g.R6, "(R7, 0, R6)", index);
   expect_limits(t1);
+  check_passive_drive(t1);
   lj.theta1 = t1.name;
   lj.thigh = t1.child_link_name;
   leg.thigh = read_inertial(lj.thigh);
@@ -326,6 +377,7 @@ LegJoints UrdfReader::read_leg(int index, const XMLElement* leg_element,
   expect_no_rotation(t2);
   expect_origin(t2, g.R1, 0.0, 0.0, "(R1, 0, 0)", index);
   expect_limits(t2);
+  check_passive_drive(t2);
   lj.theta2 = t2.name;
   lj.shank = t2.child_link_name;
   leg.shank = read_inertial(lj.shank);
@@ -340,6 +392,9 @@ LegJoints UrdfReader::read_leg(int index, const XMLElement* leg_element,
     report_.fail(joint_child(fs.name, "limit"), "<joint " + fs.name + ">",
                  "limit lower must be 0 (the spring fully compressed; got " +
                      fmt(fs.limits->lower) + ")");
+  check_range(report_, joint_child(fs.name, "limit"), "<joint " + fs.name + ">", "limit upper",
+              fs.limits->upper, kTravel);
+  check_passive_drive(fs);
   leg.foot.travel = fs.limits->upper;
   leg.foot.damping = fs.dynamics ? fs.dynamics->damping : 0.0;
   if (!(leg.foot.damping >= 0.0))
@@ -352,15 +407,27 @@ LegJoints UrdfReader::read_leg(int index, const XMLElement* leg_element,
   // The foot's contact sphere, centred on the kinematic foot point.
   const auto fl = urdf_->getLink(lj.foot_link);
   double radius = -1.0;
-  for (const auto& c : fl->collision_array) {
+  std::size_t sphere_index = 0;
+  for (std::size_t i = 0; i < fl->collision_array.size(); ++i) {
+    const auto& c = fl->collision_array[i];
     if (!c || !c->geometry || c->geometry->type != urdf::Geometry::SPHERE) continue;
     if (!near3(c->origin.position, 0, 0, 0, kLengthTol)) continue;
     radius = std::static_pointer_cast<urdf::Sphere>(c->geometry)->radius;
+    sphere_index = i;
     break;
   }
+  const std::string fd = "<link " + lj.foot_link + ">";
   if (!(radius > 0.0))
-    report_.fail(link_element(lj.foot_link), "<link " + lj.foot_link + ">",
+    report_.fail(link_element(lj.foot_link), fd,
                  "the foot needs a <collision> sphere of positive radius centred on the link origin");
+  const XMLElement* se = collision_sphere(lj.foot_link, sphere_index);
+  check_range(report_, se, fd, "sphere radius", radius, kFootRadius);
+  // The sphere's centre is the foot point R2 below the coupler (eqs. 4.12–4.14): a pad as
+  // large as the strut would swallow the leg.
+  if (!(radius < g.R2))
+    report_.fail(se, fd, "sphere radius " + fmt(radius) + " m must be smaller than R2 = " +
+                             fmt(g.R2) + " m of leg " + std::to_string(index) +
+                             " (the foot strut it sits on)");
   leg.foot.radius = radius;
   return lj;
 }
