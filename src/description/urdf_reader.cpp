@@ -30,7 +30,6 @@ constexpr NumberRange kHipSpeed{0.0, 10.0, true, "rad/s", "a hip gearmotor's no-
 constexpr NumberRange kPassiveEffort{0.0, 500.0, false, "N m", "a passive joint transmits no drive"};
 constexpr NumberRange kPassiveSpeed{0.0, 100.0, false, "rad/s or m/s", "an envelope for simulators"};
 constexpr NumberRange kTravel{0.0, 0.1, true, "m", "the foot spring's travel, about 1 cm (§2.1)"};
-constexpr NumberRange kFootRadius{0.0, 0.1, true, "m", "a foot pad, smaller than the leg"};
 
 // ------------------------------------------------------------------ axes: the one place
 // URDF is z-up; the thesis has y up.  thesis (x, y, z) = (X, Z, −Y), i.e. p_thesis = C p_urdf.
@@ -421,7 +420,6 @@ LegJoints UrdfReader::read_leg(int index, const XMLElement* leg_element,
     report_.fail(link_element(lj.foot_link), fd,
                  "the foot needs a <collision> sphere of positive radius centred on the link origin");
   const XMLElement* se = collision_sphere(lj.foot_link, sphere_index);
-  check_range(report_, se, fd, "sphere radius", radius, kFootRadius);
   // The sphere's centre is the foot point R2 below the coupler (eqs. 4.12–4.14): a pad as
   // large as the strut would swallow the leg.
   if (!(radius < g.R2))

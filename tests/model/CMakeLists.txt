@@ -3,3 +3,5 @@
 find_package(tinyxml2 REQUIRED)
 hexplorer_test(test_robot_description SOURCES test_robot_description.cpp
   LIBS hexplorer::description tinyxml2::tinyxml2 LABELS unit)
+hexplorer_test(test_description_numbers SOURCES test_description_numbers.cpp
+  LIBS hexplorer::description tinyxml2::tinyxml2 LABELS unit robustness)
