@@ -1,7 +1,7 @@
 #pragma once
 /// \file description_internal.hpp
 /// What the parts of hexplorer::description share (private to src/description/, not
-/// installed).  A description is read in four steps, one file each:
+/// installed).  A description is read in four steps, one file each, with one shared check:
 ///
 ///  - urdf_reader.cpp: the standard URDF through urdfdom (links, joints, limits, inertials)
 ///    — `UrdfReader`;
@@ -9,7 +9,9 @@
 ///    (docs/robot-description.md) — `MechanismReader`;
 ///  - validation.cpp: what needs both, the assembled mechanism against the URDF's joint
 ///    limits — `validate_leg`;
-///  - writer.cpp: `write_robot_model`.
+///  - writer.cpp: `write_robot_model`;
+///  - number_ranges.cpp: the physical range of every number, checked by the readers
+///    (`check_range`, `check_urdf_numbers`).
 ///
 /// robot_description.cpp runs them (`parse`) and holds the public load functions.  Inside
 /// the target a bad description throws `Rejection`; the public functions catch it (and
