@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <sstream>
 #include <utility>
 
@@ -13,7 +14,7 @@
 namespace hexplorer::description::detail {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 constexpr NumberRange kAnyFinite{-std::numeric_limits<double>::max(),
                                  std::numeric_limits<double>::max(), false, "",
                                  "checked with its meaning by the URDF reader"};

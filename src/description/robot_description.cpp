@@ -10,6 +10,7 @@
 #include <cmath>
 #include <exception>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <utility>
 
@@ -45,11 +46,11 @@ std::string tinyxml_reason(const tinyxml2::XMLDocument& doc) {
 /// Legs at least 30° apart about the body axis: the thesis robot's six sit 60° apart
 /// (axi-symmetric, §2.1); half that still leaves each hip bearing its own place in the
 /// rings and any calibrated δ_i, and refuses a leg written twice or two in one slot.
-constexpr double kMinLegSpacing = 3.14159265358979323846 / 6.0;  // [rad]
+constexpr double kMinLegSpacing = std::numbers::pi / 6.0;  // [rad]
 
 void check_leg_spacing(const Parsed& p, int index, const UrdfReader& urdf,
                        const Reporter& report) {
-  constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
   const double d = p.model.legs[static_cast<std::size_t>(index - 1)].delta;
   for (int j = 1; j < index; ++j) {
     const double e = p.model.legs[static_cast<std::size_t>(j - 1)].delta;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <numbers>
 #include <sstream>
 #include <vector>
 
@@ -18,7 +19,7 @@
 namespace hexplorer::description::detail {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 // The ranges of the numbers urdfdom reads and this file checks after their sign
 // (docs/robot-description.md, "Number ranges").

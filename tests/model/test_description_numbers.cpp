@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <random>
 #include <sstream>
 #include <string>
@@ -26,7 +27,7 @@ namespace {
 using ::testing::HasSubstr;
 
 const std::string kShipped = HEXPLORER_SOURCE_DIR "/models/hexplorer.urdf";
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 const std::string& shipped_text() {
   static const std::string text = [] {
