@@ -2,3 +2,4 @@ hexplorer_test(test_forward_kinematics SOURCES test_forward_kinematics.cpp LABEL
 hexplorer_test(test_inverse_kinematics SOURCES test_inverse_kinematics.cpp LABELS unit)
 hexplorer_test(test_jacobian SOURCES test_jacobian.cpp LABELS unit)
 hexplorer_test(test_workspace SOURCES test_workspace.cpp LIBS hexplorer::kinematics LABELS unit)
+hexplorer_test(test_leg_id SOURCES test_leg_id.cpp LABELS unit)

@@ -7,5 +7,6 @@
 #include "hexplorer/kinematics/inverse_kinematics.hpp"
 #include "hexplorer/kinematics/jacobian.hpp"
 #include "hexplorer/kinematics/leg_geometry.hpp"
+#include "hexplorer/kinematics/leg_id.hpp"
 #include "hexplorer/kinematics/robot_model.hpp"
 #include "hexplorer/kinematics/scalar.hpp"

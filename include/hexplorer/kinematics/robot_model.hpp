@@ -16,10 +16,9 @@
 #include <Eigen/Core>
 
 #include "hexplorer/kinematics/leg_geometry.hpp"
+#include "hexplorer/kinematics/leg_id.hpp"
 
 namespace hexplorer {
-
-inline constexpr int kNumLegs = 6;
 
 /// Mass properties of one rigid body, in its own frame (thesis axes), SI units.
 struct Inertial {
