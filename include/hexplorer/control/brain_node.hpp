@@ -34,11 +34,13 @@
 /// Real-time safe: no allocation, no exceptions, no locks, bounded loops.
 #include <array>
 #include <cstdint>
+#include <optional>
 
 #include "hexplorer/control/messages.hpp"
 #include "hexplorer/control/transport.hpp"
 #include "hexplorer/gait/brain.hpp"
 #include "hexplorer/hal/clock.hpp"
+#include "hexplorer/kinematics/leg_id.hpp"
 
 namespace hexplorer::control {
 
@@ -99,7 +101,7 @@ struct BrainNodeState {
   bool started = false;
   std::uint64_t ticks = 0;
   // Homing / standing.
-  int homing_leg = 0;  ///< 1..6
+  LegNumber homing_leg = LegNumber(1);  ///< the leg being homed (kHoming)
   hal::Time t_mode{}, t_leg{}, t_sent{};
   std::array<bool, 6> homed{}, ready{};
   std::array<HomeResultMsg, 6> home_results{};
@@ -131,7 +133,6 @@ inline void brain_node_request_walk(BrainNodeState& st) noexcept { st.walk_reque
 namespace detail_brain {
 
 inline double since(hal::Time a, hal::Time b) noexcept { return hal::to_seconds(b - a); }
-inline std::size_t slot(int leg) noexcept { return static_cast<std::size_t>(leg - 1); }
 
 inline void enter(BrainNodeState& st, BrainMode m) noexcept {
   st.mode = m;
@@ -147,6 +148,7 @@ inline void send_halt(BrainNodeState& st, Transport& tx) noexcept {
   st.t_halt_sent = st.now;
 }
 
+/// Halts the robot for leg `leg` (the report's number, 1..6; 0: no leg).
 inline void halt(BrainNodeState& st, Transport& tx, int leg, FaultReason reason,
                  std::uint8_t joint = kNoJoint, double leg_time = 0.0, double value = 0.0,
                  FaultDetail detail = FaultDetail::kNone) noexcept {
@@ -166,7 +168,7 @@ inline void halt(BrainNodeState& st, Transport& tx, int leg, FaultReason reason,
 
 inline void send_home(BrainNodeState& st, Transport& tx) noexcept {
   HomeCommandMsg h{};
-  h.leg = static_cast<std::uint8_t>(st.homing_leg);
+  h.leg = static_cast<std::uint8_t>(st.homing_leg.value());
   send_message(tx, kBrainEndpoint, leg_endpoint(st.homing_leg), h);
   st.t_sent = st.now;
 }
@@ -184,8 +186,8 @@ inline void send_stand(BrainNodeState& st, Transport& tx) noexcept {
 inline void close_round(const BrainNodeModel& m, BrainNodeState& st, Transport& tx, int max_missed) noexcept {
   st.round_open = false;
   ++st.rounds;
-  for (int i = 1; i <= 6; ++i) {
-    const std::size_t k = slot(i);
+  for (LegSlot s : kLegSlots) {
+    const std::size_t k = s.index();
     if (st.got[k]) {
       st.missed[k] = 0;
     } else {
@@ -194,9 +196,9 @@ inline void close_round(const BrainNodeModel& m, BrainNodeState& st, Transport& 
     }
   }
   gait::brain_collect(m.brain, st.gait, st.estimate, st.got);
-  for (int i = 1; i <= 6; ++i)
-    if (st.missed[slot(i)] >= max_missed) {
-      halt(st, tx, i, FaultReason::kLegSilent);
+  for (LegNumber n : kLegNumbers)
+    if (st.missed[n.slot().index()] >= max_missed) {
+      halt(st, tx, n.value(), FaultReason::kLegSilent);
       return;
     }
 }
@@ -206,50 +208,55 @@ inline void drain(BrainNodeState& st, Transport& tx) noexcept {
   for (int k = 0; k < kMaxDrain; ++k) {
     FaultMsg f{};
     if (!receive_message(tx, kBrainEndpoint, f)) break;
-    if (f.leg >= 1 && f.leg <= 6) {
-      st.last_heard[slot(f.leg)] = st.now;
-      halt(st, tx, f.leg, f.reason, f.joint, f.time, f.value, f.detail);
+    if (const std::optional<LegNumber> n = leg_number(f.leg)) {
+      st.last_heard[n->slot().index()] = st.now;
+      halt(st, tx, n->value(), f.reason, f.joint, f.time, f.value, f.detail);
     }
   }
   for (int k = 0; k < kMaxDrain; ++k) {
     HomeResultMsg r{};
     if (!receive_message(tx, kBrainEndpoint, r)) break;
-    if (r.leg < 1 || r.leg > 6) continue;
-    st.home_results[slot(r.leg)] = r;
-    if (st.mode != BrainMode::kHoming || r.leg != st.homing_leg) continue;
+    const std::optional<LegNumber> n = leg_number(r.leg);
+    if (!n) continue;
+    st.home_results[n->slot().index()] = r;
+    if (st.mode != BrainMode::kHoming || *n != st.homing_leg) continue;
     if (!r.ok) {
-      halt(st, tx, r.leg, r.reason, r.joint);
+      halt(st, tx, n->value(), r.reason, r.joint);
       continue;
     }
-    st.homed[slot(r.leg)] = true;
+    st.homed[n->slot().index()] = true;
   }
   for (int k = 0; k < kMaxDrain; ++k) {
     LegStateMsg s{};
     if (!receive_message(tx, kBrainEndpoint, s)) break;
-    if (s.leg < 1 || s.leg > 6) continue;
-    st.leg_state[slot(s.leg)] = s;
-    st.last_heard[slot(s.leg)] = st.now;
-    if (s.mode == LegMode::kReady) st.ready[slot(s.leg)] = true;
+    const std::optional<LegNumber> n = leg_number(s.leg);
+    if (!n) continue;
+    const std::size_t i = n->slot().index();
+    st.leg_state[i] = s;
+    st.last_heard[i] = st.now;
+    if (s.mode == LegMode::kReady) st.ready[i] = true;
   }
   for (int k = 0; k < kMaxDrain; ++k) {
     PhaseEstimateMsg e{};
     if (!receive_message(tx, kBrainEndpoint, e)) break;
-    if (e.leg < 1 || e.leg > 6) continue;
-    st.last_heard[slot(e.leg)] = st.now;
+    const std::optional<LegNumber> n = leg_number(e.leg);
+    if (!n) continue;
+    const std::size_t i = n->slot().index();
+    st.last_heard[i] = st.now;
     if (st.round_open && e.tick == st.round_tick) {  // a late answer to an old round: ignored
-      st.estimate[slot(e.leg)] = e.phi_estimate;
-      st.got[slot(e.leg)] = true;
+      st.estimate[i] = e.phi_estimate;
+      st.got[i] = true;
     }
   }
   for (int k = 0; k < kMaxDrain; ++k) {
     EStopMsg e{};
     if (!receive_message(tx, kBrainEndpoint, e)) break;
-    if (e.leg >= 1 && e.leg <= 6) st.estop[slot(e.leg)] = e.latched;
+    if (const std::optional<LegNumber> n = leg_number(e.leg)) st.estop[n->slot().index()] = e.latched;
   }
   for (int k = 0; k < kMaxDrain; ++k) {
     HeartbeatMsg h{};
     if (!receive_message(tx, kBrainEndpoint, h)) break;
-    if (h.source >= 1 && h.source <= 6) st.last_heard[slot(h.source)] = st.now;
+    if (const std::optional<LegNumber> n = leg_number(h.source)) st.last_heard[n->slot().index()] = st.now;
   }
 }
 
@@ -273,23 +280,23 @@ inline void brain_node_update(const BrainNodeModel& m, BrainNodeState& st, hal::
     case BrainMode::kIdle:
       if (st.home_requested) {
         enter(st, BrainMode::kHoming);
-        st.homing_leg = 1;
+        st.homing_leg = kLegNumbers.front();
         st.t_leg = now;
         send_home(st, tx);
       }
       break;
     case BrainMode::kHoming:
-      if (st.homed[slot(st.homing_leg)]) {
-        if (st.homing_leg == 6) {
+      if (st.homed[st.homing_leg.slot().index()]) {
+        if (st.homing_leg == kLegNumbers.back()) {
           enter(st, BrainMode::kStanding);
           send_stand(st, tx);
           break;
         }
-        ++st.homing_leg;  // §5.1: one leg at a time
+        st.homing_leg = LegNumber(st.homing_leg.value() + 1);  // §5.1: one leg at a time
         st.t_leg = now;
         send_home(st, tx);
       } else if (since(st.t_leg, now) > c.homing_timeout) {
-        halt(st, tx, st.homing_leg, FaultReason::kLegNoAnswer);
+        halt(st, tx, st.homing_leg.value(), FaultReason::kLegNoAnswer);
       } else if (since(st.t_sent, now) >= c.home_resend) {
         send_home(st, tx);  // idempotent on the leg: a lost command is not fatal
       }
@@ -297,10 +304,10 @@ inline void brain_node_update(const BrainNodeModel& m, BrainNodeState& st, hal::
     case BrainMode::kStanding: {
       bool all = true;
       int first_missing = 0;
-      for (int i = 1; i <= 6; ++i)
-        if (!st.ready[slot(i)]) {
+      for (LegNumber n : kLegNumbers)
+        if (!st.ready[n.slot().index()]) {
           all = false;
-          if (first_missing == 0) first_missing = i;
+          if (first_missing == 0) first_missing = n.value();
         }
       if (all) {
         enter(st, BrainMode::kReady);
@@ -322,9 +329,9 @@ inline void brain_node_update(const BrainNodeModel& m, BrainNodeState& st, hal::
       break;
     case BrainMode::kWalking:
       if (c.silent_timeout > 0.0) {
-        for (int i = 1; i <= 6; ++i)
-          if (since(st.last_heard[slot(i)], now) > c.silent_timeout + 1e-9) {
-            halt(st, tx, i, FaultReason::kLegSilent);
+        for (LegNumber n : kLegNumbers)
+          if (since(st.last_heard[n.slot().index()], now) > c.silent_timeout + 1e-9) {
+            halt(st, tx, n.value(), FaultReason::kLegSilent);
             break;
           }
         if (st.mode == BrainMode::kWalking) {

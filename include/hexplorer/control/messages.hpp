@@ -26,6 +26,8 @@
 #include <cstring>
 #include <type_traits>
 
+#include "hexplorer/kinematics/leg_id.hpp"
+
 namespace hexplorer::control {
 
 using Endpoint = std::uint8_t;
@@ -34,6 +36,7 @@ inline constexpr Endpoint kAllLegs = 7;  ///< broadcast to legs 1..6
 inline constexpr int kNumEndpoints = 7;  ///< brain + six legs
 /// Endpoint of leg `index` (1..6).
 constexpr Endpoint leg_endpoint(int index) noexcept { return static_cast<Endpoint>(index); }
+constexpr Endpoint leg_endpoint(LegNumber n) noexcept { return leg_endpoint(n.value()); }
 
 enum class MessageKind : std::uint8_t {
   kGaitBroadcast = 0,
