@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,7 +29,7 @@ struct Recorded {
   control::LegNodeModel model;
   control::LegNodeState state;
   std::vector<hal::LegSensors> samples;
-  int leg = 0;
+  std::optional<LegNumber> leg;  ///< the leg recorded
   bool ok = false;
 
   /// Steps the walk at v_x until `pred()` or `seconds` pass; true when `pred()` held.
@@ -54,8 +55,8 @@ Recorded& recorded() {
     if (!x->plant) return x;
     x->plant->set_on_stand();
     control::RobotRuntimeConfig c;
-    c.hardware = [x](int slot) { return std::make_unique<plant::PlantLegHardware>(*x->plant, slot); };
-    c.feedforward = [x](int slot) { return plant::ideal_feedforward(*x->plant, slot); };
+    c.hardware = [x](LegSlot slot) { return std::make_unique<plant::PlantLegHardware>(*x->plant, slot); };
+    c.feedforward = [x](LegSlot slot) { return plant::ideal_feedforward(*x->plant, slot); };
     if (!x->robot.init(model, gait, c, &why)) return x;
     control::BrainNodeState& brain = x->robot.brain();
     control::brain_node_request_home(brain);
@@ -66,18 +67,18 @@ Recorded& recorded() {
         brain.mode != control::BrainMode::kWalking)
       return x;
     x->run_until([&] { return brain.mode != control::BrainMode::kWalking; }, 1.0, vx);
-    for (int i = 1; i <= 6 && x->leg == 0; ++i)
-      if (x->robot.leg(i).state().motion.support && x->robot.leg(i).state().gait.phase.phi_S < 0.5) x->leg = i;
-    if (x->leg == 0) return x;
-    x->state = x->robot.leg(x->leg).state();
-    x->model = x->robot.leg_models()[static_cast<std::size_t>(x->leg - 1)];
+    for (LegNumber n : kLegNumbers)
+      if (!x->leg && x->robot.leg(n).state().motion.support && x->robot.leg(n).state().gait.phase.phi_S < 0.5) x->leg = n;
+    if (!x->leg) return x;
+    x->state = x->robot.leg(*x->leg).state();
+    x->model = x->robot.leg_models()[x->leg->slot().index()];
     x->model.config.brain_timeout = 1e9;     // replay: no broadcasts
     x->model.config.encoder_watch = false;   // replay wraps around
     for (int k = 0; k < 64; ++k) {
       x->robot.step(x->t += kPeriod, gait::BodyInputs{vx, 0.0, 0.0, 0.0});
-      x->samples.push_back(x->robot.leg(x->leg).sensors());
+      x->samples.push_back(x->robot.leg(*x->leg).sensors());
     }
-    x->ok = x->robot.leg(x->leg).state().motion.support;
+    x->ok = x->robot.leg(*x->leg).state().motion.support;
     return x;
   }();
   return *r;

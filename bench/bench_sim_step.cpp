@@ -66,7 +66,7 @@ void BM_PhysicsStep(benchmark::State& state) {
   for (int k = 0; k < 3000 && w->base_held(); ++k) {
     w->step();
     bool all = true;
-    for (int i = 0; i < 6; ++i) all = all && w->foot_contact(i);
+    for (LegSlot s : kLegSlots) all = all && w->foot_contact(s);
     if (all) w->release_base();
   }
   for (int k = 0; k < 1000; ++k) w->step();

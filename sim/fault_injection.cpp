@@ -53,7 +53,7 @@ bool parse_plant_fault(const std::string& text, PlantFault& out, std::string* wh
   for (const KindName& n : kKinds)
     if (ks == n.name) {
       out.time = t;
-      out.leg = static_cast<int>(leg);
+      out.leg = LegNumber(static_cast<int>(leg));
       out.kind = n.kind;
       return true;
     }
@@ -63,15 +63,15 @@ bool parse_plant_fault(const std::string& text, PlantFault& out, std::string* wh
 std::string plant_faults_json(const std::vector<PlantFault>& faults) {
   std::string fl;
   for (const PlantFault& f : faults)
-    fl += fmt::format(R"({}{{"time":{},"leg":{},"kind":"{}"}})", fl.empty() ? "" : ",", f.time, f.leg,
+    fl += fmt::format(R"({}{{"time":{},"leg":{},"kind":"{}"}})", fl.empty() ? "" : ",", f.time, f.leg.value(),
                       plant_fault_kind_name(f.kind));
   return "[" + fl + "]";
 }
 
 bool FaultInjector::init(const std::vector<PlantFault>& faults, std::string* why) {
   for (const PlantFault& f : faults)
-    if (f.leg < 1 || f.leg > 6 || !(f.time >= 0.0)) {
-      if (why) *why = "a fault needs a leg in 1..6 and a time >= 0";
+    if (!(f.time >= 0.0)) {
+      if (why) *why = "a fault needs a time >= 0";
       return false;
     }
   faults_ = faults;
@@ -88,14 +88,14 @@ bool FaultInjector::drop(const control::Message& m, control::Endpoint, void* sel
 }
 
 void FaultInjector::inject(plant::Plant& plant, const PlantFault& f) noexcept {
-  const int slot = f.leg - 1;
+  const LegSlot slot = f.leg.slot();
   switch (f.kind) {
     case PlantFaultKind::kHipEncoder: plant.inject_encoder_stuck(slot, hal::Joint::kHip, true); break;
     case PlantFaultKind::kScrewEncoder: plant.inject_encoder_stuck(slot, hal::Joint::kL1, true); break;
     case PlantFaultKind::kL2Encoder: plant.inject_encoder_stuck(slot, hal::Joint::kL2, true); break;
     case PlantFaultKind::kEStop: plant.inject_estop_pressed(slot, true); break;
     case PlantFaultKind::kEStopWire: plant.inject_estop_wire_broken(slot, true); break;
-    case PlantFaultKind::kSilent: silent_[static_cast<std::size_t>(f.leg)] = true; break;
+    case PlantFaultKind::kSilent: silent_[control::leg_endpoint(f.leg)] = true; break;
   }
 }
 

@@ -42,9 +42,9 @@ bool PlantSimulation::init(const RobotModel& robot, const PlantSimulationConfig&
   control::RobotRuntimeConfig rc;
   rc.leg = config.leg;
   rc.brain = config.brain;
-  rc.hardware = [this](int slot) { return std::make_unique<plant::PlantLegHardware>(*plant_, slot); };
-  rc.feedforward = [this](int slot) { return plant::ideal_feedforward(*plant_, slot); };
-  rc.braked = [this](int slot) { return plant_->brake_engaged(slot); };
+  rc.hardware = [this](LegSlot slot) { return std::make_unique<plant::PlantLegHardware>(*plant_, slot); };
+  rc.feedforward = [this](LegSlot slot) { return plant::ideal_feedforward(*plant_, slot); };
+  rc.braked = [this](LegSlot slot) { return plant_->brake_engaged(slot); };
   if (!runtime_.init(robot_, gait_, rc, &e)) return fail(e);
   faults_.attach(*runtime_.in_process_transport());
   for (std::size_t k = 0; k < 6; ++k) reset_to_home(robot_.legs[k].geometry, truth_kin_[k]);
@@ -171,8 +171,8 @@ void PlantSimulation::fill_row() {
   // The warm start extrapolates from the last two solves: only valid for consecutive ticks.
   const bool consecutive = t_ - t_fk_ == kPeriod;
   t_fk_ = t_;
-  for (int i = 0; i < 6; ++i) {
-    const std::size_t k = static_cast<std::size_t>(i);
+  for (LegSlot i : kLegSlots) {
+    const std::size_t k = i.index();
     const LegModel& leg = robot_.legs[k];
     const JointCoords q{plant_->truth(i, hal::Joint::kL1).position, plant_->truth(i, hal::Joint::kL2).position,
                         plant_->truth(i, hal::Joint::kHip).position};
@@ -188,7 +188,7 @@ void PlantSimulation::fill_row() {
       }
       truth_kin_[k].has_previous = false;
     }
-    const control::LegNodeState& s = runtime_.leg(i + 1).state();
+    const control::LegNodeState& s = runtime_.leg(i.number()).state();
     LegTelemetry& l = row_.legs[k];
     forward_kinematics(leg.geometry, q, truth_kin_[k]);  // on failure: the last good foot
     l.L1 = q.L1;

@@ -76,11 +76,11 @@ int main(int argc, char** argv) {
   control::RobotRuntimeConfig rc;
   rc.brain_enabled = false;  // legs only: the brain is hexplorer-robot, across the bus
   rc.transport = &tx;
-  rc.hardware = [&](int slot) { return std::make_unique<plant::PlantLegHardware>(*plant, slot); };
-  rc.feedforward = [&](int slot) { return plant::ideal_feedforward(*plant, slot, false); };
+  rc.hardware = [&](LegSlot slot) { return std::make_unique<plant::PlantLegHardware>(*plant, slot); };
+  rc.feedforward = [&](LegSlot slot) { return plant::ideal_feedforward(*plant, slot, false); };
   control::RobotRuntime runtime;
   if (!runtime.init(robot, gait, rc, &why)) return fail(why);
-  const auto mode = [&](int index) { return runtime.leg(index).state().mode; };
+  const auto mode = [&](LegNumber n) { return runtime.leg(n).state().mode; };
 
   apps::install_stop_handlers();
   const apps::RealtimeSetup rt = no_rt ? apps::RealtimeSetup{} : apps::enter_realtime(priority);
@@ -107,11 +107,11 @@ int main(int argc, char** argv) {
     const double t = hal::to_seconds(now);
     if (duration > 0.0 && t >= duration) break;
     bool all_stopped = true;
-    for (int i = 1; i <= 6; ++i)
+    for (LegNumber i : kLegNumbers)
       all_stopped = all_stopped && (mode(i) == control::LegMode::kHalted || mode(i) == control::LegMode::kFaulted);
     if (scale != 1.0) {  // real time once every leg is at the start pose (or beyond)
       bool all_ready = true;
-      for (int i = 1; i <= 6; ++i) {
+      for (LegNumber i : kLegNumbers) {
         const control::LegMode m = mode(i);
         all_ready = all_ready && (m == control::LegMode::kReady || m == control::LegMode::kWalking ||
                                   m == control::LegMode::kHalted || m == control::LegMode::kFaulted);
@@ -132,11 +132,11 @@ int main(int argc, char** argv) {
 
   // ---------------------------------------------------------------- summary (not real-time)
   int faulted = 0;
-  for (std::size_t k = 0; k < 6; ++k) {
-    const auto& s = runtime.leg(static_cast<int>(k) + 1).state();
+  for (LegNumber n : kLegNumbers) {
+    const auto& s = runtime.leg(n).state();
     faulted += s.mode == control::LegMode::kFaulted;
     if (!quiet)
-      std::printf("leg %zu: %s%s%s, %llu broadcasts, %llu estimates sent\n", k + 1, control::to_string(s.mode),
+      std::printf("leg %d: %s%s%s, %llu broadcasts, %llu estimates sent\n", n.value(), control::to_string(s.mode),
                   s.fault != control::FaultReason::kNone ? ", fault: " : "",
                   s.fault != control::FaultReason::kNone ? control::to_string(s.fault) : "",
                   static_cast<unsigned long long>(s.broadcasts), static_cast<unsigned long long>(s.estimates_sent));

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "hexplorer/sim/body_motion.hpp"
 
@@ -77,16 +78,16 @@ bool run_case(const RobotModel& robot, const gait::BodyInputs& raw, MarginMethod
     s.gait_tick(raw, sink);
     ++out.ticks;
     bool any_boundary = false;
-    for (int i = 0; i < 6; ++i)
+    for (LegSlot i : kLegSlots)
       if (s.leg_state(i).phase.support && s.leg_state(i).at_boundary) any_boundary = true;
     if (any_boundary) {
       ++out.jumps;
       out.jump_phi += s.phi() - phi_before;
     }
-    int limiting = -1;
+    std::optional<LegSlot> limiting;
     double tau_min = 1e300;
-    for (int i = 0; i < 6; ++i) {
-      const std::size_t k = static_cast<std::size_t>(i);
+    for (LegSlot i : kLegSlots) {
+      const std::size_t k = i.index();
       const gait::LegGaitState& st = s.leg_state(i);
       const gait::LegGaitModel& lm = s.gait_models().legs[k];
       LegDiag& d = out.legs[k];
@@ -120,7 +121,7 @@ bool run_case(const RobotModel& robot, const gait::BodyInputs& raw, MarginMethod
       }
       was_support[k] = sup;
     }
-    if (limiting >= 0) ++out.legs[static_cast<std::size_t>(limiting)].limiting_ticks;
+    if (limiting) ++out.legs[limiting->index()].limiting_ticks;
   }
   out.final_scale = shadow.input_scale;
   out.final_beta = shadow.beta;

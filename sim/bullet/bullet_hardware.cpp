@@ -4,9 +4,9 @@
 
 namespace hexplorer::bullet {
 
-BulletLegHardware::BulletLegHardware(BulletWorld& world, plant::Plant& plant, int leg) noexcept
+BulletLegHardware::BulletLegHardware(BulletWorld& world, plant::Plant& plant, LegSlot leg) noexcept
     : world_(&world), inner_(plant, leg) {
-  std::snprintf(name_.data(), name_.size(), "bullet leg slot %d", leg);
+  std::snprintf(name_.data(), name_.size(), "bullet leg slot %d", leg.value());
 }
 
 hal::ReturnType BulletLegHardware::read(hal::Time time, hal::Duration period, hal::LegSensors& sensors,

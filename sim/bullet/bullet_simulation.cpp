@@ -22,7 +22,7 @@ std::size_t sz(int i) { return static_cast<std::size_t>(i); }
 /// {L1 [N], L2 [N], hip [N m]} (positive pushing toward +).  A self-locking drive's load
 /// only resists — all of it when the motor works against it, `lowering` of it when the motor
 /// goes with it (plant.hpp) — so it adds to the Coulomb friction of that branch.
-control::LegFeedforward feedforward_under_load(const plant::Plant& plant, int slot, bool loaded,
+control::LegFeedforward feedforward_under_load(const plant::Plant& plant, LegSlot slot, bool loaded,
                                                const std::array<double, 3>& load, double lowering) {
   control::LegFeedforward ff;
   for (int j = 0; j < 3; ++j) {
@@ -94,16 +94,16 @@ bool BulletSimulation::init(const RobotModel& robot, const BulletSimulationConfi
   control::RobotRuntimeConfig rc;
   rc.leg = config_.leg;
   rc.brain = config.brain;
-  rc.hardware = [this](int slot) { return std::make_unique<BulletLegHardware>(*world_, *plant_, slot); };
+  rc.hardware = [this](LegSlot slot) { return std::make_unique<BulletLegHardware>(*world_, *plant_, slot); };
   // On the stand the drives are unloaded: the unloaded map; on the ground the chosen one.
-  rc.feedforward = [this](int slot) { return plant::ideal_feedforward(*plant_, slot, false); };
-  rc.braked = [this](int slot) { return plant_->brake_engaged(slot); };
+  rc.feedforward = [this](LegSlot slot) { return plant::ideal_feedforward(*plant_, slot, false); };
+  rc.braked = [this](LegSlot slot) { return plant_->brake_engaged(slot); };
   rc.after_legs = [this](hal::Time t) { world_->advance(t); };  // also when no leg reads (all FINALIZED)
   if (!runtime_.init(robot_, gait_, rc, &e)) return fail(e);
   faults_.attach(*runtime_.in_process_transport());
-  for (int i = 0; i < 6; ++i) {
-    const std::size_t k = sz(i);
-    if (!runtime_.make_leg_model(i + 1, plant::ideal_feedforward(*plant_, i, config.loaded_feedforward),
+  for (LegSlot i : kLegSlots) {
+    const std::size_t k = i.index();
+    if (!runtime_.make_leg_model(i.number(), plant::ideal_feedforward(*plant_, i, config.loaded_feedforward),
                                  ground_models_[k], &e))
       return fail(e);
     reset_to_home(robot_.legs[k].geometry, truth_kin_[k]);
@@ -189,7 +189,7 @@ bool BulletSimulation::bring_up(const std::function<void(const sim::TelemetryRow
     }
     if (phase == Phase::kLowering) {
       bool all = true;
-      for (int i = 0; i < 6; ++i) all = all && world_->foot_contact(i);
+      for (LegSlot i : kLegSlots) all = all && world_->foot_contact(i);
       // Let go once every foot is loaded (or, if some foot never touches, at the height
       // the springs predict, so a bad leg cannot hang the robot on the stand).
       if (all || world_->body().p_WB.y() < expected_standing_height() - 0.005) {
@@ -219,15 +219,15 @@ bool BulletSimulation::bring_up(const std::function<void(const sim::TelemetryRow
   if (ok && config_.standing_load_feedforward) {
     // Calibrated on the ground: the maps from here on include the loads the physics puts
     // on each drive while the robot stands (the body's weight through the legs).
-    for (int i = 0; i < 6 && ok; ++i) {
-      const std::size_t k = sz(i);
+    for (LegSlot i : kLegSlots) {
+      const std::size_t k = i.index();
       std::array<double, 3> load = world_->joint_load(i);
       for (double& l : load) l *= config_.standing_load_factor;
       const control::LegFeedforward ff = feedforward_under_load(*plant_, i, config_.loaded_feedforward, load,
                                                                 config_.plant.self_locking_lowering);
       control::LegNodeModel m;
       std::string why;
-      if (runtime_.make_leg_model(i + 1, ff, m, &why)) runtime_.leg_models()[k] = m;
+      if (runtime_.make_leg_model(i.number(), ff, m, &why)) runtime_.leg_models()[k] = m;
     }
   }
   if (ok) {
@@ -307,8 +307,8 @@ void BulletSimulation::fill_row() {
   std::array<bool, 6> contact{};
   const bool consecutive = t_ - t_fk_ == kPeriod;
   t_fk_ = t_;
-  for (int i = 0; i < 6; ++i) {
-    const std::size_t k = sz(i);
+  for (LegSlot i : kLegSlots) {
+    const std::size_t k = i.index();
     const LegModel& leg = robot_.legs[k];
     const JointCoords q{plant_->truth(i, hal::Joint::kL1).position, plant_->truth(i, hal::Joint::kL2).position,
                         plant_->truth(i, hal::Joint::kHip).position};
@@ -335,7 +335,7 @@ void BulletSimulation::fill_row() {
           std::max(fidelity_.max_foot_error, (foot_from_modelling(leg.geometry, s) - truth_kin_[k].p_LegFoot).norm());
       ++fidelity_.samples;
     }
-    const control::LegNodeState& st = runtime_.leg(i + 1).state();
+    const control::LegNodeState& st = runtime_.leg(i.number()).state();
     sim::LegTelemetry& l = row_.legs[k];
     l.L1 = q.L1;
     l.L2 = q.L2;

@@ -117,10 +117,10 @@ bool BulletWorld::Impl::build(std::string* why) {
   };
   std::array<LinkProps, kNumLegs> props{};
   double worst_off = 0.0;
-  for (int i = 0; i < kNumLegs; ++i) {
-    const LegModel& L = model.legs[sz(i)];
+  for (LegSlot i : kLegSlots) {
+    const LegModel& L = model.legs[i.index()];
     const LegGeometry& g = L.geometry;
-    LinkProps& p = props[sz(i)];
+    LinkProps& p = props[i.index()];
     p.hip = MassProps::from(L.hip_link);
     p.thigh = MassProps::from(L.thigh);
     p.shank = MassProps::from(L.shank);
@@ -179,10 +179,10 @@ bool BulletWorld::Impl::build(std::string* why) {
     return quat((P_parent.transpose() * R_pc * P_child).transpose());
   };
   const Eigen::Matrix3d I3 = Eigen::Matrix3d::Identity();
-  for (int i = 0; i < kNumLegs; ++i) {
-    const LegModel& L = model.legs[sz(i)];
+  for (LegSlot i : kLegSlots) {
+    const LegModel& L = model.legs[i.index()];
     const LegGeometry& g = L.geometry;
-    const LinkProps& p = props[sz(i)];
+    const LinkProps& p = props[i.index()];
     const Frame fh = principal(p.hip), ft = principal(p.thigh), fs = principal(p.shank);
     Frame ff;
     ff.I_diag = p.foot.diagonal();
@@ -207,7 +207,7 @@ bool BulletWorld::Impl::build(std::string* why) {
                        btVector3(0, 0, -1), bt(fs.P.transpose() * (Eigen::Vector3d(0, 0, -g.R2) - p.shank.com)),
                        bt(p.foot.com), true);
     mass += p.hip.m + p.thigh.m + p.shank.m + p.foot.m;
-    legs[sz(i)].sphere_local = bt(-p.foot.com);
+    legs[i.index()].sphere_local = bt(-p.foot.com);
   }
   mb->finalizeMultiDof();
   mb->setLinearDamping(0);
@@ -225,12 +225,12 @@ bool BulletWorld::Impl::build(std::string* why) {
   // ---- pose: body level at the held height, joints at the plant's positions
   held = true;
   update_targets(true);
-  for (int i = 0; i < kNumLegs; ++i) {
-    const Leg& l = legs[sz(i)];
+  for (LegSlot i : kLegSlots) {
+    const Leg& l = legs[i.index()];
     mb->setJointPos(link_of(i, 0), static_cast<btScalar>(l.target.theta3));
     mb->setJointPos(link_of(i, 1), static_cast<btScalar>(l.target.theta1));
     mb->setJointPos(link_of(i, 2), static_cast<btScalar>(l.target.theta2 - l.target.theta1));
-    mb->setJointPos(link_of(i, 3), static_cast<btScalar>(model.legs[sz(i)].foot.travel));
+    mb->setJointPos(link_of(i, 3), static_cast<btScalar>(model.legs[i.index()].foot.travel));
   }
   world->addMultiBody(mb.get());
 
@@ -248,7 +248,7 @@ bool BulletWorld::Impl::build(std::string* why) {
     mb->setBaseCollider(c.get());
     colliders.push_back(std::move(c));
   }
-  for (int i = 0; i < kNumLegs; ++i) {
+  for (LegSlot i : kLegSlots) {
     for (int k = 0; k < kLinksPerLeg; ++k) {
       auto c = std::make_unique<btMultiBodyLinkCollider>(mb.get(), link_of(i, k));
       if (k == 3) {
@@ -261,10 +261,10 @@ bool BulletWorld::Impl::build(std::string* why) {
         // convex margin), so the new point replaces the old (0.9 N at 10 sweeps, 4 % fewer
         // instructions a walking step).  The extra 1.4 mm only keeps speculative points of a
         // foot just above the ground, whose normal rows act only against penetration.
-        const btVector3 centre = legs[sz(i)].sphere_local;
-        const btScalar radius = static_cast<btScalar>(model.legs[sz(i)].foot.radius);
-        foot_shapes[sz(i)] = std::make_unique<btMultiSphereShape>(&centre, &radius, 1);
-        c->setCollisionShape(foot_shapes[sz(i)].get());
+        const btVector3 centre = legs[i.index()].sphere_local;
+        const btScalar radius = static_cast<btScalar>(model.legs[i.index()].foot.radius);
+        foot_shapes[i.index()] = std::make_unique<btMultiSphereShape>(&centre, &radius, 1);
+        c->setCollisionShape(foot_shapes[i.index()].get());
         c->setFriction(static_cast<btScalar>(config.foot_friction));
         c->setCollisionFlags(c->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
         world->addCollisionObject(c.get(), kGroupFoot, kGroupGround);
@@ -284,12 +284,13 @@ bool BulletWorld::Impl::build(std::string* why) {
 
   // ---- drive constraints (hip, θ1, θ2 − θ1) and the foot's travel limits
   const btScalar max_impulse = static_cast<btScalar>(config.motor_max_torque * h);
-  for (int i = 0; i < kNumLegs && config.drive == DriveModel::kConstraint; ++i) {
+  for (LegSlot i : kLegSlots) {
+    if (config.drive != DriveModel::kConstraint) break;
     for (int k = 0; k < 3; ++k) {
       auto m = std::make_unique<btMultiBodyJointMotor>(mb.get(), link_of(i, k), 0.0f, max_impulse);
       m->setErp(1.0f);
       m->setRhsClamp(static_cast<btScalar>(50.0));
-      legs[sz(i)].motor[k] = m.get();
+      legs[i.index()].motor[k] = m.get();
       world->addMultiBodyConstraint(m.get());
       constraints.push_back(std::move(m));
     }
@@ -327,7 +328,7 @@ std::unique_ptr<BulletWorld> BulletWorld::create(const RobotModel& model, plant:
   impl->plant = &plant;
   impl->config = config;
   impl->held_height = height;
-  impl->t = plant.time(0);
+  impl->t = plant.time(LegSlot(0));
   std::unique_ptr<BulletWorld> w(new BulletWorld(std::move(impl)));
   if (!w->impl_->build(why)) return nullptr;
   return w;

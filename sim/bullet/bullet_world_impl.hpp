@@ -36,7 +36,7 @@ inline Eigen::Matrix3d C_bt_thesis() {
 }
 
 constexpr int kLinksPerLeg = 4;  // hip, thigh, shank, foot
-inline int link_of(int leg, int k) { return kLinksPerLeg * leg + k; }
+inline int link_of(LegSlot leg, int k) { return kLinksPerLeg * leg.value() + k; }
 inline std::size_t sz(int i) { return static_cast<std::size_t>(i); }
 
 /// Bullet's multibody solver with its contact work arrays reserved up front: they only

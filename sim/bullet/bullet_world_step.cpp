@@ -10,9 +10,9 @@
 namespace hexplorer::bullet {
 
 void BulletWorld::Impl::update_targets(bool first) noexcept {
-  for (int i = 0; i < kNumLegs; ++i) {
-    Leg& l = legs[sz(i)];
-    const LegGeometry& g = model.legs[sz(i)].geometry;
+  for (LegSlot i : kLegSlots) {
+    Leg& l = legs[i.index()];
+    const LegGeometry& g = model.legs[i.index()].geometry;
     const JointCoords q{plant->truth(i, hal::Joint::kL1).position, plant->truth(i, hal::Joint::kL2).position,
                         plant->truth(i, hal::Joint::kHip).position};
     if (first) {
@@ -55,9 +55,9 @@ void BulletWorld::Impl::update_targets(bool first) noexcept {
 }
 
 void BulletWorld::Impl::apply_forces() noexcept {
-  for (int i = 0; i < kNumLegs; ++i) {
-    Leg& l = legs[sz(i)];
-    const FootSpring& f = model.legs[sz(i)].foot;
+  for (LegSlot i : kLegSlots) {
+    Leg& l = legs[i.index()];
+    const FootSpring& f = model.legs[i.index()].foot;
     const int k = link_of(i, 3);
     const double q = static_cast<double>(mb->getJointPos(k));
     const double qd = static_cast<double>(mb->getJointVel(k));
@@ -83,9 +83,9 @@ void BulletWorld::Impl::apply_forces() noexcept {
 }
 
 void BulletWorld::Impl::read_loads() noexcept {
-  for (int i = 0; i < kNumLegs; ++i) {
-    Leg& l = legs[sz(i)];
-    const LegGeometry& g = model.legs[sz(i)].geometry;
+  for (LegSlot i : kLegSlots) {
+    Leg& l = legs[i.index()];
+    const LegGeometry& g = model.legs[i.index()].geometry;
     // Generalized forces the drive constraints applied (impulse / step), in the chain's
     // coordinates (θ3, q1 = θ1, q2 = θ2 − θ1); in (θ1, θ2): τ_θ1 = τ_q1 − τ_q2, τ_θ2 = τ_q2.
     const bool constraint = config.drive == DriveModel::kConstraint;
@@ -104,7 +104,7 @@ void BulletWorld::Impl::read_loads() noexcept {
       const double v = std::isfinite(l.load[sz(j)]) ? l.load[sz(j)] : 0.0;
       plant->set_joint_load(i, static_cast<hal::Joint>(j), v);
     }
-    const double compression = model.legs[sz(i)].foot.travel - static_cast<double>(mb->getJointPos(link_of(i, 3)));
+    const double compression = model.legs[i.index()].foot.travel - static_cast<double>(mb->getJointPos(link_of(i, 3)));
     plant->set_loaded(i, compression >= config.contact_compression);
   }
 }
@@ -137,7 +137,7 @@ void BulletWorld::Impl::tune_gains() noexcept {
   btAlignedObjectArray<btVector3> scratch_v;
   force.resize(n, 0);
   out.resize(n, 0);
-  for (int i = 0; i < kNumLegs; ++i)
+  for (LegSlot i : kLegSlots)
     for (int j = 0; j < 3; ++j) {
       const int dof = 6 + link_of(i, j);  // one dof per link
       force[dof] = 1;
@@ -145,8 +145,8 @@ void BulletWorld::Impl::tune_gains() noexcept {
       force[dof] = 0;
       const double inv_m = static_cast<double>(out[dof]);
       const double m = inv_m > 0 ? 1.0 / inv_m : 0.0;
-      legs[sz(i)].K[j] = config.pd_stiffness_fraction * m / (h * h);
-      legs[sz(i)].C[j] = config.pd_damping_fraction * m / h;
+      legs[i.index()].K[j] = config.pd_stiffness_fraction * m / (h * h);
+      legs[i.index()].C[j] = config.pd_damping_fraction * m / h;
     }
 }
 
@@ -154,16 +154,16 @@ void BulletWorld::Impl::pose_kinematically() noexcept {
   // On the stand, feet in the air: the chain is where the drives put it, springs extended,
   // nothing loads the drives (the hanging legs' own weight, a few newtons against the
   // drives' 12–40 N of friction, is left out).
-  for (int i = 0; i < kNumLegs; ++i) {
-    Leg& l = legs[sz(i)];
+  for (LegSlot i : kLegSlots) {
+    Leg& l = legs[i.index()];
     for (int k = 0; k < 3; ++k) {
       mb->setJointPos(link_of(i, k), static_cast<btScalar>(l.p_des[k]));
       mb->setJointVel(link_of(i, k), static_cast<btScalar>(l.v_des[k]));
       l.tau[k] = 0.0;
     }
-    mb->setJointPos(link_of(i, 3), static_cast<btScalar>(model.legs[sz(i)].foot.travel));
+    mb->setJointPos(link_of(i, 3), static_cast<btScalar>(model.legs[i.index()].foot.travel));
     mb->setJointVel(link_of(i, 3), 0);
-    l.spring_force = model.legs[sz(i)].foot.preload;
+    l.spring_force = model.legs[i.index()].foot.preload;
     l.load = {0.0, 0.0, 0.0};
     for (int j = 0; j < 3; ++j) plant->set_joint_load(i, static_cast<hal::Joint>(j), 0.0);
     plant->set_loaded(i, false);
@@ -178,7 +178,7 @@ void BulletWorld::advance(hal::Time to) noexcept {
 void BulletWorld::step() noexcept {
   Impl& w = *impl_;
   const hal::Time next = w.t + w.dt;
-  for (int i = 0; i < kNumLegs; ++i) w.plant->advance(i, next);  // the drives, with the last loads
+  for (LegSlot i : kLegSlots) w.plant->advance(i, next);  // the drives, with the last loads
   w.update_targets(false);
   if (w.held) {
     w.held_height += w.held_vy * w.h;
@@ -257,35 +257,35 @@ double BulletWorld::total_mass() const noexcept { return impl_->mass; }
 
 double BulletWorld::dropped_inertia_ratio() const noexcept { return impl_->dropped_inertia; }
 
-Eigen::Vector3d BulletWorld::foot_W(int leg) const noexcept {
+Eigen::Vector3d BulletWorld::foot_W(LegSlot leg) const noexcept {
   const Impl& w = *impl_;
-  const btVector3 c = w.mb->localPosToWorld(link_of(leg, 3), w.legs[sz(leg)].sphere_local);
-  return thesis_from_bt(c) - Eigen::Vector3d(0, w.model.legs[sz(leg)].foot.radius, 0);
+  const btVector3 c = w.mb->localPosToWorld(link_of(leg, 3), w.legs[leg.index()].sphere_local);
+  return thesis_from_bt(c) - Eigen::Vector3d(0, w.model.legs[leg.index()].foot.radius, 0);
 }
 
-Eigen::Vector3d BulletWorld::kinematic_foot_W(int leg) const noexcept {
+Eigen::Vector3d BulletWorld::kinematic_foot_W(LegSlot leg) const noexcept {
   const Impl& w = *impl_;
   const int k = link_of(leg, 3);
   // q = 0 of the prismatic joint: the foot link's origin moved back up the strut by q.
-  const btVector3 origin = w.mb->localPosToWorld(k, w.legs[sz(leg)].sphere_local);
+  const btVector3 origin = w.mb->localPosToWorld(k, w.legs[leg.index()].sphere_local);
   const btVector3 axis = w.mb->localDirToWorld(k, btVector3(0, 0, -1));
   return thesis_from_bt(origin - w.mb->getJointPos(k) * axis);
 }
 
-double BulletWorld::spring_compression(int leg) const noexcept {
+double BulletWorld::spring_compression(LegSlot leg) const noexcept {
   const Impl& w = *impl_;
-  return w.model.legs[sz(leg)].foot.travel - static_cast<double>(w.mb->getJointPos(link_of(leg, 3)));
+  return w.model.legs[leg.index()].foot.travel - static_cast<double>(w.mb->getJointPos(link_of(leg, 3)));
 }
 
-double BulletWorld::spring_force(int leg) const noexcept { return impl_->legs[sz(leg)].spring_force; }
+double BulletWorld::spring_force(LegSlot leg) const noexcept { return impl_->legs[leg.index()].spring_force; }
 
-bool BulletWorld::foot_contact(int leg) const noexcept {
+bool BulletWorld::foot_contact(LegSlot leg) const noexcept {
   return spring_compression(leg) >= impl_->config.contact_compression;
 }
 
-std::array<double, 3> BulletWorld::joint_load(int leg) const noexcept { return impl_->legs[sz(leg)].load; }
+std::array<double, 3> BulletWorld::joint_load(LegSlot leg) const noexcept { return impl_->legs[leg.index()].load; }
 
-ModellingCoords BulletWorld::simulated_modelling(int leg) const noexcept {
+ModellingCoords BulletWorld::simulated_modelling(LegSlot leg) const noexcept {
   const Impl& w = *impl_;
   const double t3 = static_cast<double>(w.mb->getJointPos(link_of(leg, 0)));
   const double t1 = static_cast<double>(w.mb->getJointPos(link_of(leg, 1)));
@@ -293,9 +293,9 @@ ModellingCoords BulletWorld::simulated_modelling(int leg) const noexcept {
   return ModellingCoords{t1, t1 + t21, t3};
 }
 
-ModellingCoords BulletWorld::target_modelling(int leg) const noexcept { return impl_->legs[sz(leg)].target; }
+ModellingCoords BulletWorld::target_modelling(LegSlot leg) const noexcept { return impl_->legs[leg.index()].target; }
 
-Eigen::Vector3d BulletWorld::foot_ground_force(int leg) const noexcept {
+Eigen::Vector3d BulletWorld::foot_ground_force(LegSlot leg) const noexcept {
   const Impl& w = *impl_;
   const btCollisionObject* foot = w.mb->getLink(link_of(leg, 3)).m_collider;
   btVector3 f(0, 0, 0);
@@ -314,7 +314,7 @@ Eigen::Vector3d BulletWorld::foot_ground_force(int leg) const noexcept {
   return thesis_from_bt(f) / w.h;
 }
 
-Eigen::Vector3d BulletWorld::foot_axis_W(int leg) const noexcept {
+Eigen::Vector3d BulletWorld::foot_axis_W(LegSlot leg) const noexcept {
   return thesis_from_bt(impl_->mb->localDirToWorld(link_of(leg, 3), btVector3(0, 0, -1)));
 }
 
@@ -342,19 +342,19 @@ bool BulletWorld::base_on_ground() const noexcept {
   return false;
 }
 
-void BulletWorld::set_leg_push(int leg, const Eigen::Vector3d& force_W) noexcept {
-  if (leg < 0 || leg >= kNumLegs || !force_W.allFinite()) return;
-  impl_->legs[sz(leg)].push_W = force_W;
+void BulletWorld::set_leg_push(LegSlot leg, const Eigen::Vector3d& force_W) noexcept {
+  if (!force_W.allFinite()) return;
+  impl_->legs[leg.index()].push_W = force_W;
 }
 
 const BulletWorldConfig& BulletWorld::config() const noexcept { return impl_->config; }
 
-std::array<double, 3> BulletWorld::pd_stiffness(int leg) const noexcept {
-  const auto& l = impl_->legs[sz(leg)];
+std::array<double, 3> BulletWorld::pd_stiffness(LegSlot leg) const noexcept {
+  const auto& l = impl_->legs[leg.index()];
   return {l.K[0], l.K[1], l.K[2]};
 }
-std::array<double, 3> BulletWorld::pd_damping(int leg) const noexcept {
-  const auto& l = impl_->legs[sz(leg)];
+std::array<double, 3> BulletWorld::pd_damping(LegSlot leg) const noexcept {
+  const auto& l = impl_->legs[leg.index()];
   return {l.C[0], l.C[1], l.C[2]};
 }
 

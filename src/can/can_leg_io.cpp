@@ -4,6 +4,7 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 namespace hexplorer::can {
 
@@ -74,8 +75,9 @@ void CanLegIoLink::pump(hal::Time now) noexcept {
     ++stats_.frames_received;
     std::uint8_t node = 0;
     const can::MessageSpec* m = can::find_message(f.id, node);
-    if (m == nullptr || node < 1 || node > 6) continue;  // not ours (other traffic)
-    Leg& L = legs_[static_cast<std::size_t>(node - 1)];
+    const std::optional<LegNumber> leg = leg_number(node);
+    if (m == nullptr || !leg) continue;  // not ours (other traffic)
+    Leg& L = legs_[leg->slot().index()];
     if (m->message == can::MessageId::kIoCounts) {
       can::IoCounts c;
       if (!can::ok(can::decode(f, c))) {
@@ -124,19 +126,18 @@ void CanLegIoLink::pump(hal::Time now) noexcept {
   }
 }
 
-bool CanLegIoLink::latest(int leg, hal::LegSensors& out, hal::Time& arrived) const noexcept {
-  if (leg < 1 || leg > 6) return false;
-  const Leg& L = legs_[slot(leg)];
+bool CanLegIoLink::latest(LegNumber leg, hal::LegSensors& out, hal::Time& arrived) const noexcept {
+  const Leg& L = legs_[leg.slot().index()];
   if (!L.have) return false;
   out = L.sample;
   arrived = L.arrived;
   return true;
 }
 
-bool CanLegIoLink::sample_at(int leg, hal::Time now, hal::Duration period, hal::LegSensors& out,
+bool CanLegIoLink::sample_at(LegNumber leg, hal::Time now, hal::Duration period, hal::LegSensors& out,
                              hal::Time& arrived) noexcept {
   if (!latest(leg, out, arrived)) return false;
-  const Leg& L = legs_[slot(leg)];
+  const Leg& L = legs_[leg.slot().index()];
   if (now - arrived <= period / 2 || !L.have_prev || !(L.arrived > L.prev_arrived)) return true;
   const double f = std::chrono::duration<double>(now - L.arrived).count() /
                    std::chrono::duration<double>(L.arrived - L.prev_arrived).count();
@@ -147,11 +148,10 @@ bool CanLegIoLink::sample_at(int leg, hal::Time now, hal::Duration period, hal::
   return true;
 }
 
-bool CanLegIoLink::send_command(int leg, const hal::LegCommands& c) noexcept {
-  if (leg < 1 || leg > 6) return false;
-  Leg& L = legs_[slot(leg)];
+bool CanLegIoLink::send_command(LegNumber leg, const hal::LegCommands& c) noexcept {
+  Leg& L = legs_[leg.slot().index()];
   can::IoCommand m;
-  m.leg = static_cast<std::uint8_t>(leg);
+  m.leg = static_cast<std::uint8_t>(leg.value());
   for (std::size_t j = 0; j < 3; ++j) m.pwm[j] = c.pwm[j] > 1.0 ? 1.0 : (c.pwm[j] < -1.0 ? -1.0 : c.pwm[j]);
   m.brake = c.brake;
   m.estop_reset = c.estop_reset;
@@ -166,15 +166,15 @@ bool CanLegIoLink::send_command(int leg, const hal::LegCommands& c) noexcept {
   return true;
 }
 
-CanLegHardware::CanLegHardware(CanLegIoLink& link, int leg) noexcept : link_(&link), leg_(leg) {
-  std::snprintf(name_.data(), name_.size(), "CAN I/O leg %d", leg);
+CanLegHardware::CanLegHardware(CanLegIoLink& link, LegNumber leg) noexcept : link_(&link), leg_(leg) {
+  std::snprintf(name_.data(), name_.size(), "CAN I/O leg %d", leg.value());
 }
 
 hal::CallbackReturn CanLegHardware::on_activate(hal::Reason& why) noexcept {
   hal::LegSensors s;
   hal::Time t{};
   if (!link_->latest(leg_, s, t)) {
-    why.format("leg %d I/O: no sample from the board yet (is it powered and on the bus?)", leg_);
+    why.format("leg %d I/O: no sample from the board yet (is it powered and on the bus?)", leg_.value());
     return hal::CallbackReturn::kFailure;
   }
   return hal::CallbackReturn::kOk;
@@ -197,12 +197,12 @@ hal::ReturnType CanLegHardware::read(hal::Time time, hal::Duration period, hal::
   link_->pump(time);
   hal::Time arrived{};
   if (!link_->sample_at(leg_, time, period, sensors, arrived)) {
-    why.format("leg %d I/O: no sensor frames from the board", leg_);
+    why.format("leg %d I/O: no sensor frames from the board", leg_.value());
     return hal::ReturnType::kError;
   }
   const hal::Duration age = time - arrived;
   if (age > link_->config().sample_timeout) {
-    why.format("leg %d I/O: no sensor frames for %" PRId64 " ms", leg_,
+    why.format("leg %d I/O: no sensor frames for %" PRId64 " ms", leg_.value(),
                static_cast<std::int64_t>(std::chrono::duration_cast<std::chrono::milliseconds>(age).count()));
     return hal::ReturnType::kError;
   }
@@ -214,11 +214,11 @@ hal::ReturnType CanLegHardware::write(hal::Time, hal::Duration, const hal::LegCo
                                       hal::Reason& why) noexcept {
   for (double u : commands.pwm)
     if (!std::isfinite(u)) {
-      why.format("leg %d I/O: non-finite PWM duty", leg_);
+      why.format("leg %d I/O: non-finite PWM duty", leg_.value());
       return hal::ReturnType::kError;
     }
   if (!link_->send_command(leg_, commands)) {
-    why.format("leg %d I/O: command frame not sent (transmit queue full or bus down)", leg_);
+    why.format("leg %d I/O: command frame not sent (transmit queue full or bus down)", leg_.value());
     return hal::ReturnType::kError;
   }
   return hal::ReturnType::kOk;
@@ -234,8 +234,9 @@ bool CanLegIoBoard::receive(hal::Time now, hal::Duration period, hal::Reason& wh
     ++stats_.frames_received;
     std::uint8_t node = 0;
     const can::MessageSpec* m = can::find_message(f.id, node);
-    if (m == nullptr || m->message != can::MessageId::kIoCommand || node < 1 || node > 6) continue;
-    const auto k = static_cast<std::size_t>(node - 1);
+    const std::optional<LegNumber> leg = leg_number(node);
+    if (m == nullptr || m->message != can::MessageId::kIoCommand || !leg) continue;
+    const std::size_t k = leg->slot().index();
     if (local_[k] == nullptr) continue;  // another board's leg
     can::IoCommand c;
     if (!can::ok(can::decode(f, c))) {
@@ -268,10 +269,10 @@ bool CanLegIoBoard::receive(hal::Time now, hal::Duration period, hal::Reason& wh
 
 bool CanLegIoBoard::sample(hal::Time now, hal::Duration period, hal::Reason& why) noexcept {
   bool ok = true;
-  for (std::size_t k = 0; k < 6; ++k) {
-    hal::LegHardware* hw = local_[k];
+  for (LegSlot slot : kLegSlots) {
+    hal::LegHardware* hw = local_[slot.index()];
     if (hw == nullptr) continue;
-    Leg& L = legs_[k];
+    Leg& L = legs_[slot.index()];
     // The command watchdog: never move on a command older than command_timeout.
     if (!L.have_command || now - L.received > config_.command_timeout) {
       hal::Reason ignored;
@@ -289,7 +290,7 @@ bool CanLegIoBoard::sample(hal::Time now, hal::Duration period, hal::Reason& why
       continue;
     }
     can::Frame f;
-    const auto leg = static_cast<std::uint8_t>(k + 1);
+    const auto leg = static_cast<std::uint8_t>(slot.number().value());
     const can::IoCounts c{leg, s.counts[0], s.counts[1], s.counts[2]};
     const can::IoState st{leg, switch_bits(s), L.braking || s.estop_latched, L.seq, L.tick++};
     for (int part = 0; part < 2; ++part) {

@@ -293,7 +293,7 @@ void SocketCanTransport::handle_from_brain(const can::MessageSpec& spec, const c
 }
 
 void SocketCanTransport::handle_from_leg(const can::MessageSpec& spec, std::uint8_t leg, const can::Frame& f) noexcept {
-  LegParts& p = legs_[static_cast<std::size_t>(leg - 1)];
+  LegParts& p = legs_[LegNumber(leg).slot().index()];  // `handle` passes legs 1..6 only
   can::Status s = can::Status::kOk;
   switch (spec.message) {
     case can::MessageId::kPhaseEstimate: {

@@ -31,9 +31,6 @@ class SplitMix64 {
   std::uint64_t s_;
 };
 
-std::size_t slot(int leg) { return static_cast<std::size_t>(leg); }
-bool valid_leg(int leg) { return leg >= 0 && leg < kNumLegs; }
-
 bool check_range(const char* name, Range r, double lo, double hi, std::string* why) {
   if (!(r.lo <= r.hi) || !(r.lo >= lo) || !(r.hi <= hi)) {
     if (why) {
@@ -114,14 +111,14 @@ std::unique_ptr<Plant> Plant::create(const RobotModel& model, const PlantConfig&
   std::unique_ptr<Plant> p(new Plant());
   p->config_ = c;
   p->h_ = hal::to_seconds(c.physics_step);
-  for (int i = 0; i < kNumLegs; ++i) {
-    const LegModel& leg = model.legs[slot(i)];
+  for (LegSlot i : kLegSlots) {
+    const LegModel& leg = model.legs[i.index()];
     const LegGeometry& g = leg.geometry;
     const ActuatorModel* acts[3] = {&leg.screw1, &leg.screw2, &leg.hip};
     const double lo[3] = {g.L1_min, g.L2_min, g.theta3_min};
     const double hi[3] = {g.L1_max, g.L2_max, g.theta3_max};
     // One stream per leg, so a leg's parameters do not depend on the other legs'.
-    SplitMix64 rng(c.seed * 0x100000001B3ULL + static_cast<std::uint64_t>(i + 1) * 0x9E3779B97F4A7C15ULL);
+    SplitMix64 rng(c.seed * 0x100000001B3ULL + static_cast<std::uint64_t>(i.number().value()) * 0x9E3779B97F4A7C15ULL);
     for (int j = 0; j < 3; ++j) {
       const ActuatorModel& a = *acts[j];
       const bool hip = j == 2;
@@ -135,7 +132,7 @@ std::unique_ptr<Plant> Plant::create(const RobotModel& model, const PlantConfig&
         fail(why, std::string(prefix) + "empty joint range or backlash larger than a quarter of it");
         return nullptr;
       }
-      JointParams& jp = p->params_[slot(i)][static_cast<std::size_t>(j)];
+      JointParams& jp = p->params_[i.index()][static_cast<std::size_t>(j)];
       jp.max_speed = a.max_speed;
       jp.max_force = a.max_force;
       jp.backlash = a.backlash;
@@ -165,7 +162,7 @@ std::unique_ptr<Plant> Plant::create(const RobotModel& model, const PlantConfig&
       jp.stop_hi = hi[j] + sm;
 
       // Power-on state.
-      JointState& s = p->legs_[slot(i)].joints[static_cast<std::size_t>(j)];
+      JointState& s = p->legs_[i.index()].joints[static_cast<std::size_t>(j)];
       double q0 = 0.5 * (lo[j] + hi[j]);
       if (c.initial_pose == InitialPose::kRandom) q0 = lo[j] + (hi[j] - lo[j]) * rng.uniform();
       else if (c.initial_pose == InitialPose::kHome) q0 = hip ? hi[j] : lo[j];
@@ -177,20 +174,19 @@ std::unique_ptr<Plant> Plant::create(const RobotModel& model, const PlantConfig&
       s.raw0 = 0;
       s.raw0 = static_cast<std::int64_t>(std::floor((jp.encoder_at_output ? s.q : s.x) * jp.counts_per_unit + s.phase));
     }
-    LegState& ls = p->legs_[slot(i)];
+    LegState& ls = p->legs_[i.index()];
     ls.cmd = hal::LegCommands{};  // braked, zero duty
     ls.latched = p->switches_open(i);
   }
   return p;
 }
 
-const JointParams& Plant::params(int leg, Joint j) const noexcept {
-  return params_[slot(leg)][hal::idx(j)];
+const JointParams& Plant::params(LegSlot leg, Joint j) const noexcept {
+  return params_[leg.index()][hal::idx(j)];
 }
 
-void Plant::advance(int leg, hal::Time to) noexcept {
-  if (!valid_leg(leg)) return;
-  LegState& ls = legs_[slot(leg)];
+void Plant::advance(LegSlot leg, hal::Time to) noexcept {
+  LegState& ls = legs_[leg.index()];
   if (to <= ls.t) return;
   const hal::Duration dt = config_.physics_step;
   hal::Duration span = to - ls.t;
@@ -202,17 +198,17 @@ void Plant::advance(int leg, hal::Time to) noexcept {
 }
 
 void Plant::advance_all(hal::Time to) noexcept {
-  for (int i = 0; i < kNumLegs; ++i) advance(i, to);
+  for (LegSlot s : kLegSlots) advance(s, to);
 }
 
-void Plant::sync_time(int leg, hal::Time t) noexcept {
-  if (valid_leg(leg)) legs_[slot(leg)].t = t;
+void Plant::sync_time(LegSlot leg, hal::Time t) noexcept {
+  legs_[leg.index()].t = t;
 }
 
-hal::Time Plant::time(int leg) const noexcept { return legs_[slot(leg)].t; }
+hal::Time Plant::time(LegSlot leg) const noexcept { return legs_[leg.index()].t; }
 
-void Plant::step(int leg, double h) noexcept {
-  LegState& ls = legs_[slot(leg)];
+void Plant::step(LegSlot leg, double h) noexcept {
+  LegState& ls = legs_[leg.index()];
   const bool braked = ls.cmd.brake || ls.latched;
   for (std::size_t j = 0; j < 3; ++j) {
     JointState& s = ls.joints[j];
@@ -220,7 +216,7 @@ void Plant::step(int leg, double h) noexcept {
       s.v = 0.0;  // the brake holds the joint
       continue;
     }
-    step_joint(params_[slot(leg)][j], s, ls.cmd.pwm[j], ls.loaded, h);
+    step_joint(params_[leg.index()][j], s, ls.cmd.pwm[j], ls.loaded, h);
   }
   // The latch (Fig. 2.10): set by the line, whatever the controller does.
   if (switches_open(leg) || ls.estop_injected || ls.wire_broken) ls.latched = true;
@@ -325,31 +321,30 @@ std::int32_t Plant::count(const JointParams& p, const JointState& s) const noexc
   return static_cast<std::int32_t>(raw - s.raw0 + s.offset);
 }
 
-bool Plant::switches_open(int leg) const noexcept {
-  const LegState& ls = legs_[slot(leg)];
+bool Plant::switches_open(LegSlot leg) const noexcept {
+  const LegState& ls = legs_[leg.index()];
   for (std::size_t j = 0; j < 3; ++j) {
-    const JointParams& p = params_[slot(leg)][j];
+    const JointParams& p = params_[leg.index()][j];
     const double q = ls.joints[j].q;
     if (q <= p.estop_lo || q >= p.estop_hi) return true;
   }
   return false;
 }
 
-void Plant::set_commands(int leg, const hal::LegCommands& c) noexcept {
-  if (!valid_leg(leg)) return;
-  LegState& ls = legs_[slot(leg)];
+void Plant::set_commands(LegSlot leg, const hal::LegCommands& c) noexcept {
+  LegState& ls = legs_[leg.index()];
   ls.cmd = c;
   for (double& u : ls.cmd.pwm)
     if (!std::isfinite(u)) u = 0.0;
   if (c.estop_reset && !estop_line(leg)) ls.latched = false;
 }
 
-const hal::LegCommands& Plant::commands(int leg) const noexcept { return legs_[slot(leg)].cmd; }
+const hal::LegCommands& Plant::commands(LegSlot leg) const noexcept { return legs_[leg.index()].cmd; }
 
-hal::LegSensors Plant::sense(int leg) const noexcept {
+hal::LegSensors Plant::sense(LegSlot leg) const noexcept {
   hal::LegSensors out;
-  const LegState& ls = legs_[slot(leg)];
-  const auto& P = params_[slot(leg)];
+  const LegState& ls = legs_[leg.index()];
+  const auto& P = params_[leg.index()];
   out.stamp = ls.t;
   for (std::size_t j = 0; j < 3; ++j) out.counts[j] = count(P[j], ls.joints[j]);
   for (std::size_t j = 0; j < 2; ++j) out.screw_under_travel[j] = ls.joints[j].q <= P[j].switch_lo;
@@ -361,35 +356,34 @@ hal::LegSensors Plant::sense(int leg) const noexcept {
   return out;
 }
 
-JointTruth Plant::truth(int leg, Joint j) const noexcept {
-  const JointState& s = legs_[slot(leg)].joints[hal::idx(j)];
+JointTruth Plant::truth(LegSlot leg, Joint j) const noexcept {
+  const JointState& s = legs_[leg.index()].joints[hal::idx(j)];
   return {s.q, s.x, s.v};
 }
 
-bool Plant::estop_line(int leg) const noexcept {
-  const LegState& ls = legs_[slot(leg)];
+bool Plant::estop_line(LegSlot leg) const noexcept {
+  const LegState& ls = legs_[leg.index()];
   return switches_open(leg) || ls.estop_injected || ls.wire_broken;
 }
-bool Plant::estop_latched(int leg) const noexcept { return legs_[slot(leg)].latched; }
-bool Plant::brake_engaged(int leg) const noexcept {
-  return legs_[slot(leg)].latched || legs_[slot(leg)].cmd.brake;
+bool Plant::estop_latched(LegSlot leg) const noexcept { return legs_[leg.index()].latched; }
+bool Plant::brake_engaged(LegSlot leg) const noexcept {
+  return legs_[leg.index()].latched || legs_[leg.index()].cmd.brake;
 }
 
 void Plant::set_on_stand() noexcept {
   for (auto& ls : legs_) ls.loaded = false;
 }
-void Plant::set_loaded(int leg, bool is_loaded) noexcept {
-  if (valid_leg(leg)) legs_[slot(leg)].loaded = is_loaded;
+void Plant::set_loaded(LegSlot leg, bool is_loaded) noexcept {
+  legs_[leg.index()].loaded = is_loaded;
 }
-bool Plant::loaded(int leg) const noexcept { return legs_[slot(leg)].loaded; }
-void Plant::set_joint_load(int leg, Joint j, double force) noexcept {
-  if (valid_leg(leg) && std::isfinite(force)) legs_[slot(leg)].joints[hal::idx(j)].external_load = force;
+bool Plant::loaded(LegSlot leg) const noexcept { return legs_[leg.index()].loaded; }
+void Plant::set_joint_load(LegSlot leg, Joint j, double force) noexcept {
+  if (std::isfinite(force)) legs_[leg.index()].joints[hal::idx(j)].external_load = force;
 }
 
-void Plant::inject_encoder_stuck(int leg, Joint j, bool stuck) noexcept {
-  if (!valid_leg(leg)) return;
-  JointState& s = legs_[slot(leg)].joints[hal::idx(j)];
-  const JointParams& p = params_[slot(leg)][hal::idx(j)];
+void Plant::inject_encoder_stuck(LegSlot leg, Joint j, bool stuck) noexcept {
+  JointState& s = legs_[leg.index()].joints[hal::idx(j)];
+  const JointParams& p = params_[leg.index()][hal::idx(j)];
   if (stuck && !s.stuck) {
     s.frozen = count(p, s);
     s.stuck = true;
@@ -399,44 +393,37 @@ void Plant::inject_encoder_stuck(int leg, Joint j, bool stuck) noexcept {
     s.offset = static_cast<std::int64_t>(s.frozen) - count(p, s);  // resume from the frozen count
   }
 }
-void Plant::inject_estop_pressed(int leg, bool pressed) noexcept {
-  if (!valid_leg(leg)) return;
-  legs_[slot(leg)].estop_injected = pressed;
-  if (pressed) legs_[slot(leg)].latched = true;
+void Plant::inject_estop_pressed(LegSlot leg, bool pressed) noexcept {
+  legs_[leg.index()].estop_injected = pressed;
+  if (pressed) legs_[leg.index()].latched = true;
 }
-void Plant::inject_estop_wire_broken(int leg, bool broken) noexcept {
-  if (!valid_leg(leg)) return;
-  legs_[slot(leg)].wire_broken = broken;
-  if (broken) legs_[slot(leg)].latched = true;
+void Plant::inject_estop_wire_broken(LegSlot leg, bool broken) noexcept {
+  legs_[leg.index()].wire_broken = broken;
+  if (broken) legs_[leg.index()].latched = true;
 }
-void Plant::clear_faults(int leg) noexcept {
-  if (!valid_leg(leg)) return;
+void Plant::clear_faults(LegSlot leg) noexcept {
   for (int j = 0; j < 3; ++j) inject_encoder_stuck(leg, static_cast<Joint>(j), false);
   inject_estop_pressed(leg, false);
   inject_estop_wire_broken(leg, false);
 }
 
-void Plant::operator_move(int leg, Joint j, double position) noexcept {
-  if (!valid_leg(leg) || !std::isfinite(position)) return;
-  JointState& s = legs_[slot(leg)].joints[hal::idx(j)];
+void Plant::operator_move(LegSlot leg, Joint j, double position) noexcept {
+  if (!std::isfinite(position)) return;
+  JointState& s = legs_[leg.index()].joints[hal::idx(j)];
   const double d = position - s.q;
   s.q += d;
   s.x += d;
   s.v = 0.0;
-  clamp_to_stops(params_[slot(leg)][hal::idx(j)], s);
+  clamp_to_stops(params_[leg.index()][hal::idx(j)], s);
 }
 
 // ------------------------------------------------------------------------ PlantLegHardware
 
-PlantLegHardware::PlantLegHardware(Plant& plant, int leg) noexcept : plant_(&plant), leg_(leg) {
-  std::snprintf(name_.data(), name_.size(), "plant leg slot %d", leg);
+PlantLegHardware::PlantLegHardware(Plant& plant, LegSlot leg) noexcept : plant_(&plant), leg_(leg) {
+  std::snprintf(name_.data(), name_.size(), "plant leg slot %d", leg.value());
 }
 
-hal::CallbackReturn PlantLegHardware::on_configure(hal::Reason& why) noexcept {
-  if (!valid_leg(leg_)) {
-    why.format("leg slot %d is not in 0..%d", leg_, kNumLegs - 1);
-    return hal::CallbackReturn::kFailure;
-  }
+hal::CallbackReturn PlantLegHardware::on_configure(hal::Reason&) noexcept {
   brake();
   return hal::CallbackReturn::kOk;
 }
@@ -519,7 +506,7 @@ control::FeedforwardBranch sweep_branch(const JointParams& p, int dir, bool load
 }
 }  // namespace
 
-control::LegFeedforward ideal_feedforward(const Plant& plant, int slot, bool loaded) {
+control::LegFeedforward ideal_feedforward(const Plant& plant, LegSlot slot, bool loaded) {
   control::LegFeedforward ff;
   for (int j = 0; j < 3; ++j) {
     const JointParams& p = plant.params(slot, static_cast<hal::Joint>(j));

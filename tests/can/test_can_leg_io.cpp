@@ -56,7 +56,7 @@ struct LoopbackRig {
   can::CanLegIoLink link{bus.a()};
   ScriptedLeg leg3;
   can::CanLegIoBoard board{bus.b(), {nullptr, nullptr, &leg3, nullptr, nullptr, nullptr}};
-  can::CanLegHardware hw{link, 3};
+  can::CanLegHardware hw{link, LegNumber(3)};
   hal::Reason why;
   hal::Time t{};
 };
@@ -99,8 +99,8 @@ TEST(CanLegIoLoopback, CountsSwitchesAndCommandsCrossIntact) {
   r.t += 10ms;
   ASSERT_TRUE(r.board.sample(r.t, 10ms, r.why));
   ASSERT_EQ(r.hw.read(r.t, 10ms, s, r.why), hal::ReturnType::kOk);
-  EXPECT_EQ(r.link.applied_seq(3), 1);
-  EXPECT_FALSE(r.link.board_braking(3));
+  EXPECT_EQ(r.link.applied_seq(LegNumber(3)), 1);
+  EXPECT_FALSE(r.link.board_braking(LegNumber(3)));
   // Non-finite duties never reach the bus.
   c.pwm[1] = std::nan("");
   EXPECT_EQ(r.hw.write(r.t, 10ms, c, r.why), hal::ReturnType::kError);
@@ -150,7 +150,7 @@ TEST(CanLegIoLoopback, BoardBrakesWithinItsWatchdogWhenCommandsStop) {
   for (double u : r.leg3.last.pwm) EXPECT_EQ(u, 0.0);
   hal::LegSensors s;
   ASSERT_EQ(r.hw.read(r.t, 10ms, s, r.why), hal::ReturnType::kOk);
-  EXPECT_TRUE(r.link.board_braking(3));
+  EXPECT_TRUE(r.link.board_braking(LegNumber(3)));
   EXPECT_GT(r.board.statistics().watchdog_brakes, 0u);
 }
 
@@ -214,11 +214,12 @@ struct RemoteIoRobot {
     host_port = &host;
     board_port = &boards;
     link = std::make_unique<can::CanLegIoLink>(host);
-    rig.make_hardware = [this](plant::Plant& p, int slot) -> std::unique_ptr<hal::LegHardware> {
-      if (slot == 0) {  // the boards power up first: all six drivers, then a first sample
+    rig.make_hardware = [this](plant::Plant& p, LegSlot slot) -> std::unique_ptr<hal::LegHardware> {
+      if (slot == kLegSlots.front()) {  // the boards power up first: all six drivers, then a first sample
         std::array<hal::LegHardware*, 6> local{};
-        for (std::size_t i = 0; i < 6; ++i) {
-          drivers[i] = std::make_unique<plant::PlantLegHardware>(p, static_cast<int>(i));
+        for (LegSlot s : kLegSlots) {
+          const std::size_t i = s.index();
+          drivers[i] = std::make_unique<plant::PlantLegHardware>(p, s);
           hal::Reason r;
           drivers[i]->on_configure(r);
           drivers[i]->on_activate(r);
@@ -228,7 +229,7 @@ struct RemoteIoRobot {
         board->sample(rig.t, test::Rig::kPeriod, why);
         link->pump(rig.t);
       }
-      return std::make_unique<can::CanLegHardware>(*link, slot + 1);
+      return std::make_unique<can::CanLegHardware>(*link, slot.number());
     };
     rig.before_legs = [this](hal::Time t) {
       if (!board_alive) return;
@@ -278,8 +279,8 @@ void walk_then_cut_the_boards(RemoteIoRobot& r, double seconds) {
   // did not show the motion it was driving — an encoder fault just before (extrapolation
   // cannot predict a start).
   int hal_errors = 0;
-  for (int leg = 1; leg <= 6; ++leg) {
-    std::printf("  leg %d: %s\n", leg, to_string(r.rig.leg(leg).state().fault));
+  for (LegNumber leg : kLegNumbers) {
+    std::printf("  leg %d: %s\n", leg.value(), to_string(r.rig.leg(leg).state().fault));
     if (r.rig.leg(leg).state().fault == control::FaultReason::kHardware) ++hal_errors;
   }
   EXPECT_GE(hal_errors, 4);

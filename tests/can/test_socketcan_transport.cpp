@@ -346,16 +346,16 @@ struct CanRig {
     RobotRuntimeConfig rc;
     rc.transport = legs_tx.get();
     rc.brain_transport = brain_tx.get();
-    rc.hardware = [this](int slot) { return std::make_unique<plant::PlantLegHardware>(*plant, slot); };
-    rc.feedforward = [this](int slot) { return test::plant_feedforward(*plant, slot); };
+    rc.hardware = [this](LegSlot slot) { return std::make_unique<plant::PlantLegHardware>(*plant, slot); };
+    rc.feedforward = [this](LegSlot slot) { return test::plant_feedforward(*plant, slot); };
     if (!runtime.init(robot, gait, rc, why)) return false;
-    for (int i = 1; i <= 6; ++i) legs[static_cast<std::size_t>(i - 1)] = &runtime.leg(i);
+    for (LegSlot s : kLegSlots) legs[s.index()] = &runtime.leg(s.number());
     return true;
   }
-  std::array<bool, 6> board_alive{true, true, true, true, true, true};  ///< false: that board is dead (silent)
+  std::array<bool, 6> board_alive{true, true, true, true, true, true};  ///< by slot; false: that board is dead (silent)
   void step() {
     t += kPeriod;
-    for (int i = 1; i <= 6; ++i) runtime.set_leg_enabled(i, board_alive[static_cast<std::size_t>(i - 1)]);
+    for (LegSlot s : kLegSlots) runtime.set_leg_enabled(s.number(), board_alive[s.index()]);
     runtime.step(t, input);
   }
   template <typename Pred>
@@ -412,9 +412,9 @@ TEST(SocketCanTransport, TheRobotHomesStandsAndWalksOverRealFrames) {
   ASSERT_EQ(rig.brain.mode, BrainMode::kWalking)
       << "halted: leg " << rig.brain.halt.leg << " " << to_string(rig.brain.halt.reason);
   const double walking_at = hal::to_seconds(rig.t), phi0 = rig.brain.gait.phi;
-  for (int i = 0; i < 6; ++i) {
-    EXPECT_TRUE(rig.brain.home_results[static_cast<std::size_t>(i)].ok) << "leg " << i + 1;
-    EXPECT_GT(rig.brain.home_results[static_cast<std::size_t>(i)].duration, 1.0) << "leg " << i + 1;
+  for (LegSlot s : kLegSlots) {
+    EXPECT_TRUE(rig.brain.home_results[s.index()].ok) << "leg " << s.number().value();
+    EXPECT_GT(rig.brain.home_results[s.index()].duration, 1.0) << "leg " << s.number().value();
   }
   const std::size_t frames_at_walk = recorded;
   rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 4.0, drain);
@@ -470,16 +470,17 @@ TEST(SocketCanTransport, TheRobotHomesStandsAndWalksOverRealFrames) {
   // requests go unanswered for silent_timeout = 60 ms, + two ticks), and every other leg
   // must brake on the halt it receives over CAN — no deadlock, no leg walking on.
   const hal::Time t_dead = rig.t;
-  rig.board_alive[4] = false;
+  const LegNumber dead(5);
+  rig.board_alive[dead.slot().index()] = false;
   ASSERT_TRUE(rig.run_until([&] { return rig.brain.mode == BrainMode::kHalted; }, 1.0));
   const double halt_after = rig.brain.halt.time - hal::to_seconds(t_dead);
   EXPECT_EQ(rig.brain.halt.leg, 5);
   EXPECT_EQ(rig.brain.halt.reason, FaultReason::kLegSilent);
   EXPECT_LE(halt_after, 0.100 + 1e-9);
   rig.run_until([] { return false; }, 0.05);  // two ticks: the halt frame reaches the boards
-  for (std::size_t k = 0; k < 6; ++k) {
-    if (k == 4) continue;
-    EXPECT_EQ(rig.legs[k]->state().mode, LegMode::kHalted) << "leg " << k + 1;
+  for (LegNumber n : kLegNumbers) {
+    if (n == dead) continue;
+    EXPECT_EQ(rig.legs[n.slot().index()]->state().mode, LegMode::kHalted) << "leg " << n.value();
   }
   std::printf("leg 5 silent: the brain halted naming it %.0f ms after its board died\n", 1e3 * halt_after);
 }
@@ -544,10 +545,10 @@ void walk_with_faulty_frames(double p, bool& halted_out) {
   if (halted) {
     EXPECT_NE(rig.brain.halt.reason, FaultReason::kNone);  // a halt names its reason
     rig.run_until([] { return false; }, 0.5, check_no_stale_walk);
-    for (std::size_t k = 0; k < 6; ++k) {
-      const LegMode m = rig.legs[k]->state().mode;
-      EXPECT_TRUE(m == LegMode::kHalted || m == LegMode::kFaulted) << "leg " << k + 1 << " " << to_string(m);
-      EXPECT_TRUE(rig.plant->brake_engaged(static_cast<int>(k))) << "leg " << k + 1;
+    for (LegSlot s : kLegSlots) {
+      const LegMode m = rig.legs[s.index()]->state().mode;
+      EXPECT_TRUE(m == LegMode::kHalted || m == LegMode::kFaulted) << "leg " << s.number().value() << " " << to_string(m);
+      EXPECT_TRUE(rig.plant->brake_engaged(s)) << "leg " << s.number().value();
     }
   } else {
     for (const auto& l : rig.legs) EXPECT_EQ(l->state().mode, LegMode::kWalking);

@@ -12,6 +12,7 @@
 
 #include "hexplorer/control/brain_node.hpp"
 #include "hexplorer/hal/leg_hardware.hpp"
+#include "hexplorer/kinematics/leg_id.hpp"
 
 namespace hexplorer::test {
 
@@ -26,7 +27,7 @@ struct ProbeLog {
 
 class ProbeLeg final : public hal::LegHardware {
  public:
-  ProbeLeg(ProbeLog& log, int slot) : log_(log), slot_(static_cast<std::size_t>(slot)) {}
+  ProbeLeg(ProbeLog& log, LegSlot slot) : log_(log), slot_(slot.index()) {}
   const char* name() const noexcept override { return "probe leg"; }
   hal::CallbackReturn on_configure(hal::Reason& why) noexcept override {
     if (static_cast<int>(slot_) != log_.fail_configure_slot) return hal::CallbackReturn::kOk;

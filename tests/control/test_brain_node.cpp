@@ -22,8 +22,8 @@ plant::PlantConfig stand_plant(std::uint64_t seed = 1) {
 }
 
 bool all_braked(const Rig& rig) {
-  for (int i = 0; i < 6; ++i)
-    if (!rig.plant->brake_engaged(i)) return false;
+  for (LegSlot s : kLegSlots)
+    if (!rig.plant->brake_engaged(s)) return false;
   return true;
 }
 
@@ -49,11 +49,11 @@ TEST(BrainNode, HomesLegsOneAtATimeThenStandsAndWalks) {
       << fault_joint_name(rig.brain.halt.joint);
   EXPECT_EQ(max_homing, 1);
   double total = 0;
-  for (int i = 1; i <= 6; ++i) {
-    const HomeResultMsg& r = rig.brain.home_results[static_cast<std::size_t>(i - 1)];
+  for (LegNumber n : kLegNumbers) {
+    const HomeResultMsg& r = rig.brain.home_results[n.slot().index()];
     EXPECT_TRUE(r.ok);
     total += r.duration;
-    std::printf("leg %d homed in %.2f s, hip span %.4f rad\n", i, r.duration, r.hip_span);
+    std::printf("leg %d homed in %.2f s, hip span %.4f rad\n", n.value(), r.duration, r.hip_span);
   }
   std::printf("walking after %.2f s (homing total %.2f s)\n", rig.now(), total);
   // Walk 4 s swimming: no fault, every round answered.  (Longer walks on the plant drift
@@ -89,26 +89,26 @@ TEST(BrainNode, LegFiveHipEncoderDiesInSupportSafeHaltWithin100ms) {
   // Wait for leg 5 to be a support leg well inside its support phase.
   ASSERT_TRUE(rig.run_until(
       [&] {
-        const LegNodeState& s = rig.leg(5).state();
+        const LegNodeState& s = rig.leg(LegNumber(5)).state();
         return s.gait.phase.support && s.motion.support && s.gait.phase.phi_S > 0.2 && s.gait.phase.phi_S < 0.6;
       },
       10.0));
   ASSERT_EQ(rig.brain.mode, BrainMode::kWalking);
   const double t_inject = rig.now();
-  const double v_hip = rig.leg(5).state().v_reference[2];
-  rig.plant->inject_encoder_stuck(4, hal::Joint::kHip, true);  // slot 4 = leg 5
+  const double v_hip = rig.leg(LegNumber(5)).state().v_reference[2];
+  rig.plant->inject_encoder_stuck(LegNumber(5).slot(), hal::Joint::kHip, true);
   // Step until every leg's brake holds.
   double t_fault = -1, t_halt = -1, t_braked = -1;
   const bool done = rig.run_until(
       [&] {
-        if (t_fault < 0 && rig.leg(5).state().mode == LegMode::kFaulted) t_fault = rig.now();
+        if (t_fault < 0 && rig.leg(LegNumber(5)).state().mode == LegMode::kFaulted) t_fault = rig.now();
         if (t_halt < 0 && rig.brain.mode == BrainMode::kHalted) t_halt = rig.now();
         if (t_fault >= 0 && t_braked < 0 && all_braked(rig)) t_braked = rig.now();
         return t_braked >= 0;
       },
       5.0);
   ASSERT_TRUE(done) << "no safe halt within 5 s of the encoder failure";
-  EXPECT_TRUE(rig.leg(5).state().gait.phase.support) << "leg 5 was expected to fail in support";
+  EXPECT_TRUE(rig.leg(LegNumber(5)).state().gait.phase.support) << "leg 5 was expected to fail in support";
   const HaltReport& h = rig.brain.halt;
   EXPECT_TRUE(h.halted);
   EXPECT_EQ(h.leg, 5);
@@ -126,17 +126,17 @@ TEST(BrainNode, LegFiveHipEncoderDiesInSupportSafeHaltWithin100ms) {
   // No deadlock: the nodes keep running, the legs stay braked, the other legs are halted
   // (not faulted, not waiting), and the support feet hold.
   std::array<double, 6> L1{};
-  for (int i = 0; i < 6; ++i) L1[static_cast<std::size_t>(i)] = rig.plant->truth(i, hal::Joint::kL1).position;
+  for (LegSlot s : kLegSlots) L1[s.index()] = rig.plant->truth(s, hal::Joint::kL1).position;
   const std::uint64_t ticks = rig.brain.ticks;
   for (int k = 0; k < 200; ++k) rig.step();
   EXPECT_EQ(rig.brain.ticks, ticks + 200);
   EXPECT_TRUE(all_braked(rig));
-  for (int i = 1; i <= 6; ++i) {
-    if (i == 5) continue;
-    EXPECT_EQ(rig.leg(i).state().mode, LegMode::kHalted) << "leg " << i;
-    EXPECT_EQ(rig.plant->truth(i - 1, hal::Joint::kL1).position, L1[static_cast<std::size_t>(i - 1)]);
+  for (LegNumber n : kLegNumbers) {
+    if (n == LegNumber(5)) continue;
+    EXPECT_EQ(rig.leg(n).state().mode, LegMode::kHalted) << "leg " << n.value();
+    EXPECT_EQ(rig.plant->truth(n.slot(), hal::Joint::kL1).position, L1[n.slot().index()]);
   }
-  EXPECT_EQ(rig.leg(5).state().mode, LegMode::kFaulted);
+  EXPECT_EQ(rig.leg(LegNumber(5)).state().mode, LegMode::kFaulted);
 }
 
 // The encoder watch's physics (encoder_watch.hpp, the edge watch (a)): a dead encoder is told
@@ -174,18 +174,18 @@ TEST(BrainNode, DeadEncoderInSupportHaltsWithinItsCountBound) {
           rig.input = c.cmd;
           rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 1.0);
           const auto in_window = [&] {
-            const LegNodeState& s = rig.leg(5).state();
+            const LegNodeState& s = rig.leg(LegNumber(5)).state();
             return rig.brain.mode != BrainMode::kWalking ||
                    (s.gait.phase.support && s.motion.support && !s.motion.planted && s.gait.phase.phi_S >= phi &&
                     s.gait.phase.phi_S < phi + 0.1);
           };
           if (!rig.run_until(in_window, 20.0) || rig.brain.mode != BrainMode::kWalking) continue;  // walk ended first
-          const LegNodeState& s5 = rig.leg(5).state();
+          const LegNodeState& s5 = rig.leg(LegNumber(5)).state();
           const double v = s5.v_reference[joint];
-          const double v_true = rig.plant->truth(4, static_cast<hal::Joint>(joint)).velocity;
+          const double v_true = rig.plant->truth(LegNumber(5).slot(), static_cast<hal::Joint>(joint)).velocity;
           const bool past_gap = s5.edge_dir[joint] * v > 0.0;
           const double t_inject = rig.now();
-          rig.plant->inject_encoder_stuck(4, static_cast<hal::Joint>(joint), true);
+          rig.plant->inject_encoder_stuck(LegNumber(5).slot(), static_cast<hal::Joint>(joint), true);
           double t_braked = -1;
           ASSERT_TRUE(rig.run_until(
               [&] {
@@ -328,15 +328,15 @@ TEST(BrainNode, LostFaultReportStillHaltsThroughSilence) {
   rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 1.0);
   ASSERT_EQ(rig.brain.mode, BrainMode::kWalking);
   rig.tx->set_drop_filter(drop_faults);
-  rig.plant->inject_estop_pressed(1, true);  // leg 2's E-stop: it faults at once
+  rig.plant->inject_estop_pressed(LegNumber(2).slot(), true);  // the leg faults at once
   double t_fault = -1;
   ASSERT_TRUE(rig.run_until(
       [&] {
-        if (t_fault < 0 && rig.leg(2).state().mode == LegMode::kFaulted) t_fault = rig.now();
+        if (t_fault < 0 && rig.leg(LegNumber(2)).state().mode == LegMode::kFaulted) t_fault = rig.now();
         return rig.brain.mode == BrainMode::kHalted;
       },
       2.0));
-  EXPECT_EQ(rig.leg(2).state().fault, FaultReason::kEStopLatched);
+  EXPECT_EQ(rig.leg(LegNumber(2)).state().fault, FaultReason::kEStopLatched);
   EXPECT_EQ(rig.brain.halt.leg, 2);
   EXPECT_EQ(rig.brain.halt.reason, FaultReason::kLegSilent);
   // Bound: 2 missed rounds + the deadline after its last estimate (250 ms), +1 tick.
@@ -360,21 +360,22 @@ TEST(BrainNode, HomingTimeoutHaltsTheRobotAndNamesTheLeg) {
   // feed-forward duty of the homing speed (up to the 5 mm/s homing speed once the PI has
   // wound up): it moves (so the encoder watch is quiet) but cannot cover the 21.5 mm to its
   // switch within the 3 s stage timeout configured here (≤ 15 mm at 5 mm/s).
-  const plant::JointParams& p = rig.plant->params(0, hal::Joint::kL1);
-  const LegNodeModel& lm = rig.leg_models[0];
+  const LegSlot leg1 = LegNumber(1).slot();
+  const plant::JointParams& p = rig.plant->params(leg1, hal::Joint::kL1);
+  const LegNodeModel& lm = rig.leg_models[leg1.index()];
   const double v_creep = 0.0005;
   const double u = std::fabs(feedforward_pwm(lm.velocity[0].feedforward, -lm.config.screw_home_speed));
   const double ue = p.gain_reverse * (u - p.dead_band_reverse) / (1.0 - p.dead_band_reverse);
   const double load = p.max_force * ue - p.coulomb[0] - v_creep * (p.max_force / p.max_speed + p.viscous[0]);
-  rig.plant->set_joint_load(0, hal::Joint::kL1, load);
+  rig.plant->set_joint_load(leg1, hal::Joint::kL1, load);
   brain_node_request_home(rig.brain);
   ASSERT_TRUE(rig.run_until([&] { return rig.brain.mode == BrainMode::kHalted; }, 30.0));
   EXPECT_EQ(rig.brain.halt.leg, 1);
   EXPECT_EQ(rig.brain.halt.reason, FaultReason::kHomingTimeout);
   EXPECT_EQ(rig.brain.halt.joint, 0);
   EXPECT_NEAR(rig.now(), 3.0, 0.1);
-  EXPECT_GT(rig.plant->truth(0, hal::Joint::kL1).position, rig.robot.legs[0].geometry.L1_min + 0.002);
-  for (int i = 2; i <= 6; ++i) EXPECT_EQ(rig.leg(i).state().mode, LegMode::kHalted);
+  EXPECT_GT(rig.plant->truth(leg1, hal::Joint::kL1).position, rig.robot.legs[leg1.index()].geometry.L1_min + 0.002);
+  for (int i = 2; i <= 6; ++i) EXPECT_EQ(rig.leg(LegNumber(i)).state().mode, LegMode::kHalted);
   std::printf("homing timeout reported at %.2f s\n", rig.now());
 }
 

@@ -81,8 +81,8 @@ TEST(ControlAllocations, TenThousandRobotRuntimeStepsAllocateNothing) {
   g_counting = false;
   test::ProbeLog log;
   RobotRuntimeConfig c;
-  c.hardware = [&](int slot) { return std::make_unique<test::ProbeLeg>(log, slot); };
-  c.feedforward = [](int) {
+  c.hardware = [&](LegSlot slot) { return std::make_unique<test::ProbeLeg>(log, slot); };
+  c.feedforward = [](LegSlot) {
     LegFeedforward ff;
     for (auto& j : ff.joint) j = make_linear_feedforward_map(0.1, 0.05, 0.1, 0.05);
     return ff;

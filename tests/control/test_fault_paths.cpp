@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <utility>
 
 #include "node_fixture.hpp"
@@ -27,8 +28,8 @@ using test::Rig;
 /// a count glitch on top of the plant's own sensors).
 class SensorHook final : public hal::LegHardware {
  public:
-  using Hook = std::function<void(int slot, hal::LegSensors&)>;
-  SensorHook(plant::Plant& p, int slot, Hook hook) : inner_(p, slot), slot_(slot), hook_(std::move(hook)) {}
+  using Hook = std::function<void(LegSlot slot, hal::LegSensors&)>;
+  SensorHook(plant::Plant& p, LegSlot slot, Hook hook) : inner_(p, slot), slot_(slot), hook_(std::move(hook)) {}
   const char* name() const noexcept override { return inner_.name(); }
   hal::CallbackReturn on_configure(hal::Reason& why) noexcept override { return inner_.on_configure(why); }
   hal::CallbackReturn on_activate(hal::Reason& why) noexcept override { return inner_.on_activate(why); }
@@ -50,13 +51,13 @@ class SensorHook final : public hal::LegHardware {
 
  private:
   plant::PlantLegHardware inner_;
-  int slot_;
+  LegSlot slot_;
   Hook hook_;
 };
 
 bool all_braked(const Rig& rig) {
-  for (int i = 0; i < 6; ++i)
-    if (!rig.plant->brake_engaged(i)) return false;
+  for (LegSlot s : kLegSlots)
+    if (!rig.plant->brake_engaged(s)) return false;
   return true;
 }
 
@@ -70,19 +71,19 @@ double run_until_all_braked(Rig& rig, double seconds) {
   return t;
 }
 
-void expect_halted_by(Rig& rig, int leg, FaultReason reason, FaultDetail detail) {
+void expect_halted_by(Rig& rig, LegNumber leg, FaultReason reason, FaultDetail detail) {
   const HaltReport& h = rig.brain.halt;
   EXPECT_TRUE(h.halted);
-  EXPECT_EQ(h.leg, leg);
+  EXPECT_EQ(h.leg, leg.value());
   EXPECT_EQ(h.reason, reason) << to_string(h.reason);
   EXPECT_EQ(h.detail, detail) << to_string(h.detail);
   EXPECT_EQ(rig.leg(leg).state().mode, LegMode::kFaulted);
   // The others halted on the brain's order — or faulted on their own account in the same
   // tick (two transfer legs chasing the same unreachable height): braked either way.
-  for (int i = 1; i <= 6; ++i)
-    if (i != leg) {
-      const LegNodeState& s = rig.leg(i).state();
-      EXPECT_TRUE(s.mode == LegMode::kHalted || (s.mode == LegMode::kFaulted && s.fault == reason)) << "leg " << i;
+  for (LegNumber n : kLegNumbers)
+    if (n != leg) {
+      const LegNodeState& s = rig.leg(n).state();
+      EXPECT_TRUE(s.mode == LegMode::kHalted || (s.mode == LegMode::kFaulted && s.fault == reason)) << "leg " << n.value();
     }
 }
 
@@ -91,11 +92,11 @@ void expect_halted_by(Rig& rig, int leg, FaultReason reason, FaultDetail detail)
 TEST(FaultPaths, ContactLostInSupportHaltsTheRobot) {
   Rig rig;
   std::array<bool, 6> ground{true, true, true, true, true, true};
-  rig.make_hardware = [&](plant::Plant& p, int slot) -> std::unique_ptr<hal::LegHardware> {
-    return std::make_unique<SensorHook>(p, slot, [&](int k, hal::LegSensors& s) {
+  rig.make_hardware = [&](plant::Plant& p, LegSlot slot) -> std::unique_ptr<hal::LegHardware> {
+    return std::make_unique<SensorHook>(p, slot, [&](LegSlot k, hal::LegSensors& s) {
       // The emulated ground: the switch is closed while the leg's gait has it in support.
-      const LegNodeState& st = rig.legs[static_cast<std::size_t>(k)]->state();
-      s.foot_contact = ground[static_cast<std::size_t>(k)] && st.mode == LegMode::kWalking && st.gait.phase.support;
+      const LegNodeState& st = rig.legs[k.index()]->state();
+      s.foot_contact = ground[k.index()] && st.mode == LegMode::kWalking && st.gait.phase.support;
     });
   };
   LegNodeConfig lc;
@@ -110,23 +111,23 @@ TEST(FaultPaths, ContactLostInSupportHaltsTheRobot) {
   ASSERT_EQ(rig.brain.mode, BrainMode::kWalking) << to_string(rig.brain.halt.reason) << " leg " << rig.brain.halt.leg;
   // ...until leg 3's foot loses the ground in mid-support.
   ASSERT_TRUE(rig.run_until([&] {
-    const LegNodeState& s = rig.leg(3).state();
+    const LegNodeState& s = rig.leg(LegNumber(3)).state();
     return rig.brain.mode != BrainMode::kWalking ||
            (s.gait.phase.support && s.motion.support && s.gait.phase.phi_S > 0.3 && s.gait.phase.phi_S < 0.6);
   }, 20.0));
   ASSERT_EQ(rig.brain.mode, BrainMode::kWalking);
   const double t_clean = rig.now() - t_walk;
-  ground[2] = false;
+  ground[LegNumber(3).slot().index()] = false;
   const double t_lost = rig.now();
   const double t_braked = run_until_all_braked(rig, 2.0);
   ASSERT_GE(t_braked, 0.0) << "no halt after the contact was lost";
-  expect_halted_by(rig, 3, FaultReason::kContactLost, FaultDetail::kNone);
-  EXPECT_EQ(rig.leg(3).state().mode_at_fault, LegMode::kWalking);
+  expect_halted_by(rig, LegNumber(3), FaultReason::kContactLost, FaultDetail::kNone);
+  EXPECT_EQ(rig.leg(LegNumber(3)).state().mode_at_fault, LegMode::kWalking);
   // Debounce (50 ms: 5 ticks without contact), then one brain tick to halt everyone.
   EXPECT_GE(t_braked - t_lost, lc.contact_debounce);
   EXPECT_LE(t_braked - t_lost, lc.contact_debounce + 0.03 + 1e-9);
   std::printf("walked %.1f s on the emulated ground; leg 3's contact lost at phi_S %.2f: all braked %.0f ms later\n",
-              t_clean, rig.leg(3).state().gait.phase.phi_S, 1e3 * (t_braked - t_lost));
+              t_clean, rig.leg(LegNumber(3)).state().gait.phase.phi_S, 1e3 * (t_braked - t_lost));
 }
 
 // ------------------------------------------------------------------ kinematics
@@ -138,9 +139,9 @@ TEST(FaultPaths, ContactLostInSupportHaltsTheRobot) {
 TEST(FaultPaths, ImpossibleJointReadingsAreAKinematicsFault) {
   Rig rig;
   bool glitch = false;
-  rig.make_hardware = [&](plant::Plant& p, int slot) -> std::unique_ptr<hal::LegHardware> {
-    return std::make_unique<SensorHook>(p, slot, [&](int k, hal::LegSensors& s) {
-      if (glitch && k == 1) s.counts[0] += 100000;
+  rig.make_hardware = [&](plant::Plant& p, LegSlot slot) -> std::unique_ptr<hal::LegHardware> {
+    return std::make_unique<SensorHook>(p, slot, [&](LegSlot k, hal::LegSensors& s) {
+      if (glitch && k == LegNumber(2).slot()) s.counts[0] += 100000;
     });
   };
   std::string why;
@@ -152,7 +153,7 @@ TEST(FaultPaths, ImpossibleJointReadingsAreAKinematicsFault) {
   const double t0 = rig.now();
   const double t_braked = run_until_all_braked(rig, 1.0);
   ASSERT_GE(t_braked, 0.0);
-  expect_halted_by(rig, 2, FaultReason::kKinematics, FaultDetail::kReadingOutOfRange);
+  expect_halted_by(rig, LegNumber(2), FaultReason::kKinematics, FaultDetail::kReadingOutOfRange);
   EXPECT_EQ(rig.brain.halt.joint, 0);
   // The excess: the true L1 (inside its 43 mm stroke) + 110 mm − L1_max.
   EXPECT_GT(rig.brain.halt.value, 0.110 - 0.043 - 1e-3);
@@ -174,15 +175,15 @@ TEST(FaultPaths, NewtonThatDoesNotConvergeIsAKinematicsFault) {
   ASSERT_TRUE(test::bring_up_walking(rig, 0.01));
   rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 1.0);
   ASSERT_EQ(rig.brain.mode, BrainMode::kWalking);
-  LegNodeState& s = rig.leg(4).state();
+  LegNodeState& s = rig.leg(LegNumber(4)).state();
   s.kin.natural.vc = s.kin.natural.ve = s.kin.natural.wc = s.kin.natural.we = std::nan("");
   s.kin.has_previous = false;
   const double t0 = rig.now();
   const double t_braked = run_until_all_braked(rig, 1.0);
   ASSERT_GE(t_braked, 0.0);
-  expect_halted_by(rig, 4, FaultReason::kKinematics, FaultDetail::kFkNotConverged);
+  expect_halted_by(rig, LegNumber(4), FaultReason::kKinematics, FaultDetail::kFkNotConverged);
   EXPECT_LE(t_braked - t0, 0.02 + 1e-9);
-  for (double u : rig.plant->commands(3).pwm) EXPECT_TRUE(std::isfinite(u));
+  for (double u : rig.plant->commands(LegNumber(4).slot()).pwm) EXPECT_TRUE(std::isfinite(u));
 }
 
 // The operator asks for a heave the transfer clearance cannot take: the feet's heights are
@@ -209,26 +210,26 @@ TEST_P(HeaveFault, UnreachableTransferTargetsHaltTheRobot) {
   ASSERT_EQ(rig.brain.mode, BrainMode::kWalking);
   rig.input.heave = c.heave;
   double t_fault = -1;
-  int leg = 0;
+  std::optional<LegNumber> leg;
   ASSERT_TRUE(rig.run_until([&] {
-    for (int i = 1; i <= 6 && t_fault < 0; ++i)
-      if (rig.leg(i).state().mode == LegMode::kFaulted) {
+    for (LegNumber n : kLegNumbers)
+      if (t_fault < 0 && rig.leg(n).state().mode == LegMode::kFaulted) {
         t_fault = rig.now();
-        leg = i;
+        leg = n;
       }
     return t_fault >= 0;
   }, 20.0)) << "no leg faulted";
-  const LegNodeState& s = rig.leg(leg).state();
+  const LegNodeState& s = rig.leg(*leg).state();
   EXPECT_FALSE(s.gait.phase.support) << "a transfer leg's target";
   const double t_braked = run_until_all_braked(rig, 1.0);
   ASSERT_GE(t_braked, 0.0);
-  expect_halted_by(rig, leg, FaultReason::kKinematics, c.detail);
+  expect_halted_by(rig, *leg, FaultReason::kKinematics, c.detail);
   EXPECT_LE(t_braked - t_fault, 0.01 + 1e-9);
   if (c.detail == FaultDetail::kIkJointLimit) {
     EXPECT_NE(rig.brain.halt.joint, kNoJoint);
     EXPECT_GT(rig.brain.halt.value, rig.leg_models[0].config.ik_limit_tolerance[rig.brain.halt.joint]);
   }
-  std::printf("heave %+.3f m: leg %d faulted (%s, joint %s, excess %.4g), all braked %.0f ms later\n", c.heave, leg,
+  std::printf("heave %+.3f m: leg %d faulted (%s, joint %s, excess %.4g), all braked %.0f ms later\n", c.heave, leg->value(),
               to_string(rig.brain.halt.detail), fault_joint_name(rig.brain.halt.joint), rig.brain.halt.value,
               1e3 * (t_braked - t_fault));
 }

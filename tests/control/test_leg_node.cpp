@@ -29,14 +29,14 @@ namespace {
 
 using test::Rig;
 
-/// Homes leg `index` alone (no brain): the home command through the transport.
-bool home_one(Rig& rig, int index, double seconds = 60.0) {
+/// Homes leg `n` alone (no brain): the home command through the transport.
+bool home_one(Rig& rig, LegNumber n, double seconds = 60.0) {
   rig.brain_enabled = false;
   HomeCommandMsg h{};
-  h.leg = static_cast<std::uint8_t>(index);
-  send_message(*rig.tx, kBrainEndpoint, leg_endpoint(index), h);
-  return rig.run_until([&] { return rig.leg(index).state().mode != LegMode::kHoming &&
-                                    rig.leg(index).state().mode != LegMode::kUnhomed; },
+  h.leg = static_cast<std::uint8_t>(n.value());
+  send_message(*rig.tx, kBrainEndpoint, leg_endpoint(n), h);
+  return rig.run_until([&] { return rig.leg(n).state().mode != LegMode::kHoming &&
+                                    rig.leg(n).state().mode != LegMode::kUnhomed; },
                        seconds);
 }
 
@@ -44,14 +44,15 @@ TEST(LegNode, EveryLegHomesAndItsJointCoordinatesMatchTheTruth) {
   Rig rig;
   std::string why;
   ASSERT_TRUE(rig.init({}, {}, &why)) << why;
-  for (int i = 1; i <= 6; ++i) {
-    ASSERT_TRUE(home_one(rig, i)) << "leg " << i;
-    const LegNodeState& s = rig.leg(i).state();
+  for (LegNumber n : kLegNumbers) {
+    const int i = n.value();
+    ASSERT_TRUE(home_one(rig, n)) << "leg " << i;
+    const LegNodeState& s = rig.leg(n).state();
     ASSERT_EQ(s.mode, LegMode::kHomed) << "leg " << i << ": " << to_string(s.fault);
     // Joint coordinates against the plant's truth (at rest on the switches).
-    const double eL1 = s.q.L1 - rig.plant->truth(i - 1, hal::Joint::kL1).position;
-    const double eL2 = s.q.L2 - rig.plant->truth(i - 1, hal::Joint::kL2).position;
-    const double e3 = s.q.theta3 - rig.plant->truth(i - 1, hal::Joint::kHip).position;
+    const double eL1 = s.q.L1 - rig.plant->truth(n.slot(), hal::Joint::kL1).position;
+    const double eL2 = s.q.L2 - rig.plant->truth(n.slot(), hal::Joint::kL2).position;
+    const double e3 = s.q.theta3 - rig.plant->truth(n.slot(), hal::Joint::kHip).position;
     EXPECT_LT(std::fabs(eL1), 30e-6) << "leg " << i;
     EXPECT_LT(std::fabs(eL2), 30e-6) << "leg " << i;
     EXPECT_LT(std::fabs(e3), 0.0062) << "leg " << i;  // two hip counts
@@ -64,14 +65,15 @@ TEST(LegNode, StuckHipEncoderDuringHomingFaultsInsteadOfHanging) {
   Rig rig;
   std::string why;
   ASSERT_TRUE(rig.init({}, {}, &why)) << why;
-  rig.plant->inject_encoder_stuck(2, hal::Joint::kHip, true);  // leg 3
-  ASSERT_TRUE(home_one(rig, 3));
-  const LegNodeState& s = rig.leg(3).state();
+  const LegNumber leg(3);
+  rig.plant->inject_encoder_stuck(leg.slot(), hal::Joint::kHip, true);
+  ASSERT_TRUE(home_one(rig, leg));
+  const LegNodeState& s = rig.leg(leg).state();
   EXPECT_EQ(s.mode, LegMode::kFaulted);
   EXPECT_EQ(s.fault, FaultReason::kEncoder);
   EXPECT_EQ(s.fault_joint, 2);
   EXPECT_EQ(s.mode_at_fault, LegMode::kHoming);
-  EXPECT_TRUE(rig.plant->brake_engaged(2));
+  EXPECT_TRUE(rig.plant->brake_engaged(leg.slot()));
   HomeResultMsg r{};
   ASSERT_TRUE(receive_message(*rig.tx, kBrainEndpoint, r));
   EXPECT_FALSE(r.ok);
@@ -87,25 +89,26 @@ TEST(LegNode, HipSwitchThatNeverTriggersIsATimeout) {
   lc.encoder_watch = false;
   lc.hip_home_timeout = 3.0;
   ASSERT_TRUE(rig.init({}, lc, &why)) << why;
-  rig.plant->set_joint_load(3, hal::Joint::kHip, 1e3);  // leg 4's hip pushed toward +
-  ASSERT_TRUE(home_one(rig, 4));
-  const LegNodeState& s = rig.leg(4).state();
+  const LegNumber leg(4);
+  rig.plant->set_joint_load(leg.slot(), hal::Joint::kHip, 1e3);  // its hip pushed toward +
+  ASSERT_TRUE(home_one(rig, leg));
+  const LegNodeState& s = rig.leg(leg).state();
   EXPECT_EQ(s.mode, LegMode::kFaulted);
   EXPECT_EQ(s.fault, FaultReason::kHomingTimeout);
   EXPECT_EQ(s.fault_joint, 2);
   EXPECT_GE(s.fault_value, 3.0);
 }
 
-/// Runs the node's position controller of joint `j` on leg `index` (homed) from where it
+/// Runs the node's position controller of joint `j` on leg `leg` (homed) from where it
 /// is to `target`; returns {overshoot beyond the target in the direction of motion,
 /// settling time into ±band} in the node's encoder coordinates.
 struct StepResult {
   double overshoot = 0.0, settle = -1.0, final_error = 0.0;
 };
-StepResult position_step(Rig& rig, int index, std::size_t j, double target, double band, double seconds) {
-  const std::size_t k = static_cast<std::size_t>(index - 1);
+StepResult position_step(Rig& rig, LegNumber leg, std::size_t j, double target, double band, double seconds) {
+  const std::size_t k = leg.slot().index();
   const LegNodeModel& m = rig.leg_models[k];
-  LegNodeState& st = rig.leg(index).state();
+  LegNodeState& st = rig.leg(leg).state();
   hal::LegHardwareComponent& hw = *rig.hw[k];
   hal::LegSensors s;
   hw.read(rig.t, Rig::kPeriod, s);
@@ -127,7 +130,7 @@ StepResult position_step(Rig& rig, int index, std::size_t j, double target, doub
     c.pwm[j] = position_pi_step(m.position[j], ps, target, q[j]).pwm;
     hw.write(rig.t, Rig::kPeriod, c);
     // The encoder's view (the homing offset's own error, < 30 µm, is the homing test's).
-    hal::LegSensors after = rig.plant->sense(index - 1);
+    hal::LegSensors after = rig.plant->sense(leg.slot());
     detail_node::joints_from_counts(m, st, after);
     const double qa[3] = {st.q.L1, st.q.L2, st.q.theta3};
     const double truth = qa[j];
@@ -143,10 +146,11 @@ TEST(LegNode, PositionStepsAcrossTheFullTravelDoNotOvershoot) {
   Rig rig;
   std::string why;
   ASSERT_TRUE(rig.init({}, {}, &why)) << why;
-  ASSERT_TRUE(home_one(rig, 2));
-  ASSERT_EQ(rig.leg(2).state().mode, LegMode::kHomed);
-  const LegGeometry& g = rig.leg_models[1].geometry;
-  const LegNodeModel& m = rig.leg_models[1];
+  const LegNumber leg(2);
+  ASSERT_TRUE(home_one(rig, leg));
+  ASSERT_EQ(rig.leg(leg).state().mode, LegMode::kHomed);
+  const LegGeometry& g = rig.leg_models[leg.slot().index()].geometry;
+  const LegNodeModel& m = rig.leg_models[leg.slot().index()];
   struct Case { std::size_t j; double lo, hi; };
   // Full travel, 1 mm / 0.02 rad inside the switches (a step onto a switch is a fault).
   const Case cases[3] = {{0, g.L1_min + 0.001, g.L1_max - 0.001},
@@ -156,7 +160,7 @@ TEST(LegNode, PositionStepsAcrossTheFullTravelDoNotOvershoot) {
     const double res = m.resolution[c.j];
     const double band = m.position[c.j].tolerance + 2.0 * res + m.backlash[c.j];
     for (double target : {c.lo, c.hi, c.lo}) {
-      const StepResult r = position_step(rig, 2, c.j, target, band, 8.0);
+      const StepResult r = position_step(rig, leg, c.j, target, band, 8.0);
       std::printf("%s -> %.4f: overshoot %.2g, settled within %.2g in %.2f s, final error %.2g\n",
                   kJointNames[c.j], target, r.overshoot, band, r.settle, r.final_error);
       // No overshoot beyond the arrival band (tolerance + 2 counts + backlash): the joint
@@ -174,10 +178,11 @@ TEST(LegNode, VelocityStepsReachTheirSpeedWithSmallSteadyStateError) {
   Rig rig;
   std::string why;
   ASSERT_TRUE(rig.init({}, {}, &why)) << why;
-  ASSERT_TRUE(home_one(rig, 1));
-  const std::size_t k = 0;
+  const LegNumber leg(1);
+  ASSERT_TRUE(home_one(rig, leg));
+  const std::size_t k = leg.slot().index();
   const LegNodeModel& m = rig.leg_models[k];
-  LegNodeState& st = rig.leg(1).state();
+  LegNodeState& st = rig.leg(leg).state();
   hal::LegHardwareComponent& hw = *rig.hw[k];
   struct Case { std::size_t j; double v; double start; };
   const LegGeometry& g = m.geometry;
@@ -188,9 +193,9 @@ TEST(LegNode, VelocityStepsReachTheirSpeedWithSmallSteadyStateError) {
   for (const Case& c : cases) {
     const double start[3] = {c.j == 0 ? c.start : 0.5 * (g.L1_min + g.L1_max), 0.5 * (g.L2_min + g.L2_max),
                              c.j == 2 ? c.start : 0.0};
-    for (std::size_t j = 0; j < 3; ++j) position_step(rig, 1, j, start[j], 1e9, 0.0);
+    for (std::size_t j = 0; j < 3; ++j) position_step(rig, leg, j, start[j], 1e9, 0.0);
     // Move to the start by the position controller of the joint under test.
-    position_step(rig, 1, c.j, c.start, 1e9, 4.0);
+    position_step(rig, leg, c.j, c.start, 1e9, 4.0);
     VelocityPiState vs;
     EdgeKalmanState es;
     hal::LegSensors s;
@@ -205,7 +210,7 @@ TEST(LegNode, VelocityStepsReachTheirSpeedWithSmallSteadyStateError) {
       cmd.brake = false;
       cmd.pwm[c.j] = velocity_pi_step(m.velocity[c.j], vs, c.v, v).pwm;
       hw.write(rig.t, Rig::kPeriod, cmd);
-      const double truth = rig.plant->truth(0, static_cast<hal::Joint>(c.j)).position;
+      const double truth = rig.plant->truth(leg.slot(), static_cast<hal::Joint>(c.j)).position;
       if (i == 99) q_a = truth;  // steady state: the last second
       q_b = truth;
     }
@@ -237,10 +242,11 @@ TEST(LegNode, TenThousandTicksAllocateNothing) {
   Rig rig2;
   ASSERT_TRUE(rig2.init({}, {}, &why)) << why;
   ASSERT_TRUE(test::bring_up_walking(rig2, 0.01));
-  rig2.run_until([&] { return rig2.leg(1).state().motion.support; }, 5.0);
-  LegNodeState st = rig2.leg(1).state();
-  hal::LegSensors s = rig2.leg(1).sensors();
-  LegNodeModel m = rig2.leg_models[0];
+  const LegNumber leg(1);
+  rig2.run_until([&] { return rig2.leg(leg).state().motion.support; }, 5.0);
+  LegNodeState st = rig2.leg(leg).state();
+  hal::LegSensors s = rig2.leg(leg).sensors();
+  LegNodeModel m = rig2.leg_models[leg.slot().index()];
   m.config.encoder_watch = false;
   m.config.brain_timeout = 1e9;
   g_allocations = 0;

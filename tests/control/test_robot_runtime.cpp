@@ -30,8 +30,8 @@ struct ProbeRobot {
   hal::Time t{};
 
   ProbeRobot() {
-    config.hardware = [this](int slot) { return std::make_unique<ProbeLeg>(log, slot); };
-    config.feedforward = [](int) {
+    config.hardware = [this](LegSlot slot) { return std::make_unique<ProbeLeg>(log, slot); };
+    config.feedforward = [](LegSlot) {
       LegFeedforward ff;
       for (auto& j : ff.joint) j = make_linear_feedforward_map(0.1, 0.05, 0.1, 0.05);
       return ff;
@@ -61,8 +61,9 @@ TEST(RobotRuntime, AStepRunsTheBeforeHookTheBrainLegsOneToSixThenTheAfterHook) {
     r.step();
     EXPECT_EQ(brain_ticks_before, n - 1) << "the before hook runs ahead of the brain";
     EXPECT_LT(before, r.log.read_stamp[0]);
-    for (std::size_t k = 0; k < 6; ++k) {
-      EXPECT_EQ(r.log.brain_ticks_at_read[k], n) << "leg " << k + 1 << " reads after the brain's tick";
+    for (LegSlot s : kLegSlots) {
+      const std::size_t k = s.index();
+      EXPECT_EQ(r.log.brain_ticks_at_read[k], n) << "leg " << s.number().value() << " reads after the brain's tick";
       if (k > 0) {
         EXPECT_LT(r.log.read_stamp[k - 1], r.log.read_stamp[k]) << "legs in order 1..6";
       }
@@ -110,19 +111,20 @@ TEST(RobotRuntime, ASwitchedOffLegIsNotTicked) {
   std::string why;
   ASSERT_TRUE(r.init(&why)) << why;
   r.step();
-  r.runtime.set_leg_enabled(3, false);
+  const std::size_t off = LegNumber(3).slot().index(), on = LegNumber(2).slot().index();
+  r.runtime.set_leg_enabled(LegNumber(3), false);
   for (int k = 0; k < 4; ++k) r.step();
-  EXPECT_EQ(r.log.reads[2], 1);
-  EXPECT_EQ(r.log.writes[2], 1);
-  EXPECT_EQ(r.log.reads[1], 5);
-  r.runtime.set_leg_enabled(3, true);
+  EXPECT_EQ(r.log.reads[off], 1);
+  EXPECT_EQ(r.log.writes[off], 1);
+  EXPECT_EQ(r.log.reads[on], 5);
+  r.runtime.set_leg_enabled(LegNumber(3), true);
   r.step();
-  EXPECT_EQ(r.log.reads[2], 2);
+  EXPECT_EQ(r.log.reads[off], 2);
 }
 
 TEST(RobotRuntime, ALifecycleFailureNamesTheLegAndLeavesTheRuntimeEmpty) {
   ProbeRobot r;
-  r.log.fail_configure_slot = 2;
+  r.log.fail_configure_slot = LegNumber(3).slot().value();
   std::string why;
   EXPECT_FALSE(r.init(&why));
   EXPECT_THAT(why, StartsWith("leg 3: "));
@@ -134,8 +136,8 @@ TEST(RobotRuntime, ALifecycleFailureNamesTheLegAndLeavesTheRuntimeEmpty) {
 
 TEST(RobotRuntime, AMissingBackendNamesTheLeg) {
   ProbeRobot r;
-  r.config.hardware = [&](int slot) -> std::unique_ptr<hal::LegHardware> {
-    if (slot == 3) return nullptr;
+  r.config.hardware = [&](LegSlot slot) -> std::unique_ptr<hal::LegHardware> {
+    if (slot == LegNumber(4).slot()) return nullptr;
     return std::make_unique<ProbeLeg>(r.log, slot);
   };
   std::string why;
@@ -172,7 +174,7 @@ TEST(RobotRuntime, TheWalksBookkeepingFindsTheFirstFaultAndTheBrakedRobot) {
   EXPECT_TRUE(std::isnan(robot.first_fault_time()));
   EXPECT_TRUE(std::isnan(robot.all_braked_time())) << "walking: motors run";
   EXPECT_FALSE(robot.halted());
-  rig.plant->inject_estop_pressed(1, true);  // leg 2
+  rig.plant->inject_estop_pressed(LegNumber(2).slot(), true);
   ASSERT_TRUE(rig.run_until([&] { return robot.halted(); }, 2.0));
   rig.run_until([] { return false; }, 0.5);
   EXPECT_GE(robot.first_fault_time(), 1.0);
@@ -180,7 +182,7 @@ TEST(RobotRuntime, TheWalksBookkeepingFindsTheFirstFaultAndTheBrakedRobot) {
   EXPECT_GE(robot.all_braked_time(), robot.first_fault_time());
   EXPECT_EQ(robot.halt_report().leg, 2);
   EXPECT_EQ(robot.halt_reason(), "leg 2: E-stop latched");
-  for (int i = 0; i < 6; ++i) EXPECT_TRUE(rig.plant->brake_engaged(i)) << "slot " << i;
+  for (LegSlot s : kLegSlots) EXPECT_TRUE(rig.plant->brake_engaged(s)) << "slot " << s.value();
 }
 
 }  // namespace

@@ -128,7 +128,7 @@ TEST(Transport, SendUpdateRoundTripCarriesTheLegState) {
       found = true;
     }
   ASSERT_TRUE(found) << "no reply to the request";
-  const LegNodeState& s = rig.leg(2).state();
+  const LegNodeState& s = rig.leg(LegNumber(2)).state();
   EXPECT_EQ(r.tick, 777u);
   EXPECT_EQ(r.leg, 2);
   EXPECT_EQ(r.mode, LegMode::kWalking);
@@ -156,7 +156,7 @@ TEST(Transport, LostBroadcastAndLostEstimateAreTolerated) {
   EXPECT_EQ(plan2.remaining, 0);
   EXPECT_EQ(rig.brain.mode, BrainMode::kWalking);
   EXPECT_EQ(rig.brain.estimates_missed, missed0 + 2);
-  for (int i = 1; i <= 6; ++i) EXPECT_EQ(rig.brain.missed[static_cast<std::size_t>(i - 1)], 0);
+  for (LegSlot s : kLegSlots) EXPECT_EQ(rig.brain.missed[s.index()], 0);
 }
 
 TEST(Transport, LegSilentForTwoRoundsHaltsTheRobot) {
@@ -181,7 +181,7 @@ TEST(Transport, LegSilentForTwoRoundsHaltsTheRobot) {
   EXPECT_LE(rig.brain.halt.time - t_first, 0.150 + 1e-6);
   rig.step();
   rig.step();
-  for (int i = 0; i < 6; ++i) EXPECT_TRUE(rig.plant->brake_engaged(i)) << "slot " << i;
+  for (LegSlot s : kLegSlots) EXPECT_TRUE(rig.plant->brake_engaged(s)) << "slot " << s.value();
   std::printf("leg 4 silent: halted %.0f ms after the first unanswered broadcast\n",
               1e3 * (rig.brain.halt.time - t_first));
 }
@@ -206,9 +206,9 @@ TEST(Transport, DeadLegBoardHaltsWithin100Milliseconds) {
   EXPECT_LE(latency, 0.100 + 1e-9);
   rig.step();
   rig.step();
-  for (int i = 0; i < 6; ++i) {
-    if (i != 3) {
-      EXPECT_TRUE(rig.plant->brake_engaged(i)) << "slot " << i;
+  for (LegSlot s : kLegSlots) {
+    if (s != LegNumber(4).slot()) {
+      EXPECT_TRUE(rig.plant->brake_engaged(s)) << "slot " << s.value();
     }
   }
   std::printf("leg 4's board dead: halted %.0f ms later\n", 1e3 * latency);

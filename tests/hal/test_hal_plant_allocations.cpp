@@ -37,11 +37,10 @@ TEST(HalAllocation, TenThousandPlantCyclesAllocateNothing) {
   ASSERT_TRUE(p) << why;
   hal::SteadyClock clock;
   std::array<std::unique_ptr<hal::LegHardwareComponent>, kNumLegs> legs;
-  for (int i = 0; i < kNumLegs; ++i) {
-    legs[static_cast<std::size_t>(i)] = std::make_unique<hal::LegHardwareComponent>(
-        std::make_unique<plant::PlantLegHardware>(*p, i), &clock);
-    ASSERT_EQ(legs[static_cast<std::size_t>(i)]->configure(), hal::LifecycleState::kInactive);
-    ASSERT_EQ(legs[static_cast<std::size_t>(i)]->activate(), hal::LifecycleState::kActive);
+  for (LegSlot s : kLegSlots) {
+    legs[s.index()] = std::make_unique<hal::LegHardwareComponent>(std::make_unique<plant::PlantLegHardware>(*p, s), &clock);
+    ASSERT_EQ(legs[s.index()]->configure(), hal::LifecycleState::kInactive);
+    ASSERT_EQ(legs[s.index()]->activate(), hal::LifecycleState::kActive);
   }
   long sink = 0;
   g_allocations = 0;
@@ -49,8 +48,9 @@ TEST(HalAllocation, TenThousandPlantCyclesAllocateNothing) {
   hal::Time t{};
   for (int cycle = 0; cycle < 10000; ++cycle) {
     t += 10ms;
-    for (int i = 0; i < kNumLegs; ++i) {
-      hal::LegHardwareComponent& leg = *legs[static_cast<std::size_t>(i)];
+    for (LegSlot slot : kLegSlots) {
+      const int i = slot.value();
+      hal::LegHardwareComponent& leg = *legs[slot.index()];
       hal::LegSensors s;
       if (leg.read(t, 10ms, s) != hal::ReturnType::kOk) sink -= 1000;
       sink += s.counts[0] + s.counts[2];
@@ -59,7 +59,7 @@ TEST(HalAllocation, TenThousandPlantCyclesAllocateNothing) {
       c.brake = cycle % 700 < 20;
       c.pwm = {0.6 * std::sin(ph), 0.6 * std::cos(ph), 0.5 * std::sin(0.7 * ph)};
       c.estop_reset = s.estop_latched;
-      p->set_loaded(i, (cycle / 100 + i) % 2 == 0);
+      p->set_loaded(slot, (cycle / 100 + i) % 2 == 0);
       if (leg.write(t, 10ms, c) != hal::ReturnType::kOk) sink -= 1000;
     }
   }
@@ -87,9 +87,9 @@ TEST(HalAllocation, RobotRuntimeWalkingOnThePlantAllocatesNothing) {
   ASSERT_TRUE(p) << why;
   p->set_on_stand();
   control::RobotRuntimeConfig c;
-  c.hardware = [&](int slot) { return std::make_unique<plant::PlantLegHardware>(*p, slot); };
-  c.feedforward = [&](int slot) { return plant::ideal_feedforward(*p, slot); };
-  c.braked = [&](int slot) { return p->brake_engaged(slot); };
+  c.hardware = [&](LegSlot slot) { return std::make_unique<plant::PlantLegHardware>(*p, slot); };
+  c.feedforward = [&](LegSlot slot) { return plant::ideal_feedforward(*p, slot); };
+  c.braked = [&](LegSlot slot) { return p->brake_engaged(slot); };
   control::RobotRuntime runtime;
   ASSERT_TRUE(runtime.init(robot, gait, c, &why)) << why;
   control::brain_node_request_home(runtime.brain());

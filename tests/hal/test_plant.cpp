@@ -44,7 +44,7 @@ LegCommands drive(double u1, double u2, double u3) {
 }
 
 /// Runs leg `leg` of `p` for `seconds` (from its current time).
-void run(Plant& p, int leg, double seconds) {
+void run(Plant& p, LegSlot leg, double seconds) {
   p.advance(leg, p.time(leg) + hal::from_seconds(seconds));
 }
 
@@ -60,7 +60,7 @@ double mid(const JointParams& jp) { return 0.5 * (jp.range_lo + jp.range_hi); }
 
 TEST(PlantDrive, OpenLoopPwmVelocityCurveHasDeadZoneAndAsymmetry) {
   auto p = make_plant(middle());
-  const int leg = 1;
+  const LegSlot leg(1);
   for (Joint j : {Joint::kL1, Joint::kL2, Joint::kHip}) {
     const JointParams& jp = p->params(leg, j);
     std::vector<double> us, vs;
@@ -108,7 +108,7 @@ TEST(PlantDrive, FirstOrderResponseIntegratedExactly) {
   fine.physics_step = 100us;
   auto a = make_plant(middle());
   auto b = make_plant(fine);
-  const int leg = 0;
+  const LegSlot leg(0);
   const JointParams& jp = a->params(leg, Joint::kL1);
   a->set_commands(leg, only(Joint::kL1, 0.7));
   b->set_commands(leg, only(Joint::kL1, 0.7));
@@ -127,16 +127,16 @@ TEST(PlantDrive, FirstOrderResponseIntegratedExactly) {
 
 TEST(PlantDrive, FrictionDiffersPerLegAndWithLoad) {
   auto p = make_plant(middle());
-  for (int leg = 0; leg < kNumLegs; ++leg)
+  for (LegSlot leg : kLegSlots)
     for (Joint j : {Joint::kL1, Joint::kL2, Joint::kHip}) {
       const JointParams& jp = p->params(leg, j);
       EXPECT_GE(jp.coulomb[1], jp.coulomb[0]);
       EXPECT_GE(jp.viscous[1], jp.viscous[0]);
-      if (leg > 0) { EXPECT_NE(jp.coulomb[0], p->params(leg - 1, j).coulomb[0]); }
+      if (leg > LegSlot(0)) { EXPECT_NE(jp.coulomb[0], p->params(LegSlot(leg.value() - 1), j).coulomb[0]); }
       EXPECT_LT(jp.steady_speed(0.6, true), jp.steady_speed(0.6, false));
     }
   // Measured: the same duty on a loaded leg (support) is slower than on the stand.
-  const int leg = 3;
+  const LegSlot leg(3);
   const JointParams& hip = p->params(leg, Joint::kHip);
   p->set_commands(leg, only(Joint::kHip, 0.6));
   run(*p, leg, 0.4);
@@ -154,20 +154,20 @@ TEST(PlantDrive, FrictionDiffersPerLegAndWithLoad) {
 
 TEST(PlantDrive, SpeedIsLimitedByTheMotor) {
   auto p = make_plant(middle());
-  for (int leg = 0; leg < kNumLegs; ++leg) {
+  for (LegSlot leg : kLegSlots) {
     p->set_commands(leg, drive(1, -1, 1));
     run(*p, leg, 0.3);
     for (Joint j : {Joint::kL1, Joint::kL2, Joint::kHip})
       EXPECT_LE(std::abs(p->truth(leg, j).velocity), p->params(leg, j).max_speed);
   }
-  EXPECT_DOUBLE_EQ(p->params(0, Joint::kL1).max_speed, shipped().legs[0].screw1.max_speed);
-  EXPECT_DOUBLE_EQ(p->params(0, Joint::kHip).max_speed, shipped().legs[0].hip.max_speed);
+  EXPECT_DOUBLE_EQ(p->params(LegSlot(0), Joint::kL1).max_speed, shipped().legs[0].screw1.max_speed);
+  EXPECT_DOUBLE_EQ(p->params(LegSlot(0), Joint::kHip).max_speed, shipped().legs[0].hip.max_speed);
 }
 
 TEST(PlantDrive, NonBackDrivableScrewHoldsUnderLoad) {
   auto p = make_plant(middle());
-  const int leg = 2;
-  ASSERT_FALSE(shipped().legs[2].screw1.back_drivable);
+  const LegSlot leg(2);
+  ASSERT_FALSE(shipped().legs[leg.index()].screw1.back_drivable);
   for (double load : {300.0, -300.0}) {
     p->set_joint_load(leg, Joint::kL1, load);
     p->set_commands(leg, drive(0, 0, 0));  // motors unpowered, brake off
@@ -188,7 +188,7 @@ TEST(PlantDrive, NonBackDrivableScrewHoldsUnderLoad) {
   }
   // The same screw made back-drivable slides under the load; the brake holds it.
   RobotModel m = shipped();
-  m.legs[2].screw1.back_drivable = true;
+  m.legs[leg.index()].screw1.back_drivable = true;
   auto bd = make_plant(middle(), m);
   bd->set_joint_load(leg, Joint::kL1, 300.0);
   bd->set_commands(leg, drive(0, 0, 0));
@@ -206,18 +206,18 @@ TEST(PlantDrive, BrakeHoldsTheJoint) {
   auto p = make_plant(middle());
   LegCommands c = drive(1, 1, 1);
   c.brake = true;
-  p->set_commands(0, c);
-  const double q = p->truth(0, Joint::kHip).position;
-  run(*p, 0, 1.0);
-  EXPECT_EQ(p->truth(0, Joint::kHip).position, q);
-  EXPECT_TRUE(p->brake_engaged(0));
+  p->set_commands(LegSlot(0), c);
+  const double q = p->truth(LegSlot(0), Joint::kHip).position;
+  run(*p, LegSlot(0), 1.0);
+  EXPECT_EQ(p->truth(LegSlot(0), Joint::kHip).position, q);
+  EXPECT_TRUE(p->brake_engaged(LegSlot(0)));
 }
 
 TEST(PlantDrive, HipBacklashShowsAtTheEncoderOnReversal) {
   auto p = make_plant(middle());
-  const int leg = 4;
+  const LegSlot leg(4);
   const JointParams& jp = p->params(leg, Joint::kHip);
-  ASSERT_DOUBLE_EQ(jp.backlash, shipped().legs[4].hip.backlash);
+  ASSERT_DOUBLE_EQ(jp.backlash, shipped().legs[leg.index()].hip.backlash);
   ASSERT_GT(jp.backlash, 2.0 / jp.counts_per_unit);  // ≈ 3 counts on the shipped model
   p->set_commands(leg, only(Joint::kHip, 0.5));
   run(*p, leg, 0.5);  // forward, engaged
@@ -253,7 +253,7 @@ TEST(PlantDrive, HipBacklashShowsAtTheEncoderOnReversal) {
 
 TEST(PlantEncoder, QuantizedAtTheThesisResolutions) {
   auto p = make_plant(middle());
-  const int leg = 0;
+  const LegSlot leg(0);
   EXPECT_NEAR(1.0 / p->params(leg, Joint::kL1).counts_per_unit, 0.0011e-3, 1e-12);
   EXPECT_NEAR(1.0 / p->params(leg, Joint::kL2).counts_per_unit, 0.0011e-3, 1e-12);
   EXPECT_NEAR(1.0 / p->params(leg, Joint::kHip).counts_per_unit, 0.0031, 1e-12);
@@ -284,10 +284,10 @@ TEST(PlantEncoder, QuantizedAtTheThesisResolutions) {
 
 TEST(PlantEncoder, CountsStartAtZeroWhereverTheLegWas) {
   auto p = make_plant(PlantConfig{});  // random power-on pose
-  for (int leg = 0; leg < kNumLegs; ++leg) {
+  for (LegSlot leg : kLegSlots) {
     const LegSensors s = p->sense(leg);
     EXPECT_EQ(s.counts, (std::array<std::int32_t, 3>{0, 0, 0}));
-    if (leg > 0) { EXPECT_NE(p->truth(leg, Joint::kL1).position, p->truth(leg - 1, Joint::kL1).position); }
+    if (leg > LegSlot(0)) { EXPECT_NE(p->truth(leg, Joint::kL1).position, p->truth(LegSlot(leg.value() - 1), Joint::kL1).position); }
   }
 }
 
@@ -296,8 +296,8 @@ TEST(PlantEncoder, CountsStartAtZeroWhereverTheLegWas) {
 TEST(PlantSwitches, TriggerAtTheModelsLimits) {
   auto p = make_plant(middle());
   constexpr double e = 1e-7;
-  for (int leg = 0; leg < kNumLegs; ++leg) {
-    const LegGeometry& g = shipped().legs[static_cast<std::size_t>(leg)].geometry;
+  for (LegSlot leg : kLegSlots) {
+    const LegGeometry& g = shipped().legs[leg.index()].geometry;
     const double L_min[2] = {g.L1_min, g.L2_min};
     for (int k = 0; k < 2; ++k) {
       const Joint j = k == 0 ? Joint::kL1 : Joint::kL2;
@@ -334,7 +334,7 @@ TEST(PlantSwitches, TriggerAtTheModelsLimits) {
 
 TEST(PlantSwitches, DrivenScrewMeetsItsSwitchAtLmin) {
   auto p = make_plant(middle());
-  const int leg = 5;
+  const LegSlot leg(5);
   const JointParams& jp = p->params(leg, Joint::kL2);
   p->set_commands(leg, only(Joint::kL2, -0.8));
   double at = NAN;
@@ -355,8 +355,8 @@ TEST(PlantSwitches, DrivenScrewMeetsItsSwitchAtLmin) {
 
 TEST(PlantEstop, LatchesAndBrakesAllThreeMotors) {
   auto p = make_plant(middle());
-  const int leg = 2;
-  const double theta3_max = shipped().legs[2].geometry.theta3_max;
+  const LegSlot leg(2);
+  const double theta3_max = shipped().legs[leg.index()].geometry.theta3_max;
   p->operator_move(leg, Joint::kHip, theta3_max - 0.1);
   p->set_commands(leg, drive(0.4, -0.4, 0.8));  // hip runs into over-travel, screws keep going
   bool saw_ir = false;
@@ -399,15 +399,15 @@ TEST(PlantEstop, LatchesAndBrakesAllThreeMotors) {
   run(*p, leg, 0.3);
   EXPECT_LT(p->truth(leg, Joint::kHip).position, theta3_max - 0.06);  // moves again
   // The other legs never noticed.
-  for (int other = 0; other < kNumLegs; ++other)
+  for (LegSlot other : kLegSlots)
     if (other != leg) { EXPECT_FALSE(p->estop_latched(other)); }
 }
 
 TEST(PlantEstop, PressedOrBrokenWireReadsActive) {
   auto p = make_plant(middle());
-  p->inject_estop_pressed(1, true);
-  p->inject_estop_wire_broken(3, true);
-  for (int leg : {1, 3}) {
+  p->inject_estop_pressed(LegSlot(1), true);
+  p->inject_estop_wire_broken(LegSlot(3), true);
+  for (LegSlot leg : {LegSlot(1), LegSlot(3)}) {
     const LegSensors s = p->sense(leg);
     EXPECT_TRUE(s.estop_line);
     EXPECT_TRUE(s.estop_latched);
@@ -416,21 +416,21 @@ TEST(PlantEstop, PressedOrBrokenWireReadsActive) {
     run(*p, leg, 0.5);
     EXPECT_EQ(p->truth(leg, Joint::kL1).position, q);
   }
-  EXPECT_FALSE(p->sense(0).estop_line);
-  p->clear_faults(1);
-  EXPECT_FALSE(p->sense(1).estop_line);
-  EXPECT_TRUE(p->sense(1).estop_latched);  // until reset
+  EXPECT_FALSE(p->sense(LegSlot(0)).estop_line);
+  p->clear_faults(LegSlot(1));
+  EXPECT_FALSE(p->sense(LegSlot(1)).estop_line);
+  EXPECT_TRUE(p->sense(LegSlot(1)).estop_latched);  // until reset
   LegCommands reset;
   reset.estop_reset = true;
-  p->set_commands(1, reset);
-  EXPECT_FALSE(p->sense(1).estop_latched);
+  p->set_commands(LegSlot(1), reset);
+  EXPECT_FALSE(p->sense(LegSlot(1)).estop_latched);
 }
 
 // ------------------------------------------------------------------------ faults
 
 TEST(PlantFaults, StuckEncoderFreezesTheCountWhileTheJointMoves) {
   auto p = make_plant(middle());
-  const int leg = 0;
+  const LegSlot leg(0);
   for (Joint j : {Joint::kHip, Joint::kL1}) {
     const std::size_t k = hal::idx(j);
     p->operator_move(leg, j, mid(p->params(leg, j)) - 0.2 * (p->params(leg, j).range_hi - p->params(leg, j).range_lo));
@@ -463,12 +463,12 @@ std::vector<LegSensors> scripted_run(std::uint64_t seed, std::vector<double>* tr
   std::vector<LegSensors> out;
   for (int cycle = 0; cycle < 300; ++cycle) {
     const hal::Time t(std::chrono::milliseconds(10 * cycle));
-    for (int leg = 0; leg < kNumLegs; ++leg) {
+    for (LegSlot leg : kLegSlots) {
       p->advance(leg, t);
       out.push_back(p->sense(leg));
-      const double s = std::sin(0.05 * cycle + leg);
+      const double s = std::sin(0.05 * cycle + leg.value());
       p->set_commands(leg, drive(0.6 * s, -0.5 * s, 0.4 * std::cos(0.03 * cycle)));
-      p->set_loaded(leg, (cycle / 50 + leg) % 2 == 0);
+      p->set_loaded(leg, (cycle / 50 + leg.value()) % 2 == 0);
       for (Joint j : {Joint::kL1, Joint::kL2, Joint::kHip}) truth->push_back(p->truth(leg, j).motor_position);
     }
   }
@@ -491,8 +491,8 @@ TEST(PlantDeterminism, SameSeedSameRun) {
   EXPECT_NE(ta, tc);
   // The parameters themselves are a function of the seed.
   auto p7 = make_plant(middle(7)), p7b = make_plant(middle(7)), p8 = make_plant(middle(8));
-  EXPECT_EQ(p7->params(3, Joint::kHip).coulomb, p7b->params(3, Joint::kHip).coulomb);
-  EXPECT_NE(p7->params(3, Joint::kHip).coulomb, p8->params(3, Joint::kHip).coulomb);
+  EXPECT_EQ(p7->params(LegSlot(3), Joint::kHip).coulomb, p7b->params(LegSlot(3), Joint::kHip).coulomb);
+  EXPECT_NE(p7->params(LegSlot(3), Joint::kHip).coulomb, p8->params(LegSlot(3), Joint::kHip).coulomb);
 }
 
 TEST(PlantDeterminism, BadConfigurationIsRejectedWithAReason) {
@@ -506,7 +506,7 @@ TEST(PlantDeterminism, BadConfigurationIsRejectedWithAReason) {
   EXPECT_FALSE(Plant::create(shipped(), c, &why));
   EXPECT_NE(why.find("tau"), std::string::npos);
   RobotModel m = shipped();
-  m.legs[4].hip.counts_per_unit = 0;
+  m.legs[LegNumber(5).slot().index()].hip.counts_per_unit = 0;
   EXPECT_FALSE(Plant::create(m, PlantConfig{}, &why));
   EXPECT_NE(why.find("leg 5 hip"), std::string::npos) << why;
 }
@@ -515,12 +515,12 @@ TEST(PlantDeterminism, BadConfigurationIsRejectedWithAReason) {
 
 TEST(PlantHal, LifecycleOverThePlant) {
   auto p = make_plant(middle());
-  hal::LegHardwareComponent leg(std::make_unique<PlantLegHardware>(*p, 1));
+  hal::LegHardwareComponent leg(std::make_unique<PlantLegHardware>(*p, LegSlot(1)));
   EXPECT_EQ(leg.configure(), hal::LifecycleState::kInactive);
-  p->inject_estop_pressed(1, true);
+  p->inject_estop_pressed(LegSlot(1), true);
   EXPECT_EQ(leg.activate(), hal::LifecycleState::kInactive);  // refuses to start
   EXPECT_NE(leg.last_error().find("E-stop"), std::string::npos) << leg.last_error();
-  p->clear_faults(1);
+  p->clear_faults(LegSlot(1));
   EXPECT_EQ(leg.activate(), hal::LifecycleState::kActive);
   // The first read after activation starts the clock: no physics for the idle gap.
   const hal::Time t0(std::chrono::hours(1000));
@@ -531,7 +531,7 @@ TEST(PlantHal, LifecycleOverThePlant) {
   LegCommands c = drive(0.8, 0, 0);
   c.estop_reset = true;
   ASSERT_EQ(leg.write(t0, 10ms, c), hal::ReturnType::kOk);
-  const double q0 = p->truth(1, Joint::kL1).position;
+  const double q0 = p->truth(LegSlot(1), Joint::kL1).position;
   for (int k = 1; k <= 10; ++k) {
     const hal::Time t = t0 + k * 10ms;
     ASSERT_EQ(leg.read(t, 10ms, s), hal::ReturnType::kOk);
@@ -539,28 +539,28 @@ TEST(PlantHal, LifecycleOverThePlant) {
     ASSERT_EQ(leg.write(t, 10ms, c), hal::ReturnType::kOk);
     EXPECT_EQ(s.stamp, t);
   }
-  EXPECT_GT(p->truth(1, Joint::kL1).position, q0 + 1e-3);
+  EXPECT_GT(p->truth(LegSlot(1), Joint::kL1).position, q0 + 1e-3);
   EXPECT_EQ(leg.statistics().cycles, 11u);
   // A NaN duty is the controller's bug: ERROR → on_error brakes → UNCONFIGURED.
   c.pwm[2] = NAN;
   EXPECT_EQ(leg.write(t0 + 110ms, 10ms, c), hal::ReturnType::kError);
   EXPECT_EQ(leg.state(), hal::LifecycleState::kUnconfigured);
   EXPECT_NE(leg.last_error().find("non-finite PWM duty on hip"), std::string::npos);
-  EXPECT_TRUE(p->brake_engaged(1));
+  EXPECT_TRUE(p->brake_engaged(LegSlot(1)));
   // Deactivation brakes too.
   leg.configure();
   leg.activate();
   leg.read(t0 + 120ms, 10ms, s);
   leg.write(t0 + 120ms, 10ms, drive(0.5, 0.5, 0.5));
-  EXPECT_FALSE(p->brake_engaged(1));
+  EXPECT_FALSE(p->brake_engaged(LegSlot(1)));
   leg.deactivate();
-  EXPECT_TRUE(p->brake_engaged(1));
+  EXPECT_TRUE(p->brake_engaged(LegSlot(1)));
 }
 
 /// The thesis's homing sequence (§2.2.4) run through the HAL on sensors alone.
 TEST(PlantHal, HomingFindsTheSwitches) {
   auto p = make_plant(PlantConfig{});  // random power-on pose
-  const int leg = 3;
+  const LegSlot leg(3);
   hal::LegHardwareComponent hw(std::make_unique<PlantLegHardware>(*p, leg));
   ASSERT_EQ(hw.configure(), hal::LifecycleState::kInactive);
   ASSERT_EQ(hw.activate(), hal::LifecycleState::kActive);

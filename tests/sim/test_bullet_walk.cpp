@@ -37,6 +37,9 @@
 
 namespace {
 
+using hexplorer::kLegSlots;
+using hexplorer::LegNumber;
+using hexplorer::LegSlot;
 using hexplorer::RobotModel;
 using hexplorer::gait::BodyInputs;
 using hexplorer::bullet::BulletSimulation;
@@ -80,7 +83,7 @@ TEST(BulletWalk, StandsAtTheCommandedHeightAfterHoming) {
               -hexplorer::gait::GaitConfig{}.y_support);
   EXPECT_NEAR(last.body_y, expected, 1.5e-3);
   EXPECT_LT(sim.world().body().tilt, 0.5 * 3.14159265358979 / 180.0);
-  for (int i = 0; i < 6; ++i) EXPECT_TRUE(last.legs[static_cast<std::size_t>(i)].contact) << "leg " << i + 1;
+  for (LegSlot i : kLegSlots) EXPECT_TRUE(last.legs[i.index()].contact) << "leg " << i.number().value();
   // Standing still: no creep (friction anchors) and no sinking.
   EXPECT_LT(std::hypot(last.body_x - first.body_x, last.body_z - first.body_z), 1e-3);
   EXPECT_NEAR(last.body_y, first.body_y, 1e-3);
@@ -213,17 +216,18 @@ TEST(BulletWalk, FootPushedOffItsSupportReportsLostContact) {
   // A hand lifts leg 1 by its shank with 40 N: its foot's share of the weight is ≈ 14 N,
   // and tipping the robot over the edge between feet 2 and 6 would take ≈ 90 N, so the
   // foot unloads, its spring extends and its contact switch opens.
+  const LegSlot leg1 = LegNumber(1).slot();
   const double t_push = sim.time();
-  sim.world().set_leg_push(0, Eigen::Vector3d(0.0, 40.0, 0.0));
+  sim.world().set_leg_push(leg1, Eigen::Vector3d(0.0, 40.0, 0.0));
   double t_open = -1.0;
   walk(sim, BodyInputs{}, t_push + 1.0, rows);
   for (const TelemetryRow& r : rows)
-    if (r.t > t_push && t_open < 0.0 && !r.legs[0].contact) t_open = r.t;
+    if (r.t > t_push && t_open < 0.0 && !r.legs[leg1.index()].contact) t_open = r.t;
   std::printf("contact opened %.3f s after the push; halt at %.3f: %s\n", t_open - t_push, sim.halt().time,
               sim.halt().reason.c_str());
   ASSERT_GT(t_open, 0.0) << "foot 1's contact switch never opened";
   EXPECT_LT(t_open - t_push, 0.05);  // the spring extends its last millimetre within a few steps
-  EXPECT_LT(sim.world().spring_force(0), 1.0 + robot().legs[0].foot.preload);  // unloaded: spring at its stop
+  EXPECT_LT(sim.world().spring_force(leg1), 1.0 + robot().legs[leg1.index()].foot.preload);  // unloaded: spring at its stop
   // The leg node expects its support foot loaded: it reports the lost contact, the brain
   // halts the robot naming leg 1.
   ASSERT_TRUE(sim.halt().halted);
@@ -246,7 +250,7 @@ TEST(BulletWalk, TippedOverRobotIsDetectedAsFallen) {
   // Lifting leg 1 with 150 N tips the robot over the edge between feet 2 and 6 (≈ 90 N
   // would balance it).
   const double t_push = sim.time();
-  sim.world().set_leg_push(0, Eigen::Vector3d(0.0, 150.0, 0.0));
+  sim.world().set_leg_push(LegNumber(1).slot(), Eigen::Vector3d(0.0, 150.0, 0.0));
   while (sim.time() < t_push + 2.0 && !sim.fell())
     sim.gait_tick(BodyInputs{}, [&](const TelemetryRow& r) { rows.push_back(r); });
   ASSERT_TRUE(sim.fell()) << "tilt " << sim.world().body().tilt;
@@ -280,7 +284,7 @@ void kill_leg5_encoder_in_support(EncoderDeath& d, hexplorer::sim::PlantFaultKin
   const auto sink = [&](const TelemetryRow& r) { d.rows.push_back(r); };
   walk(d.sim, cmd, 1.0, d.rows);
   const auto in_support = [&] {
-    const control::LegNodeState& s = d.sim.leg(5).state();
+    const control::LegNodeState& s = d.sim.leg(LegNumber(5)).state();
     return s.gait.phase.support && s.motion.support && s.gait.phase.phi_S > lo && s.gait.phase.phi_S < hi;
   };
   while (!in_support() && d.sim.time() < by && !d.sim.halt().halted) d.sim.gait_tick(cmd, sink);
@@ -288,7 +292,7 @@ void kill_leg5_encoder_in_support(EncoderDeath& d, hexplorer::sim::PlantFaultKin
   ASSERT_TRUE(in_support()) << "leg 5 never in mid-support by " << by << " s";
   d.t_inject = d.sim.time();
   d.h_before = d.sim.last_row().body_y;
-  d.sim.inject(hexplorer::sim::PlantFault{d.t_inject, 5, kind});
+  d.sim.inject(hexplorer::sim::PlantFault{d.t_inject, LegNumber(5), kind});
   walk(d.sim, cmd, d.t_inject + 3.0, d.rows);
   while (d.sim.time() < d.t_inject + 3.0) d.sim.gait_tick(cmd, sink);
 }

@@ -15,6 +15,8 @@
 
 namespace {
 
+using hexplorer::kLegSlots;
+using hexplorer::LegSlot;
 using hexplorer::RobotModel;
 using hexplorer::bullet::BulletWorld;
 using hexplorer::bullet::BulletWorldConfig;
@@ -44,19 +46,19 @@ TEST(BulletWorld, BrakedRobotLoweredOntoItsFeetStands) {
     w->step();
     ++n;
     bool all = true;
-    for (int i = 0; i < 6; ++i) all = all && w->foot_contact(i);
+    for (LegSlot i : kLegSlots) all = all && w->foot_contact(i);
     if (all) w->release_base();
   }
   ASSERT_FALSE(w->base_held());
   for (int k = 0; k < 2000; ++k) w->step();
   const auto b = w->body();
   double Fs = 0, m_feet = 0, horizontal = 0, lean = 0, transverse = 0;
-  for (int i = 0; i < 6; ++i) {
+  for (LegSlot i : kLegSlots) {
     // Each foot is in equilibrium along its strut: the spring's force balances the
     // ground's force (normal and friction) and the foot's weight along the strut's axis.
-    const double m_foot = robot().legs[static_cast<std::size_t>(i)].foot_link.mass;
+    const double m_foot = robot().legs[i.index()].foot_link.mass;
     const Eigen::Vector3d load = w->foot_ground_force(i) + Eigen::Vector3d(0, -9.81 * m_foot, 0);
-    EXPECT_NEAR(w->spring_force(i), load.dot(-w->foot_axis_W(i)), 0.01 * w->spring_force(i)) << "leg " << i + 1;
+    EXPECT_NEAR(w->spring_force(i), load.dot(-w->foot_axis_W(i)), 0.01 * w->spring_force(i)) << "leg " << i.number().value();
     Fs += w->spring_force(i) * -w->foot_axis_W(i).y();
     // The strut's transverse reaction (what is not along its axis) carries the rest.
     const Eigen::Vector3d a = w->foot_axis_W(i);
@@ -64,22 +66,22 @@ TEST(BulletWorld, BrakedRobotLoweredOntoItsFeetStands) {
     horizontal += std::hypot(w->foot_ground_force(i).x(), w->foot_ground_force(i).z());
     lean = std::max(lean, std::acos(-a.y()));
     m_feet += m_foot;
-    EXPECT_TRUE(w->foot_contact(i)) << "leg " << i + 1;
+    EXPECT_TRUE(w->foot_contact(i)) << "leg " << i.number().value();
     // The multibody's geometry is the leg's kinematics: its kinematic foot point is where
     // eqs. 4.12–4.14 put the foot for the chain's joint angles, composed with the body pose
     // (0.1 mm: Bullet computes in float).  This pins the link frames (principal axes,
     // pivots, joint axes) against the project's own kinematics.
     {
-      const hexplorer::LegModel& leg = robot().legs[static_cast<std::size_t>(i)];
+      const hexplorer::LegModel& leg = robot().legs[i.index()];
       const Eigen::Vector3d p_L = hexplorer::foot_from_modelling(leg.geometry, w->simulated_modelling(i));
       const Eigen::Vector3d p_B = hexplorer::sim::body_from_leg(leg, robot().rho, p_L);
       const Eigen::Vector3d p_W = b.p_WB + b.R_WB * p_B;
-      EXPECT_LT((w->kinematic_foot_W(i) - p_W).norm(), 1e-4) << "leg " << i + 1;
+      EXPECT_LT((w->kinematic_foot_W(i) - p_W).norm(), 1e-4) << "leg " << i.number().value();
     }
     // The sphere rests on the ground (Bullet's contact keeps a sub-millimetre penetration).
-    EXPECT_NEAR(w->foot_W(i).y(), 0.0, 5e-4) << "leg " << i + 1;
+    EXPECT_NEAR(w->foot_W(i).y(), 0.0, 5e-4) << "leg " << i.number().value();
     // The self-locking screws carry the weight: L1 pushed longer (foot toward the body).
-    EXPECT_GT(w->joint_load(i)[0], 5.0) << "leg " << i + 1;
+    EXPECT_GT(w->joint_load(i)[0], 5.0) << "leg " << i.number().value();
   }
   // At rest and level; the ground carries the weight (0.1 %: float positions).
   EXPECT_LT(b.tilt, 1e-3);
@@ -102,7 +104,7 @@ TEST(BulletWorld, BrakedRobotLoweredOntoItsFeetStands) {
 // model sees the physics' loads only as friction.
 TEST(BulletWorld, UnpoweredSelfLockingDrivesHoldTheStandingRobot) {
   auto p = braked_plant(plant::InitialPose::kMiddle);
-  for (int i = 0; i < 6; ++i) {
+  for (LegSlot i : kLegSlots) {
     hal::LegCommands c;
     c.brake = false;  // released, zero duty: only self-locking holds the joints
     p->set_commands(i, c);
@@ -111,27 +113,27 @@ TEST(BulletWorld, UnpoweredSelfLockingDrivesHoldTheStandingRobot) {
   auto w = BulletWorld::create(robot(), *p, BulletWorldConfig{}, 0.30, &why);
   ASSERT_TRUE(w) << why;
   std::array<std::array<double, 3>, 6> q0{};
-  for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 3; ++j) q0[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = p->truth(i, static_cast<hal::Joint>(j)).position;
+  for (LegSlot i : kLegSlots)
+    for (int j = 0; j < 3; ++j) q0[i.index()][static_cast<std::size_t>(j)] = p->truth(i, static_cast<hal::Joint>(j)).position;
   w->hold_base(0.30, -0.1);
   for (int k = 0; k < 3000 && w->base_held(); ++k) {
     w->step();
     bool all = true;
-    for (int i = 0; i < 6; ++i) all = all && w->foot_contact(i);
+    for (LegSlot i : kLegSlots) all = all && w->foot_contact(i);
     if (all) w->release_base();
   }
   ASSERT_FALSE(w->base_held());
   double max_load = 0.0;
   for (int k = 0; k < 2000; ++k) {
     w->step();
-    for (int i = 0; i < 6; ++i) max_load = std::max(max_load, std::abs(w->joint_load(i)[0]));
+    for (LegSlot i : kLegSlots) max_load = std::max(max_load, std::abs(w->joint_load(i)[0]));
   }
   EXPECT_GT(max_load, 10.0);  // the screws are loaded...
-  for (int i = 0; i < 6; ++i) {
+  for (LegSlot i : kLegSlots) {
     EXPECT_FALSE(p->brake_engaged(i));
     for (int j = 0; j < 3; ++j)  // ...and have not moved at all
-      EXPECT_EQ(p->truth(i, static_cast<hal::Joint>(j)).position, q0[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)])
-          << "leg " << i + 1 << " joint " << j;
+      EXPECT_EQ(p->truth(i, static_cast<hal::Joint>(j)).position, q0[i.index()][static_cast<std::size_t>(j)])
+          << "leg " << i.number().value() << " joint " << j;
   }
   EXPECT_LT(w->body().v_WB.norm(), 1e-3);
 }

@@ -35,6 +35,9 @@
 
 namespace {
 
+using hexplorer::kLegSlots;
+using hexplorer::LegNumber;
+using hexplorer::LegSlot;
 using hexplorer::RobotModel;
 using hexplorer::gait::BodyInputs;
 using hexplorer::sim::PlantFault;
@@ -412,14 +415,14 @@ TEST(PlantFault, LegFiveHipEncoderDiesInSupportSafeHaltWithin100ms) {
   // Mid-walk (after 3 s), leg 5 well inside a support phase, as in the thesis.
   while (sim.time() < 3.0 && !sim.halt().halted) sim.gait_tick(cmd, sink);
   const auto in_support = [&] {
-    const control::LegNodeState& s = sim.leg(5).state();
+    const control::LegNodeState& s = sim.leg(LegNumber(5)).state();
     return s.gait.phase.support && s.motion.support && s.gait.phase.phi_S > 0.1 && s.gait.phase.phi_S < 0.6;
   };
   while (!in_support() && sim.time() < 10.0 && !sim.halt().halted) sim.gait_tick(cmd, sink);
   ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
   ASSERT_TRUE(in_support()) << "leg 5 never in mid-support by 10 s";
   const double t_inject = sim.time();
-  sim.inject(PlantFault{t_inject, 5, PlantFaultKind::kHipEncoder});
+  sim.inject(PlantFault{t_inject, LegNumber(5), PlantFaultKind::kHipEncoder});
   while (sim.time() < t_inject + 3.0) sim.gait_tick(cmd, sink);
 
   const hexplorer::sim::Halt& h = sim.halt();
@@ -441,11 +444,11 @@ TEST(PlantFault, LegFiveHipEncoderDiesInSupportSafeHaltWithin100ms) {
   for (const TelemetryRow& r : rows) {
     if (r.t < t_braked - 1e-9) continue;
     ++after;
-    for (int i = 0; i < 6; ++i) {
-      EXPECT_TRUE(r.legs[static_cast<std::size_t>(i)].brake) << "leg " << i + 1 << " at t = " << r.t;
-      EXPECT_EQ(r.legs[static_cast<std::size_t>(i)].pwm[2], 0.0);
+    for (LegSlot s : kLegSlots) {
+      EXPECT_TRUE(r.legs[s.index()].brake) << "leg " << s.number().value() << " at t = " << r.t;
+      EXPECT_EQ(r.legs[s.index()].pwm[2], 0.0);
     }
-    EXPECT_EQ(r.legs[4].fault, static_cast<int>(control::FaultReason::kEncoder));
+    EXPECT_EQ(r.legs[LegNumber(5).slot().index()].fault, static_cast<int>(control::FaultReason::kEncoder));
   }
   EXPECT_GT(after, 250);
   std::printf("hip encoder of leg 5 frozen at t = %.2f s (phi_S in support); detected at %.2f s (+%.0f ms); brain "
@@ -497,7 +500,7 @@ TEST(PlantFault, InjectFaultSpecParses) {
   std::string why;
   ASSERT_TRUE(hexplorer::sim::parse_plant_fault("5.5:5:hip-encoder", f, &why)) << why;
   EXPECT_DOUBLE_EQ(f.time, 5.5);
-  EXPECT_EQ(f.leg, 5);
+  EXPECT_EQ(f.leg, LegNumber(5));
   EXPECT_EQ(f.kind, PlantFaultKind::kHipEncoder);
   ASSERT_TRUE(hexplorer::sim::parse_plant_fault("0:1:silent", f, &why)) << why;
   EXPECT_EQ(f.kind, PlantFaultKind::kSilent);

@@ -33,7 +33,7 @@ inline const RobotModel& shipped_robot() {
 }
 
 /// The plant's own open-loop map (what a perfect sweep would measure).
-inline control::LegFeedforward plant_feedforward(const plant::Plant& plant, int slot, bool loaded = false) {
+inline control::LegFeedforward plant_feedforward(const plant::Plant& plant, LegSlot slot, bool loaded = false) {
   return plant::ideal_feedforward(plant, slot, loaded);
 }
 
@@ -66,7 +66,7 @@ struct Rig {
   double u_max = 0.025;
   /// Optional: the HAL backend of slot `slot` (default: the plant's own PlantLegHardware);
   /// tests wrap the plant's to fake a sensor (ground contact, a count glitch).
-  std::function<std::unique_ptr<hal::LegHardware>(plant::Plant&, int slot)> make_hardware;
+  std::function<std::unique_ptr<hal::LegHardware>(plant::Plant&, LegSlot slot)> make_hardware;
   /// Optional: run each step at time t before the legs tick, and after (a remote-I/O board
   /// samples before the legs read and applies their commands after they write).
   std::function<void(hal::Time)> before_legs, after_legs;
@@ -88,10 +88,10 @@ struct Rig {
     control::RobotRuntimeConfig rc;
     rc.leg = lc;
     rc.transport = tx.get();
-    rc.hardware = [this](int slot) {
+    rc.hardware = [this](LegSlot slot) {
       return make_hardware ? make_hardware(*plant, slot) : std::make_unique<plant::PlantLegHardware>(*plant, slot);
     };
-    rc.feedforward = [this](int slot) { return plant_feedforward(*plant, slot); };
+    rc.feedforward = [this](LegSlot slot) { return plant_feedforward(*plant, slot); };
     rc.before_legs = [this](hal::Time now) {
       if (before_legs) before_legs(now);
     };
@@ -99,14 +99,14 @@ struct Rig {
       if (after_legs) after_legs(now);
     };
     if (!runtime.init(robot, gait, rc, why)) return false;
-    for (int i = 1; i <= 6; ++i) {
-      hw[static_cast<std::size_t>(i - 1)] = &runtime.hardware(i);
-      legs[static_cast<std::size_t>(i - 1)] = &runtime.leg(i);
+    for (LegSlot s : kLegSlots) {
+      hw[s.index()] = &runtime.hardware(s.number());
+      legs[s.index()] = &runtime.leg(s.number());
     }
     return true;
   }
 
-  control::LegNode& leg(int index) { return runtime.leg(index); }
+  control::LegNode& leg(LegNumber n) { return runtime.leg(n); }
 
   /// 10 ms: the brain, then the six legs.
   void step() {

@@ -19,7 +19,7 @@ namespace hexplorer::bullet {
 
 class BulletLegHardware final : public hal::LegHardware {
  public:
-  BulletLegHardware(BulletWorld& world, plant::Plant& plant, int leg) noexcept;
+  BulletLegHardware(BulletWorld& world, plant::Plant& plant, LegSlot leg) noexcept;
 
   const char* name() const noexcept override { return name_.data(); }
   hal::CallbackReturn on_configure(hal::Reason& why) noexcept override { return inner_.on_configure(why); }

@@ -148,7 +148,7 @@ class BulletSimulation final : public sim::Simulation {
   std::string bring_up_plan() const override;
   std::string bring_up_summary() const override;
   const control::BrainNodeState& brain() const { return runtime_.brain(); }
-  const control::LegNode& leg(int index) const { return runtime_.leg(index); }
+  const control::LegNode& leg(LegNumber n) const { return runtime_.leg(n); }
   const plant::Plant& plant() const { return *plant_; }
   BulletWorld& world() { return *world_; }
   const BulletWorld& world() const { return *world_; }

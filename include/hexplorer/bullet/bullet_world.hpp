@@ -162,24 +162,25 @@ class BulletWorld {
   /// to the smallest diagonal entry of the same body: hip link, thigh and shank are set up
   /// in their principal axes (nothing dropped), so this is the body's and the feet's.
   double dropped_inertia_ratio() const noexcept;
+  // Legs are addressed by slot (`RobotModel::legs[leg.index()]`).
   /// Lowest point of foot `leg`'s sphere in {W} (the contact point on flat ground) [m].
-  Eigen::Vector3d foot_W(int leg) const noexcept;
+  Eigen::Vector3d foot_W(LegSlot leg) const noexcept;
   /// The kinematic foot point (q = 0 of the spring, the FK foot) in {W} [m].
-  Eigen::Vector3d kinematic_foot_W(int leg) const noexcept;
+  Eigen::Vector3d kinematic_foot_W(LegSlot leg) const noexcept;
   /// Spring compression travel − q [m] and the spring's force [N].
-  double spring_compression(int leg) const noexcept;
-  double spring_force(int leg) const noexcept;
-  bool foot_contact(int leg) const noexcept;
+  double spring_compression(LegSlot leg) const noexcept;
+  double spring_force(LegSlot leg) const noexcept;
+  bool foot_contact(LegSlot leg) const noexcept;
   /// The generalized loads last sent to the plant {L1 [N], L2 [N], hip [N m]}.
-  std::array<double, 3> joint_load(int leg) const noexcept;
+  std::array<double, 3> joint_load(LegSlot leg) const noexcept;
   /// The modelling coordinates of the simulated chain (Bullet's joints) and the drives'
   /// targets for them (FK of the plant's joints).
-  ModellingCoords simulated_modelling(int leg) const noexcept;
-  ModellingCoords target_modelling(int leg) const noexcept;
+  ModellingCoords simulated_modelling(LegSlot leg) const noexcept;
+  ModellingCoords target_modelling(LegSlot leg) const noexcept;
   /// The ground's force on foot `leg` in the last step (normal + friction) [N], {W}.
-  Eigen::Vector3d foot_ground_force(int leg) const noexcept;
+  Eigen::Vector3d foot_ground_force(LegSlot leg) const noexcept;
   /// Unit vector along which the foot extends (the strut, +q of the spring joint), {W}.
-  Eigen::Vector3d foot_axis_W(int leg) const noexcept;
+  Eigen::Vector3d foot_axis_W(LegSlot leg) const noexcept;
   /// Sum of the normal forces of all ground contacts in the last step [N].
   double ground_normal_force() const noexcept;
   /// Whether the base's collider touches the ground.
@@ -188,13 +189,13 @@ class BulletWorld {
   /// frame), applied at every step until changed (zero to remove): a hand lifting the leg
   /// above its foot spring, for tests.  (A push on the foot itself would only compress the
   /// spring.)
-  void set_leg_push(int leg, const Eigen::Vector3d& force_W) noexcept;
+  void set_leg_push(LegSlot leg, const Eigen::Vector3d& force_W) noexcept;
 
   const BulletWorldConfig& config() const noexcept;
   /// The explicit PD gains in use {hip, θ1, θ2 − θ1} [N m/rad], [N m s/rad] (zero before
   /// the first step and with DriveModel::kConstraint).
-  std::array<double, 3> pd_stiffness(int leg) const noexcept;
-  std::array<double, 3> pd_damping(int leg) const noexcept;
+  std::array<double, 3> pd_stiffness(LegSlot leg) const noexcept;
+  std::array<double, 3> pd_damping(LegSlot leg) const noexcept;
 
  private:
   struct Impl;

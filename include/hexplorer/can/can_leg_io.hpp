@@ -39,6 +39,7 @@
 #include "hexplorer/can/protocol.hpp"
 #include "hexplorer/hal/leg_hardware.hpp"
 #include "hexplorer/can/socketcan_bus.hpp"
+#include "hexplorer/kinematics/leg_id.hpp"
 
 namespace hexplorer::can {
 
@@ -127,18 +128,18 @@ class CanLegIoLink {
 
   /// Reads every waiting frame (bounded) into the legs' latest samples, stamped `now`.
   void pump(hal::Time now) noexcept;
-  /// Leg `leg` (1..6): its newest complete sample and when it arrived; false if none yet.
-  bool latest(int leg, hal::LegSensors& out, hal::Time& arrived) const noexcept;
+  /// Leg `leg`: its newest complete sample and when it arrived; false if none yet.
+  bool latest(LegNumber leg, hal::LegSensors& out, hal::Time& arrived) const noexcept;
   /// The sample for a read at `now`: the newest, or — when it is more than half a `period`
   /// old — its counts extrapolated to `now` from the last two samples.  False if none yet.
-  bool sample_at(int leg, hal::Time now, hal::Duration period, hal::LegSensors& out, hal::Time& arrived) noexcept;
+  bool sample_at(LegNumber leg, hal::Time now, hal::Duration period, hal::LegSensors& out, hal::Time& arrived) noexcept;
   /// Sends IO_CMD to leg `leg`.
-  bool send_command(int leg, const hal::LegCommands& c) noexcept;
+  bool send_command(LegNumber leg, const hal::LegCommands& c) noexcept;
   const CanLegIoConfig& config() const noexcept { return config_; }
   const CanLegIoStatistics& statistics() const noexcept { return stats_; }
   /// The last IO_CMD seq leg `leg` reported applied, and whether it is holding its brake.
-  std::uint8_t applied_seq(int leg) const noexcept { return legs_[slot(leg)].applied_seq; }
-  bool board_braking(int leg) const noexcept { return legs_[slot(leg)].board_brake; }
+  std::uint8_t applied_seq(LegNumber leg) const noexcept { return legs_[leg.slot().index()].applied_seq; }
+  bool board_braking(LegNumber leg) const noexcept { return legs_[leg.slot().index()].board_brake; }
 
  private:
   struct Leg {
@@ -150,17 +151,16 @@ class CanLegIoLink {
     std::uint8_t seq_out = 0, applied_seq = 0;
     bool board_brake = true;
   };
-  static std::size_t slot(int leg) noexcept { return static_cast<std::size_t>(leg < 1 ? 0 : (leg > 6 ? 5 : leg - 1)); }
   FramePort* port_;
   CanLegIoConfig config_;
-  std::array<Leg, 6> legs_{};
+  std::array<Leg, 6> legs_{};  ///< by slot
   CanLegIoStatistics stats_;
 };
 
 /// Host side: one leg's hardware, through the link.
 class CanLegHardware final : public hal::LegHardware {
  public:
-  CanLegHardware(CanLegIoLink& link, int leg) noexcept;
+  CanLegHardware(CanLegIoLink& link, LegNumber leg) noexcept;
   const char* name() const noexcept override { return name_.data(); }
   /// Activation needs a fresh sample from the board (it is there and answering).
   hal::CallbackReturn on_activate(hal::Reason& why) noexcept override;
@@ -175,7 +175,7 @@ class CanLegHardware final : public hal::LegHardware {
  private:
   void brake() noexcept;
   CanLegIoLink* link_;
-  int leg_;
+  LegNumber leg_;
   std::array<char, 24> name_{};
 };
 
@@ -183,7 +183,7 @@ class CanLegHardware final : public hal::LegHardware {
 class CanLegIoBoard {
  public:
   static constexpr int kMaxFramesPerPump = 256;
-  /// `local[k]` is leg k+1's backend, or nullptr when that leg is not on this board.
+  /// `local[slot.index()]` is that leg's backend, or nullptr when it is not on this board.
   CanLegIoBoard(FramePort& port, const std::array<hal::LegHardware*, 6>& local,
                 const CanLegIoConfig& config = {}) noexcept
       : port_(&port), local_(local), config_(config) {}

@@ -5,11 +5,13 @@
 /// the transport between them (transport.hpp) — an owned `InProcessTransport`, or the
 /// caller's (SocketCAN: the brain and the legs in separate processes, §2.3).  The backend
 /// comes in through a factory of `hal::LegHardware` per leg slot, so the plant, Bullet, CAN
-/// remote I/O and test doubles all run the same assembly.
+/// remote I/O and test doubles all run the same assembly.  The factories and hooks take a
+/// `LegSlot`; the accessors (`leg`, `hardware`, `set_leg_enabled`, `make_leg_model`) the
+/// thesis's `LegNumber`, as the nodes and their messages count (kinematics/leg_id.hpp).
 ///
 ///     RobotRuntimeConfig c;
-///     c.hardware = [&](int slot) { return std::make_unique<plant::PlantLegHardware>(plant, slot); };
-///     c.feedforward = [&](int slot) { return plant::ideal_feedforward(plant, slot); };
+///     c.hardware = [&](LegSlot slot) { return std::make_unique<plant::PlantLegHardware>(plant, slot); };
+///     c.feedforward = [&](LegSlot slot) { return plant::ideal_feedforward(plant, slot); };
 ///     RobotRuntime robot;
 ///     if (!robot.init(robot_model, gait_models, c, &why)) log(why);   // "leg 3: ..."
 ///     brain_node_request_home(robot.brain());
@@ -47,14 +49,15 @@
 #include "hexplorer/gait/gait_builder.hpp"
 #include "hexplorer/hal/leg_hardware.hpp"
 #include "hexplorer/hal/leg_hardware_component.hpp"
+#include "hexplorer/kinematics/leg_id.hpp"
 #include "hexplorer/kinematics/robot_model.hpp"
 
 namespace hexplorer::control {
 
-/// The HAL backend of leg slot `slot` (0..5 = legs 1..6); never null.
-using LegHardwareFactory = std::function<std::unique_ptr<hal::LegHardware>(int slot)>;
-/// The open-loop PWM → velocity maps of leg slot `slot` (0..5).
-using LegFeedforwardFactory = std::function<LegFeedforward(int slot)>;
+/// The HAL backend of leg slot `slot`; never null.
+using LegHardwareFactory = std::function<std::unique_ptr<hal::LegHardware>(LegSlot slot)>;
+/// The open-loop PWM → velocity maps of leg slot `slot`.
+using LegFeedforwardFactory = std::function<LegFeedforward(LegSlot slot)>;
 
 struct RobotRuntimeConfig {
   LegNodeConfig leg{};
@@ -73,7 +76,7 @@ struct RobotRuntimeConfig {
   std::function<void(hal::Time now)> before_legs, after_legs;
   /// Whether leg slot `slot`'s motors are held (commanded brake or E-stop latch), for
   /// `all_braked_time`.  Unset: what the leg node last commanded and sensed.
-  std::function<bool(int slot)> braked;
+  std::function<bool(LegSlot slot)> braked;
 };
 
 /// The halt in words: "leg L: reason[: detail][, joint J][ (figure V)]".  Not real time.
@@ -120,17 +123,18 @@ class RobotRuntime {
     if (config.transport == nullptr) owned_tx_ = std::make_unique<InProcessTransport>();
     tx_ = config.transport != nullptr ? config.transport : owned_tx_.get();
     brain_tx_ = config.brain_transport != nullptr ? config.brain_transport : tx_;
-    for (int i = 0; i < 6; ++i) {
-      const std::size_t k = static_cast<std::size_t>(i);
-      if (robot_.legs[k].index != i + 1) return fail(0, "leg slots are not in thesis order");
+    for (LegSlot s : kLegSlots) {
+      const std::size_t k = s.index();
+      const LegNumber n = s.number();
+      if (robot_.legs[k].index != n.value()) return fail(0, "leg slots are not in thesis order");
       std::string e;
-      if (!make_leg_model(i + 1, config.feedforward(i), leg_models_[k], &e)) return fail(0, e);
-      std::unique_ptr<hal::LegHardware> backend = config.hardware(i);
-      if (!backend) return fail(i + 1, "no hardware backend");
+      if (!make_leg_model(n, config.feedforward(s), leg_models_[k], &e)) return fail(0, e);
+      std::unique_ptr<hal::LegHardware> backend = config.hardware(s);
+      if (!backend) return fail(n.value(), "no hardware backend");
       hw_[k] = std::make_unique<hal::LegHardwareComponent>(std::move(backend));
       if (hw_[k]->configure() != hal::LifecycleState::kInactive ||
           hw_[k]->activate() != hal::LifecycleState::kActive)
-        return fail(i + 1, std::string(hw_[k]->last_error()));
+        return fail(n.value(), std::string(hw_[k]->last_error()));
       legs_[k] = std::make_unique<LegNode>(leg_models_[k], *hw_[k], *tx_);
     }
     brain_model_.brain = gait_.brain;
@@ -156,11 +160,11 @@ class RobotRuntime {
     tx_ = brain_tx_ = nullptr;
   }
 
-  /// The model leg `index` (1..6) would have with the maps `ff` (its geometry, gait model
-  /// and node configuration otherwise): a recalibration.  Install it through
-  /// `leg_models()`.  Not real time.
-  bool make_leg_model(int index, const LegFeedforward& ff, LegNodeModel& out, std::string* why) const {
-    const std::size_t k = slot(index);
+  /// The model leg `n` would have with the maps `ff` (its geometry, gait model and node
+  /// configuration otherwise): a recalibration.  Install it through `leg_models()`.  Not
+  /// real time.
+  bool make_leg_model(LegNumber n, const LegFeedforward& ff, LegNodeModel& out, std::string* why) const {
+    const std::size_t k = n.slot().index();
     return make_leg_node_model(robot_.legs[k], gait_.legs[k], ff, config_.leg, out, why);
   }
 
@@ -179,7 +183,7 @@ class RobotRuntime {
   void set_brain_enabled(bool on) noexcept { brain_enabled_ = on; }
   bool brain_enabled() const noexcept { return brain_enabled_; }
   /// A disabled leg is not ticked (its board is off: it reads, writes and sends nothing).
-  void set_leg_enabled(int index, bool on) noexcept { leg_enabled_[slot(index)] = on; }
+  void set_leg_enabled(LegNumber n, bool on) noexcept { leg_enabled_[n.slot().index()] = on; }
 
   // ---------------------------------------------------------------- the walk's bookkeeping
   /// The walk's time line starts at `t0` (HAL time); from the next step on the runtime
@@ -203,9 +207,9 @@ class RobotRuntime {
   std::string halt_reason() const { return describe_halt(brain_.halt); }
 
   // ---------------------------------------------------------------- the parts
-  LegNode& leg(int index) noexcept { return *legs_[slot(index)]; }
-  const LegNode& leg(int index) const noexcept { return *legs_[slot(index)]; }
-  hal::LegHardwareComponent& hardware(int index) noexcept { return *hw_[slot(index)]; }
+  LegNode& leg(LegNumber n) noexcept { return *legs_[n.slot().index()]; }
+  const LegNode& leg(LegNumber n) const noexcept { return *legs_[n.slot().index()]; }
+  hal::LegHardwareComponent& hardware(LegNumber n) noexcept { return *hw_[n.slot().index()]; }
   /// The leg models the nodes run on (they point at these): change them between steps only.
   std::array<LegNodeModel, 6>& leg_models() noexcept { return leg_models_; }
   const std::array<LegNodeModel, 6>& leg_models() const noexcept { return leg_models_; }
@@ -218,11 +222,10 @@ class RobotRuntime {
 
  private:
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  static std::size_t slot(int index) noexcept { return static_cast<std::size_t>(index - 1); }
-
-  bool braked(std::size_t k) const noexcept {
-    if (config_.braked) return config_.braked(static_cast<int>(k));
-    return legs_[k]->state().commands.brake || legs_[k]->sensors().estop_latched;
+  bool braked(LegSlot s) const noexcept {
+    if (config_.braked) return config_.braked(s);
+    const LegNode& l = *legs_[s.index()];
+    return l.state().commands.brake || l.sensors().estop_latched;
   }
 
   void keep_books(hal::Time now) noexcept {
@@ -234,7 +237,7 @@ class RobotRuntime {
           break;
         }
     bool all = true;
-    for (std::size_t k = 0; k < 6; ++k) all = all && braked(k);
+    for (LegSlot s : kLegSlots) all = all && braked(s);
     if (!all) all_braked_time_ = kNaN;
     else if (std::isnan(all_braked_time_)) all_braked_time_ = t;
   }

@@ -13,8 +13,8 @@
 /// `hexplorer/hal/*.hpp`; the runtime's backend factory, apps and tests construct backends.
 /// Compiled: target `hexplorer::plant` (src/plant/).
 ///
-/// Legs are addressed by slot 0..5 = `RobotModel::legs[slot]` (the thesis's leg
-/// `legs[slot].index`).  Joints by `hal::Joint` {L1, L2, hip}.  SI units.
+/// Legs are addressed by `LegSlot` (kinematics/leg_id.hpp): `RobotModel::legs[slot.index()]`,
+/// the thesis's leg `slot.number()`.  Joints by `hal::Joint` {L1, L2, hip}.  SI units.
 ///
 /// ### The drive model (per leg, per joint; JointParams)
 /// Forces are generalized forces at the joint (N on a screw, N m on the hip); x is the
@@ -80,6 +80,7 @@
 
 #include "hexplorer/control/feedforward_map.hpp"
 #include "hexplorer/hal/leg_hardware.hpp"
+#include "hexplorer/kinematics/leg_id.hpp"
 #include "hexplorer/kinematics/robot_model.hpp"
 
 namespace hexplorer::plant {
@@ -181,53 +182,63 @@ class Plant {
                                        std::string* why = nullptr);
 
   const PlantConfig& config() const noexcept { return config_; }
-  const JointParams& params(int leg, Joint j) const noexcept;
+  const JointParams& params(LegSlot leg, Joint j) const noexcept;
 
   // ---------------------------------------------------------------- time
   /// Integrates leg `leg` in whole physics steps up to `to` (no-op if `to` is not later).
-  void advance(int leg, hal::Time to) noexcept;
+  void advance(LegSlot leg, hal::Time to) noexcept;
   /// `advance` for all legs.
   void advance_all(hal::Time to) noexcept;
   /// Sets the leg's physics time to `t` without integrating (after an idle period).
-  void sync_time(int leg, hal::Time t) noexcept;
-  hal::Time time(int leg) const noexcept;
+  void sync_time(LegSlot leg, hal::Time t) noexcept;
+  hal::Time time(LegSlot leg) const noexcept;
 
   // ---------------------------------------------------------------- the leg board
   /// Applies commands from the leg's current time on (and a latch reset, if asked for and
   /// the E-stop line is inactive).  Non-finite duties are taken as 0.
-  void set_commands(int leg, const hal::LegCommands& commands) noexcept;
-  const hal::LegCommands& commands(int leg) const noexcept;
+  void set_commands(LegSlot leg, const hal::LegCommands& commands) noexcept;
+  const hal::LegCommands& commands(LegSlot leg) const noexcept;
   /// The sensors as the leg board reads them now.
-  hal::LegSensors sense(int leg) const noexcept;
+  hal::LegSensors sense(LegSlot leg) const noexcept;
 
   // ---------------------------------------------------------------- truth
-  JointTruth truth(int leg, Joint j) const noexcept;
-  bool estop_line(int leg) const noexcept;   ///< any E-stop switch open, or injected
-  bool estop_latched(int leg) const noexcept;
-  bool brake_engaged(int leg) const noexcept;  ///< commanded or latched
+  JointTruth truth(LegSlot leg, Joint j) const noexcept;
+  bool estop_line(LegSlot leg) const noexcept;   ///< any E-stop switch open, or injected
+  bool estop_latched(LegSlot leg) const noexcept;
+  bool brake_engaged(LegSlot leg) const noexcept;  ///< commanded or latched
 
   // ---------------------------------------------------------------- environment
   /// All legs unloaded: the body on a stand, feet off the ground.
   void set_on_stand() noexcept;
   /// Leg `leg` carries the body (support) or not (transfer); also its foot contact.
-  void set_loaded(int leg, bool loaded) noexcept;
-  bool loaded(int leg) const noexcept;
+  void set_loaded(LegSlot leg, bool loaded) noexcept;
+  bool loaded(LegSlot leg) const noexcept;
   /// An extra generalized force on a joint, positive toward + [N | N m] (0 to remove).
-  void set_joint_load(int leg, Joint j, double force) noexcept;
+  void set_joint_load(LegSlot leg, Joint j, double force) noexcept;
 
   // ---------------------------------------------------------------- faults
   /// The encoder stops counting (its count freezes while the joint moves); clearing it
   /// resumes counting from the frozen value (the counts in between are lost).
-  void inject_encoder_stuck(int leg, Joint j, bool stuck) noexcept;
-  void inject_estop_pressed(int leg, bool pressed) noexcept;
-  void inject_estop_wire_broken(int leg, bool broken) noexcept;
-  void clear_faults(int leg) noexcept;
+  void inject_encoder_stuck(LegSlot leg, Joint j, bool stuck) noexcept;
+  void inject_estop_pressed(LegSlot leg, bool pressed) noexcept;
+  void inject_estop_wire_broken(LegSlot leg, bool broken) noexcept;
+  void clear_faults(LegSlot leg) noexcept;
 
   // ---------------------------------------------------------------- operator
   /// Someone moves the joint by hand to `position` (motor and joint together, at rest):
   /// getting a leg off an E-stop switch, test set-ups.  The encoder counts the motion
   /// (unless stuck); a switch crossed sets the latch on the next step.
-  void operator_move(int leg, Joint j, double position) noexcept;
+  void operator_move(LegSlot leg, Joint j, double position) noexcept;
+
+  // ---------------------------------------------------------------- slots as ints
+  /// The calibration recorder's calls (calib/), which count slots as ints 0..5: the same
+  /// as above with `LegSlot(slot)` (an out-of-range slot is a precondition violation).
+  const JointParams& params(int slot, Joint j) const noexcept { return params(LegSlot(slot), j); }
+  void advance(int slot, hal::Time to) noexcept { advance(LegSlot(slot), to); }
+  hal::Time time(int slot) const noexcept { return time(LegSlot(slot)); }
+  void set_commands(int slot, const hal::LegCommands& c) noexcept { set_commands(LegSlot(slot), c); }
+  hal::LegSensors sense(int slot) const noexcept { return sense(LegSlot(slot)); }
+  JointTruth truth(int slot, Joint j) const noexcept { return truth(LegSlot(slot), j); }
 
  private:
   struct JointState {
@@ -250,11 +261,11 @@ class Plant {
   };
 
   Plant() = default;
-  void step(int leg, double h) noexcept;
+  void step(LegSlot leg, double h) noexcept;
   void step_joint(const JointParams& p, JointState& s, double u, bool loaded, double h) const noexcept;
   void clamp_to_stops(const JointParams& p, JointState& s) const noexcept;
   std::int32_t count(const JointParams& p, const JointState& s) const noexcept;
-  bool switches_open(int leg) const noexcept;
+  bool switches_open(LegSlot leg) const noexcept;
 
   PlantConfig config_;
   double h_ = 0.001;  ///< physics step [s]
@@ -268,7 +279,7 @@ class Plant {
 /// The plant must outlive it.
 class PlantLegHardware final : public hal::LegHardware {
  public:
-  PlantLegHardware(Plant& plant, int leg) noexcept;
+  PlantLegHardware(Plant& plant, LegSlot leg) noexcept;
 
   const char* name() const noexcept override { return name_.data(); }
   hal::CallbackReturn on_configure(hal::Reason& why) noexcept override;
@@ -281,13 +292,13 @@ class PlantLegHardware final : public hal::LegHardware {
   hal::ReturnType write(hal::Time time, hal::Duration period, const hal::LegCommands& commands,
                         hal::Reason& why) noexcept override;
 
-  int leg() const noexcept { return leg_; }
+  LegSlot leg() const noexcept { return leg_; }
 
  private:
   void brake() noexcept;
 
   Plant* plant_;
-  int leg_;
+  LegSlot leg_;
   bool resync_ = true;
   std::array<char, 32> name_{};
 };
@@ -296,6 +307,10 @@ class PlantLegHardware final : public hal::LegHardware {
 /// would measure: per branch the breakaway duty and four steady speeds up to full duty, for
 /// the unloaded ("swimming") or loaded friction.  Until a calibration is measured
 /// (hexplorer-calibrate pwm-map), controllers driving the plant use this.
-control::LegFeedforward ideal_feedforward(const Plant& plant, int slot, bool loaded = false);
+control::LegFeedforward ideal_feedforward(const Plant& plant, LegSlot slot, bool loaded = false);
+/// The same with the slot as an int 0..5 (the calibration code's).
+inline control::LegFeedforward ideal_feedforward(const Plant& plant, int slot, bool loaded = false) {
+  return ideal_feedforward(plant, LegSlot(slot), loaded);
+}
 
 }  // namespace hexplorer::plant

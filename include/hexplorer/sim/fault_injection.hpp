@@ -18,6 +18,7 @@
 
 #include "hexplorer/control/messages.hpp"
 #include "hexplorer/control/transport.hpp"
+#include "hexplorer/kinematics/leg_id.hpp"
 #include "hexplorer/plant/plant.hpp"
 
 namespace hexplorer::sim {
@@ -28,7 +29,7 @@ const char* plant_fault_kind_name(PlantFaultKind k);
 
 struct PlantFault {
   double time = 0.0;  ///< seconds after the walk starts (≥ 0)
-  int leg = 1;        ///< 1..6 (the thesis's numbering)
+  LegNumber leg = LegNumber(1);
   PlantFaultKind kind = PlantFaultKind::kHipEncoder;
 };
 
@@ -45,7 +46,7 @@ std::string plant_faults_json(const std::vector<PlantFault>& faults);
 /// while attached (the transport's filter points at it).
 class FaultInjector {
  public:
-  /// The schedule; false with `why` when a fault's leg is not in 1..6 or its time < 0.
+  /// The schedule; false with `why` when a fault's time is < 0.
   bool init(const std::vector<PlantFault>& faults, std::string* why);
   /// Installs the silent-leg drop filter on `tx`: from a `silent` fault on, every message
   /// that leg sends is dropped.

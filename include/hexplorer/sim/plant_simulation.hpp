@@ -141,7 +141,7 @@ class PlantSimulation final : public Simulation {
   std::string bring_up_plan() const override;
   std::string bring_up_summary() const override;
   const control::BrainNodeState& brain() const { return runtime_.brain(); }
-  const control::LegNode& leg(int index) const { return runtime_.leg(index); }
+  const control::LegNode& leg(LegNumber n) const { return runtime_.leg(n); }
   const plant::Plant& plant() const { return *plant_; }
 
  private:

@@ -23,8 +23,9 @@ int main() {
     return 1;
   }
   plant->set_on_stand();
-  const hexplorer::hal::LegSensors s = plant->sense(0);
+  const hexplorer::LegSlot leg1 = hexplorer::LegNumber(1).slot();
+  const hexplorer::hal::LegSensors s = plant->sense(leg1);
   std::printf("plant ok: leg 1 hip count %d, L1 max speed %.3f m/s\n", static_cast<int>(s.counts[2]),
-              plant->params(0, hexplorer::hal::Joint::kL1).max_speed);
+              plant->params(leg1, hexplorer::hal::Joint::kL1).max_speed);
   return 0;
 }

@@ -32,13 +32,14 @@ int main(int argc, char** argv) {
   hx::control::LegNodeModel model;
   if (!hx::gait::make_gait_models(robot, hx::gait::GaitConfig{}, gait, &why) ||
       !(plant = hx::plant::Plant::create(robot, {}, &why)) ||
-      !hx::control::make_leg_node_model(robot.legs[0], gait.legs[0], hx::plant::ideal_feedforward(*plant, 0),
+      !hx::control::make_leg_node_model(robot.legs[0], gait.legs[0],
+                                        hx::plant::ideal_feedforward(*plant, hx::LegSlot(0)),
                                         hx::control::LegNodeConfig{}, model, &why)) {
     std::fprintf(stderr, "%s\n", why.c_str());
     return 1;
   }
   plant->set_on_stand();
-  hx::hal::LegHardwareComponent hw(std::make_unique<hx::plant::PlantLegHardware>(*plant, 0));
+  hx::hal::LegHardwareComponent hw(std::make_unique<hx::plant::PlantLegHardware>(*plant, hx::LegSlot(0)));
   if (hw.configure() != hx::hal::LifecycleState::kInactive || hw.activate() != hx::hal::LifecycleState::kActive) {
     std::fprintf(stderr, "%.*s\n", static_cast<int>(hw.last_error().size()), hw.last_error().data());
     return 1;
