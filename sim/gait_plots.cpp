@@ -21,14 +21,14 @@ bool gait_diagram(const std::string& path, const std::vector<TelemetryRow>& rows
   ax.title("Gait diagram: support phases (bars) — " + title).xlabel("t [s]").ylabel("");
   std::vector<double> at;
   std::vector<std::string> labels;
-  for (int i = 0; i < 6; ++i) {
-    const double y = 6 - i;  // leg 1 on top
+  for (LegSlot i : kLegSlots) {
+    const double y = kNumLegs - i.value();  // the top row is leg 1
     at.push_back(y);
-    labels.push_back(fmt::format("leg {}", i + 1));
+    labels.push_back(fmt::format("leg {}", i.number().value()));
     double start = 0.0;
     bool in = false;
     for (std::size_t k = 0; k < rows.size(); ++k) {
-      const bool s = rows[k].legs[static_cast<std::size_t>(i)].support;
+      const bool s = rows[k].legs[i.index()].support;
       if (s && !in) {
         start = rows[k].t;
         in = true;

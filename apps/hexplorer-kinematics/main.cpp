@@ -47,13 +47,13 @@ struct Inputs {
   double home_theta3 = 0.0;
 };
 
-bool load(const std::string& model, int leg, Inputs& in, std::string& err) {
+bool load(const std::string& model, LegNumber leg, Inputs& in, std::string& err) {
   const description::LoadResult r = description::load_robot_model(model);
   if (!r) {
     err = r.error.message();
     return false;
   }
-  const LegModel& lm = r.model->legs[static_cast<std::size_t>(leg - 1)];
+  const LegModel& lm = r.model->legs[leg.slot().index()];
   in.g = lm.geometry;
   in.home_theta3 = lm.home_theta3;
   in.source = model;
@@ -264,7 +264,7 @@ int main(int argc, char** argv) {
 
   Inputs in;
   std::string err;
-  if (!load(model, leg, in, err)) {
+  if (!load(model, LegNumber(leg), in, err)) {
     std::cerr << "error: " << err << '\n';
     return 1;
   }

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -32,10 +33,13 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 int record_log(const RobotModel& model, const std::string& model_path, const RecordLogOptions& o) {
   if (o.kind != "joint-run" && o.kind != "geometry")
     return fail("--log-kind: '" + o.kind + "' is not a log kind (joint-run or geometry)");
-  std::vector<int> legs = o.legs;
-  if (legs.empty()) legs = {1, 2, 3, 4, 5, 6};
-  for (int l : legs)
-    if (l < 1 || l > kNumLegs) return fail(fmt::format("--legs: unknown leg {} (legs are 1..6)", l));
+  std::vector<LegNumber> legs;
+  for (int l : o.legs) {
+    const std::optional<LegNumber> n = leg_number(l);
+    if (!n) return fail(fmt::format("--legs: unknown leg {} (legs are 1..6)", l));
+    legs.push_back(*n);
+  }
+  if (legs.empty()) legs.assign(kLegNumbers.begin(), kLegNumbers.end());
   std::vector<control::Joint> joints;
   for (const std::string& j : o.joints) {
     bool known = false;
@@ -68,10 +72,10 @@ int record_log(const RobotModel& model, const std::string& model_path, const Rec
   for (std::size_t k = 0; k < o.perturb_counts.size(); ++k) p.max_counts[k] = o.perturb_counts[k];
   const bool perturbed = p.max_length > 0 || p.max_counts[0] > 0 || p.max_counts[1] > 0 || p.max_counts[2] > 0;
   if (perturbed)
-    for (int l : legs) {
-      const auto k = static_cast<std::size_t>(l - 1);
+    for (LegNumber l : legs) {
+      const std::size_t k = l.slot().index();
       const auto leg = calib::perturb_leg(model.legs[k], rng, p);
-      if (!leg) return fail(fmt::format("leg {}: no perturbation within ±{} mm assembles", l, o.perturb_mm));
+      if (!leg) return fail(fmt::format("leg {}: no perturbation within ±{} mm assembles", l.value(), o.perturb_mm));
       truth.legs[k] = *leg;
     }
 
@@ -91,13 +95,13 @@ int record_log(const RobotModel& model, const std::string& model_path, const Rec
     // One run after the other, as on the robot: each run's times follow the previous one's.
     std::vector<calib::JointRunSample> all;
     double t_next = 0.0;
-    for (int l : legs)
+    for (LegNumber l : legs)
       for (control::Joint j : joints) {
-        auto run = calib::record_open_loop(*plant, l - 1, j, calib::default_open_loop_program(j));
+        auto run = calib::record_open_loop(*plant, l.slot().value(), j, calib::default_open_loop_program(j));
         for (auto& s : run) s.t += t_next;
         if (!run.empty()) t_next = run.back().t + 0.5;
         all.insert(all.end(), run.begin(), run.end());
-        if (!o.quiet) std::printf("leg %d %s: %zu samples, %.1f s\n", l, control::kJointNames[static_cast<std::size_t>(j)],
+        if (!o.quiet) std::printf("leg %d %s: %zu samples, %.1f s\n", l.value(), control::kJointNames[static_cast<std::size_t>(j)],
                                   run.size(), run.empty() ? 0.0 : run.back().t - run.front().t);
       }
     rows = all.size();
@@ -116,11 +120,11 @@ int record_log(const RobotModel& model, const std::string& model_path, const Rec
     if (!(spec.noise >= 0.0 && spec.noise <= 0.01)) return fail("--noise: [0, 0.01] m");
     if (!(spec.outlier_fraction >= 0.0 && spec.outlier_fraction <= 0.5)) return fail("--outliers: [0, 0.5]");
     std::vector<calib::GeometrySample> all;
-    for (int l : legs) {
-      const auto k = static_cast<std::size_t>(l - 1);
-      auto run = calib::record_geometry_run(model.legs[k], truth.legs[k], l, rng, spec);
+    for (LegNumber l : legs) {
+      const std::size_t k = l.slot().index();
+      auto run = calib::record_geometry_run(model.legs[k], truth.legs[k], l.value(), rng, spec);
       if (static_cast<int>(run.size()) < spec.samples)
-        return fail(fmt::format("leg {}: only {} of {} poses assemble", l, run.size(), spec.samples));
+        return fail(fmt::format("leg {}: only {} of {} poses assemble", l.value(), run.size(), spec.samples));
       all.insert(all.end(), run.begin(), run.end());
     }
     rows = all.size();

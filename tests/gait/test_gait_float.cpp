@@ -37,7 +37,7 @@ Drift run_float_beside_double(const BodyInputs& cmd, double seconds, int leg) {
     foot[k] = Vec3<double>(g.legs[k].centre(0), g.legs[k].y_support, g.legs[k].centre(1));
     gait::leg_gait_reset(g.legs[k], st[k], foot[k]);
   }
-  const auto k1 = static_cast<std::size_t>(leg - 1);
+  const std::size_t k1 = LegNumber(leg).slot().index();
   const gait::LegGaitModelTpl<float> mf = gait::gait_cast<float>(g.legs[k1]);
   gait::LegGaitStateTpl<float> sf;
   Vec3<float> foot_f = foot[k1].cast<float>();

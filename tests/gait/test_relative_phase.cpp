@@ -12,8 +12,9 @@
 
 namespace {
 
+using hexplorer::kLegNumbers;
 using hexplorer::kPi;
-using hexplorer::gait::kNumGaitLegs;
+using hexplorer::LegNumber;
 using hexplorer::gait::leg_delta;
 using hexplorer::gait::leg_heading_angle;
 using hexplorer::gait::mod1;
@@ -54,7 +55,7 @@ TEST(RelativePhase, ReproducesAll72EntriesOfTable32) {
   for (int row = 0; row < 6; ++row) {
     const double alpha = table_alpha(row);
     for (int i = 1; i <= 6; ++i) {
-      const std::size_t col = static_cast<std::size_t>(i - 1);
+      const std::size_t col = LegNumber(i).slot().index();
       const double half = kTable32Half[static_cast<std::size_t>(row)][col] / 4.0;
       const double two_thirds = kTable32TwoThirds[static_cast<std::size_t>(row)][col] / 6.0;
       const double psi_half = relative_phase(alpha, 0.5, i);
@@ -75,7 +76,7 @@ TEST(RelativePhase, ComponentLawsMatchTable32) {
   // Eq. 3.15 and eqs. 3.16–3.17 alone (the β = ½ and β = ⅔ families).
   for (int row = 0; row < 6; ++row) {
     for (int i = 1; i <= 6; ++i) {
-      const std::size_t col = static_cast<std::size_t>(i - 1);
+      const std::size_t col = LegNumber(i).slot().index();
       EXPECT_DOUBLE_EQ(hexplorer::gait::relative_phase_tripod<double>(i),
                        kTable32Half[static_cast<std::size_t>(row)][col] / 4.0);
       EXPECT_LT(phase_distance(hexplorer::gait::relative_phase_two_thirds(table_alpha(row), i),
@@ -89,7 +90,7 @@ TEST(RelativePhase, FloatScalarReproducesTable32) {
   for (int row = 0; row < 6; ++row) {
     const float alpha = static_cast<float>(table_alpha(row));
     for (int i = 1; i <= 6; ++i) {
-      const std::size_t col = static_cast<std::size_t>(i - 1);
+      const std::size_t col = LegNumber(i).slot().index();
       const float expected =
           static_cast<float>(kTable32TwoThirds[static_cast<std::size_t>(row)][col]) / 6.0f;
       EXPECT_LT(phase_distance(relative_phase(alpha, 2.0f / 3.0f, i), expected), 1e-5f);
@@ -150,7 +151,7 @@ Groups wave_groups(double alpha, DeltaOf delta_of, double margin = 1e-6) {
 }
 
 double psi_of(const std::array<double, 6>& psi, int leg) {
-  return psi[static_cast<std::size_t>(leg - 1)];
+  return psi[LegNumber(leg).slot().index()];
 }
 
 const auto kProjectDelta = [](int i) { return leg_delta<double>(i); };
@@ -323,8 +324,7 @@ TEST(RelativePhase, PeriodicInCrabAngle) {
 
 TEST(RelativePhase, ArrayFormMatchesPerLeg) {
   const std::array<double, 6> psi = relative_phases(1.234, 0.77);
-  for (int i = 1; i <= kNumGaitLegs; ++i)
-    EXPECT_EQ(psi[static_cast<std::size_t>(i - 1)], relative_phase(1.234, 0.77, i));
+  for (LegNumber n : kLegNumbers) EXPECT_EQ(psi[n.slot().index()], relative_phase(1.234, 0.77, n.value()));
 }
 
 }  // namespace

@@ -27,7 +27,8 @@
 /// either sign (it is written with a general δ); with this one its rows, rotated back to
 /// {B}, give the support-foot velocity −(v_x, 0, v_z) − ω_y ŷ × p_BFoot.
 ///
-/// Leg indices are the thesis's, 1 … 6 (as `LegModel::index`); array slots are i − 1.
+/// Leg indices are the thesis's, 1 … 6 (as `LegModel::index`, `LegNumber`); array slots are i − 1
+/// (`LegNumber::slot`, kinematics/leg_id.hpp).
 #include "hexplorer/kinematics/scalar.hpp"
 
 namespace hexplorer::gait {

@@ -36,6 +36,7 @@
 
 #include "hexplorer/gait/leg_numbering.hpp"
 #include "hexplorer/gait/modulo.hpp"
+#include "hexplorer/kinematics/leg_id.hpp"
 
 namespace hexplorer::gait {
 
@@ -90,8 +91,7 @@ S relative_phase(const S& alpha, const S& beta, int i) noexcept {
 template <typename S>
 std::array<S, kNumGaitLegs> relative_phases(const S& alpha, const S& beta) noexcept {
   std::array<S, kNumGaitLegs> psi{};
-  for (int i = 1; i <= kNumGaitLegs; ++i)
-    psi[static_cast<std::size_t>(i - 1)] = relative_phase(alpha, beta, i);
+  for (LegNumber n : kLegNumbers) psi[n.slot().index()] = relative_phase(alpha, beta, n.value());
   return psi;
 }
 
