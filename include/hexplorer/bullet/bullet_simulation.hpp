@@ -140,6 +140,7 @@ class BulletSimulation final : public sim::Simulation {
   double gait_dt() const { return gait_.brain.dt; }
   const RobotModel& robot() const override { return robot_; }
   const gait::GaitModels& gait_models() const override { return gait_; }
+  const gait::BrainState& gait_state() const override { return runtime_.brain().gait; }
   bool motor_telemetry() const override { return true; }
   bool has_ground() const override { return true; }
   /// The plant's fields (sim::node_report_fields), fall_time, fall_reason,

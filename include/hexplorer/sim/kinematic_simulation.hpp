@@ -55,6 +55,7 @@ class KinematicSimulation final : public Simulation {
   const std::string& fall_reason() const override;
   const TelemetryRow& last_row() const override { return row_; }
   const gait::GaitModels& gait_models() const override { return models_; }
+  const gait::BrainState& gait_state() const override { return brain_; }
   const gait::LegGaitState& leg_state(int i) const { return legs_[static_cast<std::size_t>(i)]; }
   const RobotModel& robot() const override { return robot_; }
   bool motor_telemetry() const override { return false; }

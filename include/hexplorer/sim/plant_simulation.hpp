@@ -133,6 +133,7 @@ class PlantSimulation final : public Simulation {
   double gait_dt() const { return gait_.brain.dt; }
   const RobotModel& robot() const override { return robot_; }
   const gait::GaitModels& gait_models() const override { return gait_; }
+  const gait::BrainState& gait_state() const override { return runtime_.brain().gait; }
   bool motor_telemetry() const override { return true; }
   bool has_ground() const override { return false; }
   /// seed, u_max, homing_time, bring_up_time, first_fault_time, all_braked_time,

@@ -64,6 +64,10 @@ class Simulation {
   virtual const TelemetryRow& last_row() const = 0;
   virtual const RobotModel& robot() const = 0;  ///< the model the run uses (its U_max)
   virtual const gait::GaitModels& gait_models() const = 0;
+  /// The brain's gait state after the last gait tick: β, the broadcast command, and the
+  /// scales it applied to the filtered command — `input_scale` so that β ≥ β_min (eq. 3.12
+  /// with the tripod's floor, §3.1.1; 1: none) and `governor_scale` (brain_collect; 1: none).
+  virtual const gait::BrainState& gait_state() const = 0;
   /// The telemetry has the motor columns (pwm, brake, fault).
   virtual bool motor_telemetry() const = 0;
   /// The feet meet a ground: foot{i}_contact is physical (kinematic, Bullet), not always 0
