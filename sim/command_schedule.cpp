@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "hexplorer/sim/command_limits.hpp"
+
 namespace hexplorer::sim {
 
 CommandSchedule CommandSchedule::constant(const gait::BodyInputs& I) {
@@ -91,6 +93,13 @@ bool CommandSchedule::parse_csv(const std::string& text, const std::string& name
     if (!s.samples_.empty() && !(smp.t > s.samples_.back().t))
       return fail(why, fmt::format("{}:{}: t = {} does not increase", name, lineno, smp.t));
     if (smp.t < 0) return fail(why, fmt::format("{}:{}: t must not be negative", name, lineno));
+    if (smp.t > kMaxRunTime)
+      return fail(why, fmt::format("{}:{}: t = {} s is later than the longest run ({} s)", name, lineno, smp.t,
+                                   kMaxRunTime));
+    // Beyond the physical range: no speed the drives could give (command_limits.hpp).  Within
+    // it but beyond the gait's limit, the brain scales the command down as it runs.
+    if (const std::string r = command_out_of_range(smp.I); !r.empty())
+      return fail(why, fmt::format("{}:{}: {}", name, lineno, r));
     s.samples_.push_back(smp);
   }
   if (!have_header) return fail(why, fmt::format("{}: empty commands file", name));

@@ -18,7 +18,8 @@ class CommandSchedule {
  public:
   CommandSchedule() = default;
   static CommandSchedule constant(const gait::BodyInputs& I);
-  /// Parses a commands CSV; false with "file:line: reason" on malformed input.
+  /// Parses a commands CSV; false with "file:line: reason" on malformed input, on a t
+  /// beyond kMaxRunTime, or on a command outside the physical range (command_limits.hpp).
   static bool load_csv(const std::string& path, CommandSchedule& out, std::string* why);
   static bool parse_csv(const std::string& text, const std::string& name, CommandSchedule& out,
                         std::string* why);
