@@ -7,7 +7,7 @@ find_package(nlohmann_json REQUIRED)
 hexplorer_add_part(sim SOURCES command_schedule.cpp command_limits.cpp kinematic_simulation.cpp telemetry.cpp walk_metrics.cpp
                    simulation.cpp halt.cpp fault_injection.cpp live_input.cpp
                    gait_plots.cpp plant_simulation.cpp)
-target_link_libraries(hexplorer_sim PUBLIC hexplorer::hexplorer hexplorer::gait hexplorer::plant hexplorer::control
+target_link_libraries(hexplorer_sim PUBLIC hexplorer::hexplorer hexplorer::gait hexplorer::plant hexplorer::control hexplorer::cli
   PRIVATE hexplorer::plot fmt::fmt nlohmann_json::nlohmann_json)
 hexplorer_part_dependencies(sim PRIVATE "find_dependency(fmt)" "find_dependency(nlohmann_json)")
 if(HEXPLORER_WITH_RENDER)

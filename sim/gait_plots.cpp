@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "hexplorer/cli/output_file.hpp"
 #include "hexplorer/sim/body_motion.hpp"
 #include "hexplorer/gait/stability_margin.hpp"
 #include "hexplorer/plot/plot.hpp"
@@ -13,6 +14,12 @@
 namespace hexplorer::sim {
 
 namespace {
+
+/// The figure as a PNG at `path`, whole or not at all (cli::OutputFile).
+bool save(const plot::Figure& fig, const std::string& path, std::string* why) {
+  cli::OutputFile out;
+  return out.open(path, "plot", why, /*stream=*/false) && fig.save_png(out.writing_path(), why) && out.commit(why);
+}
 
 bool gait_diagram(const std::string& path, const std::vector<TelemetryRow>& rows,
                   const std::string& title, std::string* why) {
@@ -42,7 +49,7 @@ bool gait_diagram(const std::string& path, const std::vector<TelemetryRow>& rows
   }
   ax.yticks(at, labels).ylim(0.4, 6.6).legend(plot::LegendPosition::kNone);
   if (!rows.empty()) ax.xlim(rows.front().t, rows.back().t);
-  return fig.save_png(path, why);
+  return save(fig, path, why);
 }
 
 bool foot_in_leg_frame(const std::string& path, const std::vector<TelemetryRow>& rows,
@@ -84,7 +91,7 @@ bool foot_in_leg_frame(const std::string& path, const std::vector<TelemetryRow>&
       }
     }
   }
-  return fig.save_png(path, why);
+  return save(fig, path, why);
 }
 
 bool body_path(const std::string& path, const std::vector<TelemetryRow>& rows, std::string* why) {
@@ -132,7 +139,7 @@ bool body_path(const std::string& path, const std::vector<TelemetryRow>& rows, s
   }
   ax.line(bx, bz, {.color = plot::kBlack, .width = 1.5, .label = "body path"});
   ax.legend(plot::LegendPosition::kTopLeft);
-  return fig.save_png(path, why);
+  return save(fig, path, why);
 }
 
 bool stability(const std::string& path, const std::vector<TelemetryRow>& rows, std::string* why) {
@@ -145,7 +152,7 @@ bool stability(const std::string& path, const std::vector<TelemetryRow>& rows, s
   fig.axes().title("Stability margin S_M (distance from COM to the support polygon's nearest edge / foothold radius)")
       .xlabel("t [s]").ylabel("S_M").line(t, s, {.color = plot::kPurple, .label = "S_M"})
       .hline(0.0, {.color = plot::kRed, .width = 1.0, .dash = plot::Dash::kDashed, .label = "0 (unstable)"});
-  return fig.save_png(path, why);
+  return save(fig, path, why);
 }
 
 }  // namespace

@@ -1,8 +1,5 @@
 #include "hexplorer/sim/telemetry.hpp"
 
-#include <cerrno>
-#include <cstring>
-
 #include <fmt/format.h>
 
 namespace hexplorer::sim {
@@ -35,48 +32,31 @@ std::string telemetry_csv_row(const TelemetryRow& r, bool with_motors) {
   return s;
 }
 
-TelemetryWriter::~TelemetryWriter() {
-  if (file_) {  // never renamed: the partial file is removed, not left as if complete
-    std::fclose(file_);
-    std::remove(partial_.c_str());
-  }
-}
-
 bool TelemetryWriter::open(const std::string& path, bool with_motors, std::string* why) {
-  path_ = path;
-  partial_ = path + ".partial";
   with_motors_ = with_motors;
-  file_ = std::fopen(partial_.c_str(), "w");
-  if (!file_) {
-    if (why) *why = fmt::format("{}: cannot write: {}", path, std::strerror(errno));
-    return false;
-  }
-  const std::string h = telemetry_header(with_motors) + "\n";
-  failed_ = std::fputs(h.c_str(), file_) < 0;
+  failed_ = false;
+  error_.clear();
+  if (!out_.open(path, "telemetry", why)) return false;
+  line_ = telemetry_header(with_motors) + "\n";
+  failed_ = !out_.write(line_, &error_);
   return true;
 }
 
 void TelemetryWriter::write(const TelemetryRow& row) {
-  if (!file_) return;
-  const std::string s = telemetry_csv_row(row, with_motors_) + "\n";
-  if (std::fputs(s.c_str(), file_) < 0) failed_ = true;
+  if (!out_.is_open() || failed_) return;
+  line_ = telemetry_csv_row(row, with_motors_);
+  line_ += '\n';
+  failed_ = !out_.write(line_, &error_);
 }
 
 bool TelemetryWriter::close(std::string* why) {
-  if (!file_) return true;
-  const bool flushed = std::fclose(file_) == 0;
-  file_ = nullptr;
-  if (failed_ || !flushed) {
-    std::remove(partial_.c_str());
-    if (why) *why = fmt::format("{}: write failed", path_);
+  if (!out_.is_open()) return true;
+  if (failed_) {
+    out_.abandon();
+    if (why) *why = error_;
     return false;
   }
-  if (std::rename(partial_.c_str(), path_.c_str()) != 0) {
-    if (why) *why = fmt::format("{}: cannot rename into place: {}", path_, std::strerror(errno));
-    std::remove(partial_.c_str());
-    return false;
-  }
-  return true;
+  return out_.commit(why);
 }
 
 }  // namespace hexplorer::sim

@@ -1,12 +1,10 @@
 #include "hexplorer/sim/walk_metrics.hpp"
 
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
 
 #include <nlohmann/json.hpp>
+
+#include "hexplorer/cli/output_file.hpp"
 
 namespace hexplorer::sim {
 
@@ -109,26 +107,9 @@ bool write_report(const std::string& path, const WalkMetrics& m, bool fell, bool
     const nlohmann::json e = nlohmann::json::parse(extra_json, nullptr, false);
     if (e.is_object()) j.update(e);
   }
-  const std::string partial = path + ".partial";
-  {
-    std::ofstream f(partial);
-    if (!f) {
-      if (why) *why = path + ": cannot write: " + std::strerror(errno);
-      return false;
-    }
-    f << j.dump(2) << "\n";
-    if (!f) {
-      if (why) *why = path + ": write failed";
-      std::remove(partial.c_str());
-      return false;
-    }
-  }
-  if (std::rename(partial.c_str(), path.c_str()) != 0) {
-    if (why) *why = path + ": cannot rename into place";
-    std::remove(partial.c_str());
-    return false;
-  }
-  return true;
+  cli::OutputFile out;
+  if (!out.open(path, "report", why)) return false;
+  return out.write(j.dump(2) + "\n", why) && out.commit(why);
 }
 
 }  // namespace hexplorer::sim

@@ -8,6 +8,6 @@ pkg_check_modules(RENDER_CAIRO REQUIRED IMPORTED_TARGET cairo)
 hexplorer_add_part(render SOURCES renderer.cpp scene.cpp overlay.cpp video_encoder.cpp png_writer.cpp)
 target_link_libraries(hexplorer_render
   PUBLIC hexplorer::hexplorer hexplorer::sim
-  PRIVATE PkgConfig::OSMESA PkgConfig::FFMPEG PkgConfig::RENDER_CAIRO)
+  PRIVATE hexplorer::cli PkgConfig::OSMESA PkgConfig::FFMPEG PkgConfig::RENDER_CAIRO)
 hexplorer_part_dependencies(render PRIVATE "hexplorer_find_pkg(OSMESA osmesa)"
   "hexplorer_find_pkg(FFMPEG libavcodec libavformat libavutil)" "hexplorer_find_pkg(RENDER_CAIRO cairo)")

@@ -8,6 +8,8 @@
 #include <thread>
 #include <vector>
 
+#include "hexplorer/cli/output_file.hpp"
+
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -62,7 +64,8 @@ void bgrx_to_yuv420p(const std::uint8_t* bgrx, int stride, int width, int height
 }
 
 struct VideoEncoder::Impl {
-  std::string path, partial;
+  cli::OutputFile out;  // where the muxer writes (`url`), put in place by close()
+  std::string url;
   AVFormatContext* fmt = nullptr;
   AVCodecContext* enc = nullptr;
   AVStream* stream = nullptr;
@@ -163,10 +166,8 @@ VideoEncoder::VideoEncoder() : impl_(std::make_unique<Impl>()) {}
 
 VideoEncoder::~VideoEncoder() {
   impl_->stop_worker(true);
-  if (impl_->fmt) {
-    impl_->release();
-    std::remove(impl_->partial.c_str());
-  }
+  if (impl_->fmt) impl_->release();
+  impl_->out.abandon();
 }
 
 bool VideoEncoder::is_open() const { return impl_->fmt != nullptr; }
@@ -179,7 +180,7 @@ bool VideoEncoder::open(const std::string& path, int width, int height, int fps,
   const auto bad = [&](const std::string& m) {
     if (why) *why = m;
     d.release();
-    std::remove(d.partial.c_str());
+    d.out.abandon();
     return false;
   };
   if (d.fmt) {
@@ -191,15 +192,16 @@ bool VideoEncoder::open(const std::string& path, int width, int height, int fps,
                std::to_string(height));
   if (fps <= 0 || fps > 1000) return bad("fps out of range (1..1000)");
   if (options.pipeline_depth < 0 || options.pipeline_depth > 16) return bad("pipeline depth out of range (0..16)");
-  d.path = path;
-  d.partial = path + ".partial";
+  if (!d.out.open(path, "video", why, /*stream=*/false)) return false;
+  // Standard output as FFmpeg's pipe (the path /dev/stdout would be reopened, truncated).
+  d.url = d.out.target_path() == "-" ? std::string("pipe:1") : d.out.writing_path();
   d.width = width;
   d.height = height;
   d.frames = 0;
   d.stop = d.abandon = d.failed = false;
   d.error.clear();
   av_log_set_level(AV_LOG_ERROR);  // x264's banner and statistics are info-level
-  int ret = avformat_alloc_output_context2(&d.fmt, nullptr, "mp4", d.partial.c_str());
+  int ret = avformat_alloc_output_context2(&d.fmt, nullptr, "mp4", d.url.c_str());
   if (ret < 0 || !d.fmt) return bad("avformat_alloc_output_context2: " + av_error(ret));
   const AVCodec* codec = avcodec_find_encoder_by_name("libx264");
   if (!codec) codec = avcodec_find_encoder(AV_CODEC_ID_H264);
@@ -231,12 +233,14 @@ bool VideoEncoder::open(const std::string& path, int width, int height, int fps,
   if (ret < 0) return bad("avcodec_parameters_from_context: " + av_error(ret));
   d.stream->time_base = d.enc->time_base;
   d.stream->avg_frame_rate = d.enc->framerate;
-  ret = avio_open(&d.fmt->pb, d.partial.c_str(), AVIO_FLAG_WRITE);
-  if (ret < 0) return bad("cannot open " + d.partial + ": " + av_error(ret));
+  ret = avio_open(&d.fmt->pb, d.url.c_str(), AVIO_FLAG_WRITE);
+  if (ret < 0) return bad("cannot open " + d.url + ": " + av_error(ret));
   // The index (moov) before the media (mdat), so a browser plays the file as it streams
-  // in: the muxer moves the index to the front when it writes the trailer.
+  // in: the muxer moves the index to the front when it writes the trailer.  A FIFO, a
+  // device or standard output cannot be rewritten: there the index comes first and empty,
+  // and each keyframe starts a fragment that indexes itself (fragmented MP4).
   AVDictionary* mux = nullptr;
-  av_dict_set(&mux, "movflags", "+faststart", 0);
+  av_dict_set(&mux, "movflags", d.out.direct() ? "+frag_keyframe+empty_moov+default_base_moof" : "+faststart", 0);
   ret = avformat_write_header(d.fmt, &mux);
   av_dict_free(&mux);
   if (ret < 0) return bad("avformat_write_header: " + av_error(ret));
@@ -331,16 +335,13 @@ bool VideoEncoder::close(std::string* why) {
     const int ret = avio_closep(&d.fmt->pb);
     if (ok && ret < 0) {
       ok = false;
-      err = "closing " + d.partial + ": " + av_error(ret);
+      err = "closing " + d.url + ": " + av_error(ret);
     }
   }
   d.release();
-  if (ok && std::rename(d.partial.c_str(), d.path.c_str()) != 0) {
-    ok = false;
-    err = "cannot rename " + d.partial + " to " + d.path;
-  }
+  if (ok) ok = d.out.commit(&err);
   if (!ok) {
-    std::remove(d.partial.c_str());
+    d.out.abandon();
     if (why) *why = err;
   }
   return ok;

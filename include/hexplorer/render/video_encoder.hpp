@@ -2,11 +2,13 @@
 /// \file video_encoder.hpp
 /// H.264 in MP4 with FFmpeg's libraries (libavcodec's libx264, libavformat's mp4 muxer):
 /// no shell-out.  Frames are numbered 0, 1, 2, … in a time base of 1/fps, each lasting one
-/// tick; the file is written to `path.partial` and renamed into place by `close()`, so an
-/// interrupted or failed run never leaves a file that looks complete.  The index (moov)
-/// precedes the media (mdat), so the file plays while it streams (FFmpeg's faststart: the
-/// muxer rewrites the file once in `close()`).  Output is deterministic for the same
-/// frames and options, pipelined or not.
+/// tick; the file is written whole or not at all (cli::OutputFile): a regular file through
+/// `path.partial`, renamed into place by `close()`, so an interrupted or failed run never
+/// leaves a file that looks complete.  The index (moov) precedes the media (mdat), so the
+/// file plays while it streams (FFmpeg's faststart: the muxer rewrites the file once in
+/// `close()`); a FIFO, a device or "-" (standard output), which cannot be rewritten, gets a
+/// fragmented MP4 instead (an empty moov first, then one fragment per keyframe).  Output is
+/// deterministic for the same frames and options, pipelined or not.
 ///
 /// `write()` converts the BGRX frame to YUV 4:2:0 (BT.601, limited range, as swscale's
 /// default) on the caller's thread; with `pipeline_depth` > 0 the encoding and muxing then

@@ -10,11 +10,12 @@
 ///                  leg{i}_pwm1, leg{i}_pwm2, leg{i}_pwm3, leg{i}_brake, leg{i}_fault.
 /// Fault codes (leg{i}_fault): 0 none; documented beside the backend that sets them.
 #include <array>
-#include <cstdio>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "hexplorer/cli/output_file.hpp"
 
 namespace hexplorer::sim {
 
@@ -42,26 +43,30 @@ std::string telemetry_header(bool with_motors);
 /// One CSV row (no newline).
 std::string telemetry_csv_row(const TelemetryRow& row, bool with_motors);
 
-/// Writes telemetry rows to `path` through a temporary file renamed on `close()`, so an
-/// interrupted run never leaves a file that looks complete.
+/// Writes telemetry rows to a file whole or not at all (cli::OutputFile): to a regular file
+/// through a temporary beside it, renamed on `close()`, so an interrupted run never leaves
+/// a file that looks complete; to a FIFO, a device or "-" (standard output) directly.
+/// Rows are whole lines: `close()` after any row leaves a CSV every line of which parses.
 class TelemetryWriter {
  public:
   TelemetryWriter() = default;
-  ~TelemetryWriter();
   TelemetryWriter(const TelemetryWriter&) = delete;
   TelemetryWriter& operator=(const TelemetryWriter&) = delete;
-  /// Opens `path` (via `path.partial`); false with `why` on error.
+  /// Opens `path` and writes the header; false with `why` (naming the path) on error.
   bool open(const std::string& path, bool with_motors, std::string* why);
   void write(const TelemetryRow& row);
-  /// Flushes and renames into place; false with `why` on an I/O error.
+  /// Flushes and puts the file in place; false with `why` on an I/O error (no file then).
   bool close(std::string* why);
-  bool is_open() const { return file_ != nullptr; }
+  /// Removes what was written (a temporary; a FIFO or device keeps what it was sent).
+  void abandon() { out_.abandon(); }
+  bool is_open() const { return out_.is_open(); }
 
  private:
-  std::FILE* file_ = nullptr;
-  std::string path_, partial_;
+  cli::OutputFile out_;
+  std::string line_;
   bool with_motors_ = false;
   bool failed_ = false;
+  std::string error_;
 };
 
 }  // namespace hexplorer::sim

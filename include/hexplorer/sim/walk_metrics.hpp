@@ -49,8 +49,10 @@ class WalkMetricsAccumulator {
   WalkMetrics m_;
 };
 
-/// Writes the report JSON (temporary file, then rename).  `extra` is merged in (e.g. the
-/// run's options).  False with `why` on an I/O error.
+/// Writes the report JSON whole or not at all (cli::OutputFile: a regular file through a
+/// temporary renamed into place, a link's file under the link, a FIFO, device or "-"
+/// directly).  `extra` is merged in (e.g. the run's options).  False with `why` on an I/O
+/// error.
 bool write_report(const std::string& path, const WalkMetrics& m, bool fell, bool halted,
                   double halt_time, const std::string& halt_reason, int halt_leg,
                   const std::string& extra_json, std::string* why);
