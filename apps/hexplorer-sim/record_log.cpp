@@ -9,9 +9,10 @@
 
 #include <fmt/format.h>
 
-#include "atomic_write.hpp"
 #include "hexplorer/calib/logs.hpp"
 #include "hexplorer/calib/record.hpp"
+#include "hexplorer/cli/output_file.hpp"
+#include "hexplorer/cli/stop_signals.hpp"
 #include "hexplorer/plant/plant.hpp"
 #include "hexplorer/description/robot_description.hpp"
 
@@ -21,6 +22,12 @@ namespace {
 int fail(const std::string& msg) {
   std::fprintf(stderr, "hexplorer-sim: %s\n", msg.c_str());
   return 2;
+}
+
+/// A signal asked the run to stop (cli/stop_signals.hpp): nothing is written.
+int interrupted() {
+  std::fprintf(stderr, "hexplorer-sim: interrupted: no log written\n");
+  return hexplorer::cli::StopSignals::exit_code();
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -93,6 +100,7 @@ int record_log(const RobotModel& model, const std::string& model_path, const Rec
     double t_next = 0.0;
     for (int l : legs)
       for (control::Joint j : joints) {
+        if (cli::StopSignals::requested()) return interrupted();
         auto run = calib::record_open_loop(*plant, l - 1, j, calib::default_open_loop_program(j));
         for (auto& s : run) s.t += t_next;
         if (!run.empty()) t_next = run.back().t + 0.5;
@@ -117,6 +125,7 @@ int record_log(const RobotModel& model, const std::string& model_path, const Rec
     if (!(spec.outlier_fraction >= 0.0 && spec.outlier_fraction <= 0.5)) return fail("--outliers: [0, 0.5]");
     std::vector<calib::GeometrySample> all;
     for (int l : legs) {
+      if (cli::StopSignals::requested()) return interrupted();
       const auto k = static_cast<std::size_t>(l - 1);
       auto run = calib::record_geometry_run(model.legs[k], truth.legs[k], l, rng, spec);
       if (static_cast<int>(run.size()) < spec.samples)
@@ -127,18 +136,23 @@ int record_log(const RobotModel& model, const std::string& model_path, const Rec
     text = calib::format_geometry_csv(all);
   }
 
-  // The truth first (it is the smaller risk), then the log; nothing is left on failure.
+  // Both files whole or neither (cli::OutputFile): written beside their targets, then put
+  // in place, the truth first; a second signal meanwhile removes both temporaries.
+  if (cli::StopSignals::requested()) return interrupted();
   std::string why;
+  cli::OutputFile truth_out, log_out;
   if (!o.truth_path.empty()) {
     std::ifstream f(model_path, std::ios::binary);
     std::ostringstream xml;
     xml << f.rdbuf();
     const description::WriteResult w = description::write_robot_model(truth, xml.str(), model_path);
     if (!w.xml) return fail(w.error.message());
-    if (!apps::write_atomically(o.truth_path, *w.xml, why)) return fail(why);
+    if (!truth_out.open(o.truth_path, "--truth", &why) || !truth_out.write(*w.xml, &why)) return fail(why);
   }
-  if (!apps::write_atomically(o.path, text, why)) {
-    if (!o.truth_path.empty()) std::remove(o.truth_path.c_str());
+  if (!log_out.open(o.path, "--record-log", &why) || !log_out.write(text, &why)) return fail(why);
+  if (!truth_out.commit(&why)) return fail(why);
+  if (!log_out.commit(&why)) {
+    if (!o.truth_path.empty() && !truth_out.direct()) std::remove(truth_out.target_path().c_str());
     return fail(why);
   }
   if (!o.quiet)
