@@ -2,6 +2,9 @@
 // §4.1, §4.2.1) and the pictures and numbers of docs/geometry.md.
 //
 //   hexplorer-kinematics [--model FILE] [--leg N] [--out DIR] [--doc docs/geometry.md]
+//
+// Every file is written whole or not at all (cli::OutputFile); a SIGINT or SIGTERM stops
+// before the next file (exit 130 or 143), a second one removes the file being written.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -16,6 +19,9 @@
 #include <string>
 #include <vector>
 
+#include "hexplorer/cli/options.hpp"
+#include "hexplorer/cli/output_file.hpp"
+#include "hexplorer/cli/stop_signals.hpp"
 #include "hexplorer/plot/plot.hpp"
 #include "hexplorer/kinematics/workspace_builder.hpp"
 #include "hexplorer/kinematics/kinematics.hpp"
@@ -78,17 +84,19 @@ bool update_doc(const std::string& path, const std::string& body, std::string& e
     return false;
   }
   text = text.substr(0, a + begin.size()) + "\n" + body + text.substr(b);
-  std::ofstream o(path);
-  o << text;
-  if (!o) {
-    err = path + ": cannot write";
-    return false;
-  }
-  return true;
+  cli::OutputFile out;
+  return out.open(path, "--doc", &err) && out.write(text, &err) && out.commit(&err);
 }
 
-void vertical_plot(const LegGeometry& g, const VerticalWorkspace& vw,
-                   const std::vector<double>& heights, const std::string& path) {
+/// The figure as a PNG at `path`, whole or not at all; false with `err`.
+bool save(const plt::Figure& fig, const std::string& path, std::string& err) {
+  cli::OutputFile out;
+  return out.open(path, "--out", &err, /*stream=*/false) && fig.save_png(out.writing_path(), &err) &&
+         out.commit(&err);
+}
+
+bool vertical_plot(const LegGeometry& g, const VerticalWorkspace& vw,
+                   const std::vector<double>& heights, const std::string& path, std::string& err) {
   plt::Figure fig(1000, 820);
   auto& ax = fig.axes();
   ax.title("Vertical planar workspace of the leg (thesis Fig. 4.7a)")
@@ -142,12 +150,11 @@ void vertical_plot(const LegGeometry& g, const VerticalWorkspace& vw,
             {.color = plt::kGrey, .size = 11, .anchor_x = 0.0, .anchor_y = -0.3});
   }
   (void)g;
-  std::string err;
-  if (!fig.save_png(path, &err)) std::cerr << "error: " << err << '\n';
+  return save(fig, path, err);
 }
 
-void horizontal_plot(const LegGeometry& g, const VerticalWorkspace& vw,
-                     const std::vector<double>& heights, const std::string& path) {
+bool horizontal_plot(const LegGeometry& g, const VerticalWorkspace& vw,
+                     const std::vector<double>& heights, const std::string& path, std::string& err) {
   plt::Figure fig(1000, 900);
   auto& ax = fig.axes();
   ax.title("Horizontal workspaces in the leg frame (thesis Fig. 4.8)")
@@ -208,12 +215,11 @@ void horizontal_plot(const LegGeometry& g, const VerticalWorkspace& vw,
   }
   ax.points({0.0}, {0.0}, {.color = plt::kBlack, .marker = plt::Marker::kCircle, .size = 6,
                            .label = "hip axis"});
-  std::string err;
-  if (!fig.save_png(path, &err)) std::cerr << "error: " << err << '\n';
+  return save(fig, path, err);
 }
 
-void slices_plot(const std::vector<WorkspaceSlice>& rows, const VerticalWorkspace& vw,
-                 const std::string& path) {
+bool slices_plot(const std::vector<WorkspaceSlice>& rows, const VerticalWorkspace& vw,
+                 const std::string& path, std::string& err) {
   plt::Figure fig(900, 650);
   auto& ax = fig.axes();
   ax.title("Radial interval of the horizontal slice vs foot height")
@@ -242,25 +248,55 @@ void slices_plot(const std::vector<WorkspaceSlice>& rows, const VerticalWorkspac
     ax.rect(vw.single_interval_below, vw.turning_heights.size() > 2 ? vw.turning_heights[2] : vw.w_max,
             0.0, vw.v_max, {.fill = plt::with_alpha(plt::kGrey, 0.25), .edge = plt::kGrey,
                             .edge_width = 0.0, .label = "slice not one interval"});
-  std::string err;
-  if (!fig.save_png(path, &err)) std::cerr << "error: " << err << '\n';
+  return save(fig, path, err);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  cli::StopSignals::install();
   CLI::App app{"Hexplorer leg kinematics and workspace (thesis §4.1, §4.2.1)"};
   std::string model = HEXPLORER_DEFAULT_MODEL;
   int leg = 1;
   std::string out_dir = ".";
   std::string doc;
   app.add_option("--model", model, "robot description (URDF)")->capture_default_str();
-  app.add_option("--leg", leg, "leg number 1..6")->check(CLI::Range(1, 6))->capture_default_str();
-  app.add_option("--out", out_dir, "directory for the PNGs")->capture_default_str();
+  app.add_option("--leg", leg, "leg number")->check(cli::integer_in(1, 6))->capture_default_str();
+  app.add_option("--out", out_dir, "directory for the PNGs (created if missing)")->capture_default_str();
   app.add_option("--doc", doc,
                  "Markdown file whose generated section (between the BEGIN/END GENERATED "
                  "markers) is replaced by the numbers printed here");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help
+    std::cerr << "hexplorer-kinematics: " << e.what() << "\nRun with --help for the options.\n";
+    return 2;
+  }
+  // Every output path before anything is computed (nothing is created yet).
+  const std::filesystem::path out(out_dir);
+  const std::string png[3] = {(out / "vertical_workspace.png").string(), (out / "horizontal_workspace.png").string(),
+                              (out / "workspace_slices.png").string()};
+  {
+    namespace fs = std::filesystem;
+    std::string why;
+    std::error_code ec;
+    if (out_dir.empty()) {
+      why = "--out '': an empty path names no directory";
+    } else if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
+      why = "--out '" + out_dir + "': exists and is not a directory";
+    } else if (const fs::path abs = fs::absolute(out, ec).lexically_normal(); abs == abs.root_path()) {
+      why = "--out '" + out_dir + "': refusing to write at the root of the file system";
+    } else if (fs::is_directory(out, ec)) {  // (a folder still to be made holds nothing to refuse)
+      for (const std::string& p : png)
+        if (!cli::check_output_path(p, "--out", &why)) break;
+    }
+    if (why.empty() && !doc.empty()) cli::check_output_path(doc, "--doc", &why);
+    if (!why.empty()) {
+      std::cerr << "hexplorer-kinematics: " << why << '\n';
+      return 2;
+    }
+  }
 
   Inputs in;
   std::string err;
@@ -389,16 +425,33 @@ int main(int argc, char** argv) {
     std::cerr << "warning: " << vw.report;
 
   // ---------------------------------------------------------------- pictures
+  // A signal stops before the next file (each is whole or absent).
+  const auto stopped = [] {
+    if (!cli::StopSignals::requested()) return false;
+    std::cerr << "hexplorer-kinematics: interrupted: the files not yet written are left out\n";
+    return true;
+  };
   std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
+  std::filesystem::create_directories(out, ec);
+  if (ec) {
+    std::cerr << "hexplorer-kinematics: --out '" << out_dir << "': cannot create: " << ec.message() << '\n';
+    return 1;
+  }
   const std::vector<double> heights = {-0.22, -0.24};
-  vertical_plot(g, vw, heights, out_dir + "/vertical_workspace.png");
-  horizontal_plot(g, vw, heights, out_dir + "/horizontal_workspace.png");
-  slices_plot(slice_table(g, vw, vw.w_min + 1e-9, vw.w_max - 1e-9, 200), vw,
-              out_dir + "/workspace_slices.png");
+  if (stopped()) return cli::StopSignals::exit_code();
+  bool ok = vertical_plot(g, vw, heights, png[0], err);
+  if (ok && stopped()) return cli::StopSignals::exit_code();
+  ok = ok && horizontal_plot(g, vw, heights, png[1], err);
+  if (ok && stopped()) return cli::StopSignals::exit_code();
+  ok = ok && slices_plot(slice_table(g, vw, vw.w_min + 1e-9, vw.w_max - 1e-9, 200), vw, png[2], err);
+  if (!ok) {
+    std::cerr << "error: " << err << '\n';
+    return 1;
+  }
   std::cout << "wrote " << out_dir << "/{vertical_workspace,horizontal_workspace,"
             << "workspace_slices}.png\n";
   if (!doc.empty()) {
+    if (stopped()) return cli::StopSignals::exit_code();
     if (!update_doc(doc, text, err)) {
       std::cerr << "error: " << err << '\n';
       return 1;
