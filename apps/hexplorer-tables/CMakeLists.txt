@@ -3,7 +3,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt REQUIRED)
 add_executable(hexplorer-tables main.cpp run_matrix.cpp claims.cpp markdown.cpp)
 hexplorer_warnings(hexplorer-tables)
-target_link_libraries(hexplorer-tables PRIVATE hexplorer::sim hexplorer::description hexplorer::gait
+target_link_libraries(hexplorer-tables PRIVATE hexplorer::sim hexplorer::description hexplorer::gait hexplorer::cli
                       CLI11::CLI11 fmt::fmt)
 target_compile_definitions(hexplorer-tables PRIVATE
   HEXPLORER_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/hexplorer.urdf")

@@ -4,13 +4,17 @@
 // beside the thesis's, plus the gait diagnostics that explain the differences.
 // The runs: run_matrix.hpp; the checks against the thesis: claims.hpp; the document:
 // markdown.hpp.
+//
+// The document is written whole or not at all (cli::OutputFile); a SIGINT or SIGTERM stops
+// the runs and writes nothing (exit 130 or 143), a second one removes a file being written.
 #include <cstdio>
-#include <fstream>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "claims.hpp"
+#include "hexplorer/cli/output_file.hpp"
+#include "hexplorer/cli/stop_signals.hpp"
 #include "hexplorer/description/robot_description.hpp"
 #include "hexplorer/gait/gait_builder.hpp"
 #include "markdown.hpp"
@@ -19,12 +23,30 @@
 int main(int argc, char** argv) {
   using namespace hexplorer;
   using namespace hexplorer::tables_app;
+  cli::StopSignals::install();
   CLI::App app{"Regenerates docs/results.md: thesis Tables 4.3-4.7 on the Hexplorer model"};
   std::string model_path = HEXPLORER_DEFAULT_MODEL;
   std::string out_path;
   app.add_option("--model", model_path, "robot description (URDF)")->check(CLI::ExistingFile);
-  app.add_option("--out", out_path, "write the Markdown here (default: stdout)");
-  CLI11_PARSE(app, argc, argv);
+  auto* out_opt = app.add_option("--out", out_path, "write the Markdown here (a file, a link to one, a FIFO, a "
+                                                    "device, or -; default: stdout)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help
+    std::fprintf(stderr, "hexplorer-tables: %s\nRun with --help for the options.\n", e.what());
+    return 2;
+  }
+  std::string why;
+  if (out_opt->count() == 0) out_path = "-";
+  if (!cli::check_output_path(out_path, "--out", &why)) {
+    std::fprintf(stderr, "hexplorer-tables: %s\n", why.c_str());
+    return 2;
+  }
+  const auto interrupted = [] {
+    std::fprintf(stderr, "hexplorer-tables: interrupted: nothing written\n");
+    return cli::StopSignals::exit_code();
+  };
 
   const description::LoadResult loaded = description::load_robot_model(model_path);
   if (!loaded) {
@@ -34,8 +56,8 @@ int main(int argc, char** argv) {
   const RobotModel& robot = *loaded.model;
 
   RunMatrix R{};
-  std::string why;
   if (!run_matrix(robot, R, &why)) {
+    if (cli::StopSignals::requested()) return interrupted();
     std::fprintf(stderr, "hexplorer-tables: %s\n", why.c_str());
     return 2;
   }
@@ -49,14 +71,11 @@ int main(int argc, char** argv) {
   }
 
   const std::string md = results_markdown(robot, gc, gm, R, check_claims(R), stroke_geometry(robot, gm, R));
-  if (out_path.empty()) {
-    std::fputs(md.c_str(), stdout);
-  } else {
-    std::ofstream f(out_path);
-    if (!f || !(f << md)) {
-      std::fprintf(stderr, "hexplorer-tables: cannot write %s\n", out_path.c_str());
-      return 2;
-    }
+  if (cli::StopSignals::requested()) return interrupted();
+  cli::OutputFile out;
+  if (!out.open(out_path, "--out", &why) || !out.write(md, &why) || !out.commit(&why)) {
+    std::fprintf(stderr, "hexplorer-tables: %s\n", why.c_str());
+    return 2;
   }
   return 0;
 }

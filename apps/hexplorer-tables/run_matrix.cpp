@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hexplorer/cli/stop_signals.hpp"
 #include "hexplorer/sim/body_motion.hpp"
 
 namespace hexplorer::tables_app {
@@ -133,7 +134,12 @@ bool run_matrix(const RobotModel& robot, RunMatrix& R, std::string* why) {
   for (std::size_t i = 0; i < kInputs.size(); ++i)
     for (std::size_t mi = 0; mi < kMargins.size(); ++mi)
       for (std::size_t fi = 0; fi < kFootholds.size(); ++fi)
-        if (!run_case(robot, kInputs[i].I, kMargins[mi], kFootholds[fi], R[i][mi][fi], why)) return false;
+        if (cli::StopSignals::requested()) {  // a signal: stop between runs
+          if (why) *why = "interrupted";
+          return false;
+        } else if (!run_case(robot, kInputs[i].I, kMargins[mi], kFootholds[fi], R[i][mi][fi], why)) {
+          return false;
+        }
   return true;
 }
 

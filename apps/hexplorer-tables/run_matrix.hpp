@@ -69,7 +69,8 @@ using RunMatrix = std::array<std::array<std::array<RunResult, 2>, 3>, 4>;
 bool run_case(const RobotModel& robot, const gait::BodyInputs& raw, MarginMethod margin,
               FootholdMethod foothold, RunResult& out, std::string* why);
 
-/// All 4 inputs × 3 margins × 2 footholds; false with `why` at the first run that fails.
+/// All 4 inputs × 3 margins × 2 footholds; false with `why` at the first run that fails, or
+/// ("interrupted") once a signal asked to stop (cli/stop_signals.hpp).
 bool run_matrix(const RobotModel& robot, RunMatrix& R, std::string* why);
 
 /// The name of a margin method in the document ("first-order", "quadratic", "exact").
