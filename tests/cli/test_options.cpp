@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -72,6 +73,28 @@ TEST(Options, WholeNumbersInsideTheRangePass) {
     a.add_option("--runs", m, "runs")->check(integer_in(1, 100000));
     std::vector<std::string> args{bad, "--runs"};
     EXPECT_THROW(a.parse(args), CLI::ParseError) << bad;
+  }
+}
+
+TEST(Options, WholeNumbersThatOverflowOrReadDifferentlyInAnotherBaseAreRefused) {
+  // strtoll clamps 2^64 − 1 to 2^63 − 1 without a word, and CLI11's base 0 reads "010" as 8.
+  const std::int64_t max = std::numeric_limits<std::int64_t>::max();
+  for (const char* bad : {"18446744073709551615", "9223372036854775808", "-9223372036854775809", "010", "0x10",
+                          "00", "+", "-", " 5", "5 ", "1e3"}) {
+    CLI::App a{"t"};
+    std::uint64_t m = 0;
+    a.add_option("--seed", m, "seed")->check(integer_in(0, max));
+    std::vector<std::string> args{bad, "--seed"};
+    EXPECT_THROW(a.parse(args), CLI::ParseError) << bad;
+  }
+  const std::pair<const char*, std::uint64_t> good[] = {{"9223372036854775807", max}, {"0", 0}, {"+7", 7}, {"-0", 0}};
+  for (const auto& ok : good) {
+    CLI::App a{"t"};
+    std::uint64_t m = 1;
+    a.add_option("--seed", m, "seed")->check(integer_in(0, max));
+    std::vector<std::string> args{ok.first, "--seed"};
+    EXPECT_NO_THROW(a.parse(args)) << ok.first;
+    EXPECT_EQ(m, ok.second) << ok.first;
   }
 }
 

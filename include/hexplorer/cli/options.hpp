@@ -7,9 +7,11 @@
 /// CLI::Range and CLI::PositiveNumber let NaN through (every comparison with NaN is false),
 /// and an infinite or 1e300 duration or speed is no quantity a robot meets: every numeric
 /// option of the apps uses these instead.
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -37,14 +39,21 @@ inline CLI::Validator finite_in(double lo, double hi, const std::string& unit = 
       "in " + range);
 }
 
-/// A whole number n with lo ≤ n ≤ hi.
+/// A whole number n with lo ≤ n ≤ hi, written in decimal digits with an optional sign and no
+/// leading zero: CLI11 converts with strtoll's base 0 (which reads "010" as 8 and "0x10" as 16)
+/// and strtoll clamps an overflow to the largest number without a word, so only a form that
+/// means the same in every base, checked for overflow, passes.
 inline CLI::Validator integer_in(std::int64_t lo, std::int64_t hi, const std::string& unit = "") {
   const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]" + (unit.empty() ? "" : " " + unit);
   return CLI::Validator(
       [lo, hi, range](std::string& input) -> std::string {
-        std::int64_t v = 0;
-        if (!CLI::detail::lexical_cast(input, v)) return "'" + input + "' is not a whole number (want one in " + range + ")";
-        if (v < lo || v > hi) return input + " is outside " + range;
+        const std::size_t sign = !input.empty() && (input[0] == '+' || input[0] == '-') ? 1 : 0;
+        bool decimal = input.size() > sign && (input[sign] != '0' || input.size() == sign + 1);
+        for (std::size_t k = sign; k < input.size(); ++k) decimal = decimal && input[k] >= '0' && input[k] <= '9';
+        if (!decimal) return "'" + input + "' is not a whole number in decimal digits (want one in " + range + ")";
+        errno = 0;
+        const long long v = std::strtoll(input.c_str(), nullptr, 10);
+        if (errno == ERANGE || v < lo || v > hi) return input + " is outside " + range;
         return std::string();
       },
       "in " + range);
