@@ -15,7 +15,13 @@ function(hexplorer_test name)
   target_compile_definitions(${name} PRIVATE
     HEXPLORER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HEXPLORER_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # The labels are set once ctest knows the tests (the list gtest_discover_tests leaves in
+  # <name>_TESTS): passed through its PROPERTIES, a second label became a property name.
+  set(labels_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+  file(WRITE "${labels_file}"
+       "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_file}")
 endfunction()
 
 add_subdirectory(architecture)
@@ -30,3 +36,4 @@ add_subdirectory(hal)
 add_subdirectory(calib)
 add_subdirectory(can)
 add_subdirectory(render)
+add_subdirectory(apps)
