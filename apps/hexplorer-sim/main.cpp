@@ -149,6 +149,17 @@ int main(int argc, char** argv) {
   sim::Simulation& s = *simulation;
   // A run with --cycles and no --duration is capped at an hour of simulated time.
   const double t_end = duration > 0.0 ? duration : 3600.0;
+  // --telemetry-rate: every `every`-th control tick, on the ticks that are multiples of it.
+  const long every = sim_app::kControlRateHz / o.telemetry_rate;
+  if (!o.telemetry_path.empty()) {
+    const double row_bytes =
+        static_cast<double>(sim::telemetry_csv_row(s.last_row(), s.motor_telemetry()).size() + 1);
+    const double bytes = t_end * o.telemetry_rate * row_bytes;
+    if (bytes > kLargeTelemetry)
+      std::fprintf(stderr, "hexplorer-sim: the telemetry will take %s%.1f GB (%.0f s of walking at %d Hz, ≈ %.0f bytes "
+                   "a row, plus the bring-up); --telemetry-rate lowers it\n",
+                   duration > 0.0 ? "about " : "up to ", bytes / 1e9, t_end, o.telemetry_rate, row_bytes);
+  }
   if (o.check) {
     std::printf("hexplorer-sim: would run the %s backend for %s; the options, the model%s and the output paths "
                 "are fine\n", o.backend.c_str(),
@@ -159,17 +170,6 @@ int main(int argc, char** argv) {
 
   sim::TelemetryWriter telemetry;
   if (!o.telemetry_path.empty() && !telemetry.open(o.telemetry_path, s.motor_telemetry(), &why)) return fail(why);
-  // --telemetry-rate: every `every`-th control tick, on the ticks that are multiples of it.
-  const long every = sim_app::kControlRateHz / o.telemetry_rate;
-  if (telemetry.is_open()) {
-    const double row_bytes =
-        static_cast<double>(sim::telemetry_csv_row(s.last_row(), s.motor_telemetry()).size() + 1);
-    const double bytes = t_end * o.telemetry_rate * row_bytes;
-    if (bytes > kLargeTelemetry)
-      std::fprintf(stderr, "hexplorer-sim: the telemetry will take %s%.1f GB (%.0f s of walking at %d Hz, ≈ %.0f bytes "
-                   "a row, plus the bring-up); --telemetry-rate lowers it\n",
-                   duration > 0.0 ? "about " : "up to ", bytes / 1e9, t_end, o.telemetry_rate, row_bytes);
-  }
 
   // Video and snapshots: frame k shows the row nearest k/fps (rows come at the control rate).
   std::vector<sim_app::Snapshot>& snapshots = o.snapshots;
