@@ -11,7 +11,7 @@
 /// outside it is no speed this robot's drives could give a foot, so it is refused before
 /// anything runs.  Every bound follows from one figure: no foot moves faster than
 /// kMaxFootSpeed relative to the body at full drive (the drives' no-load speeds of the
-/// robot description through the leg Jacobian of eq. 4.20; docs/simulation.md).
+/// robot description through the leg Jacobian of eq. 4.20; the measurement: docs/tuning.md).
 #include <string>
 
 #include "hexplorer/gait/support_velocity.hpp"
