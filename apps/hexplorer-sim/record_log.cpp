@@ -100,13 +100,13 @@ int record_log(const RobotModel& model, const std::string& model_path, const Rec
     double t_next = 0.0;
     for (int l : legs)
       for (control::Joint j : joints) {
-        if (cli::StopSignals::requested()) return interrupted();
         auto run = calib::record_open_loop(*plant, l - 1, j, calib::default_open_loop_program(j));
         for (auto& s : run) s.t += t_next;
         if (!run.empty()) t_next = run.back().t + 0.5;
         all.insert(all.end(), run.begin(), run.end());
         if (!o.quiet) std::printf("leg %d %s: %zu samples, %.1f s\n", l, control::kJointNames[static_cast<std::size_t>(j)],
                                   run.size(), run.empty() ? 0.0 : run.back().t - run.front().t);
+        if (cli::StopSignals::requested()) return interrupted();  // between runs
       }
     rows = all.size();
     if (candump) {
@@ -125,12 +125,12 @@ int record_log(const RobotModel& model, const std::string& model_path, const Rec
     if (!(spec.outlier_fraction >= 0.0 && spec.outlier_fraction <= 0.5)) return fail("--outliers: [0, 0.5]");
     std::vector<calib::GeometrySample> all;
     for (int l : legs) {
-      if (cli::StopSignals::requested()) return interrupted();
       const auto k = static_cast<std::size_t>(l - 1);
       auto run = calib::record_geometry_run(model.legs[k], truth.legs[k], l, rng, spec);
       if (static_cast<int>(run.size()) < spec.samples)
         return fail(fmt::format("leg {}: only {} of {} poses assemble", l, run.size(), spec.samples));
       all.insert(all.end(), run.begin(), run.end());
+      if (cli::StopSignals::requested()) return interrupted();  // between legs
     }
     rows = all.size();
     text = calib::format_geometry_csv(all);

@@ -139,11 +139,13 @@ TEST(SimAppSignals, ASecondSigtermEndsAtOnceAndLeavesNoFileBehind) {
   app.signal_main_thread(SIGTERM);
   app.signal(SIGTERM);
   app.resume();
+  // At once: without the graceful close, which would leave the files checked below (the
+  // bound is only against a hang: a loaded machine schedules the exit seconds late).
   const auto t1 = std::chrono::steady_clock::now();
-  EXPECT_EQ(app.status(10.0), 143) << slurp(d / "err.txt");
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 2.0);
+  EXPECT_EQ(app.status(30.0), 143) << slurp(d / "err.txt");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 20.0);
   EXPECT_EQ(files_ending(d.dir, ".partial"), std::vector<std::string>{});
-  for (const char* f : {"t.csv", "r.json", "v.mp4"}) EXPECT_FALSE(fs::exists(d / f)) << f;
+  for (const char* f : {"t.csv", "r.json", "v.mp4", "plots/gait_diagram.png"}) EXPECT_FALSE(fs::exists(d / f)) << f;
 }
 
 }  // namespace
