@@ -458,5 +458,6 @@ int main(int argc, char** argv) {
     }
     std::cout << "updated " << doc << '\n';
   }
-  return 0;
+  // A signal during the last file: every file is whole, and the status still says it came.
+  return cli::StopSignals::exit_code();
 }

@@ -77,5 +77,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hexplorer-tables: %s\n", why.c_str());
     return 2;
   }
-  return 0;
+  // A signal while writing: the document is whole, and the status still says it came.
+  return cli::StopSignals::exit_code();
 }
