@@ -15,20 +15,13 @@ function(hexplorer_test name)
   target_compile_definitions(${name} PRIVATE
     HEXPLORER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HEXPLORER_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  list(LENGTH T_LABELS n_labels)
-  if(n_labels LESS_EQUAL 1)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
-  else()
-    # Several labels (LABELS calib robustness): gtest_discover_tests hands its PROPERTIES on as
-    # one flat list, which splits a list value, so the labels are set on the discovered tests
-    # (the ${name}_TESTS list its script defines) by a script ctest includes after it.
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
-    set(labels_script "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
-    file(WRITE "${labels_script}" "foreach(t IN LISTS ${name}_TESTS)\n"
-                                  "  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${T_LABELS}\")\n"
-                                  "endforeach()\n")
-    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_script}")
-  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # The labels are set once ctest knows the tests (the list gtest_discover_tests leaves in
+  # <name>_TESTS): passed through its PROPERTIES, a second label became a property name.
+  set(labels_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+  file(WRITE "${labels_file}"
+       "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_file}")
 endfunction()
 
 add_subdirectory(architecture)
@@ -44,3 +37,4 @@ add_subdirectory(hal)
 add_subdirectory(calib)
 add_subdirectory(can)
 add_subdirectory(render)
+add_subdirectory(apps)

@@ -10,9 +10,10 @@
 
 #include <fmt/format.h>
 
-#include "atomic_write.hpp"
 #include "hexplorer/calib/logs.hpp"
 #include "hexplorer/calib/record.hpp"
+#include "hexplorer/cli/output_file.hpp"
+#include "hexplorer/cli/stop_signals.hpp"
 #include "hexplorer/plant/plant.hpp"
 #include "hexplorer/description/robot_description.hpp"
 
@@ -22,6 +23,12 @@ namespace {
 int fail(const std::string& msg) {
   std::fprintf(stderr, "hexplorer-sim: %s\n", msg.c_str());
   return 2;
+}
+
+/// A signal asked the run to stop (cli/stop_signals.hpp): nothing is written.
+int interrupted() {
+  std::fprintf(stderr, "hexplorer-sim: interrupted: no log written\n");
+  return hexplorer::cli::StopSignals::exit_code();
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -103,6 +110,7 @@ int record_log(const RobotModel& model, const std::string& model_path, const Rec
         all.insert(all.end(), run.begin(), run.end());
         if (!o.quiet) std::printf("leg %d %s: %zu samples, %.1f s\n", l.value(), control::kJointNames[static_cast<std::size_t>(j)],
                                   run.size(), run.empty() ? 0.0 : run.back().t - run.front().t);
+        if (cli::StopSignals::requested()) return interrupted();  // between runs
       }
     rows = all.size();
     if (candump) {
@@ -126,23 +134,29 @@ int record_log(const RobotModel& model, const std::string& model_path, const Rec
       if (static_cast<int>(run.size()) < spec.samples)
         return fail(fmt::format("leg {}: only {} of {} poses assemble", l.value(), run.size(), spec.samples));
       all.insert(all.end(), run.begin(), run.end());
+      if (cli::StopSignals::requested()) return interrupted();  // between legs
     }
     rows = all.size();
     text = calib::format_geometry_csv(all);
   }
 
-  // The truth first (it is the smaller risk), then the log; nothing is left on failure.
+  // Both files whole or neither (cli::OutputFile): written beside their targets, then put
+  // in place, the truth first; a second signal meanwhile removes both temporaries.
+  if (cli::StopSignals::requested()) return interrupted();
   std::string why;
+  cli::OutputFile truth_out, log_out;
   if (!o.truth_path.empty()) {
     std::ifstream f(model_path, std::ios::binary);
     std::ostringstream xml;
     xml << f.rdbuf();
     const description::WriteResult w = description::write_robot_model(truth, xml.str(), model_path);
     if (!w.xml) return fail(w.error.message());
-    if (!apps::write_atomically(o.truth_path, *w.xml, why)) return fail(why);
+    if (!truth_out.open(o.truth_path, "--truth", &why) || !truth_out.write(*w.xml, &why)) return fail(why);
   }
-  if (!apps::write_atomically(o.path, text, why)) {
-    if (!o.truth_path.empty()) std::remove(o.truth_path.c_str());
+  if (!log_out.open(o.path, "--record-log", &why) || !log_out.write(text, &why)) return fail(why);
+  if (!truth_out.commit(&why)) return fail(why);
+  if (!log_out.commit(&why)) {
+    if (!o.truth_path.empty() && !truth_out.direct()) std::remove(truth_out.target_path().c_str());
     return fail(why);
   }
   if (!o.quiet)
