@@ -274,7 +274,7 @@ void MechanismReader::read_robot(Parsed& p) {
           i > kNumLegs)
         report_.fail(c, "<leg>",
                      std::string("index must be an integer 1..6 (got \"") + idx + "\")");
-      XMLElement*& slot = legs[static_cast<std::size_t>(i - 1)];
+      XMLElement*& slot = legs[LegNumber(i).slot().index()];
       if (slot)
         report_.fail(c, "<leg> " + std::to_string(i),
                      "duplicate leg index " + std::to_string(i) + " (first defined on line " +
@@ -289,9 +289,9 @@ void MechanismReader::read_robot(Parsed& p) {
   if (!body)
     report_.fail(mech, mech_desc, "missing <body rho=.. ring_radius=.. ring_separation=..>");
   if (!gait) report_.fail(mech, mech_desc, "missing <gait u_max=..>");
-  for (int i = 0; i < kNumLegs; ++i)
-    if (!legs[static_cast<std::size_t>(i)])
-      report_.fail(mech, mech_desc, "missing <leg index=\"" + std::to_string(i + 1) + "\">");
+  for (LegSlot s : kLegSlots)
+    if (!legs[s.index()])
+      report_.fail(mech, mech_desc, "missing <leg index=\"" + std::to_string(s.number().value()) + "\">");
 
   // <body>, <gait>
   check_attributes(body, "<body>", {"rho", "ring_radius", "ring_separation"});

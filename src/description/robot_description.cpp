@@ -48,18 +48,19 @@ std::string tinyxml_reason(const tinyxml2::XMLDocument& doc) {
 /// rings and any calibrated δ_i, and refuses a leg written twice or two in one slot.
 constexpr double kMinLegSpacing = std::numbers::pi / 6.0;  // [rad]
 
-void check_leg_spacing(const Parsed& p, int index, const UrdfReader& urdf,
+void check_leg_spacing(const Parsed& p, LegNumber leg, const UrdfReader& urdf,
                        const Reporter& report) {
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  const double d = p.model.legs[static_cast<std::size_t>(index - 1)].delta;
-  for (int j = 1; j < index; ++j) {
-    const double e = p.model.legs[static_cast<std::size_t>(j - 1)].delta;
+  const double d = p.model.legs[leg.slot().index()].delta;
+  for (LegNumber other : kLegNumbers) {
+    if (other >= leg) break;
+    const double e = p.model.legs[other.slot().index()].delta;
     const double r = std::remainder(d - e, kTwoPi);
     if (std::abs(r) < kMinLegSpacing) {
-      const Blame b = urdf.origin(p.joints[static_cast<std::size_t>(index - 1)].hip);
+      const Blame b = urdf.origin(p.joints[leg.slot().index()].hip);
       report.fail(b.where, b.element,
-                  "origin yaw δ = " + fmt(d) + " rad puts leg " + std::to_string(index) + " " +
-                      fmt(std::abs(r)) + " rad from leg " + std::to_string(j) + " (δ = " +
+                  "origin yaw δ = " + fmt(d) + " rad puts leg " + std::to_string(leg.value()) + " " +
+                      fmt(std::abs(r)) + " rad from leg " + std::to_string(other.value()) + " (δ = " +
                       fmt(e) + "): legs must be at least π/6 rad (30°) apart");
     }
   }
@@ -83,12 +84,12 @@ Parsed parse(const std::string& xml, const std::string& name, tinyxml2::XMLDocum
   p.model.source = name;
   mechanism.read_robot(p);
   // Leg by leg, extension then URDF then both: a leg's first error is the one reported.
-  for (int i = 1; i <= kNumLegs; ++i) {
-    const std::string hip_joint = mechanism.read_leg(p, i);
-    const auto k = static_cast<std::size_t>(i - 1);
-    p.joints[k] = urdf.read_leg(i, p.leg_elements[k], hip_joint, p.model.rho, p.model.legs[k]);
-    check_leg_spacing(p, i, urdf, report);
-    validate_leg(p, i, urdf, report);
+  for (LegNumber leg : kLegNumbers) {
+    const std::string hip_joint = mechanism.read_leg(p, leg.value());
+    const auto k = leg.slot().index();
+    p.joints[k] = urdf.read_leg(leg.value(), p.leg_elements[k], hip_joint, p.model.rho, p.model.legs[k]);
+    check_leg_spacing(p, leg, urdf, report);
+    validate_leg(p, leg.value(), urdf, report);
   }
   p.model.body = urdf.body_inertial();
   return p;

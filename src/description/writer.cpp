@@ -99,14 +99,14 @@ WriteResult write_robot_model(const RobotModel& model, const std::string& origin
   try {
     tinyxml2::XMLDocument doc;
     detail::Parsed p = detail::parse(original_xml, name_for_messages, doc);
-    for (int i = 0; i < kNumLegs; ++i) {
-      const auto k = static_cast<std::size_t>(i);
+    for (LegSlot slot : kLegSlots) {
+      const auto k = slot.index();
       const LegModel& leg = model.legs[k];
-      if (leg.index != i + 1)
+      if (leg.index != slot.number().value())
         throw Rejection{LoadError{name_for_messages, 0, "RobotModel",
-                                  "legs[" + std::to_string(i) + "].index is " +
+                                  "legs[" + std::to_string(slot.value()) + "].index is " +
                                       std::to_string(leg.index) + ", expected " +
-                                      std::to_string(i + 1)}};
+                                      std::to_string(slot.number().value())}};
       const LegGeometry& g = leg.geometry;
       XMLElement* le = p.leg_elements[k];
       const std::array<std::pair<const char*, double>, 7> rpr = {{{"R1", g.R1},

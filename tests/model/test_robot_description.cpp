@@ -188,11 +188,11 @@ TEST(RobotDescription, ShippedModelLoads) {
 TEST(RobotDescription, EveryLegMatchesTheExtension) {
   const RobotModel& m = shipped();
   const auto d = shipped_defaults();
-  for (int i = 0; i < kNumLegs; ++i) {
-    SCOPED_TRACE("leg " + std::to_string(i + 1));
-    const LegModel& leg = m.legs[static_cast<std::size_t>(i)];
+  for (LegSlot slot : kLegSlots) {
+    SCOPED_TRACE("leg " + std::to_string(slot.number().value()));
+    const LegModel& leg = m.legs[slot.index()];
     const LegGeometry& g = leg.geometry;
-    EXPECT_EQ(leg.index, i + 1);
+    EXPECT_EQ(leg.index, slot.number().value());
     EXPECT_DOUBLE_EQ(g.R1, d.at("rpr.R1"));
     EXPECT_DOUBLE_EQ(g.R2, d.at("rpr.R2"));
     EXPECT_DOUBLE_EQ(g.R3, d.at("rpr.R3"));
@@ -222,7 +222,7 @@ TEST(RobotDescription, EveryLegMatchesTheExtension) {
     // δ_i = −(i − 1)π/3: the sign is fixed by the thesis's Table 3.2 and eq. 3.4, see
     // include/hexplorer/gait/leg_numbering.hpp (the loader checks the hip origin is
     // ρ (cos δ_i, sin δ_i, 0)).
-    EXPECT_NEAR(leg.delta, -i * kPiD / 3, 1e-9);
+    EXPECT_NEAR(leg.delta, -slot.value() * kPiD / 3, 1e-9);
     // Encoders: 2048 counts/rev; 0.0011 mm/count on the screws, 0.0031 rad/count at the hip.
     EXPECT_NEAR(leg.screw1.counts_per_unit, 1.0 / (0.0011e-3), 1e-6);
     EXPECT_NEAR(leg.screw2.counts_per_unit, 1.0 / (0.0011e-3), 1e-6);
@@ -813,9 +813,9 @@ TEST(RobotDescription, WriteReloadRoundTripOfCalibratedLengths) {
   ASSERT_TRUE(w.ok()) << w.error.message();
   const description::LoadResult r = description::load_robot_model_from_string(*w.xml, "calibrated.urdf");
   ASSERT_TRUE(r.ok()) << r.error.message();
-  for (int i = 0; i < kNumLegs; ++i) {
-    SCOPED_TRACE("leg " + std::to_string(i + 1));
-    const auto k = static_cast<std::size_t>(i);
+  for (LegSlot slot : kLegSlots) {
+    SCOPED_TRACE("leg " + std::to_string(slot.number().value()));
+    const auto k = slot.index();
     const LegGeometry& a = m.legs[k].geometry;
     const LegModel& lb = r.model->legs[k];
     const LegGeometry& b = lb.geometry;
