@@ -56,7 +56,7 @@ void BM_PwmMapFit(benchmark::State& state) {
     return;
   }
   plant->set_on_stand();
-  const auto log = calib::record_open_loop(*plant, 0, control::Joint::kL1,
+  const auto log = calib::record_open_loop(*plant, LegSlot(0), control::Joint::kL1,
                                            calib::default_open_loop_program(control::Joint::kL1));
   calib::PwmFitOptions o;
   o.method = state.range(0) == 0 ? calib::PwmFitMethod::kTrace : calib::PwmFitMethod::kThesis;

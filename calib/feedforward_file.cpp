@@ -10,6 +10,8 @@
 #include <sstream>
 #include <system_error>
 
+#include "hexplorer/kinematics/leg_id.hpp"
+
 namespace hexplorer::calib {
 namespace {
 
@@ -144,7 +146,7 @@ bool read_root(Reader& rd, const YAML::Node& root, control::RobotFeedforward& ou
     if (!rd.number(id, f + ".leg", number)) return false;
     if (number != std::floor(number) || number < 1.0 || number > 6.0)
       return rd.fail(id, f + ".leg", "the leg number must be an integer 1..6");
-    const auto index = static_cast<std::size_t>(number) - 1;
+    const auto index = LegNumber(static_cast<int>(number)).slot().index();
     if (seen[index]) return rd.fail(id, f + ".leg", "leg " + id.Scalar() + " appears twice");
     seen[index] = true;
     for (std::size_t j = 0; j < 3; ++j)
@@ -197,11 +199,11 @@ std::string format_feedforward_yaml(const control::RobotFeedforward& maps) {
   s << "# Hexplorer joint feed-forward maps (thesis 5.2.1): knots [|duty|, |velocity|] per branch;\n"
        "# knot 0 is the dead-zone edge (velocity 0); reverse branches are magnitudes.\n"
     << "format: " << kFormat << "\nversion: " << kVersion << "\nlegs:\n";
-  for (std::size_t i = 0; i < maps.size(); ++i) {
-    s << "  - leg: " << i + 1 << "\n";
+  for (LegSlot slot : kLegSlots) {
+    s << "  - leg: " << slot.number().value() << "\n";
     for (std::size_t j = 0; j < 3; ++j) {
       s << "    " << control::kJointNames[j] << ":  # " << kUnits[j] << "\n";
-      const control::FeedforwardMap& m = maps[i].joint[j];
+      const control::FeedforwardMap& m = maps[slot.index()].joint[j];
       for (int dir = 0; dir < 2; ++dir) {
         const control::FeedforwardBranch& b = dir == 0 ? m.forward : m.reverse;
         s << "      " << (dir == 0 ? "forward" : "reverse") << ":\n";
@@ -214,11 +216,11 @@ std::string format_feedforward_yaml(const control::RobotFeedforward& maps) {
 }
 
 bool write_feedforward_file(const std::string& path, const control::RobotFeedforward& maps, std::string* why) {
-  for (std::size_t i = 0; i < maps.size(); ++i)
+  for (LegSlot slot : kLegSlots)
     for (std::size_t j = 0; j < 3; ++j) {
       std::string e;
-      if (!is_valid_feedforward_map(maps[i].joint[j], &e)) {
-        if (why != nullptr) *why = path + ": leg " + std::to_string(i + 1) + " " + control::kJointNames[j] + ": " + e;
+      if (!is_valid_feedforward_map(maps[slot.index()].joint[j], &e)) {
+        if (why != nullptr) *why = path + ": leg " + std::to_string(slot.number().value()) + " " + control::kJointNames[j] + ": " + e;
         return false;
       }
     }

@@ -9,12 +9,14 @@
 #include <cmath>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 #include <ceres/ceres.h>
 #include <Eigen/Eigenvalues>
 
 #include "hexplorer/kinematics/forward_kinematics.hpp"
+#include "hexplorer/kinematics/leg_id.hpp"
 #include "jet.hpp"
 
 namespace hexplorer::calib {
@@ -420,23 +422,25 @@ GeometryFitResult fit_geometry(const RobotModel& nominal, const std::vector<Geom
   }
   std::array<LegData, kNumLegs> by_leg;
   for (const auto& s : samples)
-    if (s.leg >= 1 && s.leg <= kNumLegs) by_leg[static_cast<std::size_t>(s.leg - 1)].rows.push_back(&s);
+    if (const auto n = leg_number(s.leg)) by_leg[n->slot().index()].rows.push_back(&s);
   std::vector<int> legs = options.legs;
   if (legs.empty())
-    for (int i = 1; i <= kNumLegs; ++i)
-      if (!by_leg[static_cast<std::size_t>(i - 1)].rows.empty()) legs.push_back(i);
+    for (LegNumber n : kLegNumbers)
+      if (!by_leg[n.slot().index()].rows.empty()) legs.push_back(n.value());
   if (legs.empty()) {
     res.error = "no geometry samples";
     return res;
   }
   std::string errors;
   for (int leg_no : legs) {
-    if (leg_no < 1 || leg_no > kNumLegs) {
+    const std::optional<LegNumber> number = leg_number(leg_no);
+    if (!number) {
       res.error = "leg " + std::to_string(leg_no) + " does not exist (legs are 1..6)";
       return res;
     }
-    const auto& rows_all = by_leg[static_cast<std::size_t>(leg_no - 1)].rows;
-    const LegModel& leg = nominal.legs[static_cast<std::size_t>(leg_no - 1)];
+    const LegSlot slot = number->slot();
+    const auto& rows_all = by_leg[slot.index()].rows;
+    const LegModel& leg = nominal.legs[slot.index()];
     const std::string who = "leg " + std::to_string(leg_no);
     if (static_cast<int>(rows_all.size()) < options.min_samples) {
       errors += (errors.empty() ? "" : "\n") + who + ": " + std::to_string(rows_all.size()) +
@@ -652,7 +656,7 @@ GeometryFitResult fit_geometry(const RobotModel& nominal, const std::vector<Geom
       errors += (errors.empty() ? "" : "\n") + who + ": the fitted geometry does not assemble at the home pose";
       continue;
     }
-    res.model.legs[static_cast<std::size_t>(leg_no - 1)] = updated;
+    res.model.legs[slot.index()] = updated;
     res.legs.push_back(std::move(fit));
   }
   if (!errors.empty()) {

@@ -7,10 +7,12 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <ceres/ceres.h>
 
+#include "hexplorer/kinematics/leg_id.hpp"
 #include "jet.hpp"
 
 namespace hexplorer::calib {
@@ -440,11 +442,12 @@ PwmFitResult fit_pwm_maps(const RobotModel& model, const std::vector<JointRunSam
   }
   std::string errors;
   for (auto& [key, s] : series) {
-    if (s.leg < 1 || s.leg > kNumLegs) {
+    const std::optional<LegNumber> number = leg_number(s.leg);
+    if (!number) {
       errors += (errors.empty() ? "" : "\n") + who(s) + ": unknown leg";
       continue;
     }
-    const LegModel& leg = model.legs[static_cast<std::size_t>(s.leg - 1)];
+    const LegModel& leg = model.legs[number->slot().index()];
     const ActuatorModel& drive = s.joint == Joint::kL1 ? leg.screw1 : s.joint == Joint::kL2 ? leg.screw2 : leg.hip;
     if (!(drive.counts_per_unit > 0)) {
       errors += (errors.empty() ? "" : "\n") + who(s) + ": the model has no encoder resolution for this drive";

@@ -80,11 +80,11 @@ double OpenLoopRun::step(double t, std::int64_t count) {
   return duty;
 }
 
-std::vector<JointRunSample> record_open_loop(plant::Plant& plant, int slot, control::Joint joint,
+std::vector<JointRunSample> record_open_loop(plant::Plant& plant, LegSlot slot, control::Joint joint,
                                              const OpenLoopProgram& program) {
   const auto j = static_cast<std::size_t>(joint);
   const auto hj = static_cast<hal::Joint>(static_cast<int>(joint));
-  OpenLoopRun run(program, plant.params(slot, hj).counts_per_unit, slot + 1, joint);
+  OpenLoopRun run(program, plant.params(slot, hj).counts_per_unit, slot.number().value(), joint);
   const auto tick = std::chrono::duration_cast<hal::Duration>(std::chrono::duration<double>(program.dt));
   hal::Time t = plant.time(slot);
   const hal::Time t0 = t;

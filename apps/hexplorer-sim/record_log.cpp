@@ -104,7 +104,7 @@ int record_log(const RobotModel& model, const std::string& model_path, const Rec
     double t_next = 0.0;
     for (LegNumber l : legs)
       for (control::Joint j : joints) {
-        auto run = calib::record_open_loop(*plant, l.slot().value(), j, calib::default_open_loop_program(j));
+        auto run = calib::record_open_loop(*plant, l.slot(), j, calib::default_open_loop_program(j));
         for (auto& s : run) s.t += t_next;
         if (!run.empty()) t_next = run.back().t + 0.5;
         all.insert(all.end(), run.begin(), run.end());

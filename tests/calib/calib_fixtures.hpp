@@ -54,7 +54,7 @@ inline std::vector<calib::GeometrySample> geometry_log(const LegModel& nominal, 
 
 /// An open-loop run of one joint of plant slot `slot` at 100 Hz, thesis-style (§5.2.1;
 /// calib::record_open_loop with these levels and distance).
-inline std::vector<calib::JointRunSample> record_open_loop(plant::Plant& plant, int slot, control::Joint joint,
+inline std::vector<calib::JointRunSample> record_open_loop(plant::Plant& plant, LegSlot slot, control::Joint joint,
                                                            const std::vector<double>& levels, double distance,
                                                            double timeout, double pause = 0.3) {
   calib::OpenLoopProgram p;
@@ -66,7 +66,7 @@ inline std::vector<calib::JointRunSample> record_open_loop(plant::Plant& plant, 
 }
 
 /// The same on a fresh plant (seed `seed`, joints mid-range, on its stand): one joint's run.
-inline std::vector<calib::JointRunSample> record_on_stand(const RobotModel& model, int slot, control::Joint joint,
+inline std::vector<calib::JointRunSample> record_on_stand(const RobotModel& model, LegSlot slot, control::Joint joint,
                                                           const std::vector<double>& levels, double distance,
                                                           std::uint64_t seed = 1) {
   plant::PlantConfig cfg;

@@ -31,12 +31,13 @@ TEST(CalibGeometry, RecoversPerturbedLengthsAndOffsets) {
   std::mt19937_64 rng(7);
   std::vector<calib::GeometrySample> log;
   std::vector<LegTruth> truth;
-  const int legs[] = {2, 5};
+  const LegNumber legs[] = {LegNumber(2), LegNumber(5)};
   GeometryLogSpec spec;
   spec.samples = 20000;
-  for (int leg : legs) {
-    truth.push_back(perturb(nominal.legs[static_cast<std::size_t>(leg - 1)], rng));
-    auto l = geometry_log(nominal.legs[static_cast<std::size_t>(leg - 1)], truth.back(), leg, rng, spec);
+  for (LegNumber leg : legs) {
+    const LegModel& believed = nominal.legs[leg.slot().index()];
+    truth.push_back(perturb(believed, rng));
+    auto l = geometry_log(believed, truth.back(), leg.value(), rng, spec);
     log.insert(log.end(), l.begin(), l.end());
   }
   // Through the CSV form, as the app reads it.
@@ -52,7 +53,7 @@ TEST(CalibGeometry, RecoversPerturbedLengthsAndOffsets) {
   ASSERT_EQ(fit.legs.size(), 2u);
   for (std::size_t k = 0; k < 2; ++k) {
     const auto& f = fit.legs[k];
-    const LegModel& leg = nominal.legs[static_cast<std::size_t>(f.leg - 1)];
+    const LegModel& leg = nominal.legs[LegNumber(f.leg).slot().index()];
     const LegTruth& t = truth[k];
     EXPECT_NEAR(f.outliers, 0.01 * spec.samples, 0.004 * spec.samples);
     EXPECT_LT(f.rms_after, 0.2e-3);  // ≈ √3 × 0.1 mm (+ hip quantization)

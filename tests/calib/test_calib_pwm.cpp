@@ -26,7 +26,7 @@ struct Recorded {
 
 const std::vector<double> kLevels{0.04, 0.08, 0.12, 0.16, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
 
-Recorded record(int slot, std::uint64_t seed) {
+Recorded record(LegSlot slot, std::uint64_t seed) {
   Recorded r;
   r.model = load_nominal();
   plant::PlantConfig cfg;
@@ -63,7 +63,7 @@ MapError map_error(const control::FeedforwardMap& m, const plant::JointParams& p
 }  // namespace
 
 TEST(CalibPwm, RecoversThePlantMapBothMethods) {
-  const Recorded r = record(0, 21);
+  const Recorded r = record(LegSlot(0), 21);
   // Through the CSV form, as the app reads it.
   const calib::JointRunResult parsed = calib::parse_joint_run_csv(calib::format_joint_run_csv(r.log), "run.csv");
   ASSERT_TRUE(parsed.ok()) << parsed.error.message();
@@ -79,7 +79,7 @@ TEST(CalibPwm, RecoversThePlantMapBothMethods) {
     const int mi = method == calib::PwmFitMethod::kTrace ? 1 : 0;
     std::printf("%s", calib::pwm_summary(fit).c_str());
     for (const auto& j : fit.joints) {
-      const plant::JointParams& p = r.plant->params(0, static_cast<hal::Joint>(static_cast<int>(j.joint)));
+      const plant::JointParams& p = r.plant->params(LegSlot(0), static_cast<hal::Joint>(static_cast<int>(j.joint)));
       const MapError e = map_error(j.map, p);
       std::printf("%s %s: max |map - true| = %.2f %% of max speed; dead-zone edge error fwd %+.4f rev %+.4f duty; "
                   "tau fit %.4f (plant %.4f nominal)\n",
@@ -100,7 +100,7 @@ TEST(CalibPwm, RecoversThePlantMapBothMethods) {
 }
 
 TEST(CalibPwm, FeedforwardFileWithResidualsLoads) {
-  const Recorded r = record(3, 5);
+  const Recorded r = record(LegSlot(3), 5);
   const calib::PwmFitResult fit = calib::fit_pwm_maps(r.model, r.log);
   ASSERT_TRUE(fit.ok) << fit.error;
   const control::RobotFeedforward ff = calib::merge_fits(calib::nominal_feedforward(r.model), fit.joints);

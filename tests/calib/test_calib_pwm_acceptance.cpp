@@ -13,7 +13,7 @@ using control::Joint;
 
 namespace {
 
-std::vector<calib::JointRunSample> run(const RobotModel& model, int slot, Joint joint, const std::vector<double>& levels) {
+std::vector<calib::JointRunSample> run(const RobotModel& model, LegSlot slot, Joint joint, const std::vector<double>& levels) {
   return record_on_stand(model, slot, joint, levels, joint == Joint::kTheta3 ? 0.25 : 0.010, 3);
 }
 
@@ -27,7 +27,7 @@ TEST(CalibPwmAcceptance, KnotWithoutDataIsRefused) {
   const RobotModel model = load_nominal();
   // Levels up to half duty (and the recorder's 0.6 re-centring moves): the knots near full
   // duty see no segment.
-  const auto log = run(model, 0, Joint::kL1, {0.1, 0.2, 0.3, 0.4, 0.5});
+  const auto log = run(model, LegSlot(0), Joint::kL1, {0.1, 0.2, 0.3, 0.4, 0.5});
   for (auto method : {calib::PwmFitMethod::kTrace, calib::PwmFitMethod::kThesis}) {
     calib::PwmFitOptions o;
     o.method = method;
@@ -43,7 +43,7 @@ TEST(CalibPwmAcceptance, KnotWithoutDataIsRefused) {
 
 TEST(CalibPwmAcceptance, KnotFasterThanTheDriveIsRefused) {
   const RobotModel model = load_nominal();
-  const auto log = run(model, 0, Joint::kL1, kLevels);
+  const auto log = run(model, LegSlot(0), Joint::kL1, kLevels);
   ASSERT_TRUE(calib::fit_pwm_maps(model, log).ok);
   // A description that says the drive tops out at 20 mm/s, for a run that reached 65 mm/s.
   RobotModel slow = model;
@@ -57,7 +57,7 @@ TEST(CalibPwmAcceptance, KnotFasterThanTheDriveIsRefused) {
 
 TEST(CalibPwmAcceptance, EncoderJumpScatteringTheObservationsIsRefused) {
   const RobotModel model = load_nominal();
-  auto log = run(model, 1, Joint::kL2, kLevels);
+  auto log = run(model, LegSlot(1), Joint::kL2, kLevels);
   // Three million counts (3.3 m) added from a third of the way on, as a glitching counter
   // would; handed to the fit directly, without the readers' step check.
   for (std::size_t i = log.size() / 3; i < log.size(); ++i) log[i].count += 3000000;

@@ -22,7 +22,8 @@ using control::Joint;
 namespace {
 
 constexpr std::uint64_t kSeed = 33;
-constexpr int kSlot = 2;  // leg 3
+constexpr LegNumber kLeg(3);
+constexpr LegSlot kSlot = kLeg.slot();
 
 std::unique_ptr<plant::Plant> make_plant(const RobotModel& model) {
   plant::PlantConfig cfg;
@@ -122,14 +123,14 @@ TEST(CalibRoundTrip, FittedMapTracksVelocityBetterThanTheNominal) {
 
   for (Joint j : {Joint::kL1, Joint::kL2, Joint::kTheta3}) {
     const auto k = static_cast<std::size_t>(j);
-    const Tracking a = track(model, j, nominal[kSlot].joint[k]);
-    const Tracking b = track(model, j, loaded[kSlot].joint[k]);
+    const Tracking a = track(model, j, nominal[kSlot.index()].joint[k]);
+    const Tracking b = track(model, j, loaded[kSlot.index()].joint[k]);
     const Tracking c = track(model, j, ideal.joint[k]);
     const char* unit = j == Joint::kTheta3 ? "rad/s" : "mm/s";
     const double s = j == Joint::kTheta3 ? 1.0 : 1e3;
-    std::printf("leg 3 %-6s velocity RMS error [%s]: nominal %.4f, fitted %.4f, plant's own curve %.4f; "
+    std::printf("leg %d %-6s velocity RMS error [%s]: nominal %.4f, fitted %.4f, plant's own curve %.4f; "
                 "near zero speed: %.4f, %.4f, %.4f\n",
-                control::kJointNames[k], unit, s * a.rms, s * b.rms, s * c.rms, s * a.rms_slow, s * b.rms_slow,
+                kLeg.value(), control::kJointNames[k], unit, s * a.rms, s * b.rms, s * c.rms, s * a.rms_slow, s * b.rms_slow,
                 s * c.rms_slow);
     // Better than the nominal by a clear margin: the nominal map has no dead zone and one
     // gain for both directions, so near zero speed and on every ramp the PI must integrate

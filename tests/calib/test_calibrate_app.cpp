@@ -47,7 +47,7 @@ TEST(CalibrateApp, PwmMapEndToEnd) {
   auto p = plant::Plant::create(model, cfg);
   ASSERT_TRUE(p);
   p->set_on_stand();
-  const auto log = record_open_loop(*p, 1, control::Joint::kL2, {0.1, 0.2, 0.4, 0.6, 0.8, 1.0}, 0.01, 2.0);
+  const auto log = record_open_loop(*p, LegNumber(2).slot(), control::Joint::kL2, {0.1, 0.2, 0.4, 0.6, 0.8, 1.0}, 0.01, 2.0);
   write(d / "run.csv", calib::format_joint_run_csv(log));
   std::string out;
   ASSERT_EQ(run("pwm-map " + (d / "run.csv").string() + " -o " + (d / "ff.yaml").string(), out, d), 0) << out;
@@ -152,11 +152,12 @@ TEST(CalibrateApp, SimRecordedCandumpJointRunGivesThePlantsMap) {
   cfg.initial_pose = plant::InitialPose::kMiddle;
   const auto p = plant::Plant::create(model, cfg, &why);
   ASSERT_TRUE(p) << why;
-  const plant::JointParams& truth = p->params(3, hal::Joint::kL2);
+  const LegSlot leg4 = LegNumber(4).slot();
+  const plant::JointParams& truth = p->params(leg4, hal::Joint::kL2);
   double worst = 0;
   for (int i = -100; i <= 100; ++i) {
     const double u = i / 100.0;
-    worst = std::max(worst, std::abs(control::feedforward_velocity(ff[3].joint[1], u) - truth.steady_speed(u, false)));
+    worst = std::max(worst, std::abs(control::feedforward_velocity(ff[leg4.index()].joint[1], u) - truth.steady_speed(u, false)));
   }
   EXPECT_LT(worst, 0.02 * truth.max_speed) << "max |map - plant| " << worst << " m/s";
   fs::remove_all(d);

@@ -99,7 +99,7 @@ TEST(CalibrateAppRobustness, AboveTheCeilingANoteAndAnEvenlySpacedFit) {
 
 TEST(CalibrateAppRobustness, EncoderJumpIsAMalformedRowAndWritesNothing) {
   const fs::path d = temp_dir("pwm-jump");
-  auto log = record_on_stand(load_nominal(), 1, control::Joint::kL2, {0.1, 0.2, 0.4, 0.6, 0.8, 1.0}, 0.01);
+  auto log = record_on_stand(load_nominal(), LegNumber(2).slot(), control::Joint::kL2, {0.1, 0.2, 0.4, 0.6, 0.8, 1.0}, 0.01);
   const std::size_t k = log.size() / 3;
   log[k].count += 2000000;  // one row's count two million off
   write(d / "run.csv", calib::format_joint_run_csv(log));
@@ -126,7 +126,7 @@ TEST(CalibrateAppRobustness, EncoderJumpIsAMalformedRowAndWritesNothing) {
 TEST(CalibrateAppRobustness, KnotWithoutDataWritesNothing) {
   const fs::path d = temp_dir("pwm-knot");
   write(d / "run.csv", calib::format_joint_run_csv(
-                           record_on_stand(load_nominal(), 1, control::Joint::kL2, {0.1, 0.2, 0.3, 0.4, 0.5}, 0.01)));
+                           record_on_stand(load_nominal(), LegNumber(2).slot(), control::Joint::kL2, {0.1, 0.2, 0.3, 0.4, 0.5}, 0.01)));
   std::string out;
   EXPECT_EQ(run("pwm-map " + (d / "run.csv").string() + " -o " + (d / "ff.yaml").string(), out, d), 1) << out;
   EXPECT_TRUE(has(out, "hexplorer-calibrate: error: leg 2 L2: the map is refused")) << out;

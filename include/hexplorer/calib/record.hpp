@@ -26,6 +26,7 @@
 
 #include "hexplorer/calib/geometry_fit.hpp"
 #include "hexplorer/calib/logs.hpp"
+#include "hexplorer/kinematics/leg_id.hpp"
 #include "hexplorer/kinematics/robot_model.hpp"
 
 namespace hexplorer::plant {
@@ -85,11 +86,11 @@ class OpenLoopRun {
   std::vector<JointRunSample> samples_;
 };
 
-/// Runs `program` on joint `joint` of plant leg slot `slot` (0..5) at the program's tick,
+/// Runs `program` on joint `joint` of plant leg slot `slot` at the program's tick,
 /// from the plant's current time and pose, brakes released and the E-stop latch reset; the
 /// other joints are left unpowered.  Put the plant on its stand first (`set_on_stand`) for
-/// unloaded maps.  Returns the samples (legs numbered slot + 1).
-std::vector<JointRunSample> record_open_loop(plant::Plant& plant, int slot, control::Joint joint,
+/// unloaded maps.  Returns the samples (legs numbered `slot.number()`).
+std::vector<JointRunSample> record_open_loop(plant::Plant& plant, LegSlot slot, control::Joint joint,
                                              const OpenLoopProgram& program);
 
 /// A geometry-run recording: how many poses, and how the external measurement errs.

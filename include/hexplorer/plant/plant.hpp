@@ -230,16 +230,6 @@ class Plant {
   /// (unless stuck); a switch crossed sets the latch on the next step.
   void operator_move(LegSlot leg, Joint j, double position) noexcept;
 
-  // ---------------------------------------------------------------- slots as ints
-  /// The calibration recorder's calls (calib/), which count slots as ints 0..5: the same
-  /// as above with `LegSlot(slot)` (an out-of-range slot is a precondition violation).
-  const JointParams& params(int slot, Joint j) const noexcept { return params(LegSlot(slot), j); }
-  void advance(int slot, hal::Time to) noexcept { advance(LegSlot(slot), to); }
-  hal::Time time(int slot) const noexcept { return time(LegSlot(slot)); }
-  void set_commands(int slot, const hal::LegCommands& c) noexcept { set_commands(LegSlot(slot), c); }
-  hal::LegSensors sense(int slot) const noexcept { return sense(LegSlot(slot)); }
-  JointTruth truth(int slot, Joint j) const noexcept { return truth(LegSlot(slot), j); }
-
  private:
   struct JointState {
     double x = 0.0, q = 0.0, v = 0.0;
@@ -308,9 +298,5 @@ class PlantLegHardware final : public hal::LegHardware {
 /// the unloaded ("swimming") or loaded friction.  Until a calibration is measured
 /// (hexplorer-calibrate pwm-map), controllers driving the plant use this.
 control::LegFeedforward ideal_feedforward(const Plant& plant, LegSlot slot, bool loaded = false);
-/// The same with the slot as an int 0..5 (the calibration code's).
-inline control::LegFeedforward ideal_feedforward(const Plant& plant, int slot, bool loaded = false) {
-  return ideal_feedforward(plant, LegSlot(slot), loaded);
-}
 
 }  // namespace hexplorer::plant
