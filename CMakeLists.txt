@@ -60,6 +60,10 @@ include(HexplorerLibrary)
 if(HEXPLORER_SANITIZE)
   # -O1 keeps a Debug build with sanitizers fast enough for CI (the brute-force tests)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1)
+  # GCC 12 with the sanitizers' instrumentation at -O1 reports std::regex's own std::function
+  # members as maybe-uninitialized (a false positive inside libstdc++); the Release build
+  # keeps the warning.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
