@@ -7,7 +7,8 @@
 // halted or faulted for S seconds — the end of a robot run.  Same real-time loop as the
 // robot (mlockall / SCHED_FIFO when permitted, absolute deadlines, jitter on exit) and
 // the same --time-scale (tests: both processes must be given the same K; it applies until
-// all six legs are ready at the start pose, then the legs run in real time).
+// all six legs are ready at the start pose, then the legs run in real time).  --ready-fd N
+// (tests) says "ready" on descriptor N once the boards are on the bus (ready_fd.hpp).
 #include <CLI/CLI.hpp>
 
 #include <array>
@@ -22,6 +23,8 @@
 #include "hexplorer/plant/plant.hpp"
 #include "hexplorer/description/robot_description.hpp"
 #include "hexplorer/can/socketcan_transport.hpp"
+#include "hexplorer/cli/options.hpp"
+#include "ready_fd.hpp"
 #include "realtime_loop.hpp"
 
 using namespace hexplorer;
@@ -53,7 +56,11 @@ int main(int argc, char** argv) {
   app.add_option("--priority", priority, "SCHED_FIFO priority")->check(CLI::Range(1, 99));
   app.add_flag("--no-rt", no_rt, "neither mlockall nor SCHED_FIFO");
   app.add_flag("--quiet", quiet, "no progress output");
+  int ready_fd = -1;
+  app.add_option("--ready-fd", ready_fd, "tests: write \"ready\" to this open descriptor once on the bus, then close it")
+      ->check(cli::integer_in(3, 1023));
   CLI11_PARSE(app, argc, argv);
+  if (std::string why_fd; ready_fd >= 0 && !apps::check_ready_fd(ready_fd, why_fd)) return fail(why_fd);
 
   // ---------------------------------------------------------------- set-up (not real-time)
   std::string why;
@@ -102,6 +109,7 @@ int main(int argc, char** argv) {
   double scale = time_scale;
   hal::Time last{};
   double t_all_stopped = -1.0;
+  apps::notify_ready(ready_fd);  // on the bus: the six legs' socket is bound and filtered
   loop.start();
   while (apps::g_stop_requested == 0) {
     loop.wait();

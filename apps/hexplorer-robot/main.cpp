@@ -15,7 +15,8 @@
 // during the bring-up, with the loop period shortened to match, so that ≈ 2 min of homing
 // fits in a test; from READY on (all legs at the start pose) the robot runs in real time,
 // and the jitter report covers that part.  hexplorer-legnode must be given the same K (it
-// returns to real time once its six legs are ready).
+// returns to real time once its six legs are ready).  --ready-fd N (tests) says "ready" on
+// descriptor N once the robot is on the bus (ready_fd.hpp), so a test never sleeps for it.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -35,7 +36,9 @@
 #include "hexplorer/gait/gait_builder.hpp"
 #include "hexplorer/description/robot_description.hpp"
 #include "hexplorer/can/socketcan_transport.hpp"
+#include "hexplorer/cli/options.hpp"
 #include "live_input.hpp"
+#include "ready_fd.hpp"
 #include "realtime_loop.hpp"
 
 using namespace hexplorer;
@@ -87,7 +90,11 @@ int main(int argc, char** argv) {
   app.add_option("--priority", priority, "SCHED_FIFO priority")->check(CLI::Range(1, 99));
   app.add_flag("--no-rt", no_rt, "neither mlockall nor SCHED_FIFO");
   app.add_flag("--quiet", quiet, "no progress output");
+  int ready_fd = -1;
+  app.add_option("--ready-fd", ready_fd, "tests: write \"ready\" to this open descriptor once on the bus, then close it")
+      ->check(cli::integer_in(3, 1023));
   CLI11_PARSE(app, argc, argv);
+  if (std::string why_fd; ready_fd >= 0 && !apps::check_ready_fd(ready_fd, why_fd)) return fail(why_fd);
   const bool live = use_stdin || !joystick_path.empty();
   if (live && !commands_path.empty()) return fail("--commands and live input (--stdin, --joystick) exclude each other");
 
@@ -176,6 +183,7 @@ int main(int argc, char** argv) {
   char bus_reason[256] = "";
   control::brain_node_request_home(brain);
   control::brain_node_request_walk(brain);
+  apps::notify_ready(ready_fd);  // on the bus: the transport's and the recorder's sockets are bound
   loop.start();
   for (;;) {
     loop.wait();

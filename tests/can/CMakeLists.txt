@@ -133,6 +133,13 @@ if(TARGET hexplorer-robot AND TARGET hexplorer-legnode)
     PASS_REGULAR_EXPRESSION "^hexplorer-robot: hxnope0: no such network interface")
   set_tests_properties(CanLegnodeMissingInterface PROPERTIES LABELS "unit;can"
     PASS_REGULAR_EXPRESSION "^hexplorer-legnode: hxnope0: no such network interface")
+  # --ready-fd (the tests' start-up handshake) must name a descriptor the process was given
+  add_test(NAME CanRobotReadyFdNotOpen COMMAND hexplorer-robot --can vcan0 --duration 1 --ready-fd 1000 --no-rt)
+  add_test(NAME CanLegnodeReadyFdNotOpen COMMAND hexplorer-legnode --can vcan0 --ready-fd 1000 --no-rt)
+  set_tests_properties(CanRobotReadyFdNotOpen PROPERTIES LABELS "unit;can"
+    PASS_REGULAR_EXPRESSION "^hexplorer-robot: --ready-fd 1000: Bad file descriptor")
+  set_tests_properties(CanLegnodeReadyFdNotOpen PROPERTIES LABELS "unit;can"
+    PASS_REGULAR_EXPRESSION "^hexplorer-legnode: --ready-fd 1000: Bad file descriptor")
   add_test(NAME CanRobotMissingJoystick COMMAND hexplorer-robot --can vcan0 --joystick /dev/input/hexplorer-no-js --no-rt)
   set_tests_properties(CanRobotMissingJoystick PROPERTIES LABELS "unit;can"
     PASS_REGULAR_EXPRESSION "^hexplorer-robot: /dev/input/hexplorer-no-js: cannot open: No such file or directory")

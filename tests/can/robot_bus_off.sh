@@ -5,13 +5,24 @@
 # (MODE_CHANGE request 2) it broadcast, and it exits with 1 (not walked).
 #
 #   robot_bus_off.sh BUILD_DIR IFACE
+#
+# The frame goes out once the robot says it is on the bus (--ready-fd: its sockets bound
+# and filtered), then half a second of homing later; a frame sent before its socket exists
+# reaches nobody, so no sleep may stand in for that.
 set -u
 build=$1 iface=$2
 out=${HEXPLORER_VM_OUT:-$(mktemp -d)}
+ready=$(mktemp -d)/robot.ready
+mkfifo "$ready"
 "$build/apps/hexplorer-robot/hexplorer-robot" --can "$iface" --duration 4 --bring-up-timeout 20 \
-  --record "$out/bus_off.log" --report "$out/bus_off.json" >"$out/robot.txt" 2>&1 &
+  --record "$out/bus_off.log" --report "$out/bus_off.json" --ready-fd 3 3>"$ready" >"$out/robot.txt" 2>&1 &
 robot_pid=$!
-sleep 1.5
+if ! read -r said <"$ready" || [ "$said" != ready ]; then  # end-of-file: it exited first
+  wait "$robot_pid"
+  echo "FAIL: hexplorer-robot exited ($?) before it was on the bus:"; cat "$out/robot.txt"; exit 1
+fi
+rm -rf "${ready%/*}"
+sleep 0.5
 "$build/tests/can/can_send_error_frame" "$iface" 40 || exit 1   # CAN_ERR_BUSOFF
 t0=$(date +%s%N)
 wait "$robot_pid"

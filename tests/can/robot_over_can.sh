@@ -14,8 +14,18 @@ robot=$build/apps/hexplorer-robot/hexplorer-robot
 legnode=$build/apps/hexplorer-legnode/hexplorer-legnode
 check=$build/tests/can/robot_run_check
 
-"$legnode" --can "$iface" --time-scale "$scale" --exit-after-halt 0.2 --duration 1000 >"$out/legnode.txt" 2>&1 &
+# The robot starts once the leg boards say they are on the bus (--ready-fd): its homing
+# clock then never runs while they are still starting up.
+ready=$(mktemp -d)/legnode.ready
+mkfifo "$ready"
+"$legnode" --can "$iface" --time-scale "$scale" --exit-after-halt 0.2 --duration 1000 \
+  --ready-fd 3 3>"$ready" >"$out/legnode.txt" 2>&1 &
 legnode_pid=$!
+if ! read -r said <"$ready" || [ "$said" != ready ]; then  # end-of-file: it exited first
+  wait "$legnode_pid"
+  echo "FAIL: hexplorer-legnode exited ($?) before it was on the bus:"; cat "$out/legnode.txt"; exit 1
+fi
+rm -rf "${ready%/*}"
 t0=$(date +%s%N)
 "$robot" --can "$iface" --time-scale "$scale" --commands "$src/tests/can/data/robot_walk.csv" \
   --bring-up-timeout 300 --record "$out/robot.log" --report "$out/robot.json"
