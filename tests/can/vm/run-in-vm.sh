@@ -12,6 +12,12 @@
 # one "run-in-vm:" timing line.  Inside the guest the command sees HEXPLORER_VM_OUT, a
 # directory on a writable share that is the same path on the host.
 #
+# The guest's clock counts its own instructions, not the host's time (HEXPLORER_VM_CLOCK,
+# below): a loaded host slows the run down but moves no deadline inside the guest.  An idle
+# guest jumps to its next timer, also while a process waits for the host's files, so in the
+# guest a `sleep` or a timeout orders nothing against a process still starting up: wait for
+# the process to say it is ready (the apps' --ready-fd).
+#
 # DIR keeps the kernel extracted from /boot/vmlinuz-* and the initramfs, built once per
 # kernel version and script revision (under a lock, so parallel ctest runs share them).
 # Missing packages are a failure with the install command, never a silent skip: the
@@ -209,6 +215,18 @@ case "$cwd $1" in *"/tmp/"*|/tmp*) ;; *) touch "$out/tmpfs" ;; esac
   printf 'exec'; printf ' %q' "$@"; echo
 } >"$out/cmd.sh"
 
+# The guest's clock is qemu's instruction counter (-icount shift=0,sleep=off): 1 ns a guest
+# instruction, and an idle guest jumps at once to its next timer, so guest time depends on
+# what the guest executes and never on how much of the host qemu gets.  On the host's clock
+# (HEXPLORER_VM_CLOCK=host, to see TCG's real timing) a descheduled qemu freezes the guest
+# while its clock runs on, and a preemption in the boot's TSC calibration can leave that
+# clock running several times fast (docs/can-protocol.md, "The guest's clock").
+case "${HEXPLORER_VM_CLOCK:-icount}" in
+  icount) clock_args=(-icount shift=0,sleep=off) ;;
+  host) clock_args=() ;;
+  *) fail "HEXPLORER_VM_CLOCK=${HEXPLORER_VM_CLOCK} (want icount or host)" ;;
+esac
+
 # Boot time under TCG: these skip self-tests and checks a throw-away guest does not need.
 # Not acpi=off, although it boots ≈ 0.7 s faster: without ACPI there is no HPET or PM
 # timer to calibrate the TSC against, the clocksource falls back to jiffies and timers
@@ -218,7 +236,7 @@ kernel_args="console=ttyS0 quiet loglevel=3 panic=-1 rdinit=/init mitigations=of
 kernel_args+=" tsc=reliable no_timer_check noreplace-smp cryptomgr.notests 8250.nr_uarts=1 i8042.noaux i8042.nokbd"
 t0=$(date +%s%N)
 set +e
-timeout --kill-after=5 "$timeout_s" "$qemu" -accel tcg -m 512 -smp 1 -nodefaults -no-user-config \
+timeout --kill-after=5 "$timeout_s" "$qemu" -accel tcg "${clock_args[@]}" -m 512 -smp 1 -nodefaults -no-user-config \
   -display none -monitor none -serial "file:$out/console.log" -no-reboot \
   -kernel "$img/vmlinux" -initrd "$img/initramfs.cpio" \
   -append "$kernel_args ${HEXPLORER_VM_APPEND:-}" \
@@ -241,7 +259,7 @@ rc=$(cat "$out/rc")
 export_files "$out"
 [ -f "$out/init.log" ] && cat "$out/init.log" >&2
 echo "run-in-vm: guest exit status $rc; kernel $kver; boot to command $(cat "$out/uptime.start") s," \
-     "command $(awk -v a="$(cat "$out/uptime.end")" -v b="$(cat "$out/uptime.start")" 'BEGIN{printf "%.2f", a-b}') s (guest clock);" \
+     "command $(awk -v a="$(cat "$out/uptime.end")" -v b="$(cat "$out/uptime.start")" 'BEGIN{printf "%.2f", a-b}') s (guest clock: ${HEXPLORER_VM_CLOCK:-icount});" \
      "qemu wall time $((wall_ms / 1000)).$(printf '%03d' $((wall_ms % 1000))) s"
 if [ "$rc" -eq 0 ] && [ $keep -eq 0 ]; then rm -rf "$out"; else echo "run-in-vm: guest files kept in $out"; fi
 exit "$rc"
