@@ -215,14 +215,20 @@ case "$cwd $1" in *"/tmp/"*|/tmp*) ;; *) touch "$out/tmpfs" ;; esac
   printf 'exec'; printf ' %q' "$@"; echo
 } >"$out/cmd.sh"
 
-# The guest's clock is qemu's instruction counter (-icount shift=0,sleep=off): 1 ns a guest
+# The guest's clock is qemu's instruction counter (-icount shift=2,sleep=off): 4 ns a guest
 # instruction, and an idle guest jumps at once to its next timer, so guest time depends on
-# what the guest executes and never on how much of the host qemu gets.  On the host's clock
-# (HEXPLORER_VM_CLOCK=host, to see TCG's real timing) a descheduled qemu freezes the guest
-# while its clock runs on, and a preemption in the boot's TSC calibration can leave that
-# clock running several times fast (docs/can-protocol.md, "The guest's clock").
+# what the guest executes and never on how much of the host qemu gets.  4 ns: about what TCG
+# runs on an idle core, so a busy-wait costs its own length in wall time
+# (HEXPLORER_VM_ICOUNT_SHIFT=N: 2^N ns; docs/can-protocol.md has the figures).  On the host's
+# clock (HEXPLORER_VM_CLOCK=host, to see TCG's real timing) a descheduled qemu freezes the
+# guest while its clock runs on, and a preemption in the boot's TSC calibration can leave
+# that clock running several times fast (docs/can-protocol.md, "The guest's clock").
+case "${HEXPLORER_VM_ICOUNT_SHIFT:-2}" in
+  [0-9]|10) ;;
+  *) fail "HEXPLORER_VM_ICOUNT_SHIFT=${HEXPLORER_VM_ICOUNT_SHIFT} (want a whole number in [0, 10]: 2^N ns a guest instruction)" ;;
+esac
 case "${HEXPLORER_VM_CLOCK:-icount}" in
-  icount) clock_args=(-icount shift=0,sleep=off) ;;
+  icount) clock_args=(-icount "shift=${HEXPLORER_VM_ICOUNT_SHIFT:-2},sleep=off") ;;
   host) clock_args=() ;;
   *) fail "HEXPLORER_VM_CLOCK=${HEXPLORER_VM_CLOCK} (want icount or host)" ;;
 esac
