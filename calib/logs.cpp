@@ -225,21 +225,24 @@ std::string unit_of(control::Joint j) { return j == control::Joint::kTheta3 ? "r
 
 /// Empty if the step from `prev` to `count` over `dt` is one the drive can make; otherwise
 /// why not (the step, the interval and the limit).
-std::string step_error(const EncoderStepLimits& limits, int leg, control::Joint joint, const SeriesEnd& prev,
+std::string step_error(const EncoderStepLimits& limits, int leg_value, control::Joint joint, const SeriesEnd& prev,
                        std::int64_t count, double dt) {
-  if (!limits.checks(leg, joint)) return {};
+  // The readers have checked the leg column is 1..6 before this is asked.
+  const auto number = leg_number(leg_value);
+  if (!number || !limits.checks(*number, joint)) return {};
+  const LegNumber leg = *number;
   // In double: two arbitrary 64-bit counts may differ by more than an int64 holds.
   const double step = std::abs(static_cast<double>(count) - static_cast<double>(prev.count));
   const double limit = limits.max_step(leg, joint, dt);
   if (step <= limit) return {};
-  const auto l = static_cast<std::size_t>(leg - 1);
+  const auto l = leg.slot().index();
   const auto j = static_cast<std::size_t>(joint);
   char buf[320];
   std::snprintf(buf, sizeof buf,
                 "encoder step of %.0f counts in %.4g s since line %d (leg %d %s): more than the drive can move, at most "
                 "%.0f counts (%s x its no-load speed %s %s/s x %.0f counts/%s x the interval, + %.1f counts of "
                 "backlash and quantization)",
-                step, dt, prev.line, leg, joint_log_name(joint), std::floor(limit),
+                step, dt, prev.line, leg.value(), joint_log_name(joint), std::floor(limit),
                 shortest(limits.speed_margin).c_str(), shortest(limits.max_speed[l][j]).c_str(),
                 unit_of(joint).c_str(), limits.counts_per_unit[l][j], unit_of(joint).c_str(),
                 limits.slack_counts(leg, joint));
@@ -420,21 +423,21 @@ JointRunResult parse_joint_run_candump_lines(Lines& lines, const std::string& na
 
 }  // namespace
 
-bool EncoderStepLimits::checks(int leg, control::Joint joint) const noexcept {
-  if (!enabled || leg < 1 || leg > 6) return false;
-  const auto l = static_cast<std::size_t>(leg - 1);
+bool EncoderStepLimits::checks(LegNumber leg, control::Joint joint) const noexcept {
+  if (!enabled) return false;
+  const auto l = leg.slot().index();
   const auto j = static_cast<std::size_t>(joint);
   return j < 3 && max_speed[l][j] > 0.0 && counts_per_unit[l][j] > 0.0;
 }
 
-double EncoderStepLimits::slack_counts(int leg, control::Joint joint) const noexcept {
-  const auto l = static_cast<std::size_t>(leg - 1);
+double EncoderStepLimits::slack_counts(LegNumber leg, control::Joint joint) const noexcept {
+  const auto l = leg.slot().index();
   const auto j = static_cast<std::size_t>(joint);
   return backlash[l][j] * counts_per_unit[l][j] + 1.0;
 }
 
-double EncoderStepLimits::max_step(int leg, control::Joint joint, double dt) const noexcept {
-  const auto l = static_cast<std::size_t>(leg - 1);
+double EncoderStepLimits::max_step(LegNumber leg, control::Joint joint, double dt) const noexcept {
+  const auto l = leg.slot().index();
   const auto j = static_cast<std::size_t>(joint);
   return speed_margin * max_speed[l][j] * counts_per_unit[l][j] * dt + slack_counts(leg, joint);
 }

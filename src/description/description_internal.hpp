@@ -31,6 +31,7 @@
 #include <tinyxml2.h>
 
 #include "hexplorer/description/robot_description.hpp"
+#include "hexplorer/kinematics/leg_id.hpp"
 #include "hexplorer/kinematics/robot_model.hpp"
 
 namespace urdf {
@@ -157,11 +158,11 @@ class UrdfReader {
   /// The root link's mass properties (the body), in thesis axes.
   Inertial body_inertial() const;
 
-  /// Follows leg `index`'s chain hip θ3 → θ1 → θ2 − θ1 → foot spring from `hip_joint`
+  /// Follows leg `number`'s chain hip θ3 → θ1 → θ2 − θ1 → foot spring from `hip_joint`
   /// (named by `leg_element`), checks it against `leg.geometry`'s R1, R2, R6, R7 and `rho`,
   /// and fills the URDF's part of `leg`: the θ3 range, the hip's speed and torque, δ, the
   /// link inertials, the foot spring and its sphere.  Throws Rejection.
-  LegJoints read_leg(int index, const XMLElement* leg_element, const std::string& hip_joint,
+  LegJoints read_leg(LegNumber number, const XMLElement* leg_element, const std::string& hip_joint,
                      double rho, LegModel& leg) const;
 
   /// The <limit> of a joint `read_leg` has checked, and where it is written.
@@ -214,7 +215,7 @@ class MechanismReader {
   /// Reads leg `index`'s numbers (its own elements over <leg_defaults>) into
   /// `p.model.legs[index − 1]` and `p.rpr`; returns the name of its hip joint.  Throws
   /// Rejection.
-  std::string read_leg(Parsed& p, int index);
+  std::string read_leg(Parsed& p, LegNumber number);
 
  private:
   XMLElement* find_mechanism() const;
@@ -235,10 +236,10 @@ class MechanismReader {
 };
 
 // ------------------------------------------------------------------ validation.cpp
-/// Assembles leg `index` at its home pose (the home joint coordinates, `geometry.home` and
+/// Assembles leg `number` at its home pose (the home joint coordinates, `geometry.home` and
 /// its branch) and checks that what the leg can reach lies within the URDF's limits of its
 /// modelling joints.  Throws Rejection.
-void validate_leg(Parsed& p, int index, const UrdfReader& urdf, const Reporter& report);
+void validate_leg(Parsed& p, LegNumber number, const UrdfReader& urdf, const Reporter& report);
 
 // ------------------------------------------------------------------ robot_description.cpp
 /// Parses `xml` into `doc` and reads the whole description; throws Rejection.

@@ -314,8 +314,9 @@ void MechanismReader::read_robot(Parsed& p) {
   }
 }
 
-std::string MechanismReader::read_leg(Parsed& p, int index) {
-  const auto k = static_cast<std::size_t>(index - 1);
+std::string MechanismReader::read_leg(Parsed& p, LegNumber number) {
+  const int index = number.value();
+  const auto k = number.slot().index();
   const XMLElement* le = p.leg_elements[k];
   const char* hip_joint = le->Attribute("hip_joint");
   if (!hip_joint) report_.fail(le, "<leg> " + std::to_string(index), "missing attribute hip_joint");

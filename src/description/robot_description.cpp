@@ -85,11 +85,11 @@ Parsed parse(const std::string& xml, const std::string& name, tinyxml2::XMLDocum
   mechanism.read_robot(p);
   // Leg by leg, extension then URDF then both: a leg's first error is the one reported.
   for (LegNumber leg : kLegNumbers) {
-    const std::string hip_joint = mechanism.read_leg(p, leg.value());
+    const std::string hip_joint = mechanism.read_leg(p, leg);
     const auto k = leg.slot().index();
-    p.joints[k] = urdf.read_leg(leg.value(), p.leg_elements[k], hip_joint, p.model.rho, p.model.legs[k]);
+    p.joints[k] = urdf.read_leg(leg, p.leg_elements[k], hip_joint, p.model.rho, p.model.legs[k]);
     check_leg_spacing(p, leg, urdf, report);
-    validate_leg(p, leg.value(), urdf, report);
+    validate_leg(p, leg, urdf, report);
   }
   p.model.body = urdf.body_inertial();
   return p;

@@ -312,8 +312,9 @@ std::array<double, 3> UrdfReader::written_rpy(const std::string& joint) const {
   return {(*v)[0], (*v)[1], (*v)[2]};
 }
 
-LegJoints UrdfReader::read_leg(int index, const XMLElement* leg_element,
+LegJoints UrdfReader::read_leg(LegNumber number, const XMLElement* leg_element,
                                const std::string& hip_name, double rho, LegModel& leg) const {
+  const int index = number.value();
   LegGeometry& g = leg.geometry;
   LegJoints lj;
   const auto hip_ptr = urdf_->getJoint(hip_name);

@@ -210,8 +210,8 @@ void check_box_within(const UrdfReader& urdf, const Reporter& report, const LegG
 
 }  // namespace
 
-void validate_leg(Parsed& p, int index, const UrdfReader& urdf, const Reporter& report) {
-  const auto k = static_cast<std::size_t>(index - 1);
+void validate_leg(Parsed& p, LegNumber number, const UrdfReader& urdf, const Reporter& report) {
+  const auto k = number.slot().index();
   LegModel& leg = p.model.legs[k];
   LegGeometry& g = leg.geometry;
   const Blame& rpr = p.rpr[k];

@@ -60,7 +60,7 @@ TEST(CalibLogRobustness, HipLimitCountsItsBacklash) {
   const EncoderStepLimits limits = encoder_step_limits(m);
   // 0.8 rad/s at 322.6 counts/rad over 0.01 s × 1.5 = 3.9 counts, + 0.01 rad backlash (3.2
   // counts) + 1: at most 8 counts a tick; 9 is a glitch.
-  EXPECT_NEAR(limits.max_step(1, Joint::kTheta3, 0.01), 1.5 * 0.8 * m.legs[0].hip.counts_per_unit * 0.01 +
+  EXPECT_NEAR(limits.max_step(LegNumber(1), Joint::kTheta3, 0.01), 1.5 * 0.8 * m.legs[0].hip.counts_per_unit * 0.01 +
                                                             0.01 * m.legs[0].hip.counts_per_unit + 1.0, 1e-9);
   std::vector<JointRunSample> v{{0.0, 3, Joint::kTheta3, 0.5, 0, 0}, {0.01, 3, Joint::kTheta3, 0.5, 8, 0},
                                 {0.02, 3, Joint::kTheta3, 0.5, 17, 0}};

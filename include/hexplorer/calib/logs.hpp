@@ -38,6 +38,7 @@
 #include <Eigen/Core>
 
 #include "hexplorer/control/feedforward_map.hpp"
+#include "hexplorer/kinematics/leg_id.hpp"
 #include "hexplorer/kinematics/robot_model.hpp"
 
 namespace hexplorer::calib {
@@ -95,7 +96,7 @@ using GeometryLogResult = LogResult<GeometrySample>;
 /// it with "file:line: ..." naming the step, the interval and the limit.
 struct EncoderStepLimits {
   bool enabled = false;  ///< false: no check (a reader given no robot description)
-  /// Per leg (index leg − 1) and joint {L1, L2, θ3}, from the description; a drive without
+  /// Per leg (index `leg.slot().index()`) and joint {L1, L2, θ3}, from the description; a drive without
   /// a positive speed or resolution is not checked.
   std::array<std::array<double, 3>, kNumLegs> max_speed{};        ///< [m/s | rad/s]
   std::array<std::array<double, 3>, kNumLegs> counts_per_unit{};  ///< [counts/m | counts/rad]
@@ -106,9 +107,9 @@ struct EncoderStepLimits {
   /// stamp frames in batches) [s].
   double frame_period = 0.01;
 
-  bool checks(int leg, control::Joint joint) const noexcept;
-  double slack_counts(int leg, control::Joint joint) const noexcept;  ///< backlash + 1 [counts]
-  double max_step(int leg, control::Joint joint, double dt) const noexcept;  ///< [counts] over dt [s]
+  bool checks(LegNumber leg, control::Joint joint) const noexcept;
+  double slack_counts(LegNumber leg, control::Joint joint) const noexcept;  ///< backlash + 1 [counts]
+  double max_step(LegNumber leg, control::Joint joint, double dt) const noexcept;  ///< [counts] over dt [s]
 };
 /// The limits of `model`'s drives.
 EncoderStepLimits encoder_step_limits(const RobotModel& model, double speed_margin = kDriveSpeedMargin);
