@@ -15,23 +15,14 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <csignal>
 #include <cstdint>
 #include <cstring>
 #include <string>
 #include <vector>
 
-namespace hexplorer::apps {
+#include "hexplorer/cli/stop_signals.hpp"
 
-/// Set by SIGINT / SIGTERM (`install_stop_handlers`): the loops finish cleanly.
-inline volatile std::sig_atomic_t g_stop_requested = 0;
-inline void install_stop_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = [](int) { g_stop_requested = 1; };
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
+namespace hexplorer::apps {
 
 struct RealtimeSetup {
   bool memory_locked = false;
@@ -89,7 +80,7 @@ class PeriodicLoop {
     timespec ts{};
     ts.tv_sec = static_cast<time_t>(next_ / 1'000'000'000);
     ts.tv_nsec = static_cast<long>(next_ % 1'000'000'000);
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR && !g_stop_requested) {
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR && !cli::StopSignals::requested()) {
     }
     const std::int64_t woke = monotonic_ns();
     if (last_wake_ != 0) {

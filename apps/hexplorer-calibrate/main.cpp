@@ -9,7 +9,14 @@
 // A summary table goes to stdout, a PNG of each fit next to the output (or into --plots DIR).
 // Bad input — a malformed line ("file:line: reason"), or a fit that does not fit (the
 // acceptance checks of docs/calibration.md) — a message on stderr, exit status 1, and no
-// output file.
+// output file.  An option outside its range (shown in --help) or an output path that cannot
+// be written: the option named on stderr, exit status 2, before any log is read.
+//
+// Every output (the YAML or URDF, each PNG) is written whole or not at all (cli::OutputFile:
+// beside the target, renamed over it).  A SIGINT or SIGTERM before the output is written
+// stops the run and writes nothing (exit 130 or 143; an existing output stays as it was);
+// one while the plots are written leaves the output and the plots already written, all
+// whole; a second signal removes a file being written and ends at once (cli::StopSignals).
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -25,12 +32,13 @@
 #include "hexplorer/calib/pwm_fit.hpp"
 #include "hexplorer/calib/report.hpp"
 #include "hexplorer/calib/feedforward_file.hpp"
+#include "hexplorer/cli/options.hpp"
+#include "hexplorer/cli/output_file.hpp"
+#include "hexplorer/cli/stop_signals.hpp"
 #include "hexplorer/description/robot_description.hpp"
-#include "atomic_write.hpp"
 
 namespace fs = std::filesystem;
 using namespace hexplorer;
-using hexplorer::apps::write_atomically;
 
 namespace {
 
@@ -45,6 +53,26 @@ std::string plot_path(const std::string& out, const std::string& dir, const std:
   return (d / (o.stem().string() + "-" + suffix + ".png")).string();
 }
 
+/// Writes `text` to `path` whole or not at all (`option` names it in messages).
+bool write_output(const std::string& path, const std::string& option, const std::string& text, std::string* why) {
+  cli::OutputFile f;
+  return f.open(path, option, why) && f.write(text, why) && f.commit(why);
+}
+
+/// A PNG by a plotting function that writes by path, whole or not at all.
+template <class Plot>
+bool write_plot(const std::string& path, Plot plot, std::string* why) {
+  cli::OutputFile f;
+  if (!f.open(path, "--plots", why, false)) return false;
+  if (!plot(f.writing_path(), why)) return false;  // the destructor removes the temporary
+  return f.commit(why);
+}
+
+int interrupted() {
+  std::cerr << "hexplorer-calibrate: interrupted: nothing written\n";
+  return cli::StopSignals::exit_code();
+}
+
 bool read_file(const std::string& path, std::string& text) {
   std::ifstream f(path, std::ios::binary);
   if (!f) return false;
@@ -57,6 +85,9 @@ bool read_file(const std::string& path, std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  using cli::finite_in;
+  using cli::integer_in;
+  cli::StopSignals::install();
   CLI::App app{"Hexplorer calibration: feed-forward PWM maps and leg geometry from robot logs"};
   app.require_subcommand(1);
 
@@ -79,7 +110,8 @@ int main(int argc, char** argv) {
                                   "(default: the model's nominal linear maps)")->check(CLI::ExistingFile);
   pwm->add_option("--method", method, "trace (whole velocity trace, default) or thesis (5.2.1 mean velocity)")
       ->check(CLI::IsMember({"trace", "thesis"}));
-  pwm->add_option("--knots", knots, "knots per branch, dead-zone edge included (2..16)")->check(CLI::Range(2, 16));
+  pwm->add_option("--knots", knots, "knots per branch, dead-zone edge included")->check(integer_in(2, 16))
+      ->capture_default_str();
 
   auto* geo = app.add_subcommand("geometry", "fit R1..R7 and encoder zero offsets per leg from geometry runs "
                                              "(CSV t,leg,L1,L2,theta3,foot_x,foot_y,foot_z) and write the URDF" +
@@ -93,18 +125,37 @@ int main(int argc, char** argv) {
   geo->add_option("--noise", geo_options.measurement_noise,
                   "per-axis standard deviation of the foot measurement [m]; the fit is refused when its foot RMS "
                   "is more than this noise and the readings' quantization can give")
-      ->capture_default_str()->check(CLI::Range(1e-7, 0.01));
+      ->capture_default_str()->check(finite_in(1e-7, 0.01, "m"));
   geo->add_option("--max-samples", geo_options.max_samples_per_leg,
                   "the most samples of a leg fitted (about 2.4 kB each while fitting: 100000 take 250 MB); above "
                   "it an evenly spaced subset")
-      ->capture_default_str()->check(CLI::Range(geo_options.min_samples, 10000000));
+      ->capture_default_str()->check(integer_in(geo_options.min_samples, 10000000));
 
   for (auto* sc : {pwm, geo}) {
     sc->add_option("--plots", plots_dir, "directory for the PNGs (default: beside the output)");
     sc->add_flag("--no-plots", no_plots, "write no PNGs");
     sc->add_flag("-q,--quiet", quiet, "no summary table");
   }
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help
+    std::cerr << "hexplorer-calibrate: " << e.what() << "\nRun with --help for the options and their ranges.\n";
+    return 2;
+  }
+  {
+    std::string why;
+    if (!cli::check_output_path(out, "--output", &why)) {
+      std::cerr << "hexplorer-calibrate: " << why << "\n";
+      return 2;
+    }
+    if (out == "-" && !no_plots && plots_dir.empty()) {
+      std::cerr << "hexplorer-calibrate: --output -: give --plots DIR or --no-plots (the PNGs go beside a file)\n";
+      return 2;
+    }
+  }
+  // With the output on standard output, the summary goes to stderr.
+  std::ostream& summary = out == "-" ? std::cerr : std::cout;
 
   const description::LoadResult loaded = description::load_robot_model(model_path);
   if (!loaded) return fail(loaded.error.message());
@@ -115,6 +166,7 @@ int main(int argc, char** argv) {
     const calib::EncoderStepLimits limits = calib::encoder_step_limits(model);
     for (const auto& l : logs) {
       calib::JointRunResult r = calib::read_joint_run_log(l, limits);
+      if (cli::StopSignals::requested()) return interrupted();  // a log cut short by the signal is no log
       if (!r) return fail(r.error.message());
       if (all.size() + r.samples->size() > calib::kMaxLogRows)
         return fail(l + ": the logs hold more than " + std::to_string(calib::kMaxLogRows) + " rows together");
@@ -125,6 +177,7 @@ int main(int argc, char** argv) {
     o.method = method == "thesis" ? calib::PwmFitMethod::kThesis : calib::PwmFitMethod::kTrace;
     o.knots = knots;
     const calib::PwmFitResult fit = calib::fit_pwm_maps(model, all, o);
+    if (cli::StopSignals::requested()) return interrupted();
     if (!fit.ok) return fail(fit.error);
     control::RobotFeedforward ff = calib::nominal_feedforward(model);
     if (!base.empty()) {
@@ -137,22 +190,26 @@ int main(int argc, char** argv) {
     std::string why;
     if (!calib::parse_feedforward_yaml(text, out, check, &why))
       return fail("internal: the feed-forward text does not re-load: " + why);
-    if (!quiet) std::cout << calib::pwm_summary(fit);
-    if (!write_atomically(out, text, why)) return fail(why);
+    if (!quiet) summary << calib::pwm_summary(fit);
+    if (cli::StopSignals::requested()) return interrupted();
+    if (!write_output(out, "--output", text, &why)) return fail(why);
+    if (!quiet) summary << "wrote " << out << "\n";
     if (!no_plots)
       for (const auto& j : fit.joints) {
+        if (cli::StopSignals::requested()) break;
         const std::string p = plot_path(out, plots_dir, "leg" + std::to_string(j.leg) + "-" +
                                                             control::kJointNames[static_cast<std::size_t>(j.joint)]);
-        if (!calib::plot_pwm_fit(j, p, &why)) std::cerr << "hexplorer-calibrate: warning: " << p << ": " << why << "\n";
+        const auto plot = [&j](const std::string& path, std::string* w) { return calib::plot_pwm_fit(j, path, w); };
+        if (!write_plot(p, plot, &why)) std::cerr << "hexplorer-calibrate: warning: " << p << ": " << why << "\n";
       }
-    if (!quiet) std::cout << "wrote " << out << "\n";
-    return 0;
+    return cli::StopSignals::exit_code();
   }
 
   // geometry
   std::vector<calib::GeometrySample> all;
   for (const auto& l : logs) {
     calib::GeometryLogResult r = calib::read_geometry_csv(l);
+    if (cli::StopSignals::requested()) return interrupted();  // a log cut short by the signal is no log
     if (!r) return fail(r.error.message());
     if (all.size() + r.samples->size() > calib::kMaxLogRows)
       return fail(l + ": the logs hold more than " + std::to_string(calib::kMaxLogRows) + " rows together");
@@ -169,21 +226,23 @@ int main(int argc, char** argv) {
   }
   const calib::GeometryFitResult fit = calib::fit_geometry(model, all, o);
   for (const auto& n : fit.notes) std::cerr << "hexplorer-calibrate: note: " << n << "\n";
+  if (cli::StopSignals::requested()) return interrupted();
   if (!fit.ok) return fail(fit.error);
   std::string xml;
   if (!read_file(model_path, xml)) return fail(model_path + ": cannot read the file");
   const description::WriteResult w = description::write_robot_model(fit.model, xml, out);
   if (!w) return fail(w.error.message());
-  if (!quiet) std::cout << calib::geometry_summary(fit);
+  if (!quiet) summary << calib::geometry_summary(fit);
   std::string why;
-  if (!write_atomically(out, *w.xml, why)) return fail(why);
+  if (cli::StopSignals::requested()) return interrupted();
+  if (!write_output(out, "--output", *w.xml, &why)) return fail(why);
+  if (!quiet) summary << "wrote " << out << "\n";
   if (!no_plots)
     for (const auto& l : fit.legs) {
+      if (cli::StopSignals::requested()) break;
       const std::string p = plot_path(out, plots_dir, "leg" + std::to_string(l.leg));
-      if (!calib::plot_geometry_fit(l, p, &why)) std::cerr << "hexplorer-calibrate: warning: " << p << ": " << why << "\n";
+      const auto plot = [&l](const std::string& path, std::string* w2) { return calib::plot_geometry_fit(l, path, w2); };
+      if (!write_plot(p, plot, &why)) std::cerr << "hexplorer-calibrate: warning: " << p << ": " << why << "\n";
     }
-  if (!quiet) {
-    std::cout << "wrote " << out << "\n";
-  }
-  return 0;
+  return cli::StopSignals::exit_code();
 }

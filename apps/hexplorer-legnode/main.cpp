@@ -10,10 +10,17 @@
 // the same --time-scale (tests: both processes must be given the same K; it applies until
 // all six legs are ready at the start pose, then the legs run in real time).  --ready-fd N
 // (tests) says "ready" on descriptor N once the boards are on the bus (ready_fd.hpp).
+//
+// A SIGINT or SIGTERM ends the loop at its next tick; the summary is printed and the exit
+// status is 130 or 143 (a second signal ends the process at once: cli::StopSignals).  Every
+// number is checked against its range before anything starts (cli::finite_in, integer_in);
+// --check stops there, before the bus.
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -24,6 +31,8 @@
 #include "hexplorer/description/robot_description.hpp"
 #include "hexplorer/can/socketcan_transport.hpp"
 #include "hexplorer/cli/options.hpp"
+#include "hexplorer/cli/stop_signals.hpp"
+#include "hexplorer/sim/command_limits.hpp"
 #include "ready_fd.hpp"
 #include "realtime_loop.hpp"
 
@@ -37,29 +46,41 @@ int fail(const std::string& why) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  using cli::finite_in;
+  using cli::integer_in;
+  cli::StopSignals::install();
   CLI::App app{"Hexplorer leg-board emulator: six leg nodes on the plant over SocketCAN"};
   std::string iface, model_path = HEXPLORER_DEFAULT_MODEL;
   double duration = 0.0, exit_after_halt = 0.0, u_max = 0.025, time_scale = 1.0;
   std::uint64_t seed = 1;
   int priority = 70;
-  bool no_rt = false, quiet = false;
+  bool no_rt = false, quiet = false, check = false;
   app.add_option("--can", iface, "CAN interface (can0, vcan0)")->required();
   app.add_option("--model", model_path, "robot description (URDF)")->check(CLI::ExistingFile);
-  app.add_option("--seed", seed, "plant: seed of the drive parameters and the power-on pose");
+  app.add_option("--seed", seed, "plant: seed of the drive parameters and the power-on pose")
+      ->check(integer_in(0, std::numeric_limits<std::int64_t>::max()))->capture_default_str();
   app.add_option("--u-max", u_max, "transfer-foot speed U_max of the gait [m/s] (the brain must agree)")
-      ->check(CLI::Range(1e-3, 1.0));
-  app.add_option("--duration", duration, "stop after this long [s] (0: until a signal)")->check(CLI::NonNegativeNumber);
-  app.add_option("--exit-after-halt", exit_after_halt, "exit once every leg is halted or faulted for S seconds")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_in(1e-3, sim::kMaxTransferSpeed, "m/s"))->capture_default_str();
+  app.add_option("--duration", duration, "stop after this long [s] (0: until a signal)")
+      ->check(finite_in(0.0, sim::kMaxRunTime, "s"))->capture_default_str();
+  app.add_option("--exit-after-halt", exit_after_halt, "exit once every leg is halted or faulted for S seconds (0: never)")
+      ->check(finite_in(0.0, 3600.0, "s"))->capture_default_str();
   app.add_option("--time-scale", time_scale, "tests: the bring-up runs K times faster (hexplorer-robot the same)")
-      ->check(CLI::Range(1.0, 20.0));
-  app.add_option("--priority", priority, "SCHED_FIFO priority")->check(CLI::Range(1, 99));
+      ->check(finite_in(1.0, 20.0))->capture_default_str();
+  app.add_option("--priority", priority, "SCHED_FIFO priority")->check(integer_in(1, 99))->capture_default_str();
   app.add_flag("--no-rt", no_rt, "neither mlockall nor SCHED_FIFO");
   app.add_flag("--quiet", quiet, "no progress output");
+  app.add_flag("--check", check, "check the options and the model, then exit (0) before the bus");
   int ready_fd = -1;
   app.add_option("--ready-fd", ready_fd, "tests: write \"ready\" to this open descriptor once on the bus, then close it")
-      ->check(cli::integer_in(3, 1023));
-  CLI11_PARSE(app, argc, argv);
+      ->check(integer_in(3, 1023));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help
+    std::fprintf(stderr, "hexplorer-legnode: %s\nRun with --help for the options and their ranges.\n", e.what());
+    return 2;
+  }
   if (std::string why_fd; ready_fd >= 0 && !apps::check_ready_fd(ready_fd, why_fd)) return fail(why_fd);
 
   // ---------------------------------------------------------------- set-up (not real-time)
@@ -75,6 +96,10 @@ int main(int argc, char** argv) {
   std::unique_ptr<plant::Plant> plant = plant::Plant::create(robot, pc, &why);
   if (!plant) return fail(why);
   plant->set_on_stand();
+  if (check) {
+    if (!quiet) std::printf("hexplorer-legnode: the options and the model are good\n");
+    return 0;
+  }
 
   auto opened = can::SocketCanTransport::open(iface, can::kAllLegsLocal);
   if (!opened.ok()) return fail(opened.error);
@@ -89,7 +114,6 @@ int main(int argc, char** argv) {
   if (!runtime.init(robot, gait, rc, &why)) return fail(why);
   const auto mode = [&](LegNumber n) { return runtime.leg(n).state().mode; };
 
-  apps::install_stop_handlers();
   const apps::RealtimeSetup rt = no_rt ? apps::RealtimeSetup{} : apps::enter_realtime(priority);
   if (!quiet && !no_rt && !rt.notes.empty())
     std::fprintf(stderr, "hexplorer-legnode: running without %s\n", rt.notes.c_str());
@@ -105,7 +129,7 @@ int main(int argc, char** argv) {
   double t_all_stopped = -1.0;
   apps::notify_ready(ready_fd);  // on the bus: the six legs' socket is bound and filtered
   loop.start();
-  while (apps::g_stop_requested == 0) {
+  while (!cli::StopSignals::requested()) {
     loop.wait();
     const hal::Time now(hal::Duration(
         robot_base + static_cast<std::int64_t>(std::llround(static_cast<double>(apps::monotonic_ns() - wall_base) * scale))));
@@ -162,5 +186,6 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(s.frames_received), static_cast<unsigned long long>(s.decode_failures),
                 static_cast<unsigned long long>(s.incomplete), static_cast<unsigned long long>(s.bus_errors));
   }
+  if (cli::StopSignals::requested()) return cli::StopSignals::exit_code();
   return faulted == 0 ? 0 : 1;
 }

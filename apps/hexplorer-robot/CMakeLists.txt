@@ -5,7 +5,7 @@ find_package(nlohmann_json REQUIRED)
 add_executable(hexplorer-robot main.cpp)
 hexplorer_warnings(hexplorer-robot)
 target_include_directories(hexplorer-robot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common)
-target_link_libraries(hexplorer-robot PRIVATE hexplorer::can hexplorer::sim hexplorer::description hexplorer::gait
+target_link_libraries(hexplorer-robot PRIVATE hexplorer::can hexplorer::sim hexplorer::description hexplorer::gait hexplorer::cli
                       CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(hexplorer-robot PRIVATE
   HEXPLORER_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/models/hexplorer.urdf")

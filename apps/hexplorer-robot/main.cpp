@@ -17,6 +17,13 @@
 // and the jitter report covers that part.  hexplorer-legnode must be given the same K (it
 // returns to real time once its six legs are ready).  --ready-fd N (tests) says "ready" on
 // descriptor N once the robot is on the bus (ready_fd.hpp), so a test never sleeps for it.
+//
+// A SIGINT or SIGTERM halts the legs safely (the halt sent three times), closes the
+// recording in whole lines and the report saying "interrupted": true, and exits with 130 or
+// 143; a second signal ends the process at once and removes the files being written
+// (cli::StopSignals).  Every output is written whole or not at all (cli::OutputFile); every
+// number is checked against its range before anything starts (cli::finite_in, integer_in);
+// --check stops there, before the bus.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -28,6 +35,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <thread>
 
@@ -37,6 +45,9 @@
 #include "hexplorer/description/robot_description.hpp"
 #include "hexplorer/can/socketcan_transport.hpp"
 #include "hexplorer/cli/options.hpp"
+#include "hexplorer/cli/output_file.hpp"
+#include "hexplorer/cli/stop_signals.hpp"
+#include "hexplorer/sim/command_limits.hpp"
 #include "hexplorer/sim/live_input.hpp"
 #include "ready_fd.hpp"
 #include "realtime_loop.hpp"
@@ -50,6 +61,8 @@ int fail(const std::string& why) {
   return 2;
 }
 
+const char* signal_name(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal"; }
+
 struct ModeEvent {
   double t;
   control::BrainMode mode;
@@ -58,12 +71,15 @@ struct ModeEvent {
 }  // namespace
 
 int main(int argc, char** argv) {
+  using cli::finite_in;
+  using cli::integer_in;
+  cli::StopSignals::install();
   CLI::App app{"Hexplorer robot: the brain over SocketCAN"};
   std::string iface, commands_path, record_path, report_path, model_path = HEXPLORER_DEFAULT_MODEL;
   double vx = 0.0, vz = 0.0, wy = 0.0, heave = 0.0, duration = 0.0, bring_up_timeout = 400.0;
   double u_max = 0.025, time_scale = 1.0;
   int priority = 80;
-  bool no_rt = false, quiet = false;
+  bool no_rt = false, quiet = false, check = false;
   app.add_option("--can", iface, "CAN interface (can0, vcan0)")->required();
   app.add_option("--commands", commands_path, "commands CSV (t,vx,vz,wy[,heave]; t from the start of the walk)")
       ->check(CLI::ExistingFile);
@@ -72,31 +88,46 @@ int main(int argc, char** argv) {
   auto* stdin_opt = app.add_flag("--stdin", use_stdin, "live input from standard input: \"vx vz wy [heave]\" a line, \"quit\"");
   auto* js_opt = app.add_option("--joystick", joystick_path, "live input from a Linux joystick (/dev/input/jsN)");
   stdin_opt->excludes(js_opt);
-  app.add_option("--vx", vx, "constant body velocity along x_B [m/s] (without --commands)");
-  app.add_option("--vz", vz, "constant body velocity along z_B [m/s]");
-  app.add_option("--wy", wy, "constant yaw rate [rad/s]");
-  app.add_option("--heave", heave, "constant body heave [m]");
+  app.add_option("--vx", vx, "constant body velocity along x_B [m/s] (without --commands)")
+      ->check(finite_in(-sim::kMaxCommandSpeed, sim::kMaxCommandSpeed, "m/s"));
+  app.add_option("--vz", vz, "constant body velocity along z_B [m/s]")
+      ->check(finite_in(-sim::kMaxCommandSpeed, sim::kMaxCommandSpeed, "m/s"));
+  app.add_option("--wy", wy, "constant yaw rate [rad/s]")
+      ->check(finite_in(-sim::kMaxCommandYawRate, sim::kMaxCommandYawRate, "rad/s"));
+  app.add_option("--heave", heave, "constant body heave [m]")
+      ->check(finite_in(-sim::kMaxCommandHeave, sim::kMaxCommandHeave, "m"));
   app.add_option("--duration", duration, "walking time, then a safe halt [s] (default: the commands' last row)")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_in(0.01, sim::kMaxRunTime, "s"));
   app.add_option("--bring-up-timeout", bring_up_timeout, "give up when not walking after this long [s]")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--record", record_path, "write the bus traffic as a candump log");
-  app.add_option("--report", report_path, "report JSON output");
+      ->check(finite_in(1.0, 3600.0, "s"))->capture_default_str();
+  app.add_option("--record", record_path, "write the bus traffic as a candump log (a file, a FIFO, a device, or -)");
+  app.add_option("--report", report_path, "report JSON output (a file, a FIFO, a device, or -)");
   app.add_option("--model", model_path, "robot description (URDF)")->check(CLI::ExistingFile);
   app.add_option("--u-max", u_max, "transfer-foot speed U_max of the gait [m/s] (the leg boards must agree)")
-      ->check(CLI::Range(1e-3, 1.0));
+      ->check(finite_in(1e-3, sim::kMaxTransferSpeed, "m/s"))->capture_default_str();
   app.add_option("--time-scale", time_scale, "tests: the bring-up runs K times faster (legnode the same)")
-      ->check(CLI::Range(1.0, 20.0));
-  app.add_option("--priority", priority, "SCHED_FIFO priority")->check(CLI::Range(1, 99));
+      ->check(finite_in(1.0, 20.0))->capture_default_str();
+  app.add_option("--priority", priority, "SCHED_FIFO priority")->check(integer_in(1, 99))->capture_default_str();
   app.add_flag("--no-rt", no_rt, "neither mlockall nor SCHED_FIFO");
   app.add_flag("--quiet", quiet, "no progress output");
+  app.add_flag("--check", check, "check the options, the model, the commands file and the output paths, then exit "
+                                 "(0) before the bus");
   int ready_fd = -1;
   app.add_option("--ready-fd", ready_fd, "tests: write \"ready\" to this open descriptor once on the bus, then close it")
-      ->check(cli::integer_in(3, 1023));
-  CLI11_PARSE(app, argc, argv);
+      ->check(integer_in(3, 1023));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help
+    std::fprintf(stderr, "hexplorer-robot: %s\nRun with --help for the options and their ranges.\n", e.what());
+    return 2;
+  }
   if (std::string why_fd; ready_fd >= 0 && !apps::check_ready_fd(ready_fd, why_fd)) return fail(why_fd);
   const bool live = use_stdin || !joystick_path.empty();
   if (live && !commands_path.empty()) return fail("--commands and live input (--stdin, --joystick) exclude each other");
+  for (const auto& [path, option] : {std::pair{&record_path, "--record"}, std::pair{&report_path, "--report"}})
+    if (std::string why_out; !path->empty() && !cli::check_output_path(*path, option, &why_out)) return fail(why_out);
+  if (!record_path.empty() && record_path == report_path) return fail("--record and --report name the same file");
 
   // ---------------------------------------------------------------- set-up (not real-time)
   sim::CommandSchedule schedule = sim::CommandSchedule::constant(gait::BodyInputs{vx, vz, wy, heave});
@@ -116,6 +147,11 @@ int main(int argc, char** argv) {
   robot.u_max = u_max;
   gait::GaitModels gait;
   if (!gait::make_gait_models(robot, gait::GaitConfig{}, gait, &why)) return fail(why);
+  if (check) {
+    if (joystick_fd >= 0) ::close(joystick_fd);
+    if (!quiet) std::printf("hexplorer-robot: the options, the model and the outputs are good\n");
+    return 0;
+  }
   control::BrainNodeModel model;
   model.brain = gait.brain;
   control::BrainNodeState brain;
@@ -129,11 +165,13 @@ int main(int argc, char** argv) {
   std::atomic<bool> stop_recording{false};
   std::thread recorder;
   can::RecordResult recorded;
+  cli::OutputFile record_out;  // whole lines or nothing: the library's writer streams to its temporary
   std::ofstream record_file;
   std::optional<can::SocketCanBus> record_bus;
   std::optional<can::CandumpWriter> record_writer;
   if (!record_path.empty()) {
-    record_file.open(record_path, std::ios::trunc);
+    if (!record_out.open(record_path, "--record", &why, false)) return fail(why);
+    record_file.open(record_out.writing_path(), std::ios::trunc);
     if (!record_file) return fail(record_path + ": cannot open for writing");
     can::SocketCanOptions ro;
     ro.receive_buffer_bytes = 1 << 20;
@@ -158,7 +196,6 @@ int main(int argc, char** argv) {
   else if (joystick_fd >= 0)
     input_reader = std::thread([&] { sim::run_joystick_reader(joystick_fd, sim::JoystickMap{}, mailbox, stop_input); });
 
-  apps::install_stop_handlers();
   const apps::RealtimeSetup rt = no_rt ? apps::RealtimeSetup{} : apps::enter_realtime(priority);
   if (!quiet && !no_rt && !rt.notes.empty()) std::fprintf(stderr, "hexplorer-robot: running without %s\n", rt.notes.c_str());
 
@@ -220,7 +257,7 @@ int main(int argc, char** argv) {
       const bool walked = t_walk0 >= 0.0 && (duration > 0.0 ? t - t_walk0 >= duration
                                                                : input_done.load(std::memory_order_relaxed));
       timed_out = t_walk0 < 0.0 && t > bring_up_timeout;
-      interrupted = apps::g_stop_requested != 0;
+      interrupted = cli::StopSignals::requested();
       if (walked && brain.mode == control::BrainMode::kWalking) walk_completed = true;
       if (walked || timed_out || interrupted) {
         control::detail_brain::halt(brain, tx, 0, control::FaultReason::kNone);  // the end of the walk
@@ -242,7 +279,16 @@ int main(int argc, char** argv) {
     stop_recording = true;
     recorder.join();
     record_file.close();
+    // a recording that failed is not whole: its temporary is removed (the report says so)
+    if (!recorded.ok()) record_out.abandon();
+    else if (!record_file) recorded.error = record_path + ": cannot write the recording";
+    else if (!record_out.commit(&why)) recorded.error = why;
+    if (!recorded.error.empty()) record_out.abandon();
   }
+  interrupted = cli::StopSignals::requested();  // a signal during the last halt resends counts too
+  if (interrupted)
+    std::fprintf(stderr, "hexplorer-robot: %s at t = %.2f s: the legs were halted; closing the outputs (a second "
+                 "signal removes them and ends at once)\n", signal_name(cli::StopSignals::signal()), t_stop);
   const bool fault_halt = brain.halt.halted && brain.halt.reason != control::FaultReason::kNone;
   const double walking_time = t_walk0 >= 0.0 ? t_end - t_walk0 : 0.0;
   std::string halt_text = walk_completed ? "end of the walk"
@@ -300,6 +346,7 @@ int main(int argc, char** argv) {
     j["send_failures"] = s.send_failures;
     j["error_frames"] = s.bus_errors;
     j["recorded_frames"] = recorded.frames;
+    j["record_error"] = recorded.error;
     j["period_s"] = scale == 1.0 ? period_s : period_s / time_scale;  // of the jitter figures
     j["jitter_us"] = {{"p50", jitter.p50_us}, {"p99", jitter.p99_us}, {"max", jitter.max_us}};
     j["wake_latency_us"] = {{"p50", jitter.latency_p50_us}, {"p99", jitter.latency_p99_us},
@@ -308,10 +355,14 @@ int main(int argc, char** argv) {
     j["overruns"] = jitter.overruns;
     j["sched_fifo"] = rt.sched_fifo;
     j["mlockall"] = rt.memory_locked;
-    std::ofstream out(report_path, std::ios::trunc);
-    out << j.dump(2) << '\n';
-    if (!out) return fail(report_path + ": cannot write the report");
+    j["interrupted"] = interrupted;
+    j["interrupted_at"] = interrupted ? nlohmann::json(t_stop) : nlohmann::json(nullptr);
+    j["interrupted_by"] = interrupted ? nlohmann::json(signal_name(cli::StopSignals::signal())) : nlohmann::json(nullptr);
+    cli::OutputFile out;
+    if (!out.open(report_path, "--report", &why) || !out.write(j.dump(2) + '\n', &why) || !out.commit(&why))
+      return fail(why);
   }
-  if (!recorded.ok()) return fail(recorded.error);
+  if (!recorded.error.empty()) return fail(recorded.error);
+  if (interrupted) return cli::StopSignals::exit_code();
   return walk_completed ? 0 : 1;
 }

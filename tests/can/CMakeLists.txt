@@ -125,6 +125,12 @@ if(TARGET hexplorer-robot AND TARGET hexplorer-legnode)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 120
       -- ${CMAKE_CURRENT_SOURCE_DIR}/robot_bus_off.sh ${CMAKE_BINARY_DIR} vcan0)
   set_tests_properties(CanRobotHaltsOnBusOffInVm PROPERTIES LABELS can TIMEOUT 180)
+  # SIGINT, SIGTERM and a second signal: the robot halts the legs and closes its outputs whole
+  # (or, on the second, removes them), exit 128 + the signal; the leg boards stop the same way
+  add_test(NAME CanRobotAndLegBoardsFollowTheSignalRuleInVm
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 120
+      -- ${CMAKE_CURRENT_SOURCE_DIR}/robot_signals.sh ${CMAKE_BINARY_DIR} vcan0)
+  set_tests_properties(CanRobotAndLegBoardsFollowTheSignalRuleInVm PROPERTIES LABELS "can;robustness" TIMEOUT 180)
   # a missing interface is a clear error naming it, before any real-time set-up
   add_test(NAME CanRobotMissingInterface COMMAND hexplorer-robot --can hxnope0 --duration 1 --no-rt)
   add_test(NAME CanLegnodeMissingInterface COMMAND hexplorer-legnode --can hxnope0 --no-rt)
