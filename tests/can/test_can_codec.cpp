@@ -4,6 +4,7 @@
 #include "allocation_counter.hpp"  // first: it switches Eigen's no-malloc check on
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <initializer_list>
 #include <limits>
@@ -437,27 +438,72 @@ TEST(CanBusLoad, CycleTimesAreTheRates) {
 
 // ------------------------------------------------------------------ real time
 
-TEST(CanRealTime, EncodeDecodeAllocatesNothing) {
+// Every message of the protocol (all 18 of kMessages), 1,000 times each: encoded from its
+// struct, decoded back to it and through the generic decoder, inside the counted region;
+// each message is asserted by its name as round-tripped there.
+TEST(CanRealTime, EveryMessageEncodesAndDecodesWithoutAllocating) {
   using hexplorer::test::g_allocations;
   using hexplorer::test::g_counting;
-  g_counting = true;
-  g_allocations = 0;
+  std::array<int, kNumMessages> round_trips{}, failures{};
   double sink = 0;
-  for (int k = 0; k < 1000; ++k) {
+  const auto both_ways = [&](const auto& in, auto& out) {
     Frame f;
-    GaitPhase g{static_cast<std::uint8_t>(k), k * 0.01, 0.5, false};
-    encode(g, f);
-    decode(f, g);
-    LegJoints j{static_cast<std::uint8_t>(1 + k % 6), 0.06, 0.07, 0.1, 0.5};
-    encode(j, f);
-    decode(f, j);
-    LegFoot ft{static_cast<std::uint8_t>(1 + k % 6), 0.1, -0.24, 0.0, 1, 0x40, true};
-    encode(ft, f);
-    decode(f, ft);
-    sink += g.phi + j.L1 + ft.y;
+    const bool ok = encode(in, f) == Status::kOk && decode(f, out) == Status::kOk;
+    const MessageSpec* m = nullptr;
+    std::uint8_t node = 0;
+    double values[kMaxSignals];
+    if (decode_values(f, m, node, values) != Status::kOk || m == nullptr) return;
+    ++(ok ? round_trips : failures)[static_cast<std::size_t>(m->message)];
+    sink += values[0];
+  };
+  g_allocations = 0;
+  g_counting = true;
+  for (int k = 0; k < 1000; ++k) {
+    const auto leg = static_cast<std::uint8_t>(1 + k % 6);
+    const auto tick = static_cast<std::uint8_t>(k);
+    EStop es{leg, k % 2 == 0, true}, es2;
+    both_ways(es, es2);
+    Fault fa{leg, 3, 1, 5, 0.25f, 1.5, 0}, fa2;
+    both_ways(fa, fa2);
+    ModeChange mc{2, leg, 3}, mc2;
+    both_ways(mc, mc2);
+    IoCommand ic{leg, {0.1, -0.2, 0.3}, false, false, tick}, ic2;
+    both_ways(ic, ic2);
+    IoCounts io{leg, 1000 + k, -2000 - k, 300}, io2;
+    both_ways(io, io2);
+    IoState is{leg, kIoSwitchFootContact, false, tick, tick}, is2;
+    both_ways(is, is2);
+    GaitInput gi{tick, 0.01, -0.01, 0.05}, gi2;
+    both_ways(gi, gi2);
+    GaitPhase gp{tick, k * 0.01, 0.5, false}, gp2;
+    both_ways(gp, gp2);
+    GaitAux ga{tick, 0.3, 0.01, 0.1}, ga2;
+    both_ways(ga, ga2);
+    PhaseEstimate pe{leg, tick, 0.25, true}, pe2;
+    both_ways(pe, pe2);
+    SendUpdate su{tick, leg}, su2;
+    both_ways(su, su2);
+    LegJoints lj{leg, 0.06, 0.07, 0.1, 0.5}, lj2;
+    both_ways(lj, lj2);
+    LegFoot lf{leg, 0.1, -0.24, 0.0, tick, 0x40, true}, lf2;
+    both_ways(lf, lf2);
+    HomeCommand hc{leg}, hc2;
+    both_ways(hc, hc2);
+    HomeResult hr{leg, true, 0, kNoJoint, 20.0, 1.04}, hr2;
+    both_ways(hr, hr2);
+    HomeCounts hn{leg, 100, 200, -300}, hn2;
+    both_ways(hn, hn2);
+    JointRun jr{leg, 12345 + k, 0.5, 2, tick}, jr2;
+    both_ways(jr, jr2);
+    Heartbeat hb{leg, static_cast<std::uint16_t>(k), 5, 0}, hb2;
+    both_ways(hb, hb2);
   }
   g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0);
+  for (const MessageSpec& m : kMessages) {
+    EXPECT_EQ(round_trips[static_cast<std::size_t>(m.message)], 1000) << m.name;
+    EXPECT_EQ(failures[static_cast<std::size_t>(m.message)], 0) << m.name;
+  }
   EXPECT_NE(sink, 0.0);
 }
 

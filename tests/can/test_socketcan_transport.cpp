@@ -22,6 +22,7 @@
 #include <linux/can/error.h>
 #include <linux/can/raw.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -216,13 +217,14 @@ TEST(SocketCanTransport, EveryMessageCrossesTheBus) {
 }
 
 // send, receive and pump allocate nothing (the heap counter of tests/support): every kind
-// of message both ways, received by every local endpoint.
-TEST(SocketCanTransport, SendReceiveAndPumpAllocateNothing) {
+// of message both ways, received by every local endpoint, each kind asserted by name.
+TEST(SocketCanTransport, EveryMessageKindSentAndReceivedOverTheBusAllocatesNothing) {
   auto brain = open_transport(can::kBrainOnly);
   auto legs = open_transport(can::kAllLegsLocal);
   ASSERT_TRUE(brain && legs);
   Message m;
   int got_by_legs = 0, got_by_brain = 0;
+  std::array<int, kNumMessageKinds> kinds{};
   {  // the counter counts in this binary
     test::g_allocations = 0;
     auto probe = std::make_unique<int>(1);
@@ -238,7 +240,10 @@ TEST(SocketCanTransport, SendReceiveAndPumpAllocateNothing) {
     send_message(*brain, kBrainEndpoint, kAllLegs, HeartbeatMsg{round, kBrainEndpoint, 4, FaultReason::kNone});
     for (int leg = 1; leg <= 6; ++leg)
       for (int k = 0; k < kNumMessageKinds; ++k)
-        while (legs->receive(leg_endpoint(leg), static_cast<MessageKind>(k), m)) ++got_by_legs;
+        while (legs->receive(leg_endpoint(leg), static_cast<MessageKind>(k), m)) {
+          ++got_by_legs;
+          ++kinds[static_cast<std::size_t>(m.kind)];
+        }
     const auto leg = static_cast<std::uint8_t>(1 + round % 6);
     send_message(*legs, leg, kBrainEndpoint, PhaseEstimateMsg{0.1 * round, round, leg, true});
     send_message(*legs, leg, kBrainEndpoint,
@@ -248,9 +253,14 @@ TEST(SocketCanTransport, SendReceiveAndPumpAllocateNothing) {
     send_message(*legs, leg, kBrainEndpoint, FaultMsg{1.0, 2.0, leg, FaultReason::kEncoder, 1, LegMode::kWalking});
     send_message(*legs, leg, kBrainEndpoint, HeartbeatMsg{round, leg, 5, FaultReason::kNone});
     for (int k = 0; k < kNumMessageKinds; ++k)
-      while (brain->receive(kBrainEndpoint, static_cast<MessageKind>(k), m)) ++got_by_brain;
+      while (brain->receive(kBrainEndpoint, static_cast<MessageKind>(k), m)) {
+        ++got_by_brain;
+        ++kinds[static_cast<std::size_t>(m.kind)];
+      }
   }
   test::g_counting = false;
+  for (int k = 0; k < kNumMessageKinds; ++k)
+    EXPECT_GT(kinds[static_cast<std::size_t>(k)], 0) << to_string(static_cast<MessageKind>(k));
   EXPECT_EQ(test::g_allocations.load(), 0);
   EXPECT_EQ(got_by_legs, 20 * (6 * 4 + 1));  // broadcast, update, mode, heartbeat to six; home to one
   EXPECT_EQ(got_by_brain, 20 * 6);

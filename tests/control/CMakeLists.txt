@@ -12,6 +12,8 @@ hexplorer_test(test_transport SOURCES test_transport.cpp
   LIBS hexplorer::plant hexplorer::description hexplorer::gait LABELS unit)
 hexplorer_test(test_leg_node SOURCES test_leg_node.cpp
   LIBS hexplorer::plant hexplorer::description hexplorer::gait LABELS unit)
+hexplorer_test(test_leg_node_allocations SOURCES test_leg_node_allocations.cpp
+  LIBS hexplorer::plant hexplorer::description hexplorer::gait LABELS unit robustness)
 hexplorer_test(test_brain_node SOURCES test_brain_node.cpp
   LIBS hexplorer::plant hexplorer::description hexplorer::gait LABELS unit)
 hexplorer_test(test_fault_paths SOURCES test_fault_paths.cpp

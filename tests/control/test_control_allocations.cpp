@@ -1,7 +1,8 @@
 // 10,000 updates of every control law (velocity PI, both velocity estimators, position PI,
 // body height; double and float), and 10,000 steps of the robot runtime (brain, six leg
 // nodes, their components, the in-process transport, the walk's bookkeeping) allocate
-// nothing: counted by the allocation counter (every C and C++ allocation form).
+// nothing: counted by the allocation counter (every C and C++ allocation form); nor does the
+// in-process transport carrying every kind of message, each asserted by name as received.
 #include "allocation_counter.hpp"  // first: it switches Eigen's no-malloc check on
 #include <gtest/gtest.h>
 
@@ -12,6 +13,7 @@
 #include "hexplorer/control/body_height.hpp"
 #include "hexplorer/control/position_pi.hpp"
 #include "hexplorer/control/robot_runtime.hpp"
+#include "hexplorer/control/transport.hpp"
 #include "hexplorer/control/velocity_estimator.hpp"
 #include "hexplorer/control/velocity_pi.hpp"
 #include "probe_leg.hpp"
@@ -112,6 +114,40 @@ TEST(ControlAllocations, TenThousandRobotRuntimeStepsAllocateNothing) {
   ASSERT_TRUE(runtime.halted());
   EXPECT_EQ(runtime.halt_report().reason, FaultReason::kEncoder) << runtime.halt_reason();
   EXPECT_EQ(runtime.halt_report().leg, 1);
+}
+
+// Every message kind (all kNumMessageKinds) through the in-process transport, both ways, 1,000
+// rounds: sent, queued and received inside the counted region; each kind asserted by name.
+TEST(ControlAllocations, EveryMessageKindThroughTheInProcessTransportAllocatesNothing) {
+  g_counting = false;
+  auto tx = std::make_unique<InProcessTransport>();
+  std::array<long, kNumMessageKinds> received{};
+  Message m;
+  g_allocations = 0;
+  g_counting = true;
+  for (std::uint32_t round = 0; round < 1000; ++round) {
+    const auto leg = static_cast<std::uint8_t>(1 + round % 6);
+    send_message(*tx, kBrainEndpoint, kAllLegs, GaitBroadcastMsg{0.01, 0, 0, 0, 0, 0.6, 0.1 * round, 0.1, 1, round});
+    send_message(*tx, kBrainEndpoint, kAllLegs, SendUpdateMsg{round});
+    send_message(*tx, kBrainEndpoint, kAllLegs, ModeChangeMsg{ModeRequest::kWalk, 0, FaultReason::kNone});
+    send_message(*tx, kBrainEndpoint, leg_endpoint(leg), HomeCommandMsg{leg});
+    send_message(*tx, kBrainEndpoint, kAllLegs, HeartbeatMsg{round, kBrainEndpoint, 4, FaultReason::kNone});
+    send_message(*tx, leg, kBrainEndpoint, PhaseEstimateMsg{0.1 * round, round, leg, true});
+    send_message(*tx, leg, kBrainEndpoint,
+                 LegStateMsg{0.05, 0.05, 0, 0.1, -0.24, 0, 0.5, round, leg, LegMode::kWalking, true, 0, FaultReason::kNone});
+    send_message(*tx, leg, kBrainEndpoint, HomeResultMsg{20, 1.04, {1, 2, 3}, leg, true, FaultReason::kNone, kNoJoint});
+    send_message(*tx, leg, kBrainEndpoint, EStopMsg{leg, false, false});
+    send_message(*tx, leg, kBrainEndpoint, FaultMsg{1.0, 2.0, leg, FaultReason::kEncoder, 1, LegMode::kWalking});
+    send_message(*tx, leg, kBrainEndpoint, HeartbeatMsg{round, leg, 5, FaultReason::kNone});
+    for (Endpoint e = 0; e < kNumEndpoints; ++e)
+      for (int k = 0; k < kNumMessageKinds; ++k)
+        while (tx->receive(e, static_cast<MessageKind>(k), m)) ++received[static_cast<std::size_t>(m.kind)];
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  for (int k = 0; k < kNumMessageKinds; ++k)
+    EXPECT_GE(received[static_cast<std::size_t>(k)], 1000) << to_string(static_cast<MessageKind>(k));
+  EXPECT_EQ(tx->statistics().overflowed, 0u);
 }
 
 }  // namespace

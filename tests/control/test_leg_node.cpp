@@ -1,6 +1,6 @@
 // The leg node on the plant backend (legs swimming): homing (§2.2.4) and its faults, the
 // node's position controllers over the full travel of each joint, its velocity
-// controllers' steady-state error, and no heap allocation over 10,000 ticks.
+// controllers' steady-state error.  (Its allocations: test_leg_node_allocations.cpp.)
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -10,19 +10,6 @@
 #include <new>
 
 #include "node_fixture.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace hexplorer::control {
 namespace {
@@ -224,42 +211,6 @@ TEST(LegNode, VelocityStepsReachTheirSpeedWithSmallSteadyStateError) {
     EXPECT_LE(std::fabs(err), bound) << kJointNames[c.j] << " " << c.v;
     (void)st;
   }
-}
-
-TEST(LegNode, TenThousandTicksAllocateNothing) {
-  Rig rig;
-  std::string why;
-  ASSERT_TRUE(rig.init({}, {}, &why)) << why;
-  ASSERT_TRUE(test::bring_up_walking(rig, 0.01));
-  g_allocations = 0;
-  g_counting = true;
-  // 10,000 ticks of every leg node (walking — then halted once the plant walk degrades —
-  // with their plant HAL) and 10,000 brain ticks.
-  for (int k = 0; k < 10000; ++k) rig.step();
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
-  // And 10,000 support ticks of one walking leg alone (leg_node_update).
-  Rig rig2;
-  ASSERT_TRUE(rig2.init({}, {}, &why)) << why;
-  ASSERT_TRUE(test::bring_up_walking(rig2, 0.01));
-  const LegNumber leg(1);
-  rig2.run_until([&] { return rig2.leg(leg).state().motion.support; }, 5.0);
-  LegNodeState st = rig2.leg(leg).state();
-  hal::LegSensors s = rig2.leg(leg).sensors();
-  LegNodeModel m = rig2.leg_models[leg.slot().index()];
-  m.config.encoder_watch = false;
-  m.config.brain_timeout = 1e9;
-  g_allocations = 0;
-  g_counting = true;
-  hal::Time t = rig2.t;
-  for (int k = 0; k < 10000; ++k) {
-    t += Rig::kPeriod;
-    s.counts[0] += (k % 3) - 1;
-    leg_node_update(m, st, s, t, *rig2.tx);
-  }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
-  EXPECT_EQ(st.mode, LegMode::kWalking);
 }
 
 }  // namespace

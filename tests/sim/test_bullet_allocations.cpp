@@ -1,5 +1,6 @@
 // Real time on the Bullet backend: from the first tick of the walk on, a walking robot's
-// control ticks — brain, six leg nodes, BulletLegHardware read/write, the physics steps
+// control ticks — walking forward, turning on the spot, and crabbing (sideways and
+// diagonally) — — brain, six leg nodes, BulletLegHardware read/write, the physics steps
 // (the plant's drives, FK, Bullet) and the telemetry row — allocate nothing: neither
 // through operator new nor through Bullet's own allocator (btAlignedAlloc, counted by
 // installing a custom allocator).  Without the solver's reserved contact arrays
@@ -8,11 +9,15 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include <LinearMath/btAlignedAllocator.h>
 
 #include "hexplorer/bullet/bullet_simulation.hpp"
+#include "hexplorer/sim/command_schedule.hpp"
 #include "shipped_model.hpp"
 
 namespace {
@@ -24,6 +29,19 @@ void* counting_alloc(std::size_t n) {
   return std::malloc(n);
 }
 void counting_free(void* p) { std::free(p); }
+
+/// A Bullet simulation brought up to walking (set-up, not counted).
+bool bring_up(hexplorer::bullet::BulletSimulation& sim, std::string* why) {
+  hexplorer::bullet::BulletSimulationConfig c;
+  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+  c.homing_telemetry = false;
+  if (!sim.init(hexplorer::test::shipped_robot(), c, why)) return false;
+  if (!sim.bring_up(nullptr)) {
+    *why = sim.halt().reason;
+    return false;
+  }
+  return true;
+}
 
 TEST(BulletAllocations, WalkingControlTicksAllocateNothing) {
   btAlignedAllocSetCustom(counting_alloc, counting_free);
@@ -54,6 +72,52 @@ TEST(BulletAllocations, WalkingControlTicksAllocateNothing) {
   EXPECT_EQ(hexplorer::test::g_allocations.load(), 0);
   EXPECT_EQ(g_bullet_allocations.load(), 0);
   EXPECT_NE(sum, 0.0);
+}
+
+// The main job's 60 s scripted walk (examples/scripted_walk.csv): forward, crabbing
+// diagonally (10–18 s) and sideways (18–26 s), turning on the spot (32–42 s, ω_y = 0.15
+// rad/s) and translating while turning, counted from the first tick of the walk: the robot
+// moves sideways and turns where the script says (so the commands took), and nothing
+// allocates.
+TEST(BulletAllocations, CrabbingAndTurningControlTicksAllocateNothing) {
+  btAlignedAllocSetCustom(counting_alloc, counting_free);
+  hexplorer::test::g_counting = false;
+  hexplorer::sim::CommandSchedule script;
+  std::string why;
+  ASSERT_TRUE(hexplorer::sim::CommandSchedule::load_csv(HEXPLORER_SOURCE_DIR "/examples/scripted_walk.csv", script, &why))
+      << why;
+  hexplorer::bullet::BulletSimulation sim;
+  ASSERT_TRUE(bring_up(sim, &why)) << why;
+  struct Pose {
+    double x = 0.0, z = 0.0, yaw = 0.0;
+  };
+  Pose now;
+  const auto sink = [&](const hexplorer::sim::TelemetryRow& r) { now = Pose{r.body_x, r.body_z, r.body_yaw}; };
+  const std::function<void(const hexplorer::sim::TelemetryRow&)> f = sink;
+  // The pose at the script's 18, 26, 32 and 42 s.
+  const double marks[] = {18.0, 26.0, 32.0, 42.0};
+  Pose at[4];
+  std::size_t next = 0;
+  hexplorer::test::g_allocations = 0;
+  g_bullet_allocations = 0;
+  hexplorer::test::g_counting = true;
+  const double t0 = sim.time();
+  while (sim.time() - t0 < 60.0 && !sim.halt().halted) {
+    sim.gait_tick(script.at(sim.time() - t0), f);
+    if (next < 4 && sim.time() - t0 >= marks[next]) at[next++] = now;
+  }
+  hexplorer::test::g_counting = false;
+  ASSERT_FALSE(sim.halt().halted) << sim.halt().reason << " at " << sim.time() - t0 << " s";  // (formats: allocates)
+  EXPECT_EQ(hexplorer::test::g_allocations.load(), 0);
+  EXPECT_EQ(g_bullet_allocations.load(), 0);
+  ASSERT_EQ(next, 4u);
+  const double sideways = std::hypot(at[1].x - at[0].x, at[1].z - at[0].z);
+  const double turned = at[3].yaw - at[2].yaw;
+  std::printf("18-26 s crabbing sideways: %.3f m; 32-42 s turning on the spot: %.3f rad\n", sideways, turned);
+  // Half of what the walk gives (0.159 m of the 0.16 m commanded; 0.757 rad of the 1.5 rad
+  // commanded, which the brain scales to the gait's limit, β ≥ β_min): the command took.
+  EXPECT_GT(sideways, 0.08);
+  EXPECT_GT(std::abs(turned), 0.38);
 }
 
 }  // namespace
