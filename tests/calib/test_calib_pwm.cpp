@@ -62,7 +62,7 @@ MapError map_error(const control::FeedforwardMap& m, const plant::JointParams& p
 
 }  // namespace
 
-TEST(CalibPwm, RecoversThePlantMapBothMethods) {
+TEST(CalibPwm, TraceFitOfOnePlantIsWithinTwiceItsDocumentedErrorAndBeatsTheThesisMethod) {
   const Recorded r = record(LegSlot(0), 21);
   // Through the CSV form, as the app reads it.
   const calib::JointRunResult parsed = calib::parse_joint_run_csv(calib::format_joint_run_csv(r.log), "run.csv");
@@ -86,10 +86,12 @@ TEST(CalibPwm, RecoversThePlantMapBothMethods) {
                   mi ? "trace " : "thesis", control::kJointNames[static_cast<std::size_t>(j.joint)], 100 * e.max_rel,
                   e.dead_fwd, e.dead_rev, j.tau, p.tau);
       worst[mi] = std::max(worst[mi], e.max_rel);
-      if (mi == 1) {
-        EXPECT_LT(e.max_rel, 0.02) << control::kJointNames[static_cast<std::size_t>(j.joint)];
-        EXPECT_LT(std::abs(e.dead_fwd), 0.02);
-        EXPECT_LT(std::abs(e.dead_rev), 0.02);
+      if (mi == 1) {  // about twice docs/calibration.md's figures for this plant (seed 21)
+        const std::size_t ji = static_cast<std::size_t>(j.joint);
+        constexpr double kBound[3] = {0.009, 0.028, 0.002};  // measured 0.45 %, 1.41 %, 0.09 %
+        EXPECT_LT(e.max_rel, kBound[ji]) << control::kJointNames[ji];
+        EXPECT_LT(std::abs(e.dead_fwd), 0.0015) << control::kJointNames[ji];  // measured ≤ 0.0007 duty
+        EXPECT_LT(std::abs(e.dead_rev), 0.0015) << control::kJointNames[ji];
       }
       std::string why;
       EXPECT_TRUE(control::is_valid_feedforward_map(j.map, &why)) << why;
@@ -97,6 +99,25 @@ TEST(CalibPwm, RecoversThePlantMapBothMethods) {
     std::printf("(%s fit of 3 joints: %.2f s)\n", mi ? "trace" : "thesis", secs);
   }
   EXPECT_LT(worst[1], worst[0]) << "the whole-trace method should beat the thesis's mean velocity";
+}
+
+// The trace fit on eight plants (seeds 1-8: drives, friction and dead bands differ): each
+// joint's map within about twice the worst error over seeds 1-24 (docs/calibration.md: L1
+// 3.70 %, L2 3.98 %, θ3 0.61 % of max speed, dead-zone edges 0.0070 duty).
+TEST(CalibPwm, TraceFitOfEightPlantsIsWithinTwiceTheWorstMeasuredError) {
+  constexpr double kBound[3] = {0.075, 0.08, 0.012};
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const Recorded r = record(LegSlot(0), seed);
+    const calib::PwmFitResult fit = calib::fit_pwm_maps(r.model, r.log);
+    ASSERT_TRUE(fit.ok) << "seed " << seed << ": " << fit.error;
+    for (const auto& j : fit.joints) {
+      const std::size_t ji = static_cast<std::size_t>(j.joint);
+      const MapError e = map_error(j.map, r.plant->params(LegSlot(0), static_cast<hal::Joint>(static_cast<int>(j.joint))));
+      EXPECT_LT(e.max_rel, kBound[ji]) << "seed " << seed << " " << control::kJointNames[ji];
+      EXPECT_LT(std::abs(e.dead_fwd), 0.014) << "seed " << seed << " " << control::kJointNames[ji];
+      EXPECT_LT(std::abs(e.dead_rev), 0.014) << "seed " << seed << " " << control::kJointNames[ji];
+    }
+  }
 }
 
 TEST(CalibPwm, FeedforwardFileWithResidualsLoads) {

@@ -277,18 +277,22 @@ void check_constant_case(const ConstantCase& c) {
   const double ground_slip = ground_contact_slip(run, 0, run.rows.size(), &slip_leg, &slip_t);
   const WalkMetrics win = metrics(run, i0, i1 + 1);
   const double ground_slip_window = ground_contact_slip(run, i0, i1 + 1);
-  // 0.1 mm: ideal joints integrated with RK4 at 100 Hz drift ~1e-10 m; 0.1 mm is the brief's
-  // bound, a tenth of the foot spring's millimetres and far above the integration error.
-  EXPECT_LT(all.max_support_slip, 1e-4) << "support slip (WalkMetrics)";
+  // Ideal joints integrated with RK4 at 100 Hz: a support foot drifts at most 3.2e-10 m over
+  // the 16 commands (docs/gait.md), bounded at 1 nm; a foot on the ground, over the whole run,
+  // moves at most 5.6e-5 m, in the start-up's first 0.1 s (the crab headings at odd multiples
+  // of 30°), bounded at 0.1 mm; in the measuring window 3.0e-10 m, bounded at 1 nm.
+  EXPECT_LT(all.max_support_slip, 1e-9) << "support slip (WalkMetrics)";
   EXPECT_LT(ground_slip, 1e-4) << "a foot on the ground moved in {W} (leg " << slip_leg << " at t = "
                                << slip_t << ")";
+  EXPECT_LT(ground_slip_window, 1e-9) << "a foot on the ground moved in {W} in the window";
   EXPECT_GE(all.min_support_legs, 3);
   EXPECT_GT(all.min_stability_margin, 0.0);
 
   // Body velocity and yaw rate over the window against the command integrated exactly over
-  // the same window (an arc), compared in the body frame at the window's start.  1 %: the
-  // brief's bound; the kinematic body integrates the filtered command exactly, so only the
-  // filter's residual (< 1e-5) remains.
+  // the same window (an arc), compared in the body frame at the window's start.  The
+  // kinematic body integrates the filtered command exactly, so only the filter's residual
+  // remains: at most 5.0e-10 (velocity) and 1.4e-10 (yaw) over the 16 commands, bounded at
+  // about twice that.
   const TelemetryRow& a = run.rows[i0];
   const TelemetryRow& b = run.rows[i1];
   const double T = b.t - a.t;
@@ -304,14 +308,14 @@ void check_constant_case(const ConstantCase& c) {
   const double vel_err = (d_meas - d_exp).norm() / d_scale;
   const double yaw_err = I.wy != 0.0 ? std::abs((b.body_yaw - a.body_yaw) - I.wy * T) / std::abs(I.wy * T)
                                      : std::abs(b.body_yaw - a.body_yaw);
-  EXPECT_LT(vel_err, 0.01);
-  EXPECT_LT(yaw_err, 0.01);
+  EXPECT_LT(vel_err, 1e-9);
+  EXPECT_LT(yaw_err, 3e-10);
 
   // Support fraction of each leg's *time* over its whole cycles after settling (lift-off to
   // lift-off), against β.  Legs switch only on the 10 Hz gait broadcasts (§5.1), so each
   // support phase lasts a whole number of ticks: ⌊βT/Δt⌋ or ⌈βT/Δt⌉.  Asserted: each leg
   // within one gait tick per cycle of β (Δt/T: 2.7 % of a 3.7 s cycle), and the six legs'
-  // mean within 2 % of β (the brief's bound, free of that quantization).
+  // mean within 1.5 % of β (free of that quantization: at most 0.73 % over the 16 commands).
   double worst_frac = 0.0, mean_frac = 0.0, tick_fraction = 1.0;
   std::string frac_report;
   for (std::size_t k = 0; k < 6; ++k) {
@@ -339,7 +343,7 @@ void check_constant_case(const ConstantCase& c) {
         << "leg " << k + 1 << " supports " << frac << " of the time over " << cycles << " cycles of "
         << period << " s, beta " << beta;
   }
-  EXPECT_LT(std::abs(mean_frac - beta) / beta, 0.02) << "the legs support " << mean_frac << " of the time on average";
+  EXPECT_LT(std::abs(mean_frac - beta) / beta, 0.015) << "the legs support " << mean_frac << " of the time on average";
 
   // No foot leaves its workspace: no halt (checked above), and the joints stay within the
   // model's limits (exactly: the CWV keeps feet 2-3 mm inside them).
@@ -389,7 +393,9 @@ double switch_speed(const SimRun& run, std::size_t begin, std::size_t end, int* 
 
 BodyInputs heading(double speed, double alpha) { return {speed * std::cos(alpha), speed * std::sin(alpha), 0.0, 0.0}; }
 
-TEST(KinematicWalk, HeadingStepPassesThroughTheFilter) {
+// One step time (12 s): docs/gait.md has the same step at other times, where it is not
+// always stable.
+TEST(KinematicWalk, APi6To5Pi6StepAt12sStaysStableAndSwitchesBelowUMax) {
   constexpr double t_step = 12.0, t_end = 40.0;  // ≥ 2 cycles at α = π/6 after settling
   const CommandFn cmd = [](double t) { return heading(0.02, t < t_step - 1e-9 ? kPi / 6 : 5 * kPi / 6); };
   const SimRun run = simulate(GaitConfig{}, cmd, t_end);
