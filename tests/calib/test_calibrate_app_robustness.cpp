@@ -69,7 +69,7 @@ TEST(CalibrateAppRobustness, GeometryThatDoesNotFitWritesNothing) {
   fs::remove_all(d);
 }
 
-TEST(CalibrateAppRobustness, NoiseIsAnOption) {
+TEST(CalibrateAppRobustness, ANoiseStatedTenTimesTooSmallRefusesTheFitAndTheHelpStatesTheLimits) {
   const fs::path d = temp_dir("geo-noise");
   write(d / "good.csv", calib::format_geometry_csv(good_geometry(62)));
   std::string out;
