@@ -297,15 +297,17 @@ int main(int argc, char** argv) {
                           : timed_out    ? "not walking after the bring-up timeout"
                           : interrupted  ? "interrupted"
                                          : "halted";
+  // With an output on standard output, the summary goes to stderr.
+  std::FILE* summary = record_path == "-" || report_path == "-" ? stderr : stdout;
   if (!quiet) {
     for (std::size_t i = 0; i < n_events; ++i)
-      std::printf("t %8.2f s  brain %s\n", events[i].t, control::to_string(events[i].mode));
-    std::printf("walked %.2f s: phi %.4f -> %.4f, %llu gait rounds, %llu estimates missed; stopped: %s",
+      std::fprintf(summary, "t %8.2f s  brain %s\n", events[i].t, control::to_string(events[i].mode));
+    std::fprintf(summary, "walked %.2f s: phi %.4f -> %.4f, %llu gait rounds, %llu estimates missed; stopped: %s",
                 walking_time, phi0, brain.gait.phi, static_cast<unsigned long long>(brain.rounds),
                 static_cast<unsigned long long>(brain.estimates_missed), halt_text.c_str());
     if (fault_halt && brain.halt.leg > 0)
-      std::printf(" (leg %d, joint %s)", brain.halt.leg, control::fault_joint_name(brain.halt.joint));
-    std::printf("\nloop (from READY on, real time): period %.2f ms (bring-up time scale %g), %llu periods, jitter p50 %.1f us, p99 %.1f us, max %.1f us;"
+      std::fprintf(summary, " (leg %d, joint %s)", brain.halt.leg, control::fault_joint_name(brain.halt.joint));
+    std::fprintf(summary, "\nloop (from READY on, real time): period %.2f ms (bring-up time scale %g), %llu periods, jitter p50 %.1f us, p99 %.1f us, max %.1f us;"
                 " wake-up latency p99 %.1f us, max %.1f us; %llu overruns; SCHED_FIFO %s, mlockall %s\n",
                 1e3 * period_s * (scale == 1.0 ? 1.0 : 1.0 / time_scale), time_scale,
                 static_cast<unsigned long long>(jitter.periods), jitter.p50_us, jitter.p99_us, jitter.max_us,
@@ -313,12 +315,12 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(jitter.overruns), rt.sched_fifo ? "yes" : "no",
                 rt.memory_locked ? "yes" : "no");
     const auto& s = tx.statistics();
-    std::printf("bus %s: %llu frames sent, %llu received, %llu undecodable, %llu incomplete, %llu error frames\n",
+    std::fprintf(summary, "bus %s: %llu frames sent, %llu received, %llu undecodable, %llu incomplete, %llu error frames\n",
                 iface.c_str(), static_cast<unsigned long long>(s.frames_sent),
                 static_cast<unsigned long long>(s.frames_received), static_cast<unsigned long long>(s.decode_failures),
                 static_cast<unsigned long long>(s.incomplete), static_cast<unsigned long long>(s.bus_errors));
     if (!record_path.empty())
-      std::printf("recorded %zu frames to %s%s%s\n", recorded.frames, record_path.c_str(),
+      std::fprintf(summary, "recorded %zu frames to %s%s%s\n", recorded.frames, record_path.c_str(),
                   recorded.ok() ? "" : ": ", recorded.error.c_str());
   }
   if (!report_path.empty()) {
