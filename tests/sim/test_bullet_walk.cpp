@@ -419,13 +419,14 @@ WalkSummary summarize(const std::vector<TelemetryRow>& rows) {
 }
 
 // The reference walk: forward at 0.01 m/s for 60 s simulated on the physics, three plants
-// (seeds), each from its bring-up.  Measured (seeds 1–10): every walk the whole 60 s,
-// 0.609–0.622 m (the command: 0.6 m), S_M ≥ 0.38, support-foot slip 1.4–1.7 mm per step
-// on average (seeds 1–3: 1.58–1.76 mm, docs/simulation.md "Physics speed"), at most 6.7 mm
-// in one step (the report's touch-down-to-switch-open figure: 2.0–2.6 mm, see summarize).
-// What the leg node's support range guard and late touch-down are for: docs/tuning.md.
-// Wall time ≈ 4 s a seed on this machine.
-TEST(BulletWalk, SixtySecondsForwardWithinTenPercentWithoutFallHaltOrSlip) {
+// (seeds), each from its bring-up from the home pose.  Measured, seeds 1–10
+// (docs/simulation.md): every walk the whole 60 s, 0.6115–0.6273 m (the command: 0.6 m;
+// 1.027–1.053 of its filtered form), |dz| ≤ 6.4 mm, |yaw| ≤ 0.013 rad, S_M 0.382–0.416,
+// 50–52 steps, support-foot slip 1.58–1.99 mm per step on average (seeds 1–3: 1.58–1.76 mm).
+// Bounds: the measured range widened by about its spread; the slip's 2 mm is the aim
+// (docs/tuning.md).  What the leg node's support range guard and late touch-down are for:
+// docs/tuning.md.  Wall time ≈ 4 s a seed on this machine.
+TEST(BulletWalk, SixtySecondsForwardWalksItsMeasuredDistanceStraightWithMarginAndLittleSlip) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     BulletSimulation sim;
     std::string why;
@@ -448,20 +449,23 @@ TEST(BulletWalk, SixtySecondsForwardWithinTenPercentWithoutFallHaltOrSlip) {
     ASSERT_FALSE(sim.fell()) << "seed " << seed << ": " << sim.fall_reason();
     ASSERT_FALSE(sim.halt().halted) << "seed " << seed << ": " << sim.halt().reason;
     EXPECT_NEAR(sim.time(), 60.0, 1e-6);
-    EXPECT_NEAR(w.dx, 0.01 * 60.0, 0.1 * 0.01 * 60.0) << "seed " << seed;  // the command
-    EXPECT_NEAR(w.dx, w.ideal_x, 0.1 * w.ideal_x) << "seed " << seed;       // and its filtered form
-    EXPECT_LT(std::abs(w.dz), 0.01) << "seed " << seed;
-    EXPECT_LT(std::abs(w.dyaw), 0.05) << "seed " << seed;
-    EXPECT_GT(w.min_margin, 0.0) << "seed " << seed;
-    EXPECT_GE(w.steps, 40) << "seed " << seed;  // ≈ 50: every leg stepped 8–9 times
-    EXPECT_LE(w.mean_slip(), 2e-3) << "seed " << seed;
+    EXPECT_NEAR(w.dx, 0.6195, 0.016) << "seed " << seed;              // 0.6115–0.6273 m
+    EXPECT_NEAR(w.dx / w.ideal_x, 1.040, 0.026) << "seed " << seed;   // 1.027–1.053
+    EXPECT_LT(std::abs(w.dz), 0.013) << "seed " << seed;              // ≤ 6.4 mm
+    EXPECT_LT(std::abs(w.dyaw), 0.027) << "seed " << seed;            // ≤ 0.0132 rad
+    EXPECT_GT(w.min_margin, 0.31) << "seed " << seed;                 // 0.382–0.416
+    EXPECT_GE(w.steps, 48) << "seed " << seed;                        // 50–52: every leg 8–9 times
+    EXPECT_LE(w.mean_slip(), 2e-3) << "seed " << seed;                // 1.58–1.99 mm
   }
 }
 
 // Pure rotation at 0.15 rad/s (the brain scales it to what U_max allows: |ω| r_max ≤ U_max)
 // for 30 s, and crab walks at 1 cm/s on six headings (0°, 60°, …, 300° from x_B) for 20 s:
-// no fall, no halt, S_M > 0 throughout, the body turning / moving the way it was told.
-TEST(BulletWalk, RotationInPlaceWalksWithoutFallAndWithPositiveMargin) {
+// no fall, no halt, the body turning / moving the way it was told.  Measured (rotation:
+// seeds 1–6; crab: seeds 1–3, each heading; docs/simulation.md): rotation 0.977–0.985 of the
+// filtered command, drift ≤ 1.7 mm, S_M 0.399–0.404; crab 1.014–1.055 of the filtered
+// distance, heading within 0.63°, S_M 0.370–0.412.  Bounds: about twice the spread.
+TEST(BulletWalk, RotationInPlaceTurnsItsMeasuredShareOfTheCommandWithoutDrift) {
   for (std::uint64_t seed : {1u, 2u}) {
     BulletSimulation sim;
     std::string why;
@@ -478,14 +482,14 @@ TEST(BulletWalk, RotationInPlaceWalksWithoutFallAndWithPositiveMargin) {
                 w.steps, 1e3 * w.mean_slip(), sim.halt().halted ? "; halted: " : "", sim.halt().reason.c_str());
     ASSERT_FALSE(sim.fell()) << sim.fall_reason();
     ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
-    EXPECT_GT(w.min_margin, 0.0);
+    EXPECT_GT(w.min_margin, 0.389);  // 0.399–0.404
     ASSERT_GT(w.ideal_yaw, 0.5);
-    EXPECT_NEAR(w.dyaw, w.ideal_yaw, 0.2 * w.ideal_yaw);
-    EXPECT_LT(std::hypot(w.dx, w.dz), 0.02);  // in place
+    EXPECT_NEAR(w.dyaw / w.ideal_yaw, 0.981, 0.008);  // 0.977–0.985
+    EXPECT_LT(std::hypot(w.dx, w.dz), 0.0035);         // in place: ≤ 1.7 mm
   }
 }
 
-TEST(BulletWalk, CrabAtSixHeadingsWalksWithoutFallAndWithPositiveMargin) {
+TEST(BulletWalk, CrabAtSixHeadingsWalksItsMeasuredDistanceOnItsHeading) {
   for (int k = 0; k < 6; ++k) {
     const double heading = k * 3.14159265358979 / 3.0;
     const BodyInputs cmd{0.01 * std::cos(heading), 0.01 * std::sin(heading), 0.0, 0.0};
@@ -507,10 +511,10 @@ TEST(BulletWalk, CrabAtSixHeadingsWalksWithoutFallAndWithPositiveMargin) {
                 1e3 * w.mean_slip(), sim.halt().halted ? "; halted: " : "", sim.halt().reason.c_str());
     ASSERT_FALSE(sim.fell()) << 60 * k << " deg: " << sim.fall_reason();
     ASSERT_FALSE(sim.halt().halted) << 60 * k << " deg: " << sim.halt().reason;
-    EXPECT_GT(w.min_margin, 0.0) << 60 * k << " deg";
+    EXPECT_GT(w.min_margin, 0.29) << 60 * k << " deg";  // 0.370–0.412
     ASSERT_GT(ideal, 0.1);
-    EXPECT_NEAR(moved, ideal, 0.1 * ideal) << 60 * k << " deg";
-    EXPECT_LT(std::abs(err), 5.0 * 3.14159265358979 / 180.0) << 60 * k << " deg";
+    EXPECT_NEAR(moved / ideal, 1.035, 0.041) << 60 * k << " deg";                   // 1.014–1.055
+    EXPECT_LT(std::abs(err), 1.3 * 3.14159265358979 / 180.0) << 60 * k << " deg";  // ≤ 0.63°
   }
 }
 
