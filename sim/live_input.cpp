@@ -1,5 +1,7 @@
 #include "hexplorer/sim/live_input.hpp"
 
+#include "hexplorer/sim/command_limits.hpp"
+
 #include <poll.h>
 #include <unistd.h>
 
@@ -56,7 +58,12 @@ LineKind parse_input_line(std::string_view line, gait::BodyInputs& out, std::str
     if (why) *why = "expected vx vz wy [heave], got " + std::to_string(n) + " number" + (n == 1 ? "" : "s");
     return LineKind::kError;
   }
-  out = gait::BodyInputs{v[0], v[1], v[2], v[3]};
+  const gait::BodyInputs cmd{v[0], v[1], v[2], v[3]};
+  if (std::string range = command_out_of_range(cmd); !range.empty()) {  // the physical range, as a commands file's
+    if (why) *why = std::move(range);
+    return LineKind::kError;
+  }
+  out = cmd;
   return LineKind::kCommand;
 }
 

@@ -136,13 +136,7 @@ int main(int argc, char** argv) {
     sc->add_flag("--no-plots", no_plots, "write no PNGs");
     sc->add_flag("-q,--quiet", quiet, "no summary table");
   }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help
-    std::cerr << "hexplorer-calibrate: " << e.what() << "\nRun with --help for the options and their ranges.\n";
-    return 2;
-  }
+  if (const int status = cli::parse_command_line(app, argc, argv, "hexplorer-calibrate"); status >= 0) return status;
   {
     std::string why;
     if (!cli::check_output_path(out, "--output", &why)) {

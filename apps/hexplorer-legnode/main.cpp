@@ -74,13 +74,7 @@ int main(int argc, char** argv) {
   int ready_fd = -1;
   app.add_option("--ready-fd", ready_fd, "tests: write \"ready\" to this open descriptor once on the bus, then close it")
       ->check(integer_in(3, 1023));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help
-    std::fprintf(stderr, "hexplorer-legnode: %s\nRun with --help for the options and their ranges.\n", e.what());
-    return 2;
-  }
+  if (const int status = cli::parse_command_line(app, argc, argv, "hexplorer-legnode"); status >= 0) return status;
   if (std::string why_fd; ready_fd >= 0 && !apps::check_ready_fd(ready_fd, why_fd)) return fail(why_fd);
 
   // ---------------------------------------------------------------- set-up (not real-time)

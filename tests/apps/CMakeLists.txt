@@ -18,8 +18,9 @@ foreach(t IN LISTS app_tests)
     HEXPLORER_KINEMATICS_APP="$<TARGET_FILE:hexplorer-kinematics>" HEXPLORER_TABLES_APP="$<TARGET_FILE:hexplorer-tables>")
 endforeach()
 # hexplorer-robot, hexplorer-legnode (stopped at --check, before the bus) and
-# hexplorer-calibrate: their numeric options and output paths, in ≈ 9 s of child processes.
-hexplorer_test(test_bus_app_options SOURCES test_bus_app_options.cpp LABELS unit robustness)
+# hexplorer-calibrate: their numeric options and output paths, in ≈ 9 s of ≈ 540 child
+# processes (labelled as test_app_options: too many processes for the sanitizer's unit run).
+hexplorer_test(test_bus_app_options SOURCES test_bus_app_options.cpp LABELS sim robustness)
 add_dependencies(test_bus_app_options hexplorer-robot hexplorer-legnode hexplorer-calibrate)
 target_compile_definitions(test_bus_app_options PRIVATE HEXPLORER_ROBOT_APP="$<TARGET_FILE:hexplorer-robot>"
   HEXPLORER_LEGNODE_APP="$<TARGET_FILE:hexplorer-legnode>" HEXPLORER_CALIBRATE_APP="$<TARGET_FILE:hexplorer-calibrate>")

@@ -35,6 +35,7 @@
 #include "hexplorer/can/candump_log.hpp"
 #include "hexplorer/can/protocol.hpp"
 #include "hexplorer/can/socketcan_transport.hpp"
+#include "every_message_kind.hpp"
 #include "node_fixture.hpp"
 
 namespace hexplorer {
@@ -233,11 +234,7 @@ TEST(SocketCanTransport, EveryMessageKindSentAndReceivedOverTheBusAllocatesNothi
   test::g_allocations = 0;
   test::g_counting = true;
   for (std::uint32_t round = 0; round < 20; ++round) {
-    send_message(*brain, kBrainEndpoint, kAllLegs, GaitBroadcastMsg{0.01, 0, 0, 0, 0, 0.6, 0.1 * round, 0.1, 1, round});
-    send_message(*brain, kBrainEndpoint, kAllLegs, SendUpdateMsg{round});
-    send_message(*brain, kBrainEndpoint, kAllLegs, ModeChangeMsg{ModeRequest::kWalk, 0, FaultReason::kNone});
-    send_message(*brain, kBrainEndpoint, leg_endpoint(2), HomeCommandMsg{2});
-    send_message(*brain, kBrainEndpoint, kAllLegs, HeartbeatMsg{round, kBrainEndpoint, 4, FaultReason::kNone});
+    test::send_brain_kinds(*brain, round, 2);
     for (int leg = 1; leg <= 6; ++leg)
       for (int k = 0; k < kNumMessageKinds; ++k)
         while (legs->receive(leg_endpoint(leg), static_cast<MessageKind>(k), m)) {
@@ -245,13 +242,7 @@ TEST(SocketCanTransport, EveryMessageKindSentAndReceivedOverTheBusAllocatesNothi
           ++kinds[static_cast<std::size_t>(m.kind)];
         }
     const auto leg = static_cast<std::uint8_t>(1 + round % 6);
-    send_message(*legs, leg, kBrainEndpoint, PhaseEstimateMsg{0.1 * round, round, leg, true});
-    send_message(*legs, leg, kBrainEndpoint,
-                 LegStateMsg{0.05, 0.05, 0, 0.1, -0.24, 0, 0.5, round, leg, LegMode::kWalking, true, 0, FaultReason::kNone});
-    send_message(*legs, leg, kBrainEndpoint, HomeResultMsg{20, 1.04, {1, 2, 3}, leg, true, FaultReason::kNone, kNoJoint});
-    send_message(*legs, leg, kBrainEndpoint, EStopMsg{leg, false, false});
-    send_message(*legs, leg, kBrainEndpoint, FaultMsg{1.0, 2.0, leg, FaultReason::kEncoder, 1, LegMode::kWalking});
-    send_message(*legs, leg, kBrainEndpoint, HeartbeatMsg{round, leg, 5, FaultReason::kNone});
+    test::send_leg_kinds(*legs, round, leg);
     for (int k = 0; k < kNumMessageKinds; ++k)
       while (brain->receive(kBrainEndpoint, static_cast<MessageKind>(k), m)) {
         ++got_by_brain;

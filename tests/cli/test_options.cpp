@@ -127,4 +127,23 @@ TEST(Options, PropertyAcceptedExactlyWhenFiniteAndInside) {
 }
 
 }  // namespace
+TEST(Options, ParseCommandLineGoesOnStopsAfterHelpAndGivesTwoOnAUsageError) {
+  const auto status = [](std::vector<std::string> args) {
+    CLI::App app{"test"};
+    double v = 0.0;
+    app.add_option("--speed", v)->check(hexplorer::cli::finite_in(0.0, 1.0, "m/s"));
+    args.insert(args.begin(), "app");
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    return hexplorer::cli::parse_command_line(app, static_cast<int>(argv.size()), argv.data(), "app");
+  };
+  EXPECT_EQ(status({"--speed", "0.5"}), -1);
+  EXPECT_EQ(status({"--speed", "nan"}), 2);
+  EXPECT_EQ(status({"--speed", "2"}), 2);
+  EXPECT_EQ(status({"--nope"}), 2);
+  testing::internal::CaptureStdout();
+  EXPECT_EQ(status({"--help"}), 0);
+  EXPECT_NE(testing::internal::GetCapturedStdout().find("--speed"), std::string::npos);
+}
+
 }  // namespace hexplorer::cli

@@ -16,6 +16,7 @@
 #include "hexplorer/control/transport.hpp"
 #include "hexplorer/control/velocity_estimator.hpp"
 #include "hexplorer/control/velocity_pi.hpp"
+#include "every_message_kind.hpp"
 #include "probe_leg.hpp"
 #include "shipped_model.hpp"
 
@@ -127,18 +128,8 @@ TEST(ControlAllocations, EveryMessageKindThroughTheInProcessTransportAllocatesNo
   g_counting = true;
   for (std::uint32_t round = 0; round < 1000; ++round) {
     const auto leg = static_cast<std::uint8_t>(1 + round % 6);
-    send_message(*tx, kBrainEndpoint, kAllLegs, GaitBroadcastMsg{0.01, 0, 0, 0, 0, 0.6, 0.1 * round, 0.1, 1, round});
-    send_message(*tx, kBrainEndpoint, kAllLegs, SendUpdateMsg{round});
-    send_message(*tx, kBrainEndpoint, kAllLegs, ModeChangeMsg{ModeRequest::kWalk, 0, FaultReason::kNone});
-    send_message(*tx, kBrainEndpoint, leg_endpoint(leg), HomeCommandMsg{leg});
-    send_message(*tx, kBrainEndpoint, kAllLegs, HeartbeatMsg{round, kBrainEndpoint, 4, FaultReason::kNone});
-    send_message(*tx, leg, kBrainEndpoint, PhaseEstimateMsg{0.1 * round, round, leg, true});
-    send_message(*tx, leg, kBrainEndpoint,
-                 LegStateMsg{0.05, 0.05, 0, 0.1, -0.24, 0, 0.5, round, leg, LegMode::kWalking, true, 0, FaultReason::kNone});
-    send_message(*tx, leg, kBrainEndpoint, HomeResultMsg{20, 1.04, {1, 2, 3}, leg, true, FaultReason::kNone, kNoJoint});
-    send_message(*tx, leg, kBrainEndpoint, EStopMsg{leg, false, false});
-    send_message(*tx, leg, kBrainEndpoint, FaultMsg{1.0, 2.0, leg, FaultReason::kEncoder, 1, LegMode::kWalking});
-    send_message(*tx, leg, kBrainEndpoint, HeartbeatMsg{round, leg, 5, FaultReason::kNone});
+    test::send_brain_kinds(*tx, round, leg);
+    test::send_leg_kinds(*tx, round, leg);
     for (Endpoint e = 0; e < kNumEndpoints; ++e)
       for (int k = 0; k < kNumMessageKinds; ++k)
         while (tx->receive(e, static_cast<MessageKind>(k), m)) ++received[static_cast<std::size_t>(m.kind)];

@@ -40,6 +40,12 @@ TEST(RobotInput, CommandLines) {
   EXPECT_EQ(parse_input_line("0.01 0 nan", in, &why), LineKind::kError);
   EXPECT_EQ(why, "not a number: 'nan'");
   EXPECT_EQ(in.vx, -0.02);  // a bad line leaves the last good command
+  EXPECT_EQ(parse_input_line("0.5 -0.5 1.5 -0.065", in, &why), LineKind::kCommand);  // the range's edges are in
+  EXPECT_EQ(parse_input_line("5 0 0", in, &why), LineKind::kError);  // outside the physical range
+  EXPECT_EQ(why, "vx = 5 m/s is outside [-0.5, 0.5] m/s");
+  EXPECT_EQ(parse_input_line("0 0 0 0.1", in, &why), LineKind::kError);
+  EXPECT_EQ(why, "heave = 0.1 m is outside [-0.065, 0.065] m");
+  EXPECT_EQ(in.vx, 0.5);
 }
 
 TEST(RobotInput, MailboxNeverHandsOutATornCommand) {

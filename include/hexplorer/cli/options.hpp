@@ -2,7 +2,7 @@
 /// \file options.hpp
 /// Numeric command-line options that hold physical quantities: CLI11 validators that accept
 /// only a finite number inside a stated range, and say the range and unit in the help and in
-/// the error (header-only; needs CLI11, the apps' parser).
+/// the error, and the apps' way of parsing with them (header-only; needs CLI11, the apps' parser).
 ///
 /// CLI::Range and CLI::PositiveNumber let NaN through (every comparison with NaN is false),
 /// and an infinite or 1e300 duration or speed is no quantity a robot meets: every numeric
@@ -57,6 +57,20 @@ inline CLI::Validator integer_in(std::int64_t lo, std::int64_t hi, const std::st
         return std::string();
       },
       "in " + range);
+}
+
+/// Parses the command line the apps' way: −1 to go on; otherwise the exit status to return
+/// (0 after --help; 2 on a usage error, said on stderr after the app's `name`, with the
+/// option and, for a number, its range).
+inline int parse_command_line(CLI::App& app, int argc, char** argv, const char* name) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help
+    std::fprintf(stderr, "%s: %s\nRun with --help for the options and their ranges.\n", name, e.what());
+    return 2;
+  }
+  return -1;
 }
 
 }  // namespace hexplorer::cli

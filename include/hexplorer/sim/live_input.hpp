@@ -61,7 +61,8 @@ class InputMailbox {
 enum class LineKind { kEmpty, kCommand, kQuit, kError };
 
 /// Parses "vx vz wy [heave]" (SI units; spaces, tabs or commas between; '#' starts a
-/// comment), or "quit".  kError with the reason in `why`.
+/// comment), or "quit".  kError with the reason in `why`, also for a command outside the
+/// physical range of command_limits.hpp.
 LineKind parse_input_line(std::string_view line, gait::BodyInputs& out, std::string* why);
 
 /// Which joystick axis drives which input, and the input at full deflection.  Defaults: a
