@@ -1,7 +1,8 @@
 // 10,000 updates of every control law (velocity PI, both velocity estimators, position PI,
 // body height; double and float), and 10,000 steps of the robot runtime (brain, six leg
 // nodes, their components, the in-process transport, the walk's bookkeeping) allocate
-// nothing: counted by the allocation counter (every C and C++ allocation form).
+// nothing: counted by the allocation counter (every C and C++ allocation form); nor does the
+// in-process transport carrying every kind of message, each asserted by name as received.
 #include "allocation_counter.hpp"  // first: it switches Eigen's no-malloc check on
 #include <gtest/gtest.h>
 
@@ -12,8 +13,10 @@
 #include "hexplorer/control/body_height.hpp"
 #include "hexplorer/control/position_pi.hpp"
 #include "hexplorer/control/robot_runtime.hpp"
+#include "hexplorer/control/transport.hpp"
 #include "hexplorer/control/velocity_estimator.hpp"
 #include "hexplorer/control/velocity_pi.hpp"
+#include "every_message_kind.hpp"
 #include "probe_leg.hpp"
 #include "shipped_model.hpp"
 
@@ -112,6 +115,30 @@ TEST(ControlAllocations, TenThousandRobotRuntimeStepsAllocateNothing) {
   ASSERT_TRUE(runtime.halted());
   EXPECT_EQ(runtime.halt_report().reason, FaultReason::kEncoder) << runtime.halt_reason();
   EXPECT_EQ(runtime.halt_report().leg, 1);
+}
+
+// Every message kind (all kNumMessageKinds) through the in-process transport, both ways, 1,000
+// rounds: sent, queued and received inside the counted region; each kind asserted by name.
+TEST(ControlAllocations, EveryMessageKindThroughTheInProcessTransportAllocatesNothing) {
+  g_counting = false;
+  auto tx = std::make_unique<InProcessTransport>();
+  std::array<long, kNumMessageKinds> received{};
+  Message m;
+  g_allocations = 0;
+  g_counting = true;
+  for (std::uint32_t round = 0; round < 1000; ++round) {
+    const auto leg = static_cast<std::uint8_t>(1 + round % 6);
+    test::send_brain_kinds(*tx, round, leg);
+    test::send_leg_kinds(*tx, round, leg);
+    for (Endpoint e = 0; e < kNumEndpoints; ++e)
+      for (int k = 0; k < kNumMessageKinds; ++k)
+        while (tx->receive(e, static_cast<MessageKind>(k), m)) ++received[static_cast<std::size_t>(m.kind)];
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  for (int k = 0; k < kNumMessageKinds; ++k)
+    EXPECT_GE(received[static_cast<std::size_t>(k)], 1000) << to_string(static_cast<MessageKind>(k));
+  EXPECT_EQ(tx->statistics().overflowed, 0u);
 }
 
 }  // namespace
