@@ -79,11 +79,17 @@ std::unique_ptr<Simulation> make_kinematic_simulation(const RobotModel& robot, c
     if (why) *why = "--inject-fault needs --backend plant or bullet";
     return nullptr;
   }
+  if (!check_world(options.world, world_support("kinematic"), "kinematic", robot, why)) return nullptr;
   auto s = std::make_unique<KinematicSimulation>();
   KinematicSimulationConfig config;
   config.gait = options.gait;
+  config.start = options.start;
   if (!s->init(robot, config, why)) return nullptr;
   return s;
+}
+
+std::vector<ReportField> KinematicSimulation::report_fields() const {
+  return {{"world", world_json(WorldOptions{}, WorldSupport{}, WorldDefaults{}, config_.start)}};
 }
 
 Eigen::Vector3d KinematicSimulation::foot_world(std::size_t k) const {

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "hexplorer/sim/body_motion.hpp"
+#include "hexplorer/sim/standing_start.hpp"
 #include "hexplorer/gait/stability_margin.hpp"
 
 namespace hexplorer::sim {
@@ -13,8 +14,11 @@ namespace hexplorer::sim {
 namespace {
 
 constexpr hal::Duration kPeriod = control::RobotRuntime::kPeriod;
+const WorldSupport kPlantWorld = world_support("plant");
 
 }  // namespace
+
+
 
 PlantSimulation::PlantSimulation() = default;
 PlantSimulation::~PlantSimulation() = default;
@@ -34,9 +38,11 @@ bool PlantSimulation::init(const RobotModel& robot, const PlantSimulationConfig&
   if (std::abs(config.brain.control_dt - 0.01) > 1e-12 || std::abs(config.leg.dt - 0.01) > 1e-12)
     return fail("the nodes run at 100 Hz (control_dt = 0.01 s)");
   std::string e;
+  if (!check_world(config.world_settings, kPlantWorld, "plant", robot_, &e)) return fail(e);
+  config_.plant = plant_config_in(config.plant, config.world_settings);
   if (!faults_.init(config.faults, &e)) return fail(e);
   if (!gait::make_gait_models(robot_, config.gait, gait_, why)) return false;
-  plant_ = plant::Plant::create(robot_, config.plant, why);
+  plant_ = plant::Plant::create(robot_, config_.plant, why);
   if (!plant_) return false;
   plant_->set_on_stand();
   control::RobotRuntimeConfig rc;
@@ -52,6 +58,9 @@ bool PlantSimulation::init(const RobotModel& robot, const PlantSimulationConfig&
   control::brain_node_request_walk(runtime_.brain());
   t_ = hal::Time{};
   t_walk0_ = hal::Time{};
+  if (config.start == Start::kStanding &&
+      (!place_plant_standing(*plant_, runtime_.leg_models(), &e) || !runtime_.assume_standing(t_, &e)))
+    return fail("standing start: " + e);
   walking_ = bring_up_failed_ = false;
   phi0_ = runtime_.brain().gait.phi;
   homing_time_ = bring_up_time_ = 0.0;
@@ -135,12 +144,18 @@ void PlantSimulation::gait_tick(const gait::BodyInputs& raw,
 
 std::vector<ReportField> PlantSimulation::report_fields() const {
   return node_report_fields(config_.plant.seed, config_.u_max, homing_time_, bring_up_time_, first_fault_time(),
-                            all_braked_time(), config_.faults);
+                            all_braked_time(), config_.faults,
+                            world_json(config_.world_settings, kPlantWorld, WorldDefaults{}, config_.start));
 }
 
-std::string PlantSimulation::bring_up_plan() const { return "homing the legs one at a time, then standing..."; }
+std::string PlantSimulation::bring_up_plan() const {
+  return config_.start == Start::kStanding ? "standing start: homed and standing, set directly..."
+                                           : "homing the legs one at a time, then standing...";
+}
 
 std::string PlantSimulation::bring_up_summary() const {
+  if (config_.start == Start::kStanding)
+    return fmt::format("standing start: walking after {:.2f} s of simulated time", bring_up_time_);
   return fmt::format("bring-up: homing {:.2f} s (sum over the legs), walking after {:.2f} s of simulated time",
                      homing_time_, bring_up_time_);
 }

@@ -25,14 +25,16 @@ std::string json_string(std::string_view s) {
 
 std::vector<ReportField> node_report_fields(std::uint64_t seed, double u_max, double homing_time,
                                             double bring_up_time, double first_fault_time,
-                                            double all_braked_time, const std::vector<PlantFault>& faults) {
+                                            double all_braked_time, const std::vector<PlantFault>& faults,
+                                            const std::string& world) {
   return {{"seed", fmt::format("{}", seed)},
           {"u_max", fmt::format("{}", u_max)},
           {"homing_time", fmt::format("{}", homing_time)},
           {"bring_up_time", fmt::format("{}", bring_up_time)},
           {"first_fault_time", json_number(first_fault_time)},
           {"all_braked_time", json_number(all_braked_time)},
-          {"injected_faults", plant_faults_json(faults)}};
+          {"injected_faults", plant_faults_json(faults)},
+          {"world", world}};
 }
 
 }  // namespace hexplorer::sim

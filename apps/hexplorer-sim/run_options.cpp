@@ -99,6 +99,47 @@ void add_options(CLI::App& app, SimOptions& o, const std::vector<std::string>& b
       ->check(finite_in(0.0, 3600.0, "s"));
   app.add_flag("--no-homing-telemetry", o.no_homing_telemetry,
                "plant: leave the bring-up rows (homing, standing; t < 0) out of the telemetry");
+  // The world (hexplorer/sim/world.hpp): absent, the backend's default; a backend refuses
+  // what it cannot honour.
+  namespace wr = sim::world_ranges;
+  app.add_option("--friction", o.friction, "bullet: foot–ground friction coefficient (default 0.8)")
+      ->check(finite_in(wr::kFriction.lo, wr::kFriction.hi));
+  app.add_option("--mass-scale", o.mass_scale, "bullet: every link's mass and inertia × S (default 1)")
+      ->check(finite_in(wr::kMassScale.lo, wr::kMassScale.hi));
+  app.add_option("--payload", o.payload_spec,
+                 fmt::format("bullet: KG:X:Z, a point mass of KG in [{}, {}] kg on the body at (X, Z) in {{B}} [m], "
+                             "within the body's ring radius, at the height of the body's centre of mass",
+                             wr::kPayloadKg.lo, wr::kPayloadKg.hi))
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            sim::Payload p;
+            std::string why;
+            return sim::parse_payload(v, p, &why) ? std::string() : why;
+          },
+          "KG:X:Z"));
+  app.add_option("--drive-spread", o.drive_spread,
+                 "plant, bullet: the drive parameters' spread between drives × F (each range the seed draws from, "
+                 "about its middle; 0: identical drives, 1: the default)")
+      ->check(finite_in(wr::kDriveSpread.lo, wr::kDriveSpread.hi));
+  app.add_option("--sensor-noise", o.sensor_noise_spec,
+                 fmt::format("plant, bullet: COUNTS[:BOUNCE_MS]: every encoder count ± up to COUNTS (a whole number "
+                             "in [{}, {}], uniform, at every read) and each foot contact switch bouncing (reading at "
+                             "random) for BOUNCE_MS in [{}, {}] ms after each change (default 0); drawn from --seed",
+                             wr::kNoiseCounts.lo, wr::kNoiseCounts.hi, wr::kBounceMs.lo, wr::kBounceMs.hi))
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            sim::SensorNoise n;
+            std::string why;
+            return sim::parse_sensor_noise(v, n, &why) ? std::string() : why;
+          },
+          "COUNTS[:BOUNCE_MS]"));
+  app.add_option("--gravity", o.gravity, "bullet: gravity [m/s²] (default 9.81)")
+      ->check(finite_in(wr::kGravity.lo, wr::kGravity.hi, "m/s²"));
+  app.add_option("--start", o.start_spec,
+                 "bringup (the default: homing one leg at a time, standing up; Bullet: on a stand, then lowered) or "
+                 "standing (plant, bullet: the homed, standing robot set directly, walking after a second of "
+                 "settling; kinematic: either starts standing)")
+      ->check(CLI::IsMember({"bringup", "standing"}));
   app.add_option("--video", o.video_path, "render the walk to an H.264 MP4 (OSMesa, off-screen)");
   app.add_option("--size", o.size_spec, fmt::format("video and snapshot size WxH [px], each side in [{}, {}] "
                  "(even numbers for the video)", kMinSide, kMaxSide))
@@ -186,7 +227,31 @@ bool finish_options(const CLI::App& app, SimOptions& o, std::string* why) {
     if (std::filesystem::exists(o.plots_dir, ec) && !std::filesystem::is_directory(o.plots_dir, ec))
       return fail("--plots '" + o.plots_dir + "': exists and is not a directory");
   }
-  if (!o.rec.path.empty()) return true;  // the rest is the walk's
+  const char* world_options[] = {"--friction", "--mass-scale", "--payload", "--drive-spread", "--sensor-noise",
+                                 "--gravity", "--start"};
+  if (!o.rec.path.empty()) {
+    for (const char* name : world_options)
+      if (app.get_option(name)->count() > 0) return fail(std::string(name) + ": not with --record-log (a walk's option)");
+    return true;  // the rest is the walk's
+  }
+  o.world = sim::WorldOptions{};
+  const auto given = [&](const char* name) { return app.get_option(name)->count() > 0; };
+  if (given("--friction")) o.world.friction = o.friction;
+  if (given("--mass-scale")) o.world.mass_scale = o.mass_scale;
+  if (given("--drive-spread")) o.world.drive_spread = o.drive_spread;
+  if (given("--gravity")) o.world.gravity = o.gravity;
+  std::string err;
+  if (given("--payload")) {
+    sim::Payload p;
+    if (!sim::parse_payload(o.payload_spec, p, &err)) return fail(err);
+    o.world.payload = p;
+  }
+  if (given("--sensor-noise")) {
+    sim::SensorNoise n;
+    if (!sim::parse_sensor_noise(o.sensor_noise_spec, n, &err)) return fail(err);
+    o.world.sensor_noise = n;
+  }
+  if (!sim::parse_start(o.start_spec, o.start)) return fail("--start wants bringup or standing (got " + o.start_spec + ")");
   if (!parse_size(o.size_spec, o.width, o.height))
     return fail(fmt::format("--size wants WxH, {}..{} each, e.g. 1280x720 (got {})", kMinSide, kMaxSide, o.size_spec));
   if (!o.video_path.empty() && (o.width % 2 != 0 || o.height % 2 != 0))
@@ -194,7 +259,6 @@ bool finish_options(const CLI::App& app, SimOptions& o, std::string* why) {
   o.faults.clear();
   for (const std::string& f : o.fault_specs) {
     sim::PlantFault pf;
-    std::string err;
     if (!sim::parse_plant_fault(f, pf, &err)) return fail(err);
     o.faults.push_back(pf);
   }

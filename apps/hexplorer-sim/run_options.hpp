@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "hexplorer/sim/fault_injection.hpp"
+#include "hexplorer/sim/world.hpp"
 #include "record_log.hpp"
 
 namespace hexplorer::sim_app {
@@ -45,7 +46,12 @@ struct SimOptions {
   int telemetry_rate = kControlRateHz;  ///< telemetry rows per second [Hz], a divisor of kControlRateHz
   std::vector<std::string> snapshot_specs;
   RecordLogOptions rec;
+  // The world (hexplorer/sim/world.hpp) and the start; given or not, by the option's count.
+  double friction = 0.0, mass_scale = 1.0, drive_spread = 1.0, gravity = 0.0;
+  std::string payload_spec, sensor_noise_spec, start_spec = "bringup";
   // Made from the above by finish_options:
+  sim::WorldOptions world;
+  sim::Start start = sim::Start::kBringUp;
   int width = 0, height = 0;
   std::vector<Snapshot> snapshots;
   std::vector<sim::PlantFault> faults;

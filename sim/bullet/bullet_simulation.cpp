@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "hexplorer/sim/body_motion.hpp"
+#include "hexplorer/sim/standing_start.hpp"
 #include "hexplorer/gait/stability_margin.hpp"
 
 namespace hexplorer::bullet {
@@ -16,6 +17,7 @@ namespace {
 constexpr hal::Duration kPeriod = control::RobotRuntime::kPeriod;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 std::size_t sz(int i) { return static_cast<std::size_t>(i); }
+const sim::WorldSupport kBulletWorld = sim::world_support("bullet");
 
 /// The open-loop map a calibration on the ground would measure: plant::ideal_feedforward's
 /// sweep (dead zone, then four knots to full duty) with each drive also carrying `load`
@@ -77,6 +79,17 @@ bool BulletSimulation::init(const RobotModel& robot, const BulletSimulationConfi
       !(config.fall_height > 0.0) || !(config.fall_tilt > 0.0) || !(config.max_bring_up > 0.0))
     return fail("stand_clearance, settle_time must be >= 0; lower_speed, fall_height, fall_tilt, max_bring_up > 0");
   std::string e;
+  const sim::WorldOptions& w = config.world_settings;
+  if (!sim::check_world(w, kBulletWorld, "bullet", robot_, &e)) return fail(e);
+  config_.plant = sim::plant_config_in(config_.plant, w);
+  if (w.friction) config_.world.foot_friction = *w.friction;
+  if (w.gravity) config_.world.gravity = *w.gravity;
+  if (w.mass_scale) config_.world.mass_scale = *w.mass_scale;
+  if (w.payload) {
+    config_.world.payload_kg = w.payload->kg;
+    config_.world.payload_x = w.payload->x;
+    config_.world.payload_z = w.payload->z;
+  }
   if (!faults_.init(config.faults, &e)) return fail(e);
   if (!gait::make_gait_models(robot_, config.gait, gait_, why)) return false;
   plant_ = plant::Plant::create(robot_, config_.plant, why);
@@ -112,6 +125,15 @@ bool BulletSimulation::init(const RobotModel& robot, const BulletSimulationConfi
   control::brain_node_request_walk(runtime_.brain());
   t_ = t_walk0_ = hal::Time{};
   walking_ = bring_up_failed_ = released_ = fell_ = false;
+  if (config.start == sim::Start::kStanding) {
+    // Put down standing on the ground, as the lowering leaves it, and released.
+    if (!sim::place_plant_standing(*plant_, runtime_.leg_models(), &e)) return fail("standing start: " + e);
+    world_->place(expected_standing_height(), expected_compression());
+    world_->release_base();
+    released_ = true;
+    runtime_.leg_models() = ground_models_;
+    if (!runtime_.assume_standing(t_, &e)) return fail("standing start: " + e);
+  }
   phi0_ = runtime_.brain().gait.phi;
   homing_time_ = bring_up_time_ = 0.0;
   fall_time_ = kNaN;
@@ -124,13 +146,17 @@ bool BulletSimulation::init(const RobotModel& robot, const BulletSimulationConfi
   return true;
 }
 
-double BulletSimulation::expected_standing_height() const {
+double BulletSimulation::expected_compression() const {
   double feet = 0.0;
-  for (const LegModel& l : robot_.legs) feet += l.foot_link.mass;
+  for (const LegModel& l : robot_.legs) feet += l.foot_link.mass * config_.world.mass_scale;
   const LegModel& leg = robot_.legs[0];
   const double share = (world_->total_mass() - feet) * config_.world.gravity / 6.0;
-  const double compression = std::clamp((share - leg.foot.preload) / leg.foot.stiffness, 0.0, leg.foot.travel);
-  return -config_.gait.y_support + leg.foot.radius + (leg.foot.travel - compression);
+  return std::clamp((share - leg.foot.preload) / leg.foot.stiffness, 0.0, leg.foot.travel);
+}
+
+double BulletSimulation::expected_standing_height() const {
+  const LegModel& leg = robot_.legs[0];
+  return -config_.gait.y_support + leg.foot.radius + (leg.foot.travel - expected_compression());
 }
 
 double BulletSimulation::time() const { return hal::to_seconds(t_ - t_walk0_); }
@@ -175,9 +201,11 @@ bool BulletSimulation::bring_up(const std::function<void(const sim::TelemetryRow
   if (config_.homing_telemetry) rows.push_back(row_);
   const long n = std::lround(config_.max_bring_up / 0.01);
   const gait::BodyInputs none{};
-  enum class Phase { kHoming, kLowering, kSettling } phase = Phase::kHoming;
+  enum class Phase { kHoming, kLowering, kSettling };
+  // A standing start is released at t_ already (init): it only settles.
+  Phase phase = config_.start == sim::Start::kStanding ? Phase::kSettling : Phase::kHoming;
   const control::BrainNodeState& brain = runtime_.brain();
-  hal::Time t_release{};
+  hal::Time t_release = t_;
   bool ok = false;
   for (long k = 0; k < n; ++k) {
     step(none);
@@ -264,7 +292,11 @@ void BulletSimulation::gait_tick(const gait::BodyInputs& raw, const std::functio
 std::vector<sim::ReportField> BulletSimulation::report_fields() const {
   std::vector<sim::ReportField> f = sim::node_report_fields(config_.plant.seed, config_.u_max, homing_time_,
                                                             bring_up_time_, first_fault_time(), all_braked_time(),
-                                                            config_.faults);
+                                                            config_.faults,
+                                                            sim::world_json(config_.world_settings, kBulletWorld,
+                                                                            {config_.world.foot_friction,
+                                                                             config_.world.gravity},
+                                                                            config_.start));
   f.push_back({"fall_time", sim::json_number(fall_time_)});
   f.push_back({"fall_reason", sim::json_string(fall_reason_)});
   f.push_back({"standing_height_expected", fmt::format("{}", expected_standing_height())});
@@ -276,10 +308,13 @@ std::vector<sim::ReportField> BulletSimulation::report_fields() const {
 }
 
 std::string BulletSimulation::bring_up_plan() const {
+  if (config_.start == sim::Start::kStanding) return "standing start: put down standing on the ground, settling...";
   return "homing the legs one at a time on the stand, then lowering onto the feet...";
 }
 
 std::string BulletSimulation::bring_up_summary() const {
+  if (config_.start == sim::Start::kStanding)
+    return fmt::format("standing start: settled on the ground after {:.2f} s of simulated time", bring_up_time_);
   return fmt::format("bring-up: homing {:.2f} s (sum over the legs), standing on the ground after {:.2f} s of "
                      "simulated time", homing_time_, bring_up_time_);
 }

@@ -66,9 +66,13 @@ bool BulletWorld::Impl::build(std::string* why) {
   if (!(config.foot_friction > 0.0) || !(config.solver_iterations >= 1) ||
       !(config.motor_position_gain > 0.0 && config.motor_position_gain <= 1.0) || !(config.motor_max_torque > 0.0) ||
       !(config.contact_compression > 0.0) || !(config.gravity >= 0.0) ||
-      !(config.articulated_warm_start >= 0.0 && config.articulated_warm_start <= 1.0))
-    return fail("foot_friction, solver_iterations, motor_max_torque and contact_compression must be positive, "
-                "motor_position_gain in (0, 1], articulated_warm_start in [0, 1], gravity >= 0");
+      !(config.articulated_warm_start >= 0.0 && config.articulated_warm_start <= 1.0) ||
+      !(config.mass_scale > 0.0 && std::isfinite(config.mass_scale)) ||
+      !(config.payload_kg >= 0.0 && std::isfinite(config.payload_kg)) || !std::isfinite(config.payload_x) ||
+      !std::isfinite(config.payload_z))
+    return fail("foot_friction, solver_iterations, motor_max_torque, contact_compression and mass_scale must be "
+                "positive, motor_position_gain in (0, 1], articulated_warm_start in [0, 1], gravity and payload_kg "
+                ">= 0, the payload's position finite");
   dt = plant->config().physics_step;
   h = hal::to_seconds(dt);
 
@@ -105,9 +109,17 @@ bool BulletWorld::Impl::build(std::string* why) {
   ground->setCollisionFlags(ground->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
   world->addRigidBody(ground.get(), kGroupGround, kGroupFoot | kGroupBase);
 
-  // ---- mass properties
-  MassProps base = MassProps::from(model.body);
-  base_com_B = model.body.com;
+  // ---- mass properties (× mass_scale; the payload lumped into the base)
+  const auto scaled = [&](const Inertial& in) {
+    MassProps p = MassProps::from(in);
+    p.m *= config.mass_scale;
+    p.I *= config.mass_scale;
+    return p;
+  };
+  MassProps base = scaled(model.body);
+  base.add_point(config.payload_kg,
+                 C_bt_thesis() * Eigen::Vector3d(config.payload_x, model.body.com.y(), config.payload_z));
+  base_com_B = config.payload_kg > 0.0 ? Eigen::Vector3d(C_bt_thesis().transpose() * base.com) : model.body.com;
   const int n_links = kNumLegs * kLinksPerLeg;
   struct LinkProps {
     MassProps hip, thigh, shank, foot;
@@ -117,10 +129,10 @@ bool BulletWorld::Impl::build(std::string* why) {
   for (LegSlot i : kLegSlots) {
     const LegModel& L = model.legs[i.index()];
     LinkProps& p = props[i.index()];
-    p.hip = MassProps::from(L.hip_link);
-    p.thigh = MassProps::from(L.thigh);
-    p.shank = MassProps::from(L.shank);
-    p.foot = MassProps::from(L.foot_link);
+    p.hip = scaled(L.hip_link);
+    p.thigh = scaled(L.thigh);
+    p.shank = scaled(L.shank);
+    p.foot = scaled(L.foot_link);
     // The lead screws are in the description's hip-link and shank inertials.
     for (const MassProps* m : {&p.hip, &p.thigh, &p.shank, &p.foot}) {
       if (!(m->m > 0.0) || !(m->I(0, 0) > 0.0) || !(m->I(1, 1) > 0.0) || !(m->I(2, 2) > 0.0))

@@ -217,6 +217,29 @@ void BulletWorld::release_base() noexcept {
   impl_->held_vy = 0.0;
 }
 
+void BulletWorld::place(double height, double compression) noexcept {
+  if (!std::isfinite(height) || !std::isfinite(compression)) return;
+  Impl& w = *impl_;
+  w.update_targets(true);
+  for (LegSlot i : kLegSlots) {
+    Impl::Leg& l = w.legs[i.index()];
+    const FootSpring& f = w.model.legs[i.index()].foot;
+    for (int k = 0; k < 3; ++k) {
+      w.mb->setJointPos(link_of(i, k), static_cast<btScalar>(l.p_des[k]));
+      w.mb->setJointVel(link_of(i, k), 0);
+      l.tau[k] = 0.0;
+    }
+    const double c = std::clamp(compression, 0.0, f.travel);
+    w.mb->setJointPos(link_of(i, 3), static_cast<btScalar>(f.travel - c));
+    w.mb->setJointVel(link_of(i, 3), 0);
+    l.spring_force = f.preload + f.stiffness * c;
+    l.load = {0.0, 0.0, 0.0};
+    for (int j = 0; j < 3; ++j) w.plant->set_joint_load(i, static_cast<hal::Joint>(j), 0.0);
+    w.plant->set_loaded(i, c >= w.config.contact_compression);
+  }
+  hold_base(height, 0.0);
+}
+
 bool BulletWorld::base_held() const noexcept { return impl_->held; }
 
 void BulletWorld::set_kinematic_stand(bool on) noexcept { impl_->kinematic_stand = on; }

@@ -26,6 +26,7 @@ class SplitMix64 {
   /// Uniform in [0, 1).
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
   double uniform(Range r) { return r.lo + (r.hi - r.lo) * uniform(); }
+  std::uint64_t state() const { return s_; }
 
  private:
   std::uint64_t s_;
@@ -102,6 +103,11 @@ std::unique_ptr<Plant> Plant::create(const RobotModel& model, const PlantConfig&
     fail(why, "PlantConfig: E-stop margins must be positive and smaller than the stop margins");
     return nullptr;
   }
+  if (!(c.encoder_noise_counts >= 0 && c.encoder_noise_counts <= 1000) ||
+      !(c.contact_bounce >= hal::Duration::zero() && c.contact_bounce <= std::chrono::seconds(1))) {
+    fail(why, "PlantConfig: encoder_noise_counts must be in [0, 1000], contact_bounce in [0, 1 s]");
+    return nullptr;
+  }
   for (double f : c.support_load)
     if (!std::isfinite(f)) {
       fail(why, "PlantConfig::support_load must be finite");
@@ -175,6 +181,7 @@ std::unique_ptr<Plant> Plant::create(const RobotModel& model, const PlantConfig&
       s.raw0 = static_cast<std::int64_t>(std::floor((jp.encoder_at_output ? s.q : s.x) * jp.counts_per_unit + s.phase));
     }
     LegState& ls = p->legs_[i.index()];
+    ls.noise_state = ~c.seed * 0xD1B54A32D192ED03ULL + static_cast<std::uint64_t>(i.number().value());
     ls.cmd = hal::LegCommands{};  // braked, zero duty
     ls.latched = p->switches_open(i);
   }
@@ -356,6 +363,18 @@ hal::LegSensors Plant::sense(LegSlot leg) const noexcept {
   return out;
 }
 
+hal::LegSensors Plant::read_sensors(LegSlot leg) noexcept {
+  hal::LegSensors out = sense(leg);
+  LegState& ls = legs_[leg.index()];
+  SplitMix64 rng(ls.noise_state);
+  if (const int n = config_.encoder_noise_counts; n > 0)
+    for (std::int32_t& c : out.counts)
+      c += static_cast<std::int32_t>(rng.next() % static_cast<std::uint64_t>(2 * n + 1)) - n;
+  if (ls.t < ls.bounce_until) out.foot_contact = (rng.next() >> 63) != 0;
+  ls.noise_state = rng.state();
+  return out;
+}
+
 JointTruth Plant::truth(LegSlot leg, Joint j) const noexcept {
   const JointState& s = legs_[leg.index()].joints[hal::idx(j)];
   return {s.q, s.x, s.v};
@@ -374,7 +393,10 @@ void Plant::set_on_stand() noexcept {
   for (auto& ls : legs_) ls.loaded = false;
 }
 void Plant::set_loaded(LegSlot leg, bool is_loaded) noexcept {
-  legs_[leg.index()].loaded = is_loaded;
+  LegState& ls = legs_[leg.index()];
+  if (is_loaded != ls.loaded && config_.contact_bounce > hal::Duration::zero())
+    ls.bounce_until = ls.t + config_.contact_bounce;
+  ls.loaded = is_loaded;
 }
 bool Plant::loaded(LegSlot leg) const noexcept { return legs_[leg.index()].loaded; }
 void Plant::set_joint_load(LegSlot leg, Joint j, double force) noexcept {
@@ -457,7 +479,7 @@ hal::ReturnType PlantLegHardware::read(hal::Time time, hal::Duration, hal::LegSe
   } else {
     plant_->advance(leg_, time);
   }
-  sensors = plant_->sense(leg_);
+  sensors = plant_->read_sensors(leg_);
   return hal::ReturnType::kOk;
 }
 
@@ -484,6 +506,26 @@ void PlantLegHardware::brake() noexcept {
   hal::LegCommands c;
   c.brake = true;
   plant_->set_commands(leg_, c);
+}
+
+PlantConfig scale_drive_spread(const PlantConfig& c, double f) {
+  if (f == 1.0) return c;
+  PlantConfig out = c;
+  const auto scale = [f](Range r) {
+    const double mid = 0.5 * (r.lo + r.hi), half = 0.5 * (r.hi - r.lo);
+    return Range{mid - f * half, mid + f * half};
+  };
+  for (Range* r : {&out.dead_band, &out.gain_forward, &out.reverse_ratio, &out.tau, &out.screw_coulomb_unloaded,
+                   &out.screw_coulomb_loaded, &out.hip_coulomb_unloaded, &out.hip_coulomb_loaded,
+                   &out.viscous_unloaded, &out.viscous_loaded})
+    *r = scale(*r);
+  out.gain_forward.hi = std::min(out.gain_forward.hi, 1.0);
+  out.reverse_ratio.hi = std::min(out.reverse_ratio.hi, 1.0);
+  const auto above = [](Range& loaded, const Range& unloaded) { loaded.lo = std::max(loaded.lo, unloaded.hi); };
+  above(out.screw_coulomb_loaded, out.screw_coulomb_unloaded);
+  above(out.hip_coulomb_loaded, out.hip_coulomb_unloaded);
+  above(out.viscous_loaded, out.viscous_unloaded);
+  return out;
 }
 
 namespace {

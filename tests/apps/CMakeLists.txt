@@ -6,12 +6,14 @@ if(NOT HEXPLORER_BUILD_APPS)
 endif()
 find_package(nlohmann_json REQUIRED)
 pkg_check_modules(APPS_TEST_FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil)
-set(app_tests test_sim_app_signals test_app_outputs test_app_options)
+set(app_tests test_sim_app_signals test_app_outputs test_app_options test_sim_world_options)
 hexplorer_test(test_sim_app_signals SOURCES test_sim_app_signals.cpp
   LIBS nlohmann_json::nlohmann_json PkgConfig::APPS_TEST_FFMPEG LABELS sim robustness)
 hexplorer_test(test_app_outputs SOURCES test_app_outputs.cpp
   LIBS nlohmann_json::nlohmann_json PkgConfig::APPS_TEST_FFMPEG LABELS sim robustness)
 hexplorer_test(test_app_options SOURCES test_app_options.cpp LIBS nlohmann_json::nlohmann_json LABELS sim robustness)
+hexplorer_test(test_sim_world_options SOURCES test_sim_world_options.cpp LIBS nlohmann_json::nlohmann_json
+  LABELS sim robustness)
 foreach(t IN LISTS app_tests)
   add_dependencies(${t} hexplorer-sim hexplorer-kinematics hexplorer-tables)
   target_compile_definitions(${t} PRIVATE HEXPLORER_SIM_APP="$<TARGET_FILE:hexplorer-sim>"

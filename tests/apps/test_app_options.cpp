@@ -45,6 +45,8 @@ const std::string kScratch = "{scratch}";
 std::vector<NumericOption> numeric_options() {
   const std::vector<std::string> walk = {"--backend", "kinematic", "--duration", "1", "--check"};
   const std::vector<std::string> rec = {"--record-log", kScratch + "/log.csv", "--log-kind", "geometry", "--check"};
+  // The world's options (sim/world.hpp) on the backend that honours them all.
+  const std::vector<std::string> bullet = {"--backend", "bullet", "--duration", "1", "--check"};
   const double i64 = static_cast<double>(std::numeric_limits<std::int64_t>::max());
   return {
       {kSim, "--vx", -0.5, 0.5, false, walk},          {kSim, "--vz", -0.5, 0.5, false, walk},
@@ -56,6 +58,8 @@ std::vector<NumericOption> numeric_options() {
       {kSim, "--seed", 0, i64, true, walk},            {kSim, "--samples", 1, 1e7, true, rec},
       {kSim, "--noise", 0, 0.01, false, rec},          {kSim, "--outliers", 0, 0.5, false, rec},
       {kSim, "--perturb-mm", 0, 10, false, rec},       {kSim, "--perturb-counts", 0, 1e5, false, rec, true},
+      {kSim, "--friction", 0.3, 1.2, false, bullet},  {kSim, "--mass-scale", 0.8, 1.25, false, bullet},
+      {kSim, "--drive-spread", 0, 1.5, false, bullet}, {kSim, "--gravity", 9.0, 10.6, false, bullet},
       {kKinematics, "--leg", 1, 6, true, {"--out", kScratch + "/pics"}},
   };
 }

@@ -25,3 +25,5 @@ endif()
 pkg_check_modules(BULLET_FOR_TESTS REQUIRED IMPORTED_TARGET bullet)
 hexplorer_test(test_bullet_allocations SOURCES test_bullet_allocations.cpp
                LIBS hexplorer::bullet hexplorer::description PkgConfig::BULLET_FOR_TESTS LABELS sim)
+# The standing start against a bring-up, on the plant and on Bullet.
+hexplorer_test(test_standing_start SOURCES test_standing_start.cpp LIBS hexplorer::bullet hexplorer::description LABELS sim)

@@ -9,7 +9,7 @@
 /// A sim::Simulation like PlantSimulation (plant_simulation.hpp: time line, telemetry
 /// columns, fault codes and fault injection are the same), with the body in the physics:
 ///
-/// ### Bring-up
+/// ### Bring-up (`start` = kBringUp; kStanding skips 1–2, see BulletSimulationConfig::start)
 ///  1. on the stand: the base is held level with the lowest possible foot (the home pose,
 ///     spring extended) `stand_clearance` above the ground; the brain homes the legs one
 ///     at a time and stands them in the start pose, as on the plant (with
@@ -91,6 +91,16 @@ struct BulletSimulationConfig {
   double fall_height = 0.12;       ///< body origin below this above the ground: fell [m]
   double fall_tilt = 0.349065850398866;  ///< tilt over this: fell [rad] (20°)
   std::vector<sim::PlantFault> faults;
+  /// The world (sim/world.hpp), every setting honoured: friction → world.foot_friction,
+  /// mass scale and payload → world.mass_scale, payload_*, gravity → world.gravity, drive
+  /// spread and sensor noise → the plant (sim::plant_config_in).  Absent: these defaults.
+  sim::WorldOptions world_settings;
+  /// kStanding: no homing, standing or lowering: the drives placed at the start pose, the
+  /// robot put down standing on the ground (BulletWorld::place: springs at their static
+  /// compression, the body level at expected_standing_height) and released, the nodes set
+  /// READY (control::RobotRuntime::assume_standing); then `settle_time` as after a
+  /// bring-up, and t = 0.
+  sim::Start start = sim::Start::kBringUp;
 };
 
 /// What the serial-chain emulation costs: the simulated chain's joints vs the drives'
@@ -143,7 +153,7 @@ class BulletSimulation final : public sim::Simulation {
   const gait::BrainState& gait_state() const override { return runtime_.brain().gait; }
   bool motor_telemetry() const override { return true; }
   bool has_ground() const override { return true; }
-  /// The plant's fields (sim::node_report_fields), fall_time, fall_reason,
+  /// The plant's fields (sim::node_report_fields, with the world), fall_time, fall_reason,
   /// standing_height_expected and the chain fidelity (chain_*).
   std::vector<sim::ReportField> report_fields() const override;
   std::string bring_up_plan() const override;
@@ -158,6 +168,8 @@ class BulletSimulation final : public sim::Simulation {
   /// origin = −y_support + foot radius + spring extension under an equal share of the
   /// weight carried by the springs [m].
   double expected_standing_height() const;
+  /// The spring compression under that share [m].
+  double expected_compression() const;
 
  private:
   void step(const gait::BodyInputs& raw);
@@ -187,7 +199,7 @@ class BulletSimulation final : public sim::Simulation {
 };
 
 /// The Bullet backend from the common options (gait, seed, U_max, homing telemetry,
-/// faults; the rest BulletSimulationConfig's defaults).
+/// faults, world, start; the rest BulletSimulationConfig's defaults).
 std::unique_ptr<sim::Simulation> make_bullet_simulation(const RobotModel& robot, const sim::SimulationOptions& options,
                                                         std::string* why);
 

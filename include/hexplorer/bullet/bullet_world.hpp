@@ -113,6 +113,11 @@ struct BulletWorldConfig {
   double stop_damping = 20.0;
   /// Gravity [m/s²].
   double gravity = 9.81;
+  /// Every link's mass and inertia (the body's and the legs') × this (> 0).
+  double mass_scale = 1.0;
+  /// A point mass on the body [kg] (≥ 0) at (x, z) in {B} [m], at the height of the body's
+  /// centre of mass: lumped into the base's mass properties (MassProps::add_point).
+  double payload_kg = 0.0, payload_x = 0.0, payload_z = 0.0;
 };
 
 /// The rigid base, thesis axes, world frame {W} (ground y = 0).
@@ -148,6 +153,11 @@ class BulletWorld {
   /// current x, z and yaw, moving it vertically at `v_y` [m/s] while held.
   void hold_base(double height, double v_y) noexcept;
   void release_base() noexcept;
+  /// Poses the robot at rest at the drives' current positions (the chain re-assembled from
+  /// the plant's joints), every foot spring compressed by `compression` [m] (within its
+  /// travel), and holds the base level at `height`: a robot put down standing.  Release it
+  /// to let it stand on its feet.  Not real-time.
+  void place(double height, double compression) noexcept;
   bool base_held() const noexcept;
   /// While the base is held: skip the dynamics and pose the chain at the drives' positions,
   /// springs extended, drives unloaded (legs in the air: homing on the stand costs only the

@@ -130,6 +130,28 @@ inline void brain_node_reset(const BrainNodeModel& m, BrainNodeState& st) noexce
 inline void brain_node_request_home(BrainNodeState& st) noexcept { st.home_requested = true; }
 inline void brain_node_request_walk(BrainNodeState& st) noexcept { st.walk_requested = true; }
 
+/// The brain a bring-up leaves behind, set directly: every leg homed (at zero homing time)
+/// and ready, the brain READY at `now`; with a walk requested it walks on its next tick.
+/// For a runtime whose legs were set standing (RobotRuntime::assume_standing).
+inline void brain_node_assume_ready(BrainNodeState& st, hal::Time now) noexcept {
+  st.started = true;
+  st.now = now;
+  st.t_mode = st.t_leg = st.t_sent = st.t_heartbeat = now;
+  st.home_requested = true;
+  st.homing_leg = kLegNumbers.back();
+  for (LegNumber n : kLegNumbers) {
+    const std::size_t k = n.slot().index();
+    st.homed[k] = st.ready[k] = true;
+    HomeResultMsg r{};
+    r.leg = static_cast<std::uint8_t>(n.value());
+    r.ok = true;
+    r.joint = kNoJoint;
+    st.home_results[k] = r;
+    st.last_heard[k] = now;
+  }
+  st.mode = BrainMode::kReady;
+}
+
 namespace detail_brain {
 
 inline double since(hal::Time a, hal::Time b) noexcept { return hal::to_seconds(b - a); }

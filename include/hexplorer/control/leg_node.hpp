@@ -229,6 +229,14 @@ class LegNode {
       leg_node_fault(*model_, state_, *tx_, FaultReason::kHardware);
   }
 
+  /// A node that has not ticked, on a leg standing at its start pose: reads the sensors at
+  /// `now` and sets the node READY as a bring-up would (leg_node_assume_standing).  False
+  /// on a failed read or a start pose that does not assemble.  Not real-time.
+  bool assume_standing(hal::Time now) noexcept {
+    if (hw_->read(now, hal::Duration::zero(), sensors_) != hal::ReturnType::kOk) return false;
+    return leg_node_assume_standing(*model_, state_, sensors_, now);
+  }
+
   const LegNodeState& state() const noexcept { return state_; }
   LegNodeState& state() noexcept { return state_; }
   const LegNodeModel& model() const noexcept { return *model_; }

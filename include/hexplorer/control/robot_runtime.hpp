@@ -180,6 +180,36 @@ class RobotRuntime {
     if (walk_started_) keep_books(now);
   }
 
+  /// A standing start: the state a bring-up (homing, standing) leaves, set directly, for a
+  /// robot whose backends already hold every leg at its start pose (LegNodeModel::q_start)
+  /// — a plant with its drives placed there, a physics with the robot standing.  Each leg
+  /// node reads its sensors at `now` and takes the encoder zeros homing would have found
+  /// (LegNode::assume_standing: READY, braked); the brain marks every leg homed and ready and
+  /// is READY, so with a walk requested its next step broadcasts the first gait round.  Call
+  /// after `init` and before the first `step`.  False with `why` ("leg 3: ...") if a leg's
+  /// read fails or its start pose does not assemble; the runtime is then as `init` left it
+  /// but for the legs already set.  Not real-time.
+  bool assume_standing(hal::Time now, std::string* why) {
+    if (!ready_) {
+      if (why != nullptr) *why = "robot runtime: not initialised";
+      return false;
+    }
+    for (LegSlot s : kLegSlots) {
+      LegNode& l = *legs_[s.index()];
+      if (l.state().started) {
+        if (why != nullptr) *why = "leg " + std::to_string(s.number().value()) + ": has ticked already";
+        return false;
+      }
+      if (!l.assume_standing(now)) {
+        if (why != nullptr)
+          *why = "leg " + std::to_string(s.number().value()) + ": no sensors, or the start pose does not assemble";
+        return false;
+      }
+    }
+    brain_node_assume_ready(brain_, now);
+    return true;
+  }
+
   void set_brain_enabled(bool on) noexcept { brain_enabled_ = on; }
   bool brain_enabled() const noexcept { return brain_enabled_; }
   /// A disabled leg is not ticked (its board is off: it reads, writes and sends nothing).

@@ -62,7 +62,12 @@
 ///    latch brakes all three motors of that leg until the line is inactive and the
 ///    controller sends `estop_reset` (Fig. 2.10).  A braked joint stops *on* its switch, so
 ///    recovery needs an operator: `operator_move` (the leg pushed back by hand);
-///  - foot contact = the leg's load flag.
+///  - foot contact = the leg's load flag;
+///  - sensor noise (off by default): `encoder_noise_counts` adds a whole number of counts,
+///    uniform in ±that, to every joint's count at every `read_sensors`; after each change of
+///    the load flag the contact switch reads at random (each read ½) for `contact_bounce`.
+///    Drawn from a stream of `seed` of its own, one per leg, so it leaves the drive
+///    parameters alone; the limit and E-stop switches are exact.
 ///
 /// ### Time
 /// Each leg keeps its own physics time and is integrated in whole physics steps
@@ -132,6 +137,9 @@ struct PlantConfig {
   double hip_stop_margin = 0.0698131700797732;   ///< [rad] (4°)
   bool screw_over_travel_estop = true;
 
+  int encoder_noise_counts = 0;            ///< [0, 1000]: ± counts at every read (0: exact)
+  hal::Duration contact_bounce{};         ///< [0, 1 s]: the contact switch bounces this long
+
   InitialPose initial_pose = InitialPose::kRandom;
   /// A read or write more than this after the previous one integrates only this much
   /// (a paused process must not spin through hours of physics).
@@ -198,8 +206,12 @@ class Plant {
   /// the E-stop line is inactive).  Non-finite duties are taken as 0.
   void set_commands(LegSlot leg, const hal::LegCommands& commands) noexcept;
   const hal::LegCommands& commands(LegSlot leg) const noexcept;
-  /// The sensors as the leg board reads them now.
+  /// The sensors as the leg board reads them now (without the noise).
   hal::LegSensors sense(LegSlot leg) const noexcept;
+  /// `sense` with the configured noise (encoder counts, contact bounce), drawing the next
+  /// numbers of the leg's noise stream: what a HAL read returns.  Equal to `sense` when
+  /// the noise is off.
+  hal::LegSensors read_sensors(LegSlot leg) noexcept;
 
   // ---------------------------------------------------------------- truth
   JointTruth truth(LegSlot leg, Joint j) const noexcept;
@@ -248,6 +260,8 @@ class Plant {
     bool loaded = false;
     bool estop_injected = false;
     bool wire_broken = false;
+    std::uint64_t noise_state = 0;  ///< the leg's noise stream (splitmix64)
+    hal::Time bounce_until{};       ///< the contact switch bounces until then
   };
 
   Plant() = default;
@@ -292,6 +306,14 @@ class PlantLegHardware final : public hal::LegHardware {
   bool resync_ = true;
   std::array<char, 32> name_{};
 };
+
+/// `c` with every drive-parameter range (dead band, gains, τ, Coulomb and viscous
+/// friction) `f` × as wide about its middle: 0 gives eighteen identical drives, 1 `c` itself
+/// (unchanged, bit for bit), up to 1.5.  Two physical bounds hold at any f: a forward gain
+/// stays ≤ 1 (the model's motor is the strongest one) and a loaded friction range starts no
+/// lower than the unloaded one ends (a load only adds friction), as PlantConfig's defaults
+/// have it; a range that would cross them stops at them.  Not real-time.
+PlantConfig scale_drive_spread(const PlantConfig& c, double f);
 
 /// The feed-forward map a perfect open-loop sweep (thesis §5.2.1) of leg `slot`'s joints
 /// would measure: per branch the breakaway duty and four steady speeds up to full duty, for

@@ -25,6 +25,7 @@ namespace hexplorer::sim {
 
 struct KinematicSimulationConfig {
   gait::GaitConfig gait{};
+  Start start = Start::kBringUp;  ///< reported only: either way the robot starts standing
   double control_rate = 100.0;  ///< leg controller rate [Hz]
 };
 
@@ -60,7 +61,9 @@ class KinematicSimulation final : public Simulation {
   const RobotModel& robot() const override { return robot_; }
   bool motor_telemetry() const override { return false; }
   bool has_ground() const override { return true; }
-  std::vector<ReportField> report_fields() const override { return {}; }
+  /// world: world_json of the default world (the backend honours none of its settings) and
+  /// the start asked for (standing or bring-up: the same here, it starts standing).
+  std::vector<ReportField> report_fields() const override;
   std::string bring_up_plan() const override { return {}; }
   std::string bring_up_summary() const override { return {}; }
   double gait_dt() const { return models_.brain.dt; }

@@ -70,6 +70,7 @@
 #include "hexplorer/sim/halt.hpp"
 #include "hexplorer/sim/simulation.hpp"
 #include "hexplorer/sim/telemetry.hpp"
+#include "hexplorer/sim/world.hpp"
 
 namespace hexplorer::sim {
 
@@ -86,6 +87,13 @@ struct PlantSimulationConfig {
   bool homing_telemetry = true;  ///< pass the bring-up rows (t < 0) to the sink
   double max_bring_up = 400.0;   ///< give up bringing up after this [s] (the brain's own timeouts fire first)
   std::vector<PlantFault> faults;
+  /// The world (world.hpp): the plant honours the drive spread and the sensor noise; with
+  /// the body on a stand it refuses friction, mass scale, payload and gravity.
+  WorldOptions world_settings;
+  /// kStanding: no homing and standing — the drives placed at the start pose and the nodes
+  /// set READY (standing_start.hpp, RobotRuntime::assume_standing); the walk starts at the
+  /// first control tick.
+  Start start = Start::kBringUp;
 };
 
 class PlantSimulation final : public Simulation {
@@ -137,7 +145,7 @@ class PlantSimulation final : public Simulation {
   bool motor_telemetry() const override { return true; }
   bool has_ground() const override { return false; }
   /// seed, u_max, homing_time, bring_up_time, first_fault_time, all_braked_time,
-  /// injected_faults.
+  /// injected_faults, world (world_json).
   std::vector<ReportField> report_fields() const override;
   std::string bring_up_plan() const override;
   std::string bring_up_summary() const override;
@@ -166,8 +174,8 @@ class PlantSimulation final : public Simulation {
   TelemetryRow row_;
 };
 
-/// The plant backend from the common options (gait, seed, U_max, homing telemetry, faults;
-/// the rest PlantSimulationConfig's defaults).
+/// The plant backend from the common options (gait, seed, U_max, homing telemetry, faults,
+/// world, start; the rest PlantSimulationConfig's defaults).
 std::unique_ptr<Simulation> make_plant_simulation(const RobotModel& robot, const SimulationOptions& options,
                                                   std::string* why);
 

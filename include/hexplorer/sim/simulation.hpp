@@ -24,6 +24,7 @@
 #include "hexplorer/sim/fault_injection.hpp"
 #include "hexplorer/sim/halt.hpp"
 #include "hexplorer/sim/telemetry.hpp"
+#include "hexplorer/sim/world.hpp"
 
 namespace hexplorer::sim {
 
@@ -92,6 +93,8 @@ struct SimulationOptions {
   double u_max = 0.025;            ///< plant, bullet: transfer-foot speed U_max [m/s]
   bool homing_telemetry = true;    ///< plant, bullet: pass the bring-up rows (t < 0)
   std::vector<PlantFault> faults;  ///< plant, bullet
+  WorldOptions world;              ///< what the backend honours of it (world.hpp); it refuses the rest
+  Start start = Start::kBringUp;   ///< plant, bullet (kinematic: it starts standing either way)
 };
 
 /// A backend's factory: null with `why` on a bad model or options.
@@ -99,7 +102,7 @@ using SimulationFactory = std::unique_ptr<Simulation> (*)(const RobotModel& robo
                                                           std::string* why);
 
 /// The factory of a backend that runs the nodes (plant, Bullet): `Config`'s defaults with
-/// the options' gait, seed, U_max, homing telemetry and faults, then `Sim::init`.
+/// the options' gait, seed, U_max, homing telemetry, faults, world and start, then `Sim::init`.
 template <class Sim, class Config>
 std::unique_ptr<Simulation> make_node_simulation(const RobotModel& robot, const SimulationOptions& options,
                                                  std::string* why) {
@@ -109,14 +112,18 @@ std::unique_ptr<Simulation> make_node_simulation(const RobotModel& robot, const 
   c.u_max = options.u_max;
   c.homing_telemetry = options.homing_telemetry;
   c.faults = options.faults;
+  c.world_settings = options.world;
+  c.start = options.start;
   auto s = std::make_unique<Sim>();
   if (!s->init(robot, c, why)) return nullptr;
   return s;
 }
 
-/// The report fields of the backends that run the nodes (plant, Bullet).
+/// The report fields of the backends that run the nodes (plant, Bullet); `world` is
+/// world_json's object.
 std::vector<ReportField> node_report_fields(std::uint64_t seed, double u_max, double homing_time,
                                             double bring_up_time, double first_fault_time,
-                                            double all_braked_time, const std::vector<PlantFault>& faults);
+                                            double all_braked_time, const std::vector<PlantFault>& faults,
+                                            const std::string& world);
 
 }  // namespace hexplorer::sim
