@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
   campaign::RandomOptions random;
   campaign::RunDefaults defaults;
   std::uint64_t seed = 1;
-  std::vector<std::string> world{"friction", "mass_scale", "payload", "drive_spread", "sensor_noise"};
+  std::vector<std::string> world{"friction", "mass_scale", "payload", "drive_spread", "sensor_noise", "gravity"};
   std::string id_prefix;
   auto* gen = app.add_subcommand("generate", "write a manifest: a grid of headings x speeds x yaw rates, or runs "
                                              "drawn at random from --seed (docs/campaigns.md)");

@@ -26,7 +26,8 @@ std::vector<std::string> sim_arguments(const Run& r, bool telemetry) {
     opt("--payload", format_number(w.payload->kg) + ":" + format_number(w.payload->x) + ":" +
                          format_number(w.payload->z));
   if (w.drive_spread) opt("--drive-spread", format_number(*w.drive_spread));
-  if (w.sensor_noise && *w.sensor_noise) a.emplace_back("--sensor-noise");
+  if (w.sensor_noise)
+    opt("--sensor-noise", std::to_string(w.sensor_noise->counts) + ":" + format_number(w.sensor_noise->bounce_ms));
   if (w.gravity) opt("--gravity", format_number(*w.gravity));
   for (const std::string& f : r.faults) opt("--inject-fault", f);
   opt("--report", files::kReport);

@@ -1,5 +1,6 @@
 #include "hexplorer/campaign/generate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -139,7 +140,12 @@ bool generate_random(const RandomOptions& o, std::vector<Run>& out, std::string*
     if (!known) return fail("'" + f + "' is not a world field (friction, mass_scale, payload, drive_spread, "
                             "sensor_noise, gravity)");
   }
+  // Only what the backend honours (hexplorer-sim refuses the rest: sim/world.hpp).
+  const sim::WorldSupport support = sim::world_support(o.run.backend);
   const auto varied = [&](const char* name) {
+    const std::string n = name;
+    const bool drives = n == "drive_spread" || n == "sensor_noise";
+    if (drives ? !support.drives : !support.ground) return false;
     for (const std::string& f : o.world)
       if (f == name) return true;
     return false;
@@ -176,11 +182,15 @@ bool generate_random(const RandomOptions& o, std::vector<Run>& out, std::string*
     World w;
     const double mu = round_to(d.uniform(ranges::kFriction.lo, ranges::kFriction.hi), 0.01);
     const double mass = round_to(d.uniform(ranges::kMassScale.lo, ranges::kMassScale.hi), 0.01);
-    const Payload p{round_to(d.uniform(ranges::kPayloadKg.lo, ranges::kPayloadKg.hi), 0.01),
-                    round_to(d.uniform(ranges::kPayloadXZ.lo, ranges::kPayloadXZ.hi), 0.001),
-                    round_to(d.uniform(ranges::kPayloadXZ.lo, ranges::kPayloadXZ.hi), 0.001)};
+    // The payload's place uniform over the disc of radius kPayloadOffset (√ of a uniform
+    // radius fraction), rounded to 1 mm inward so it stays inside.
+    const double kg = round_to(d.uniform(ranges::kPayloadKg.lo, ranges::kPayloadKg.hi), 0.01);
+    const double pr = ranges::kPayloadOffset.hi * std::sqrt(d.unit()) - 0.001;
+    const double pa = 2.0 * std::numbers::pi * d.unit();
+    const Payload p{kg, round_to(std::max(pr, 0.0) * std::cos(pa), 0.001), round_to(std::max(pr, 0.0) * std::sin(pa), 0.001)};
     const double spread = round_to(d.uniform(ranges::kDriveSpread.lo, ranges::kDriveSpread.hi), 0.01);
-    const bool noise = d.chance(0.5);
+    const SensorNoise noise{static_cast<int>(d.below(static_cast<std::uint64_t>(ranges::kNoiseCounts.hi) + 1)),
+                            std::round(d.uniform(ranges::kBounceMs.lo, ranges::kBounceMs.hi))};
     const double g = round_to(d.uniform(ranges::kGravity.lo, ranges::kGravity.hi), 0.01);
     if (varied("friction")) w.friction = mu;
     if (varied("mass_scale")) w.mass_scale = mass;

@@ -126,8 +126,17 @@ bool parse_world(const json& j, World& w, std::string* why) {
     w.payload = p;
   }
   if (const auto it = j.find("sensor_noise"); it != j.end()) {
-    if (!it->is_boolean()) return bad(why, "world.sensor_noise", "wants true or false, got " + json_excerpt(*it));
-    w.sensor_noise = it->get<bool>();
+    if (!it->is_array() || it->size() != 2)
+      return bad(why, "world.sensor_noise", "wants [counts, bounce_ms], got " + json_excerpt(*it));
+    if (!(*it)[0].is_number_integer())
+      return bad(why, "world.sensor_noise[0]", "wants a whole number of counts, got " + json_excerpt((*it)[0]));
+    const std::int64_t counts = (*it)[0].get<std::int64_t>();
+    if (counts < 0 || counts > static_cast<std::int64_t>(ranges::kNoiseCounts.hi))
+      return bad(why, "world.sensor_noise[0]", std::to_string(counts) + " is outside " + range_text(ranges::kNoiseCounts));
+    SensorNoise n;
+    n.counts = static_cast<int>(counts);
+    if (!get_number((*it)[1], "world.sensor_noise[1]", n.bounce_ms, why)) return false;
+    w.sensor_noise = n;
   }
   return true;
 }
@@ -239,12 +248,36 @@ bool validate_run(const Run& r, std::string* why) {
   const World& w = r.world;
   if (w.friction && !check_in(*w.friction, ranges::kFriction, "world.friction", why)) return false;
   if (w.mass_scale && !check_in(*w.mass_scale, ranges::kMassScale, "world.mass_scale", why)) return false;
-  if (w.payload && (!check_in(w.payload->kg, ranges::kPayloadKg, "world.payload[0]", why) ||
-                    !check_in(w.payload->x, ranges::kPayloadXZ, "world.payload[1]", why) ||
-                    !check_in(w.payload->z, ranges::kPayloadXZ, "world.payload[2]", why)))
-    return false;
+  if (w.payload) {
+    if (!check_in(w.payload->kg, ranges::kPayloadKg, "world.payload[0]", why)) return false;
+    if (!std::isfinite(w.payload->x)) return bad(why, "world.payload[1]", "is not a finite number");
+    if (!std::isfinite(w.payload->z)) return bad(why, "world.payload[2]", "is not a finite number");
+    const double r_xz = std::hypot(w.payload->x, w.payload->z);
+    if (r_xz > ranges::kPayloadOffset.hi)
+      return bad(why, "world.payload", "(x, z) = (" + format_number(w.payload->x) + ", " + format_number(w.payload->z) +
+                                           ") is " + format_number(r_xz) + " m from the body axis, more than " +
+                                           format_number(ranges::kPayloadOffset.hi) + " m");
+  }
   if (w.drive_spread && !check_in(*w.drive_spread, ranges::kDriveSpread, "world.drive_spread", why)) return false;
+  if (w.sensor_noise && (!check_in(w.sensor_noise->counts, ranges::kNoiseCounts, "world.sensor_noise[0]", why) ||
+                         !check_in(w.sensor_noise->bounce_ms, ranges::kBounceMs, "world.sensor_noise[1]", why)))
+    return false;
   if (w.gravity && !check_in(*w.gravity, ranges::kGravity, "world.gravity", why)) return false;
+  // What hexplorer-sim's backend honours (it refuses the rest).
+  const sim::WorldSupport support = sim::world_support(r.backend);
+  const auto refuse = [&](const char* field, const char* backends) {
+    return bad(why, field, "the " + r.backend + " backend cannot honour it (it needs backend " + backends + ")");
+  };
+  if (!support.ground) {
+    if (w.friction) return refuse("world.friction", "bullet");
+    if (w.mass_scale) return refuse("world.mass_scale", "bullet");
+    if (w.payload) return refuse("world.payload", "bullet");
+    if (w.gravity) return refuse("world.gravity", "bullet");
+  }
+  if (!support.drives) {
+    if (w.drive_spread) return refuse("world.drive_spread", "plant or bullet");
+    if (w.sensor_noise) return refuse("world.sensor_noise", "plant or bullet");
+  }
   if (!r.faults.empty() && r.backend == "kinematic")
     return bad(why, "faults", "the kinematic backend has no drives to fault (faults need backend plant or bullet)");
   for (std::size_t k = 0; k < r.faults.size(); ++k) {
@@ -324,7 +357,7 @@ std::string run_to_json(const Run& r) {
   if (r.world.mass_scale) w["mass_scale"] = *r.world.mass_scale;
   if (r.world.payload) w["payload"] = {r.world.payload->kg, r.world.payload->x, r.world.payload->z};
   if (r.world.drive_spread) w["drive_spread"] = *r.world.drive_spread;
-  if (r.world.sensor_noise) w["sensor_noise"] = *r.world.sensor_noise;
+  if (r.world.sensor_noise) w["sensor_noise"] = {r.world.sensor_noise->counts, r.world.sensor_noise->bounce_ms};
   if (r.world.gravity) w["gravity"] = *r.world.gravity;
   j["world"] = w;
   j["faults"] = r.faults;

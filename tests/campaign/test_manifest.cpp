@@ -3,6 +3,7 @@
 // what is wrong is refused with its file, line and field.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <string>
@@ -75,7 +76,7 @@ TEST(CampaignManifest, GeneratedManifestsParseBackToTheSameRuns) {
       turning += c.wy != 0.0;
     }
     faulted += !r.faults.empty();
-    noisy += r.world.sensor_noise.value_or(false);
+    noisy += r.world.sensor_noise && r.world.sensor_noise->counts > 0 && r.world.sensor_noise->bounce_ms > 0.0;
     EXPECT_TRUE(r.world.friction && r.world.mass_scale && r.world.payload && r.world.drive_spread && r.world.gravity);
   }
   EXPECT_GT(schedules, 50);
@@ -83,6 +84,50 @@ TEST(CampaignManifest, GeneratedManifestsParseBackToTheSameRuns) {
   EXPECT_GT(turning, 20);
   EXPECT_GT(faulted, 20);
   EXPECT_GT(noisy, 50);
+}
+
+TEST(CampaignManifest, RandomWorldsAreDrawnInTheirRangesOnlyWhereTheBackendHonoursThem) {
+  for (const char* backend : {"bullet", "plant", "kinematic"}) {
+    RandomOptions ro;
+    ro.runs = 300;
+    ro.seed = 11;
+    ro.run.backend = backend;
+    std::vector<campaign::Run> runs;
+    std::string why;
+    ASSERT_TRUE(generate_random(ro, runs, &why)) << why;  // every run passed validate_run
+    const hexplorer::sim::WorldSupport s = hexplorer::sim::world_support(backend);
+    double kg_max = 0.0, r_max = 0.0, mu_lo = 9.0, mu_hi = 0.0, g_lo = 99.0, g_hi = 0.0;
+    int counts_max = 0;
+    for (const campaign::Run& r : runs) {
+      const World& w = r.world;
+      EXPECT_EQ(bool(w.friction), s.ground);
+      EXPECT_EQ(bool(w.mass_scale), s.ground);
+      EXPECT_EQ(bool(w.payload), s.ground);
+      EXPECT_EQ(bool(w.gravity), s.ground);
+      EXPECT_EQ(bool(w.drive_spread), s.drives);
+      EXPECT_EQ(bool(w.sensor_noise), s.drives);
+      if (w.payload) {
+        kg_max = std::max(kg_max, w.payload->kg);
+        r_max = std::max(r_max, std::hypot(w.payload->x, w.payload->z));
+      }
+      if (w.friction) mu_lo = std::min(mu_lo, *w.friction), mu_hi = std::max(mu_hi, *w.friction);
+      if (w.gravity) g_lo = std::min(g_lo, *w.gravity), g_hi = std::max(g_hi, *w.gravity);
+      if (w.sensor_noise) counts_max = std::max(counts_max, w.sensor_noise->counts);
+    }
+    if (s.ground) {
+      // 300 uniform draws reach within a few percent of each end.
+      EXPECT_GT(kg_max, 0.95 * ranges::kPayloadKg.hi);
+      EXPECT_GT(r_max, 0.9 * ranges::kPayloadOffset.hi);
+      EXPECT_LE(r_max, ranges::kPayloadOffset.hi);
+      EXPECT_LT(mu_lo, ranges::kFriction.lo + 0.05);
+      EXPECT_GT(mu_hi, ranges::kFriction.hi - 0.05);
+      EXPECT_LT(g_lo, ranges::kGravity.lo + 0.1);
+      EXPECT_GT(g_hi, ranges::kGravity.hi - 0.1);
+    }
+    if (s.drives) {
+      EXPECT_EQ(counts_max, static_cast<int>(ranges::kNoiseCounts.hi));
+    }
+  }
 }
 
 TEST(CampaignManifest, GridCoversEveryHeading) {
@@ -147,8 +192,18 @@ TEST(CampaignManifest, MalformedLinesAreRefusedWithFileLineAndField) {
       {with(R"("world":{})", R"("world":{"mass_scale":0.5})"), "field 'world.mass_scale': 0.5 is outside [0.8, 1.25]"},
       {with(R"("world":{})", R"("world":{"frction":1})"), "field 'world.frction': unknown field"},
       {with(R"("world":{})", R"("world":{"payload":[1,2]})"), "field 'world.payload': wants [kg, x, z]"},
-      {with(R"("world":{})", R"("world":{"payload":[1,0.5,0]})"), "field 'world.payload[1]': 0.5 is outside [-0.1, 0.1] m"},
-      {with(R"("world":{})", R"("world":{"sensor_noise":1})"), "field 'world.sensor_noise': wants true or false"},
+      {with(R"("world":{})", R"("world":{"payload":[1,0.08,0.08]})"),
+       "field 'world.payload': (x, z) = (0.08, 0.08) is 0.113"},
+      {with(R"("world":{})", R"("world":{"payload":[3.5,0,0]})"), "field 'world.payload[0]': 3.5 is outside [0, 3] kg"},
+      {with(R"("world":{})", R"("world":{"sensor_noise":true})"), "field 'world.sensor_noise': wants [counts, bounce_ms]"},
+      {with(R"("world":{})", R"("world":{"sensor_noise":[1.5,0]})"), "field 'world.sensor_noise[0]': wants a whole number"},
+      {with(R"("world":{})", R"("world":{"sensor_noise":[4,0]})"), "field 'world.sensor_noise[0]': 4 is outside [0, 3] counts"},
+      {with(R"("world":{})", R"("world":{"sensor_noise":[1,40]})"), "field 'world.sensor_noise[1]': 40 is outside [0, 30] ms"},
+      {with(R"("world":{})", R"("world":{"gravity":1.6})"), "field 'world.gravity': 1.6 is outside [9, 10.6] m/s^2"},
+      {with(R"("world":{})", R"("world":{"drive_spread":0.5})"),
+       "field 'world.drive_spread': the kinematic backend cannot honour it (it needs backend plant or bullet)"},
+      {sub(with(R"("backend":"kinematic")", R"("backend":"plant")"), R"("world":{})", R"("world":{"friction":0.5})"),
+       "field 'world.friction': the plant backend cannot honour it (it needs backend bullet)"},
       {with(R"("duration":30)", R"("duration":0)"), "field 'duration': 0 is outside [0.1, 3600] s"},
       {with(R"("duration":30)", R"("duration":"30")"), "field 'duration': wants a number, got string"},
       {with(R"("backend":"kinematic")", R"("backend":"mujoco")"), "field 'backend': 'mujoco' is not kinematic, plant or bullet"},
@@ -195,18 +250,18 @@ TEST(CampaignCommandLine, ARunDeterminesItsArgumentsExactly) {
   std::string why;
   const std::string line =
       R"({"id":"w","backend":"bullet","duration":12.5,"start":"standing","commands":{"vx":-0.0123,"vz":0.004,"wy":-0.05,"heave":0.01},)"
-      R"("world":{"friction":0.45,"mass_scale":1.1,"payload":[1.5,-0.02,0.03],"drive_spread":0.1,"sensor_noise":true,"gravity":9.81},)"
+      R"("world":{"friction":0.45,"mass_scale":1.1,"payload":[1.5,-0.02,0.03],"drive_spread":0.1,"sensor_noise":[2,7.5],"gravity":9.81},)"
       R"("faults":["5.5:5:hip-encoder","8:2:silent"],"seed":42})";
   ASSERT_TRUE(parse_manifest(line, "m", runs, &why)) << why;
   const std::vector<std::string> want = {
       "--backend=bullet", "--duration=12.5", "--vx=-0.0123", "--vz=0.004", "--wy=-0.05", "--heave=0.01", "--seed=42",
       "--start=standing", "--friction=0.45", "--mass-scale=1.1", "--payload=1.5:-0.02:0.03", "--drive-spread=0.1",
-      "--sensor-noise", "--gravity=9.81", "--inject-fault=5.5:5:hip-encoder", "--inject-fault=8:2:silent",
+      "--sensor-noise=2:7.5", "--gravity=9.81", "--inject-fault=5.5:5:hip-encoder", "--inject-fault=8:2:silent",
       "--report=report.json", "--telemetry=telemetry.csv"};
   EXPECT_EQ(sim_arguments(runs[0], true), want);
   EXPECT_EQ(commands_csv(runs[0]), "");
-  // The defaults pass no flag: bring-up, an empty world, sensor noise off.
-  ASSERT_TRUE(parse_manifest(with(R"("world":{})", R"("world":{"sensor_noise":false})"), "m", runs, &why)) << why;
+  // The defaults pass no flag: bring-up, an empty world.
+  ASSERT_TRUE(parse_manifest(kGood, "m", runs, &why)) << why;
   EXPECT_EQ(sim_arguments(runs[0], false),
             (std::vector<std::string>{"--backend=kinematic", "--duration=30", "--vx=0.01", "--vz=0", "--wy=0", "--heave=0",
                                       "--seed=1", "--report=report.json"}));

@@ -58,7 +58,7 @@ struct RandomOptions {
   double speed_min = 0.0, speed_max = 0.02;  ///< [m/s]
   double yaw_rate_max = 0.1;                 ///< [rad/s]
   double rotation_share = 0.3, schedule_share = 0.5, fault_share = 0.0;
-  std::vector<std::string> world{"friction", "mass_scale", "payload", "drive_spread", "sensor_noise"};
+  std::vector<std::string> world{"friction", "mass_scale", "payload", "drive_spread", "sensor_noise", "gravity"};
 };
 
 /// The grid's runs; false with the reason (an option outside its range, a bad fault).

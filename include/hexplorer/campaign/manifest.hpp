@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "hexplorer/sim/world.hpp"
+
 namespace hexplorer::campaign {
 
 /// One supervisory command I(t) = {v_x, v_z, ω_y, heave} (thesis eq. 3.1), in force from t on.
@@ -21,25 +23,11 @@ struct CommandRow {
   bool operator==(const CommandRow&) const = default;
 };
 
-/// A mass carried on the body: `kg` at (x, z) in {B} [m].
-struct Payload {
-  double kg = 0.0, x = 0.0, z = 0.0;
-  bool operator==(const Payload&) const = default;
-};
-
-/// The simulated world; an absent field is the simulation's default (no flag is passed).
-struct World {
-  std::optional<double> friction;      ///< foot–ground friction coefficient
-  std::optional<double> mass_scale;    ///< every link's mass × this
-  std::optional<Payload> payload;
-  std::optional<double> drive_spread;  ///< relative spread of the drives' parameters
-  std::optional<bool> sensor_noise;    ///< encoder and switch noise on
-  std::optional<double> gravity;       ///< [m/s²]
-  bool empty() const {
-    return !friction && !mass_scale && !payload && !drive_spread && !sensor_noise && !gravity;
-  }
-  bool operator==(const World&) const = default;
-};
+/// The simulated world: hexplorer-sim's world options exactly (hexplorer/sim/world.hpp); an
+/// absent field is the simulation's default (no flag is passed).
+using Payload = sim::Payload;
+using SensorNoise = sim::SensorNoise;
+using World = sim::WorldOptions;
 
 enum class Start { kBringUp, kStanding };
 const char* start_name(Start s);
@@ -66,24 +54,23 @@ struct Run {
 };
 
 /// A documented range [lo, hi] in `unit` ("" for a pure number).
-struct Range {
-  double lo, hi;
-  const char* unit;
-};
+using Range = sim::WorldRange;
 
-/// The ranges a manifest's numbers must lie in (docs/campaigns.md).  The world's are the
-/// ones the random generator draws from.
+/// The ranges a manifest's numbers must lie in (docs/campaigns.md).  The world's are
+/// hexplorer-sim's (sim::world_ranges), the ones the random generator draws from.
 namespace ranges {
 inline constexpr Range kDuration{0.1, 3600.0, "s"};
 inline constexpr Range kSpeed{-0.1, 0.1, "m/s"};  ///< vx and vz each
 inline constexpr Range kYawRate{-0.5, 0.5, "rad/s"};
 inline constexpr Range kHeave{-0.05, 0.05, "m"};
-inline constexpr Range kFriction{0.3, 1.2, ""};
-inline constexpr Range kMassScale{0.8, 1.25, ""};
-inline constexpr Range kPayloadKg{0.0, 2.0, "kg"};
-inline constexpr Range kPayloadXZ{-0.1, 0.1, "m"};  ///< the payload's x and z in {B}
-inline constexpr Range kDriveSpread{0.0, 0.3, ""};
-inline constexpr Range kGravity{1.0, 20.0, "m/s^2"};
+inline constexpr Range kFriction = sim::world_ranges::kFriction;
+inline constexpr Range kMassScale = sim::world_ranges::kMassScale;
+inline constexpr Range kPayloadKg = sim::world_ranges::kPayloadKg;
+inline constexpr Range kPayloadOffset = sim::world_ranges::kPayloadOffset;  ///< √(x² + z²) in {B}
+inline constexpr Range kDriveSpread = sim::world_ranges::kDriveSpread;
+inline constexpr Range kNoiseCounts = sim::world_ranges::kNoiseCounts;
+inline constexpr Range kBounceMs = sim::world_ranges::kBounceMs;
+inline constexpr Range kGravity = sim::world_ranges::kGravity;
 inline constexpr std::size_t kMaxScheduleRows = 10000;
 inline constexpr std::size_t kMaxIdLength = 100;
 }  // namespace ranges
