@@ -5,7 +5,7 @@ hexplorer_warnings(hexplorer-bench)
 target_link_libraries(hexplorer-bench PRIVATE hexplorer::hexplorer hexplorer::gait hexplorer::description
                       benchmark::benchmark)
 target_link_libraries(hexplorer-bench PRIVATE hexplorer::plant)  # bench_leg_node.cpp
-target_sources(hexplorer-bench PRIVATE bench_sim_step.cpp)
+target_sources(hexplorer-bench PRIVATE bench_sim_step.cpp bench_standing_start.cpp)
 target_link_libraries(hexplorer-bench PRIVATE hexplorer::bullet)  # bench_sim_step.cpp
 target_compile_definitions(hexplorer-bench PRIVATE
   HEXPLORER_MODEL="${PROJECT_SOURCE_DIR}/models/hexplorer.urdf")

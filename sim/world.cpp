@@ -73,13 +73,13 @@ bool parse_payload(const std::string& text, Payload& out, std::string* why) {
 
 bool parse_sensor_noise(const std::string& text, SensorNoise& out, std::string* why) {
   std::vector<double> v;
-  if (!numbers(text, v) || v.empty() || v.size() > 2 || v[0] != std::floor(v[0])) {
-    if (why) *why = fmt::format("--sensor-noise wants COUNTS[:BOUNCE_MS], COUNTS a whole number, e.g. 1:10 (got {})", text);
+  if (!numbers(text, v) || v.empty() || v.size() > 2) {
+    if (why) *why = fmt::format("--sensor-noise wants JITTER[:BOUNCE_MS], e.g. 0.3:10 (got {})", text);
     return false;
   }
-  if (!in(v[0], world_ranges::kNoiseCounts, "--sensor-noise COUNTS", why)) return false;
+  if (!in(v[0], world_ranges::kJitter, "--sensor-noise JITTER", why)) return false;
   SensorNoise n;
-  n.counts = static_cast<int>(v[0]);
+  n.jitter = v[0];
   if (v.size() == 2) {
     if (!in(v[1], world_ranges::kBounceMs, "--sensor-noise BOUNCE_MS", why)) return false;
     n.bounce_ms = v[1];
@@ -122,7 +122,7 @@ bool check_world(const WorldOptions& w, const WorldSupport& support, const std::
   }
   if (w.sensor_noise) {
     const SensorNoise& n = *w.sensor_noise;
-    if (!in(n.counts, world_ranges::kNoiseCounts, "--sensor-noise COUNTS", why) ||
+    if (!in(n.jitter, world_ranges::kJitter, "--sensor-noise JITTER", why) ||
         !in(n.bounce_ms, world_ranges::kBounceMs, "--sensor-noise BOUNCE_MS", why))
       return false;
   }
@@ -132,7 +132,7 @@ bool check_world(const WorldOptions& w, const WorldSupport& support, const std::
 plant::PlantConfig plant_config_in(const plant::PlantConfig& base, const WorldOptions& w) {
   plant::PlantConfig c = w.drive_spread ? plant::scale_drive_spread(base, *w.drive_spread) : base;
   if (w.sensor_noise) {
-    c.encoder_noise_counts = w.sensor_noise->counts;
+    c.encoder_jitter = w.sensor_noise->jitter;
     c.contact_bounce = std::chrono::duration_cast<hal::Duration>(
         std::chrono::duration<double, std::milli>(w.sensor_noise->bounce_ms));
   }
@@ -150,7 +150,7 @@ std::string world_json(const WorldOptions& w, const WorldSupport& s, const World
       value(s.ground, w.friction, d.friction), value(s.ground, w.mass_scale, 1.0),
       s.ground ? fmt::format("[{},{},{}]", json_number(p.kg), json_number(p.x), json_number(p.z)) : "null",
       value(s.drives, w.drive_spread, 1.0),
-      s.drives ? fmt::format("[{},{}]", n.counts, json_number(n.bounce_ms)) : "null",
+      s.drives ? fmt::format("[{},{}]", json_number(n.jitter), json_number(n.bounce_ms)) : "null",
       value(s.ground, w.gravity, d.gravity), start_name(start));
 }
 

@@ -122,17 +122,18 @@ void add_options(CLI::App& app, SimOptions& o, const std::vector<std::string>& b
                  "about its middle; 0: identical drives, 1: the default)")
       ->check(finite_in(wr::kDriveSpread.lo, wr::kDriveSpread.hi));
   app.add_option("--sensor-noise", o.sensor_noise_spec,
-                 fmt::format("plant, bullet: COUNTS[:BOUNCE_MS]: every encoder count ± up to COUNTS (a whole number "
-                             "in [{}, {}], uniform, at every read) and each foot contact switch bouncing (reading at "
-                             "random) for BOUNCE_MS in [{}, {}] ms after each change (default 0); drawn from --seed",
-                             wr::kNoiseCounts.lo, wr::kNoiseCounts.hi, wr::kBounceMs.lo, wr::kBounceMs.hi))
+                 fmt::format("plant, bullet: JITTER[:BOUNCE_MS]: every encoder's position jittered by up to "
+                             "± JITTER counts in [{}, {}] (uniform, at every read, before the count is taken: a count "
+                             "one off near a cell boundary) and each foot contact switch bouncing (reading at random) "
+                             "for BOUNCE_MS in [{}, {}] ms after each change (default 0); drawn from --seed",
+                             wr::kJitter.lo, wr::kJitter.hi, wr::kBounceMs.lo, wr::kBounceMs.hi))
       ->check(CLI::Validator(
           [](std::string& v) {
             sim::SensorNoise n;
             std::string why;
             return sim::parse_sensor_noise(v, n, &why) ? std::string() : why;
           },
-          "COUNTS[:BOUNCE_MS]"));
+          "JITTER[:BOUNCE_MS]"));
   app.add_option("--gravity", o.gravity, "bullet: gravity [m/s²] (default 9.81)")
       ->check(finite_in(wr::kGravity.lo, wr::kGravity.hi, "m/s²"));
   app.add_option("--start", o.start_spec,

@@ -27,7 +27,7 @@ std::vector<std::string> sim_arguments(const Run& r, bool telemetry) {
                          format_number(w.payload->z));
   if (w.drive_spread) opt("--drive-spread", format_number(*w.drive_spread));
   if (w.sensor_noise)
-    opt("--sensor-noise", std::to_string(w.sensor_noise->counts) + ":" + format_number(w.sensor_noise->bounce_ms));
+    opt("--sensor-noise", format_number(w.sensor_noise->jitter) + ":" + format_number(w.sensor_noise->bounce_ms));
   if (w.gravity) opt("--gravity", format_number(*w.gravity));
   for (const std::string& f : r.faults) opt("--inject-fault", f);
   opt("--report", files::kReport);

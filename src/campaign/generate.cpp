@@ -189,7 +189,7 @@ bool generate_random(const RandomOptions& o, std::vector<Run>& out, std::string*
     const double pa = 2.0 * std::numbers::pi * d.unit();
     const Payload p{kg, round_to(std::max(pr, 0.0) * std::cos(pa), 0.001), round_to(std::max(pr, 0.0) * std::sin(pa), 0.001)};
     const double spread = round_to(d.uniform(ranges::kDriveSpread.lo, ranges::kDriveSpread.hi), 0.01);
-    const SensorNoise noise{static_cast<int>(d.below(static_cast<std::uint64_t>(ranges::kNoiseCounts.hi) + 1)),
+    const SensorNoise noise{round_to(d.uniform(ranges::kJitter.lo, ranges::kJitter.hi), 0.01),
                             std::round(d.uniform(ranges::kBounceMs.lo, ranges::kBounceMs.hi))};
     const double g = round_to(d.uniform(ranges::kGravity.lo, ranges::kGravity.hi), 0.01);
     if (varied("friction")) w.friction = mu;

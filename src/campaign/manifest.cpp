@@ -127,15 +127,11 @@ bool parse_world(const json& j, World& w, std::string* why) {
   }
   if (const auto it = j.find("sensor_noise"); it != j.end()) {
     if (!it->is_array() || it->size() != 2)
-      return bad(why, "world.sensor_noise", "wants [counts, bounce_ms], got " + json_excerpt(*it));
-    if (!(*it)[0].is_number_integer())
-      return bad(why, "world.sensor_noise[0]", "wants a whole number of counts, got " + json_excerpt((*it)[0]));
-    const std::int64_t counts = (*it)[0].get<std::int64_t>();
-    if (counts < 0 || counts > static_cast<std::int64_t>(ranges::kNoiseCounts.hi))
-      return bad(why, "world.sensor_noise[0]", std::to_string(counts) + " is outside " + range_text(ranges::kNoiseCounts));
+      return bad(why, "world.sensor_noise", "wants [jitter, bounce_ms], got " + json_excerpt(*it));
     SensorNoise n;
-    n.counts = static_cast<int>(counts);
-    if (!get_number((*it)[1], "world.sensor_noise[1]", n.bounce_ms, why)) return false;
+    if (!get_number((*it)[0], "world.sensor_noise[0]", n.jitter, why) ||
+        !get_number((*it)[1], "world.sensor_noise[1]", n.bounce_ms, why))
+      return false;
     w.sensor_noise = n;
   }
   return true;
@@ -259,7 +255,7 @@ bool validate_run(const Run& r, std::string* why) {
                                            format_number(ranges::kPayloadOffset.hi) + " m");
   }
   if (w.drive_spread && !check_in(*w.drive_spread, ranges::kDriveSpread, "world.drive_spread", why)) return false;
-  if (w.sensor_noise && (!check_in(w.sensor_noise->counts, ranges::kNoiseCounts, "world.sensor_noise[0]", why) ||
+  if (w.sensor_noise && (!check_in(w.sensor_noise->jitter, ranges::kJitter, "world.sensor_noise[0]", why) ||
                          !check_in(w.sensor_noise->bounce_ms, ranges::kBounceMs, "world.sensor_noise[1]", why)))
     return false;
   if (w.gravity && !check_in(*w.gravity, ranges::kGravity, "world.gravity", why)) return false;
@@ -357,7 +353,7 @@ std::string run_to_json(const Run& r) {
   if (r.world.mass_scale) w["mass_scale"] = *r.world.mass_scale;
   if (r.world.payload) w["payload"] = {r.world.payload->kg, r.world.payload->x, r.world.payload->z};
   if (r.world.drive_spread) w["drive_spread"] = *r.world.drive_spread;
-  if (r.world.sensor_noise) w["sensor_noise"] = {r.world.sensor_noise->counts, r.world.sensor_noise->bounce_ms};
+  if (r.world.sensor_noise) w["sensor_noise"] = {r.world.sensor_noise->jitter, r.world.sensor_noise->bounce_ms};
   if (r.world.gravity) w["gravity"] = *r.world.gravity;
   j["world"] = w;
   j["faults"] = r.faults;

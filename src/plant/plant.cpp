@@ -103,9 +103,9 @@ std::unique_ptr<Plant> Plant::create(const RobotModel& model, const PlantConfig&
     fail(why, "PlantConfig: E-stop margins must be positive and smaller than the stop margins");
     return nullptr;
   }
-  if (!(c.encoder_noise_counts >= 0 && c.encoder_noise_counts <= 1000) ||
+  if (!(c.encoder_jitter >= 0.0 && c.encoder_jitter <= 1.0) ||
       !(c.contact_bounce >= hal::Duration::zero() && c.contact_bounce <= std::chrono::seconds(1))) {
-    fail(why, "PlantConfig: encoder_noise_counts must be in [0, 1000], contact_bounce in [0, 1 s]");
+    fail(why, "PlantConfig: encoder_jitter must be in [0, 1] counts, contact_bounce in [0, 1 s]");
     return nullptr;
   }
   for (double f : c.support_load)
@@ -321,10 +321,11 @@ void Plant::clamp_to_stops(const JointParams& p, JointState& s) const noexcept {
   }
 }
 
-std::int32_t Plant::count(const JointParams& p, const JointState& s) const noexcept {
+std::int32_t Plant::count(const JointParams& p, const JointState& s, double jitter) const noexcept {
   if (s.stuck) return s.frozen;
   const double pos = p.encoder_at_output ? s.q : s.x;
-  const auto raw = static_cast<std::int64_t>(std::floor(pos * p.counts_per_unit + s.phase));
+  const double cell = pos * p.counts_per_unit + s.phase;
+  const auto raw = static_cast<std::int64_t>(std::floor(jitter == 0.0 ? cell : cell + jitter));
   return static_cast<std::int32_t>(raw - s.raw0 + s.offset);
 }
 
@@ -367,9 +368,9 @@ hal::LegSensors Plant::read_sensors(LegSlot leg) noexcept {
   hal::LegSensors out = sense(leg);
   LegState& ls = legs_[leg.index()];
   SplitMix64 rng(ls.noise_state);
-  if (const int n = config_.encoder_noise_counts; n > 0)
-    for (std::int32_t& c : out.counts)
-      c += static_cast<std::int32_t>(rng.next() % static_cast<std::uint64_t>(2 * n + 1)) - n;
+  if (const double a = config_.encoder_jitter; a > 0.0)
+    for (std::size_t j = 0; j < 3; ++j)
+      out.counts[j] = count(params_[leg.index()][j], ls.joints[j], a * (2.0 * rng.uniform() - 1.0));
   if (ls.t < ls.bounce_until) out.foot_contact = (rng.next() >> 63) != 0;
   ls.noise_state = rng.state();
   return out;

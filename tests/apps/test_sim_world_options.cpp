@@ -1,5 +1,5 @@
 // hexplorer-sim's world and start options (sim/world.hpp, run_options.hpp) through the real
-// binary: --payload KG:X:Z and --sensor-noise COUNTS[:BOUNCE_MS] are accepted exactly in
+// binary: --payload KG:X:Z and --sensor-noise JITTER[:BOUNCE_MS] are accepted exactly in
 // their stated forms and ranges, else refused with exit 2 and the option's name; a backend
 // refuses what it cannot honour, naming the option and the backend; the report's `world`
 // says the settings the run used (its defaults where none was given).
@@ -48,8 +48,8 @@ TEST(SimWorldOptions, PayloadAndSensorNoiseFormatsAreCheckedWithTheirOptionsName
                    {"--payload=1:0.11:0", false},    {"--payload=1:0", false},         {"--payload=1:0:0:0", false},
                    {"--payload=nan:0:0", false},     {"--payload=1:inf:0", false},     {"--payload=1::0", false},
                    {"--payload=", false},            {"--payload=a:b:c", false},       {"--sensor-noise=0", true},
-                   {"--sensor-noise=3", true},       {"--sensor-noise=1:30", true},    {"--sensor-noise=2:0.5", true},
-                   {"--sensor-noise=4", false},      {"--sensor-noise=-1", false},     {"--sensor-noise=1.5", false},
+                   {"--sensor-noise=1", true},       {"--sensor-noise=1:30", true},    {"--sensor-noise=0.2:0.5", true},
+                   {"--sensor-noise=1.01", false},   {"--sensor-noise=-1", false},     {"--sensor-noise=inf", false},
                    {"--sensor-noise=1:31", false},   {"--sensor-noise=1:-1", false},   {"--sensor-noise=1:nan", false},
                    {"--sensor-noise=1:2:3", false},  {"--sensor-noise=", false},       {"--sensor-noise=:5", false},
                    {"--start=standing", true},       {"--start=bringup", true},        {"--start=bring-up", false},
@@ -61,7 +61,7 @@ TEST(SimWorldOptions, PayloadAndSensorNoiseFormatsAreCheckedWithTheirOptionsName
 TEST(SimWorldOptions, ABackendRefusesWhatItCannotHonourNamingTheOptionAndItself) {
   TempDir d("world_backends");
   const std::vector<std::string> ground = {"--friction=0.5", "--mass-scale=1.1", "--payload=1:0:0", "--gravity=9.5"};
-  const std::vector<std::string> drives = {"--drive-spread=0.5", "--sensor-noise=1:5"};
+  const std::vector<std::string> drives = {"--drive-spread=0.5", "--sensor-noise=0.5:5"};
   for (const std::string backend : {"kinematic", "plant", "bullet"}) {
     for (const std::string& arg : ground) {
       std::string out, err;
@@ -97,7 +97,7 @@ TEST(SimWorldOptions, TheReportSaysTheWorldTheRunUsed) {
   std::string out, err;
   // Standing starts: a second of simulated walk each.
   ASSERT_EQ(run_app(kSim, {"--backend", "bullet", "--start", "standing", "--duration", "0.5", "--friction", "0.55",
-                           "--payload", "1.25:0.02:-0.03", "--sensor-noise", "1:10", "--report",
+                           "--payload", "1.25:0.02:-0.03", "--sensor-noise", "0.25:10", "--report",
                            (d / "b.json").string(), "--quiet"},
                     d.dir, out, err, 300.0),
             0)
@@ -107,7 +107,7 @@ TEST(SimWorldOptions, TheReportSaysTheWorldTheRunUsed) {
   EXPECT_EQ(b["mass_scale"], 1.0);  // the defaults where none was given
   EXPECT_EQ(b["payload"], nlohmann::json::parse("[1.25,0.02,-0.03]"));
   EXPECT_EQ(b["drive_spread"], 1.0);
-  EXPECT_EQ(b["sensor_noise"], nlohmann::json::parse("[1,10]"));
+  EXPECT_EQ(b["sensor_noise"], nlohmann::json::parse("[0.25,10]"));
   EXPECT_EQ(b["gravity"], 9.81);
   EXPECT_EQ(b["start"], "standing");
   ASSERT_EQ(run_app(kSim, {"--backend", "plant", "--start", "standing", "--duration", "0.5", "--drive-spread", "0",

@@ -76,7 +76,7 @@ TEST(CampaignManifest, GeneratedManifestsParseBackToTheSameRuns) {
       turning += c.wy != 0.0;
     }
     faulted += !r.faults.empty();
-    noisy += r.world.sensor_noise && r.world.sensor_noise->counts > 0 && r.world.sensor_noise->bounce_ms > 0.0;
+    noisy += r.world.sensor_noise && r.world.sensor_noise->jitter > 0.0 && r.world.sensor_noise->bounce_ms > 0.0;
     EXPECT_TRUE(r.world.friction && r.world.mass_scale && r.world.payload && r.world.drive_spread && r.world.gravity);
   }
   EXPECT_GT(schedules, 50);
@@ -97,7 +97,7 @@ TEST(CampaignManifest, RandomWorldsAreDrawnInTheirRangesOnlyWhereTheBackendHonou
     ASSERT_TRUE(generate_random(ro, runs, &why)) << why;  // every run passed validate_run
     const hexplorer::sim::WorldSupport s = hexplorer::sim::world_support(backend);
     double kg_max = 0.0, r_max = 0.0, mu_lo = 9.0, mu_hi = 0.0, g_lo = 99.0, g_hi = 0.0;
-    int counts_max = 0;
+    double jitter_max = 0.0;
     for (const campaign::Run& r : runs) {
       const World& w = r.world;
       EXPECT_EQ(bool(w.friction), s.ground);
@@ -112,7 +112,7 @@ TEST(CampaignManifest, RandomWorldsAreDrawnInTheirRangesOnlyWhereTheBackendHonou
       }
       if (w.friction) mu_lo = std::min(mu_lo, *w.friction), mu_hi = std::max(mu_hi, *w.friction);
       if (w.gravity) g_lo = std::min(g_lo, *w.gravity), g_hi = std::max(g_hi, *w.gravity);
-      if (w.sensor_noise) counts_max = std::max(counts_max, w.sensor_noise->counts);
+      if (w.sensor_noise) jitter_max = std::max(jitter_max, w.sensor_noise->jitter);
     }
     if (s.ground) {
       // 300 uniform draws reach within a few percent of each end.
@@ -125,7 +125,8 @@ TEST(CampaignManifest, RandomWorldsAreDrawnInTheirRangesOnlyWhereTheBackendHonou
       EXPECT_GT(g_hi, ranges::kGravity.hi - 0.1);
     }
     if (s.drives) {
-      EXPECT_EQ(counts_max, static_cast<int>(ranges::kNoiseCounts.hi));
+      EXPECT_GT(jitter_max, 0.97 * ranges::kJitter.hi);
+      EXPECT_LE(jitter_max, ranges::kJitter.hi);
     }
   }
 }
@@ -195,9 +196,9 @@ TEST(CampaignManifest, MalformedLinesAreRefusedWithFileLineAndField) {
       {with(R"("world":{})", R"("world":{"payload":[1,0.08,0.08]})"),
        "field 'world.payload': (x, z) = (0.08, 0.08) is 0.113"},
       {with(R"("world":{})", R"("world":{"payload":[3.5,0,0]})"), "field 'world.payload[0]': 3.5 is outside [0, 3] kg"},
-      {with(R"("world":{})", R"("world":{"sensor_noise":true})"), "field 'world.sensor_noise': wants [counts, bounce_ms]"},
-      {with(R"("world":{})", R"("world":{"sensor_noise":[1.5,0]})"), "field 'world.sensor_noise[0]': wants a whole number"},
-      {with(R"("world":{})", R"("world":{"sensor_noise":[4,0]})"), "field 'world.sensor_noise[0]': 4 is outside [0, 3] counts"},
+      {with(R"("world":{})", R"("world":{"sensor_noise":true})"), "field 'world.sensor_noise': wants [jitter, bounce_ms]"},
+      {with(R"("world":{})", R"("world":{"sensor_noise":["a",0]})"), "field 'world.sensor_noise[0]': wants a number"},
+      {with(R"("world":{})", R"("world":{"sensor_noise":[1.5,0]})"), "field 'world.sensor_noise[0]': 1.5 is outside [0, 1] counts"},
       {with(R"("world":{})", R"("world":{"sensor_noise":[1,40]})"), "field 'world.sensor_noise[1]': 40 is outside [0, 30] ms"},
       {with(R"("world":{})", R"("world":{"gravity":1.6})"), "field 'world.gravity': 1.6 is outside [9, 10.6] m/s^2"},
       {with(R"("world":{})", R"("world":{"drive_spread":0.5})"),
@@ -250,13 +251,13 @@ TEST(CampaignCommandLine, ARunDeterminesItsArgumentsExactly) {
   std::string why;
   const std::string line =
       R"({"id":"w","backend":"bullet","duration":12.5,"start":"standing","commands":{"vx":-0.0123,"vz":0.004,"wy":-0.05,"heave":0.01},)"
-      R"("world":{"friction":0.45,"mass_scale":1.1,"payload":[1.5,-0.02,0.03],"drive_spread":0.1,"sensor_noise":[2,7.5],"gravity":9.81},)"
+      R"("world":{"friction":0.45,"mass_scale":1.1,"payload":[1.5,-0.02,0.03],"drive_spread":0.1,"sensor_noise":[0.25,7.5],"gravity":9.81},)"
       R"("faults":["5.5:5:hip-encoder","8:2:silent"],"seed":42})";
   ASSERT_TRUE(parse_manifest(line, "m", runs, &why)) << why;
   const std::vector<std::string> want = {
       "--backend=bullet", "--duration=12.5", "--vx=-0.0123", "--vz=0.004", "--wy=-0.05", "--heave=0.01", "--seed=42",
       "--start=standing", "--friction=0.45", "--mass-scale=1.1", "--payload=1.5:-0.02:0.03", "--drive-spread=0.1",
-      "--sensor-noise=2:7.5", "--gravity=9.81", "--inject-fault=5.5:5:hip-encoder", "--inject-fault=8:2:silent",
+      "--sensor-noise=0.25:7.5", "--gravity=9.81", "--inject-fault=5.5:5:hip-encoder", "--inject-fault=8:2:silent",
       "--report=report.json", "--telemetry=telemetry.csv"};
   EXPECT_EQ(sim_arguments(runs[0], true), want);
   EXPECT_EQ(commands_csv(runs[0]), "");

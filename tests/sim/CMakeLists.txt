@@ -27,3 +27,5 @@ hexplorer_test(test_bullet_allocations SOURCES test_bullet_allocations.cpp
                LIBS hexplorer::bullet hexplorer::description PkgConfig::BULLET_FOR_TESTS LABELS sim)
 # The standing start against a bring-up, on the plant and on Bullet.
 hexplorer_test(test_standing_start SOURCES test_standing_start.cpp LIBS hexplorer::bullet hexplorer::description LABELS sim)
+# The world settings where the plant and Bullet apply them.
+hexplorer_test(test_sim_world SOURCES test_sim_world.cpp LIBS hexplorer::bullet hexplorer::description LABELS sim)

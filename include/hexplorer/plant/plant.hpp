@@ -63,8 +63,11 @@
 ///    controller sends `estop_reset` (Fig. 2.10).  A braked joint stops *on* its switch, so
 ///    recovery needs an operator: `operator_move` (the leg pushed back by hand);
 ///  - foot contact = the leg's load flag;
-///  - sensor noise (off by default): `encoder_noise_counts` adds a whole number of counts,
-///    uniform in ±that, to every joint's count at every `read_sensors`; after each change of
+///  - sensor noise (off by default): `encoder_jitter` adds a position jitter, uniform in
+///    ±that many counts, to every encoder's position before it is quantized, afresh at every
+///    `read_sensors` (a shaft vibrating on its bearings, an edge that flickers: within
+///    jitter of a cell boundary the count reads either side; ≤ 1 count, so a count is never
+///    more than one off); after each change of
 ///    the load flag the contact switch reads at random (each read ½) for `contact_bounce`.
 ///    Drawn from a stream of `seed` of its own, one per leg, so it leaves the drive
 ///    parameters alone; the limit and E-stop switches are exact.
@@ -137,7 +140,7 @@ struct PlantConfig {
   double hip_stop_margin = 0.0698131700797732;   ///< [rad] (4°)
   bool screw_over_travel_estop = true;
 
-  int encoder_noise_counts = 0;            ///< [0, 1000]: ± counts at every read (0: exact)
+  double encoder_jitter = 0.0;            ///< [0, 1] counts: ± position jitter at every read (0: exact)
   hal::Duration contact_bounce{};         ///< [0, 1 s]: the contact switch bounces this long
 
   InitialPose initial_pose = InitialPose::kRandom;
@@ -268,7 +271,7 @@ class Plant {
   void step(LegSlot leg, double h) noexcept;
   void step_joint(const JointParams& p, JointState& s, double u, bool loaded, double h) const noexcept;
   void clamp_to_stops(const JointParams& p, JointState& s) const noexcept;
-  std::int32_t count(const JointParams& p, const JointState& s) const noexcept;
+  std::int32_t count(const JointParams& p, const JointState& s, double jitter = 0.0) const noexcept;
   bool switches_open(LegSlot leg) const noexcept;
 
   PlantConfig config_;

@@ -40,8 +40,10 @@ inline constexpr WorldRange kPayloadOffset{0.0, 0.1, "m"};
 /// Drive parameter spread: the half-width of every range the plant draws a drive parameter
 /// from (PlantConfig) × this about its middle; 0: eighteen identical drives, 1: the default.
 inline constexpr WorldRange kDriveSpread{0.0, 1.5, ""};
-/// Encoder noise: ± this many counts, uniform, on every joint at every read.
-inline constexpr WorldRange kNoiseCounts{0.0, 3.0, "counts"};
+/// Encoder noise: a position jitter of ± this many counts, uniform, before the quantization
+/// at every read (PlantConfig::encoder_jitter): a count reads one off within that of a cell
+/// boundary, never more.
+inline constexpr WorldRange kJitter{0.0, 1.0, "counts"};
 /// Contact-switch bounce: after each change of the foot's contact the switch reads at random
 /// for this long.
 inline constexpr WorldRange kBounceMs{0.0, 30.0, "ms"};
@@ -58,10 +60,10 @@ struct Payload {
   bool operator==(const Payload&) const = default;
 };
 
-/// Sensor noise: encoder counts ± `counts` (uniform whole counts) at every read, and foot
-/// contact switches that bounce for `bounce_ms` after each change.
+/// Sensor noise: encoder position jitter of ± `jitter` counts before quantization at every
+/// read, and foot contact switches that bounce for `bounce_ms` after each change.
 struct SensorNoise {
-  int counts = 0;
+  double jitter = 0.0;
   double bounce_ms = 0.0;
   bool operator==(const SensorNoise&) const = default;
 };
@@ -103,13 +105,13 @@ WorldSupport world_support(const std::string& backend);
 bool check_world(const WorldOptions& w, const WorldSupport& support, const std::string& backend,
                  const RobotModel& robot, std::string* why);
 
-/// "--payload" as KG:X:Z and "--sensor-noise" as COUNTS[:BOUNCE_MS] (ranges checked);
+/// "--payload" as KG:X:Z and "--sensor-noise" as JITTER[:BOUNCE_MS] (ranges checked);
 /// false with the reason naming the option.
 bool parse_payload(const std::string& text, Payload& out, std::string* why);
 bool parse_sensor_noise(const std::string& text, SensorNoise& out, std::string* why);
 
 /// `base` with the world's drive spread (plant::scale_drive_spread) and sensor noise
-/// (PlantConfig::encoder_noise_counts, contact_bounce); `base` itself when both are absent.
+/// (PlantConfig::encoder_jitter, contact_bounce); `base` itself when both are absent.
 plant::PlantConfig plant_config_in(const plant::PlantConfig& base, const WorldOptions& w);
 
 /// The report's `world` object: every setting the backend honours with the value it used
