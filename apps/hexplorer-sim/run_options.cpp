@@ -47,6 +47,18 @@ std::vector<int> telemetry_rates() {
   return r;
 }
 
+/// A validator that accepts what `parse` accepts, with parse's reason when not.
+template <class T>
+CLI::Validator parsed_by(bool (*parse)(const std::string&, T&, std::string*), const std::string& form) {
+  return CLI::Validator(
+      [parse](std::string& v) {
+        T value;
+        std::string why;
+        return parse(v, value, &why) ? std::string() : why;
+      },
+      form);
+}
+
 }  // namespace
 
 void add_options(CLI::App& app, SimOptions& o, const std::vector<std::string>& backends) {
@@ -108,15 +120,10 @@ void add_options(CLI::App& app, SimOptions& o, const std::vector<std::string>& b
       ->check(finite_in(wr::kMassScale.lo, wr::kMassScale.hi));
   app.add_option("--payload", o.payload_spec,
                  fmt::format("bullet: KG:X:Z, a point mass of KG in [{}, {}] kg on the body at (X, Z) in {{B}} [m], "
-                             "within the body's ring radius, at the height of the body's centre of mass",
-                             wr::kPayloadKg.lo, wr::kPayloadKg.hi))
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            sim::Payload p;
-            std::string why;
-            return sim::parse_payload(v, p, &why) ? std::string() : why;
-          },
-          "KG:X:Z"));
+                             "at most {} m from the body axis (and inside its rings), at the height of the body's "
+                             "centre of mass",
+                             wr::kPayloadKg.lo, wr::kPayloadKg.hi, wr::kPayloadOffset.hi))
+      ->check(parsed_by(&sim::parse_payload, "KG:X:Z"));
   app.add_option("--drive-spread", o.drive_spread,
                  "plant, bullet: the drive parameters' spread between drives × F (each range the seed draws from, "
                  "about its middle; 0: identical drives, 1: the default)")
@@ -127,19 +134,13 @@ void add_options(CLI::App& app, SimOptions& o, const std::vector<std::string>& b
                              "one off near a cell boundary) and each foot contact switch bouncing (reading at random) "
                              "for BOUNCE_MS in [{}, {}] ms after each change (default 0); drawn from --seed",
                              wr::kJitter.lo, wr::kJitter.hi, wr::kBounceMs.lo, wr::kBounceMs.hi))
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            sim::SensorNoise n;
-            std::string why;
-            return sim::parse_sensor_noise(v, n, &why) ? std::string() : why;
-          },
-          "JITTER[:BOUNCE_MS]"));
+      ->check(parsed_by(&sim::parse_sensor_noise, "JITTER[:BOUNCE_MS]"));
   app.add_option("--gravity", o.gravity, "bullet: gravity [m/s²] (default 9.81)")
       ->check(finite_in(wr::kGravity.lo, wr::kGravity.hi, "m/s²"));
   app.add_option("--start", o.start_spec,
                  "bringup (the default: homing one leg at a time, standing up; Bullet: on a stand, then lowered) or "
-                 "standing (plant, bullet: the homed, standing robot set directly, walking after a second of "
-                 "settling; kinematic: either starts standing)")
+                 "standing (plant, bullet: the homed, standing robot set directly: the plant walks at once, Bullet "
+                 "after its second of settling on the ground; kinematic: either starts standing)")
       ->check(CLI::IsMember({"bringup", "standing"}));
   app.add_option("--video", o.video_path, "render the walk to an H.264 MP4 (OSMesa, off-screen)");
   app.add_option("--size", o.size_spec, fmt::format("video and snapshot size WxH [px], each side in [{}, {}] "
