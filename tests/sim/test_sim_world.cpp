@@ -10,7 +10,8 @@
 //  - Bullet: the mass scale and the payload change the multibody's mass and centre of mass
 //    as the inertials and the lever rule say; friction and gravity reach the world's
 //    configuration; each setting outside its range or on a backend without it is refused
-//    naming its option.
+//    naming its option;
+//  - every setting given at its default value runs bit for bit as none given (Bullet, plant).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -207,6 +208,39 @@ TEST(SimWorld, BulletTakesTheMassScalePayloadFrictionAndGravity) {
     std::string e;
     EXPECT_FALSE(sim::check_world(opts, sim::world_support(backend), backend, robot(), &e)) << want;
     EXPECT_NE(e.find(want), std::string::npos) << e;
+  }
+}
+
+TEST(SimWorld, EverySettingAtItsDefaultRunsBitForBitAsNoneGiven) {
+  sim::WorldOptions defaults;
+  defaults.friction = 0.8;
+  defaults.mass_scale = 1.0;
+  defaults.payload = sim::Payload{};
+  defaults.drive_spread = 1.0;
+  defaults.sensor_noise = sim::SensorNoise{};
+  defaults.gravity = 9.81;
+  for (const char* backend : {"bullet", "plant"}) {
+    std::vector<std::vector<double>> runs;
+    for (const sim::WorldOptions& w : {sim::WorldOptions{}, defaults}) {
+      sim::SimulationOptions o;
+      o.start = sim::Start::kStanding;
+      o.world = w;
+      if (std::string(backend) == "plant") o.world.friction = o.world.mass_scale = o.world.gravity = std::nullopt;
+      if (std::string(backend) == "plant") o.world.payload = std::nullopt;
+      std::string why;
+      const auto s = std::string(backend) == "bullet" ? bullet::make_bullet_simulation(robot(), o, &why)
+                                                      : sim::make_plant_simulation(robot(), o, &why);
+      ASSERT_TRUE(s) << why;
+      std::vector<double> trace;
+      const auto sink = [&](const sim::TelemetryRow& r) {
+        trace.insert(trace.end(), {r.t, r.phi, r.body_x, r.body_y, r.body_z, r.body_yaw});
+        for (const sim::LegTelemetry& l : r.legs) trace.insert(trace.end(), {l.foot_W.x(), l.foot_W.y(), l.L1, l.pwm[0]});
+      };
+      ASSERT_TRUE(s->bring_up(sink));
+      while (s->time() < 3.0) s->gait_tick(gait::BodyInputs{0.01, 0.005, 0.02, 0.0}, sink);
+      runs.push_back(trace);
+    }
+    EXPECT_EQ(runs[0], runs[1]) << backend;
   }
 }
 

@@ -4,6 +4,9 @@
 //      readings within one encoder count of the start pose, the brain READY with every leg
 //      homed and ready, and its first step walks and broadcasts; a runtime that has ticked is
 //      refused;
+//      On Bullet the robot is put down with every foot on the ground (its sphere's lowest
+//      point within 0.5 mm of it), its contact switch closed, the body level at the height
+//      the springs predict;
 //  (b) the plant (body on a stand): a standing-start walk at 1 cm/s toward leg 1 runs its
 //      third kinematic cycle (φ from 2 to 3 after the walk starts) as the bring-up run does:
 //      the same cycle time and, time-aligned, every foot within 1.5 mm in the body frame
@@ -130,6 +133,23 @@ TEST(StandingStart, TheRuntimeIsLeftAsABringUpLeavesIt) {
   for (LegNumber n : kLegNumbers) EXPECT_EQ(rt.leg(n).state().mode, control::LegMode::kWalking);
   EXPECT_FALSE(rt.assume_standing(hal::Time{} + 2 * control::RobotRuntime::kPeriod, &why));
   EXPECT_NE(why.find("has ticked already"), std::string::npos) << why;
+}
+
+TEST(StandingStart, OnBulletTheRobotIsPutDownStandingOnItsFeet) {
+  bullet::BulletSimulation s;
+  bullet::BulletSimulationConfig c;
+  c.start = Start::kStanding;
+  std::string why;
+  ASSERT_TRUE(s.init(robot(), c, &why)) << why;
+  const bullet::BulletWorld& w = s.world();
+  EXPECT_FALSE(w.base_held());
+  EXPECT_NEAR(w.body().p_WB.y(), s.expected_standing_height(), 1e-6);
+  EXPECT_NEAR(w.body().tilt, 0.0, 1e-6);
+  for (LegSlot i : kLegSlots) {
+    EXPECT_NEAR(w.foot_W(i).y(), 0.0, 0.5e-3) << i.value();
+    EXPECT_TRUE(w.foot_contact(i)) << i.value();
+  }
+  EXPECT_EQ(s.brain().mode, control::BrainMode::kReady);
 }
 
 TEST(StandingStart, OnThePlantTheThirdCycleIsTheBringUpRunsTimeAligned) {
