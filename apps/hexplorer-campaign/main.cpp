@@ -175,7 +175,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(cli::finite_in(0.0, 1.0));
   gen->add_option("--fault-share", random.fault_share, "random: share of runs with one random fault (plant, bullet)")
       ->capture_default_str()->check(cli::finite_in(0.0, 1.0));
-  gen->add_option("--world", world, "random: the world fields drawn, comma-separated, or none")
+  gen->add_option("--world", world,
+                  "random: the world fields drawn (in hexplorer-sim's ranges, only those the backend honours: "
+                  "plant drive_spread and sensor_noise, kinematic none), comma-separated, or none")
       ->delimiter(',')->capture_default_str();
 
   // ------------------------------------------------------------------ run, run-one, run-slice

@@ -191,12 +191,13 @@ bool generate_random(const RandomOptions& o, std::vector<Run>& out, std::string*
     const double spread = round_to(d.uniform(ranges::kDriveSpread.lo, ranges::kDriveSpread.hi), 0.01);
     const SensorNoise noise{round_to(d.uniform(ranges::kJitter.lo, ranges::kJitter.hi), 0.01),
                             std::round(d.uniform(ranges::kBounceMs.lo, ranges::kBounceMs.hi))};
+    const bool noisy = d.chance(0.5);
     const double g = round_to(d.uniform(ranges::kGravity.lo, ranges::kGravity.hi), 0.01);
     if (varied("friction")) w.friction = mu;
     if (varied("mass_scale")) w.mass_scale = mass;
     if (varied("payload")) w.payload = p;
     if (varied("drive_spread")) w.drive_spread = spread;
-    if (varied("sensor_noise")) w.sensor_noise = noise;
+    if (varied("sensor_noise") && noisy) w.sensor_noise = noise;
     if (varied("gravity")) w.gravity = g;
     r.world = w;
     const double fault_t = round_to(d.uniform(0.0, o.run.duration), 0.1);

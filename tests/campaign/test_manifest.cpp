@@ -98,6 +98,7 @@ TEST(CampaignManifest, RandomWorldsAreDrawnInTheirRangesOnlyWhereTheBackendHonou
     const hexplorer::sim::WorldSupport s = hexplorer::sim::world_support(backend);
     double kg_max = 0.0, r_max = 0.0, mu_lo = 9.0, mu_hi = 0.0, g_lo = 99.0, g_hi = 0.0;
     double jitter_max = 0.0;
+    int noisy = 0;
     for (const campaign::Run& r : runs) {
       const World& w = r.world;
       EXPECT_EQ(bool(w.friction), s.ground);
@@ -105,7 +106,8 @@ TEST(CampaignManifest, RandomWorldsAreDrawnInTheirRangesOnlyWhereTheBackendHonou
       EXPECT_EQ(bool(w.payload), s.ground);
       EXPECT_EQ(bool(w.gravity), s.ground);
       EXPECT_EQ(bool(w.drive_spread), s.drives);
-      EXPECT_EQ(bool(w.sensor_noise), s.drives);
+      EXPECT_TRUE(s.drives || !w.sensor_noise);
+      noisy += bool(w.sensor_noise);
       if (w.payload) {
         kg_max = std::max(kg_max, w.payload->kg);
         r_max = std::max(r_max, std::hypot(w.payload->x, w.payload->z));
@@ -125,6 +127,8 @@ TEST(CampaignManifest, RandomWorldsAreDrawnInTheirRangesOnlyWhereTheBackendHonou
       EXPECT_GT(g_hi, ranges::kGravity.hi - 0.1);
     }
     if (s.drives) {
+      EXPECT_GT(noisy, 120);  // present in about half of 300
+      EXPECT_LT(noisy, 180);
       EXPECT_GT(jitter_max, 0.97 * ranges::kJitter.hi);
       EXPECT_LE(jitter_max, ranges::kJitter.hi);
     }

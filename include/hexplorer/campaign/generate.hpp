@@ -47,8 +47,8 @@ const std::vector<std::string>& world_field_names();
 /// probability ¼ or a new heading and speed — abrupt changes, as a joystick gives), else one
 /// constant command; headings uniform in whole degrees, speeds uniform in [speed_min,
 /// speed_max], a yaw rate uniform in ±yaw_rate_max with probability `rotation_share`; the
-/// world fields named in `world` uniform in their manifest ranges (sensor noise on with
-/// probability ½); one random fault with probability `fault_share`.  Every value is drawn
+/// world fields named in `world` that the backend honours, uniform in their manifest ranges
+/// (sensor noise present with probability ½); one random fault with probability `fault_share`.  Every value is drawn
 /// for every run whether it is used or not, so changing a share or the world list changes
 /// nothing else.
 struct RandomOptions {
