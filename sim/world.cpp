@@ -29,7 +29,8 @@ bool numbers(const std::string& text, std::vector<double>& out) {
   while (true) {
     const std::size_t colon = text.find(':', start);
     const std::string part = text.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
-    if (part.empty()) return false;
+    // Decimal notation only (strtod would also take leading blanks and hexadecimal).
+    if (part.empty() || part.find_first_not_of("0123456789+-.eE") != std::string::npos) return false;
     char* end = nullptr;
     const double v = std::strtod(part.c_str(), &end);
     if (end != part.c_str() + part.size() || !std::isfinite(v)) return false;

@@ -53,7 +53,8 @@ TEST(SimWorldOptions, PayloadAndSensorNoiseFormatsAreCheckedWithTheirOptionsName
                    {"--sensor-noise=1:31", false},   {"--sensor-noise=1:-1", false},   {"--sensor-noise=1:nan", false},
                    {"--sensor-noise=1:2:3", false},  {"--sensor-noise=", false},       {"--sensor-noise=:5", false},
                    {"--start=standing", true},       {"--start=bringup", true},        {"--start=bring-up", false},
-                   {"--start=", false},
+                   {"--start=", false},              {"--payload=0x1:0:0", false},     {"--payload= 1:0:0", false},
+                   {"--sensor-noise=0.5:1e1", true},
                },
                d.dir);
 }
