@@ -11,12 +11,16 @@
 //    as the inertials and the lever rule say; friction and gravity reach the world's
 //    configuration; each setting outside its range or on a backend without it is refused
 //    naming its option;
-//  - every setting given at its default value runs bit for bit as none given (Bullet, plant).
+//  - every setting given at its default value runs bit for bit as none given (Bullet, plant);
+//  - --payload KG:X:Z and --sensor-noise JITTER[:BOUNCE_MS] parse exactly the decimal
+//    numbers inside their ranges (property over random and hostile parts).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -242,6 +246,44 @@ TEST(SimWorld, EverySettingAtItsDefaultRunsBitForBitAsNoneGiven) {
     }
     EXPECT_EQ(runs[0], runs[1]) << backend;
   }
+}
+
+TEST(SimWorld, PropertyPayloadAndSensorNoiseParseExactlyTheDecimalNumbersInTheirRanges) {
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> near(-0.5, 4.0), small(-0.15, 0.15), ms(-5.0, 40.0);
+  const std::vector<std::string> hostile = {"nan", "inf", "-inf", "1e400", "", " 1", "0x1", "1,5", "a", "1e", "--"};
+  const auto text = [](double v) {
+    char b[48];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return std::string(b);
+  };
+  int accepted = 0, refused = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const bool bad = k % 8 == 0;
+    const double kg = near(rng), x = small(rng), z = small(rng), jitter = near(rng) / 3.0, bounce = ms(rng);
+    std::string parts[3] = {text(kg), text(x), text(z)};
+    if (bad) parts[k % 3] = hostile[static_cast<std::size_t>(k / 8) % hostile.size()];
+    sim::Payload p;
+    std::string why;
+    const bool ok = sim::parse_payload(parts[0] + ":" + parts[1] + ":" + parts[2], p, &why);
+    const bool want = !bad && kg >= 0.0 && kg <= 3.0 && std::hypot(x, z) <= 0.1;
+    EXPECT_EQ(ok, want) << parts[0] << ":" << parts[1] << ":" << parts[2] << ": " << why;
+    EXPECT_TRUE(ok ? p.kg == kg && p.x == x && p.z == z : why.rfind("--payload", 0) == 0) << why;
+    (ok ? accepted : refused)++;
+    std::string j = text(jitter), b = text(bounce);
+    if (bad) (k % 2 ? j : b) = hostile[static_cast<std::size_t>(k / 8) % hostile.size()];
+    const bool with_bounce = k % 3 != 0;
+    sim::SensorNoise n;
+    const bool nok = sim::parse_sensor_noise(with_bounce ? j + ":" + b : j, n, &why);
+    const bool nwant = !(bad && (with_bounce || k % 2)) && jitter >= 0.0 && jitter <= 1.0 &&
+                       (!with_bounce || (bounce >= 0.0 && bounce <= 30.0));
+    EXPECT_EQ(nok, nwant) << j << ":" << b << " " << with_bounce << ": " << why;
+    EXPECT_TRUE(nok ? n.jitter == jitter && n.bounce_ms == (with_bounce ? bounce : 0.0)
+                    : why.rfind("--sensor-noise", 0) == 0)
+        << why;
+  }
+  EXPECT_GT(accepted, 400);  // both sides exercised
+  EXPECT_GT(refused, 2000);
 }
 
 }  // namespace
