@@ -43,8 +43,8 @@ TEST(SimWorldOptions, PayloadAndSensorNoiseFormatsAreCheckedWithTheirOptionsName
   const std::vector<std::string> bullet = {"--backend", "bullet", "--duration", "1", "--check"};
   expect_cases(bullet,
                {
-                   {"--payload=0:0:0", true},        {"--payload=3:0.1:0", true},      {"--payload=1.5:0.06:-0.07", true},
-                   {"--payload=3.01:0:0", false},    {"--payload=-0.1:0:0", false},    {"--payload=1:0.08:0.08", false},
+                   {"--payload=0:0:0", true},        {"--payload=5:0.1:0", true},      {"--payload=1.5:0.06:-0.07", true},
+                   {"--payload=5.01:0:0", false},    {"--payload=-0.1:0:0", false},    {"--payload=1:0.08:0.08", false},
                    {"--payload=1:0.11:0", false},    {"--payload=1:0", false},         {"--payload=1:0:0:0", false},
                    {"--payload=nan:0:0", false},     {"--payload=1:inf:0", false},     {"--payload=1::0", false},
                    {"--payload=", false},            {"--payload=a:b:c", false},       {"--sensor-noise=0", true},

@@ -199,7 +199,7 @@ TEST(CampaignManifest, MalformedLinesAreRefusedWithFileLineAndField) {
       {with(R"("world":{})", R"("world":{"payload":[1,2]})"), "field 'world.payload': wants [kg, x, z]"},
       {with(R"("world":{})", R"("world":{"payload":[1,0.08,0.08]})"),
        "field 'world.payload': (x, z) = (0.08, 0.08) is 0.113"},
-      {with(R"("world":{})", R"("world":{"payload":[3.5,0,0]})"), "field 'world.payload[0]': 3.5 is outside [0, 3] kg"},
+      {with(R"("world":{})", R"("world":{"payload":[5.5,0,0]})"), "field 'world.payload[0]': 5.5 is outside [0, 5] kg"},
       {with(R"("world":{})", R"("world":{"sensor_noise":true})"), "field 'world.sensor_noise': wants [jitter, bounce_ms]"},
       {with(R"("world":{})", R"("world":{"sensor_noise":["a",0]})"), "field 'world.sensor_noise[0]': wants a number"},
       {with(R"("world":{})", R"("world":{"sensor_noise":[1.5,0]})"), "field 'world.sensor_noise[0]': 1.5 is outside [0, 1] counts"},

@@ -250,7 +250,7 @@ TEST(SimWorld, EverySettingAtItsDefaultRunsBitForBitAsNoneGiven) {
 
 TEST(SimWorld, PropertyPayloadAndSensorNoiseParseExactlyTheDecimalNumbersInTheirRanges) {
   std::mt19937_64 rng(20261224);
-  std::uniform_real_distribution<double> near(-0.5, 4.0), small(-0.15, 0.15), ms(-5.0, 40.0);
+  std::uniform_real_distribution<double> near(-0.5, 6.0), small(-0.15, 0.15), ms(-5.0, 40.0);
   const std::vector<std::string> hostile = {"nan", "inf", "-inf", "1e400", "", " 1", "0x1", "1,5", "a", "1e", "--"};
   const auto text = [](double v) {
     char b[48];
@@ -260,13 +260,13 @@ TEST(SimWorld, PropertyPayloadAndSensorNoiseParseExactlyTheDecimalNumbersInTheir
   int accepted = 0, refused = 0;
   for (int k = 0; k < 4000; ++k) {
     const bool bad = k % 8 == 0;
-    const double kg = near(rng), x = small(rng), z = small(rng), jitter = near(rng) / 3.0, bounce = ms(rng);
+    const double kg = near(rng), x = small(rng), z = small(rng), jitter = near(rng) / 5.0, bounce = ms(rng);
     std::string parts[3] = {text(kg), text(x), text(z)};
     if (bad) parts[k % 3] = hostile[static_cast<std::size_t>(k / 8) % hostile.size()];
     sim::Payload p;
     std::string why;
     const bool ok = sim::parse_payload(parts[0] + ":" + parts[1] + ":" + parts[2], p, &why);
-    const bool want = !bad && kg >= 0.0 && kg <= 3.0 && std::hypot(x, z) <= 0.1;
+    const bool want = !bad && kg >= 0.0 && kg <= 5.0 && std::hypot(x, z) <= 0.1;
     EXPECT_EQ(ok, want) << parts[0] << ":" << parts[1] << ":" << parts[2] << ": " << why;
     EXPECT_TRUE(ok ? p.kg == kg && p.x == x && p.z == z : why.rfind("--payload", 0) == 0) << why;
     (ok ? accepted : refused)++;

@@ -30,12 +30,13 @@ namespace world_ranges {
 inline constexpr WorldRange kFriction{0.3, 1.2, ""};
 /// Every link's mass and inertia × this: the model's masses are estimates (±20 %).
 inline constexpr WorldRange kMassScale{0.8, 1.25, ""};
-/// A point mass on the body: up to a third of the robot's 8.9 kg (a tripod's feet then carry
-/// ≈ 40 N each, past the foot springs' 30 N travel onto their end stops) ...
-inline constexpr WorldRange kPayloadKg{0.0, 3.0, "kg"};
+/// A point mass on the body: up to 56 % of the robot's 8.9 kg (a tripod's feet then carry
+/// ≈ 46 N each, past the foot springs' 30 N travel onto their end stops; it still walks, with
+/// the heaviest masses and gravity too: docs/simulation.md) ...
+inline constexpr WorldRange kPayloadKg{0.0, 5.0, "kg"};
 /// ... at (x, z) in {B} at most this far from the body axis (and inside the model's rings:
 /// the shipped model's ring radius is 0.2 m), which moves the centre of mass by up to
-/// 2.5 cm against the support polygon's ≈ 0.3 m inner radius.
+/// 3.6 cm (5 kg) against the support polygon's ≈ 0.3 m inner radius.
 inline constexpr WorldRange kPayloadOffset{0.0, 0.1, "m"};
 /// Drive parameter spread: the half-width of every range the plant draws a drive parameter
 /// from (PlantConfig) × this about its middle; 0: eighteen identical drives, 1: the default.
