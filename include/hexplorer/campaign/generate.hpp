@@ -47,8 +47,8 @@ const std::vector<std::string>& world_field_names();
 /// probability ¼ or a new heading and speed — abrupt changes, as a joystick gives), else one
 /// constant command; headings uniform in whole degrees, speeds uniform in [speed_min,
 /// speed_max], a yaw rate uniform in ±yaw_rate_max with probability `rotation_share`; the
-/// world fields named in `world` uniform in their manifest ranges (sensor noise on with
-/// probability ½); one random fault with probability `fault_share`.  Every value is drawn
+/// world fields named in `world` that the backend honours, uniform in their manifest ranges
+/// (sensor noise present with probability ½); one random fault with probability `fault_share`.  Every value is drawn
 /// for every run whether it is used or not, so changing a share or the world list changes
 /// nothing else.
 struct RandomOptions {
@@ -58,7 +58,7 @@ struct RandomOptions {
   double speed_min = 0.0, speed_max = 0.02;  ///< [m/s]
   double yaw_rate_max = 0.1;                 ///< [rad/s]
   double rotation_share = 0.3, schedule_share = 0.5, fault_share = 0.0;
-  std::vector<std::string> world{"friction", "mass_scale", "payload", "drive_spread", "sensor_noise"};
+  std::vector<std::string> world{"friction", "mass_scale", "payload", "drive_spread", "sensor_noise", "gravity"};
 };
 
 /// The grid's runs; false with the reason (an option outside its range, a bad fault).

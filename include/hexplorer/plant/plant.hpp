@@ -62,7 +62,15 @@
 ///    latch brakes all three motors of that leg until the line is inactive and the
 ///    controller sends `estop_reset` (Fig. 2.10).  A braked joint stops *on* its switch, so
 ///    recovery needs an operator: `operator_move` (the leg pushed back by hand);
-///  - foot contact = the leg's load flag.
+///  - foot contact = the leg's load flag;
+///  - sensor noise (off by default): `encoder_jitter` adds a position jitter, uniform in
+///    ±that many counts, to every encoder's position before it is quantized, afresh at every
+///    `read_sensors` (a shaft vibrating on its bearings, an edge that flickers: within
+///    jitter of a cell boundary the count reads either side; ≤ 1 count, so a count is never
+///    more than one off); after each change of
+///    the load flag the contact switch reads at random (each read ½) for `contact_bounce`.
+///    Drawn from a stream of `seed` of its own, one per leg, so it leaves the drive
+///    parameters alone; the limit and E-stop switches are exact.
 ///
 /// ### Time
 /// Each leg keeps its own physics time and is integrated in whole physics steps
@@ -132,6 +140,9 @@ struct PlantConfig {
   double hip_stop_margin = 0.0698131700797732;   ///< [rad] (4°)
   bool screw_over_travel_estop = true;
 
+  double encoder_jitter = 0.0;            ///< [0, 1] counts: ± position jitter at every read (0: exact)
+  hal::Duration contact_bounce{};         ///< [0, 1 s]: the contact switch bounces this long
+
   InitialPose initial_pose = InitialPose::kRandom;
   /// A read or write more than this after the previous one integrates only this much
   /// (a paused process must not spin through hours of physics).
@@ -198,8 +209,12 @@ class Plant {
   /// the E-stop line is inactive).  Non-finite duties are taken as 0.
   void set_commands(LegSlot leg, const hal::LegCommands& commands) noexcept;
   const hal::LegCommands& commands(LegSlot leg) const noexcept;
-  /// The sensors as the leg board reads them now.
+  /// The sensors as the leg board reads them now (without the noise).
   hal::LegSensors sense(LegSlot leg) const noexcept;
+  /// `sense` with the configured noise (encoder counts, contact bounce), drawing the next
+  /// numbers of the leg's noise stream: what a HAL read returns.  Equal to `sense` when
+  /// the noise is off.
+  hal::LegSensors read_sensors(LegSlot leg) noexcept;
 
   // ---------------------------------------------------------------- truth
   JointTruth truth(LegSlot leg, Joint j) const noexcept;
@@ -248,13 +263,15 @@ class Plant {
     bool loaded = false;
     bool estop_injected = false;
     bool wire_broken = false;
+    std::uint64_t noise_state = 0;  ///< the leg's noise stream (splitmix64)
+    hal::Time bounce_until{};       ///< the contact switch bounces until then
   };
 
   Plant() = default;
   void step(LegSlot leg, double h) noexcept;
   void step_joint(const JointParams& p, JointState& s, double u, bool loaded, double h) const noexcept;
   void clamp_to_stops(const JointParams& p, JointState& s) const noexcept;
-  std::int32_t count(const JointParams& p, const JointState& s) const noexcept;
+  std::int32_t count(const JointParams& p, const JointState& s, double jitter = 0.0) const noexcept;
   bool switches_open(LegSlot leg) const noexcept;
 
   PlantConfig config_;
@@ -292,6 +309,14 @@ class PlantLegHardware final : public hal::LegHardware {
   bool resync_ = true;
   std::array<char, 32> name_{};
 };
+
+/// `c` with every drive-parameter range (dead band, gains, τ, Coulomb and viscous
+/// friction) `f` × as wide about its middle: 0 gives eighteen identical drives, 1 `c` itself
+/// (unchanged, bit for bit), up to 1.5.  Two physical bounds hold at any f: a forward gain
+/// stays ≤ 1 (the model's motor is the strongest one) and a loaded friction range starts no
+/// lower than the unloaded one ends (a load only adds friction), as PlantConfig's defaults
+/// have it; a range that would cross them stops at them.  Not real-time.
+PlantConfig scale_drive_spread(const PlantConfig& c, double f);
 
 /// The feed-forward map a perfect open-loop sweep (thesis §5.2.1) of leg `slot`'s joints
 /// would measure: per branch the breakaway duty and four steady speeds up to full duty, for
