@@ -5,7 +5,10 @@
 //   hexplorer-campaign run runs.jsonl --out DIR [--jobs N] [--time-limit S] [--telemetry] [--sim PATH]
 //   hexplorer-campaign run-one runs.jsonl --id ID --out DIR [--results FILE]
 //   hexplorer-campaign run-slice runs.jsonl --index K --count M --out DIR --results FILE
+//   hexplorer-campaign slurm runs.jsonl --out DIR [--partition P] [--max-parallel K] [--runs-per-task M]
+//                      [--time-limit S] [--mem MB] [--wait] [--dry-run]
 //   hexplorer-campaign summarize DIR [-o SUMMARY.md] [--plots DIR] [--worst N]
+//   hexplorer-campaign compare DIR1 DIR2
 //
 // Exit status: 0 done (runs that fail are results, not errors); 1 the runner or a file
 // failed; 2 bad options or a bad manifest; 128 + signal when stopped by SIGINT/SIGTERM.
@@ -17,6 +20,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
@@ -24,6 +28,7 @@
 #include <CLI/CLI.hpp>
 
 #include "hexplorer/campaign/command_line.hpp"
+#include "hexplorer/campaign/compare.hpp"
 #include "hexplorer/campaign/generate.hpp"
 #include "hexplorer/campaign/manifest.hpp"
 #include "hexplorer/campaign/results.hpp"
@@ -34,6 +39,7 @@
 #include "hexplorer/cli/output_file.hpp"
 #include "hexplorer/cli/stop_signals.hpp"
 #include "progress.hpp"
+#include "slurm_command.hpp"
 
 namespace fs = std::filesystem;
 using namespace hexplorer;
@@ -95,6 +101,7 @@ int run_runs(const std::vector<campaign::Run>& runs, const RunCommand& c, const 
   hooks.planned = [&](int to_run, int skipped) { progress.planned(to_run, skipped); };
   hooks.started = [&](const campaign::Run& r) { progress.started(r); };
   hooks.finished = [&](const campaign::Result& r) { progress.finished(r); };
+  hooks.interrupted = [&](const campaign::Run& r) { progress.interrupted(r); };
   hooks.tick = [&] { progress.tick(); };
   hooks.stop = [&] {
     if (!cli::StopSignals::requested()) return false;
@@ -204,6 +211,55 @@ int main(int argc, char** argv) {
   slice->add_option("--index", rc.index, "K, the slice")->required()->check(cli::integer_in(0, 1000000000));
   slice->add_option("--count", rc.count, "M, runs a slice")->required()->check(cli::integer_in(1, 1000000000));
 
+  // ------------------------------------------------------------------ slurm
+  campaign_app::SlurmCommand sc;
+  auto* slurm = app.add_subcommand("slurm", "submit the runs without a result as one sbatch --array job whose tasks "
+                                            "run-slice their share into DIR/results-s<n>-t<K>.jsonl");
+  slurm->add_option("MANIFEST", sc.manifest, "the manifest (JSON Lines)")->required()->check(CLI::ExistingFile);
+  slurm->add_option("--out", sc.out, "the campaign folder, on a filesystem every node shares")->required();
+  slurm->add_option("--partition", sc.partition, "sbatch --partition (default: the cluster's default partition)")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            if (v.empty() || v.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-,") !=
+                                 std::string::npos)
+              return std::string("'" + v + "' is not a partition name (letters, digits, _ . - and , between names)");
+            return std::string();
+          },
+          "NAME", "partition"));
+  slurm->add_option("--max-parallel", sc.max_parallel, "tasks running at a time (the array's %K; default: no limit)")
+      ->check(cli::integer_in(1, 1000000));
+  slurm->add_option("--runs-per-task", sc.runs_per_task, "runs a task runs one after the other")
+      ->capture_default_str()->check(cli::integer_in(1, 1000000));
+  slurm->add_option("--time-limit", sc.time_limit_s, "wall-clock limit of one run (as run's); a task's Slurm time "
+                                                     "limit is runs-per-task of them and 2 minutes")
+      ->capture_default_str()->check(cli::finite_in(0.1, 7 * 86400.0, "s"));
+  slurm->add_option("--mem", sc.mem_mb, "sbatch --mem of a task (default: the cluster's)")
+      ->check(cli::integer_in(1, 100000000));
+  slurm->add_option("--sbatch-option", sc.sbatch_options, "another sbatch option for the script, e.g. --account=A "
+                                                         "(repeatable)")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            if (v.rfind("--", 0) != 0 || v.size() < 3 || v.find_first_of("\n\r") != std::string::npos)
+              return std::string("'" + v + "' is not one long sbatch option (--name or --name=value, one line)");
+            return std::string();
+          },
+          "--OPTION[=VALUE]", "sbatch option"));
+  slurm->add_option("--poll", sc.poll_s, "--wait: seconds between two squeue calls")
+      ->capture_default_str()->check(cli::finite_in(0.2, 3600.0, "s"));
+  slurm->add_option("--sim", rc.sim, "the hexplorer-sim the tasks run (default: the one beside this program)")
+      ->check(CLI::ExistingFile);
+  slurm->add_flag("--telemetry", sc.telemetry, "each run also writes telemetry.csv");
+  slurm->add_flag("--wait", sc.wait, "wait for the job to end (squeue), list its failed tasks, write DIR/summary.md");
+  slurm->add_flag("--dry-run", sc.dry_run, "print the sbatch script; write and submit nothing");
+  slurm->add_flag("-q,--quiet", sc.quiet, "no progress output");
+
+  // ------------------------------------------------------------------ compare
+  std::string first_dir, second_dir;
+  auto* cmp = app.add_subcommand("compare", "whether two campaign folders hold the same results, wall_s, cpu_s and "
+                                            "host left out (exit 0 the same, 1 not)");
+  cmp->add_option("DIR1", first_dir, "a campaign folder")->required()->check(CLI::ExistingDirectory);
+  cmp->add_option("DIR2", second_dir, "another")->required()->check(CLI::ExistingDirectory);
+
   // ------------------------------------------------------------------ summarize
   std::string dir, summary_path = "-", plots_dir;
   int worst = 10;
@@ -267,6 +323,38 @@ int main(int argc, char** argv) {
       return run_runs(std::vector<campaign::Run>(runs.begin() + first, runs.begin() + last), rc, results);
     }
     return run_runs(runs, rc, results);
+  }
+
+  if (slurm->parsed()) {
+    sc.out = absolute_dir(sc.out);
+    sc.sim = rc.sim.empty() ? find_sim() : fs::absolute(rc.sim).lexically_normal().string();
+    if (sc.sim.empty())
+      return fail("cannot find hexplorer-sim beside this program (bin/ of the install, or the build tree's "
+                  "apps/hexplorer-sim/): give --sim PATH", 2);
+    std::error_code ec;
+    sc.campaign = fs::read_symlink("/proc/self/exe", ec).string();
+    if (ec) return fail("cannot tell where this program is (/proc/self/exe): " + ec.message(), 1);
+    return campaign_app::slurm_command(sc);
+  }
+
+  if (cmp->parsed()) {
+    campaign::CampaignResults a, b;
+    if (!campaign::load_campaign_results(first_dir, a, &why) || !campaign::load_campaign_results(second_dir, b, &why))
+      return fail(why, 2);
+    const campaign::Comparison c = campaign::compare_results(a.results, b.results);
+    std::map<std::string, const campaign::Result*> in_a, in_b;
+    for (const campaign::Result& r : a.results) in_a.emplace(r.id, &r);
+    for (const campaign::Result& r : b.results) in_b.emplace(r.id, &r);
+    std::size_t shown = 0;
+    for (const std::string& id : c.different)
+      if (shown++ < 10) std::printf("differ: %s: %s\n", id.c_str(), campaign::result_difference(*in_a[id], *in_b[id]).c_str());
+    for (const std::string& id : c.only_first)
+      if (shown++ < 20) std::printf("only in %s: %s\n", first_dir.c_str(), id.c_str());
+    for (const std::string& id : c.only_second)
+      if (shown++ < 30) std::printf("only in %s: %s\n", second_dir.c_str(), id.c_str());
+    std::printf("%d the same, %zu differ, %zu only in %s, %zu only in %s (wall_s, cpu_s, host not compared)\n", c.same,
+                c.different.size(), c.only_first.size(), first_dir.c_str(), c.only_second.size(), second_dir.c_str());
+    return c.identical() ? 0 : 1;
   }
 
   // summarize

@@ -42,6 +42,16 @@ class Progress {
     draw(true);
   }
 
+  /// A run stopped along with the campaign (no result: it runs again on resume).
+  void interrupted(const hexplorer::campaign::Run& r) {
+    --running_;
+    if (quiet_) return;
+    if (tty_) std::fprintf(stderr, "\r\x1b[K");
+    std::fprintf(stderr, "hexplorer-campaign: %s: stopped with the campaign; no result (it runs again on resume)\n",
+                 r.id.c_str());
+    draw(true);
+  }
+
   void tick() { draw(false); }
 
   /// A message on its own line (the bar is drawn again below it).
@@ -58,7 +68,8 @@ class Progress {
       draw(true);
       std::fprintf(stderr, "\n");
     }
-    std::fprintf(stderr, "hexplorer-campaign: %d runs done, %d already in the results%s\n", s.finished, s.skipped,
+    std::fprintf(stderr, "hexplorer-campaign: %d runs done, %d already in the results%s%s\n", s.finished, s.skipped,
+                 s.interrupted > 0 ? (", " + std::to_string(s.interrupted) + " stopped with the campaign").c_str() : "",
                  s.stopped ? ", the rest not started (stopped)" : "");
   }
 

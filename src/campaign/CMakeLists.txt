@@ -3,7 +3,7 @@
 # and their summary and plots.  nlohmann-json stays PRIVATE: no public header includes it;
 # so do sim (the fault syntax) and plot (the figures).
 find_package(nlohmann_json REQUIRED)
-hexplorer_add_part(campaign SOURCES manifest.cpp generate.cpp command_line.cpp results.cpp runner.cpp
+hexplorer_add_part(campaign SOURCES manifest.cpp generate.cpp command_line.cpp results.cpp runner.cpp slurm.cpp compare.cpp
                    summary.cpp summary_plots.cpp)
 target_link_libraries(hexplorer_campaign PRIVATE hexplorer::sim hexplorer::plot nlohmann_json::nlohmann_json)
 hexplorer_part_dependencies(campaign PRIVATE "find_dependency(nlohmann_json)")

@@ -161,6 +161,14 @@ pid_t start(const Launch& l, std::string* why) {
   return pid;
 }
 
+/// A run that a stop signal reached along with the campaign: the one exit statuses a
+/// SIGINT or SIGTERM gives (hexplorer-sim's cli::StopSignals exits 130 or 143, another
+/// program may die of the signal).
+bool ended_by_stop_signal(int status) {
+  if (WIFSIGNALED(status)) return WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM;
+  return WIFEXITED(status) && (WEXITSTATUS(status) == 128 + SIGINT || WEXITSTATUS(status) == 128 + SIGTERM);
+}
+
 Result collect(const Child& c, int status, const rusage& ru, const RunnerOptions& o, const std::string& sim) {
   const Run& run = *c.run;
   Result r;
@@ -273,6 +281,25 @@ bool run_campaign(const std::vector<Run>& runs, const RunnerOptions& o, const Ru
       const pid_t p = ::wait4(c.pid, &status, WNOHANG, &ru);
       if (p == c.pid) {
         if (c.timed_out) ::kill(-c.pid, SIGKILL);  // what the run started and left behind
+        // A batch system stops a job by signalling all its processes at once (scancel, the
+        // job's time limit): a run the campaign's own stop signal came with was cut short
+        // from outside, not by what it simulated, so it gets no result and runs again on
+        // resume.  The signals are sent one process after the other: a run that ends so
+        // before the campaign has seen its own gets 50 ms for it to arrive.
+        if (!c.timed_out && ended_by_stop_signal(status)) {
+          bool stopped = stop_asked();
+          if (!stopped) {
+            sleep_ms(50);
+            stopped = stop_asked();
+          }
+          if (stopped) {
+            ++summary.interrupted;
+            if (hooks.interrupted) hooks.interrupted(*c.run);
+            running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
+            reaped = true;
+            continue;
+          }
+        }
         const Result r = collect(c, status, ru, o, sim);
         if (!write_all(results.fd, result_to_json(r) + "\n") && failure.empty())
           failure = o.results_path + ": cannot append a result: " + errno_text();

@@ -13,7 +13,11 @@
 ///  - dies with the campaign (PR_SET_PDEATHSIG, SIGKILL): a campaign that ends at once (a
 ///    second Ctrl-C, cli::StopSignals) leaves no run behind;
 ///  - at its time limit gets SIGTERM, then SIGKILL after `kill_grace_s`; its result says
-///    "timeout" however it then ended.
+///    "timeout" however it then ended;
+///  - when it ends by SIGINT or SIGTERM (or exits 130 or 143) after the campaign was asked to
+///    stop (`stop`), the signal came to both from outside (a batch system ends a job by
+///    signalling all its processes): no result is written, `interrupted` counts it, and a
+///    resumed campaign runs it again.
 /// The results file is opened for appending and each result is one write() of one line, so
 /// a campaign that ends at any moment leaves whole lines (a torn last line, from a crash or
 /// a full disk, is cut off when the next campaign opens the file: the run is done again).
@@ -43,6 +47,7 @@ struct RunnerHooks {
   std::function<void(int to_run, int skipped)> planned;  ///< once the results file is read
   std::function<void(const Run&)> started;
   std::function<void(const Result&)> finished;
+  std::function<void(const Run&)> interrupted;  ///< a run stopped with the campaign: no result
   std::function<void()> tick;  ///< e.g. to redraw a progress bar
   std::function<bool()> stop;
 };
@@ -51,6 +56,7 @@ struct RunnerSummary {
   int skipped = 0;   ///< runs already in the results file
   int launched = 0;
   int finished = 0;  ///< results written
+  int interrupted = 0;  ///< runs stopped by the campaign's stop signal: no result, run again on resume
   bool stopped = false;       ///< `stop` held back runs
   std::size_t torn_bytes = 0; ///< a torn last line cut off the results file
   /// Skipped ids whose result ran another run than the manifest's line now says (the
