@@ -22,13 +22,13 @@ gen --backend kinematic --duration 3600 --runs 10 --seed 13 --id-prefix long- -o
 cat plant.jsonl kin.jsonl long.jsonl >runs.jsonl
 [ "$(grep -c . runs.jsonl)" -eq 40 ] || fail "the manifest has $(grep -c . runs.jsonl) runs, not 40"
 
-start=$(date +%s.%N)
+start=$(date +%s%N)
 "$C" run runs.jsonl --out local --jobs 2 -q
-echo "local runner: 40 runs in $(echo "$(date +%s.%N) - $start" | bc) s"
+echo "local runner: 40 runs in $(( ($(date +%s%N) - start) / 1000000 )) ms"
 
 # ------------------------------------------------------------------ submission 1, task 3 cancelled
 out=$work/cluster
-start=$(date +%s.%N)
+start=$(date +%s%N)
 "$C" slurm runs.jsonl --out "$out" --runs-per-task 10 --max-parallel 2 2>submit1.txt || { cat submit1.txt; fail "slurm (submission 1) failed"; }
 job=$(sed -n 's/.*"job":"\([0-9]*\)".*/\1/p' "$out/slurm/1/submission.json")
 [ -n "$job" ] || fail "no job id in $out/slurm/1/submission.json"
@@ -69,7 +69,7 @@ grep -qF "task 3 (Slurm job ${job}_3): exit 143; $((10 - n)) of its 10 runs have
 grep -qF "submitted job" submit2.txt && grep -qF ": $((10 - n)) runs in 1 tasks" submit2.txt \
   || fail "the resubmission did not submit exactly the $((10 - n)) runs without a result"
 [ -f "$out/summary.md" ] || fail "--wait wrote no summary.md"
-echo "Slurm: 40 runs in two submissions in $(echo "$(date +%s.%N) - $start" | bc) s"
+echo "Slurm: 40 runs in two submissions in $(( ($(date +%s%N) - start) / 1000000 )) ms"
 
 # ------------------------------------------------------------------ the same results
 "$C" compare local "$out" >compare.txt || { cat compare.txt; fail "the cluster's results differ from the local runner's"; }
