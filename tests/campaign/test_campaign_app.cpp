@@ -364,4 +364,49 @@ TEST(CampaignApp, ASecondSignalEndsTheRunningRunsAtOnce) {
   fs::remove_all(dir);
 }
 
+TEST(CampaignApp, ARunSignalledAlongWithTheCampaignGetsNoResultAndRunsAgainOnResume) {
+  // What a batch system does to a job it cancels: SIGTERM to the campaign and to its runs.
+  const fs::path dir = temp_dir("sigterm-all");
+  const fs::path sleepy = script(dir, "sleepy.sh", "echo $$ > pid.tmp\nmv pid.tmp pid.txt\nexec sleep 30\n");
+  write(dir / "runs.jsonl", run_line("a") + run_line("b"));
+  const fs::path out = dir / "out";
+  const pid_t pid = spawn({HEXPLORER_CAMPAIGN_APP, "run-slice", (dir / "runs.jsonl").string(), "--index", "0", "--count",
+                           "2", "--out", out.string(), "--results", (out / "results-t0.jsonl").string(), "--sim",
+                           sleepy.string()},
+                          dir / "campaign.out");
+  const auto until = Clock::now() + std::chrono::seconds(10);
+  while (!fs::exists(out / "a" / "pid.txt") && Clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(fs::exists(out / "a" / "pid.txt")) << read(dir / "campaign.out");
+  ::kill(std::stoi(read(out / "a" / "pid.txt")), SIGTERM);
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(wait_for(pid, 10.0), 143) << read(dir / "campaign.out");
+  EXPECT_NE(read(dir / "campaign.out").find("a: stopped with the campaign; no result"), std::string::npos)
+      << read(dir / "campaign.out");
+  const std::string left = fs::exists(out / "results-t0.jsonl") ? read(out / "results-t0.jsonl") : "";
+  EXPECT_TRUE(left.empty()) << left;
+
+  const fs::path ok = script(dir, "ok.sh", "echo '{\"min_stability_margin\":0.3,\"fell\":false,\"halted\":false}' > report.json\n");
+  std::string text;
+  ASSERT_EQ(campaign({"run-slice", (dir / "runs.jsonl").string(), "--index", "0", "--count", "2", "--out", out.string(),
+                      "--results", (out / "results-t0.jsonl").string(), "--sim", ok.string(), "-q"},
+                     text, dir),
+            0)
+      << text;
+  std::set<std::string> ids;
+  for (const json& r : lines_of(out / "results-t0.jsonl")) {
+    ids.insert(r["id"].get<std::string>());
+    EXPECT_EQ(r["exit"], 0) << r.dump();
+  }
+  EXPECT_EQ(ids, (std::set<std::string>{"a", "b"}));
+  fs::remove_all(dir);
+}
+
+TEST(CampaignApp, ARunThatEndsWithASignalsStatusOnItsOwnIsARecordedResult) {
+  const fs::path dir = temp_dir("own-143");
+  const json r = fake_run(dir, "exit 143\n");
+  EXPECT_EQ(r["exit"], 143) << r.dump();
+  fs::remove_all(dir);
+}
+
 }  // namespace

@@ -10,6 +10,8 @@
 # were free a moment before), waits until the node is idle, runs COMMAND with SLURM_CONF
 # set, then shuts the daemons down whatever COMMAND did (a trap, also on a signal). The exit
 # status is COMMAND's; 1 when the cluster did not come up (the daemons' logs are printed).
+# HEXPLORER_SLURM_CONF_EXTRA holds more slurm.conf lines (e.g. SchedulerParameters=…, to
+# measure what a cluster's scheduler settings change).
 #
 # The daemons run as the current user (SlurmUser and SlurmdUser are that user): as root, or
 # as a normal user whose jobs then run as that same user. Missing packages are a failure
@@ -117,6 +119,8 @@ ProctrackType=proctrack/linuxproc
 TaskPlugin=task/none
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core_Memory
+# A task that asks for no memory gets this much a CPU (without it: the whole node, one task at a time).
+DefMemPerCPU=1000
 JobCompType=jobcomp/none
 JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
@@ -127,6 +131,7 @@ ReturnToService=2
 KillWait=5
 # Finished jobs stay in slurmctld's memory for 5 min (squeue/scontrol see them).
 MinJobAge=300
+${HEXPLORER_SLURM_CONF_EXTRA:-}
 $node State=UNKNOWN
 PartitionName=$partition Nodes=localhost Default=YES MaxTime=INFINITE State=UP
 EOF
