@@ -76,7 +76,8 @@ std::string library_of(const std::string& inc) {
       {"linux/", "posix"},         {"sys/", "posix"},         {"net/", "posix"},
       {"arpa/", "posix"},          {"unistd.h", "posix"},     {"fcntl.h", "posix"},
       {"poll.h", "posix"},         {"time.h", "posix"},       {"sched.h", "posix"},
-      {"signal.h", "posix"},       {"pthread.h", "posix"},    {"png.h", "png"},
+      {"signal.h", "posix"},       {"pthread.h", "posix"},    {"spawn.h", "posix"},
+      {"png.h", "png"},
   };
   for (const auto& [prefix, lib] : prefixes)
     if (inc.rfind(prefix, 0) == 0) return lib;
