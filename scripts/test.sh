@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds, and runs every test suite:
-#   1. the Release build's full ctest run;
+#   1. the Release build's full ctest run, every label (cluster starts a one-node Slurm from
+#      Debian's packages under the build tree; can boots qemu guests);
 #   2. a Debug build with AddressSanitizer + UndefinedBehaviorSanitizer running the unit tests;
 #   3. the libFuzzer targets (clang) on the CAN frame decoder, the candump reader and the
 #      calibration log readers, a bounded smoke run each (label fuzz).
