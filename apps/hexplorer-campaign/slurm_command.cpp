@@ -192,6 +192,8 @@ int slurm_command(const SlurmCommand& c) {
     return fail("sbatch failed (exit " + std::to_string(sb.status) + "): " + sb.err + sb.out, 1);
   }
   if (!campaign::record_job_id(c.out, s, job, &why)) return fail(why, 1);
+  std::printf("%s\n", job.c_str());  // for scripts: job=$(hexplorer-campaign slurm ...)
+  std::fflush(stdout);
   note(c, "submitted job " + job + ": " + std::to_string(s.runs) + " runs in " + std::to_string(s.tasks) +
               " tasks of up to " + std::to_string(s.runs_per_task) +
               (c.max_parallel > 0 ? ", at most " + std::to_string(c.max_parallel) + " at a time" : std::string()) +

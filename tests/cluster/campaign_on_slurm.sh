@@ -29,9 +29,8 @@ echo "local runner: 40 runs in $(( ($(date +%s%N) - start) / 1000000 )) ms"
 # ------------------------------------------------------------------ submission 1, task 3 cancelled
 out=$work/cluster
 start=$(date +%s%N)
-"$C" slurm runs.jsonl --out "$out" --runs-per-task 10 --max-parallel 2 2>submit1.txt || { cat submit1.txt; fail "slurm (submission 1) failed"; }
-job=$(sed -n 's/.*"job":"\([0-9]*\)".*/\1/p' "$out/slurm/1/submission.json")
-[ -n "$job" ] || fail "no job id in $out/slurm/1/submission.json"
+job=$("$C" slurm runs.jsonl --out "$out" --runs-per-task 10 --max-parallel 2 2>submit1.txt) || { cat submit1.txt; fail "slurm (submission 1) failed"; }
+[ -n "$job" ] && grep -q "\"job\":\"$job\"" "$out/slurm/1/submission.json" || fail "job id '$job' not printed or not in $out/slurm/1/submission.json"
 grep -q "^#SBATCH --array=0-3%2$" "$out/slurm/1/job.sh" || fail "job.sh does not ask for --array=0-3%2"
 
 # Task 3 holds the long runs: cancel it once two of them have results and the third runs.
@@ -61,7 +60,7 @@ have=$(cat "$out"/results-*.jsonl | grep -c .)
 [ "$have" -eq $((30 + n)) ] || fail "after the cancel $have results, expected $((30 + n))"
 
 # ------------------------------------------------------------------ submission 2 (--wait)
-"$C" slurm runs.jsonl --out "$out" --runs-per-task 10 --max-parallel 2 --wait --poll 0.5 2>submit2.txt \
+"$C" slurm runs.jsonl --out "$out" --runs-per-task 10 --max-parallel 2 --wait --poll 0.5 >/dev/null 2>submit2.txt \
   || { cat submit2.txt; fail "slurm --wait (submission 2) failed"; }
 cat submit2.txt
 grep -qF "task 3 (Slurm job ${job}_3): exit 143; $((10 - n)) of its 10 runs have no result; log $log3" submit2.txt \

@@ -15,7 +15,8 @@
 #
 # The daemons run as the current user (SlurmUser and SlurmdUser are that user): as root, or
 # as a normal user whose jobs then run as that same user. Missing packages are a failure
-# naming the apt-get line, never a silent skip (scripts/install-deps.sh installs them).
+# naming the apt-get line, never a silent skip (scripts/install-deps.sh installs them);
+# HEXPLORER_MUNGED names another munged (the test of that message names a missing one).
 set -euo pipefail
 
 dir="" partition=debug
@@ -56,6 +57,8 @@ chmod 700 "$dir/munge"
 # ------------------------------------------------------------------ munge
 key=$dir/munge/munge.key
 socket=$dir/munge/munge.socket.2
+# A Unix socket's path holds at most 107 bytes.
+[ ${#socket} -le 107 ] || fail "$socket is longer than a Unix socket's path may be (107 bytes): give a shorter --dir"
 dd if=/dev/urandom of="$key" bs=1024 count=1 status=none
 chmod 400 "$key"
 # munged insists on owner-only key and socket folders; --force lets it start where a
