@@ -19,25 +19,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "temp_files.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("hexplorer-campaign-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path temp_dir(const std::string& name) { return hexplorer::test::fresh_temp_dir("hexplorer-campaign", name); }
 
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+std::string read(const fs::path& p) { return hexplorer::test::read_text(p); }
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 

@@ -16,25 +16,16 @@
 #include "hexplorer/campaign/compare.hpp"
 #include "hexplorer/campaign/manifest.hpp"
 #include "hexplorer/campaign/slurm.hpp"
+#include "temp_files.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace hexplorer::campaign;
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("hexplorer-slurm-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path temp_dir(const std::string& name) { return hexplorer::test::fresh_temp_dir("hexplorer-slurm", name); }
 
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+std::string read(const fs::path& p) { return hexplorer::test::read_text(p); }
 
 std::vector<Run> runs(int n) {
   std::vector<Run> out;

@@ -102,7 +102,7 @@ node=$("$slurmd" -C | head -1 | sed -e 's/^NodeName=[^ ]*/NodeName=localhost Nod
 cat >"$dir/slurm.conf" <<EOF
 # A one-node test cluster (tests/cluster/slurm-cluster.sh); every path under $dir.
 ClusterName=hexplorer-test
-SlurmctldHost=localhost
+SlurmctldHost=localhost(127.0.0.1)
 SlurmctldPort=$ctld_port
 SlurmdPort=$slurmd_port
 SlurmUser=$user
