@@ -138,6 +138,10 @@ ${HEXPLORER_SLURM_CONF_EXTRA:-}
 $node State=UNKNOWN
 PartitionName=$partition Nodes=localhost Default=YES MaxTime=INFINITE State=UP
 EOF
+# Nothing here constrains a job with cgroups (proctrack/linuxproc, task/none), but slurmd
+# loads a cgroup plugin anyway, and the default one (autodetect) refuses to start where no
+# cgroup filesystem is mounted (a bare chroot); cgroup/v1 starts without one.
+printf '%s\n' CgroupPlugin=cgroup/v1 CgroupAutomount=no >"$dir/cgroup.conf"
 export SLURM_CONF=$dir/slurm.conf
 
 "$slurmctld" -f "$SLURM_CONF" || fail "slurmctld did not start: $(tail -20 "$dir/slurmctld.log" 2>/dev/null)"
