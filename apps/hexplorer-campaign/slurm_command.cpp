@@ -119,18 +119,22 @@ int slurm_command(const SlurmCommand& c) {
   // An earlier submission of this folder: still running (its runs would run twice), or
   // ended with tasks that failed (their runs are the ones submitted again).
   const int number = campaign::next_submission_number(c.out);
-  if (number > 1 && !c.dry_run) {
+  // --dry-run shows the same, but goes on where squeue cannot tell (no cluster here).
+  if (number > 1) {
     campaign::SlurmSubmission prev;
     std::vector<campaign::Run> prev_runs;
     if (!campaign::read_submission(c.out, number - 1, prev, prev_runs, &why)) return fail(why, 1);
     if (!prev.job.empty()) {
       const std::optional<bool> active = campaign::slurm_job_active(prev.job, &why);
-      if (!active) return fail(why, 1);
-      if (*active)
-        return fail("job " + prev.job + " (" + campaign::submission_dir(c.out, number - 1) +
-                        ") is still queued or running: submitting now would run its runs twice; wait for it "
-                        "(squeue -j " + prev.job + ") or cancel it (scancel " + prev.job + ") first", 1);
-      list_failed(c, prev, prev_runs, ids, ("the last submission's failed tasks (job " + prev.job + "):").c_str());
+      if (!active && !c.dry_run) return fail(why, 1);
+      const std::string still = "job " + prev.job + " (" + campaign::submission_dir(c.out, number - 1) +
+                                ") is still queued or running";
+      if (active && *active && !c.dry_run)
+        return fail(still + ": submitting now would run its runs twice; wait for it (squeue -j " + prev.job +
+                        ") or cancel it (scancel " + prev.job + ") first", 1);
+      if (active && *active) note(c, still);
+      else if (active) list_failed(c, prev, prev_runs, ids, ("the last submission's failed tasks (job " + prev.job + "):").c_str());
+      else note(c, "cannot tell whether job " + prev.job + " still runs: " + why);
     }
   }
 

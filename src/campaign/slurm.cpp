@@ -289,7 +289,9 @@ std::optional<bool> slurm_job_active(const std::string& job, std::string* why) {
   const ProgramOutput p = run_program({"squeue", "-h", "-j", job, "-t", "all", "-o", "%T"});
   if (p.status != 0) {
     if (p.err.find("Invalid job id") != std::string::npos) return false;  // forgotten: ended long ago
-    if (why) *why = "squeue -j " + job + " failed (exit " + std::to_string(p.status) + "): " + p.err;
+    std::string err = p.err;
+    while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+    if (why) *why = "squeue -j " + job + " failed (exit " + std::to_string(p.status) + "): " + err;
     return std::nullopt;
   }
   std::istringstream lines(p.out);
