@@ -19,25 +19,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "temp_files.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("hexplorer-campaign-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path temp_dir(const std::string& name) { return hexplorer::test::fresh_temp_dir("hexplorer-campaign", name); }
 
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+std::string read(const fs::path& p) { return hexplorer::test::read_text(p); }
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
@@ -361,6 +353,51 @@ TEST(CampaignApp, ASecondSignalEndsTheRunningRunsAtOnce) {
   EXPECT_FALSE(fs::exists(dir / "out" / "c"));
   const std::string results = fs::exists(dir / "out" / "results.jsonl") ? read(dir / "out" / "results.jsonl") : "";
   EXPECT_TRUE(results.empty()) << results;
+  fs::remove_all(dir);
+}
+
+TEST(CampaignApp, ARunSignalledAlongWithTheCampaignGetsNoResultAndRunsAgainOnResume) {
+  // What a batch system does to a job it cancels: SIGTERM to the campaign and to its runs.
+  const fs::path dir = temp_dir("sigterm-all");
+  const fs::path sleepy = script(dir, "sleepy.sh", "echo $$ > pid.tmp\nmv pid.tmp pid.txt\nexec sleep 30\n");
+  write(dir / "runs.jsonl", run_line("a") + run_line("b"));
+  const fs::path out = dir / "out";
+  const pid_t pid = spawn({HEXPLORER_CAMPAIGN_APP, "run-slice", (dir / "runs.jsonl").string(), "--index", "0", "--count",
+                           "2", "--out", out.string(), "--results", (out / "results-t0.jsonl").string(), "--sim",
+                           sleepy.string()},
+                          dir / "campaign.out");
+  const auto until = Clock::now() + std::chrono::seconds(10);
+  while (!fs::exists(out / "a" / "pid.txt") && Clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(fs::exists(out / "a" / "pid.txt")) << read(dir / "campaign.out");
+  ::kill(std::stoi(read(out / "a" / "pid.txt")), SIGTERM);
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(wait_for(pid, 10.0), 143) << read(dir / "campaign.out");
+  EXPECT_NE(read(dir / "campaign.out").find("a: stopped with the campaign; no result"), std::string::npos)
+      << read(dir / "campaign.out");
+  const std::string left = fs::exists(out / "results-t0.jsonl") ? read(out / "results-t0.jsonl") : "";
+  EXPECT_TRUE(left.empty()) << left;
+
+  const fs::path ok = script(dir, "ok.sh", "echo '{\"min_stability_margin\":0.3,\"fell\":false,\"halted\":false}' > report.json\n");
+  std::string text;
+  ASSERT_EQ(campaign({"run-slice", (dir / "runs.jsonl").string(), "--index", "0", "--count", "2", "--out", out.string(),
+                      "--results", (out / "results-t0.jsonl").string(), "--sim", ok.string(), "-q"},
+                     text, dir),
+            0)
+      << text;
+  std::set<std::string> ids;
+  for (const json& r : lines_of(out / "results-t0.jsonl")) {
+    ids.insert(r["id"].get<std::string>());
+    EXPECT_EQ(r["exit"], 0) << r.dump();
+  }
+  EXPECT_EQ(ids, (std::set<std::string>{"a", "b"}));
+  fs::remove_all(dir);
+}
+
+TEST(CampaignApp, ARunThatEndsWithASignalsStatusOnItsOwnIsARecordedResult) {
+  const fs::path dir = temp_dir("own-143");
+  const json r = fake_run(dir, "exit 143\n");
+  EXPECT_EQ(r["exit"], 143) << r.dump();
   fs::remove_all(dir);
 }
 
