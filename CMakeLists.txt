@@ -10,6 +10,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+# Built by scikit-build-core (pip): the Python package's defaults, before the options below.
+if(DEFINED SKBUILD)
+  include(HexplorerPythonDefaults)
+endif()
+
 option(HEXPLORER_BUILD_TESTS "Build the GoogleTest suites (needs every HEXPLORER_WITH_* part)" ON)
 option(HEXPLORER_BUILD_BENCH "Build hexplorer-bench (Google Benchmark; needs every part)" ON)
 option(HEXPLORER_BUILD_APPS "Build the apps (need every part)" ON)
@@ -25,6 +31,7 @@ option(HEXPLORER_WITH_CALIB "The calib part: Ceres fits, feed-forward map files 
 # The campaign part follows the sim part unless set: a build without the simulation has
 # nothing for a campaign to run.
 option(HEXPLORER_WITH_CAMPAIGN "The campaign part: manifests, the local runner, results and their summary (nlohmann-json; needs HEXPLORER_WITH_SIM)" ${HEXPLORER_WITH_SIM})
+option(HEXPLORER_WITH_PYTHON "The Python package hexplorer (python/: nanobind; ON when built by pip through scikit-build-core)" OFF)
 option(BUILD_SHARED_LIBS "Build the compiled parts as shared libraries" ON)
 option(HEXPLORER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HEXPLORER_FUZZ "Build the libFuzzer targets (tests/fuzz/, needs clang)" OFF)
@@ -53,7 +60,6 @@ include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 include(CMakePackageConfigHelpers)
-list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(HexplorerWarnings)
 include(HexplorerLibrary)
 
@@ -105,6 +111,10 @@ if(HEXPLORER_BUILD_TESTS)
 endif()
 if(HEXPLORER_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+# After the tests: the Python suite registers with ctest (python/tests/).
+if(HEXPLORER_WITH_PYTHON)
+  add_subdirectory(python)
 endif()
 if(HEXPLORER_FUZZ)
   enable_testing()

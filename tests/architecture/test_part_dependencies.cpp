@@ -1,8 +1,8 @@
 // The parts and their dependency directions (docs/architecture.md), checked on the source
 // tree: every folder under include/hexplorer/ is a known part made by one
 // hexplorer_add_part() call, declares one namespace, and includes only the parts and the
-// third-party libraries the architecture allows it.  Libraries never include apps, tests or
-// benchmarks; nothing includes across folders with a relative path.
+// third-party libraries the architecture allows it.  Libraries never include apps, tests,
+// benchmarks or the Python bindings; nothing includes across folders with a relative path.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -262,13 +262,13 @@ TEST(Architecture, PartsIncludeOnlyWhatTheArchitectureAllows) {
 }
 
 TEST(Architecture, NoLibraryAppOrBenchIncludesTestsOrApps) {
-  // Apps, tests and benchmarks may include any part; no part includes them (the table above
-  // already rejects it for parts), and neither benchmarks nor tests reach into apps/ or into
-  // another test folder's fixtures with a relative path.
+  // Apps, tests, benchmarks and the Python bindings may include any part; no part includes
+  // them (the table above already rejects it for parts), and neither benchmarks, tests nor
+  // the bindings reach into apps/ or into another test folder's fixtures with a relative path.
   // A quoted include that names no part is a header beside the file (or one of tests/support/
   // for tests, apps/common/ for apps).
   std::vector<std::string> bad;
-  for (const char* dir : {"apps", "bench", "tests"})
+  for (const char* dir : {"apps", "bench", "tests", "python"})
     for (const fs::path& f : code_in(kRoot / dir, true))
       for (const Include& inc : includes_of(f)) {
         const std::string where = rel(f) + ":" + std::to_string(inc.line) + ": ";

@@ -1,0 +1,61 @@
+# Defaults of a build by scikit-build-core (`pip install .`, `pip wheel .`; SKBUILD is set):
+# the Python package only, its parts linked in statically (a wheel carries no libhexplorer_*.so
+# of its own), and every optional part whose dependencies this machine has (the minimal
+# core otherwise).  Each default yields to a -D given on the command line or in
+# pyproject.toml's cmake.define.
+include(CheckIncludeFileCXX)
+find_package(PkgConfig QUIET)
+
+function(hexplorer_python_default option value)
+  if(NOT DEFINED ${option})
+    set(${option} ${value} CACHE BOOL "set for the Python package (cmake/HexplorerPythonDefaults.cmake)")
+  endif()
+endfunction()
+
+hexplorer_python_default(HEXPLORER_WITH_PYTHON ON)
+hexplorer_python_default(BUILD_SHARED_LIBS OFF)
+foreach(what IN ITEMS TESTS BENCH APPS)
+  hexplorer_python_default(HEXPLORER_BUILD_${what} OFF)
+endforeach()
+
+# What each optional part needs, probed quietly (the part's own CMakeLists.txt finds it
+# REQUIRED once it is ON).
+check_include_file_cxx(linux/can.h HEXPLORER_HAVE_LINUX_CAN)
+set(have_pc OFF)
+if(PKG_CONFIG_FOUND)
+  set(have_pc ON)
+  pkg_check_modules(HEXPLORER_PROBE_CAIRO QUIET cairo)
+  pkg_check_modules(HEXPLORER_PROBE_BULLET QUIET bullet)
+  pkg_check_modules(HEXPLORER_PROBE_OSMESA QUIET osmesa)
+  pkg_check_modules(HEXPLORER_PROBE_FFMPEG QUIET libavcodec libavformat libavutil)
+endif()
+find_package(fmt QUIET)
+find_package(nlohmann_json QUIET)
+find_package(yaml-cpp QUIET)
+find_package(Ceres QUIET)
+
+set(can ${HEXPLORER_HAVE_LINUX_CAN})
+set(plot ${HEXPLORER_PROBE_CAIRO_FOUND})
+set(sim OFF)
+if(plot AND fmt_FOUND AND nlohmann_json_FOUND)
+  set(sim ON)
+endif()
+set(bullet OFF)
+if(sim AND HEXPLORER_PROBE_BULLET_FOUND)
+  set(bullet ON)
+endif()
+set(render OFF)
+if(sim AND HEXPLORER_PROBE_OSMESA_FOUND AND HEXPLORER_PROBE_FFMPEG_FOUND)
+  set(render ON)
+endif()
+set(calib OFF)
+if(plot AND can AND Ceres_FOUND AND yaml-cpp_FOUND AND fmt_FOUND)
+  set(calib ON)
+endif()
+foreach(part IN ITEMS CAN PLOT SIM BULLET RENDER CALIB)
+  string(TOLOWER ${part} var)
+  if(NOT ${var})
+    set(${var} OFF)
+  endif()
+  hexplorer_python_default(HEXPLORER_WITH_${part} ${${var}})
+endforeach()
