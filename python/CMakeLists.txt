@@ -14,7 +14,7 @@ if(NOT nanobind_DIR)
 endif()
 find_package(nanobind CONFIG REQUIRED)
 
-set(sources src/module.cpp src/arrays.cpp src/model.cpp src/kinematics.cpp)
+set(sources src/module.cpp src/arrays.cpp src/model.cpp src/kinematics.cpp src/gait.cpp)
 set(libs hexplorer::hexplorer hexplorer::description)
 set(defs)
 foreach(part IN ITEMS SIM BULLET RENDER CALIB CAMPAIGN)

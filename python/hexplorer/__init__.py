@@ -3,14 +3,23 @@
 The robot model and its description file, leg kinematics over arrays of poses (thesis
 ch. 4), the wave gait (ch. 3), simulations of every backend, calibration fits and campaign
 results. SI units (m, rad, s); frames as in the thesis (y up). `parts` lists the parts of
-the library this build has.
+the library this build has. docs/python.md.
 """
+import json as _json
 import os as _os
 
+from . import _hexplorer as _ext
 from ._hexplorer import *  # noqa: F401,F403
-from ._hexplorer import parts
+from ._hexplorer import parts  # noqa: F401
 
 #: The robot description shipped with the package (models/hexplorer.urdf).
 default_model_path = _os.path.join(_os.path.dirname(__file__), "models", "hexplorer.urdf")
 
 __version__ = "0.1.0"
+
+if hasattr(_ext, "Simulation"):
+    def _report(self):
+        """The report hexplorer-sim writes (--report), as a dict."""
+        return _json.loads(self.report_json())
+
+    _ext.Simulation.report = _report

@@ -29,4 +29,5 @@ NB_MODULE(_hexplorer, m) {
   m.attr("parts") = parts;
   py::bind_model(m);
   py::bind_kinematics(m);
+  py::bind_gait(m);
 }
