@@ -24,6 +24,9 @@ foreach(part IN ITEMS SIM BULLET RENDER CALIB CAMPAIGN)
     list(APPEND defs HEXPLORER_PY_${part}=1)
   endif()
 endforeach()
+if(HEXPLORER_WITH_SIM)
+  list(APPEND sources src/sim.cpp)
+endif()
 
 nanobind_add_module(_hexplorer NB_STATIC ${sources})
 # nanobind's headers are third-party: SYSTEM, so our warnings-as-errors stay ours.

@@ -30,4 +30,7 @@ NB_MODULE(_hexplorer, m) {
   py::bind_model(m);
   py::bind_kinematics(m);
   py::bind_gait(m);
+#ifdef HEXPLORER_PY_SIM
+  py::bind_sim(m);
+#endif
 }
