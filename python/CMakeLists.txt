@@ -27,6 +27,12 @@ endforeach()
 if(HEXPLORER_WITH_SIM)
   list(APPEND sources src/sim.cpp)
 endif()
+if(HEXPLORER_WITH_CALIB)
+  list(APPEND sources src/calib.cpp)
+endif()
+if(HEXPLORER_WITH_CAMPAIGN)
+  list(APPEND sources src/campaign.cpp)
+endif()
 
 nanobind_add_module(_hexplorer NB_STATIC ${sources})
 # nanobind's headers are third-party: SYSTEM, so our warnings-as-errors stay ours.

@@ -33,4 +33,10 @@ NB_MODULE(_hexplorer, m) {
 #ifdef HEXPLORER_PY_SIM
   py::bind_sim(m);
 #endif
+#ifdef HEXPLORER_PY_CALIB
+  py::bind_calib(m);
+#endif
+#ifdef HEXPLORER_PY_CAMPAIGN
+  py::bind_campaign(m);
+#endif
 }
