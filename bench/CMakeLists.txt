@@ -1,6 +1,6 @@
 # hexplorer-bench: speed targets as Google Benchmark programs (never as timed tests).
 find_package(benchmark REQUIRED)
-add_executable(hexplorer-bench bench_main.cpp bench_kinematics.cpp bench_gait.cpp bench_leg_node.cpp)
+add_executable(hexplorer-bench bench_main.cpp bench_kinematics.cpp bench_fk_batch.cpp bench_gait.cpp bench_leg_node.cpp)
 hexplorer_warnings(hexplorer-bench)
 target_link_libraries(hexplorer-bench PRIVATE hexplorer::hexplorer hexplorer::gait hexplorer::description
                       benchmark::benchmark)

@@ -34,10 +34,15 @@ if(HEXPLORER_WITH_CAMPAIGN)
   list(APPEND sources src/campaign.cpp)
 endif()
 
-nanobind_add_module(_hexplorer NB_STATIC ${sources})
+# NOMINSIZE: the Release flags (-O3), not nanobind's default -Os: the kinematics loops run here.
+nanobind_add_module(_hexplorer NB_STATIC NOMINSIZE ${sources})
 # nanobind's headers are third-party: SYSTEM, so our warnings-as-errors stay ours.
 set_target_properties(nanobind-static PROPERTIES SYSTEM ON)
 hexplorer_warnings(_hexplorer)
+# GCC 12 at -O3 reports a "potential null pointer dereference" inside nanobind's ndarray.h
+# once its shape accessors are inlined into our code (the SYSTEM marking does not cover a
+# warning issued after inlining); ours stay errors.
+target_compile_options(_hexplorer PRIVATE -Wno-null-dereference)
 target_link_libraries(_hexplorer PRIVATE ${libs})
 target_compile_definitions(_hexplorer PRIVATE ${defs})
 set(pkg ${CMAKE_CURRENT_BINARY_DIR}/hexplorer)

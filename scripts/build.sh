@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Configures and builds into a build directory.
-#   scripts/build.sh [release|asan|fuzz] (default: release)
-# release → build/ (Release, tests and benchmarks); asan → build-asan/ (Debug with
-# AddressSanitizer and UndefinedBehaviorSanitizer, tests only); fuzz → build-fuzz/ (clang,
-# the libFuzzer targets of tests/fuzz/ only).
+#   scripts/build.sh [release|python|asan|fuzz] (default: release)
+# release → build/ (Release, tests and benchmarks); python → build/ with the Python package
+# and its tests as well (HEXPLORER_WITH_PYTHON; the virtualenv of scripts/python-venv.sh in
+# build/python-venv); asan → build-asan/ (Debug with AddressSanitizer and
+# UndefinedBehaviorSanitizer, tests only); fuzz → build-fuzz/ (clang, the libFuzzer targets
+# of tests/fuzz/ only).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 kind=${1:-release}
@@ -11,6 +13,10 @@ jobs=${HEXPLORER_JOBS:-2}
 case "$kind" in
   release)
     cmake -S "$root" -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=Release ;;
+  python)
+    py=$("$root/scripts/python-venv.sh" "$root/build/python-venv")
+    cmake -S "$root" -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHEXPLORER_WITH_PYTHON=ON \
+      -DPython_EXECUTABLE="$py" ;;
   asan)
     cmake -S "$root" -B "$root/build-asan" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
       -DHEXPLORER_SANITIZE=ON -DHEXPLORER_BUILD_BENCH=OFF -DHEXPLORER_BUILD_APPS=OFF ;;
@@ -20,7 +26,7 @@ case "$kind" in
       -DHEXPLORER_BUILD_TESTS=OFF -DHEXPLORER_BUILD_APPS=OFF -DHEXPLORER_BUILD_BENCH=OFF
     cmake --build "$root/build-fuzz" -j "$jobs" --target fuzz_can_frame fuzz_candump fuzz_calib_logs
     exit 0 ;;
-  *) echo "build.sh: unknown build kind '$kind' (release|asan|fuzz)" >&2; exit 2 ;;
+  *) echo "build.sh: unknown build kind '$kind' (release|python|asan|fuzz)" >&2; exit 2 ;;
 esac
 dir="$root/build"; [ "$kind" = asan ] && dir="$root/build-asan"
 cmake --build "$dir" -j "$jobs"

@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds, and runs every test suite:
-#   1. the Release build's full ctest run;
+#   1. the Release build's full ctest run, the Python package's pytest suite and examples
+#      included (label python: scripts/build.sh python is the release build with the package);
 #   2. a Debug build with AddressSanitizer + UndefinedBehaviorSanitizer running the unit tests;
 #   3. the libFuzzer targets (clang) on the CAN frame decoder, the candump reader and the
-#      calibration log readers, a bounded smoke run each (label fuzz).
+#      calibration log readers, a bounded smoke run each (label fuzz);
+#   4. `pip install .` into a fresh virtualenv, and the pytest suite and the examples against
+#      the installed package (scripts/check-pip-install.sh).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 jobs=${HEXPLORER_JOBS:-2}
 "$root/scripts/install-deps.sh"
-"$root/scripts/build.sh" release
+"$root/scripts/build.sh" python
 ctest --test-dir "$root/build" -j "$jobs" --output-on-failure --timeout 900
 "$root/scripts/build.sh" asan
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
@@ -16,3 +19,4 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
   --output-on-failure --timeout 900
 "$root/scripts/build.sh" fuzz
 ctest --test-dir "$root/build-fuzz" -L fuzz --output-on-failure --timeout 900
+"$root/scripts/check-pip-install.sh"
