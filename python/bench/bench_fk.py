@@ -1,6 +1,7 @@
 """Forward kinematics from Python: 10⁶ poses in one call against the C++ loop
-(hexplorer-bench's BM_ForwardKinematicsBatch1M, the same poses and loop), and the cost of
-one call with one pose. Target: ≤ 1.5× the C++ loop (docs/python.md has the numbers).
+(hexplorer-bench's BM_ForwardKinematicsBatch1M, the same poses and loop), the cost of one
+call with one pose, and the same poses split over two threads (the GIL is released).
+Target: ≤ 1.5× the C++ loop (docs/python.md has the numbers).
 
     python bench_fk.py [--bench build/bench/hexplorer-bench] [--repeat 5]
 """
@@ -8,6 +9,7 @@ import argparse
 import json
 import subprocess
 import sys
+import threading
 import time
 
 import numpy as np
@@ -50,6 +52,19 @@ def main():
     calls = 100_000
     single = best_of(args.repeat, lambda: [hexplorer.forward_kinematics(g, one) for _ in range(calls)]) / calls
     print(f"python: one call with one pose: {single * 1e9:.0f} ns")
+    # The GIL is released in the loop: two threads on two free cores take about the time of one.
+    halves = [q[: N // 2], q[N // 2:]]
+
+    def two_threads():
+        ts = [threading.Thread(target=hexplorer.forward_kinematics, args=(g, h)) for h in halves]
+        for t in ts:
+            t.start()
+        for t in ts:
+            t.join()
+
+    two = best_of(args.repeat, two_threads)
+    print(f"python: the same poses in two threads: {two * 1e3:.1f} ms (speed-up {py / two:.2f} on "
+          f"{len(__import__('os').sched_getaffinity(0))} cores)")
     if args.bench:
         out = subprocess.run([args.bench, "--benchmark_filter=BM_ForwardKinematicsBatch1M|BM_ForwardKinematicsCold$",
                               f"--benchmark_repetitions={args.repeat}", "--benchmark_format=json"],

@@ -5,10 +5,8 @@ ch. 4), the wave gait (ch. 3), simulations of every backend, calibration fits an
 results. SI units (m, rad, s); frames as in the thesis (y up). `parts` lists the parts of
 the library this build has. docs/python.md.
 """
-import json as _json
 import os as _os
 
-from . import _hexplorer as _ext
 from ._hexplorer import *  # noqa: F401,F403
 from ._hexplorer import parts  # noqa: F401
 
@@ -16,10 +14,3 @@ from ._hexplorer import parts  # noqa: F401
 default_model_path = _os.path.join(_os.path.dirname(__file__), "models", "hexplorer.urdf")
 
 __version__ = "0.1.0"
-
-if hasattr(_ext, "Simulation"):
-    def _report(self):
-        """The report hexplorer-sim writes (--report), as a dict."""
-        return _json.loads(self.report_json())
-
-    _ext.Simulation.report = _report

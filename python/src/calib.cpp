@@ -105,7 +105,32 @@ std::vector<calib::JointRunSample> joint_run_samples(const RobotModel& model, nb
     if (!r) throw Error(r.error.message());
     return std::move(*r.samples);
   }
-  throw Error("fit_pwm_maps: wants the path of a joint-run log (CSV or candump)");
+  // Arrays t, leg, joint (0 L1, 1 L2, 2 theta3), pwm, count: through the log's own text and
+  // reader, so they meet the same checks (encoder steps, order) with the row in the message.
+  nb::dict d = nb::cast<nb::dict>(data);
+  nb::object np = nb::module_::import_("numpy");
+  const auto col = [&](const char* k) {
+    return nb::cast<nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu>>(
+        np.attr("ascontiguousarray")(d[k], "float64"));
+  };
+  const auto t = col("t"), leg = col("leg"), joint = col("joint"), pwm = col("pwm"), count = col("count");
+  const std::size_t n = t.shape(0);
+  for (const auto* c : {&leg, &joint, &pwm, &count})
+    if (c->shape(0) != n) throw nb::value_error("fit_pwm_maps: t, leg, joint, pwm and count differ in length");
+  std::vector<calib::JointRunSample> rows(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double j = joint.data()[k];
+    if (j != 0.0 && j != 1.0 && j != 2.0)
+      throw Error("fit_pwm_maps: joint[" + std::to_string(k) + "] wants 0 (L1), 1 (L2) or 2 (theta3)");
+    rows[k].t = t.data()[k];
+    rows[k].leg = static_cast<int>(leg.data()[k]);
+    rows[k].joint = static_cast<control::Joint>(static_cast<std::size_t>(j));
+    rows[k].pwm = pwm.data()[k];
+    rows[k].count = static_cast<std::int64_t>(count.data()[k]);
+  }
+  calib::JointRunResult r = calib::parse_joint_run_csv(calib::format_joint_run_csv(rows), "<arrays>", limits);
+  if (!r) throw Error(r.error.message());
+  return std::move(*r.samples);
 }
 
 }  // namespace
@@ -234,7 +259,8 @@ void bind_calib(nb::module_& m) {
         return out;
       },
       nb::arg("model"), nb::arg("data"), nb::arg("method") = "trace", nb::arg("knots") = 6,
-      "Fits each (leg, joint)'s feed-forward PWM→velocity map (thesis §5.2) from a joint-run log path. method: "
+      "Fits each (leg, joint)'s feed-forward PWM→velocity map (thesis §5.2) from a joint-run log path, or from "
+      "arrays as read_joint_run_log returns them (t [s], leg, joint, pwm, count). method: "
       "trace (a first-order drive fitted to the encoder trace) or thesis (mean velocity per segment). Returns a "
       "list of dicts: leg, joint, tau [s], rms and rms_nominal [m/s or rad/s], the knots of the forward and "
       "reverse branches (duty, speed, rms), and the observations (pwm, velocity).");

@@ -450,6 +450,14 @@ void bind_sim(nb::module_& m) {
            "SI units, world frame (y up).")
       .def("telemetry_csv", &Sim::telemetry_csv, "The telemetry so far as hexplorer-sim writes it (--telemetry).")
       .def("report_json", &Sim::report_json, "The report as hexplorer-sim writes it (--report), JSON text.")
+      .def(
+          "report",
+          [](const Sim& s) -> nb::dict {
+            const std::string text = s.report_json();
+            return nb::cast<nb::dict>(nb::module_::import_("json").attr("loads")(text));
+          },
+          "The report as a dict: hexplorer-sim's --report (SPEC §7: distance_m, rotation_rad, cycles, "
+          "min/mean_stability_margin, fell, halted, ... and the backend's fields).")
       .def("write_plots", &Sim::write_plots, nb::arg("dir"), "hexplorer-sim's --plots: the gait diagram and S_M PNGs.")
 #ifdef HEXPLORER_PY_RENDER
       .def("snapshot", &Sim::snapshot, nb::arg("t") = std::numeric_limits<double>::quiet_NaN(), nb::arg("width") = 640,

@@ -110,3 +110,22 @@ def test_pwm_map_fit_equals_hexplorer_calibrate_to_its_run_to_run_spread(model, 
     assert fit["rms"] < fit["rms_nominal"]
     with pytest.raises(hexplorer.Error, match="method wants thesis or trace"):
         hexplorer.fit_pwm_maps(model, str(log), method="mean")
+
+
+def test_pwm_map_fit_on_arrays_equals_the_fit_on_the_log(model, tmp_path):
+    import subprocess
+
+    from conftest import app
+
+    log = tmp_path / "joint-run.csv"
+    subprocess.run([app("HEXPLORER_SIM_APP"), "--record-log", str(log), "--log-kind", "joint-run", "--legs", "2",
+                    "--joints", "theta3", "--quiet"], check=True)
+    arrays = hexplorer.read_joint_run_log(model, str(log))
+    (a,) = hexplorer.fit_pwm_maps(model, arrays)
+    (b,) = hexplorer.fit_pwm_maps(model, str(log))
+    assert (a["leg"], a["joint"]) == (2, "theta3")
+    assert np.allclose(a["forward"]["speed"], b["forward"]["speed"], rtol=1e-14, atol=0)  # Ceres's threads
+    bad = dict(arrays, count=arrays["count"].copy())
+    bad["count"][len(bad["count"]) // 2] += 10**6  # an encoder glitch no drive can make
+    with pytest.raises(hexplorer.Error, match=r"^<arrays>:\d+: .*encoder step"):
+        hexplorer.fit_pwm_maps(model, bad)
