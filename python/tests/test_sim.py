@@ -63,6 +63,16 @@ def test_a_bullet_run_with_a_schedule_a_fault_and_options_equals_hexplorer_sim(m
     assert sim.halted and report["halted"] and report["injected_faults"][0]["leg"] == 2
 
 
+def test_cycles_and_homing_options_equal_hexplorer_sim(model, tmp_path):
+    csv, report = run_app(tmp_path, "--backend", "plant", "--cycles", "2", "--vx", "0.02", "--no-homing-telemetry",
+                          "--foothold", "circle", "--cwv-scale", "0.9", "--u-max", "0.03")
+    sim = hexplorer.Simulation(model, "plant", no_homing_telemetry=True, foothold="circle", cwv_scale=0.9,
+                               u_max=0.03)
+    sim.run(cycles=2, commands=hexplorer.BodyInputs(vx=0.02))
+    assert_same_run(sim, csv, report)
+    assert report["cycles"] >= 2
+
+
 def test_commands_as_an_array_equal_the_csv_file(model, tmp_path):
     rows = np.array([[0, 0.02, 0, 0], [1.0, 0, 0.02, 0.1]])
     path = tmp_path / "c.csv"
