@@ -54,9 +54,16 @@ configure_file(${PROJECT_SOURCE_DIR}/models/hexplorer.urdf ${pkg}/models/hexplor
 nanobind_add_stub(_hexplorer_stub MODULE hexplorer._hexplorer OUTPUT ${pkg}/_hexplorer.pyi
                   PYTHON_PATH ${CMAKE_CURRENT_BINARY_DIR} DEPENDS _hexplorer)
 
-install(TARGETS _hexplorer LIBRARY DESTINATION hexplorer COMPONENT python)
-install(FILES ${pkg}/_hexplorer.pyi DESTINATION hexplorer COMPONENT python)
-install(FILES ${PROJECT_SOURCE_DIR}/models/hexplorer.urdf DESTINATION hexplorer/models COMPONENT python)
+# A wheel's module links the parts statically: no RPATH to the library's own lib/.
+if(NOT BUILD_SHARED_LIBS)
+  set_target_properties(_hexplorer PROPERTIES INSTALL_RPATH "")
+endif()
+# The wheel's contents (relative to site-packages), installed only when the component is
+# asked for (scikit-build-core: install.components), never by a plain `cmake --install`.
+install(TARGETS _hexplorer LIBRARY DESTINATION hexplorer COMPONENT python EXCLUDE_FROM_ALL)
+install(FILES ${pkg}/_hexplorer.pyi DESTINATION hexplorer COMPONENT python EXCLUDE_FROM_ALL)
+install(FILES ${PROJECT_SOURCE_DIR}/models/hexplorer.urdf DESTINATION hexplorer/models COMPONENT python
+        EXCLUDE_FROM_ALL)
 
 if(HEXPLORER_BUILD_TESTS)
   add_subdirectory(tests)
