@@ -3,8 +3,7 @@
 
 namespace hexplorer::python {
 
-std::size_t rows_of(const nb::ndarray<const double, nb::ndim<2>, nb::c_contig, nb::device::cpu>& a,
-                    std::size_t cols, const char* what) {
+std::size_t rows_of(const Rows& a, std::size_t cols, const char* what) {
   if (a.shape(1) != cols)
     throw nb::value_error((std::string(what) + ": wants an array of shape (N, " + std::to_string(cols) +
                            "), got (" + std::to_string(a.shape(0)) + ", " + std::to_string(a.shape(1)) + ")")

@@ -14,9 +14,8 @@ namespace hexplorer::python {
 
 namespace nb = nanobind;
 
-/// A read-only array of N rows of `Cols` doubles, C-contiguous (numpy converts other
-/// layouts and dtypes on the way in: nb::ndarray's implicit conversion).
-template <std::size_t Cols>
+/// Read-only C-contiguous arrays of doubles, (N, k) and (N,) (numpy converts other layouts
+/// and dtypes on the way in: nb::ndarray's implicit conversion).
 using Rows = nb::ndarray<const double, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
 using Column = nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
 
@@ -36,8 +35,7 @@ inline nb::ndarray<nb::numpy, bool> owned_bools(std::vector<unsigned char>&& v, 
 }
 
 /// The rows of an (N, cols) array, or a ValueError naming `what` and the shape wanted.
-std::size_t rows_of(const nb::ndarray<const double, nb::ndim<2>, nb::c_contig, nb::device::cpu>& a,
-                    std::size_t cols, const char* what);
+std::size_t rows_of(const Rows& a, std::size_t cols, const char* what);
 
 /// The library's rejection of bad input (a description, an option, a file): raised in
 /// Python as hexplorer.Error (a ValueError) with the library's message, which names the

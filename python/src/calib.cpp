@@ -43,8 +43,8 @@ Samples geometry_samples(nb::handle data) {
     return std::move(*r.samples);
   }
   nb::dict d = nb::cast<nb::dict>(data);
-  const auto q = nb::cast<Rows<3>>(d["q"]);
-  const auto foot = nb::cast<Rows<3>>(d["foot"]);
+  const auto q = nb::cast<Rows>(d["q"]);
+  const auto foot = nb::cast<Rows>(d["foot"]);
   const auto leg = nb::cast<nb::ndarray<const std::int64_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>>(
       nb::module_::import_("numpy").attr("asarray")(d["leg"], "int64"));
   const std::size_t n = rows_of(q, 3, "fit_geometry: q");

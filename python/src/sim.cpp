@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <map>
 #include <memory>
 #include <sstream>
 
@@ -379,7 +378,7 @@ sim::CommandSchedule schedule_of(nb::handle commands) {
     return s;
   }
   if (nb::isinstance<gait::BodyInputs>(commands)) return sim::CommandSchedule::constant(nb::cast<gait::BodyInputs>(commands));
-  const auto a = nb::cast<nb::ndarray<const double, nb::ndim<2>, nb::c_contig, nb::device::cpu>>(commands);
+  const auto a = nb::cast<Rows>(commands);
   if (a.shape(1) != 4 && a.shape(1) != 5) throw Error("commands: wants rows (t, vx, vz, wy[, heave])");
   std::string text = a.shape(1) == 4 ? "t,vx,vz,wy\n" : "t,vx,vz,wy,heave\n";
   char buf[64];
