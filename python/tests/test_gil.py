@@ -45,7 +45,7 @@ def test_a_simulation_run_releases_the_gil(model):
 
 def test_forward_kinematics_releases_the_gil(model):
     g = model.legs[0].geometry
-    q = np.tile([g.L1_min + 0.01, g.L2_min + 0.01, 0.0], (400_000, 1))
+    q = np.tile([g.L1_min + 0.01, g.L2_min + 0.01, 0.0], (1_000_000, 1))
     during, elapsed = python_progress_during(lambda: hexplorer.forward_kinematics(g, q))
-    assert elapsed > 0.02
+    assert elapsed > 0.05  # ≈ 0.13 s of CPU
     assert during > 1000
