@@ -83,7 +83,7 @@ struct RunOptions {
 
 const char* const kOptionNames =
     "margin, foothold, cwv_scale, signed_period, seed, u_max, no_homing_telemetry, inject_fault, after_halt, "
-    "telemetry_rate";
+    "telemetry_rate, friction, mass_scale, payload, drive_spread, sensor_noise, gravity, start";
 
 RunOptions parse_options(const std::string& backend, const nb::kwargs& kw) {
   RunOptions o;
@@ -124,6 +124,29 @@ RunOptions parse_options(const std::string& backend, const nb::kwargs& kw) {
         if (!sim::parse_plant_fault(f, pf, &why)) throw Error(opt + ": " + why);
         o.faults.push_back(pf);
       }
+    } else if (k == "friction") {
+      o.sim.world.friction = nb::cast<double>(value);
+    } else if (k == "mass_scale") {
+      o.sim.world.mass_scale = nb::cast<double>(value);
+    } else if (k == "drive_spread") {
+      o.sim.world.drive_spread = nb::cast<double>(value);
+    } else if (k == "gravity") {
+      o.sim.world.gravity = nb::cast<double>(value);
+    } else if (k == "payload") {
+      // hexplorer-sim's text "KG:X:Z"; the ranges are checked where the backend is made.
+      sim::Payload p;
+      std::string why;
+      if (!sim::parse_payload(nb::cast<std::string>(value), p, &why)) throw Error(opt + ": " + why);
+      o.sim.world.payload = p;
+    } else if (k == "sensor_noise") {
+      // hexplorer-sim's text "JITTER[:BOUNCE_MS]".
+      sim::SensorNoise n;
+      std::string why;
+      if (!sim::parse_sensor_noise(nb::cast<std::string>(value), n, &why)) throw Error(opt + ": " + why);
+      o.sim.world.sensor_noise = n;
+    } else if (k == "start") {
+      const std::string text = nb::cast<std::string>(value);
+      if (!sim::parse_start(text, o.sim.start)) throw Error(opt + ": wants bringup or standing (got '" + text + "')");
     } else {
       throw Error("unknown option '" + k + "' (the options: " + kOptionNames + ")");
     }

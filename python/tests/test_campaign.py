@@ -11,8 +11,8 @@ pytestmark = pytest.mark.skipif("campaign" not in hexplorer.parts, reason="this 
 RUNS = [
     '{"id":"fwd","backend":"kinematic","duration":2,"start":"bring-up",'
     '"commands":{"vx":0.02,"vz":0,"wy":0,"heave":0},"world":{},"faults":[],"seed":1}',
-    '{"id":"turn","backend":"kinematic","duration":1.5,"start":"bring-up",'
-    '"commands":{"vx":0,"vz":0,"wy":0.1,"heave":0},"world":{"friction":0.8},"faults":[],"seed":2}',
+    '{"id":"turn","backend":"plant","duration":1.5,"start":"standing",'
+    '"commands":{"vx":0,"vz":0,"wy":0.1,"heave":0},"world":{"drive_spread":0.5},"faults":[],"seed":2}',
 ]
 
 
@@ -22,7 +22,7 @@ def test_manifest_runs_and_results_read_back(tmp_path):
     runs = hexplorer.read_manifest(str(manifest))
     assert [r["id"] for r in runs] == ["fwd", "turn"]
     assert [r["line"] for r in runs] == [1, 2]
-    assert runs[0]["commands"]["vx"] == 0.02 and runs[1]["world"] == {"friction": 0.8}
+    assert runs[0]["commands"]["vx"] == 0.02 and runs[1]["world"] == {"drive_spread": 0.5}
     subprocess.run([app("HEXPLORER_CAMPAIGN_APP"), "run", str(manifest), "--out", str(tmp_path / "c"), "--jobs", "1", "--quiet",
                     "--sim", app("HEXPLORER_SIM_APP")], check=True)
     results, torn = hexplorer.read_results(str(tmp_path / "c" / "results.jsonl"))
@@ -30,11 +30,11 @@ def test_manifest_runs_and_results_read_back(tmp_path):
     by_id = {r["id"]: r for r in results}
     assert set(by_id) == {"fwd", "turn"}
     assert by_id["fwd"]["report"]["distance_m"] > 0.01  # 2 s at 2 cm/s, less the start-up
-    assert by_id["turn"]["run"]["world"] == {"friction": 0.8}
+    assert by_id["turn"]["run"]["world"] == {"drive_spread": 0.5}
 
 
 def test_a_bad_manifest_field_raises_with_file_line_and_field(tmp_path):
     manifest = tmp_path / "bad.jsonl"
-    manifest.write_text(RUNS[0] + "\n" + RUNS[1].replace('"friction":0.8', '"friction":1.5') + "\n")
-    with pytest.raises(hexplorer.Error, match=rf"{manifest}:2: field 'world.friction': 1.5 is outside \[0.3, 1.2\]"):
+    manifest.write_text(RUNS[0] + "\n" + RUNS[1].replace('"drive_spread":0.5', '"drive_spread":2') + "\n")
+    with pytest.raises(hexplorer.Error, match=rf"{manifest}:2: field 'world.drive_spread': 2 is outside \[0, 1.5\]"):
         hexplorer.read_manifest(str(manifest))

@@ -63,6 +63,33 @@ def test_a_bullet_run_with_a_schedule_a_fault_and_options_equals_hexplorer_sim(m
     assert sim.halted and report["halted"] and report["injected_faults"][0]["leg"] == 2
 
 
+def test_a_plant_world_and_a_standing_start_equal_hexplorer_sim(model, tmp_path):
+    csv, report = run_app(tmp_path, "--backend", "plant", "--duration", "3", "--vx", "0.01", "--start", "standing",
+                          "--drive-spread", "0.5", "--sensor-noise", "0.2:5", "--seed", "4")
+    sim = hexplorer.Simulation(model, "plant", start="standing", drive_spread=0.5, sensor_noise="0.2:5", seed=4)
+    sim.run(3.0, hexplorer.BodyInputs(vx=0.01))
+    assert_same_run(sim, csv, report)
+    assert report["world"]["drive_spread"] == 0.5
+
+
+@needs_bullet
+def test_a_bullet_world_equals_hexplorer_sim(model, tmp_path):
+    csv, report = run_app(tmp_path, "--backend", "bullet", "--duration", "3", "--vx", "0.01", "--start", "standing",
+                          "--friction", "0.5", "--mass-scale", "1.1", "--payload", "1.5:0.02:-0.03", "--gravity", "9.7")
+    sim = hexplorer.Simulation(model, "bullet", start="standing", friction=0.5, mass_scale=1.1,
+                               payload="1.5:0.02:-0.03", gravity=9.7)
+    sim.run(3.0, hexplorer.BodyInputs(vx=0.01))
+    assert_same_run(sim, csv, report)
+    assert report["world"]["friction"] == 0.5 and report["world"]["gravity"] == 9.7
+
+
+def test_a_world_the_backend_cannot_honour_raises_naming_the_option(model):
+    with pytest.raises(hexplorer.Error, match="friction"):
+        hexplorer.Simulation(model, "plant", friction=0.5)
+    with pytest.raises(hexplorer.Error, match="friction"):
+        hexplorer.Simulation(model, "bullet", friction=2.0)
+
+
 def test_cycles_and_homing_options_equal_hexplorer_sim(model, tmp_path):
     csv, report = run_app(tmp_path, "--backend", "plant", "--cycles", "2", "--vx", "0.02", "--no-homing-telemetry",
                           "--foothold", "circle", "--cwv-scale", "0.9", "--u-max", "0.03")
