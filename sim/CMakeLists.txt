@@ -4,7 +4,7 @@
 # nlohmann-json stay PRIVATE: no public header includes them.
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
-hexplorer_add_part(sim SOURCES command_schedule.cpp command_limits.cpp kinematic_simulation.cpp telemetry.cpp walk_metrics.cpp
+hexplorer_add_part(sim SOURCES command_schedule.cpp command_limits.cpp kinematic_simulation.cpp kinematic_degraded.cpp telemetry.cpp walk_metrics.cpp
                    simulation.cpp halt.cpp fault_injection.cpp live_input.cpp
                    gait_plots.cpp plant_simulation.cpp)
 target_link_libraries(hexplorer_sim PUBLIC hexplorer::hexplorer hexplorer::gait hexplorer::plant hexplorer::control hexplorer::cli

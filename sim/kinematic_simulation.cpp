@@ -62,6 +62,18 @@ bool KinematicSimulation::init(const RobotModel& robot, const KinematicSimulatio
     rf += std::hypot(robot_.rho + m.centre(0), m.centre(1)) / 6.0;
   }
   foothold_radius_ = rf;
+  if (!gait::make_five_leg_plans(robot_, models_, config.five_leg, plans_, why)) return false;
+  for (const PlantFault& f : config.faults)
+    if (!(f.time >= 0.0)) {
+      if (why) *why = "simulation: a fault's time must be >= 0";
+      return false;
+    }
+  if (!(config.transition_speed > 0.0)) {
+    if (why) *why = "simulation: transition_speed must be positive";
+    return false;
+  }
+  fault_applied_.assign(config.faults.size(), false);
+  deg_ = Degraded{};
   fill_row();
   return true;
 }
@@ -75,13 +87,11 @@ const std::string& KinematicSimulation::fall_reason() const {
 
 std::unique_ptr<Simulation> make_kinematic_simulation(const RobotModel& robot, const SimulationOptions& options,
                                                       std::string* why) {
-  if (!options.faults.empty()) {
-    if (why) *why = "--inject-fault needs --backend plant or bullet";
-    return nullptr;
-  }
   auto s = std::make_unique<KinematicSimulation>();
   KinematicSimulationConfig config;
   config.gait = options.gait;
+  config.faults = options.faults;
+  config.on_leg_fault = options.on_leg_fault;
   if (!s->init(robot, config, why)) return nullptr;
   return s;
 }
@@ -105,19 +115,38 @@ void KinematicSimulation::stop(int leg, const std::string& reason) {
 void KinematicSimulation::gait_tick(const gait::BodyInputs& raw,
                                     const std::function<void(const TelemetryRow&)>& sink) {
   if (halt_.halted) return;
-  const gait::GaitBroadcast b = gait::brain_step(models_.brain, brain_, raw);
+  apply_faults();
+  if (halt_.halted) return;
+  const double dt = models_.brain.dt / control_per_gait_;
+  if (deg_.phase != DegradedPhase::kNone && deg_.phase != DegradedPhase::kWalking) {
+    // The transition: the gait is stopped, φ holds, the body moves only as it plans.
+    for (int c = 0; c < control_per_gait_ && !halt_.halted; ++c) {
+      transition_tick(dt);
+      fill_row();
+      if (sink) sink(row_);
+    }
+    return;
+  }
+  const gait::GaitModels& models = active_models();
+  const int parked = deg_.phase == DegradedPhase::kWalking ? deg_.leg : 0;
+  const gait::GaitBroadcast b = gait::brain_step(models.brain, brain_, raw);
   std::array<double, 6> est{};
   std::array<bool, 6> valid{};
   for (int i = 0; i < 6; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
+    if (i + 1 == parked) continue;  // a parked leg sends no estimate
     const bool contact = in_contact(k);
     const gait::LegGaitOutput o =
-        gait::leg_gait_step(models_.legs[k], legs_[k], b, kin_[k].p_LegFoot, contact);
+        gait::leg_gait_step(models.legs[k], legs_[k], b, kin_[k].p_LegFoot, contact);
     est[k] = o.phi_estimate;
     valid[k] = true;
   }
-  gait::brain_collect(models_.brain, brain_, est, valid);
-  const double dt = models_.brain.dt / control_per_gait_;
+  const double phi_before = brain_.phi;
+  gait::brain_collect(models.brain, brain_, est, valid);
+  if (parked != 0) {
+    guard_lift_off(phi_before);
+    if (halt_.halted || deg_.phase != DegradedPhase::kWalking) return;
+  }
   for (int c = 0; c < control_per_gait_ && !halt_.halted; ++c) {
     control_tick(c * dt, dt);
     fill_row();
@@ -126,11 +155,14 @@ void KinematicSimulation::gait_tick(const gait::BodyInputs& raw,
 }
 
 void KinematicSimulation::control_tick(double since, double dt) {
+  const gait::GaitModels& models = active_models();
+  const int parked = deg_.phase == DegradedPhase::kWalking ? deg_.leg : 0;
   for (int i = 0; i < 6; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
+    if (i + 1 == parked) continue;  // braked hip, screws holding the park pose
     const LegModel& leg = robot_.legs[k];
     const LegGeometry& g = leg.geometry;
-    const gait::LegGaitModel& m = models_.legs[k];
+    const gait::LegGaitModel& m = models.legs[k];
     const gait::LegGaitState& st = legs_[k];
     const bool contact = in_contact(k);
     const gait::LegMotionCommand cmd_end =
@@ -202,13 +234,15 @@ void KinematicSimulation::fill_row() {
   for (int i = 0; i < 6; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
     LegTelemetry& l = row_.legs[k];
-    l.support = legs_[k].phase.support;
+    l.support = legs_[k].phase.support && i + 1 != parked_leg();
     l.phase = legs_[k].phase.phi_L;
     l.foot_W = foot_world(k);
     l.contact = l.foot_W.y() <= kContactTolerance;
     l.L1 = q_[k].L1;
     l.L2 = q_[k].L2;
     l.theta3 = q_[k].theta3;
+    // In the five-leg transition the gait is stopped: a foot on the ground supports.
+    if (deg_.phase != DegradedPhase::kNone && deg_.phase != DegradedPhase::kWalking) l.support = l.contact;
     feet[k] = gait::GroundPoint<double>(l.foot_W.x(), l.foot_W.z());
     // The polygon of the feet on the ground: a support leg whose foot has not landed yet
     // bears nothing, a transfer foot that has not lifted yet still does.

@@ -144,6 +144,7 @@ int main(int argc, char** argv) {
   options.u_max = o.u_max;
   options.homing_telemetry = !o.no_homing_telemetry;
   options.faults = o.faults;
+  options.on_leg_fault = o.on_leg_fault;
   const std::unique_ptr<sim::Simulation> simulation = make_simulation(o.backend, *loaded.model, options, &why);
   if (!simulation) return fail(why);
   sim::Simulation& s = *simulation;

@@ -87,8 +87,13 @@ void add_options(CLI::App& app, SimOptions& o, const std::vector<std::string>& b
   app.add_flag("--check", o.check, "check the options, the model, the commands file and the output paths, "
                                    "then exit (0: the run would start) without simulating or writing anything");
   app.add_option("--inject-fault", o.fault_specs,
-                 "plant: T:LEG:KIND, T seconds after the walk starts, LEG 1..6, KIND hip-encoder, "
+                 "T:LEG:KIND, T seconds after the walk starts, LEG 1..6, KIND hip-encoder, "
                  "screw-encoder, l2-encoder, estop, estop-wire or silent (repeatable)");
+  app.add_option("--on-leg-fault", o.on_leg_fault_spec,
+                 "kinematic: a fault that leaves the leg able to lift (hip-encoder) parks the leg and walks on "
+                 "five legs (walk-on, the default) or halts (halt); every other fault halts.  plant, bullet: "
+                 "they halt")
+      ->check(CLI::IsMember({"halt", "walk-on"}));
   app.add_option("--seed", o.seed, "plant: seed of the drive parameters and the power-on pose")
       ->check(integer_in(0, std::numeric_limits<std::int64_t>::max()));
   app.add_option("--u-max", o.u_max, fmt::format("plant: transfer-foot speed U_max of the gait [m/s] (the three-stage "
@@ -191,6 +196,8 @@ bool finish_options(const CLI::App& app, SimOptions& o, std::string* why) {
     return fail(fmt::format("--size wants WxH, {}..{} each, e.g. 1280x720 (got {})", kMinSide, kMaxSide, o.size_spec));
   if (!o.video_path.empty() && (o.width % 2 != 0 || o.height % 2 != 0))
     return fail("--size: the video needs an even width and height (H.264 4:2:0)");
+  if (!control::parse_leg_fault_policy(o.on_leg_fault_spec, o.on_leg_fault))
+    return fail("--on-leg-fault wants halt or walk-on (got '" + o.on_leg_fault_spec + "')");
   o.faults.clear();
   for (const std::string& f : o.fault_specs) {
     sim::PlantFault pf;

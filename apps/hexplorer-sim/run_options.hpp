@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "hexplorer/control/leg_fault_policy.hpp"
 #include "hexplorer/sim/fault_injection.hpp"
 #include "record_log.hpp"
 
@@ -37,6 +38,7 @@ struct SimOptions {
   /// simulating or writing anything.
   bool check = false;
   std::vector<std::string> fault_specs;
+  std::string on_leg_fault_spec = "walk-on";
   std::uint64_t seed = 1;
   double u_max = 0.025;      ///< plant, Bullet [m/s]
   double after_halt = 0.5;   ///< [s]
@@ -49,6 +51,7 @@ struct SimOptions {
   int width = 0, height = 0;
   std::vector<Snapshot> snapshots;
   std::vector<sim::PlantFault> faults;
+  control::LegFaultPolicy on_leg_fault = control::LegFaultPolicy::kWalkOn;
   bool backend_given = false;
 };
 

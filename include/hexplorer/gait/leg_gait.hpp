@@ -18,6 +18,7 @@
 #include <cstdint>
 
 #include "hexplorer/gait/brain.hpp"
+#include "hexplorer/gait/five_leg_phase.hpp"
 #include "hexplorer/gait/foothold.hpp"
 #include "hexplorer/gait/phase.hpp"
 #include "hexplorer/gait/relative_phase.hpp"
@@ -120,6 +121,9 @@ struct LegGaitModelTpl {
   /// toward the workspace centre by κ = 1 / (1 + ω_turn T), ω_turn [rad/s] the rate at which
   /// the support-foot velocity at the centre turns between broadcasts.  T [s]; 0 disables.
   S foothold_turn_time{S(2.0)};
+  /// 0: the six-leg gait (ψ_i of eq. 3.18); 1 … 6: that leg is parked and this leg follows
+  /// the five-leg wave gait (five_leg_phase.hpp).
+  int parked_leg = 0;
 };
 using LegGaitModel = LegGaitModelTpl<double>;
 
@@ -207,7 +211,8 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
   if (st.direction != b.direction) st.arrived = false;
   st.direction = b.direction;
   st.since_broadcast = S(0);
-  st.psi = relative_phase(b.alpha, b.beta, m.index);             // (3.18)
+  st.psi = m.parked_leg == 0 ? relative_phase(b.alpha, b.beta, m.index)  // (3.18)
+                             : five_leg_relative_phase<S>(m.index, m.parked_leg);
   const S phi_L_before = st.phase.phi_L;
   st.phase = calc_leg_phase_state(b.phi, st.psi, b.beta);        // (3.20–3.23)
   // ψ_i moves with α and β; when it moves faster than φ, a leg that has just touched

@@ -10,11 +10,14 @@
 /// nothing here pins it.
 #include <array>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "hexplorer/control/leg_fault_policy.hpp"
 #include "hexplorer/sim/body_motion.hpp"
+#include "hexplorer/gait/five_leg_models.hpp"
 #include "hexplorer/gait/gait_builder.hpp"
 #include "hexplorer/kinematics/kinematics.hpp"
 #include "hexplorer/sim/halt.hpp"
@@ -26,7 +29,23 @@ namespace hexplorer::sim {
 struct KinematicSimulationConfig {
   gait::GaitConfig gait{};
   double control_rate = 100.0;  ///< leg controller rate [Hz]
+  /// Leg faults at walk times (fault_injection.hpp's kinds): on ideal joints a fault is the
+  /// leg's own report of it.  A hip encoder leaves the leg able to lift; every other kind
+  /// does not (kinematic_degraded.cpp).
+  std::vector<PlantFault> faults;
+  control::LegFaultPolicy on_leg_fault = control::LegFaultPolicy::kWalkOn;
+  gait::FiveLegConfig five_leg{};
+  /// Body speed of the transition's shift and sways, and foot speed of its steps [m/s].
+  double transition_speed = 0.01;
 };
+
+/// The kinematic simulation's degraded mode (kinematic_degraded.cpp): after a fault that
+/// leaves the leg able to lift, the gait stops with every healthy foot down, the body shifts
+/// away from the faulty leg along its foot's ray (the hip braked, so the screws alone keep
+/// that foot planted), the faulty leg lifts clear and parks, the five others step one at a
+/// time onto the five-leg gait's start footholds, and the five-leg gait resumes.
+enum class DegradedPhase { kNone, kStopping, kShifting, kParking, kStepping, kSwaying, kWalking };
+const char* degraded_phase_name(DegradedPhase p);
 
 /// As a `Simulation`: nothing to bring up (it walks from t = 0), no motor columns, no
 /// report fields of its own; it never falls and stops at a halt.
@@ -60,13 +79,63 @@ class KinematicSimulation final : public Simulation {
   const RobotModel& robot() const override { return robot_; }
   bool motor_telemetry() const override { return false; }
   bool has_ground() const override { return true; }
-  std::vector<ReportField> report_fields() const override { return {}; }
+  /// legs_active, on_leg_fault, and with a fault: degraded_since, the fault, the five-leg
+  /// walk's start and the transition's smallest S_M.
+  std::vector<ReportField> report_fields() const override;
   std::string bring_up_plan() const override { return {}; }
   std::string bring_up_summary() const override { return {}; }
   double gait_dt() const { return models_.brain.dt; }
   double foothold_radius() const { return foothold_radius_; }
+  DegradedPhase degraded_phase() const { return deg_.phase; }
+  int parked_leg() const { return deg_.phase == DegradedPhase::kNone ? 0 : deg_.leg; }
+  double degraded_since() const { return deg_.since; }  ///< NaN when never degraded
+  double resumed_at() const { return deg_.resumed; }     ///< five-leg walk start, NaN before
+  /// The smallest S_M of the transition's lift-offs and sways.
+  double transition_min_margin() const { return deg_.min_margin; }
+  int sways() const { return deg_.sways; }
+  const std::array<gait::FiveLegPlan, 6>& five_leg_plans() const { return plans_; }
 
  private:
+  struct Degraded {
+    DegradedPhase phase = DegradedPhase::kNone;
+    int leg = 0;
+    PlantFaultKind kind = PlantFaultKind::kHipEncoder;
+    double since = std::numeric_limits<double>::quiet_NaN();
+    double resumed = std::numeric_limits<double>::quiet_NaN();
+    double theta3_braked = 0.0;
+    Eigen::Vector2d dir_B = Eigen::Vector2d::Zero();  ///< body motion of a shift or sway
+    double left = 0.0;                                ///< its distance still to go [m]
+    DegradedPhase after_sway = DegradedPhase::kNone;
+    int sway_for = 0;                                 ///< the leg a sway makes room to lift
+    Eigen::Vector2d lift_travel = Eigen::Vector2d::Zero();  ///< COM travel over that lift, {W}
+    std::array<Eigen::Vector3d, 3> path{};            ///< parking: from, up, park
+    double s = 0.0;                                   ///< progress along a path or step
+    double length = 0.0;
+    std::array<int, 5> order{};
+    int step = 0;
+    bool stepping = false;
+    Eigen::Vector3d from = Eigen::Vector3d::Zero();
+    double min_margin = std::numeric_limits<double>::infinity();
+    int sways = 0;
+  };
+  const gait::GaitModels& active_models() const;
+  void apply_faults();
+  void transition_tick(double dt);
+  bool start_step();
+  bool start_sway(int lifted_leg, DegradedPhase then);
+  void resume_on_five();
+  /// S_M of the feet on the ground but `without` (0: none), COM on the body axis.
+  double margin_without(int without) const;
+  /// The smaller S_M of leg j's lift: at its start, and with the COM moved by
+  /// `deg_.lift_travel` at its end (the polygon is fixed, the COM moves on a line).
+  double lift_margin(int j) const;
+  /// Five-leg walk: the lift-off the new φ would cause next tick, held back (φ restored to
+  /// `phi_before`) while a sway makes room for it.
+  void guard_lift_off(double phi_before);
+  /// A support foot of leg slot k moved by the body's velocity (eq. 3.26) over dt; false on
+  /// a kinematics failure.
+  bool move_support_foot(std::size_t k, const gait::BodyInputs& I, double dt, bool hip_braked);
+  bool place_foot(std::size_t k, const Eigen::Vector3d& p_L);
   void control_tick(double t_since_broadcast, double dt);
   void fill_row();
   void stop(int leg, const std::string& reason);
@@ -88,10 +157,13 @@ class KinematicSimulation final : public Simulation {
   int control_per_gait_ = 10;
   Halt halt_;
   TelemetryRow row_;
+  std::array<gait::FiveLegPlan, 6> plans_{};
+  std::vector<bool> fault_applied_;
+  Degraded deg_;
 };
 
-/// The kinematic backend from the common options (`options.gait`; faults are refused:
-/// ideal joints have no encoders, switches or transport to break).
+/// The kinematic backend from the common options (`options.gait`, the faults and the
+/// leg-fault policy).
 std::unique_ptr<Simulation> make_kinematic_simulation(const RobotModel& robot, const SimulationOptions& options,
                                                       std::string* why);
 

@@ -19,6 +19,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hexplorer/control/leg_fault_policy.hpp"
 #include "hexplorer/gait/gait_builder.hpp"
 #include "hexplorer/kinematics/robot_model.hpp"
 #include "hexplorer/sim/fault_injection.hpp"
@@ -91,7 +92,10 @@ struct SimulationOptions {
   std::uint64_t seed = 1;          ///< plant, bullet: drive parameters and power-on pose
   double u_max = 0.025;            ///< plant, bullet: transfer-foot speed U_max [m/s]
   bool homing_telemetry = true;    ///< plant, bullet: pass the bring-up rows (t < 0)
-  std::vector<PlantFault> faults;  ///< plant, bullet
+  std::vector<PlantFault> faults;  ///< kinematic, plant, bullet
+  /// kinematic: a fault that leaves the leg able to lift parks it and walks on five legs
+  /// (walk-on) or halts (halt); plant, bullet: they halt.
+  control::LegFaultPolicy on_leg_fault = control::LegFaultPolicy::kWalkOn;
 };
 
 /// A backend's factory: null with `why` on a bad model or options.
