@@ -224,10 +224,14 @@ bool KinematicSimulation::start_sway(int lifted_leg, DegradedPhase then) {
   c /= n;
   deg_.dir_B = c.normalized();
   double left = c.norm();
+  // Within the CWVs the feet will walk in: the five-leg ones once walking (a foot swayed out
+  // of its CWV would be pulled back in along the ground by its transfer target's clamp).
+  const gait::GaitModels& limits =
+      then == DegradedPhase::kWalking ? plans_[static_cast<std::size_t>(deg_.leg - 1)].models : models_;
   for (std::size_t k = 0; k < 6; ++k) {
     if (!in_contact(k)) continue;
     const Eigen::Vector2d p(kin_[k].p_LegFoot.x(), kin_[k].p_LegFoot.z());
-    left = std::min(left, reach(models_.legs[k], p, to_leg(robot_.legs[k].delta, -deg_.dir_B)));
+    left = std::min(left, reach(limits.legs[k], p, to_leg(robot_.legs[k].delta, -deg_.dir_B)));
   }
   deg_.left = left;
   deg_.after_sway = then;

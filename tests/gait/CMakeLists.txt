@@ -14,3 +14,4 @@ hexplorer_test(test_transfer_trajectory SOURCES test_transfer_trajectory.cpp LAB
 hexplorer_test(test_gait_tick_allocations SOURCES test_gait_tick_allocations.cpp LIBS hexplorer::gait hexplorer::description LABELS unit)
 hexplorer_test(test_brain SOURCES test_brain.cpp LABELS unit)
 hexplorer_test(test_gait_float SOURCES test_gait_float.cpp LIBS hexplorer::gait hexplorer::description LABELS unit)
+hexplorer_test(test_five_leg_gait SOURCES test_five_leg_gait.cpp LIBS hexplorer::gait hexplorer::description LABELS unit)

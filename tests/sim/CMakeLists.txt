@@ -3,6 +3,7 @@ hexplorer_test(test_live_input SOURCES test_live_input.cpp LIBS hexplorer::sim L
 # Closed-loop tests of the simulation backends (label: sim).
 hexplorer_test(test_command_schedule SOURCES test_command_schedule.cpp LIBS hexplorer::sim LABELS unit robustness)
 hexplorer_test(test_kinematic_walk SOURCES test_kinematic_walk.cpp LIBS hexplorer::sim hexplorer::description LABELS sim)
+hexplorer_test(test_kinematic_five_legs SOURCES test_kinematic_five_legs.cpp LIBS hexplorer::sim hexplorer::description LABELS sim)
 hexplorer_test(test_plant_walk SOURCES test_plant_walk.cpp LIBS hexplorer::sim hexplorer::description hexplorer::plot LABELS sim)
 if(TARGET hexplorer-sim)
   # The app checks of test_plant_walk run the real binary of this build.

@@ -27,7 +27,7 @@ struct FiveLegConfig {
   double min_cwv_scale = 0.4;     ///< smallest stroke scale s_j of a remaining leg
   double max_body_shift = 0.06;   ///< grid bound of the body shift d [m]
   double max_draw = 0.05;         ///< grid bound of the neighbours' draw w [m]
-  double grid_step = 0.001;       ///< grid step of d and w [m]
+  double grid_step = 0.002;       ///< grid step of d and w [m]
   /// A lift-off (in the transition's steps, and in the walk) needs the remaining four feet
   /// to leave S_M at least this (normalized as stability_margin.hpp).
   double margin_threshold = 0.05;
