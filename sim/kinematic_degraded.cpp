@@ -243,17 +243,16 @@ bool KinematicSimulation::start_sway(int lifted_leg, DegradedPhase then) {
 
 bool KinematicSimulation::start_step() {
   const gait::FiveLegPlan& plan = plans_[static_cast<std::size_t>(deg_.leg - 1)];
-  const int n1 = deg_.leg % 6 + 1, n2 = (deg_.leg + 4) % 6 + 1;
   while (deg_.step < 5) {
     const int j = deg_.order[static_cast<std::size_t>(deg_.step)];
     const std::size_t k = static_cast<std::size_t>(j - 1);
     const gait::LegGaitModel& m = plan.models.legs[k];
     const Eigen::Vector2d p(kin_[k].p_LegFoot.x(), kin_[k].p_LegFoot.z());
-    // The gap's neighbours step onto their drawn footholds; the others only when their foot
-    // is outside the five-leg CWV (the gait starts them from where they stand).
-    const bool neighbour = j == n1 || j == n2;
-    const bool needed = neighbour ? (p - m.centre).norm() > kStepTolerance : !contains(m.cwv, p);
-    if (!needed) {
+    // Each foot steps to where the shift still to come will carry it onto its five-leg
+    // start foothold c'_j: c'_j plus the body's shift, in the leg frame (the feet move by
+    // minus the body's motion).
+    const Eigen::Vector2d target = m.centre + to_leg(robot_.legs[k].delta, deg_.shift_B);
+    if ((p - target).norm() <= kStepTolerance) {
       ++deg_.step;
       continue;
     }
@@ -275,16 +274,26 @@ bool KinematicSimulation::start_step() {
     deg_.min_margin = std::min(deg_.min_margin, sm);
     deg_.stepping = true;
     deg_.from = kin_[k].p_LegFoot;
+    deg_.step_to = target;
     deg_.s = 0.0;
     // The three-stage profile's peak speed: 5h/T lifting and lowering, 3.75 D/T across
     // (smoothstep stages of 0.3, 0.4, 0.3 of T): T for a peak of 2.5 U_max, the gait's own
     // transfers' peak (transfer_trajectory.hpp).
     const double h = m.y_clear - m.y_support;
-    const double D = (p - m.centre).norm();
+    const double D = (p - target).norm();
     deg_.length = std::max(5.0 * h, 3.75 * D) / (2.5 * models_.brain.u_max);
     return true;
   }
-  resume_on_five();
+  // Every foot placed: the shift, no further than every planted foot's CWV allows.
+  double left = deg_.shift_B.norm();
+  deg_.dir_B = left > 0.0 ? Eigen::Vector2d(deg_.shift_B / left) : Eigen::Vector2d::Zero();
+  for (std::size_t k = 0; k < 6; ++k) {
+    if (!in_contact(k)) continue;
+    const Eigen::Vector2d p(kin_[k].p_LegFoot.x(), kin_[k].p_LegFoot.z());
+    left = std::min(left, reach(models_.legs[k], p, to_leg(robot_.legs[k].delta, -deg_.dir_B)));
+  }
+  deg_.left = left;
+  deg_.phase = DegradedPhase::kShifting;
   return true;
 }
 
@@ -321,7 +330,10 @@ void KinematicSimulation::transition_tick(double dt) {
       if (!all_down) break;
       // The shift: away from the faulty foot along its own ray (hip → foot), so that foot,
       // if down, moves radially in its leg plane and the braked hip stays still; by the
-      // plan's offset projected on that ray, no further than every planted foot's CWV.
+      // plan's offset projected on that ray.  First, while the faulty foot still bears load
+      // (its screws self-lock, its hip is braked), the five others step one at a time to
+      // where that shift will carry them onto their five-leg footholds: five feet down at
+      // every step (four when the faulty foot was in the air).
       const Eigen::Vector2d plan_dir = plan.body_shift.norm() > 0.0 ? plan.body_shift.normalized()
                                                                      : Eigen::Vector2d::Zero();
       Eigen::Vector2d dir = plan_dir;
@@ -331,15 +343,14 @@ void KinematicSimulation::transition_tick(double dt) {
         const Eigen::Vector2d ray(f.x() - h.x(), f.z() - h.z());
         if (ray.norm() > 0.0) dir = -ray.normalized();
       }
-      double left = plan.body_shift.norm() * std::max(0.0, dir.dot(plan_dir));
-      for (std::size_t k = 0; k < 6; ++k) {
-        if (!in_contact(k)) continue;
-        const Eigen::Vector2d p(kin_[k].p_LegFoot.x(), kin_[k].p_LegFoot.z());
-        left = std::min(left, reach(models_.legs[k], p, to_leg(robot_.legs[k].delta, -dir)));
-      }
-      deg_.dir_B = dir;
-      deg_.left = left;
-      deg_.phase = DegradedPhase::kShifting;
+      deg_.shift_B = dir * (plan.body_shift.norm() * std::max(0.0, dir.dot(plan_dir)));
+      // The gap's neighbours first, then round the ring.
+      const int n1 = deg_.leg % 6 + 1, n2 = (deg_.leg + 4) % 6 + 1;
+      deg_.order = {n1, n2, (deg_.leg + 1) % 6 + 1, (deg_.leg + 2) % 6 + 1, (deg_.leg + 3) % 6 + 1};
+      deg_.step = 0;
+      deg_.stepping = false;
+      deg_.phase = DegradedPhase::kStepping;
+      start_step();
       break;
     }
     case DegradedPhase::kShifting:
@@ -393,14 +404,7 @@ void KinematicSimulation::transition_tick(double dt) {
       }
       if (!place_foot(g, p)) return;
       if (deg_.s < deg_.length) break;
-      // The steps: the gap's neighbours first (each one's lift leaves the other, on the
-      // gap's far side, to carry the edge past the COM), then the rest of the sequence.
-      const int n1 = deg_.leg % 6 + 1, n2 = (deg_.leg + 4) % 6 + 1;
-      deg_.order = {n1, n2, (deg_.leg + 1) % 6 + 1, (deg_.leg + 2) % 6 + 1, (deg_.leg + 3) % 6 + 1};
-      deg_.step = 0;
-      deg_.stepping = false;
-      deg_.phase = DegradedPhase::kStepping;
-      start_step();
+      resume_on_five();
       break;
     }
     case DegradedPhase::kStepping: {
@@ -413,7 +417,7 @@ void KinematicSimulation::transition_tick(double dt) {
       const gait::LegGaitModel& m = plan.models.legs[k];
       deg_.s = std::min(1.0, deg_.s + dt / deg_.length);
       const Eigen::Vector3d p =
-          gait::transfer_target(m.transfer, deg_.s, deg_.from, m.centre, m.y_support, m.y_clear);
+          gait::transfer_target(m.transfer, deg_.s, deg_.from, deg_.step_to, m.y_support, m.y_clear);
       if (!place_foot(k, p)) return;
       if (deg_.s < 1.0) break;
       deg_.stepping = false;

@@ -57,6 +57,9 @@ struct BrainModelTpl {
   S min_phase_cap{S(0.01)};
   S governor_recovery{S(0.5)};  ///< how fast the speed comes back once the legs keep up [1/s]
   S governor_floor{S(0.2)};     ///< the slowest the governor makes the body (fraction)
+  /// β (3.12) from the command before the governor's scale (the five-leg gait: see
+  /// docs/gait.md, "Walking on five legs"); false: from the governed command.
+  bool beta_before_governor = false;
 };
 using BrainModel = BrainModelTpl<double>;
 
@@ -171,6 +174,7 @@ GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
   st.heading_valid = heading_valid;
   // The speed governor's scale from the last collect: when the legs asked φ to run faster
   // than transfers can follow, the body slows instead (brain_collect).
+  const BodyInputsTpl<S> ungoverned = I;
   I.vx *= st.governor_scale;
   I.vz *= st.governor_scale;
   I.wy *= st.governor_scale;
@@ -220,7 +224,11 @@ GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
   // the filtered speed a 120° heading step causes (a third, for half a second, even
   // through the heading limiter) cannot push a landing foot's φ_T to its end in one tick
   // (the values tried: docs/tuning.md).
-  const S beta_eq = duty_factor(I.vx, I.vz, I.wy, m.r_max, m.u_max);
+  // (With beta_before_governor, from the command the governor slowed: a β above the governed
+  // command's would only make the transfers slower than U_max, and a governed β that rises
+  // as the body slows shortens the transfers the governor's cap allows, which slows it more.)
+  const BodyInputsTpl<S>& I_beta = m.beta_before_governor ? ungoverned : I;
+  const S beta_eq = duty_factor(I_beta.vx, I_beta.vz, I_beta.wy, m.r_max, m.u_max);
   const S beta_cap = st.tick == 0 ? beta_eq : st.beta + m.max_beta_rise * m.dt;
   st.beta = value_of(beta_eq) < value_of(beta_cap) ? beta_eq : beta_cap;
   st.direction = direction;

@@ -30,7 +30,7 @@ struct FiveLegConfig {
   double grid_step = 0.002;       ///< grid step of d and w [m]
   /// A lift-off (in the transition's steps, and in the walk) needs the remaining four feet
   /// to leave S_M at least this (normalized as stability_margin.hpp).
-  double margin_threshold = 0.05;
+  double margin_threshold = 0.02;
 };
 
 /// The five-leg gait with leg `parked` out.

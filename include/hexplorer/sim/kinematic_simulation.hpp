@@ -104,6 +104,7 @@ class KinematicSimulation final : public Simulation {
     double resumed = std::numeric_limits<double>::quiet_NaN();
     double theta3_braked = 0.0;
     Eigen::Vector2d dir_B = Eigen::Vector2d::Zero();  ///< body motion of a shift or sway
+    Eigen::Vector2d shift_B = Eigen::Vector2d::Zero();  ///< the planned shift, {B} [m]
     double left = 0.0;                                ///< its distance still to go [m]
     DegradedPhase after_sway = DegradedPhase::kNone;
     int sway_for = 0;                                 ///< the leg a sway makes room to lift
@@ -115,6 +116,7 @@ class KinematicSimulation final : public Simulation {
     int step = 0;
     bool stepping = false;
     Eigen::Vector3d from = Eigen::Vector3d::Zero();
+    Eigen::Vector2d step_to = Eigen::Vector2d::Zero();
     double min_margin = std::numeric_limits<double>::infinity();
     int sways = 0;
   };
