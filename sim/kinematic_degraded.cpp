@@ -106,8 +106,19 @@ void KinematicSimulation::guard_lift_off(double phi_before) {
     if (j == deg_.leg || !legs_[k].phase.support) continue;
     const double phi_L = gait::leg_phase(brain_.phi, legs_[k].psi);
     if (!(phi_L > brain_.beta) || !(legs_[k].phase.phi_L <= brain_.beta)) continue;
-    // Leg j lifts next tick.  Its transfer lasts (1 − β) of a cycle at the phase rate just
-    // granted; the COM travels with the command meanwhile.
+    // Leg j lifts next tick.  A foot that is still coming down (its leg in support by phase,
+    // late because φ stepped past its touch-down) lands first: the lift waits a tick, φ
+    // held, while the height loop lowers that foot at U_max.
+    bool others_down = true;
+    for (std::size_t o = 0; o < 6; ++o)
+      if (o != k && static_cast<int>(o) + 1 != deg_.leg && !in_contact(o)) others_down = false;
+    if (!others_down) {
+      brain_.phi = phi_before;
+      ++deg_.waits;
+      return;
+    }
+    // Its transfer lasts (1 − β) of a cycle at the phase rate just granted; the COM travels
+    // with the command meanwhile.
     const double rate = (brain_.phi - phi_before) / models_.brain.dt;
     const double t_transfer = rate > 0.0 ? (1.0 - brain_.beta) / rate : 0.0;
     const Eigen::Vector3d v_W = rotate_y(pose_.yaw, Eigen::Vector3d(brain_.commanded.vx, 0.0, brain_.commanded.vz));
@@ -115,20 +126,34 @@ void KinematicSimulation::guard_lift_off(double phi_before) {
     const double sm = lift_margin(j);
     if (sm >= threshold) {
       deg_.min_margin = std::min(deg_.min_margin, sm);
-      if (deg_.sway_for == j) deg_.after_sway = DegradedPhase::kNone;
+      if (deg_.sway_for == j) {
+        deg_.after_sway = DegradedPhase::kNone;
+        deg_.second_sway = false;
+      }
       continue;
     }
     if (deg_.after_sway == DegradedPhase::kWalking && deg_.sway_for == j) {
-      // Swayed already for this lift: it goes ahead while the margin stays positive.
-      deg_.after_sway = DegradedPhase::kNone;
-      deg_.min_margin = std::min(deg_.min_margin, sm);
-      if (sm > 0.0) continue;
-      stop(j, fmt::format("leg {}: lifting it would leave S_M {:.3f} after a sway: halted", j, sm));
+      // Swayed already for this lift: it goes ahead while the margin stays positive; else
+      // one more sway, the other way (start_sway), then a halt.
+      if (sm > 0.0 || deg_.second_sway) {
+        deg_.after_sway = DegradedPhase::kNone;
+        deg_.min_margin = std::min(deg_.min_margin, sm);
+        const bool second = deg_.second_sway;
+        deg_.second_sway = false;
+        if (sm > 0.0) continue;
+        stop(j, fmt::format("leg {}: lifting it would leave S_M {:.3f} after {} sways: halted", j, sm,
+                            second ? 2 : 1));
+        return;
+      }
+      brain_.phi = phi_before;
+      deg_.second_sway = true;
+      if (!start_sway(j, DegradedPhase::kWalking, true))
+        stop(j, fmt::format("leg {}: lifting it would leave S_M {:.3f} and the body cannot sway: halted", j, sm));
       return;
     }
     // The lift waits: φ holds and the body sways toward the remaining feet first.
     brain_.phi = phi_before;
-    if (!start_sway(j, DegradedPhase::kWalking))
+    if (!start_sway(j, DegradedPhase::kWalking, false))
       stop(j, fmt::format("leg {}: lifting it would leave S_M {:.3f} and the body cannot sway: halted", j, sm));
     return;
   }
@@ -209,21 +234,47 @@ Eigen::Vector2d to_leg(double delta, const Eigen::Vector2d& v_B) {
 }
 }  // namespace
 
-bool KinematicSimulation::start_sway(int lifted_leg, DegradedPhase then) {
-  // Toward the centroid of the feet that stay down: the direction in which every edge of
-  // their polygon recedes from the COM on average.
+bool KinematicSimulation::start_sway(int lifted_leg, DegradedPhase then, bool second) {
+  // First toward the centroid of the feet that stay down (every edge of their polygon
+  // recedes from the COM on average); when that was not enough, away from the edges too
+  // near the COM: the sum of their inward normals, each weighted by the COM's shortfall from
+  // the target margin at the lift's start or end (alone, it runs into the lifting foot's CWV
+  // boundary sooner than the centroid: docs/gait.md).  Body frame: the COM is its origin.
+  std::array<gait::GroundPoint<double>, 6> feet{};
+  std::array<bool, 6> on{};
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   int n = 0;
   for (std::size_t k = 0; k < 6; ++k) {
-    if (static_cast<int>(k) + 1 == lifted_leg || !in_contact(k)) continue;
     const Eigen::Vector3d p_B = body_from_leg(robot_.legs[k], robot_.rho, kin_[k].p_LegFoot);
-    c += Eigen::Vector2d(p_B.x(), p_B.z());
-    ++n;
+    feet[k] = gait::GroundPoint<double>(p_B.x(), p_B.z());
+    on[k] = static_cast<int>(k) + 1 != lifted_leg && in_contact(k);
+    if (on[k]) {
+      c += feet[k];
+      ++n;
+    }
   }
   if (n < 3 || !(c.norm() > 0.0)) return false;
   c /= n;
-  deg_.dir_B = c.normalized();
   double left = c.norm();
+  if (second) {
+    const gait::SupportPolygon<double> poly = gait::support_polygon(feet, on);
+    const Eigen::Vector3d travel_B =
+        rotate_y(-pose_.yaw, Eigen::Vector3d(deg_.lift_travel.x(), 0.0, deg_.lift_travel.y()));
+    const Eigen::Vector2d com_end(travel_B.x(), travel_B.z());
+    const double target = (config_.five_leg.margin_threshold + 0.01) * foothold_radius_;
+    c = Eigen::Vector2d::Zero();
+    for (std::size_t e = 0; e < poly.size; ++e) {
+      const Eigen::Vector2d a = poly.vertex[e], b = poly.vertex[(e + 1) % poly.size];
+      const Eigen::Vector2d t = (b - a).normalized();
+      const Eigen::Vector2d nrm(-t.y(), t.x());  // inward: the polygon is counter-clockwise
+      const double d = std::min(nrm.dot(-a), nrm.dot(com_end - a));
+      if (d < target) c += (target - d) * nrm;
+    }
+    if (!(c.norm() > 0.0)) return false;
+    left = foothold_radius_;  // bounded by the CWVs below; it stops once the margin is back
+  }
+  deg_.dir_B = c.normalized();
+
   // Within the CWVs the feet will walk in: the five-leg ones once walking (a foot swayed out
   // of its CWV would be pulled back in along the ground by its transfer target's clamp).
   const gait::GaitModels& limits =
@@ -231,7 +282,9 @@ bool KinematicSimulation::start_sway(int lifted_leg, DegradedPhase then) {
   for (std::size_t k = 0; k < 6; ++k) {
     if (!in_contact(k)) continue;
     const Eigen::Vector2d p(kin_[k].p_LegFoot.x(), kin_[k].p_LegFoot.z());
-    left = std::min(left, reach(limits.legs[k], p, to_leg(robot_.legs[k].delta, -deg_.dir_B)));
+    // (The lifting foot only within the six-leg CWV: it lifts from where the sway leaves it.)
+    const gait::LegGaitModel& lim = static_cast<int>(k) + 1 == lifted_leg ? models_.legs[k] : limits.legs[k];
+    left = std::min(left, reach(lim, p, to_leg(robot_.legs[k].delta, -deg_.dir_B)));
   }
   deg_.left = left;
   deg_.after_sway = then;
@@ -264,7 +317,7 @@ bool KinematicSimulation::start_step() {
                             sm, config_.five_leg.margin_threshold));
         return false;
       }
-      if (!start_sway(j, DegradedPhase::kStepping)) {
+      if (!start_sway(j, DegradedPhase::kStepping, false)) {
         stop(j, fmt::format("leg {}: the five-leg transition cannot sway the body", j));
         return false;
       }
@@ -316,11 +369,12 @@ void KinematicSimulation::transition_tick(double dt) {
   const double u_max = models_.brain.u_max;
   switch (deg_.phase) {
     case DegradedPhase::kStopping: {
-      // The body stops; support feet hold; healthy feet in the air come straight down at
-      // U_max (a transfer target is always inside the CWV, so below it is reachable).
+      // The body stops; support feet hold; feet in the air come straight down at U_max (a
+      // transfer target is always inside the CWV, so below it is reachable) — the faulty one
+      // too: straight down is a motion in its leg plane, the screws' alone.
       bool all_down = true;
       for (std::size_t k = 0; k < 6; ++k) {
-        if (k == g || in_contact(k)) continue;
+        if (in_contact(k)) continue;
         const gait::LegGaitModel& m = models_.legs[k];
         Eigen::Vector3d p = kin_[k].p_LegFoot;
         p.y() = std::max(m.y_support, p.y() - u_max * dt);
@@ -450,6 +504,7 @@ std::vector<ReportField> KinematicSimulation::report_fields() const {
   f.push_back({"transition_min_stability_margin",
                std::isfinite(deg_.min_margin) ? json_number(deg_.min_margin) : std::string("null")});
   f.push_back({"transition_sways", std::to_string(deg_.sways)});
+  f.push_back({"lift_waits", std::to_string(deg_.waits)});
   if (!config_.faults.empty()) f.push_back({"injected_faults", plant_faults_json(config_.faults)});
   return f;
 }

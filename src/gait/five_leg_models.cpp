@@ -163,6 +163,8 @@ bool make_five_leg_plans(const RobotModel& robot, const GaitModels& six, const F
       const double s = best.scale[k];
       for (int v = 0; v < kWorkspaceVertices; ++v)
         m.cwv.vertex.col(v) = c_new + s * (Eigen::Vector2d(m6.cwv.vertex.col(v)) - m6.centre);
+      m.has_target_region = true;
+      m.target_region = m6.cwv;
       m.cwv.centre = c_new;
       m.cwv.scale = m6.cwv.scale * s;
       m.centre = c_new;

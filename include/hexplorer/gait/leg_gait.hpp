@@ -124,6 +124,11 @@ struct LegGaitModelTpl {
   /// 0: the six-leg gait (ψ_i of eq. 3.18); 1 … 6: that leg is parked and this leg follows
   /// the five-leg wave gait (five_leg_phase.hpp).
   int parked_leg = 0;
+  /// Where transfer targets are kept (below): the CWV, or with `has_target_region` a larger
+  /// reachable region (the five-leg gait's CWV'_j lies inside the six-leg CWV, and a foot
+  /// the body swayed out of CWV'_j must lift where it stands, not be pulled along the ground).
+  bool has_target_region = false;
+  WorkspacePolygonTpl<S, kWorkspaceVertices> target_region{};
 };
 using LegGaitModel = LegGaitModelTpl<double>;
 
@@ -523,7 +528,8 @@ LegMotionCommandTpl<S> leg_motion_command(const LegGaitModelTpl<S>& m, const Leg
   if (value_of(c.p_target(1)) < value_of(y_support)) c.p_target(1) = y_support;
   // Likewise horizontally: keep it in the CWV (convex, and inside every slice between the
   // support and clearance heights).
-  const Vec2<S> xz = detail_leg::closest_in_polygon(m.cwv, Vec2<S>(c.p_target(0), c.p_target(2)));
+  const Vec2<S> xz = detail_leg::closest_in_polygon(m.has_target_region ? m.target_region : m.cwv,
+                                                    Vec2<S>(c.p_target(0), c.p_target(2)));
   c.p_target(0) = xz(0);
   c.p_target(2) = xz(1);
   // d(trajectory phase)/dt = (dφ/dt)/((1 − β) span), zero once at the end

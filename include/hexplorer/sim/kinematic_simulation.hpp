@@ -108,6 +108,7 @@ class KinematicSimulation final : public Simulation {
     double left = 0.0;                                ///< its distance still to go [m]
     DegradedPhase after_sway = DegradedPhase::kNone;
     int sway_for = 0;                                 ///< the leg a sway makes room to lift
+    bool second_sway = false;                         ///< its second sway is under way
     Eigen::Vector2d lift_travel = Eigen::Vector2d::Zero();  ///< COM travel over that lift, {W}
     std::array<Eigen::Vector3d, 3> path{};            ///< parking: from, up, park
     double s = 0.0;                                   ///< progress along a path or step
@@ -119,12 +120,14 @@ class KinematicSimulation final : public Simulation {
     Eigen::Vector2d step_to = Eigen::Vector2d::Zero();
     double min_margin = std::numeric_limits<double>::infinity();
     int sways = 0;
+    int waits = 0;  ///< gait ticks a lift waited for the last foot to land
   };
   const gait::GaitModels& active_models() const;
   void apply_faults();
   void transition_tick(double dt);
   bool start_step();
-  bool start_sway(int lifted_leg, DegradedPhase then);
+  /// A sway before leg `lifted_leg` lifts, then `then`; `second`: the other direction.
+  bool start_sway(int lifted_leg, DegradedPhase then, bool second);
   void resume_on_five();
   /// S_M of the feet on the ground but `without` (0: none), COM on the body axis.
   double margin_without(int without) const;
