@@ -99,6 +99,15 @@ double KinematicSimulation::lift_margin(int j) const {
   return std::min(a, b);
 }
 
+void KinematicSimulation::hold_for_a_tick(double phi_before) {
+  // φ held and the body still for this tick: the support feet are told the body stands (the
+  // lifting foot is at its boundary and must not run past it), a foot coming down keeps
+  // coming down (the height loop).
+  brain_.phi = phi_before;
+  brain_.commanded.vx = brain_.commanded.vz = brain_.commanded.wy = 0.0;
+  for (gait::LegGaitState& l : legs_) l.I.vx = l.I.vz = l.I.wy = 0.0;
+}
+
 void KinematicSimulation::guard_lift_off(double phi_before) {
   const double threshold = config_.five_leg.margin_threshold;
   for (std::size_t k = 0; k < 6; ++k) {
@@ -113,7 +122,7 @@ void KinematicSimulation::guard_lift_off(double phi_before) {
     for (std::size_t o = 0; o < 6; ++o)
       if (o != k && static_cast<int>(o) + 1 != deg_.leg && !in_contact(o)) others_down = false;
     if (!others_down) {
-      brain_.phi = phi_before;
+      hold_for_a_tick(phi_before);
       ++deg_.waits;
       return;
     }
@@ -218,13 +227,16 @@ bool KinematicSimulation::place_foot(std::size_t k, const Eigen::Vector3d& p_L) 
 }
 
 namespace {
-/// How far a foot at p (leg frame) can move along u (leg frame, unit) inside the CWV [m]:
-/// to the boundary less kReachMargin; unlimited when it starts outside and moves in; 0 when
-/// it starts outside and never enters.
+/// How far a foot at p (leg frame) can move along u (leg frame, unit) and still end inside
+/// the CWV [m]: to where the ray leaves it, less kReachMargin (from outside, through it and
+/// to its far side); 0 when the ray never meets it.
 double reach(const gait::LegGaitModel& m, const Eigen::Vector2d& p, const Eigen::Vector2d& u) {
   const RayResultTpl<double> r = ray_distance(m.cwv, p, u);
   if (r.status == RayStatus::kExit) return std::max(0.0, r.distance - kReachMargin);
-  if (r.status == RayStatus::kEntry) return std::numeric_limits<double>::infinity();
+  if (r.status == RayStatus::kEntry) {
+    const RayResultTpl<double> through = ray_distance(m.cwv, Eigen::Vector2d(p + u * (r.distance + 1e-9)), u);
+    if (through.status == RayStatus::kExit) return std::max(0.0, r.distance + through.distance - kReachMargin);
+  }
   return 0.0;
 }
 /// {B} (x, z) → leg frame direction: R_y(δ)ᵀ.

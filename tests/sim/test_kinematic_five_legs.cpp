@@ -2,7 +2,9 @@
 // "Walking on five legs"): a dead hip encoder parks its leg and the five others walk on.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -47,46 +49,125 @@ WalkRun walk(const gait::BodyInputs& cmd, double duration, const std::vector<Pla
 
 PlantFault hip(double t, int leg) { return PlantFault{t, LegNumber(leg), PlantFaultKind::kHipEncoder}; }
 
-// After a hip-encoder fault at 10 s under a forward command the robot walks on: the fault
-// leg is never on the ground again once parked, at least three feet stay down, S_M stays
-// positive and no foot on the ground slides (the transition and the five-leg gait move the
-// support feet only as the body moves).  Legs 1, 2, 5, 6: the cases that walk on today
-// (docs/gait.md, "Walking on five legs", lists what fails for 3, 4 and 5).
-TEST(KinematicFiveLegs, HipEncoderFaultWalksOnWithTheLegParked) {
-  const gait::BodyInputs fwd{0.01, 0.0, 0.0, 0.0};
-  for (int leg : {1, 2, 6}) {
-    const WalkRun r = walk(fwd, 45.0, {hip(10.0, leg)});
-    ASSERT_FALSE(r.halt.halted) << "leg " << leg << ": " << r.halt.reason;
-    ASSERT_EQ(r.parked, leg);
-    ASSERT_TRUE(std::isfinite(r.resumed)) << "leg " << leg;
-    const std::size_t g = static_cast<std::size_t>(leg - 1);
+struct Command {
+  const char* name;
+  gait::BodyInputs I;
+};
+
+/// Travel from t0 to the end: the distance, or for a turn on the spot the yaw.
+double travel(const WalkRun& r, double t0, bool rotation) {
+  const TelemetryRow* a = nullptr;
+  for (const TelemetryRow& row : r.rows)
+    if (row.t >= t0 - 1e-9) {
+      a = &row;
+      break;
+    }
+  if (a == nullptr) return 0.0;
+  const TelemetryRow& b = r.rows.back();
+  return rotation ? std::abs(b.body_yaw - a->body_yaw) : std::hypot(b.body_x - a->body_x, b.body_z - a->body_z);
+}
+
+// After a hip-encoder fault at 10 s, for every leg and forward (toward leg 1), crab at
+// 30°, 110° and 250° and a turn on the spot, 60 s runs: from the fault on at least three
+// feet are down (four, measured), S_M stays positive, no foot on the ground slides (the
+// transition and the five-leg gait move support feet only as the body moves), the parked
+// leg never touches down again, and the robot travels at least 60 % of what six legs do
+// after 10 s under the same command (measured 63–77 %).  One case is known to halt instead
+// (crab 30° with leg 5 parked: docs/gait.md, "Walking on five legs"): it must halt on its
+// own guard, safely, naming the leg that could not lift.
+TEST(KinematicFiveLegs, HipEncoderFaultWalksOnForEveryLegAndCommand) {
+  const std::array<Command, 5> commands{{{"forward", {0.01, 0.0, 0.0, 0.0}},
+                                         {"crab 30", {0.00866, 0.005, 0.0, 0.0}},
+                                         {"crab 110", {-0.00342, 0.0094, 0.0, 0.0}},
+                                         {"crab 250", {-0.00342, -0.0094, 0.0, 0.0}},
+                                         {"rotation", {0.0, 0.0, 0.03, 0.0}}}};
+  constexpr double kT = 60.0, kFault = 10.0;
+  for (const Command& c : commands) {
+    const bool rotation = c.I.vx == 0.0 && c.I.vz == 0.0;
+    const WalkRun six = walk(c.I, kT, {});
+    ASSERT_FALSE(six.halt.halted) << c.name;
+    const double six_travel = travel(six, kFault, rotation);
+    for (int leg = 1; leg <= 6; ++leg) {
+      const bool known_halt = std::string(c.name) == "crab 30" && leg == 5;
+      const WalkRun r = walk(c.I, kT, {hip(kFault, leg)});
+      const std::string what = std::string(c.name) + ", leg " + std::to_string(leg);
+      if (known_halt) {
+        ASSERT_TRUE(r.halt.halted) << what;
+        EXPECT_NE(r.halt.reason.find("lifting it would leave S_M"), std::string::npos) << what << ": " << r.halt.reason;
+      } else {
+        ASSERT_FALSE(r.halt.halted) << what << ": " << r.halt.reason;
+        ASSERT_EQ(r.parked, leg) << what;
+        ASSERT_TRUE(std::isfinite(r.resumed)) << what;
+        EXPECT_GE(travel(r, kFault, rotation), 0.6 * six_travel) << what;
+      }
+      const std::size_t g = static_cast<std::size_t>(leg - 1);
+      std::array<bool, 6> on{};
+      std::array<Eigen::Vector3d, 6> p0;
+      p0.fill(Eigen::Vector3d::Zero());
+      double worst_slip = 0.0;
+      for (const TelemetryRow& row : r.rows) {
+        if (row.t < kFault) continue;
+        int down = 0;
+        for (std::size_t k = 0; k < 6; ++k) {
+          const auto& l = row.legs[k];
+          down += l.contact ? 1 : 0;
+          if (l.contact && !on[k]) p0[k] = l.foot_W;
+          if (l.contact && on[k])
+            worst_slip = std::max(worst_slip, std::hypot(l.foot_W.x() - p0[k].x(), l.foot_W.z() - p0[k].z()));
+          on[k] = l.contact;
+        }
+        ASSERT_GE(down, 3) << what << " t " << row.t;
+        ASSERT_GT(row.stability_margin, 0.0) << what << " t " << row.t;
+        if (std::isfinite(r.resumed) && row.t >= r.resumed) {
+          ASSERT_FALSE(row.legs[g].contact) << what << " t " << row.t;
+          ASSERT_FALSE(row.legs[g].support) << what << " t " << row.t;
+        }
+      }
+      // The six-leg walk's own slip is 3e-10 m (RK4 on ideal joints); 1 µm is far above it
+      // and far below a dragged foot's millimetres.
+      EXPECT_LT(worst_slip, 1e-6) << what;
+    }
+  }
+}
+
+// Every heading α in 1° steps, at the speed that gives the five-leg bound β = 4/5
+// (U_max/4) on even degrees and at 0.4 of it (β ≈ 0.91) on odd ones, the parked leg cycling
+// through 1 … 6 with α: after the fault (5 s, the input filter settled) the ground feet stay
+// put, at least three are down and the projected COM is inside their polygon (S_M > 0) —
+// or the run halts on its own lift-off guard (counted; docs/gait.md lists how many).
+TEST(KinematicFiveLegs, EveryHeadingKeepsFeetFixedAndTheComInside) {
+  const double u_max = test::shipped_robot().u_max;
+  int halts = 0;
+  for (int deg = 0; deg < 360; ++deg) {
+    const double a = deg * std::acos(-1.0) / 180.0;
+    const double v = (deg % 2 == 0 ? 1.0 : 0.4) * u_max / 4.0 * (1.0 - 1e-9);
+    const int leg = deg % 6 + 1;
+    const WalkRun r = walk({v * std::cos(a), v * std::sin(a), 0.0, 0.0}, 30.0, {hip(5.0, leg)});
+    const std::string what = "alpha " + std::to_string(deg) + " deg, leg " + std::to_string(leg);
+    if (r.halt.halted) {
+      ++halts;
+      EXPECT_NE(r.halt.reason.find("lifting it would leave S_M"), std::string::npos) << what << ": " << r.halt.reason;
+    }
     std::array<bool, 6> on{};
     std::array<Eigen::Vector3d, 6> p0;
     p0.fill(Eigen::Vector3d::Zero());
-    double worst_slip = 0.0;
     for (const TelemetryRow& row : r.rows) {
-      if (row.t < 10.0) continue;
+      if (row.t < 5.0) continue;
       int down = 0;
       for (std::size_t k = 0; k < 6; ++k) {
         const auto& l = row.legs[k];
         down += l.contact ? 1 : 0;
         if (l.contact && !on[k]) p0[k] = l.foot_W;
-        if (l.contact && on[k])
-          worst_slip = std::max(worst_slip, std::hypot(l.foot_W.x() - p0[k].x(), l.foot_W.z() - p0[k].z()));
+        if (l.contact && on[k]) {
+          ASSERT_LT(std::hypot(l.foot_W.x() - p0[k].x(), l.foot_W.z() - p0[k].z()), 1e-6) << what << " t " << row.t;
+        }
         on[k] = l.contact;
       }
-      ASSERT_GE(down, 3) << "leg " << leg << " t " << row.t;
-      ASSERT_GT(row.stability_margin, 0.0) << "leg " << leg << " t " << row.t;
-      if (row.t >= r.resumed) {
-        ASSERT_FALSE(row.legs[g].contact) << "leg " << leg << " t " << row.t;
-        ASSERT_FALSE(row.legs[g].support) << "leg " << leg << " t " << row.t;
-      }
+      ASSERT_GE(down, 3) << what << " t " << row.t;
+      ASSERT_GT(row.stability_margin, 0.0) << what << " t " << row.t;
     }
-    // The six-leg walk's own slip is 3e-10 m (RK4 on ideal joints); 1 µm is far above it and
-    // far below a dragged foot's millimetres.
-    EXPECT_LT(worst_slip, 1e-6) << "leg " << leg;
-    EXPECT_GT(r.rows.back().body_x, r.rows.front().body_x + 0.1) << "leg " << leg;
   }
+  std::printf("five-leg headings: %d of 360 runs halted on the lift-off guard\n", halts);
 }
 
 // A second fault while degraded halts, and the halt names both legs.

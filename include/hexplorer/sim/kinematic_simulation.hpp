@@ -137,6 +137,8 @@ class KinematicSimulation final : public Simulation {
   /// Five-leg walk: the lift-off the new φ would cause next tick, held back (φ restored to
   /// `phi_before`) while a sway makes room for it.
   void guard_lift_off(double phi_before);
+  /// The lift waits a tick: φ back to `phi_before`, the body and the support feet still.
+  void hold_for_a_tick(double phi_before);
   /// A support foot of leg slot k moved by the body's velocity (eq. 3.26) over dt; false on
   /// a kinematics failure.
   bool move_support_foot(std::size_t k, const gait::BodyInputs& I, double dt, bool hip_braked);
