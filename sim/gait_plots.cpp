@@ -21,6 +21,22 @@ bool save(const plot::Figure& fig, const std::string& path, std::string* why) {
   return out.open(path, "plot", why, /*stream=*/false) && fig.save_png(out.writing_path(), why) && out.commit(why);
 }
 
+/// The five-leg degraded mode's transition on a time axis: the fault (the leg parked from
+/// then on) and the five-leg walk's start, as labelled vertical lines; nothing without one.
+void mark_degraded(plot::Axes& ax, const std::vector<TelemetryRow>& rows) {
+  for (const TelemetryRow& r : rows)
+    if (r.parked_leg != 0) {
+      ax.vline(r.t, {.color = plot::kOrange, .width = 1.5, .dash = plot::Dash::kDashed,
+                     .label = fmt::format("leg {} fault: parking", r.parked_leg)});
+      break;
+    }
+  for (const TelemetryRow& r : rows)
+    if (r.legs_active == 5) {
+      ax.vline(r.t, {.color = plot::kGreen, .width = 1.5, .dash = plot::Dash::kDashed, .label = "five legs walk"});
+      break;
+    }
+}
+
 bool gait_diagram(const std::string& path, const std::vector<TelemetryRow>& rows,
                   const std::string& title, std::string* why) {
   plot::Figure fig(1100, 520);
@@ -47,7 +63,17 @@ bool gait_diagram(const std::string& path, const std::vector<TelemetryRow>& rows
       }
     }
   }
-  ax.yticks(at, labels).ylim(0.4, 6.6).legend(plot::LegendPosition::kNone);
+  // The parked leg, from its fault on: a grey bar (no support).
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    if (rows[k].parked_leg != 0) {
+      const double y = kNumLegs - (rows[k].parked_leg - 1);
+      ax.rect(rows[k].t, rows.back().t, y - 0.12, y + 0.12,
+              {.fill = plot::with_alpha(plot::kGrey, 0.6), .edge = plot::kGrey, .edge_width = 0.6});
+      break;
+    }
+  mark_degraded(ax, rows);
+  const bool degraded = !rows.empty() && rows.back().parked_leg != 0;
+  ax.yticks(at, labels).ylim(0.4, 6.6).legend(degraded ? plot::LegendPosition::kTopRight : plot::LegendPosition::kNone);
   if (!rows.empty()) ax.xlim(rows.front().t, rows.back().t);
   return save(fig, path, why);
 }
@@ -152,6 +178,7 @@ bool stability(const std::string& path, const std::vector<TelemetryRow>& rows, s
   fig.axes().title("Stability margin S_M (distance from COM to the support polygon's nearest edge / foothold radius)")
       .xlabel("t [s]").ylabel("S_M").line(t, s, {.color = plot::kPurple, .label = "S_M"})
       .hline(0.0, {.color = plot::kRed, .width = 1.0, .dash = plot::Dash::kDashed, .label = "0 (unstable)"});
+  mark_degraded(fig.axes(), rows);
   return save(fig, path, why);
 }
 

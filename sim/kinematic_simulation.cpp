@@ -229,6 +229,8 @@ void KinematicSimulation::fill_row() {
   row_.cmd_vx = brain_.commanded.vx;
   row_.cmd_vz = brain_.commanded.vz;
   row_.cmd_wy = brain_.commanded.wy;
+  row_.legs_active = deg_.phase == DegradedPhase::kWalking ? 5 : 6;
+  row_.parked_leg = parked_leg();
   std::array<gait::GroundPoint<double>, 6> feet{};
   std::array<bool, 6> support{};
   for (int i = 0; i < 6; ++i) {

@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
   const long every = sim_app::kControlRateHz / o.telemetry_rate;
   if (!o.telemetry_path.empty()) {
     const double row_bytes =
-        static_cast<double>(sim::telemetry_csv_row(s.last_row(), s.motor_telemetry()).size() + 1);
+        static_cast<double>(sim::telemetry_csv_row(s.last_row(), s.motor_telemetry(), s.legs_active_telemetry()).size() + 1);
     const double bytes = t_end * o.telemetry_rate * row_bytes;
     if (bytes > kLargeTelemetry)
       std::fprintf(stderr, "hexplorer-sim: the telemetry will take %s%.1f GB (%.0f s of walking at %d Hz, ≈ %.0f bytes "
@@ -170,7 +170,7 @@ int main(int argc, char** argv) {
   }
 
   sim::TelemetryWriter telemetry;
-  if (!o.telemetry_path.empty() && !telemetry.open(o.telemetry_path, s.motor_telemetry(), &why)) return fail(why);
+  if (!o.telemetry_path.empty() && !telemetry.open(o.telemetry_path, s.motor_telemetry(), s.legs_active_telemetry(), &why)) return fail(why);
 
   // Video and snapshots: frame k shows the row nearest k/fps (rows come at the control rate).
   std::vector<sim_app::Snapshot>& snapshots = o.snapshots;

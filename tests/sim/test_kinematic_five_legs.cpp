@@ -72,7 +72,8 @@ double travel(const WalkRun& r, double t0, bool rotation) {
 // feet are down (four, measured), S_M stays positive, no foot on the ground slides (the
 // transition and the five-leg gait move support feet only as the body moves), the parked
 // leg never touches down again, and the robot travels at least 60 % of what six legs do
-// after 10 s under the same command (measured 63–77 %).  One case is known to halt instead
+// after 10 s under the same command (measured 63–77 %); the transition itself never lets
+// S_M below the lift-off threshold.  One case is known to halt instead
 // (crab 30° with leg 5 parked: docs/gait.md, "Walking on five legs"): it must halt on its
 // own guard, safely, naming the leg that could not lift.
 TEST(KinematicFiveLegs, HipEncoderFaultWalksOnForEveryLegAndCommand) {
@@ -82,6 +83,7 @@ TEST(KinematicFiveLegs, HipEncoderFaultWalksOnForEveryLegAndCommand) {
                                          {"crab 250", {-0.00342, -0.0094, 0.0, 0.0}},
                                          {"rotation", {0.0, 0.0, 0.03, 0.0}}}};
   constexpr double kT = 60.0, kFault = 10.0;
+  const double threshold = gait::FiveLegConfig{}.margin_threshold;
   for (const Command& c : commands) {
     const bool rotation = c.I.vx == 0.0 && c.I.vz == 0.0;
     const WalkRun six = walk(c.I, kT, {});
@@ -118,6 +120,10 @@ TEST(KinematicFiveLegs, HipEncoderFaultWalksOnForEveryLegAndCommand) {
         }
         ASSERT_GE(down, 3) << what << " t " << row.t;
         ASSERT_GT(row.stability_margin, 0.0) << what << " t " << row.t;
+        // The six → five transition lifts nothing that leaves S_M below the threshold.
+        if (!(row.t >= r.resumed)) {
+          ASSERT_GE(row.stability_margin, threshold) << what << " t " << row.t;
+        }
         if (std::isfinite(r.resumed) && row.t >= r.resumed) {
           ASSERT_FALSE(row.legs[g].contact) << what << " t " << row.t;
           ASSERT_FALSE(row.legs[g].support) << what << " t " << row.t;

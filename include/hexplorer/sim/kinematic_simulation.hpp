@@ -78,6 +78,7 @@ class KinematicSimulation final : public Simulation {
   const gait::LegGaitState& leg_state(LegSlot s) const { return legs_[s.index()]; }
   const RobotModel& robot() const override { return robot_; }
   bool motor_telemetry() const override { return false; }
+  bool legs_active_telemetry() const override { return !config_.faults.empty(); }
   bool has_ground() const override { return true; }
   /// legs_active, on_leg_fault, and with a fault: degraded_since, the fault, the five-leg
   /// walk's start and the transition's smallest S_M.

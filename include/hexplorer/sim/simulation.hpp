@@ -71,6 +71,9 @@ class Simulation {
   virtual const gait::BrainState& gait_state() const = 0;
   /// The telemetry has the motor columns (pwm, brake, fault).
   virtual bool motor_telemetry() const = 0;
+  /// The telemetry has the legs_active and parked_leg columns: the backend can walk on five
+  /// legs and the run injects faults (kinematic).
+  virtual bool legs_active_telemetry() const { return false; }
   /// The feet meet a ground: foot{i}_contact is physical (kinematic, Bullet), not always 0
   /// as for a robot on a stand (plant).
   virtual bool has_ground() const = 0;

@@ -7,7 +7,10 @@
 ///   for i in 1..6: leg{i}_support, leg{i}_phase, foot{i}_x, foot{i}_y, foot{i}_z,
 ///                  foot{i}_contact, leg{i}_L1, leg{i}_L2, leg{i}_theta3
 ///   and, with a backend that drives motors (plant, Bullet, CAN), for i in 1..6:
-///                  leg{i}_pwm1, leg{i}_pwm2, leg{i}_pwm3, leg{i}_brake, leg{i}_fault.
+///                  leg{i}_pwm1, leg{i}_pwm2, leg{i}_pwm3, leg{i}_brake, leg{i}_fault,
+///   and, with a backend that can walk on five legs and faults injected (kinematic):
+///                  legs_active (6, or 5 once the five-leg gait walks), parked_leg (0, or 1..6
+///                  from the fault on: the leg the degraded mode parks).
 /// Fault codes (leg{i}_fault): 0 none; documented beside the backend that sets them.
 #include <array>
 #include <string>
@@ -36,12 +39,14 @@ struct TelemetryRow {
   double stability_margin = 0.0;
   double cmd_vx = 0.0, cmd_vz = 0.0, cmd_wy = 0.0;  ///< filtered command
   std::array<LegTelemetry, 6> legs{};
+  int legs_active = 6;  ///< legs the gait walks on (5 in the five-leg gait)
+  int parked_leg = 0;   ///< the leg the degraded mode parks (from its fault on), 0 if none
 };
 
 /// The CSV header (no newline).
-std::string telemetry_header(bool with_motors);
+std::string telemetry_header(bool with_motors, bool with_legs_active = false);
 /// One CSV row (no newline).
-std::string telemetry_csv_row(const TelemetryRow& row, bool with_motors);
+std::string telemetry_csv_row(const TelemetryRow& row, bool with_motors, bool with_legs_active = false);
 
 /// Writes telemetry rows to a file whole or not at all (cli::OutputFile): to a regular file
 /// through a temporary beside it, renamed on `close()`, so an interrupted run never leaves
@@ -53,7 +58,10 @@ class TelemetryWriter {
   TelemetryWriter(const TelemetryWriter&) = delete;
   TelemetryWriter& operator=(const TelemetryWriter&) = delete;
   /// Opens `path` and writes the header; false with `why` (naming the path) on error.
-  bool open(const std::string& path, bool with_motors, std::string* why);
+  bool open(const std::string& path, bool with_motors, std::string* why) {
+    return open(path, with_motors, false, why);
+  }
+  bool open(const std::string& path, bool with_motors, bool with_legs_active, std::string* why);
   void write(const TelemetryRow& row);
   /// Flushes and puts the file in place; false with `why` on an I/O error (no file then).
   bool close(std::string* why);
@@ -65,6 +73,7 @@ class TelemetryWriter {
   cli::OutputFile out_;
   std::string line_;
   bool with_motors_ = false;
+  bool with_legs_active_ = false;
   bool failed_ = false;
   std::string error_;
 };
