@@ -26,7 +26,7 @@ void draw_overlay(cairo_surface_t* surface, const RenderOptions& opt, const sim:
   cairo_select_font_face(cr, "DejaVu Sans Mono", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, fs);
   char buf[256];
-  std::array<std::string, 4> lines;
+  std::array<std::string, 5> lines;
   std::size_t n = 0;
   if (!opt.title.empty()) lines[n++] = opt.title;
   std::snprintf(buf, sizeof buf, "t = %7.2f s", row.t);
@@ -41,6 +41,11 @@ void draw_overlay(cairo_surface_t* surface, const RenderOptions& opt, const sim:
   std::snprintf(buf, sizeof buf, "\u03b2 = %.3f   \u03b1 = %+6.1f\u00b0   S_M = %+.3f", row.beta,
                 std::remainder(row.alpha, 2.0 * kPi) * 180.0 / kPi, row.stability_margin);  // (−180°, 180°]
   lines[n++] = buf;
+  if (row.parked_leg != 0) {
+    std::snprintf(buf, sizeof buf, row.legs_active == 5 ? "leg %d parked: walking on five legs"
+                                                        : "leg %d fault: changing to five legs", row.parked_leg);
+    lines[n++] = buf;
+  }
   double wmax = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     cairo_text_extents_t ext;

@@ -22,5 +22,7 @@ inline constexpr Rgb kBearingFoot{0.85, 0.10, 0.10};
 inline constexpr Rgb kFreeFoot{0.10, 0.45, 0.95};
 inline constexpr Rgb kPolygon{0.90, 0.20, 0.20};
 inline constexpr Rgb kCom{0.10, 0.10, 0.10};
+/// The leg the five-leg degraded mode parks: links, coupler and foot (docs/gait.md).
+inline constexpr Rgb kParkedLeg{0.62, 0.40, 0.72};
 
 }  // namespace hexplorer::render

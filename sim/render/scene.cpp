@@ -259,11 +259,12 @@ void Scene::draw_robot(const sim::TelemetryRow& row) {
       color(kBracket);
       cylinder(o.bracket_lo, o.bracket_hi, 0.007);
       cylinder(o.bracket_pivot, o.pivot, 0.006);
-      // R1 link pivot → m, coupler c–e, strut m → foot.
-      color(kLink);
+      // R1 link pivot → m, coupler c–e, strut m → foot (a parked leg in its own colour).
+      const bool parked = row.parked_leg == static_cast<int>(k) + 1;
+      color(parked ? kParkedLeg : kLink);
       cylinder(o.pivot, o.m, 0.007);
       cylinder(o.m, o.foot, 0.007);
-      color(kCoupler);
+      color(parked ? kParkedLeg : kCoupler);
       cylinder(o.c, o.e, 0.008);
       sphere(o.m, 0.010, 6, 10);
       // Lead screws f–c and h–e: the motor housing at the fixed end, the screw beyond.
@@ -277,7 +278,8 @@ void Scene::draw_robot(const sim::TelemetryRow& row) {
       }
     }
     const Vector3d foot = o.foot;
-    color(bears_the_robot(opt.feet, lt) ? kBearingFoot : kFreeFoot);
+    color(row.parked_leg == static_cast<int>(k) + 1 ? kParkedLeg
+                                                     : bears_the_robot(opt.feet, lt) ? kBearingFoot : kFreeFoot);
     sphere(foot + Vector3d(0, 0.016, 0), 0.016);
   }
 }
