@@ -537,7 +537,7 @@ TEST(PlantFault, InjectFaultSyntaxErrorsAreClear) {
   EXPECT_NE(out.find("not in 1..6"), std::string::npos) << out;
   EXPECT_EQ(run(app.string() + " --backend plant --duration 1 --inject-fault 1:5:wheel", out), 2) << out;
   EXPECT_NE(out.find("unknown kind 'wheel'"), std::string::npos) << out;
-  EXPECT_EQ(run(app.string() + " --backend kinematic --duration 1 --inject-fault 1:5:estop", out), 2) << out;
-  EXPECT_NE(out.find("needs --backend plant"), std::string::npos) << out;
+  EXPECT_EQ(run(app.string() + " --backend kinematic --duration 1 --on-leg-fault sideways", out), 2) << out;
+  EXPECT_NE(out.find("--on-leg-fault: sideways not in {halt,walk-on}"), std::string::npos) << out;
 #endif
 }
