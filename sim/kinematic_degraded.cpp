@@ -37,7 +37,7 @@ const char* degraded_phase_name(DegradedPhase p) {
 }
 
 const gait::GaitModels& KinematicSimulation::active_models() const {
-  return deg_.phase == DegradedPhase::kWalking ? plans_[static_cast<std::size_t>(deg_.leg - 1)].models : models_;
+  return deg_.phase == DegradedPhase::kWalking ? five_models_ : models_;
 }
 
 void KinematicSimulation::apply_faults() {
@@ -363,10 +363,13 @@ bool KinematicSimulation::start_step() {
 }
 
 void KinematicSimulation::resume_on_five() {
-  const gait::FiveLegPlan& plan = plans_[static_cast<std::size_t>(deg_.leg - 1)];
+  // The ring's sense for the heading the walk resumes on (five_leg_ring_sense).
+  five_models_ = plans_[static_cast<std::size_t>(deg_.leg - 1)].models;
+  const int sense = gait::five_leg_ring_sense(brain_.alpha, deg_.leg);
+  for (gait::LegGaitModel& m : five_models_.legs) m.parked_sense = sense;
   for (std::size_t k = 0; k < 6; ++k) {
     if (static_cast<int>(k) + 1 == deg_.leg) continue;
-    gait::leg_gait_reset(plan.models.legs[k], legs_[k], kin_[k].p_LegFoot);
+    gait::leg_gait_reset(five_models_.legs[k], legs_[k], kin_[k].p_LegFoot);
   }
   // Every leg down: the last of the sequence has just touched down, the first lifts next.
   brain_.phi = std::floor(brain_.phi) + 1.0 + gait::kFiveLegStartPhase;
@@ -515,8 +518,9 @@ std::vector<ReportField> KinematicSimulation::report_fields() const {
   f.push_back({"five_legs_since", json_number(deg_.resumed)});
   f.push_back({"transition_min_stability_margin",
                std::isfinite(deg_.min_margin) ? json_number(deg_.min_margin) : std::string("null")});
-  f.push_back({"transition_sways", std::to_string(deg_.sways)});
+  f.push_back({"five_leg_sways", std::to_string(deg_.sways)});
   f.push_back({"lift_waits", std::to_string(deg_.waits)});
+  f.push_back({"five_leg_ring_sense", deg_.phase == DegradedPhase::kWalking ? std::to_string(ring_sense()) : "null"});
   if (!config_.faults.empty()) f.push_back({"injected_faults", plant_faults_json(config_.faults)});
   return f;
 }

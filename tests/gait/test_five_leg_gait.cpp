@@ -21,6 +21,7 @@ using namespace hexplorer::gait;
 // in transfer (eq. 3.21 on the five-leg ψ), so four feet are down, and the parked leg is
 // never among them.
 TEST(FiveLegPhase, AtMostOneLegInTransferForEveryDutyFactorAndPhase) {
+  for (int sense : {1, -1})
   for (int g = 1; g <= 6; ++g)
     for (double beta = kFiveLegMinDutyFactor; beta < 1.0; beta += 0.005)
       for (int n = 0; n < 2000; ++n) {
@@ -28,10 +29,11 @@ TEST(FiveLegPhase, AtMostOneLegInTransferForEveryDutyFactorAndPhase) {
         int transfer = 0;
         for (int i = 1; i <= 6; ++i) {
           if (i == g) continue;
-          const LegPhaseState<double> s = calc_leg_phase_state(phi, five_leg_relative_phase<double>(i, g), beta);
+          const LegPhaseState<double> s =
+              calc_leg_phase_state(phi, five_leg_relative_phase<double>(i, g, sense), beta);
           if (!s.support) ++transfer;
         }
-        ASSERT_LE(transfer, 1) << "parked " << g << " beta " << beta << " phi " << phi;
+        ASSERT_LE(transfer, 1) << "parked " << g << " sense " << sense << " beta " << beta << " phi " << phi;
       }
 }
 
@@ -51,21 +53,24 @@ TEST(FiveLegPhase, BelowFourFifthsTwoTransfersOverlap) {
 // The sequence runs once round the ring from the gap: places 0 … 4 are the five other legs,
 // each once, and the start phase has every leg in support with the first about to lift.
 TEST(FiveLegPhase, SequenceVisitsTheFiveOtherLegsOnceAndStartsWithAllDown) {
-  for (int g = 1; g <= 6; ++g) {
-    std::array<int, 7> seen{};
-    for (int k = 0; k < 5; ++k) {
-      const int leg = five_leg_sequence_leg(k, g);
-      ASSERT_NE(leg, g);
-      ASSERT_EQ(five_leg_sequence_index(leg, g), k);
-      ++seen[static_cast<std::size_t>(leg)];
+  for (int sense : {1, -1})
+    for (int g = 1; g <= 6; ++g) {
+      std::array<int, 7> seen{};
+      for (int k = 0; k < 5; ++k) {
+        const int leg = five_leg_sequence_leg(k, g, sense);
+        ASSERT_NE(leg, g);
+        ASSERT_EQ(five_leg_sequence_index(leg, g, sense), k);
+        ++seen[static_cast<std::size_t>(leg)];
+      }
+      // Place 0 is the gap's neighbour on the sense's side.
+      EXPECT_EQ(five_leg_sequence_leg(0, g, sense), sense > 0 ? g % 6 + 1 : (g + 4) % 6 + 1);
+      for (int i = 1; i <= 6; ++i) EXPECT_EQ(seen[static_cast<std::size_t>(i)], i == g ? 0 : 1);
+      for (int i = 1; i <= 6; ++i) {
+        if (i == g) continue;
+        EXPECT_TRUE(calc_leg_phase_state(kFiveLegStartPhase, five_leg_relative_phase<double>(i, g, sense),
+                                         kFiveLegMinDutyFactor).support);
+      }
     }
-    for (int i = 1; i <= 6; ++i) EXPECT_EQ(seen[static_cast<std::size_t>(i)], i == g ? 0 : 1);
-    for (int i = 1; i <= 6; ++i) {
-      if (i == g) continue;
-      EXPECT_TRUE(calc_leg_phase_state(kFiveLegStartPhase, five_leg_relative_phase<double>(i, g),
-                                       kFiveLegMinDutyFactor).support);
-    }
-  }
 }
 
 class FiveLegModels : public ::testing::Test {

@@ -4,7 +4,6 @@
 
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -72,10 +71,8 @@ double travel(const WalkRun& r, double t0, bool rotation) {
 // feet are down (four, measured), S_M stays positive, no foot on the ground slides (the
 // transition and the five-leg gait move support feet only as the body moves), the parked
 // leg never touches down again, and the robot travels at least 60 % of what six legs do
-// after 10 s under the same command (measured 63–77 %); the transition itself never lets
-// S_M below the lift-off threshold.  One case is known to halt instead
-// (crab 30° with leg 5 parked: docs/gait.md, "Walking on five legs"): it must halt on its
-// own guard, safely, naming the leg that could not lift.
+// after 10 s under the same command (measured 63–82 %); the transition itself never lets
+// S_M below the lift-off threshold.
 TEST(KinematicFiveLegs, HipEncoderFaultWalksOnForEveryLegAndCommand) {
   const std::array<Command, 5> commands{{{"forward", {0.01, 0.0, 0.0, 0.0}},
                                          {"crab 30", {0.00866, 0.005, 0.0, 0.0}},
@@ -90,18 +87,12 @@ TEST(KinematicFiveLegs, HipEncoderFaultWalksOnForEveryLegAndCommand) {
     ASSERT_FALSE(six.halt.halted) << c.name;
     const double six_travel = travel(six, kFault, rotation);
     for (int leg = 1; leg <= 6; ++leg) {
-      const bool known_halt = std::string(c.name) == "crab 30" && leg == 5;
       const WalkRun r = walk(c.I, kT, {hip(kFault, leg)});
       const std::string what = std::string(c.name) + ", leg " + std::to_string(leg);
-      if (known_halt) {
-        ASSERT_TRUE(r.halt.halted) << what;
-        EXPECT_NE(r.halt.reason.find("lifting it would leave S_M"), std::string::npos) << what << ": " << r.halt.reason;
-      } else {
-        ASSERT_FALSE(r.halt.halted) << what << ": " << r.halt.reason;
-        ASSERT_EQ(r.parked, leg) << what;
-        ASSERT_TRUE(std::isfinite(r.resumed)) << what;
-        EXPECT_GE(travel(r, kFault, rotation), 0.6 * six_travel) << what;
-      }
+      ASSERT_FALSE(r.halt.halted) << what << ": " << r.halt.reason;
+      ASSERT_EQ(r.parked, leg) << what;
+      ASSERT_TRUE(std::isfinite(r.resumed)) << what;
+      EXPECT_GE(travel(r, kFault, rotation), 0.6 * six_travel) << what;
       const std::size_t g = static_cast<std::size_t>(leg - 1);
       std::array<bool, 6> on{};
       std::array<Eigen::Vector3d, 6> p0;
@@ -138,22 +129,19 @@ TEST(KinematicFiveLegs, HipEncoderFaultWalksOnForEveryLegAndCommand) {
 
 // Every heading α in 1° steps, at the speed that gives the five-leg bound β = 4/5
 // (U_max/4) on even degrees and at 0.4 of it (β ≈ 0.91) on odd ones, the parked leg cycling
-// through 1 … 6 with α: after the fault (5 s, the input filter settled) the ground feet stay
-// put, at least three are down and the projected COM is inside their polygon (S_M > 0) —
-// or the run halts on its own lift-off guard (counted; docs/gait.md lists how many).
+// through 1 … 6 with α: the robot walks on, and after the fault (5 s, the input filter
+// settled) the ground feet stay put, at least three are down (four, measured) and the
+// projected COM is inside their polygon (S_M > 0; 0.017 at the least, measured).
 TEST(KinematicFiveLegs, EveryHeadingKeepsFeetFixedAndTheComInside) {
   const double u_max = test::shipped_robot().u_max;
-  int halts = 0;
   for (int deg = 0; deg < 360; ++deg) {
     const double a = deg * std::acos(-1.0) / 180.0;
     const double v = (deg % 2 == 0 ? 1.0 : 0.4) * u_max / 4.0 * (1.0 - 1e-9);
     const int leg = deg % 6 + 1;
     const WalkRun r = walk({v * std::cos(a), v * std::sin(a), 0.0, 0.0}, 30.0, {hip(5.0, leg)});
     const std::string what = "alpha " + std::to_string(deg) + " deg, leg " + std::to_string(leg);
-    if (r.halt.halted) {
-      ++halts;
-      EXPECT_NE(r.halt.reason.find("lifting it would leave S_M"), std::string::npos) << what << ": " << r.halt.reason;
-    }
+    ASSERT_FALSE(r.halt.halted) << what << ": " << r.halt.reason;
+    ASSERT_EQ(r.parked, leg) << what;
     std::array<bool, 6> on{};
     std::array<Eigen::Vector3d, 6> p0;
     p0.fill(Eigen::Vector3d::Zero());
@@ -173,7 +161,6 @@ TEST(KinematicFiveLegs, EveryHeadingKeepsFeetFixedAndTheComInside) {
       ASSERT_GT(row.stability_margin, 0.0) << what << " t " << row.t;
     }
   }
-  std::printf("five-leg headings: %d of 360 runs halted on the lift-off guard\n", halts);
 }
 
 // A second fault while degraded halts, and the halt names both legs.

@@ -4,8 +4,9 @@
 /// (docs/gait.md, "Walking on five legs").
 ///
 /// With leg g parked the five remaining legs take turns in a single wave around the body,
-/// starting from the neighbour after the gap (leg numbers increasing, mod 6):
-///     seq_k = ((g − 1 + 1 + k) mod 6) + 1,   k = 0 … 4,
+/// starting from the neighbour after the gap in the ring's sense σ = ±1 (+1: leg numbers
+/// increasing, mod 6):
+///     seq_k = ((g − 1 + σ (1 + k)) mod 6) + 1,   k = 0 … 4,
 ///     ψ_{seq_k} = k / 5                                                 (five-leg ψ)
 /// A leg's transfer is φ_L ∈ (β, 1] (eq. 3.21), one (1 − β) of a cycle; consecutive legs'
 /// transfers start 1/5 apart, so with β ≥ 4/5 no two transfers overlap: at most one leg is
@@ -17,6 +18,7 @@
 ///
 /// Real-time safe: no allocation, no exceptions, no loops beyond the six legs.
 #include <cassert>
+#include <cmath>
 
 #include "hexplorer/gait/leg_numbering.hpp"
 #include "hexplorer/gait/modulo.hpp"
@@ -27,23 +29,34 @@ namespace hexplorer::gait {
 inline constexpr double kFiveLegMinDutyFactor = 0.8;
 
 /// k ∈ {0 … 4}: leg i's place in the five-leg sequence with leg `parked` out
-/// (both 1 … 6, i ≠ parked).
-constexpr int five_leg_sequence_index(int i, int parked) noexcept {
-  return ((i - parked) % 6 + 6) % 6 - 1;
+/// (both 1 … 6, i ≠ parked), ring sense σ = ±1.
+constexpr int five_leg_sequence_index(int i, int parked, int sense = 1) noexcept {
+  return ((sense * (i - parked)) % 6 + 6) % 6 - 1;
 }
 
-/// The leg at place k (0 … 4) of the sequence with leg `parked` out.
-constexpr int five_leg_sequence_leg(int k, int parked) noexcept {
-  return (parked - 1 + 1 + k) % 6 + 1;
+/// The leg at place k (0 … 4) of the sequence with leg `parked` out, ring sense σ = ±1.
+constexpr int five_leg_sequence_leg(int k, int parked, int sense = 1) noexcept {
+  return ((parked - 1 + sense * (1 + k)) % 6 + 6) % 6 + 1;
 }
 
 /// ψ_i of the five-leg wave gait (see the file comment), in [0, 1).  The parked leg has no
 /// phase; asked for it, this returns 0.
 template <typename S>
-S five_leg_relative_phase(int i, int parked) noexcept {
+S five_leg_relative_phase(int i, int parked, int sense = 1) noexcept {
   assert(i >= 1 && i <= kNumGaitLegs && parked >= 1 && parked <= kNumGaitLegs);
   if (i == parked) return S(0);
-  return S(five_leg_sequence_index(i, parked)) / S(5);
+  return S(five_leg_sequence_index(i, parked, sense)) / S(5);
+}
+
+/// The ring sense for heading α with leg `parked` out: −1 when the heading lies on the
+/// positive side of the gap's direction θ_g (sin(α − θ_g) > 0), +1 otherwise.  Measured
+/// (docs/gait.md, "Walking on five legs"): with σ = +1 the lift of the gap's neighbour
+/// that comes last in the ring has no margin the body can sway to for headings 136°–160°
+/// from the gap; the mirror sense mirrors that band.
+template <typename S>
+int five_leg_ring_sense(const S& alpha, int parked) noexcept {
+  using std::sin;
+  return value_of(sin(alpha - leg_heading_angle<S>(parked))) > 0.0 ? -1 : 1;
 }
 
 /// The kinematic phase (mod 1) at which the five-leg gait starts with every leg on the

@@ -124,6 +124,7 @@ struct LegGaitModelTpl {
   /// 0: the six-leg gait (ψ_i of eq. 3.18); 1 … 6: that leg is parked and this leg follows
   /// the five-leg wave gait (five_leg_phase.hpp).
   int parked_leg = 0;
+  int parked_sense = 1;  ///< the five-leg ring's sense σ (five_leg_phase.hpp)
   /// Where transfer targets are kept (below): the CWV, or with `has_target_region` a larger
   /// reachable region (the five-leg gait's CWV'_j lies inside the six-leg CWV, and a foot
   /// the body swayed out of CWV'_j must lift where it stands, not be pulled along the ground).
@@ -217,7 +218,7 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
   st.direction = b.direction;
   st.since_broadcast = S(0);
   st.psi = m.parked_leg == 0 ? relative_phase(b.alpha, b.beta, m.index)  // (3.18)
-                             : five_leg_relative_phase<S>(m.index, m.parked_leg);
+                             : five_leg_relative_phase<S>(m.index, m.parked_leg, m.parked_sense);
   const S phi_L_before = st.phase.phi_L;
   st.phase = calc_leg_phase_state(b.phi, st.psi, b.beta);        // (3.20–3.23)
   // ψ_i moves with α and β; when it moves faster than φ, a leg that has just touched

@@ -94,6 +94,7 @@ class KinematicSimulation final : public Simulation {
   /// The smallest S_M of the transition's lift-offs and sways.
   double transition_min_margin() const { return deg_.min_margin; }
   int sways() const { return deg_.sways; }
+  int ring_sense() const { return five_models_.legs[0].parked_sense; }
   const std::array<gait::FiveLegPlan, 6>& five_leg_plans() const { return plans_; }
 
  private:
@@ -166,6 +167,7 @@ class KinematicSimulation final : public Simulation {
   Halt halt_;
   TelemetryRow row_;
   std::array<gait::FiveLegPlan, 6> plans_{};
+  gait::GaitModels five_models_;  ///< the parked leg's plan with the ring sense chosen at the walk's start
   std::vector<bool> fault_applied_;
   Degraded deg_;
 };
