@@ -21,6 +21,9 @@ JointCoords as_joint(const Eigen::Vector3d& v) { return {v(0), v(1), v(2)}; }
 constexpr double kStepTolerance = 0.002;
 /// A shift or sway stops this far inside a foot's CWV [m].
 constexpr double kReachMargin = 0.002;
+/// The most gait ticks in a row a lift waits for a foot coming down: 2 s, in which the height
+/// loop (at U_max) lowers a late foot 10 cm, 2.5 times the 4 cm lift.
+constexpr int kMaxWaitTicks = 20;
 }  // namespace
 
 const char* degraded_phase_name(DegradedPhase p) {
@@ -115,17 +118,28 @@ void KinematicSimulation::guard_lift_off(double phi_before) {
     if (j == deg_.leg || !legs_[k].phase.support) continue;
     const double phi_L = gait::leg_phase(brain_.phi, legs_[k].psi);
     if (!(phi_L > brain_.beta) || !(legs_[k].phase.phi_L <= brain_.beta)) continue;
-    // Leg j lifts next tick.  A foot that is still coming down (its leg in support by phase,
-    // late because φ stepped past its touch-down) lands first: the lift waits a tick, φ
-    // held, while the height loop lowers that foot at U_max.
+    // Leg j lifts next tick.  A foot still in the air (its transfer trailing φ, which
+    // stepped ahead when a leg at its boundary asked for it) lands first: the lift waits, φ
+    // advancing only to just before j's lift-off, the body and the support feet still, while
+    // the late foot comes down (its trajectory, or the height loop at U_max).
     bool others_down = true;
     for (std::size_t o = 0; o < 6; ++o)
       if (o != k && static_cast<int>(o) + 1 != deg_.leg && !in_contact(o)) others_down = false;
     if (!others_down) {
+      // Bounded: a foot that has not come down in kMaxWaitTicks is not coming.
+      if (++deg_.wait_run > kMaxWaitTicks) {
+        stop(j, fmt::format("leg {}: its lift waited {:.1f} s for a foot that did not come down: halted", j,
+                            kMaxWaitTicks * models_.brain.dt));
+        return;
+      }
+      const double cap = phi_before + std::max(0.0, legs_[k].beta - legs_[k].phase.phi_L - gait::kPhaseNudge);
+      const double phi_new = std::min(brain_.phi, cap);
       hold_for_a_tick(phi_before);
+      brain_.phi = std::max(phi_before, phi_new);
       ++deg_.waits;
       return;
     }
+    deg_.wait_run = 0;
     // Its transfer lasts (1 − β) of a cycle at the phase rate just granted; the COM travels
     // with the command meanwhile.
     const double rate = (brain_.phi - phi_before) / models_.brain.dt;
@@ -373,6 +387,9 @@ void KinematicSimulation::resume_on_five() {
   }
   // Every leg down: the last of the sequence has just touched down, the first lifts next.
   brain_.phi = std::floor(brain_.phi) + 1.0 + gait::kFiveLegStartPhase;
+  // β at once at least the five-leg bound: its rate limit (brain_step) guards transfer legs
+  // a rising β would turn into support legs, and here every leg is in support.
+  brain_.beta = std::max(brain_.beta, gait::kFiveLegDutyFactorFloor);
   brain_.commanded = gait::BodyInputs{};
   deg_.phase = DegradedPhase::kWalking;
   deg_.resumed = t_;

@@ -141,7 +141,7 @@ bool make_five_leg_plans(const RobotModel& robot, const GaitModels& six, const F
     p = FiveLegPlan{};
     p.parked = g;
     p.models = six;
-    p.models.brain.beta_min = kFiveLegMinDutyFactor;
+    p.models.brain.beta_min = kFiveLegDutyFactorFloor;
     p.models.brain.beta_before_governor = true;
     p.body_shift = -best.d * u_g;
     p.draw = best.w;

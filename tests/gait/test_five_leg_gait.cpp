@@ -102,7 +102,7 @@ TEST_F(FiveLegModels, ShrunkWorkspacesLieInsideTheSixLegOnes) {
 }
 
 // The body offset points away from the gap (toward the centroid of the five remaining
-// workspace centres) and the brain lets through only β ≥ 4/5.
+// workspace centres) and the brain lets through only β ≥ 4/5 plus its margin.
 TEST_F(FiveLegModels, BodyShiftPointsTowardTheFiveFootholdCentroid) {
   for (const FiveLegPlan& p : plans) {
     Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
@@ -113,7 +113,8 @@ TEST_F(FiveLegModels, BodyShiftPointsTowardTheFiveFootholdCentroid) {
     ASSERT_GT(p.body_shift.norm(), 0.0);
     EXPECT_GT(p.body_shift.normalized().dot(centroid.normalized()), std::cos(1e-6));
     EXPECT_LE(p.body_shift.norm(), centroid.norm() + 1e-12);
-    EXPECT_DOUBLE_EQ(p.models.brain.beta_min, kFiveLegMinDutyFactor);
+    EXPECT_DOUBLE_EQ(p.models.brain.beta_min, kFiveLegDutyFactorFloor);
+    EXPECT_GT(p.models.brain.beta_min, kFiveLegMinDutyFactor);
   }
 }
 

@@ -128,7 +128,8 @@ TEST(KinematicFiveLegs, HipEncoderFaultWalksOnForEveryLegAndCommand) {
 }
 
 // Every heading α in 1° steps, at the speed that gives the five-leg bound β = 4/5
-// (U_max/4) on even degrees and at 0.4 of it (β ≈ 0.91) on odd ones, the parked leg cycling
+// (U_max/4, which the brain scales to its floor β = 0.82) on even degrees and at 0.4 of it
+// (β ≈ 0.91) on odd ones, the parked leg cycling
 // through 1 … 6 with α: the robot walks on, and after the fault (5 s, the input filter
 // settled) the ground feet stay put, at least three are down (four, measured) and the
 // projected COM is inside their polygon (S_M > 0; 0.017 at the least, measured).

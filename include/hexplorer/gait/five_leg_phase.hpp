@@ -27,6 +27,11 @@ namespace hexplorer::gait {
 
 /// The smallest duty factor of the five-leg wave gait: one leg in transfer at a time.
 inline constexpr double kFiveLegMinDutyFactor = 0.8;
+/// The floor the five-leg brain keeps β above: the bound plus a fiftieth of a cycle, so one
+/// leg's touch-down (φ_L = 1) and the next leg's lift-off (φ_L = β, 1/5 later in ψ) never
+/// fall on one φ — a lift held back for a late foot (docs/gait.md) lets φ run on to that
+/// foot's support, and the height loop brings it down.
+inline constexpr double kFiveLegDutyFactorFloor = kFiveLegMinDutyFactor + 0.02;
 
 /// k ∈ {0 … 4}: leg i's place in the five-leg sequence with leg `parked` out
 /// (both 1 … 6, i ≠ parked), ring sense σ = ±1.

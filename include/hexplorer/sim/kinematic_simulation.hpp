@@ -123,6 +123,7 @@ class KinematicSimulation final : public Simulation {
     double min_margin = std::numeric_limits<double>::infinity();
     int sways = 0;
     int waits = 0;  ///< gait ticks a lift waited for the last foot to land
+    int wait_run = 0;  ///< consecutive such ticks
   };
   const gait::GaitModels& active_models() const;
   void apply_faults();
