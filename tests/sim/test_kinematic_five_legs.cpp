@@ -132,7 +132,7 @@ TEST(KinematicFiveLegs, HipEncoderFaultWalksOnForEveryLegAndCommand) {
 // (β ≈ 0.91) on odd ones, the parked leg cycling
 // through 1 … 6 with α: the robot walks on, and after the fault (5 s, the input filter
 // settled) the ground feet stay put, at least three are down (four, measured) and the
-// projected COM is inside their polygon (S_M > 0; 0.017 at the least, measured).
+// projected COM is inside their polygon (S_M > 0; 0.016 at the least, measured).
 TEST(KinematicFiveLegs, EveryHeadingKeepsFeetFixedAndTheComInside) {
   const double u_max = test::shipped_robot().u_max;
   for (int deg = 0; deg < 360; ++deg) {
