@@ -245,8 +245,6 @@ bool validate_run(const Run& r, std::string* why) {
     return false;
   if (w.drive_spread && !check_in(*w.drive_spread, ranges::kDriveSpread, "world.drive_spread", why)) return false;
   if (w.gravity && !check_in(*w.gravity, ranges::kGravity, "world.gravity", why)) return false;
-  if (!r.faults.empty() && r.backend == "kinematic")
-    return bad(why, "faults", "the kinematic backend has no drives to fault (faults need backend plant or bullet)");
   for (std::size_t k = 0; k < r.faults.size(); ++k) {
     sim::PlantFault pf;
     std::string err;

@@ -166,7 +166,6 @@ TEST(CampaignManifest, MalformedLinesAreRefusedWithFileLineAndField) {
       {with(R"("commands":{"vx":0.01,"vz":0,"wy":0,"heave":0})", R"("commands":[{"t":0,"vx":0,"vz":0,"wy":2}])"),
        "field 'commands[0].wy': 2 is outside [-0.5, 0.5] rad/s"},
       {with(R"("commands":{"vx":0.01,"vz":0,"wy":0,"heave":0})", R"("commands":"forward")"), "field 'commands': wants a constant"},
-      {with(R"("faults":[])", R"("faults":["1:2:hip-encoder"])"), "field 'faults': the kinematic backend has no drives"},
       {sub(with(R"("backend":"kinematic")", R"("backend":"plant")"), R"("faults":[])", R"("faults":["1:7:estop"])"),
        "field 'faults[0]': --inject-fault '1:7:estop': the leg 7 is not in 1..6"},
       {with(R"("faults":[])", R"("faults":[], "extra":1)"), "field 'extra': unknown field"},
