@@ -75,7 +75,7 @@ void KinematicSimulation::apply_faults() {
   }
 }
 
-double KinematicSimulation::margin_without(int without) const {
+gait::SupportPolygon<double> KinematicSimulation::ground_polygon_without(int without) const {
   std::array<gait::GroundPoint<double>, 6> feet{};
   std::array<bool, 6> on{};
   for (std::size_t k = 0; k < 6; ++k) {
@@ -83,19 +83,16 @@ double KinematicSimulation::margin_without(int without) const {
     feet[k] = gait::GroundPoint<double>(p.x(), p.z());
     on[k] = static_cast<int>(k) + 1 != without && in_contact(k);
   }
-  return gait::stability_margin(gait::support_polygon(feet, on), gait::GroundPoint<double>(pose_.x, pose_.z),
+  return gait::support_polygon(feet, on);
+}
+
+double KinematicSimulation::margin_without(int without) const {
+  return gait::stability_margin(ground_polygon_without(without), gait::GroundPoint<double>(pose_.x, pose_.z),
                                 foothold_radius_);
 }
 
 double KinematicSimulation::lift_margin(int j) const {
-  std::array<gait::GroundPoint<double>, 6> feet{};
-  std::array<bool, 6> on{};
-  for (std::size_t k = 0; k < 6; ++k) {
-    const Eigen::Vector3d p = foot_world(k);
-    feet[k] = gait::GroundPoint<double>(p.x(), p.z());
-    on[k] = static_cast<int>(k) + 1 != j && in_contact(k);
-  }
-  const gait::SupportPolygon<double> poly = gait::support_polygon(feet, on);
+  const gait::SupportPolygon<double> poly = ground_polygon_without(j);
   const gait::GroundPoint<double> c0(pose_.x, pose_.z);
   const double a = gait::stability_margin(poly, c0, foothold_radius_);
   const double b = gait::stability_margin(poly, gait::GroundPoint<double>(c0 + deg_.lift_travel), foothold_radius_);

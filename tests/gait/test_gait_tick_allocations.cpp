@@ -19,61 +19,17 @@ using hexplorer::test::g_counting;
 namespace hexplorer {
 namespace {
 
-TEST(GaitTick, ThousandTicksAllocateNothing) {
-  for (gait::MarginMethod margin :
-       {gait::MarginMethod::kFirstOrder, gait::MarginMethod::kQuadratic, gait::MarginMethod::kExact})
-    for (gait::FootholdMethod foothold : {gait::FootholdMethod::kCircle, gait::FootholdMethod::kMargin}) {
-      gait::GaitConfig c;
-      c.margin = margin;
-      c.foothold = foothold;
-      const gait::GaitModels g = test::shipped_gait(c);
-      gait::BrainState brain;
-      gait::brain_reset(g.brain, brain);
-      std::array<gait::LegGaitState, 6> legs{};
-      std::array<Eigen::Vector3d, 6> feet{};
-      for (int i = 0; i < 6; ++i) {
-        const gait::LegGaitModel& m = g.legs[static_cast<std::size_t>(i)];
-        feet[static_cast<std::size_t>(i)] = Eigen::Vector3d(m.centre(0), m.y_support, m.centre(1));
-        gait::leg_gait_reset(m, legs[static_cast<std::size_t>(i)], feet[static_cast<std::size_t>(i)]);
-      }
-      g_allocations = 0;
-      g_counting = true;
-      double sink = 0.0;
-      for (int tick = 0; tick < 1000; ++tick) {
-        // A command that turns and changes heading, so legs switch and footholds move.
-        const double s = 0.001 * tick;
-        const gait::BodyInputs raw{0.015 * std::cos(s), 0.015 * std::sin(s), 0.05 * std::cos(3 * s), 0.0};
-        const gait::GaitBroadcast b = gait::brain_step(g.brain, brain, raw);
-        std::array<double, 6> est{};
-        std::array<bool, 6> valid{};
-        for (std::size_t i = 0; i < 6; ++i) {
-          const gait::LegGaitOutput o = gait::leg_gait_step(g.legs[i], legs[i], b, feet[i], false);
-          est[i] = o.phi_estimate;
-          valid[i] = true;
-          const gait::LegMotionCommand cmd = gait::leg_motion_command(g.legs[i], legs[i], feet[i], 0.05);
-          // Follow the command crudely so the feet move through the workspace.
-          if (cmd.support) feet[i] += cmd.v_LegFoot * b.dt;
-          else feet[i] = cmd.p_target;
-          sink += feet[i].sum();
-        }
-        gait::brain_collect(g.brain, brain, est, valid);
-      }
-      g_counting = false;
-      EXPECT_EQ(g_allocations.load(), 0) << gait::margin_method_name(margin) << " / "
-                                         << gait::foothold_method_name(foothold);
-      EXPECT_TRUE(std::isfinite(sink));
-      EXPECT_GT(brain.phi, 1.0);  // the gait really cycled
-    }
-}
+struct TickRun {
+  long allocations = 0;
+  double sink = 0.0;
+  double phi = 0.0;
+};
 
-// The same with the five-leg models (leg 5 parked: the five-leg ψ, the shrunk CWVs, the
-// six-leg CWV as the transfer targets' region, β from the ungoverned command).
-TEST(GaitTick, FiveLegTicksAllocateNothing) {
-  const gait::GaitModels six = test::shipped_gait();
-  std::array<gait::FiveLegPlan, 6> plans;
-  std::string why;
-  ASSERT_TRUE(gait::make_five_leg_plans(test::shipped_robot(), six, {}, plans, &why)) << why;
-  const gait::GaitModels& g = plans[4].models;
+/// A thousand gait ticks (brain step, the legs' steps and motion commands, the brain's
+/// collect) with the feet following the commands crudely, leg `parked` (0: none) left out,
+/// under a command of speed `v` and yaw amplitude `w` that turns and changes heading (legs
+/// switch, footholds move); the allocations counted over the ticks only.
+TickRun thousand_ticks(const gait::GaitModels& g, int parked, double v, double w) {
   gait::BrainState brain;
   gait::brain_reset(g.brain, brain);
   std::array<gait::LegGaitState, 6> legs{};
@@ -83,31 +39,57 @@ TEST(GaitTick, FiveLegTicksAllocateNothing) {
     feet[i] = Eigen::Vector3d(m.centre(0), m.y_support, m.centre(1));
     gait::leg_gait_reset(m, legs[i], feet[i]);
   }
+  TickRun r;
   g_allocations = 0;
   g_counting = true;
-  double sink = 0.0;
   for (int tick = 0; tick < 1000; ++tick) {
     const double s = 0.001 * tick;
-    const gait::BodyInputs raw{0.01 * std::cos(s), 0.01 * std::sin(s), 0.02 * std::cos(3 * s), 0.0};
+    const gait::BodyInputs raw{v * std::cos(s), v * std::sin(s), w * std::cos(3 * s), 0.0};
     const gait::GaitBroadcast b = gait::brain_step(g.brain, brain, raw);
     std::array<double, 6> est{};
     std::array<bool, 6> valid{};
     for (std::size_t i = 0; i < 6; ++i) {
-      if (i == 4) continue;  // parked: no estimate
+      if (static_cast<int>(i) + 1 == parked) continue;  // parked: no estimate
       const gait::LegGaitOutput o = gait::leg_gait_step(g.legs[i], legs[i], b, feet[i], false);
       est[i] = o.phi_estimate;
       valid[i] = true;
       const gait::LegMotionCommand cmd = gait::leg_motion_command(g.legs[i], legs[i], feet[i], 0.05);
       if (cmd.support) feet[i] += cmd.v_LegFoot * b.dt;
       else feet[i] = cmd.p_target;
-      sink += feet[i].sum();
+      r.sink += feet[i].sum();
     }
     gait::brain_collect(g.brain, brain, est, valid);
   }
   g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
-  EXPECT_TRUE(std::isfinite(sink));
-  EXPECT_GT(brain.phi, 1.0);
+  r.allocations = static_cast<long>(g_allocations.load());
+  r.phi = brain.phi;
+  return r;
+}
+
+TEST(GaitTick, ThousandTicksAllocateNothing) {
+  for (gait::MarginMethod margin :
+       {gait::MarginMethod::kFirstOrder, gait::MarginMethod::kQuadratic, gait::MarginMethod::kExact})
+    for (gait::FootholdMethod foothold : {gait::FootholdMethod::kCircle, gait::FootholdMethod::kMargin}) {
+      gait::GaitConfig c;
+      c.margin = margin;
+      c.foothold = foothold;
+      const TickRun r = thousand_ticks(test::shipped_gait(c), 0, 0.015, 0.05);
+      EXPECT_EQ(r.allocations, 0) << gait::margin_method_name(margin) << " / " << gait::foothold_method_name(foothold);
+      EXPECT_TRUE(std::isfinite(r.sink));
+      EXPECT_GT(r.phi, 1.0);  // the gait really cycled
+    }
+}
+
+// The same with the five-leg models (leg 5 parked: the five-leg ψ, the shrunk CWVs, the
+// six-leg CWV as the transfer targets' region, β from the ungoverned command).
+TEST(GaitTick, FiveLegTicksAllocateNothing) {
+  std::array<gait::FiveLegPlan, 6> plans;
+  std::string why;
+  ASSERT_TRUE(gait::make_five_leg_plans(test::shipped_robot(), test::shipped_gait(), {}, plans, &why)) << why;
+  const TickRun r = thousand_ticks(plans[4].models, 5, 0.01, 0.02);
+  EXPECT_EQ(r.allocations, 0);
+  EXPECT_TRUE(std::isfinite(r.sink));
+  EXPECT_GT(r.phi, 1.0);
 }
 
 }  // namespace

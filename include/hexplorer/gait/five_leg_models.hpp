@@ -12,8 +12,9 @@
 ///  * (d, w) are chosen on a grid to maximize the smallest four-leg stability margin with
 ///    the feet on the centres c'_j, subject to s_j ≥ `min_cwv_scale` (strokes at least that
 ///    fraction of six legs').
-/// The brain of the five-leg set lets through only commands with β ≥ 4/5 (eq. 3.12 with
-/// the one-leg-in-transfer bound, five_leg_phase.hpp).
+/// The brain of the five-leg set lets through only commands with β ≥ 0.82 (eq. 3.12 with the
+/// one-leg-in-transfer bound 4/5 and its margin, five_leg_phase.hpp) and takes β from the
+/// command before the speed governor's scale (brain.hpp, beta_before_governor).
 #include <array>
 #include <string>
 
@@ -36,7 +37,7 @@ struct FiveLegConfig {
 /// The five-leg gait with leg `parked` out.
 struct FiveLegPlan {
   int parked = 0;                           ///< 1 … 6
-  GaitModels models;                        ///< legs: parked_leg set, CWV'_j; brain: β ≥ 4/5
+  GaitModels models;                        ///< legs: parked_leg set, CWV'_j; brain: β ≥ 0.82
   Eigen::Vector2d body_shift = Eigen::Vector2d::Zero();  ///< body offset in {B} (x, z) [m]
   double draw = 0.0;                        ///< the neighbours' draw toward the gap [m]
   double design_margin = 0.0;               ///< smallest four-leg S_M on the centres c'_j

@@ -19,6 +19,7 @@
 #include "hexplorer/sim/body_motion.hpp"
 #include "hexplorer/gait/five_leg_models.hpp"
 #include "hexplorer/gait/gait_builder.hpp"
+#include "hexplorer/gait/stability_margin.hpp"
 #include "hexplorer/kinematics/kinematics.hpp"
 #include "hexplorer/sim/halt.hpp"
 #include "hexplorer/sim/simulation.hpp"
@@ -39,11 +40,13 @@ struct KinematicSimulationConfig {
   double transition_speed = 0.01;
 };
 
-/// The kinematic simulation's degraded mode (kinematic_degraded.cpp): after a fault that
-/// leaves the leg able to lift, the gait stops with every healthy foot down, the body shifts
-/// away from the faulty leg along its foot's ray (the hip braked, so the screws alone keep
-/// that foot planted), the faulty leg lifts clear and parks, the five others step one at a
-/// time onto the five-leg gait's start footholds, and the five-leg gait resumes.
+/// The kinematic simulation's degraded mode (kinematic_degraded.cpp; docs/gait.md, "Walking
+/// on five legs"): after a fault that leaves the leg able to lift, the gait stops with every
+/// foot down, the five healthy legs step one at a time (the faulty foot still bearing load)
+/// to where the shift will carry them onto the five-leg footholds, the body shifts away from
+/// the faulty leg along its foot's ray (the hip braked, so the screws alone keep that foot
+/// planted), the faulty leg lifts clear and parks, and the five-leg gait resumes with a
+/// lift-off guard (wait, sway, or halt).
 enum class DegradedPhase { kNone, kStopping, kShifting, kParking, kStepping, kSwaying, kWalking };
 const char* degraded_phase_name(DegradedPhase p);
 
@@ -132,6 +135,8 @@ class KinematicSimulation final : public Simulation {
   /// A sway before leg `lifted_leg` lifts, then `then`; `second`: the other direction.
   bool start_sway(int lifted_leg, DegradedPhase then, bool second);
   void resume_on_five();
+  /// The polygon of the feet on the ground but `without` (0: none), {W}.
+  gait::SupportPolygon<double> ground_polygon_without(int without) const;
   /// S_M of the feet on the ground but `without` (0: none), COM on the body axis.
   double margin_without(int without) const;
   /// The smaller S_M of leg j's lift: at its start, and with the COM moved by
