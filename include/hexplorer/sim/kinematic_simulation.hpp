@@ -76,7 +76,9 @@ class KinematicSimulation final : public Simulation {
   double fall_time() const override;
   const std::string& fall_reason() const override;
   const TelemetryRow& last_row() const override { return row_; }
-  const gait::GaitModels& gait_models() const override { return models_; }
+  /// The models the gait walks with now: the six-leg ones, or the five-leg plan's once it
+  /// walks on five legs (so the app's command-limit line names the five-leg β floor).
+  const gait::GaitModels& gait_models() const override { return active_models(); }
   const gait::BrainState& gait_state() const override { return brain_; }
   const gait::LegGaitState& leg_state(LegSlot s) const { return legs_[s.index()]; }
   const RobotModel& robot() const override { return robot_; }
