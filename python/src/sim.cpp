@@ -17,6 +17,7 @@
 #include <nanobind/stl/vector.h>
 
 #include "bindings.hpp"
+#include "hexplorer/control/leg_fault_policy.hpp"
 #include "hexplorer/gait/gait_builder.hpp"
 #include "hexplorer/sim/command_limits.hpp"
 #include "hexplorer/sim/command_schedule.hpp"
@@ -83,7 +84,7 @@ struct RunOptions {
 
 const char* const kOptionNames =
     "margin, foothold, cwv_scale, signed_period, seed, u_max, no_homing_telemetry, inject_fault, after_halt, "
-    "telemetry_rate, friction, mass_scale, payload, drive_spread, sensor_noise, gravity, start";
+    "telemetry_rate, friction, mass_scale, payload, drive_spread, sensor_noise, gravity, start, on_leg_fault";
 
 RunOptions parse_options(const std::string& backend, const nb::kwargs& kw) {
   RunOptions o;
@@ -144,6 +145,10 @@ RunOptions parse_options(const std::string& backend, const nb::kwargs& kw) {
       std::string why;
       if (!sim::parse_sensor_noise(nb::cast<std::string>(value), n, &why)) throw Error(opt + ": " + why);
       o.sim.world.sensor_noise = n;
+    } else if (k == "on_leg_fault") {
+      const std::string text = nb::cast<std::string>(value);
+      if (!control::parse_leg_fault_policy(text, o.sim.on_leg_fault))
+        throw Error(opt + ": wants halt or walk-on (got '" + text + "')");
     } else if (k == "start") {
       const std::string text = nb::cast<std::string>(value);
       if (!sim::parse_start(text, o.sim.start)) throw Error(opt + ": wants bringup or standing (got '" + text + "')");

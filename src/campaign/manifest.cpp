@@ -274,8 +274,6 @@ bool validate_run(const Run& r, std::string* why) {
     if (w.drive_spread) return refuse("world.drive_spread", "plant or bullet");
     if (w.sensor_noise) return refuse("world.sensor_noise", "plant or bullet");
   }
-  if (!r.faults.empty() && r.backend == "kinematic")
-    return bad(why, "faults", "the kinematic backend has no drives to fault (faults need backend plant or bullet)");
   for (std::size_t k = 0; k < r.faults.size(); ++k) {
     sim::PlantFault pf;
     std::string err;

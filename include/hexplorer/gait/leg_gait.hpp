@@ -18,6 +18,7 @@
 #include <cstdint>
 
 #include "hexplorer/gait/brain.hpp"
+#include "hexplorer/gait/five_leg_phase.hpp"
 #include "hexplorer/gait/foothold.hpp"
 #include "hexplorer/gait/phase.hpp"
 #include "hexplorer/gait/relative_phase.hpp"
@@ -120,6 +121,15 @@ struct LegGaitModelTpl {
   /// toward the workspace centre by κ = 1 / (1 + ω_turn T), ω_turn [rad/s] the rate at which
   /// the support-foot velocity at the centre turns between broadcasts.  T [s]; 0 disables.
   S foothold_turn_time{S(2.0)};
+  /// 0: the six-leg gait (ψ_i of eq. 3.18); 1 … 6: that leg is parked and this leg follows
+  /// the five-leg wave gait (five_leg_phase.hpp).
+  int parked_leg = 0;
+  int parked_sense = 1;  ///< the five-leg ring's sense σ (five_leg_phase.hpp)
+  /// Where transfer targets are kept (below): the CWV, or with `has_target_region` a larger
+  /// reachable region (the five-leg gait's CWV'_j lies inside the six-leg CWV, and a foot
+  /// the body swayed out of CWV'_j must lift where it stands, not be pulled along the ground).
+  bool has_target_region = false;
+  WorkspacePolygonTpl<S, kWorkspaceVertices> target_region{};
 };
 using LegGaitModel = LegGaitModelTpl<double>;
 
@@ -207,7 +217,8 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
   if (st.direction != b.direction) st.arrived = false;
   st.direction = b.direction;
   st.since_broadcast = S(0);
-  st.psi = relative_phase(b.alpha, b.beta, m.index);             // (3.18)
+  st.psi = m.parked_leg == 0 ? relative_phase(b.alpha, b.beta, m.index)  // (3.18)
+                             : five_leg_relative_phase<S>(m.index, m.parked_leg, m.parked_sense);
   const S phi_L_before = st.phase.phi_L;
   st.phase = calc_leg_phase_state(b.phi, st.psi, b.beta);        // (3.20–3.23)
   // ψ_i moves with α and β; when it moves faster than φ, a leg that has just touched
@@ -518,7 +529,8 @@ LegMotionCommandTpl<S> leg_motion_command(const LegGaitModelTpl<S>& m, const Leg
   if (value_of(c.p_target(1)) < value_of(y_support)) c.p_target(1) = y_support;
   // Likewise horizontally: keep it in the CWV (convex, and inside every slice between the
   // support and clearance heights).
-  const Vec2<S> xz = detail_leg::closest_in_polygon(m.cwv, Vec2<S>(c.p_target(0), c.p_target(2)));
+  const Vec2<S> xz = detail_leg::closest_in_polygon(m.has_target_region ? m.target_region : m.cwv,
+                                                    Vec2<S>(c.p_target(0), c.p_target(2)));
   c.p_target(0) = xz(0);
   c.p_target(2) = xz(1);
   // d(trajectory phase)/dt = (dφ/dt)/((1 − β) span), zero once at the end

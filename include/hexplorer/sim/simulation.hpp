@@ -19,6 +19,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hexplorer/control/leg_fault_policy.hpp"
 #include "hexplorer/gait/gait_builder.hpp"
 #include "hexplorer/kinematics/robot_model.hpp"
 #include "hexplorer/sim/fault_injection.hpp"
@@ -71,6 +72,9 @@ class Simulation {
   virtual const gait::BrainState& gait_state() const = 0;
   /// The telemetry has the motor columns (pwm, brake, fault).
   virtual bool motor_telemetry() const = 0;
+  /// The telemetry has the legs_active and parked_leg columns: the backend can walk on five
+  /// legs and the run injects faults (kinematic).
+  virtual bool legs_active_telemetry() const { return false; }
   /// The feet meet a ground: foot{i}_contact is physical (kinematic, Bullet), not always 0
   /// as for a robot on a stand (plant).
   virtual bool has_ground() const = 0;
@@ -92,7 +96,10 @@ struct SimulationOptions {
   std::uint64_t seed = 1;          ///< plant, bullet: drive parameters and power-on pose
   double u_max = 0.025;            ///< plant, bullet: transfer-foot speed U_max [m/s]
   bool homing_telemetry = true;    ///< plant, bullet: pass the bring-up rows (t < 0)
-  std::vector<PlantFault> faults;  ///< plant, bullet
+  std::vector<PlantFault> faults;  ///< kinematic, plant, bullet
+  /// kinematic: a fault that leaves the leg able to lift parks it and walks on five legs
+  /// (walk-on) or halts (halt); plant, bullet: they halt.
+  control::LegFaultPolicy on_leg_fault = control::LegFaultPolicy::kWalkOn;
   WorldOptions world;              ///< what the backend honours of it (world.hpp); it refuses the rest
   Start start = Start::kBringUp;   ///< plant, bullet (kinematic: it starts standing either way)
 };
