@@ -118,6 +118,7 @@ int main(int argc, char** argv) {
   if (!gait::make_gait_models(robot, gait::GaitConfig{}, gait, &why)) return fail(why);
   control::BrainNodeModel model;
   model.brain = gait.brain;
+  model.legs = control::brain_leg_frames(gait.legs, gait.r_max);
   control::BrainNodeState brain;
   control::brain_node_reset(model, brain);
 

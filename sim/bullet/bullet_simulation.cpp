@@ -233,8 +233,10 @@ bool BulletSimulation::bring_up(const std::function<void(const sim::TelemetryRow
   if (ok) {
     walking_ = true;
     runtime_.start_walk(t_walk0_);
-    // On the ground now: a support foot without contact is a fault from here on.
+    // On the ground now: a support foot without contact searches for the ground and is a
+    // fault once it has not found it; the brain watches the support.
     for (auto& m : runtime_.leg_models()) m.config.expect_ground_contact = true;
+    runtime_.brain_model().config.expect_ground_contact = true;
   } else {
     bring_up_failed_ = true;
     if (fell_) {

@@ -267,7 +267,7 @@ TEST(CanRange, OutOfRangeSaturatesScaledSignals) {
 TEST(CanRange, EnumsOutsideTheirSetAreErrors) {
   Frame f = make(0x123, {1});
   const Frame before = f;
-  EXPECT_EQ(encode(Fault{1, 12, 0, 0, 0.0F, 0.0}, f), Status::kInvalidValue);  // no reason 12
+  EXPECT_EQ(encode(Fault{1, 13, 0, 0, 0.0F, 0.0}, f), Status::kInvalidValue);  // no reason 13
   EXPECT_EQ(encode(Fault{1, 0, 3, 0, 0.0F, 0.0}, f), Status::kInvalidValue);   // no joint 3
   EXPECT_EQ(encode(ModeChange{4, 0, 0}, f), Status::kInvalidValue);
   EXPECT_EQ(encode(SendUpdate{0, 0}, f), Status::kInvalidValue);
@@ -278,7 +278,7 @@ TEST(CanRange, EnumsOutsideTheirSetAreErrors) {
   EXPECT_EQ(f, before);  // nothing written on an error
   // decoding a raw value outside the set
   Fault fault;
-  EXPECT_EQ(decode(make(0x021, {0x0C, 0x00, 0, 0, 0, 0, 0, 0}), fault), Status::kBadValue);  // reason 12
+  EXPECT_EQ(decode(make(0x021, {0x0D, 0x00, 0, 0, 0, 0, 0, 0}), fault), Status::kBadValue);  // reason 13
   EXPECT_EQ(decode(make(0x021, {0x00, 0x03, 0, 0, 0, 0, 0, 0}), fault), Status::kBadValue);  // joint 3
   ModeChange mc;
   EXPECT_EQ(decode(make(0x030, {0x04, 0x00, 0x00}), mc), Status::kBadValue);

@@ -3,7 +3,9 @@
 // the robot and every motor brakes.
 //  - contact lost in support (with `expect_ground_contact`: the ground is emulated by a
 //    sensor hook — the contact switch closes while the leg's gait is in support — and then
-//    taken away under one leg);
+//    taken away under one leg): the leg searches down for it and faults once its search is
+//    exhausted; taken away under three neighbours, the brain halts on the lost support
+//    before their searches run out;
 //  - kinematics: the joint readings stop assembling (a burst of spurious encoder counts:
 //    Newton does not converge), a transfer target beyond a joint limit and one outside the
 //    workspace (a heave the clearance height cannot take), a non-finite target.
@@ -123,11 +125,54 @@ TEST(FaultPaths, ContactLostInSupportHaltsTheRobot) {
   ASSERT_GE(t_braked, 0.0) << "no halt after the contact was lost";
   expect_halted_by(rig, LegNumber(3), FaultReason::kContactLost, FaultDetail::kNone);
   EXPECT_EQ(rig.leg(LegNumber(3)).state().mode_at_fault, LegMode::kWalking);
-  // Debounce (50 ms: 5 ticks without contact), then one brain tick to halt everyone.
-  EXPECT_GE(t_braked - t_lost, lc.contact_debounce);
-  EXPECT_LE(t_braked - t_lost, lc.contact_debounce + 0.03 + 1e-9);
+  // The search first (depth / rate: 0.5 s), then the debounce (50 ms: 5 ticks at the full
+  // depth without contact), then one brain tick to halt everyone.
+  EXPECT_EQ(rig.leg(LegNumber(3)).state().search_depth, lc.contact_search_depth);
+  const double search = lc.contact_search_depth / lc.contact_search_rate;
+  EXPECT_GE(t_braked - t_lost, search + lc.contact_debounce);
+  EXPECT_LE(t_braked - t_lost, search + lc.contact_debounce + 0.03 + 1e-9);
   std::printf("walked %.1f s on the emulated ground; leg 3's contact lost at phi_S %.2f: all braked %.0f ms later\n",
               t_clean, rig.leg(LegNumber(3)).state().gait.phase.phi_S, 1e3 * (t_braked - t_lost));
+}
+
+TEST(FaultPaths, GroundLostUnderThreeNeighboursHaltsOnTheSupportBeforeTheSearchesRunOut) {
+  Rig rig;
+  std::array<bool, 6> ground{true, true, true, true, true, true};
+  rig.make_hardware = [&](plant::Plant& p, LegSlot slot) -> std::unique_ptr<hal::LegHardware> {
+    return std::make_unique<SensorHook>(p, slot, [&](LegSlot k, hal::LegSensors& s) {
+      const LegNodeState& st = rig.legs[k.index()]->state();
+      s.foot_contact = ground[k.index()] && st.mode == LegMode::kWalking && st.gait.phase.support;
+    });
+  };
+  LegNodeConfig lc;
+  lc.expect_ground_contact = true;
+  std::string why;
+  ASSERT_TRUE(rig.init({}, lc, &why)) << why;
+  ASSERT_TRUE(test::bring_up_walking(rig, 0.01));
+  rig.runtime.brain_model().config.expect_ground_contact = true;
+  rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 10.0);
+  ASSERT_EQ(rig.brain.mode, BrainMode::kWalking) << rig.runtime.halt_reason();
+  // Legs 1, 2, 3 lose the ground at once (a ledge under one side): the body axis is
+  // outside the triangle of 4, 5, 6 whatever their stroke.
+  for (int n : {1, 2, 3}) ground[LegNumber(n).slot().index()] = false;
+  const double t_lost = rig.now();
+  const double t_braked = run_until_all_braked(rig, 2.0);
+  ASSERT_GE(t_braked, 0.0) << "no halt after the ground was lost";
+  const HaltReport& h = rig.brain.halt;
+  EXPECT_EQ(h.reason, FaultReason::kSupportLost) << rig.runtime.halt_reason();
+  EXPECT_EQ(h.leg, 0);
+  EXPECT_LE(h.feet_down, 3);
+  if (h.feet_down == 3) {
+    EXPECT_LT(h.value, 0.0);
+  }
+  // The debounce (100 ms), a tick for the reports to arrive, one for the legs to brake;
+  // well before any search is exhausted (0.5 s).
+  const double debounce = rig.brain_model.config.support_debounce;
+  EXPECT_GE(t_braked - t_lost, debounce);
+  EXPECT_LE(t_braked - t_lost, debounce + 0.04 + 1e-9);
+  for (LegNumber n : kLegNumbers) EXPECT_NE(rig.leg(n).state().mode, LegMode::kFaulted) << "leg " << n.value();
+  std::printf("%s: all braked %.0f ms after the ground went\n", rig.runtime.halt_reason().c_str(),
+              1e3 * (t_braked - t_lost));
 }
 
 // ------------------------------------------------------------------ kinematics

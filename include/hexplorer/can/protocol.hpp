@@ -63,7 +63,7 @@ inline constexpr SignalSpec kEStop[] = {
     {"latched", 1, 1, false, K::kEnum, 1, 0, 0, 1, false, ""},
 };
 inline constexpr SignalSpec kFault[] = {
-    {"reason", 0, 4, false, K::kEnum, 1, 0, 0, 11, false, ""},
+    {"reason", 0, 4, false, K::kEnum, 1, 0, 0, 12, false, ""},
     {"joint", 8, 4, false, K::kEnum, 1, 0, 0, 2, true, ""},  // 15: none
     {"mode", 12, 4, false, K::kEnum, 1, 0, 0, 7, false, ""},
     {"value", 16, 32, false, K::kFloat32, 1, 0, -3.4e38, 3.4e38, false, ""},
@@ -73,7 +73,7 @@ inline constexpr SignalSpec kFault[] = {
 inline constexpr SignalSpec kModeChange[] = {
     {"request", 0, 8, false, K::kEnum, 1, 0, 0, 3, false, ""},
     {"leg", 8, 8, false, K::kEnum, 1, 0, 0, 6, false, ""},
-    {"reason", 16, 8, false, K::kEnum, 1, 0, 0, 11, false, ""},
+    {"reason", 16, 8, false, K::kEnum, 1, 0, 0, 12, false, ""},
 };
 // Remote leg I/O (hexplorer/can/can_leg_io.hpp): a host running the leg nodes drives dumb leg boards.
 // IO_CMD's node is the ADDRESSED board (the host sends it); the others are the board's.
@@ -143,7 +143,7 @@ inline constexpr SignalSpec kHomeCommand[] = {
 };
 inline constexpr SignalSpec kHomeResult[] = {
     {"ok", 0, 1, false, K::kEnum, 1, 0, 0, 1, false, ""},
-    {"reason", 8, 8, false, K::kEnum, 1, 0, 0, 11, false, ""},
+    {"reason", 8, 8, false, K::kEnum, 1, 0, 0, 12, false, ""},
     {"joint", 16, 8, false, K::kEnum, 1, 0, 0, 2, true, ""},  // 255: none
     {"duration", 24, 16, false, K::kScaled, 0.01, 0, 0, 655.35, false, "s"},
     {"hip_span", 40, 16, false, K::kScaled, 0.0001, 0, 0, 6.5535, false, "rad"},
@@ -166,7 +166,7 @@ inline constexpr SignalSpec kJointRun[] = {
 inline constexpr SignalSpec kHeartbeat[] = {
     {"counter", 0, 16, false, K::kEnum, 1, 0, 0, 65535, false, ""},
     {"mode", 16, 8, false, K::kEnum, 1, 0, 0, 255, false, ""},
-    {"fault", 24, 8, false, K::kEnum, 1, 0, 0, 11, false, ""},
+    {"fault", 24, 8, false, K::kEnum, 1, 0, 0, 12, false, ""},
 };
 template <std::size_t N>
 constexpr std::uint8_t count(const SignalSpec (&)[N]) noexcept { return static_cast<std::uint8_t>(N); }

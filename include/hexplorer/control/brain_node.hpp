@@ -36,6 +36,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "hexplorer/control/brain_support_watch.hpp"
 #include "hexplorer/control/messages.hpp"
 #include "hexplorer/control/transport.hpp"
 #include "hexplorer/gait/brain.hpp"
@@ -74,11 +75,20 @@ struct BrainNodeConfig {
   /// row are a dead board; the halt comes ≤ silent_timeout + two ticks after the leg's last
   /// word, within the 100 ms allowed for telling a dead board (docs/can-protocol.md).
   double silent_timeout = 0.06;
+  /// Walking on the ground (false on a stand: no foot is down there): the brain halts on a
+  /// loss of support (brain_support_watch.hpp).
+  bool expect_ground_contact = false;
+  /// How long S_M < 0, or fewer than 3 feet down, must last before the halt [s].  Range
+  /// [0, 1]: longer than a switch flicker at a hand-over (one or two 10 ms ticks) and the
+  /// few ticks a searching foot takes to close its switch, short against the ≈ 0.3 s a
+  /// statically unstable body takes to tip onto a transfer foot.  Values tried: docs/tuning.md.
+  double support_debounce = 0.1;
 };
 
 struct BrainNodeModel {
   gait::BrainModel brain;
   BrainNodeConfig config;
+  BrainLegFrames legs{};  ///< for the support watch (brain_leg_frames)
 };
 
 /// Why and when the robot halted.
@@ -89,8 +99,9 @@ struct HaltReport {
   std::uint8_t joint = kNoJoint;
   double time = 0.0;                    ///< brain time of the halt [s]
   double leg_time = 0.0;                ///< the leg's fault time, from its report [s]
-  double value = 0.0;                   ///< the leg's figure (FaultMsg::value)
+  double value = 0.0;                   ///< the leg's figure (FaultMsg::value); kSupportLost: S_M
   FaultDetail detail = FaultDetail::kNone;  ///< FaultMsg::detail
+  int feet_down = 0;                    ///< kSupportLost: the feet down at the halt
 };
 
 struct BrainNodeState {
@@ -118,6 +129,7 @@ struct BrainNodeState {
   std::array<bool, 6> estop{};
   std::array<hal::Time, 6> last_heard{};
   HaltReport halt{};
+  SupportWatchState support{};  ///< while walking on the ground (BrainNodeConfig::expect_ground_contact)
   hal::Time t_halt_sent{}, t_heartbeat{};
   std::uint32_t heartbeat_counter = 0;
 };
@@ -164,6 +176,19 @@ inline void halt(BrainNodeState& st, Transport& tx, int leg, FaultReason reason,
   st.round_open = false;
   enter(st, BrainMode::kHalted);
   send_halt(st, tx);
+}
+
+/// Walking on the ground: the support watch over the legs' last reports (all walking);
+/// a halt (kSupportLost, no leg) once the support has been lost for the debounce.
+inline void check_support(const BrainNodeModel& m, BrainNodeState& st, Transport& tx) noexcept {
+  if (!m.config.expect_ground_contact) return;
+  for (const LegStateMsg& r : st.leg_state)
+    if (r.mode != LegMode::kWalking) return;  // not every leg on the walk yet (or one stopped: its own report halts)
+  const SupportView v = support_view(m.legs, st.leg_state);
+  if (support_watch_step(st.support, v, m.config.control_dt, m.config.support_debounce)) {
+    halt(st, tx, 0, FaultReason::kSupportLost, kNoJoint, 0.0, v.margin);
+    st.halt.feet_down = v.feet_down;
+  }
 }
 
 inline void send_home(BrainNodeState& st, Transport& tx) noexcept {
@@ -325,10 +350,12 @@ inline void brain_node_update(const BrainNodeModel& m, BrainNodeState& st, hal::
         st.t_next_round = now;
         st.missed = {};
         st.last_heard.fill(now);  // the silence clock starts with the walk
+        st.support = SupportWatchState{};
       }
       break;
     case BrainMode::kWalking:
-      if (c.silent_timeout > 0.0) {
+      check_support(m, st, tx);
+      if (st.mode == BrainMode::kWalking && c.silent_timeout > 0.0) {
         for (LegNumber n : kLegNumbers)
           if (since(st.last_heard[n.slot().index()], now) > c.silent_timeout + 1e-9) {
             halt(st, tx, n.value(), FaultReason::kLegSilent);

@@ -20,7 +20,8 @@
 ///      direction, a live encoder must have shown an edge once
 ///          d = +1:  s_lo > n·res  (on past the next boundary)  or  −s_hi > b + n·res
 ///                   (back through the gap b and the boundary just crossed);
-///          d = −1:  the mirror;   no edge yet: either way beyond b + n·res,
+///          d = −1:  the mirror;   no edge yet (or braked since it: the brake
+///                   leaves the joint free in its gap): either way beyond b + n·res,
 ///      n = `edge_counts` per joint.  At an edge the bounds restart from the boundary, the
 ///      upper one a period's motion past it.  With exact bounds the reach (the left sides
 ///      over res) stays below 1 count; the margin n − 1 covers a map that overstates the
@@ -228,8 +229,13 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
       st.travel_lo[j] += dS_lo;
       st.travel_hi[j] += dS_hi;
     } else {
+      // Braked: the bounds restart, and so does the side of the backlash the motor is on.
+      // Held by the brake, the joint is free inside its gap (the body's weight, the other
+      // legs push it), so the last edge no longer says which way the motor is engaged: the
+      // next edge is due only beyond the gap either way, as before any edge.
       st.v_lo[j] = st.v_hi[j] = 0.0;
       st.travel_lo[j] = st.travel_hi[j] = 0.0;
+      st.edge_dir[j] = 0;
     }
     if (dc != 0) {
       // The edge came at some instant of the period: the joint is on the boundary or up to

@@ -20,6 +20,12 @@
 
 namespace hexplorer::control {
 
+/// The deepest ground search a leg node accepts (LegNodeConfig::contact_search_depth) [m].
+inline constexpr double kMaxContactSearchDepth = 0.03;
+/// The fastest (LegNodeConfig::contact_search_rate) [m/s]: U_max, the speed a foot comes
+/// down at touch-down (§3.1.3); the height loop's saturation bounds the foot anyway.
+inline constexpr double kMaxContactSearchRate = 0.05;
+
 /// What a user chooses for a leg node (the rest comes from the robot and gait models).
 struct LegNodeConfig {
   double dt = 0.01;                  ///< control period [s] (100 Hz)
@@ -52,6 +58,20 @@ struct LegNodeConfig {
   bool expect_ground_contact = false;  ///< false on a stand ("swimming")
   double contact_debounce = 0.05;      ///< [s]
   double contact_window_lo = 0.15, contact_window_hi = 0.85;  ///< φ_S window
+  /// Ground search (§3.2, lost contact in support; §5.2.1's height loop): a foot that should
+  /// be down — a support foot, or a transfer foot planted on its foothold (late touch-down) —
+  /// whose contact switch is open lowers its height-loop target below the support height at
+  /// `contact_search_rate` [m/s], up to `contact_search_depth` [m]; the depth found is held
+  /// for the rest of the support and dropped at lift-off.  The switch is a threshold on load
+  /// (1 mm of spring), not on ground: a foot on the ground but light (the foot opposite a
+  /// lone transfer leg carries W/9) closes it again within 1–2 mm.  Contact lost in support
+  /// is a fault only once the search is exhausted (the depth reached and the switch still
+  /// open for `contact_debounce`).  The joint range guard of the support step still bounds
+  /// the foot.  Range: rate in (0, 0.05] (U_max); depth in [0, 0.03] (0: no
+  /// search, the fault after the debounce; 30 mm is most of the 40 mm lift: deeper is a
+  /// hole, not a light foot).  Values tried: docs/tuning.md.
+  double contact_search_rate = 0.02;
+  double contact_search_depth = 0.01;
   // Brain link.
   double brain_timeout = 0.35;  ///< no broadcast this long while walking → halt [s]
   double fault_repeat = 0.1;    ///< fault report repeat period [s]
@@ -157,6 +177,12 @@ inline bool make_leg_node_model(const LegModel& leg, const gait::LegGaitModel& g
     if (!is_valid_position_pi(p, &w)) return fail(std::string(kJointNames[j]) + " position PI: " + w);
     m.estimator[j] = make_edge_kalman(m.resolution[j], cfg.dt, cfg.estimator_psd[j]);
   }
+  if (!(cfg.contact_search_rate > 0.0 && cfg.contact_search_rate <= kMaxContactSearchRate))
+    return fail("contact_search_rate " + std::to_string(cfg.contact_search_rate) + " m/s outside (0, " +
+                std::to_string(kMaxContactSearchRate) + "]");
+  if (!(cfg.contact_search_depth >= 0.0 && cfg.contact_search_depth <= kMaxContactSearchDepth))
+    return fail("contact_search_depth " + std::to_string(cfg.contact_search_depth) + " m outside [0, " +
+                std::to_string(kMaxContactSearchDepth) + "]");
   std::string w;
   if (!make_encoder_watch_model(encoder_watch_config(cfg), {leg.screw1, leg.screw2, leg.hip}, ff, cfg.motor_tau,
                                 m.watch, &w))

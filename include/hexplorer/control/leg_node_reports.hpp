@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "hexplorer/control/leg_ground_search.hpp"
 #include "hexplorer/control/leg_node_model.hpp"
 #include "hexplorer/control/leg_node_state.hpp"
 #include "hexplorer/control/messages.hpp"
@@ -72,7 +73,7 @@ inline void send_state(const LegNodeModel& m, const LegNodeState& st, const hal:
   r.tick = tick;
   r.leg = static_cast<std::uint8_t>(m.index);
   r.mode = st.mode;
-  r.support = st.gait.phase.support;
+  r.support = reported_support(m, st, s.foot_contact);
   r.switches = switch_bits(s);
   r.fault = st.fault;
   send_message(tx, leg_endpoint(m.index), kBrainEndpoint, r);

@@ -79,6 +79,9 @@ struct LegNodeState : EncoderWatchState {
   std::array<double, 3> v_reference{};
 
   double no_contact_time = 0.0;
+  /// Ground search: how far below the support height the foot's height target is [m]
+  /// (LegNodeConfig::contact_search_depth; 0 outside a search).
+  double search_depth = 0.0;
   std::uint8_t prev_switches = 0;
   bool estop_seen = false;
   hal::LegCommands commands{};  ///< what the last update returned

@@ -10,6 +10,8 @@
 ///    toward the nearer end of its range at most (distance to `target_clearance` inside it)
 ///    / τ_m (a foot put down outside the workspace at the support height is held there
 ///    instead of driving a screw onto its switch) → velocity PI + feed-forward per joint;
+///    a foot there whose contact switch is open searches down for the ground
+///    (leg_ground_search.hpp);
 ///  - late touch-down: a support that begins with the foot in the air (a squeezed transfer)
 ///    first puts it on its foothold at the support height under position control, until it
 ///    is down (contact, or at that height);
@@ -24,6 +26,7 @@
 #include <cstdint>
 
 #include "hexplorer/control/leg_faults.hpp"
+#include "hexplorer/control/leg_ground_search.hpp"
 #include "hexplorer/control/leg_node_model.hpp"
 #include "hexplorer/control/leg_node_state.hpp"
 #include "hexplorer/control/leg_position_control.hpp"
@@ -47,6 +50,7 @@ inline void start_walking(const LegNodeModel& m, LegNodeState& st) noexcept {
   position_pi_reset(st.ppi[1], st.q.L2);
   position_pi_reset(st.ppi[2], st.q.theta3);
   st.no_contact_time = 0.0;
+  st.search_depth = 0.0;
 }
 
 /// Whether this tick is a late touch-down: a support that begins with the foot still in the
@@ -72,7 +76,8 @@ inline hal::LegCommands walking_late_touchdown_step(const LegNodeModel& m, LegNo
 }
 
 /// Support, one tick: velocity control of the foot (eq. 3.26 + position feedback + the
-/// body-height loop) through the Jacobian (eq. 4.20); the contact check.
+/// body-height loop, lowered by the ground search) through the Jacobian (eq. 4.20); the
+/// contact check.
 inline hal::LegCommands walking_support_step(const LegNodeModel& m, LegNodeState& st, bool contact, double dt,
                                              Transport& tx) noexcept {
   hal::LegCommands cmd;
@@ -95,6 +100,13 @@ inline hal::LegCommands walking_support_step(const LegNodeModel& m, LegNodeState
   if (cn > m.config.support_correction_max) corr *= m.config.support_correction_max / cn;
   st.v_LegFoot_cmd = v_ref + corr;
   st.v_LegFoot_cmd(1) = st.motion.v_LegFoot(1);
+  // Ground search (§3.2): a foot that should be down — in support, or planted on its
+  // foothold before it (late touch-down) — with its switch open has the height loop's
+  // target lowered by the depth searched so far; the depth is held once it is loaded.
+  st.search_depth = ground_search_step(m.config, st.search_depth, contact, dt);
+  if (st.search_depth > 0.0)
+    st.v_LegFoot_cmd(1) = ground_search_height_rate(m.gait.height_gain, m.gait.max_height_rate,
+                                                    m.gait.y_support - I.heave, st.search_depth, st.kin.p_LegFoot(1));
   const Vec3<double> p_mid = st.p_support_ref + 0.5 * dt * v_ref;
   st.p_support_ref += dt * gait::support_foot_velocity(I, m.gait.delta, m.gait.rho, p_mid);
   st.p_support_ref(1) = st.kin.p_LegFoot(1);
@@ -125,10 +137,12 @@ inline hal::LegCommands walking_support_step(const LegNodeModel& m, LegNodeState
     st.v_reference[j] = st.qdot_ref(static_cast<Eigen::Index>(j));
     cmd.pwm[j] = velocity_pi_step(m.velocity[j], st.vpi[j], st.v_reference[j], st.v_meas[j]).pwm;
   }
-  // Contact: only where the gait expects the foot loaded.
+  // Contact: only where the gait expects the foot loaded, and only once the ground search
+  // (if any) has run to its depth without finding it.
   const double phi_S = st.gait.phase.phi_S;
   if (m.config.expect_ground_contact && !st.motion.planted && st.gait.phase.support &&
-      phi_S > m.config.contact_window_lo && phi_S < m.config.contact_window_hi && !contact) {
+      phi_S > m.config.contact_window_lo && phi_S < m.config.contact_window_hi &&
+      ground_search_exhausted(m.config, st.search_depth, contact)) {
     st.no_contact_time += dt;
     if (st.no_contact_time > m.config.contact_debounce) {
       leg_node_fault(m, st, tx, FaultReason::kContactLost, kNoJoint, st.no_contact_time);
@@ -152,6 +166,7 @@ inline hal::LegCommands walking_transfer_step(const LegNodeModel& m, LegNodeStat
   }
   st.velocity_controlled = false;
   st.no_contact_time = 0.0;
+  st.search_depth = 0.0;  // lifted: the next support searches afresh
   st.transfer_target_valid = true;
   JointCoords qt = st.q_target;
   const IkStatus ik = inverse_kinematics(m.geometry, st.motion.p_target, qt, st.q.theta3);

@@ -76,13 +76,14 @@ enum class FaultReason : std::uint8_t {
   kLimitSwitch = 2,         ///< a joint reached a limit switch outside homing
   kEncoder = 3,             ///< an encoder count stopped changing while its motor was driven
   kKinematics = 4,          ///< forward kinematics (Newton), the Jacobian or IK failed
-  kContactLost = 5,         ///< no foot contact in support where the gait expects a load
+  kContactLost = 5,         ///< no foot contact in support where the gait expects a load, the ground search exhausted
   kHomingTimeout = 6,       ///< a homing switch was not reached within its timeout
   kHomingInconsistent = 7,  ///< the measured hip span disagrees with the model
   kHardware = 8,            ///< a HAL read/write failed (the component left ACTIVE)
   kBrainSilent = 9,         ///< (leg) no broadcast for too long: the leg halted itself
   kLegSilent = 10,          ///< (brain) a leg sent no phase estimate for the bound
   kLegNoAnswer = 11,        ///< (brain) a leg did not answer homing / standing in time
+  kSupportLost = 12,        ///< (brain) the feet down no longer hold the body (S_M < 0, or < 3 feet)
 };
 
 constexpr const char* to_string(FaultReason r) noexcept {
@@ -92,13 +93,14 @@ constexpr const char* to_string(FaultReason r) noexcept {
     case FaultReason::kLimitSwitch: return "limit switch outside homing";
     case FaultReason::kEncoder: return "encoder fault (count frozen while driven)";
     case FaultReason::kKinematics: return "kinematics failure (Newton/Jacobian/IK)";
-    case FaultReason::kContactLost: return "foot contact lost in support";
+    case FaultReason::kContactLost: return "foot contact lost in support (no ground within the search depth)";
     case FaultReason::kHomingTimeout: return "homing switch not reached (timeout)";
     case FaultReason::kHomingInconsistent: return "homing inconsistent (hip span)";
     case FaultReason::kHardware: return "hardware (HAL) error";
     case FaultReason::kBrainSilent: return "brain silent";
     case FaultReason::kLegSilent: return "leg silent (no phase estimates or state replies)";
     case FaultReason::kLegNoAnswer: return "leg did not answer";
+    case FaultReason::kSupportLost: return "support lost (statically unstable, or fewer than 3 feet down)";
   }
   return "?";
 }
@@ -220,6 +222,8 @@ struct LegStateMsg {
   std::uint32_t tick;        ///< the request's tick
   std::uint8_t leg;
   LegMode mode;
+  /// The foot is down: walking on the ground, its contact switch closed (a foot searching
+  /// for the ground is not; leg_ground_search.hpp); otherwise the gait's support phase.
   bool support;
   std::uint8_t switches;     ///< kSwitch* bits
   FaultReason fault;

@@ -79,8 +79,18 @@ struct RobotRuntimeConfig {
   std::function<bool(LegSlot slot)> braked;
 };
 
-/// The halt in words: "leg L: reason[: detail][, joint J][ (figure V)]".  Not real time.
+/// The halt in words: "leg L: reason[: detail][, joint J][ (figure V)]", or for a loss of
+/// support "brain: reason: S_M M over the N feet down" / "...: N feet down".  Not real time.
 inline std::string describe_halt(const HaltReport& h) {
+  if (h.reason == FaultReason::kSupportLost) {
+    char why[160];
+    if (h.feet_down < 3)
+      std::snprintf(why, sizeof why, "brain: %s: %d feet down", to_string(h.reason), h.feet_down);
+    else
+      std::snprintf(why, sizeof why, "brain: %s: S_M %.3f over the %d feet down", to_string(h.reason), h.value,
+                    h.feet_down);
+    return why;
+  }
   std::string s = "leg " + std::to_string(h.leg) + ": " + to_string(h.reason);
   if (h.detail != FaultDetail::kNone) s += std::string(": ") + to_string(h.detail);
   if (h.joint != kNoJoint) s += std::string(", joint ") + fault_joint_name(h.joint);
@@ -139,6 +149,7 @@ class RobotRuntime {
     }
     brain_model_.brain = gait_.brain;
     brain_model_.config = config.brain;
+    brain_model_.legs = brain_leg_frames(gait_.legs, gait_.r_max);
     brain_node_reset(brain_model_, brain_);
     brain_enabled_ = config.brain_enabled;
     leg_enabled_.fill(true);
@@ -216,6 +227,8 @@ class RobotRuntime {
   BrainNodeState& brain() noexcept { return brain_; }
   const BrainNodeState& brain() const noexcept { return brain_; }
   const BrainNodeModel& brain_model() const noexcept { return brain_model_; }
+  /// The brain's model (it points at this): change it between steps only.
+  BrainNodeModel& brain_model() noexcept { return brain_model_; }
   Transport& transport() noexcept { return *tx_; }
   /// The owned transport (null when the caller gave one).
   InProcessTransport* in_process_transport() noexcept { return owned_tx_.get(); }
