@@ -333,9 +333,11 @@ TEST(EncoderWatch, EdgeAllowanceBoundaryJustUnderAndJustOver) {
 
 TEST(EncoderWatch, AReversalIsAllowedTheBacklashAndTheDeceleration) {
   // The hip at +v with an edge every tick, then driven at −v with no edge.  The upper
-  // bound falls from +v toward −v through τ_m; from the last edge (where it starts one
-  // period's travel, v dt, past the boundary) its travel after k periods is
-  //     s_hi(k) = v dt − v k dt + 2 v τ (1 − e^(−k dt/τ)),
+  // bound runs at v_a = u·v_nl, the speed of the +v PWM u without friction (a joint with a
+  // backlash gap may cross it that fast), and falls from there toward −v through τ_m; from
+  // the last edge (where it starts one period's travel, v_a dt, past the boundary) its
+  // travel after k periods is
+  //     s_hi(k) = v_a dt − v k dt + (v_a + v) τ (1 − e^(−k dt/τ)),
   // and the watch allows −s_hi up to b + n·res.  (At 0.09 rad/s the PWM, 0.19, is under the
   // dead zone + duty margin: the stall time does not run, and the stall travel, 1.5 G,
   // would take longer.)
@@ -347,9 +349,12 @@ TEST(EncoderWatch, AReversalIsAllowedTheBacklashAndTheDeceleration) {
     b.s.counts[kHip] += 1;
     ASSERT_FALSE(b.step().dead());
   }
+  const double v_a = std::fmax(v, b.applied.pwm[kHip] * 0.8);  // make_model: the hip's v_nl 0.8 rad/s
   b.drive(kHip, -v);
   const double allowance = kHipBacklash + EncoderWatchConfig{}.edge_counts[kHip] * kHipRes;
-  const auto s_hi = [&](int k) { return v * kDt - v * k * kDt + 2.0 * v * kTau * (1.0 - std::exp(-k * kDt / kTau)); };
+  const auto s_hi = [&](int k) {
+    return v_a * kDt - v * k * kDt + (v_a + v) * kTau * (1.0 - std::exp(-k * kDt / kTau));
+  };
   const int expected = first_tick([&](int k) { return -s_hi(k) > allowance; });
   ASSERT_GT(expected, 1);
   for (int k = 1; k < expected; ++k) ASSERT_FALSE(b.step().dead()) << k << " of " << expected;

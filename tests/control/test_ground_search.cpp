@@ -17,6 +17,7 @@ namespace {
 
 using namespace detail_node;
 
+/// The rules at 20 mm/s, 10 mm (numbers easy to follow; the defaults are docs/tuning.md's).
 LegNodeConfig searching() {
   LegNodeConfig c;
   c.expect_ground_contact = true;

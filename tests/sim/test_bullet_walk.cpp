@@ -5,8 +5,8 @@
 //      the commanded support height and the foot springs predict;
 //  (b) a short forward walk moves the body forward at the filtered command without a fall;
 //  (c) the same seed gives bit-identical runs (and another seed does not);
-//  (d) a foot pushed off the ground opens its contact switch, and the leg node reports
-//      the lost contact (the brain halts naming the leg);
+//  (d) a foot pushed off the ground opens its contact switch, and the leg node searches
+//      down for the ground and finds it again (no halt);
 //  (f) a robot tipped over by a hand is detected as fallen: when and why;
 //  (e) the thesis's failure (§5.4): leg 5's hip encoder dies in support mid-walk → the
 //      brain halts naming leg 5, every motor brakes, and the robot stays standing; the
@@ -202,7 +202,7 @@ TEST(BulletWalk, DeterministicForAFixedSeed) {
   EXPECT_TRUE(differs_from_other_seed);
 }
 
-TEST(BulletWalk, FootPushedOffItsSupportReportsLostContact) {
+TEST(BulletWalk, FootPushedOffItsSupportSearchesForTheGround) {
   BulletSimulation sim;
   std::string why;
   BulletSimulationConfig c = config();
@@ -219,21 +219,23 @@ TEST(BulletWalk, FootPushedOffItsSupportReportsLostContact) {
   const LegSlot leg1 = LegNumber(1).slot();
   const double t_push = sim.time();
   sim.world().set_leg_push(leg1, Eigen::Vector3d(0.0, 40.0, 0.0));
-  double t_open = -1.0;
+  double t_open = -1.0, t_closed = -1.0;
   walk(sim, BodyInputs{}, t_push + 1.0, rows);
-  for (const TelemetryRow& r : rows)
+  for (const TelemetryRow& r : rows) {
     if (r.t > t_push && t_open < 0.0 && !r.legs[leg1.index()].contact) t_open = r.t;
-  std::printf("contact opened %.3f s after the push; halt at %.3f: %s\n", t_open - t_push, sim.halt().time,
-              sim.halt().reason.c_str());
+    if (t_open > 0.0 && t_closed < 0.0 && r.legs[leg1.index()].contact) t_closed = r.t;
+  }
+  const double depth = sim.leg(LegNumber(1)).state().search_depth;
+  std::printf("contact opened %.3f s after the push, closed again %.3f s after that, %.1f mm down; %s\n",
+              t_open - t_push, t_closed - t_open, 1e3 * depth, sim.halt().halted ? sim.halt().reason.c_str() : "no halt");
   ASSERT_GT(t_open, 0.0) << "foot 1's contact switch never opened";
   EXPECT_LT(t_open - t_push, 0.05);  // the spring extends its last millimetre within a few steps
-  EXPECT_LT(sim.world().spring_force(leg1), 1.0 + robot().legs[leg1.index()].foot.preload);  // unloaded: spring at its stop
-  // The leg node expects its support foot loaded: it reports the lost contact, the brain
-  // halts the robot naming leg 1.
-  ASSERT_TRUE(sim.halt().halted);
-  EXPECT_EQ(sim.halt().leg, 1) << sim.halt().reason;
-  EXPECT_NE(sim.halt().reason.find(control::to_string(control::FaultReason::kContactLost)), std::string::npos)
-      << sim.halt().reason;
+  // The leg node searches down for the ground (leg_ground_search.hpp) and finds it: the
+  // foot pushes down against the hand until its switch closes again, within the search
+  // depth; a single light foot halts nothing, and the robot stands.
+  ASSERT_GT(t_closed, 0.0) << "foot 1 never found the ground again";
+  EXPECT_LT(depth, control::LegNodeConfig{}.contact_search_depth);
+  EXPECT_FALSE(sim.halt().halted) << sim.halt().reason;
   EXPECT_FALSE(sim.fell()) << sim.fall_reason();
 }
 

@@ -13,7 +13,9 @@
 ///      steady speed including friction and the dead zone, §5.2.1).  Bounds of its velocity:
 ///      v_lo moves toward min(v_ref, v_map) no faster than the slowest motor lag τ_m
 ///      (`motor_tau`) when that is above it and drops to it at once otherwise; v_hi mirrors
-///      it toward max(v_ref, v_map).  (A drive approaches its steady speed with a lag ≤ τ_m,
+///      it toward max(v_ref, v_map); for a joint with a backlash gap the targets also take
+///      u·v_nl, the speed without friction (the motor crosses its gap against a fraction of
+///      its friction, faster than the map).  (A drive approaches its steady speed with a lag ≤ τ_m,
 ///      and friction only stops it sooner, so v_lo ≤ v ≤ v_hi; a reversal is bounded by the
 ///      deceleration from the old speed, not only by the new one.)  Their exact integrals
 ///      since the last edge bound the travel: s_lo ≤ Δx ≤ s_hi.  With d the last edge's
@@ -93,6 +95,9 @@ struct EncoderWatchModel {
   /// The slowest a loaded drive can be below its map's speed: load × max_speed /
   /// max_force [unit/s] (the speed–torque line; viscous friction only makes it less).
   std::array<double, 3> load_speed{};
+  /// The no-load speed v_nl of each drive [unit/s]: u·v_nl bounds its speed at duty u under
+  /// any friction, the least inside a backlash gap.
+  std::array<double, 3> free_speed{};
   std::array<FeedforwardMap, 3> feedforward{};  ///< PWM → steady speed of each drive
   double motor_tau = 0.05;  ///< upper bound of the drives' lag τ_m [s]
   EncoderWatchConfig config;
@@ -167,6 +172,8 @@ inline bool make_encoder_watch_model(const EncoderWatchConfig& cfg, const std::a
     m.resolution[j] = 1.0 / d.counts_per_unit;
     m.backlash[j] = d.backlash;
     m.load_speed[j] = encoder_load_speed(cfg.load[j], d);
+    if (!nonneg(d.max_speed)) return fail(joint + "max_speed must be finite and >= 0");
+    m.free_speed[j] = d.max_speed;
     m.feedforward[j] = ff.joint[j];
   }
   out = m;
@@ -210,8 +217,15 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
     double dS_lo = 0.0, dS_hi = 0.0;
     if (driven) {
       const double v_ref = v_reference[j];
-      const double lo_target = std::fmin(v_ref, std::fmin(v_map, v_slow));
-      const double hi_target = std::fmax(v_ref, std::fmax(v_map, v_slow));
+      // Inside a backlash gap the motor turns against a fraction of its friction, so the
+      // map's speed is no bound there: a joint with a gap may run up to u·v_nl (the
+      // speed–torque line without friction) the way its PWM points.  That widens only the
+      // fast side of the bounds, in the PWM's direction.
+      const double v_free = m.backlash[j] > 0.0 ? u * m.free_speed[j] : 0.0;
+      const double lo_target = std::fmin(std::fmin(v_ref, std::fmin(v_free, 0.0) < 0.0 ? v_free : v_ref),
+                                         std::fmin(v_map, v_slow));
+      const double hi_target = std::fmax(std::fmax(v_ref, std::fmax(v_free, 0.0) > 0.0 ? v_free : v_ref),
+                                         std::fmax(v_map, v_slow));
       // v_lo rises toward its target no faster than the slowest lag and drops at once;
       // v_hi falls no faster than the slowest lag and rises at once (exact integrals of
       // the first-order lag over the period).

@@ -1,0 +1,105 @@
+// The Bullet backend over the space of commands: crab headings every 15°, forward speeds
+// from 2 mm/s to past the gait's limit, rotation both ways and a combined motion.  Every
+// walk: no halt, no fall, S_M > 0 over the feet whose switch is closed and at least three
+// of them down in every row.  The grid holds the commands with a five-leg phase whose lone
+// transfer leg's opposite foot is in mid-support (W/9 of the weight, at the contact
+// switch's threshold; docs/simulation.md, "Commands walked"), which halt a leg node that
+// takes an open switch for a lost foot; the walks are short (10 s, the slowest speeds
+// longer: their first light foot comes later) to keep the grid within CI's budget.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "hexplorer/bullet/bullet_simulation.hpp"
+#include "shipped_model.hpp"
+
+namespace {
+
+using hexplorer::gait::BodyInputs;
+using hexplorer::bullet::BulletSimulation;
+using hexplorer::bullet::BulletSimulationConfig;
+using hexplorer::sim::TelemetryRow;
+
+struct Case {
+  std::string name;
+  BodyInputs cmd;
+  double seconds;
+};
+
+struct Outcome {
+  bool halted = false, fell = false;
+  std::string why;
+  double min_margin = 1e9;
+  int min_feet = 6;
+  double time = 0.0;
+};
+
+Outcome run(const Case& c) {
+  BulletSimulation sim;
+  std::string why;
+  BulletSimulationConfig cfg;
+  cfg.plant.seed = 1;
+  cfg.homing_telemetry = false;
+  cfg.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+  Outcome o;
+  if (!sim.init(hexplorer::test::shipped_robot(), cfg, &why) || !sim.bring_up(nullptr)) {
+    o.halted = true;
+    o.why = why.empty() ? sim.halt().reason : why;
+    return o;
+  }
+  while (sim.time() < c.seconds - 1e-9 && !sim.halt().halted)
+    sim.gait_tick(c.cmd, [&](const TelemetryRow& r) {
+      o.min_margin = std::min(o.min_margin, r.stability_margin);
+      int feet = 0;
+      for (const auto& l : r.legs) feet += l.contact ? 1 : 0;
+      o.min_feet = std::min(o.min_feet, feet);
+    });
+  o.halted = sim.halt().halted;
+  o.why = sim.halt().reason;
+  o.fell = sim.fell();
+  o.time = sim.time();
+  return o;
+}
+
+void expect_walks(const std::vector<Case>& cases) {
+  for (const Case& c : cases) {
+    const Outcome o = run(c);
+    std::printf("%-14s %5.1f s  min S_M %.3f  min feet %d%s%s\n", c.name.c_str(), o.time, o.min_margin, o.min_feet,
+                o.halted ? "  halted: " : "", o.why.c_str());
+    EXPECT_FALSE(o.halted) << c.name << ": " << o.why;
+    EXPECT_FALSE(o.fell) << c.name;
+    EXPECT_GT(o.min_margin, 0.0) << c.name;
+    EXPECT_GE(o.min_feet, 3) << c.name;
+  }
+}
+
+TEST(BulletCommands, CrabEveryFifteenDegreesWalksWithoutHaltAndWithPositiveMargin) {
+  std::vector<Case> cases;
+  for (int h = 0; h < 360; h += 15) {
+    const double a = h * std::numbers::pi / 180.0;
+    cases.push_back({"crab " + std::to_string(h), BodyInputs{0.01 * std::cos(a), 0.01 * std::sin(a), 0.0, 0.0}, 10.0});
+  }
+  expect_walks(cases);
+}
+
+TEST(BulletCommands, ForwardFromTwoMillimetresPerSecondToTheGaitLimitWalks) {
+  // 0.03 m/s is past the limit of β ≥ ½ at U_max 2.5 cm/s: the brain scales it down.
+  expect_walks({{"forward 0.002", BodyInputs{0.002, 0.0, 0.0, 0.0}, 20.0},
+                {"forward 0.005", BodyInputs{0.005, 0.0, 0.0, 0.0}, 12.0},
+                {"forward 0.015", BodyInputs{0.015, 0.0, 0.0, 0.0}, 10.0},
+                {"forward 0.02", BodyInputs{0.02, 0.0, 0.0, 0.0}, 10.0},
+                {"forward 0.03", BodyInputs{0.03, 0.0, 0.0, 0.0}, 10.0}});
+}
+
+TEST(BulletCommands, RotationBothWaysAndACombinedMotionWalk) {
+  expect_walks({{"yaw +0.1", BodyInputs{0.0, 0.0, 0.1, 0.0}, 10.0},
+                {"yaw -0.1", BodyInputs{0.0, 0.0, -0.1, 0.0}, 10.0},
+                {"135 deg, -0.1", BodyInputs{-0.00707, 0.00707, -0.1, 0.0}, 10.0}});
+}
+
+}  // namespace
