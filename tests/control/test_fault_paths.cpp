@@ -125,7 +125,7 @@ TEST(FaultPaths, ContactLostInSupportHaltsTheRobot) {
   ASSERT_GE(t_braked, 0.0) << "no halt after the contact was lost";
   expect_halted_by(rig, LegNumber(3), FaultReason::kContactLost, FaultDetail::kNone);
   EXPECT_EQ(rig.leg(LegNumber(3)).state().mode_at_fault, LegMode::kWalking);
-  // The search first (depth / rate: 0.2 s), then the debounce (50 ms: 5 ticks at the full
+  // The search first (depth / rate: 0.5 s), then the debounce (50 ms: 5 ticks at the full
   // depth without contact), then one brain tick to halt everyone.
   EXPECT_EQ(rig.leg(LegNumber(3)).state().search_depth, lc.contact_search_depth);
   const double search = lc.contact_search_depth / lc.contact_search_rate;
@@ -166,7 +166,7 @@ TEST(FaultPaths, GroundLostUnderThreeNeighboursHaltsOnTheSupportBeforeTheSearche
     EXPECT_LT(h.value, 0.0);
   }
   // The debounce (100 ms), a tick for the reports to arrive, one for the legs to brake;
-  // before any search is exhausted (0.2 s and the 50 ms debounce).
+  // well before any search is exhausted (0.5 s and the 50 ms debounce).
   const double debounce = rig.brain_model.config.support_debounce;
   EXPECT_GE(t_braked - t_lost, debounce);
   EXPECT_LE(t_braked - t_lost, debounce + 0.04 + 1e-9);

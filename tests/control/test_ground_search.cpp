@@ -17,7 +17,8 @@ namespace {
 
 using namespace detail_node;
 
-/// The rules at 20 mm/s, 10 mm (numbers easy to follow; the defaults are docs/tuning.md's).
+/// The rules at 20 mm/s, 10 mm (the defaults, docs/tuning.md; set here so the numbers below
+/// follow from them).
 LegNodeConfig searching() {
   LegNodeConfig c;
   c.expect_ground_contact = true;

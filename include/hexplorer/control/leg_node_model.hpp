@@ -70,7 +70,7 @@ struct LegNodeConfig {
   /// the foot.  Range: rate in (0, 0.05] (U_max); depth in [0, 0.03] (0: no
   /// search, the fault after the debounce; 30 mm is most of the 40 mm lift: deeper is a
   /// hole, not a light foot).  Values tried: docs/tuning.md.
-  double contact_search_rate = 0.05;
+  double contact_search_rate = 0.02;
   double contact_search_depth = 0.01;
   // Brain link.
   double brain_timeout = 0.35;  ///< no broadcast this long while walking → halt [s]
