@@ -40,7 +40,9 @@
 ///    the workspace or more than `ik_limit_tolerance` beyond a joint limit (less is
 ///    rounding: clamped);
 ///  - contact lost in support, only with `expect_ground_contact` (off on a stand: the legs
-///    "swim" and contact is never expected), for φ_S inside the contact window;
+///    "swim" and contact is never expected), for φ_S inside the contact window, once the
+///    foot's ground search has run to its depth without closing the switch
+///    (leg_ground_search.hpp);
 ///  - a HAL read/write failure.
 ///
 /// Model apart from state (`LegNodeModel` immutable, `LegNodeState` mutable).
