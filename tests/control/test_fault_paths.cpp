@@ -175,6 +175,33 @@ TEST(FaultPaths, GroundLostUnderThreeNeighboursHaltsOnTheSupportBeforeTheSearche
               1e3 * (t_braked - t_lost));
 }
 
+// A ground search outside its physical range (LegNodeConfig: rate in (0, 0.05] m/s, depth in
+// [0, 0.03] m) is refused when the leg models are built, naming the field; the ends are accepted.
+TEST(FaultPaths, GroundSearchOutsideItsRangeIsRefusedNamingTheField) {
+  const double nan = std::nan("");
+  struct Try {
+    double rate, depth;
+    bool ok;
+    const char* field;
+  };
+  const Try tries[] = {{0.0, 0.01, false, "contact_search_rate"},   {-0.01, 0.01, false, "contact_search_rate"},
+                       {0.051, 0.01, false, "contact_search_rate"}, {nan, 0.01, false, "contact_search_rate"},
+                       {0.02, -0.001, false, "contact_search_depth"}, {0.02, 0.031, false, "contact_search_depth"},
+                       {0.02, nan, false, "contact_search_depth"},  {0.05, 0.03, true, ""},
+                       {1e-4, 0.0, true, ""}};
+  for (const Try& t : tries) {
+    Rig rig;
+    LegNodeConfig lc;
+    lc.contact_search_rate = t.rate;
+    lc.contact_search_depth = t.depth;
+    std::string why;
+    EXPECT_EQ(rig.init({}, lc, &why), t.ok) << t.rate << " m/s, " << t.depth << " m: " << why;
+    if (!t.ok) {
+      EXPECT_NE(why.find(t.field), std::string::npos) << why;
+    }
+  }
+}
+
 // ------------------------------------------------------------------ kinematics
 
 // A burst of spurious counts on leg 2's L1 (noise on the quadrature lines: 100,000 counts =

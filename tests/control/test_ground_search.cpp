@@ -97,12 +97,6 @@ TEST(GroundSearch, ASearchingFootIsNotReportedDown) {
   EXPECT_TRUE(reported_support(m, st, false));
 }
 
-TEST(GroundSearch, ConfigurationOutsideThePhysicalRangeIsNamed) {
-  // The ranges make_leg_node_model checks (leg_node_model.hpp).
-  EXPECT_GT(kMaxContactSearchDepth, searching().contact_search_depth);
-  EXPECT_GE(kMaxContactSearchRate, searching().contact_search_rate);
-}
-
 // ------------------------------------------------------------------ the brain's watch
 
 /// Six legs on a regular hexagon, δ_i = −(i − 1) π/3, feet at the radial distance `r` in
