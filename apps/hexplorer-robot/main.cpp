@@ -148,6 +148,7 @@ int main(int argc, char** argv) {
   }
   control::BrainNodeModel model;
   model.brain = gait.brain;
+  model.legs = control::brain_leg_frames(gait.legs, gait.r_max);
   control::BrainNodeState brain;
   control::brain_node_reset(model, brain);
 

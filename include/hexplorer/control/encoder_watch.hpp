@@ -13,14 +13,17 @@
 ///      steady speed including friction and the dead zone, §5.2.1).  Bounds of its velocity:
 ///      v_lo moves toward min(v_ref, v_map) no faster than the slowest motor lag τ_m
 ///      (`motor_tau`) when that is above it and drops to it at once otherwise; v_hi mirrors
-///      it toward max(v_ref, v_map).  (A drive approaches its steady speed with a lag ≤ τ_m,
+///      it toward max(v_ref, v_map); for a joint with a backlash gap the targets also take
+///      u·v_nl, the speed without friction (the motor crosses its gap against a fraction of
+///      its friction, faster than the map).  (A drive approaches its steady speed with a lag ≤ τ_m,
 ///      and friction only stops it sooner, so v_lo ≤ v ≤ v_hi; a reversal is bounded by the
 ///      deceleration from the old speed, not only by the new one.)  Their exact integrals
 ///      since the last edge bound the travel: s_lo ≤ Δx ≤ s_hi.  With d the last edge's
 ///      direction, a live encoder must have shown an edge once
 ///          d = +1:  s_lo > n·res  (on past the next boundary)  or  −s_hi > b + n·res
 ///                   (back through the gap b and the boundary just crossed);
-///          d = −1:  the mirror;   no edge yet: either way beyond b + n·res,
+///          d = −1:  the mirror;   no edge yet (or braked since it: the brake
+///                   leaves the joint free in its gap): either way beyond b + n·res,
 ///      n = `edge_counts` per joint.  At an edge the bounds restart from the boundary, the
 ///      upper one a period's motion past it.  With exact bounds the reach (the left sides
 ///      over res) stays below 1 count; the margin n − 1 covers a map that overstates the
@@ -92,6 +95,9 @@ struct EncoderWatchModel {
   /// The slowest a loaded drive can be below its map's speed: load × max_speed /
   /// max_force [unit/s] (the speed–torque line; viscous friction only makes it less).
   std::array<double, 3> load_speed{};
+  /// The no-load speed v_nl of each drive [unit/s]: u·v_nl bounds its speed at duty u under
+  /// any friction, the least inside a backlash gap.
+  std::array<double, 3> free_speed{};
   std::array<FeedforwardMap, 3> feedforward{};  ///< PWM → steady speed of each drive
   double motor_tau = 0.05;  ///< upper bound of the drives' lag τ_m [s]
   EncoderWatchConfig config;
@@ -166,6 +172,8 @@ inline bool make_encoder_watch_model(const EncoderWatchConfig& cfg, const std::a
     m.resolution[j] = 1.0 / d.counts_per_unit;
     m.backlash[j] = d.backlash;
     m.load_speed[j] = encoder_load_speed(cfg.load[j], d);
+    if (!nonneg(d.max_speed)) return fail(joint + "max_speed must be finite and >= 0");
+    m.free_speed[j] = d.max_speed;
     m.feedforward[j] = ff.joint[j];
   }
   out = m;
@@ -209,8 +217,15 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
     double dS_lo = 0.0, dS_hi = 0.0;
     if (driven) {
       const double v_ref = v_reference[j];
-      const double lo_target = std::fmin(v_ref, std::fmin(v_map, v_slow));
-      const double hi_target = std::fmax(v_ref, std::fmax(v_map, v_slow));
+      // Inside a backlash gap the motor turns against a fraction of its friction, so the
+      // map's speed is no bound there: a joint with a gap may run up to u·v_nl (the
+      // speed–torque line without friction) the way its PWM points.  That widens only the
+      // fast side of the bounds, in the PWM's direction.
+      const double v_free = m.backlash[j] > 0.0 ? u * m.free_speed[j] : 0.0;
+      const double lo_target = std::fmin(std::fmin(v_ref, std::fmin(v_free, 0.0) < 0.0 ? v_free : v_ref),
+                                         std::fmin(v_map, v_slow));
+      const double hi_target = std::fmax(std::fmax(v_ref, std::fmax(v_free, 0.0) > 0.0 ? v_free : v_ref),
+                                         std::fmax(v_map, v_slow));
       // v_lo rises toward its target no faster than the slowest lag and drops at once;
       // v_hi falls no faster than the slowest lag and rises at once (exact integrals of
       // the first-order lag over the period).
@@ -228,8 +243,13 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
       st.travel_lo[j] += dS_lo;
       st.travel_hi[j] += dS_hi;
     } else {
+      // Braked: the bounds restart, and so does the side of the backlash the motor is on.
+      // Held by the brake, the joint is free inside its gap (the body's weight, the other
+      // legs push it), so the last edge no longer says which way the motor is engaged: the
+      // next edge is due only beyond the gap either way, as before any edge.
       st.v_lo[j] = st.v_hi[j] = 0.0;
       st.travel_lo[j] = st.travel_hi[j] = 0.0;
+      st.edge_dir[j] = 0;
     }
     if (dc != 0) {
       // The edge came at some instant of the period: the joint is on the boundary or up to
