@@ -20,11 +20,28 @@
 ///      direction, a live encoder must have shown an edge once
 ///          d = +1:  s_lo > n·res  (on past the next boundary)  or  −s_hi > b + n·res
 ///                   (back through the gap b and the boundary just crossed);
-///          d = −1:  the mirror;   no edge yet: either way beyond b + n·res,
+///          d = −1:  the mirror;   no edge yet (d = 0): either way beyond b + n·res,
 ///      n = `edge_counts` per joint.  At an edge the bounds restart from the boundary, the
 ///      upper one a period's motion past it.  With exact bounds the reach (the left sides
 ///      over res) stays below 1 count; the margin n − 1 covers a map that overstates the
 ///      speed by up to (n − 1)/n.
+///      JITTER: a reading is the count of the position moved by up to ±J counts
+///      (`jitter_counts`; a quadrature encoder vibrating at an edge toggles across it).  An
+///      edge then says only that the joint is within J of its boundary, and a cell is left
+///      for certain only J past its far boundary: between the last edge and the one that
+///      must follow lie up to 1 + 2J counts (forward; against the edge 2J + b, inside the
+///      same allowance).  So the reach is judged against n·(1 + 2J): the same margin n over
+///      the travel a live jittering encoder may be silent for.  Every edge restarts the
+///      bounds (the joint is within J of that boundary), but only an edge that jitter cannot
+///      explain tells the way the joint was last pushed, which decides the side of the gap b:
+///      the reading moved by ≥ 1 + 2J counts from the one before it or, while the way is
+///      unknown, from the farthest reading the other way since it became unknown (then the
+///      joint's counted position has moved).  An edge against d that jitter can explain (a
+///      TOGGLE back across the boundary just crossed, or a reading two cells back at J ≥
+///      0.5) sets d = 0 (the gap allowed either way), which an edge along d does not undo.
+///      J = 0: every edge is explained by motion alone, the rule above unchanged.  A dead
+///      (frozen) count shows no edge at all, so it is still told, n·(1 + 2J)·res/|v| past
+///      its last edge (+ b/|v| when the way was unknown then).
 ///      LOADED (the foot's contact switch closed this tick or the last): the map holds the
 ///      drive's friction and (on the ground) its standing load, not the load of the moment,
 ///      and a self-locking drive's load only resists: it slows the drive by at most
@@ -35,7 +52,7 @@
 ///      longer horizon, which would blunt the rule for unloaded joints too.  The price: in a
 ///      loaded leg a dead encoder is told only once the PI has wound the PWM past the
 ///      largest load.
-///      Latency ≈ n·res/|v| past the last edge, judged at the control ticks; after a reversal
+///      Latency ≈ n·(1 + 2J)·res/|v| past the last edge, judged at the control ticks; after a reversal
 ///      add the gap and the deceleration.  No rule on the edges can beat res/|v| (a live
 ///      encoder is silent that long), so a hip slower than ≈ 0.045 rad/s cannot be judged
 ///      within 100 ms, nor any joint inside its backlash.  `edge_reach_peak` keeps the
@@ -53,6 +70,7 @@
 /// locks, one bounded loop over the three joints.  `make_encoder_watch_model` runs at
 /// configuration and may allocate (the reason string).  The tuned allowances and the runs
 /// that chose them: docs/tuning.md.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -76,6 +94,10 @@ struct EncoderWatchConfig {
   /// backlash when the motion is against the last edge's direction (screws: 20 of their
   /// 1.1 µm counts).
   std::array<double, 3> edge_counts{20.0, 20.0, 1.2};
+  /// Edge watch: J, the largest jitter of a reading [counts, 0 to 1] {L1, L2, hip}: the
+  /// position is counted after a disturbance of up to ±J counts, so the allowance is
+  /// n·(1 + 2J) counts.  1: any vibration that toggles an edge by up to a whole count.
+  std::array<double, 3> jitter_counts{1.0, 1.0, 1.0};
   /// Load allowance of a LOADED leg: the largest load {L1 [N], L2 [N], hip [N m]} a drive
   /// may carry beyond what its map holds.  A self-locking drive's load only resists, so it
   /// slows the drive by at most load × max_speed / max_force (the motor's speed–torque line)
@@ -92,6 +114,8 @@ struct EncoderWatchModel {
   /// The slowest a loaded drive can be below its map's speed: load × max_speed /
   /// max_force [unit/s] (the speed–torque line; viscous friction only makes it less).
   std::array<double, 3> load_speed{};
+  /// The edge watch's allowance n·(1 + 2J) [counts] (`edge_counts`, `jitter_counts`).
+  std::array<double, 3> edge_allowance{};
   std::array<FeedforwardMap, 3> feedforward{};  ///< PWM → steady speed of each drive
   double motor_tau = 0.05;  ///< upper bound of the drives' lag τ_m [s]
   EncoderWatchConfig config;
@@ -104,17 +128,19 @@ struct EncoderWatchState {
   bool counts_primed = false;
   // Edge watch: lower and upper bounds of the joint's velocity and of its travel since the
   // last edge; the direction of that edge (+1, −1; 0 none yet); the largest reach seen
-  // [counts] (what `edge_counts` is compared with; < 1 for a live encoder when the bounds
+  // [counts] (what n·(1 + 2J) is compared with; < 1 + 2J for a live encoder when the bounds
   // hold).
   std::array<double, 3> v_lo{}, v_hi{}, travel_lo{}, travel_hi{}, edge_reach_peak{};
   std::array<std::int8_t, 3> edge_dir{};
+  // While the way is unknown (edge_dir 0): the lowest and highest readings since then.
+  std::array<std::int32_t, 3> band_lo{}, band_hi{};
   bool contact_prev = false;  ///< the foot's contact switch at the last tick (a loaded leg)
 };
 
 /// Which rule judged a joint's encoder dead.
 enum class EncoderRule : std::uint8_t {
   kNone = 0,
-  kEdge,         ///< (a): no edge although the joint must have crossed `edge_counts` cells
+  kEdge,         ///< (a): no edge although the joint must have crossed n·(1 + 2J) cells
   kStallTime,    ///< (b): driven for more than `stall_time` with P > G
   kStallTravel,  ///< (b): P > `travel_factor` × G
 };
@@ -161,11 +187,14 @@ inline bool make_encoder_watch_model(const EncoderWatchConfig& cfg, const std::a
     if (!nonneg(cfg.margin_counts[j])) return fail(joint + "margin_counts must be finite and >= 0");
     if (!nonneg(cfg.edge_counts[j])) return fail(joint + "edge_counts must be finite and >= 0");
     if (!nonneg(cfg.load[j])) return fail(joint + "load must be finite and >= 0");
+    if (!(cfg.jitter_counts[j] >= 0.0 && cfg.jitter_counts[j] <= 1.0))
+      return fail(joint + "jitter_counts must be in [0, 1] counts");
     std::string w;
     if (!is_valid_feedforward_map(ff.joint[j], &w)) return fail(joint + "feed-forward map: " + w);
     m.resolution[j] = 1.0 / d.counts_per_unit;
     m.backlash[j] = d.backlash;
     m.load_speed[j] = encoder_load_speed(cfg.load[j], d);
+    m.edge_allowance[j] = cfg.edge_counts[j] * (1.0 + 2.0 * cfg.jitter_counts[j]);
     m.feedforward[j] = ff.joint[j];
   }
   out = m;
@@ -189,6 +218,7 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
   st.contact_prev = s.foot_contact;
   if (!st.counts_primed) {
     st.last_count = s.counts;
+    st.band_lo = st.band_hi = s.counts;
     st.counts_primed = true;
     return {};
   }
@@ -234,7 +264,25 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
     if (dc != 0) {
       // The edge came at some instant of the period: the joint is on the boundary or up to
       // one period's motion past it (taken at its bound).
-      st.edge_dir[j] = dc > 0 ? 1 : -1;
+      // The way the joint was last pushed: proven by a move of ≥ 1 + 2J counts (jitter
+      // alone reads a still joint within 2J of a cell); unknown after a reading back that
+      // jitter explains.
+      const double proof = 1.0 + 2.0 * m.config.jitter_counts[j];
+      const std::int8_t way = dc > 0 ? 1 : -1;
+      const std::int32_t r = s.counts[j];
+      if (st.edge_dir[j] == 0) {
+        st.band_lo[j] = std::min(st.band_lo[j], r);
+        st.band_hi[j] = std::max(st.band_hi[j], r);
+        if (static_cast<double>(way > 0 ? r - st.band_lo[j] : st.band_hi[j] - r) >= proof) st.edge_dir[j] = way;
+      } else if (way != st.edge_dir[j]) {
+        if (static_cast<double>(dc > 0 ? dc : -dc) >= proof) {
+          st.edge_dir[j] = way;
+        } else {
+          st.edge_dir[j] = 0;
+          st.band_lo[j] = std::min(st.last_count[j], r);
+          st.band_hi[j] = std::max(st.last_count[j], r);
+        }
+      }
       st.travel_lo[j] = dc > 0 ? 0.0 : std::fmin(dS_lo, 0.0);
       st.travel_hi[j] = dc > 0 ? std::fmax(dS_hi, 0.0) : 0.0;
     } else if (driven) {
@@ -245,7 +293,7 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
       else if (st.edge_dir[j] < 0) reach = std::fmax(-hi, lo - gap) / res;
       else reach = std::fmax(lo - gap, -hi - gap) / res;
       if (reach > st.edge_reach_peak[j]) st.edge_reach_peak[j] = reach;
-      if (armed && reach > m.config.edge_counts[j]) return {EncoderRule::kEdge, j, reach * res};
+      if (armed && reach > m.edge_allowance[j]) return {EncoderRule::kEdge, j, reach * res};
     }
     // (b) The stall rule.
     if (dc != 0 || !driven) {
