@@ -47,6 +47,9 @@ bool PlantSimulation::init(const RobotModel& robot, const PlantSimulationConfig&
   plant_->set_on_stand();
   control::RobotRuntimeConfig rc;
   rc.leg = config.leg;
+  // The watch is told its encoders' jitter (the plant's sensor model), as a robot's
+  // configuration states it for its own.
+  rc.leg.edge_watch_jitter.fill(config_.plant.encoder_jitter);
   rc.brain = config.brain;
   rc.hardware = [this](LegSlot slot) { return std::make_unique<plant::PlantLegHardware>(*plant_, slot); };
   rc.feedforward = [this](LegSlot slot) { return plant::ideal_feedforward(*plant_, slot); };

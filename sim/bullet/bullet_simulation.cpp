@@ -106,6 +106,9 @@ bool BulletSimulation::init(const RobotModel& robot, const BulletSimulationConfi
   world_->set_kinematic_stand(config.kinematic_stand);
   control::RobotRuntimeConfig rc;
   rc.leg = config_.leg;
+  // The watch is told its encoders' jitter (the plant's sensor model), as a robot's
+  // configuration states it for its own.
+  rc.leg.edge_watch_jitter.fill(config_.plant.encoder_jitter);
   rc.brain = config.brain;
   rc.hardware = [this](LegSlot slot) { return std::make_unique<BulletLegHardware>(*world_, *plant_, slot); };
   // On the stand the drives are unloaded: the unloaded map; on the ground the chosen one.

@@ -2,7 +2,7 @@
 // count, a hip of 3.1 mrad a count with 10 mrad of backlash, linear feed-forward maps) with
 // the default allowances of EncoderWatchConfig, and the counts made by the test.  Every
 // expected tick and figure below follows from the rules as documented in the header — the
-// edge allowance A·res past the last edge, A = n·(1 + 2J) (b + A·res against it), the velocity bounds'
+// edge allowance n·res past the last edge (b + n·res against it), the velocity bounds'
 // first-order lag τ_m, the load allowance load × max_speed / max_force, the stall time
 // and travel — and from the numbers of the model, not from runs of the watch.
 #include <gtest/gtest.h>
@@ -52,11 +52,6 @@ EncoderWatchModel make_model(const EncoderWatchConfig& cfg = {}) {
   std::string why;
   EXPECT_TRUE(make_encoder_watch_model(cfg, {screw, screw, hip}, ff, kTau, m, &why)) << why;
   return m;
-}
-
-/// The edge watch's allowance n·(1 + 2J) of joint j [counts] under configuration c.
-double edge_allowance(std::size_t j, const EncoderWatchConfig& c = {}) {
-  return c.edge_counts[j] * (1.0 + 2.0 * c.jitter_counts[j]);
 }
 
 /// The watch and what it is fed: counts, contact, the applied commands, the references.
@@ -230,8 +225,8 @@ TEST(EncoderWatch, LoadedLiveJointsSlowedByUpToTheirAllowanceNeverFault) {
 
 TEST(EncoderWatch, FrozenHipCountWhileDrivenFaultsWithinItsEdgeAllowance) {
   // The hip at 0.09 rad/s (edges every 34 ms), then its encoder freezes mid-cell.  The watch
-  // allows n·(1 + 2J)·res = 1.2 × 3 × 3.1 mrad of motion past the last edge: 124 ms, judged
-  // at the 10 ms ticks: the verdict comes at the first tick past that.
+  // allows n·res = 1.2 × 3.1 mrad of motion past the last edge: n·res/v = 41 ms, judged at
+  // the 10 ms ticks: the verdict comes at the first tick past that.
   Bench b;
   LiveJoint hip;
   hip.res = kHipRes;
@@ -260,8 +255,8 @@ TEST(EncoderWatch, FrozenHipCountWhileDrivenFaultsWithinItsEdgeAllowance) {
   ASSERT_TRUE(verdict.dead());
   EXPECT_EQ(verdict.rule, EncoderRule::kEdge);
   EXPECT_EQ(verdict.joint, kHip);
-  const double n = edge_allowance(kHip);
-  const double allowed = n * kHipRes / v;  // 124 ms
+  const double n = EncoderWatchConfig{}.edge_counts[kHip];
+  const double allowed = n * kHipRes / v;  // 41.3 ms
   const int expected = static_cast<int>(std::floor(allowed / kDt)) + 1;  // ticks after the last edge
   EXPECT_EQ(tick - 1 - last_edge, expected);
   // The figure: the least travel since the last edge, past the allowance by under a period's.
@@ -271,7 +266,7 @@ TEST(EncoderWatch, FrozenHipCountWhileDrivenFaultsWithinItsEdgeAllowance) {
 
 TEST(EncoderWatch, FrozenScrewCountFaultsAtTheFirstSilentTick) {
   // A screw at 10 mm/s crosses 91 counts a period: one period without an edge is past the
-  // allowance of 20 × 3.
+  // allowance of 20.
   Bench b;
   const double v = 0.01;
   b.drive(kL1, v);
@@ -288,13 +283,13 @@ TEST(EncoderWatch, FrozenScrewCountFaultsAtTheFirstSilentTick) {
 }
 
 TEST(EncoderWatch, DeadFromThePowerOnTheHipIsAllowedItsBacklashFirst) {
-  // No edge yet: the allowance is b + A·res of the least travel, which rises from rest
-  // through the lag τ_m.  The first tick k with lag_travel(v, k dt) > b + A·res judges it.
+  // No edge yet: the allowance is b + n·res of the least travel, which rises from rest
+  // through the lag τ_m.  The first tick k with lag_travel(v, k dt) > b + n·res judges it.
   Bench b;
   const double v = 0.2;
   b.drive(kHip, v);
   b.step();
-  const double allowance = kHipBacklash + edge_allowance(kHip) * kHipRes;
+  const double allowance = kHipBacklash + EncoderWatchConfig{}.edge_counts[kHip] * kHipRes;
   const int expected = first_tick([&](int k) { return lag_travel(v, k * kDt) > allowance; });
   ASSERT_GT(expected, 1);
   for (int k = 1; k < expected; ++k) ASSERT_FALSE(b.step().dead()) << k;
@@ -326,16 +321,16 @@ EncoderVerdict silence_after_edges(Bench& b, std::size_t j, double v, int silent
 
 TEST(EncoderWatch, EdgeAllowanceBoundaryJustUnderAndJustOver) {
   // Four silent periods at speed v past the last edge are 4 v dt of travel; the allowance
-  // is A·res, A = n·(1 + 2J).  The speeds that put those four periods 1 % under and 1 % over it:
+  // is n·res.  The speeds that put those four periods 1 % under and 1 % over it:
   const EncoderWatchConfig c;
   for (std::size_t j : {kL1, kHip}) {
     const double res = j == kHip ? kHipRes : kScrewRes;
-    const double v_edge = edge_allowance(j) * res / (4.0 * kDt);
+    const double v_edge = c.edge_counts[j] * res / (4.0 * kDt);
     {
       Bench b;
       const EncoderVerdict v = silence_after_edges(b, j, 0.99 * v_edge, 4);
       EXPECT_FALSE(v.dead()) << kJointNames[j] << ": 1 % under the allowance";
-      EXPECT_NEAR(b.st.edge_reach_peak[j], 0.99 * edge_allowance(j), 1e-6);
+      EXPECT_NEAR(b.st.edge_reach_peak[j], 0.99 * c.edge_counts[j], 1e-6);
       b.s.counts[j] += 1;  // the edge arrives: the next silence starts afresh
       EXPECT_FALSE(b.step().dead());
       EXPECT_FALSE(b.step().dead());
@@ -356,14 +351,10 @@ TEST(EncoderWatch, AReversalIsAllowedTheBacklashAndTheDeceleration) {
   // bound falls from +v toward −v through τ_m; from the last edge (where it starts one
   // period's travel, v dt, past the boundary) its travel after k periods is
   //     s_hi(k) = v dt − v k dt + 2 v τ (1 − e^(−k dt/τ)),
-  // and the watch allows −s_hi up to b + A·res.  (At 0.09 rad/s the PWM, 0.19, is under the
+  // and the watch allows −s_hi up to b + n·res.  (At 0.09 rad/s the PWM, 0.19, is under the
   // dead zone + duty margin: the stall time does not run, and the stall travel, 1.5 G,
-  // would take longer.)  Jitter-free readings (J = 0): with J = 1 the stall travel comes
-  // first here.
-  EncoderWatchConfig c;
-  c.jitter_counts = {0.0, 0.0, 0.0};
+  // would take longer.)
   Bench b;
-  b.m = make_model(c);
   const double v = 0.09;
   b.drive(kHip, v);
   b.step();
@@ -372,7 +363,7 @@ TEST(EncoderWatch, AReversalIsAllowedTheBacklashAndTheDeceleration) {
     ASSERT_FALSE(b.step().dead());
   }
   b.drive(kHip, -v);
-  const double allowance = kHipBacklash + edge_allowance(kHip, c) * kHipRes;
+  const double allowance = kHipBacklash + EncoderWatchConfig{}.edge_counts[kHip] * kHipRes;
   const auto s_hi = [&](int k) { return v * kDt - v * k * kDt + 2.0 * v * kTau * (1.0 - std::exp(-k * kDt / kTau)); };
   const int expected = first_tick([&](int k) { return -s_hi(k) > allowance; });
   ASSERT_GT(expected, 1);
@@ -400,7 +391,7 @@ TEST(EncoderWatch, LoadedStalledScrewWithinTheLoadAllowanceNeverFaults) {
 
 TEST(EncoderWatch, LoadedStalledScrewPastTheLoadAllowanceFaults) {
   // 2 % over the allowance the least speed is 0.02 × 16 mm/s, reached through τ_m: the
-  // verdict comes at the first tick whose least travel exceeds A·res (no edge yet, no
+  // verdict comes at the first tick whose least travel exceeds n·res (no edge yet, no
   // backlash on the screw).
   Bench b;
   b.s.foot_contact = true;
@@ -408,7 +399,7 @@ TEST(EncoderWatch, LoadedStalledScrewPastTheLoadAllowanceFaults) {
   b.drive(kL1, 1.02 * allowance);
   const double v_least = b.map_speed(kL1) - allowance;
   b.step();
-  const double n_res = edge_allowance(kL1) * kScrewRes;
+  const double n_res = EncoderWatchConfig{}.edge_counts[kL1] * kScrewRes;
   const int expected = first_tick([&](int k) { return lag_travel(v_least, k * kDt) > n_res; });
   ASSERT_GT(expected, 1);
   for (int k = 1; k < expected; ++k) ASSERT_FALSE(b.step().dead()) << k;
@@ -501,7 +492,14 @@ TEST(EncoderWatch, UnarmedItKeepsItsPeakButJudgesNothing) {
   b.drive(kHip, 0.3);
   b.step();
   for (int t = 0; t < 500; ++t) ASSERT_FALSE(b.step().dead()) << t;
-  EXPECT_GT(b.st.edge_reach_peak[kHip], edge_allowance(kHip));
+  EXPECT_GT(b.st.edge_reach_peak[kHip], EncoderWatchConfig{}.edge_counts[kHip]);
+}
+
+/// The default configuration with a reading jitter of J counts on every joint.
+EncoderWatchConfig with_jitter(double J) {
+  EncoderWatchConfig c;
+  c.jitter_counts = {J, J, J};
+  return c;
 }
 
 /// Drives the three live joints, jittered readings, from rest on a cell boundary: held
@@ -534,8 +532,8 @@ bool run_jittered(Bench& b, Jitter& jitter, const std::array<double, 3>& v, std:
 }
 
 TEST(EncoderWatch, JitteringLiveEncodersAtEveryJitterAndSpeedNeverFault) {
-  // Readings jittered by J = 0, 0.1, …, 1 count (uniform and ±J at random), the default
-  // J = 1 in the model, at speeds from a hip silent 155 ms between its edges to full
+  // Readings jittered by J = 0, 0.1, …, 1 count (uniform and ±J at random), the model's J
+  // the same, at speeds from a hip silent 155 ms between its edges to full
   // speed; 20 seeds each.  The reach a live encoder may show is 1 + 2J counts (the
   // header): its peak stays below that.
   const std::array<std::array<double, 3>, 5> speeds{{{0.002, 0.002, 0.02},
@@ -547,8 +545,9 @@ TEST(EncoderWatch, JitteringLiveEncodersAtEveryJitterAndSpeedNeverFault) {
     for (bool extreme : {false, true})
       for (const std::array<double, 3>& v : speeds)
         for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-          Bench b;
           Jitter jitter{0.1 * tenth, extreme, std::mt19937_64{seed}};
+          Bench b;
+          b.m = make_model(with_jitter(jitter.J));
           std::string verdict;
           ASSERT_TRUE(run_jittered(b, jitter, v, &verdict))
               << "J " << jitter.J << (extreme ? " (±J)" : "") << " hip speed " << v[kHip] << " seed " << seed << ": "
@@ -563,11 +562,13 @@ TEST(EncoderWatch, DeadHipAfterJitteringReadingsFaultsWithinItsAllowance) {
   // last edge (settled bounds: the least speed is v) the verdict comes at the first tick
   // whose travel v·k·dt is past A·res, A = n·(1 + 2J) — or, when jitter has left the way the
   // joint was pushed unknown, past b + A·res (the gap allowed either way).
-  const double A = edge_allowance(kHip);
   for (double J : {0.0, 0.3, 0.6, 1.0})
     for (double v : {0.09, 0.2, 0.5})
       for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+        const EncoderWatchConfig c = with_jitter(J);
+        const double A = c.edge_counts[kHip] * (1.0 + 2.0 * J);
         Bench b;
+        b.m = make_model(c);
         Jitter jitter{J, false, std::mt19937_64{seed}};
         LiveJoint hip;
         hip.res = kHipRes;
@@ -582,9 +583,9 @@ TEST(EncoderWatch, DeadHipAfterJitteringReadingsFaultsWithinItsAllowance) {
         for (; tick < 600 && !verdict.dead(); ++tick) {
           hip.advance(b.map_speed(kHip), false, kDt);
           if (tick == 200) dead = true;
-          const std::int32_t c = dead ? b.s.counts[kHip] : jitter.read(hip);
-          if (c != b.s.counts[kHip]) last_edge = tick;
-          b.s.counts[kHip] = c;
+          const std::int32_t reading = dead ? b.s.counts[kHip] : jitter.read(hip);
+          if (reading != b.s.counts[kHip]) last_edge = tick;
+          b.s.counts[kHip] = reading;
           verdict = b.step();
           ASSERT_TRUE(dead || !verdict.dead()) << "a live hip faulted at tick " << tick << ", J " << J << " v " << v;
         }

@@ -94,10 +94,12 @@ struct EncoderWatchConfig {
   /// backlash when the motion is against the last edge's direction (screws: 20 of their
   /// 1.1 µm counts).
   std::array<double, 3> edge_counts{20.0, 20.0, 1.2};
-  /// Edge watch: J, the largest jitter of a reading [counts, 0 to 1] {L1, L2, hip}: the
-  /// position is counted after a disturbance of up to ±J counts, so the allowance is
-  /// n·(1 + 2J) counts.  1: any vibration that toggles an edge by up to a whole count.
-  std::array<double, 3> jitter_counts{1.0, 1.0, 1.0};
+  /// Edge watch: J, the largest jitter of a reading [counts, 0 to 1] {L1, L2, hip}, a
+  /// property of the encoder and its mounting: the position is counted after a disturbance
+  /// of up to ±J counts, so the allowance is n·(1 + 2J) counts and the latency grows by the
+  /// same factor (0: exact counts, the thesis robot's; the simulation sets its
+  /// --sensor-noise jitter).
+  std::array<double, 3> jitter_counts{0.0, 0.0, 0.0};
   /// Load allowance of a LOADED leg: the largest load {L1 [N], L2 [N], hip [N m]} a drive
   /// may carry beyond what its map holds.  A self-locking drive's load only resists, so it
   /// slows the drive by at most load × max_speed / max_force (the motor's speed–torque line)
