@@ -559,9 +559,11 @@ TEST(EncoderWatch, JitteringLiveEncodersAtEveryJitterAndSpeedNeverFault) {
 
 TEST(EncoderWatch, DeadHipAfterJitteringReadingsFaultsWithinItsAllowance) {
   // The hip's readings jittered by J, then its count freezes at its last reading.  From the
-  // last edge (settled bounds: the least speed is v) the verdict comes at the first tick
-  // whose travel v·k·dt is past A·res, A = n·(1 + 2J) — or, when jitter has left the way the
-  // joint was pushed unknown, past b + A·res (the gap allowed either way).
+  // last restart of the bounds (settled: the least speed is v) the verdict comes at the
+  // first tick whose travel v·k·dt is past A·res, A = n·(1 + 2J) — or, when jitter has left
+  // the way the joint was pushed unknown, past b + A·res (the gap allowed either way).  That
+  // restart is at or before the last edge (a toggle restarts nothing), so the verdict comes
+  // at most that long after the last edge; jitter-free, exactly A·res.
   for (double J : {0.0, 0.3, 0.6, 1.0})
     for (double v : {0.09, 0.2, 0.5})
       for (std::uint64_t seed = 1; seed <= 10; ++seed) {
@@ -594,11 +596,46 @@ TEST(EncoderWatch, DeadHipAfterJitteringReadingsFaultsWithinItsAllowance) {
         EXPECT_EQ(verdict.joint, kHip);
         const int earliest = static_cast<int>(std::floor(A * kHipRes / (v * kDt))) + 1;
         const int latest = static_cast<int>(std::floor((kHipBacklash + A * kHipRes) / (v * kDt))) + 1;
-        EXPECT_GE(tick - 1 - last_edge, earliest) << "J " << J << " v " << v << " seed " << seed;
         EXPECT_LE(tick - 1 - last_edge, latest) << "J " << J << " v " << v << " seed " << seed;
         if (J == 0.0) {
           EXPECT_EQ(tick - 1 - last_edge, earliest) << "jitter-free: the way is known, v " << v;
         }
+      }
+}
+
+TEST(EncoderWatch, DetachedEncoderTogglingAtAnEdgeWhileDrivenFaults) {
+  // The hip driven at v while its encoder, come loose from the axle, vibrates on one edge:
+  // its readings toggle between two cells at random.  A toggle across the boundary of the last edge is no new edge for the bounds, so from the
+  // last edge that was one (the first reading of the upper cell) the verdict comes once
+  // the least travel passes b + A·res at the latest.
+  for (double J : {0.1, 0.5, 1.0})
+    for (double v : {0.09, 0.3})
+      for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+        const EncoderWatchConfig c = with_jitter(J);
+        const double A = c.edge_counts[kHip] * (1.0 + 2.0 * J);
+        Bench b;
+        b.m = make_model(c);
+        b.drive(kHip, v);
+        std::mt19937_64 rng{seed};
+        std::bernoulli_distribution upper(0.5);
+        b.s.counts[kHip] = 0;
+        b.step();
+        // Settles the bounds on v with an edge every tick, up to cell 100.
+        for (int t = 1; t <= 100; ++t) {
+          b.s.counts[kHip] = t;
+          ASSERT_FALSE(b.step().dead());
+        }
+        const int latest = static_cast<int>(std::floor((kHipBacklash + A * kHipRes) / (v * kDt))) + 1;
+        int tick = 1;
+        EncoderVerdict verdict;
+        for (; tick <= latest && !verdict.dead(); ++tick) {
+          b.s.counts[kHip] = upper(rng) ? 100 : 99;
+          verdict = b.step();
+        }
+        ASSERT_TRUE(verdict.dead()) << "J " << J << " v " << v << " seed " << seed << ": not told in " << latest
+                                    << " ticks";
+        EXPECT_EQ(verdict.rule, EncoderRule::kEdge);
+        EXPECT_EQ(verdict.joint, kHip);
       }
 }
 

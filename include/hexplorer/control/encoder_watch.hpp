@@ -31,17 +31,21 @@
 ///      for certain only J past its far boundary: between the last edge and the one that
 ///      must follow lie up to 1 + 2J counts (forward; against the edge 2J + b, inside the
 ///      same allowance).  So the reach is judged against n·(1 + 2J): the same margin n over
-///      the travel a live jittering encoder may be silent for.  Every edge restarts the
-///      bounds (the joint is within J of that boundary), but only an edge that jitter cannot
+///      the travel a live jittering encoder may be silent for.  A TOGGLE, a reading back in
+///      either of the two cells about the boundary the bounds restarted at, is no new edge
+///      for them (live, the joint is within J of that boundary, and the allowance holds from
+///      it), so an encoder that toggles on one edge while its joint is driven away is told
+///      like a frozen one; any other edge restarts them.  Only an edge that jitter cannot
 ///      explain tells the way the joint was last pushed, which decides the side of the gap b:
 ///      the reading moved by ≥ 1 + 2J counts from the one before it or, while the way is
 ///      unknown, from the farthest reading the other way since it became unknown (then the
-///      joint's counted position has moved).  An edge against d that jitter can explain (a
-///      TOGGLE back across the boundary just crossed, or a reading two cells back at J ≥
-///      0.5) sets d = 0 (the gap allowed either way), which an edge along d does not undo.
-///      J = 0: every edge is explained by motion alone, the rule above unchanged.  A dead
-///      (frozen) count shows no edge at all, so it is still told, n·(1 + 2J)·res/|v| past
-///      its last edge (+ b/|v| when the way was unknown then).
+///      joint's counted position has moved); it restarts the bounds.  An edge against d that
+///      jitter can explain (a toggle, or a reading two cells back at J ≥ 0.5) sets d = 0
+///      (the gap allowed either way), which an edge along d does not undo.  J = 0: every
+///      edge is a proof or leaves the two cells, the rule above unchanged.  The reach is
+///      judged at every driven tick the bounds did not restart.  A dead (frozen) count
+///      shows no edge at all, so it is still told, n·(1 + 2J)·res/|v| past the last restart
+///      (at or before its last edge; + b/|v| when the way was unknown then).
 ///      LOADED (the foot's contact switch closed this tick or the last): the map holds the
 ///      drive's friction and (on the ground) its standing load, not the load of the moment,
 ///      and a self-locking drive's load only resists: it slows the drive by at most
@@ -52,8 +56,8 @@
 ///      longer horizon, which would blunt the rule for unloaded joints too.  The price: in a
 ///      loaded leg a dead encoder is told only once the PI has wound the PWM past the
 ///      largest load.
-///      Latency ≈ n·(1 + 2J)·res/|v| past the last edge, judged at the control ticks; after a reversal
-///      add the gap and the deceleration.  No rule on the edges can beat res/|v| (a live
+///      Latency ≈ n·(1 + 2J)·res/|v| past the last edge, judged at the control ticks; after
+///      a reversal add the gap and the deceleration.  No rule on the edges can beat res/|v| (a live
 ///      encoder is silent that long), so a hip slower than ≈ 0.045 rad/s cannot be judged
 ///      within 100 ms, nor any joint inside its backlash.  `edge_reach_peak` keeps the
 ///      largest reach of a run (the measured margin).
@@ -136,6 +140,10 @@ struct EncoderWatchState {
   std::array<std::int8_t, 3> edge_dir{};
   // While the way is unknown (edge_dir 0): the lowest and highest readings since then.
   std::array<std::int32_t, 3> band_lo{}, band_hi{};
+  // The reading the bounds restarted at and the way of that edge (+1 up, −1 down; 0 none
+  // yet): the boundary below it (up) or above it (down) is the one a toggle crosses.
+  std::array<std::int32_t, 3> anchor{};
+  std::array<std::int8_t, 3> anchor_way{};
   bool contact_prev = false;  ///< the foot's contact switch at the last tick (a loaded leg)
 };
 
@@ -263,6 +271,7 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
       st.v_lo[j] = st.v_hi[j] = 0.0;
       st.travel_lo[j] = st.travel_hi[j] = 0.0;
     }
+    bool restarted = false;
     if (dc != 0) {
       // The edge came at some instant of the period: the joint is on the boundary or up to
       // one period's motion past it (taken at its bound).
@@ -272,22 +281,35 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
       const double proof = 1.0 + 2.0 * m.config.jitter_counts[j];
       const std::int8_t way = dc > 0 ? 1 : -1;
       const std::int32_t r = s.counts[j];
+      bool proven = false;
       if (st.edge_dir[j] == 0) {
         st.band_lo[j] = std::min(st.band_lo[j], r);
         st.band_hi[j] = std::max(st.band_hi[j], r);
-        if (static_cast<double>(way > 0 ? r - st.band_lo[j] : st.band_hi[j] - r) >= proof) st.edge_dir[j] = way;
+        proven = static_cast<double>(way > 0 ? r - st.band_lo[j] : st.band_hi[j] - r) >= proof;
       } else if (way != st.edge_dir[j]) {
-        if (static_cast<double>(dc > 0 ? dc : -dc) >= proof) {
-          st.edge_dir[j] = way;
-        } else {
+        proven = static_cast<double>(dc > 0 ? dc : -dc) >= proof;
+        if (!proven) {
           st.edge_dir[j] = 0;
           st.band_lo[j] = std::min(st.last_count[j], r);
           st.band_hi[j] = std::max(st.last_count[j], r);
         }
       }
-      st.travel_lo[j] = dc > 0 ? 0.0 : std::fmin(dS_lo, 0.0);
-      st.travel_hi[j] = dc > 0 ? std::fmax(dS_hi, 0.0) : 0.0;
-    } else if (driven) {
+      if (proven) st.edge_dir[j] = way;
+      // The bounds restart at a proof and at a reading that leaves the two cells about the
+      // anchor's boundary; a toggle across that boundary is no new edge for them (a live
+      // encoder there is within J of it either way), so one that toggles while its joint is
+      // driven away is still told.
+      const std::int32_t a = st.anchor[j];
+      const bool toggle = st.anchor_way[j] != 0 && (st.anchor_way[j] > 0 ? r >= a - 1 && r <= a : r >= a && r <= a + 1);
+      restarted = proven || !toggle;
+      if (restarted) {
+        st.anchor[j] = r;
+        st.anchor_way[j] = way;
+        st.travel_lo[j] = dc > 0 ? 0.0 : std::fmin(dS_lo, 0.0);
+        st.travel_hi[j] = dc > 0 ? std::fmax(dS_hi, 0.0) : 0.0;
+      }
+    }
+    if (!restarted && driven) {
       const double res = m.resolution[j], gap = m.backlash[j];
       const double lo = st.travel_lo[j], hi = st.travel_hi[j];
       double reach;  // counts, compared with edge_counts
