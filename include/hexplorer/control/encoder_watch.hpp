@@ -101,7 +101,7 @@ struct EncoderWatchConfig {
   /// Edge watch: J, the largest jitter of a reading [counts, 0 to 1] {L1, L2, hip}, a
   /// property of the encoder and its mounting: the position is counted after a disturbance
   /// of up to ±J counts, so the allowance is n·(1 + 2J) counts and the latency grows by the
-  /// same factor (0: exact counts, the thesis robot's; the simulation sets its
+  /// same factor (0: counts taken as exact; the simulations set their
   /// --sensor-noise jitter).
   std::array<double, 3> jitter_counts{0.0, 0.0, 0.0};
   /// Load allowance of a LOADED leg: the largest load {L1 [N], L2 [N], hip [N m]} a drive
