@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <iterator>
+#include <random>
 #include <string>
 
 #include "hexplorer/control/encoder_watch.hpp"
@@ -111,6 +112,20 @@ struct LiveJoint {
     }
   }
   std::int32_t count() const { return static_cast<std::int32_t>(std::floor(axle / res)); }
+};
+
+/// Readings of a live joint jittered by up to ±J counts before they are counted: uniform
+/// in [−J, J] or, `extreme`, ±J at random (the most toggling at an edge).
+struct Jitter {
+  double J = 0.0;
+  bool extreme = false;
+  std::mt19937_64 rng{1};
+  std::int32_t read(const LiveJoint& joint) {
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const double x = u(rng);
+    const double eta = extreme ? (x < 0.0 ? -J : J) : J * x;
+    return static_cast<std::int32_t>(std::floor(joint.axle / joint.res + eta));
+  }
 };
 
 struct Segment {
@@ -483,6 +498,150 @@ TEST(EncoderWatch, UnarmedItKeepsItsPeakButJudgesNothing) {
   b.step();
   for (int t = 0; t < 500; ++t) ASSERT_FALSE(b.step().dead()) << t;
   EXPECT_GT(b.st.edge_reach_peak[kHip], EncoderWatchConfig{}.edge_counts[kHip]);
+}
+
+/// The default configuration with a reading jitter of J counts on every joint.
+EncoderWatchConfig with_jitter(double J) {
+  EncoderWatchConfig c;
+  c.jitter_counts = {J, J, J};
+  return c;
+}
+
+/// Drives the three live joints, jittered readings, from rest on a cell boundary: held
+/// (PWM 0) for 0.3 s, at +v for 1 s, at −v for 1 s, held again; false at a verdict.
+bool run_jittered(Bench& b, Jitter& jitter, const std::array<double, 3>& v, std::string* verdict) {
+  std::array<LiveJoint, 3> joints;
+  joints[kHip].res = kHipRes;
+  joints[kHip].backlash = kHipBacklash;
+  for (std::size_t j = 0; j < 3; ++j) b.s.counts[j] = jitter.read(joints[j]);
+  b.step();
+  const std::array<double, 4> sign{0.0, 1.0, -1.0, 0.0};
+  const std::array<int, 4> ticks{30, 100, 100, 30};
+  for (std::size_t k = 0; k < sign.size(); ++k) {
+    for (std::size_t j = 0; j < 3; ++j) b.drive(j, sign[k] * v[j]);
+    for (int t = 0; t < ticks[k]; ++t) {
+      for (std::size_t j = 0; j < 3; ++j) {
+        joints[j].advance(b.map_speed(j), false, kDt);
+        b.s.counts[j] = jitter.read(joints[j]);
+      }
+      const EncoderVerdict e = b.step();
+      if (e.dead()) {
+        *verdict = "phase " + std::to_string(k) + " tick " + std::to_string(t) + ": joint " +
+                   std::to_string(e.joint) + " rule " + std::to_string(static_cast<int>(e.rule)) + " figure " +
+                   std::to_string(e.value);
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+TEST(EncoderWatch, JitteringLiveEncodersAtEveryJitterAndSpeedNeverFault) {
+  // Readings jittered by J = 0, 0.1, …, 1 count (uniform and ±J at random), the model's J
+  // the same, at speeds from a hip silent 155 ms between its edges to full
+  // speed; 20 seeds each.  The reach a live encoder may show is 1 + 2J counts (the
+  // header): its peak stays below that.
+  const std::array<std::array<double, 3>, 5> speeds{{{0.002, 0.002, 0.02},
+                                                      {0.005, 0.01, 0.05},
+                                                      {0.02, 0.01, 0.1},
+                                                      {0.05, 0.05, 0.3},
+                                                      {0.08, 0.08, 0.8}}};
+  for (int tenth = 0; tenth <= 10; ++tenth)
+    for (bool extreme : {false, true})
+      for (const std::array<double, 3>& v : speeds)
+        for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+          Jitter jitter{0.1 * tenth, extreme, std::mt19937_64{seed}};
+          Bench b;
+          b.m = make_model(with_jitter(jitter.J));
+          std::string verdict;
+          ASSERT_TRUE(run_jittered(b, jitter, v, &verdict))
+              << "J " << jitter.J << (extreme ? " (±J)" : "") << " hip speed " << v[kHip] << " seed " << seed << ": "
+              << verdict;
+          for (std::size_t j = 0; j < 3; ++j)
+            EXPECT_LT(b.st.edge_reach_peak[j], 1.0 + 2.0 * jitter.J) << kJointNames[j] << " J " << jitter.J << (extreme ? " (±J)" : "") << " hip speed " << v[kHip] << " seed " << seed;
+        }
+}
+
+TEST(EncoderWatch, DeadHipAfterJitteringReadingsFaultsWithinItsAllowance) {
+  // The hip's readings jittered by J, then its count freezes at its last reading.  From the
+  // last restart of the bounds (settled: the least speed is v) the verdict comes at the
+  // first tick whose travel v·k·dt is past A·res, A = n·(1 + 2J) — or, when jitter has left
+  // the way the joint was pushed unknown, past b + A·res (the gap allowed either way).  That
+  // restart is at or before the last edge (a toggle restarts nothing), so the verdict comes
+  // at most that long after the last edge; jitter-free, exactly A·res.
+  for (double J : {0.0, 0.3, 0.6, 1.0})
+    for (double v : {0.09, 0.2, 0.5})
+      for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+        const EncoderWatchConfig c = with_jitter(J);
+        const double A = c.edge_counts[kHip] * (1.0 + 2.0 * J);
+        Bench b;
+        b.m = make_model(c);
+        Jitter jitter{J, false, std::mt19937_64{seed}};
+        LiveJoint hip;
+        hip.res = kHipRes;
+        hip.backlash = kHipBacklash;
+        hip.motor = hip.axle = 0.5 * kHipRes;
+        b.drive(kHip, v);
+        b.s.counts[kHip] = jitter.read(hip);
+        b.step();
+        int tick = 0, last_edge = 0;
+        bool dead = false;
+        EncoderVerdict verdict;
+        for (; tick < 600 && !verdict.dead(); ++tick) {
+          hip.advance(b.map_speed(kHip), false, kDt);
+          if (tick == 200) dead = true;
+          const std::int32_t reading = dead ? b.s.counts[kHip] : jitter.read(hip);
+          if (reading != b.s.counts[kHip]) last_edge = tick;
+          b.s.counts[kHip] = reading;
+          verdict = b.step();
+          ASSERT_TRUE(dead || !verdict.dead()) << "a live hip faulted at tick " << tick << ", J " << J << " v " << v;
+        }
+        ASSERT_TRUE(verdict.dead()) << "J " << J << " v " << v << " seed " << seed;
+        EXPECT_EQ(verdict.rule, EncoderRule::kEdge);
+        EXPECT_EQ(verdict.joint, kHip);
+        const int earliest = static_cast<int>(std::floor(A * kHipRes / (v * kDt))) + 1;
+        const int latest = static_cast<int>(std::floor((kHipBacklash + A * kHipRes) / (v * kDt))) + 1;
+        EXPECT_LE(tick - 1 - last_edge, latest) << "J " << J << " v " << v << " seed " << seed;
+        if (J == 0.0) {
+          EXPECT_EQ(tick - 1 - last_edge, earliest) << "jitter-free: the way is known, v " << v;
+        }
+      }
+}
+
+TEST(EncoderWatch, DetachedEncoderTogglingAtAnEdgeWhileDrivenFaults) {
+  // The hip driven at v while its encoder, come loose from the axle, vibrates on one edge:
+  // its readings toggle between two cells at random.  A toggle across the boundary of the last edge is no new edge for the bounds, so from the
+  // last edge that was one (the first reading of the upper cell) the verdict comes once
+  // the least travel passes b + A·res at the latest.
+  for (double J : {0.1, 0.5, 1.0})
+    for (double v : {0.09, 0.3})
+      for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+        const EncoderWatchConfig c = with_jitter(J);
+        const double A = c.edge_counts[kHip] * (1.0 + 2.0 * J);
+        Bench b;
+        b.m = make_model(c);
+        b.drive(kHip, v);
+        std::mt19937_64 rng{seed};
+        std::bernoulli_distribution upper(0.5);
+        b.s.counts[kHip] = 0;
+        b.step();
+        // Settles the bounds on v with an edge every tick, up to cell 100.
+        for (int t = 1; t <= 100; ++t) {
+          b.s.counts[kHip] = t;
+          ASSERT_FALSE(b.step().dead());
+        }
+        const int latest = static_cast<int>(std::floor((kHipBacklash + A * kHipRes) / (v * kDt))) + 1;
+        int tick = 1;
+        EncoderVerdict verdict;
+        for (; tick <= latest && !verdict.dead(); ++tick) {
+          b.s.counts[kHip] = upper(rng) ? 100 : 99;
+          verdict = b.step();
+        }
+        ASSERT_TRUE(verdict.dead()) << "J " << J << " v " << v << " seed " << seed << ": not told in " << latest
+                                    << " ticks";
+        EXPECT_EQ(verdict.rule, EncoderRule::kEdge);
+        EXPECT_EQ(verdict.joint, kHip);
+      }
 }
 
 }  // namespace
