@@ -99,7 +99,7 @@ struct Writer {
     w(fmt::format("| U_max (transfer-foot speed) | {:.3f} m/s |\n", robot.u_max));
     w(fmt::format("| CWV scale | {} |\n", gc.cwv_scale));
     w(fmt::format("| support height y_support (leg frame) | {:.3f} m |\n", gc.y_support));
-    w(fmt::format("| clearance height y_clear | {:.3f} m |\n", gc.y_clear));
+    w(fmt::format("| clearance height y_clear | {:.3f} m |\n", gc.y_support + gc.step_height));
     w(fmt::format("| gait rate / control rate | {} Hz / 100 Hz |\n", gc.gait_rate));
     w(fmt::format("| input filter cut-off | {} Hz |\n", gc.input_cutoff));
     w(fmt::format("| ε (transfer-leg phase increment) | {} |\n", gc.epsilon));

@@ -50,8 +50,12 @@ bool make_gait_models(const RobotModel& robot, const GaitConfig& c, GaitModels& 
                       std::string* why) {
   if (!(c.cwv_scale > 0.0 && c.cwv_scale <= 1.0))
     return fail(why, "gait: cwv_scale must be in (0, 1], got " + std::to_string(c.cwv_scale));
-  if (!(c.y_clear > c.y_support))
-    return fail(why, "gait: the clearance height must be above the support height");
+  if (!(c.step_height > 0.0) || !std::isfinite(c.step_height))
+    return fail(why, "gait: step_height must be positive and finite, got " + std::to_string(c.step_height) + " m");
+  const double y_clear = c.y_support + c.step_height;
+  if (!is_valid_plan(c.transfer))
+    return fail(why, "gait: the transfer plan must have 0 < apex < 1, 0 < move_start < move_end < 1 and "
+                     "0 < ramp <= 0.5");
   if (!(c.gait_rate > 0.0)) return fail(why, "gait: gait_rate must be positive");
   if (!(c.epsilon > 0.0 && c.epsilon < 0.1)) return fail(why, "gait: epsilon must be in (0, 0.1)");
   double r_max = 0.0;
@@ -68,10 +72,10 @@ bool make_gait_models(const RobotModel& robot, const GaitConfig& c, GaitModels& 
                        "workspace at the support height y = " + std::to_string(c.y_support) +
                        " m (" + slice_status_name(s) + ")");
     HorizontalWorkspace wc;
-    if (make_horizontal_workspace(leg.geometry, vw, c.y_clear, wc) != SliceStatus::kOk)
+    if (make_horizontal_workspace(leg.geometry, vw, y_clear, wc) != SliceStatus::kOk)
       return fail(why, "gait: leg " + std::to_string(leg.index) +
                        ": no single horizontal workspace at the clearance height y = " +
-                       std::to_string(c.y_clear) + " m");
+                       std::to_string(y_clear) + " m (step_height " + std::to_string(c.step_height) + " m)");
     LegGaitModel& m = out.legs[static_cast<std::size_t>(i)];
     m = LegGaitModel{};
     m.index = leg.index;
@@ -87,7 +91,8 @@ bool make_gait_models(const RobotModel& robot, const GaitConfig& c, GaitModels& 
     const CircleTpl<double> circle = inscribed_circle(ws);
     m.circle_radius = c.circle_fraction * c.cwv_scale * circle.radius;
     m.y_support = c.y_support;
-    m.y_clear = c.y_clear;
+    m.y_clear = y_clear;
+    m.transfer = c.transfer;
     m.margin = c.margin;
     m.foothold = c.foothold;
     m.epsilon = c.epsilon;

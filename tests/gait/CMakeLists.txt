@@ -11,6 +11,7 @@ hexplorer_test(test_support_velocity SOURCES test_support_velocity.cpp LABELS un
 hexplorer_test(test_temporal_margin SOURCES test_temporal_margin.cpp LABELS unit)
 hexplorer_test(test_foothold SOURCES test_foothold.cpp LABELS unit)
 hexplorer_test(test_transfer_trajectory SOURCES test_transfer_trajectory.cpp LABELS unit)
+hexplorer_test(test_transfer_stages SOURCES test_transfer_stages.cpp LABELS unit)
 hexplorer_test(test_gait_tick_allocations SOURCES test_gait_tick_allocations.cpp LIBS hexplorer::gait hexplorer::description LABELS unit)
 hexplorer_test(test_brain SOURCES test_brain.cpp LABELS unit)
 hexplorer_test(test_gait_float SOURCES test_gait_float.cpp LIBS hexplorer::gait hexplorer::description LABELS unit)

@@ -221,7 +221,7 @@ inline void walking_broadcast_step(const LegNodeModel& m, LegNodeState& st, cons
   const bool was_transfer = !st.gait.phase.support && st.transfer_target_valid;
   const gait::LegGaitOutput o = gait::leg_gait_step(m.gait, st.gait, gb, st.kin.p_LegFoot, s.foot_contact);
   // Transfer re-anchoring on the COMMAND, not on the lagging foot.  The gait re-anchors its
-  // three-stage target (§5.2.2) at each broadcast to the foot it is given (leg_gait.hpp:
+  // transfer target (§5.2.2) at each broadcast to the foot it is given (leg_gait.hpp:
   // transfer_offset = foot − nominal).  With real drives the foot trails the target that
   // moved on since the last broadcast, so anchoring to the measured foot would pull the
   // target back to the foot ten times a second (a sawtooth that eats the lift).

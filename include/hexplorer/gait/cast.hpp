@@ -17,7 +17,15 @@ namespace hexplorer::gait {
 
 template <typename T, typename S>
 TransferPlanTpl<T> gait_cast(const TransferPlanTpl<S>& p) {
-  return {static_cast<T>(p.lift_end), static_cast<T>(p.lower_start)};
+  TransferPlanTpl<T> q;
+  q.shape = p.shape;
+  q.lift_end = static_cast<T>(p.lift_end);
+  q.lower_start = static_cast<T>(p.lower_start);
+  q.apex = static_cast<T>(p.apex);
+  q.move_start = static_cast<T>(p.move_start);
+  q.move_end = static_cast<T>(p.move_end);
+  q.ramp = static_cast<T>(p.ramp);
+  return q;
 }
 
 template <typename T, typename S, int N>

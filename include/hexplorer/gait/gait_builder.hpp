@@ -18,7 +18,14 @@ struct GaitConfig {
   /// keeps footholds and lift-offs 2–3 mm inside the joint limits.
   double cwv_scale = 0.95;
   double y_support = -0.245;  ///< support foot height in the leg frames [m]
-  double y_clear = -0.205;    ///< transfer foot height [m] (4 cm lift: 3 cm clearance past the 1 cm spring)
+  /// Step height: the transfer's apex above the support height [m] (the clearance height
+  /// y_clear = y_support + step_height; `hexplorer-sim --step-height`).  40 mm with the
+  /// thesis's stages: 3 cm clearance past the 1 cm spring (§4.2).  The Bullet backend walks
+  /// another default (bullet_simulation.hpp, physics_gait_config).
+  double step_height = 0.04;
+  /// The transfer's shape and timing (transfer_trajectory.hpp; docs/gait.md, "Transfers"):
+  /// the thesis's three stages by default.
+  TransferPlan transfer{};
   double epsilon = 0.005;     ///< transfer legs' phase increment (§5.1)
   double gait_rate = 10.0;    ///< brain rate [Hz]
   double input_cutoff = 0.6;  ///< input filter cut-off [Hz] (§3.2)

@@ -9,7 +9,7 @@
 ///    of transfer advances φ to the leg's touch-down (§3.2).
 ///  * `leg_motion_command` (100 Hz, between broadcasts): a support foot's velocity in its
 ///    leg frame (3.26) plus a height correction (§5.2.1); a transfer foot's position target
-///    in three stages (§5.2.2).
+///    (transfer_trajectory.hpp: the thesis's three stages, §5.2.2, or lift and move overlapped).
 /// Shaped f(const Model&, State&, inputs…) so the same code runs in the simulation and on
 /// a leg board.  Real-time safe: no allocation, no exceptions, bounded loops.
 #include <cmath>
@@ -106,9 +106,10 @@ struct LegGaitModelTpl {
   S max_height_rate{S(0.05)}; ///< its saturation [m/s] (U_max)
   S touchdown_window{S(0.7)}; ///< contact at φ_T beyond this may be an early touch-down
   /// ... if the foot is this far above the support height [m] (the ground is higher than
-  /// planned; 3 mm: above the foot spring's compression scatter, well below the 40 mm lift)
+  /// planned; 3 mm: above the foot spring's compression scatter, well below the lift, 20 mm
+  /// at the least)
   S early_touchdown_height{S(0.003)};
-  /// The three-stage trajectory (§5.2.2) runs over φ_T ∈ [0, touchdown_phase]; the foot
+  /// The transfer trajectory runs over φ_T ∈ [0, touchdown_phase]; the foot
   /// then waits on its foothold, so it is down before its support phase begins and the
   /// gait's 10 Hz phase steps never leave fewer feet on the ground than legs in support.
   S touchdown_phase{S(0.9)};
@@ -143,7 +144,7 @@ struct LegGaitStateTpl {
   S t_S{};                       ///< last temporal kinematic margin [s]
   S tau{};                       ///< last kinematic period estimate τ_i [s]
   /// Transfer re-anchoring: at each broadcast the foot's offset from the nominal
-  /// three-stage target, blended out by touch-down, so that a jump of φ (another leg at
+  /// transfer target, blended out by touch-down, so that a jump of φ (another leg at
   /// its boundary, a new foothold, a transfer entered mid-way) never makes the target jump.
   Vec3<S> transfer_offset = Vec3<S>::Zero();
   S phi_T_anchor{};              ///< φ_T at that broadcast
