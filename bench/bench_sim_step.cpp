@@ -1,4 +1,6 @@
-// BM_SimStep: the Bullet simulation walking forward at 0.01 m/s, timed per gait period
+// BM_SimStep: the Bullet simulation (its defaults: U_max 5 cm/s, the overlapped transfer)
+// walking forward at 0.02 m/s (β 0.71; at 0.01 m/s, β 0.83, it halts on a lost contact
+// within 4 s: docs/simulation.md, "The transfer at 5 cm/s"), timed per gait period
 // (100 physics steps of 1 ms with the brain, six leg nodes at 100 Hz and a telemetry row
 // per control tick); items = physics steps, so items_per_second / 1000 is the real-time
 // factor.  The walk is restarted (untimed) before the control laws meet their workspace
@@ -34,7 +36,7 @@ void BM_SimStep(benchmark::State& state) {
     state.SkipWithError("could not bring the Bullet simulation up");
     return;
   }
-  const gait::BodyInputs cmd{0.01, 0.0, 0.0, 0.0};
+  const gait::BodyInputs cmd{0.02, 0.0, 0.0, 0.0};
   double sink_sum = 0.0;
   const auto sink = [&](const sim::TelemetryRow& r) { sink_sum += r.body_x; };
   for (auto _ : state) {

@@ -135,13 +135,21 @@ int main(int argc, char** argv) {
   if (duration <= 0.0 && o.cycles <= 0) duration = schedule.last_time();
   if (duration <= 0.0 && o.cycles <= 0) return fail("the commands file ends at t = 0: give --duration");
 
+  // The backend's gait unless an option says otherwise: the physics walks at U_max = 5 cm/s
+  // with the overlapped transfer (bullet::physics_gait_config), the others the thesis's stages.
   sim::SimulationOptions options;
+  const bool physics = o.backend == "bullet";
+  if (physics) options.gait = bullet::physics_gait_config();
+  options.u_max = physics ? bullet::BulletSimulationConfig{}.u_max : sim::PlantSimulationConfig{}.u_max;
+  if (o.u_max > 0.0) options.u_max = o.u_max;
+  if (o.step_height > 0.0) options.gait.step_height = o.step_height;
+  if (o.transfer == "stages") options.gait.transfer = gait::TransferPlan{};
+  if (o.transfer == "overlapped") options.gait.transfer = gait::overlapped_plan<double>();
   gait::parse_margin_method(o.margin, options.gait.margin);
   gait::parse_foothold_method(o.foothold, options.gait.foothold);
   options.gait.cwv_scale = o.cwv_scale;
   options.gait.signed_period = o.signed_period;
   options.seed = o.seed;
-  options.u_max = o.u_max;
   options.homing_telemetry = !o.no_homing_telemetry;
   options.faults = o.faults;
   const std::unique_ptr<sim::Simulation> simulation = make_simulation(o.backend, *loaded.model, options, &why);
@@ -321,8 +329,10 @@ int main(int argc, char** argv) {
   if (!o.telemetry_path.empty() && !telemetry.close(&why)) return fail(why);
   if (!o.report_path.empty()) {
     std::string extra = fmt::format(
-        R"({{"backend":"{}","margin":"{}","foothold":"{}","cwv_scale":{},"signed_period":{})",
-        o.backend, o.margin, o.foothold, o.cwv_scale, o.signed_period ? "true" : "false");
+        R"({{"backend":"{}","margin":"{}","foothold":"{}","cwv_scale":{},"step_height":{},"transfer":"{}","signed_period":{})",
+        o.backend, o.margin, o.foothold, o.cwv_scale, options.gait.step_height,
+        options.gait.transfer.shape == gait::TransferShape::kStages ? "stages" : "overlapped",
+        o.signed_period ? "true" : "false");
     for (const sim::ReportField& f : s.report_fields()) extra += fmt::format(R"(,"{}":{})", f.key, f.json);
     extra += fmt::format(R"(,"telemetry_rate_hz":{})", o.telemetry_rate);
     extra += fmt::format(R"(,"interrupted":{},"interrupted_at":{},"interrupted_by":{})", interrupted ? "true" : "false",

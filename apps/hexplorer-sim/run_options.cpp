@@ -74,6 +74,16 @@ void add_options(CLI::App& app, SimOptions& o, const std::vector<std::string>& b
       ->check(CLI::IsMember({"first", "quadratic", "exact"}));
   app.add_option("--foothold", o.foothold, "foothold selection")->check(CLI::IsMember({"circle", "margin"}));
   app.add_option("--cwv-scale", o.cwv_scale, "constrained working volume scale")->check(finite_in(1e-3, 1.0));
+  app.add_option("--step-height", o.step_height,
+                 "transfer step height: the foot's apex above the support height [m] (the foot clears the "
+                 "ground by it less its spring's travel; the lift's drive speed grows with it; at most 0.04 m, "
+                 "what the shipped legs reach over their whole constrained working volume; default: the "
+                 "backend's, 0.035 on Bullet, 0.04 otherwise)")
+      ->check(finite_in(0.02, 0.04, "m"));
+  app.add_option("--transfer", o.transfer,
+                 "transfer trajectory: stages (the thesis's lift, move, lower) or overlapped (lift and move "
+                 "overlapping; docs/gait.md); default: the backend's, overlapped on Bullet, stages otherwise")
+      ->check(CLI::IsMember({"stages", "overlapped"}));
   app.add_flag("--signed-period", o.signed_period, "Orin's signed kinematic period");
   app.add_option("--telemetry", o.telemetry_path, "telemetry CSV output (a file, a link to one, a FIFO, a device, or - for stdout)");
   app.add_option("--telemetry-rate", o.telemetry_rate,
@@ -91,8 +101,9 @@ void add_options(CLI::App& app, SimOptions& o, const std::vector<std::string>& b
                  "screw-encoder, l2-encoder, estop, estop-wire or silent (repeatable)");
   app.add_option("--seed", o.seed, "plant: seed of the drive parameters and the power-on pose")
       ->check(integer_in(0, std::numeric_limits<std::int64_t>::max()));
-  app.add_option("--u-max", o.u_max, fmt::format("plant: transfer-foot speed U_max of the gait [m/s] (the three-stage "
-                 "transfer peaks at ≈ 2.5 U_max, and no foot moves faster than {} m/s at full drive)",
+  app.add_option("--u-max", o.u_max, fmt::format("plant: transfer-foot speed U_max of the gait [m/s] (default: the backend's, "
+                 "0.05 on Bullet, 0.025 on the plant; a transfer foot peaks at ≈ 4 U_max with the stages, ≈ 2.6 "
+                 "U_max overlapped, and no foot moves faster than {} m/s at full drive)",
                  sim::kMaxFootSpeed))
       ->check(finite_in(1e-3, sim::kMaxTransferSpeed, "m/s"));
   app.add_option("--after-halt", o.after_halt, "plant: keep simulating (braked) this long after a halt [s]")

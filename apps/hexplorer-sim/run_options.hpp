@@ -32,13 +32,19 @@ struct SimOptions {
   int cycles = 0;         ///< 0: not given
   std::string margin = "exact", foothold = "margin";
   double cwv_scale = 0.95;
+  /// gait::GaitConfig::step_height [m]; 0: the backend's (Bullet: physics_gait_config's
+  /// 35 mm; the others: GaitConfig's 40 mm)
+  double step_height = 0.0;
+  /// The transfer's shape, "stages" or "overlapped"; "": the backend's (Bullet: overlapped,
+  /// the others: the thesis's stages)
+  std::string transfer;
   bool signed_period = false, quiet = false, no_homing_telemetry = false;
   /// Check the options, the model, the commands and the output paths, then exit 0 without
   /// simulating or writing anything.
   bool check = false;
   std::vector<std::string> fault_specs;
   std::uint64_t seed = 1;
-  double u_max = 0.025;      ///< plant, Bullet [m/s]
+  double u_max = 0.0;        ///< plant, Bullet [m/s]; 0: the backend's (Bullet 0.05, plant 0.025)
   double after_halt = 0.5;   ///< [s]
   std::string size_spec = "1280x720";
   int fps = 30;

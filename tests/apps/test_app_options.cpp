@@ -52,6 +52,7 @@ std::vector<NumericOption> numeric_options() {
       {kSim, "--duration", 0.01, 86400, false, {"--backend", "kinematic", "--check"}},
       {kSim, "--cycles", 1, 100000, true, {"--backend", "kinematic", "--check"}},
       {kSim, "--cwv-scale", 0.001, 1, false, walk},    {kSim, "--u-max", 0.001, 0.2, false, walk},
+      {kSim, "--step-height", 0.02, 0.04, false, walk},
       {kSim, "--after-halt", 0, 3600, false, walk},    {kSim, "--fps", 1, 240, true, walk},
       {kSim, "--seed", 0, i64, true, walk},            {kSim, "--samples", 1, 1e7, true, rec},
       {kSim, "--noise", 0, 0.01, false, rec},          {kSim, "--outliers", 0, 0.5, false, rec},

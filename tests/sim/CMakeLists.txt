@@ -25,3 +25,5 @@ endif()
 pkg_check_modules(BULLET_FOR_TESTS REQUIRED IMPORTED_TARGET bullet)
 hexplorer_test(test_bullet_allocations SOURCES test_bullet_allocations.cpp
                LIBS hexplorer::bullet hexplorer::description PkgConfig::BULLET_FOR_TESTS LABELS sim)
+hexplorer_test(test_bullet_transfer SOURCES test_bullet_transfer.cpp
+               LIBS hexplorer::bullet hexplorer::description LABELS sim)

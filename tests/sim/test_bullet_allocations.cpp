@@ -36,7 +36,9 @@ TEST(BulletAllocations, WalkingControlTicksAllocateNothing) {
   ASSERT_TRUE(sim.init(hexplorer::test::shipped_robot(), c, &why)) << why;
   ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
   ASSERT_GT(g_bullet_total.load(), 100) << "the hook does not see Bullet's allocations";
-  const hexplorer::gait::BodyInputs cmd{0.01, 0.0, 0.0, 0.0};
+  // 2 cm/s: at the physics defaults' U_max = 5 cm/s, β = 0.71 (1 cm/s, β = 0.83, halts on a
+  // lost contact: test_bullet_walk.cpp, config).
+  const hexplorer::gait::BodyInputs cmd{0.02, 0.0, 0.0, 0.0};
   double sum = 0.0;
   const auto sink = [&](const hexplorer::sim::TelemetryRow& r) { sum += r.body_x; };
   const std::function<void(const hexplorer::sim::TelemetryRow&)> f = sink;

@@ -49,8 +49,15 @@ namespace control = hexplorer::control;
 
 const RobotModel& robot() { return hexplorer::test::shipped_robot(); }
 
+/// The walks below are the thesis's gait at U_max = 2.5 cm/s: the three stages and a 40 mm
+/// step (GaitConfig's defaults), not the physics defaults (U_max 5 cm/s, the overlapped
+/// transfer: test_bullet_transfer.cpp).  At 5 cm/s their 1 cm/s commands have β = 0.83,
+/// whose 5-leg phases leave the foot opposite the transfer leg below its contact switch's
+/// load mid-support ("foot contact lost in support"; docs/simulation.md, "Limits").
 BulletSimulationConfig config(std::uint64_t seed = 1) {
   BulletSimulationConfig c;
+  c.gait = hexplorer::gait::GaitConfig{};
+  c.u_max = 0.025;
   c.plant.seed = seed;
   c.homing_telemetry = false;
   return c;
@@ -583,6 +590,7 @@ TEST(BulletApp, HexplorerSimBackendBulletWritesTelemetryAndReport) {
   const fs::path dir = fs::temp_directory_path() / ("hexplorer_bullet_app_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --backend bullet --vx 0.01 --duration 2 --seed 3" +
+                          " --u-max 0.025 --transfer stages --step-height 0.04" +  // as config() above
                           " --no-homing-telemetry --telemetry " + (dir / "t.csv").string() + " --report " +
                           (dir / "r.json").string() + " --quiet 2>&1";
   nlohmann::json r;
@@ -619,6 +627,7 @@ TEST(BulletApp, ScriptedWalkWithHeadingChangeAndCombinedMotion) {
   for (int seed : {1, 2, 3}) {
     const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --commands " + HEXPLORER_SOURCE_DIR +
                             "/examples/scripted_walk.csv --duration 60 --seed " + std::to_string(seed) +
+                            " --u-max 0.025 --transfer stages --step-height 0.04" +  // as config() above
                             " --report " + (dir / "r.json").string() + " --quiet 2>&1";  // no --backend: bullet is the default
     nlohmann::json r;
     run_app_for_report(cmd, dir / "r.json", r);

@@ -53,8 +53,20 @@
 
 namespace hexplorer::bullet {
 
+/// The gait the physics walks by default, at U_max = 5 cm/s (BulletSimulationConfig::u_max):
+/// the overlapped transfer (transfer_trajectory.hpp) with a 35 mm step.  The thesis's three
+/// stages drive a foot at ≈ 4 U_max, twice what the screws and the hip give; the overlapped
+/// curve peaks at 1.8 U_max horizontally, and 35 mm is the step whose feet clear the ground
+/// by ≥ 8 mm in every transfer measured (docs/simulation.md, "The transfer at 5 cm/s").
+inline gait::GaitConfig physics_gait_config() {
+  gait::GaitConfig g;
+  g.transfer = gait::overlapped_plan<double>();
+  g.step_height = 0.035;
+  return g;
+}
+
 struct BulletSimulationConfig {
-  gait::GaitConfig gait{};
+  gait::GaitConfig gait = physics_gait_config();
   /// Seed, drive parameter ranges and power-on pose.  `support_load` is ignored: the
   /// physics loads the drives.
   plant::PlantConfig plant{};
@@ -63,7 +75,9 @@ struct BulletSimulationConfig {
   control::LegNodeConfig leg{};
   control::BrainNodeConfig brain{};
   BulletWorldConfig world{};
-  double u_max = 0.025;            ///< as PlantSimulationConfig::u_max [m/s]
+  /// Transfer-foot speed U_max for the gait (eq. 3.12) [m/s]; ≤ 0 keeps the robot model's.
+  /// The thesis's 5 cm/s (§3.1.3), with physics_gait_config's transfer.
+  double u_max = 0.05;
   /// Which open-loop map the legs' feed-forward uses on the ground, from the release on,
   /// until calibrated (plant::ideal_feedforward): the loaded (support) friction or the
   /// unloaded (transfer) one.  Loaded by default: on the ground a leg spends most of its
