@@ -54,8 +54,8 @@ bool make_gait_models(const RobotModel& robot, const GaitConfig& c, GaitModels& 
     return fail(why, "gait: step_height must be positive and finite, got " + std::to_string(c.step_height) + " m");
   const double y_clear = c.y_support + c.step_height;
   if (!is_valid_plan(c.transfer))
-    return fail(why, "gait: the transfer plan must have 0 < apex < 1, 0 < move_start < move_end < 1 and "
-                     "0 < ramp <= 0.5");
+    return fail(why, "gait: the transfer plan must have 0 < lift_end < lower_start < 1 (stages), or "
+                     "0 < apex < 1, 0 < move_start < move_end < 1 and 0 < ramp <= 0.5 (overlapped)");
   if (!(c.gait_rate > 0.0)) return fail(why, "gait: gait_rate must be positive");
   if (!(c.epsilon > 0.0 && c.epsilon < 0.1)) return fail(why, "gait: epsilon must be in (0, 0.1)");
   double r_max = 0.0;

@@ -57,7 +57,7 @@ namespace hexplorer::bullet {
 /// the overlapped transfer (transfer_trajectory.hpp) with a 35 mm step.  The thesis's three
 /// stages drive a foot at ≈ 4 U_max, twice what the screws and the hip give; the overlapped
 /// curve peaks at 1.8 U_max horizontally, and 35 mm is the step whose feet clear the ground
-/// by ≥ 8 mm in every transfer measured (docs/simulation.md, "The transfer at 5 cm/s").
+/// by ≥ 7.5 mm in every transfer measured (docs/simulation.md, "The transfer at 5 cm/s").
 inline gait::GaitConfig physics_gait_config() {
   gait::GaitConfig g;
   g.transfer = gait::overlapped_plan<double>();

@@ -32,9 +32,9 @@
 /// rate zero at both ends (the foot leaves and meets the ground at rest), and P'' is
 /// continuous inside (0, 1) — at the apex too, where the rise's deceleration meets the
 /// fall's acceleration.  P'' is not zero at the ends: the foot starts off the ground with an
-/// acceleration, not from a jerk-limited ramp, whose cubic start keeps it within 10 µm of
-/// the ground for 2–3 control ticks (docs/gait.md).  Peak rate of each axis: V (1.28 for
-/// r = 0.3) times its mean.
+/// acceleration (a jerk-limited, raised-cosine ramp starts it as t³ and keeps the kinematic
+/// foot within its 10 µm contact band for 2–3 control ticks, dragged: docs/gait.md).  Peak
+/// rate of each axis: V (1.28 for r = 0.3) times its mean.
 ///
 /// Clearance.  The horizontal move starts after the lift (s_0 > 0) and ends before the
 /// landing (s_1 < 1), so the foot moves horizontally only off the ground.  With the default
