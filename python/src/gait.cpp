@@ -57,7 +57,8 @@ void bind_gait_config(nb::module_& m) {
           "foothold selection: circle (Yoneda, §3.1.6) or margin (§4.2.3)")
       .def_rw("cwv_scale", &gait::GaitConfig::cwv_scale, "constrained working volume scale (§4.2.1)")
       .def_rw("y_support", &gait::GaitConfig::y_support, "support foot height in {L} [m]")
-      .def_rw("y_clear", &gait::GaitConfig::y_clear, "transfer foot height in {L} [m]")
+      .def_rw("step_height", &gait::GaitConfig::step_height,
+              "transfer step height: the foot's apex above the support height [m]")
       .def_rw("epsilon", &gait::GaitConfig::epsilon, "transfer legs' phase increment ε (§5.1)")
       .def_rw("gait_rate", &gait::GaitConfig::gait_rate, "brain rate [Hz]")
       .def_rw("input_cutoff", &gait::GaitConfig::input_cutoff, "input filter cut-off [Hz] (§3.2, eq. 3.31)")

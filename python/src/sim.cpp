@@ -76,7 +76,9 @@ struct RunOptions {
   double cwv_scale = 0.95;
   bool signed_period = false, no_homing_telemetry = false;
   std::uint64_t seed = 1;
-  double u_max = 0.025, after_halt = 0.5;
+  double u_max = 0.0, after_halt = 0.5;  ///< u_max, step_height 0: the backend's
+  double step_height = 0.0;
+  std::string transfer;  ///< "": the backend's
   int telemetry_rate = kControlRateHz;
   std::vector<sim::PlantFault> faults;
   sim::SimulationOptions sim;
@@ -84,7 +86,7 @@ struct RunOptions {
 
 const char* const kOptionNames =
     "margin, foothold, cwv_scale, signed_period, seed, u_max, no_homing_telemetry, inject_fault, after_halt, "
-    "telemetry_rate, friction, mass_scale, payload, drive_spread, sensor_noise, gravity, start, on_leg_fault";
+    "telemetry_rate, friction, mass_scale, payload, drive_spread, sensor_noise, gravity, start, on_leg_fault, step_height, transfer";
 
 RunOptions parse_options(const std::string& backend, const nb::kwargs& kw) {
   RunOptions o;
@@ -145,6 +147,12 @@ RunOptions parse_options(const std::string& backend, const nb::kwargs& kw) {
       std::string why;
       if (!sim::parse_sensor_noise(nb::cast<std::string>(value), n, &why)) throw Error(opt + ": " + why);
       o.sim.world.sensor_noise = n;
+    } else if (k == "step_height") {
+      o.step_height = in_range(opt, nb::cast<double>(value), 0.02, 0.04, "m");
+    } else if (k == "transfer") {
+      o.transfer = nb::cast<std::string>(value);
+      if (o.transfer != "stages" && o.transfer != "overlapped")
+        throw Error(opt + ": wants stages or overlapped (got '" + o.transfer + "')");
     } else if (k == "on_leg_fault") {
       const std::string text = nb::cast<std::string>(value);
       if (!control::parse_leg_fault_policy(text, o.sim.on_leg_fault))
@@ -156,6 +164,19 @@ RunOptions parse_options(const std::string& backend, const nb::kwargs& kw) {
       throw Error("unknown option '" + k + "' (the options: " + kOptionNames + ")");
     }
   }
+  // The backend's gait unless an option says otherwise, as hexplorer-sim: the physics walks
+  // at U_max = 5 cm/s with the overlapped transfer, the others the thesis's stages.
+  double backend_u_max = sim::PlantSimulationConfig{}.u_max;
+#ifdef HEXPLORER_PY_BULLET
+  if (backend == "bullet") {
+    o.sim.gait = bullet::physics_gait_config();
+    backend_u_max = bullet::BulletSimulationConfig{}.u_max;
+  }
+#endif
+  if (o.u_max <= 0.0) o.u_max = backend_u_max;
+  if (o.step_height > 0.0) o.sim.gait.step_height = o.step_height;
+  if (o.transfer == "stages") o.sim.gait.transfer = gait::TransferPlan{};
+  if (o.transfer == "overlapped") o.sim.gait.transfer = gait::overlapped_plan<double>();
   if (!gait::parse_margin_method(o.margin, o.sim.gait.margin))
     throw Error("option margin: wants first, quadratic or exact (got '" + o.margin + "')");
   if (!gait::parse_foothold_method(o.foothold, o.sim.gait.foothold))
@@ -279,6 +300,8 @@ class Sim {
     std::string extra = "{\"backend\":" + sim::json_string(o_.backend) + ",\"margin\":" + sim::json_string(o_.margin) +
                         ",\"foothold\":" + sim::json_string(o_.foothold) +
                         ",\"cwv_scale\":" + sim::json_number(o_.cwv_scale) +
+                        ",\"step_height\":" + sim::json_number(o_.sim.gait.step_height) + ",\"transfer\":" +
+                        (o_.sim.gait.transfer.shape == gait::TransferShape::kStages ? "\"stages\"" : "\"overlapped\"") +
                         ",\"signed_period\":" + (o_.signed_period ? "true" : "false");
     for (const sim::ReportField& f : s_->report_fields()) extra += ",\"" + f.key + "\":" + f.json;
     extra += ",\"telemetry_rate_hz\":" + std::to_string(o_.telemetry_rate);

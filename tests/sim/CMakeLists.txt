@@ -32,3 +32,5 @@ hexplorer_test(test_bullet_allocations SOURCES test_bullet_allocations.cpp
 hexplorer_test(test_standing_start SOURCES test_standing_start.cpp LIBS hexplorer::bullet hexplorer::description LABELS sim)
 # The world settings where the plant and Bullet apply them.
 hexplorer_test(test_sim_world SOURCES test_sim_world.cpp LIBS hexplorer::bullet hexplorer::description LABELS sim)
+hexplorer_test(test_bullet_transfer SOURCES test_bullet_transfer.cpp
+               LIBS hexplorer::bullet hexplorer::description LABELS sim)
