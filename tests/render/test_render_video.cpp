@@ -31,6 +31,7 @@ extern "C" {
 #include "hexplorer/render/renderer.hpp"
 #include "hexplorer/render/png_writer.hpp"
 #include "hexplorer/render/video_encoder.hpp"
+#include "mp4_boxes.hpp"
 #include "shipped_model.hpp"
 
 namespace {
@@ -499,33 +500,6 @@ std::string file_bytes(const std::string& path) {
   return out;
 }
 
-/// The types of the top-level boxes of an MP4 file's bytes, in file order (ISO/IEC 14496-12
-/// §4.2: a 32-bit big-endian size, the 4-character type; size 1: a 64-bit size follows;
-/// size 0: to the end of the file).  Empty if the boxes do not tile the file exactly.
-std::vector<std::string> mp4_top_level_boxes(const std::string& bytes) {
-  const auto be = [&](std::size_t at, int n) {
-    std::uint64_t v = 0;
-    for (int i = 0; i < n; ++i) v = (v << 8) | static_cast<unsigned char>(bytes[at + static_cast<std::size_t>(i)]);
-    return v;
-  };
-  std::vector<std::string> types;
-  std::size_t pos = 0;
-  while (pos + 8 <= bytes.size()) {
-    std::uint64_t size = be(pos, 4);
-    if (size == 1) {
-      if (pos + 16 > bytes.size()) return {};
-      size = be(pos + 8, 8);
-    } else if (size == 0) {
-      size = bytes.size() - pos;
-    }
-    if (size < 8 || size > bytes.size() - pos) return {};
-    types.push_back(bytes.substr(pos + 4, 4));
-    pos += static_cast<std::size_t>(size);
-  }
-  if (pos != bytes.size()) return {};
-  return types;
-}
-
 TEST(VideoTest, IndexPrecedesTheMediaSoTheFileStreams) {
   constexpr int n = 45;
   for (int depth : {0, 2}) {
@@ -538,7 +512,7 @@ TEST(VideoTest, IndexPrecedesTheMediaSoTheFileStreams) {
     for (int k = 0; k < n; ++k)
       ASSERT_TRUE(enc.write(synthetic_frame(kW, kH, 40 + 3 * k, static_cast<unsigned>(k)), &why)) << why;
     ASSERT_TRUE(enc.close(&why)) << why;
-    const std::vector<std::string> boxes = mp4_top_level_boxes(file_bytes(path));
+    const std::vector<std::string> boxes = hexplorer::test::mp4_top_level_boxes(file_bytes(path));
     ASSERT_FALSE(boxes.empty()) << "depth " << depth << ": the top-level boxes do not tile the file";
     EXPECT_EQ(boxes.front(), "ftyp");
     const auto moov = std::find(boxes.begin(), boxes.end(), "moov");
