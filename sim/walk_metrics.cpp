@@ -82,9 +82,8 @@ WalkMetrics WalkMetricsAccumulator::result() const {
   return m;
 }
 
-bool write_report(const std::string& path, const WalkMetrics& m, bool fell, bool halted,
-                  double halt_time, const std::string& halt_reason, int halt_leg,
-                  const std::string& extra_json, std::string* why) {
+std::string report_json(const WalkMetrics& m, bool fell, bool halted, double halt_time,
+                        const std::string& halt_reason, int halt_leg, const std::string& extra_json) {
   nlohmann::json j;
   j["distance_m"] = m.distance_m;
   j["net_displacement_m"] = m.net_displacement_m;
@@ -107,9 +106,15 @@ bool write_report(const std::string& path, const WalkMetrics& m, bool fell, bool
     const nlohmann::json e = nlohmann::json::parse(extra_json, nullptr, false);
     if (e.is_object()) j.update(e);
   }
+  return j.dump(2) + "\n";
+}
+
+bool write_report(const std::string& path, const WalkMetrics& m, bool fell, bool halted,
+                  double halt_time, const std::string& halt_reason, int halt_leg,
+                  const std::string& extra_json, std::string* why) {
   cli::OutputFile out;
   if (!out.open(path, "report", why)) return false;
-  return out.write(j.dump(2) + "\n", why) && out.commit(why);
+  return out.write(report_json(m, fell, halted, halt_time, halt_reason, halt_leg, extra_json), why) && out.commit(why);
 }
 
 }  // namespace hexplorer::sim

@@ -25,9 +25,9 @@
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
-#include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -40,11 +40,11 @@
 #include "hexplorer/render/png_writer.hpp"
 #include "hexplorer/render/renderer.hpp"
 #include "hexplorer/render/video_encoder.hpp"
+#include "hexplorer/sim/backends.hpp"
 #include "hexplorer/sim/command_schedule.hpp"
-#include "hexplorer/sim/gait_plots.hpp"
-#include "hexplorer/sim/kinematic_simulation.hpp"
-#include "hexplorer/sim/plant_simulation.hpp"
+#include "hexplorer/sim/run.hpp"
 #include "hexplorer/sim/simulation.hpp"
+#include "hexplorer/sim/telemetry.hpp"
 #include "hexplorer/sim/walk_metrics.hpp"
 #include "record_log.hpp"
 #include "run_options.hpp"
@@ -56,51 +56,15 @@ int fail(const std::string& msg) {
   return 2;
 }
 
-/// The backends by --backend name.
-struct Backend {
-  const char* name;
-  hexplorer::sim::SimulationFactory make;
-};
-constexpr Backend kBackends[] = {
-    {"kinematic", &hexplorer::sim::make_kinematic_simulation},
-    {"plant", &hexplorer::sim::make_plant_simulation},
-    {"bullet", &hexplorer::bullet::make_bullet_simulation},
-};
-
-std::vector<std::string> backend_names() {
-  std::vector<std::string> names;
-  for (const Backend& b : kBackends) names.emplace_back(b.name);
-  return names;
-}
-
-/// The simulation `backend` names, made from `options`; null with `why`.
-std::unique_ptr<hexplorer::sim::Simulation> make_simulation(const std::string& backend,
-                                                            const hexplorer::RobotModel& robot,
-                                                            const hexplorer::sim::SimulationOptions& options,
-                                                            std::string* why) {
-  for (const Backend& b : kBackends)
-    if (backend == b.name) return b.make(robot, options, why);
-  *why = "unknown backend '" + backend + "'";
-  return nullptr;
+/// The backends by --backend name: the engine-free ones and the physics.
+std::vector<hexplorer::sim::Backend> backends() {
+  std::vector<hexplorer::sim::Backend> b = hexplorer::sim::engine_free_backends();
+  b.push_back(hexplorer::bullet::bullet_backend());
+  return b;
 }
 
 /// Projected telemetry above this many bytes is announced before the run.
 constexpr double kLargeTelemetry = 1e9;
-
-/// The gait ticks at which the brain scaled the command down to the gait's limit
-/// (BrainState::input_scale < 1: β would have fallen below β_min, eq. 3.12).
-struct CommandScaling {
-  long ticks = 0;
-  double first_t = std::numeric_limits<double>::quiet_NaN();
-  double first_scale = 1.0;
-  double min_scale = 1.0;
-
-  void add(double t, double scale) {
-    if (!(scale < 1.0)) return;
-    if (ticks++ == 0) first_t = t, first_scale = scale;
-    min_scale = std::min(min_scale, scale);
-  }
-};
 
 const char* signal_name(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal"; }
 
@@ -111,7 +75,7 @@ int main(int argc, char** argv) {
   cli::StopSignals::install();
   sim_app::SimOptions o;
   o.model_path = HEXPLORER_DEFAULT_MODEL;
-  if (const int rc = sim_app::parse_options(argc, argv, o, backend_names()); rc >= 0) return rc;
+  if (const int rc = sim_app::parse_options(argc, argv, o, sim::backend_names(backends())); rc >= 0) return rc;
   if (!o.rec.path.empty()) {
     const description::LoadResult m = description::load_robot_model(o.model_path);
     if (!m) return fail(m.error.message());
@@ -135,33 +99,13 @@ int main(int argc, char** argv) {
   if (duration <= 0.0 && o.cycles <= 0) duration = schedule.last_time();
   if (duration <= 0.0 && o.cycles <= 0) return fail("the commands file ends at t = 0: give --duration");
 
-  // The backend's gait unless an option says otherwise: the physics walks at U_max = 5 cm/s
-  // with the overlapped transfer (bullet::physics_gait_config), the others the thesis's stages.
-  sim::SimulationOptions options;
-  const bool physics = o.backend == "bullet";
-  if (physics) options.gait = bullet::physics_gait_config();
-  options.u_max = physics ? bullet::BulletSimulationConfig{}.u_max : sim::PlantSimulationConfig{}.u_max;
-  if (o.u_max > 0.0) options.u_max = o.u_max;
-  if (o.step_height > 0.0) options.gait.step_height = o.step_height;
-  if (o.transfer == "stages") options.gait.transfer = gait::TransferPlan{};
-  if (o.transfer == "overlapped") options.gait.transfer = gait::overlapped_plan<double>();
-  gait::parse_margin_method(o.margin, options.gait.margin);
-  gait::parse_foothold_method(o.foothold, options.gait.foothold);
-  options.gait.cwv_scale = o.cwv_scale;
-  options.gait.signed_period = o.signed_period;
-  options.seed = o.seed;
-  options.homing_telemetry = !o.no_homing_telemetry;
-  options.faults = o.faults;
-  options.world = o.world;
-  options.start = o.start;
-  options.on_leg_fault = o.on_leg_fault;
-  const std::unique_ptr<sim::Simulation> simulation = make_simulation(o.backend, *loaded.model, options, &why);
-  if (!simulation) return fail(why);
-  sim::Simulation& s = *simulation;
+  // The backend's gait unless an option says otherwise (sim/backends.hpp).  The plots keep
+  // the walk's rows.
+  const std::unique_ptr<sim::Run> run = sim::Run::make(backends(), *loaded.model, o, !o.plots_dir.empty(), &why);
+  if (!run) return fail(why);
+  sim::Simulation& s = run->simulation();
   // A run with --cycles and no --duration is capped at an hour of simulated time.
   const double t_end = duration > 0.0 ? duration : 3600.0;
-  // --telemetry-rate: every `every`-th control tick, on the ticks that are multiples of it.
-  const long every = sim_app::kControlRateHz / o.telemetry_rate;
   if (!o.telemetry_path.empty()) {
     const double row_bytes =
         static_cast<double>(sim::telemetry_csv_row(s.last_row(), s.motor_telemetry(), s.legs_active_telemetry()).size() + 1);
@@ -244,63 +188,39 @@ int main(int argc, char** argv) {
     prev_row = r;
     have_prev = true;
   };
-  std::vector<sim::TelemetryRow> rows;
-  sim::WalkMetricsAccumulator metrics;
-  bool metrics_started = false;
-  const auto sink = [&](const sim::TelemetryRow& r) {
-    if (telemetry.is_open() && (every == 1 || std::llround(r.t * sim_app::kControlRateHz) % every == 0))
-      telemetry.write(r);
-    if (r.t < -1e-9) return;  // the plant's bring-up: not part of the walk
-    frame_sink(r, false);
-    if (!metrics_started) {  // the walk's first row is the reference
-      metrics_started = true;
-      metrics.add(r);
-      rows.push_back(r);
-      return;
-    }
-    metrics.add(r);
-    if (!o.plots_dir.empty()) rows.push_back(r);
-  };
   const bool tty = !o.quiet && isatty(fileno(stderr));
-  if (tty && !s.bring_up_plan().empty()) std::fprintf(stderr, "%s\n", s.bring_up_plan().c_str());
-  s.bring_up(sink);
-  if (!o.quiet && !s.bring_up_summary().empty()) std::fprintf(stderr, "%s\n", s.bring_up_summary().c_str());
-  if (!metrics_started) sink(s.last_row());
-  CommandScaling scaling;
   int last_pct = -1;
-  while (s.time() + 1e-9 < t_end) {
-    if (cli::StopSignals::requested()) break;
-    if (s.halt().halted) {
-      // The nodes keep running braked after a halt: show it for --after-halt.
-      // (Bullet: also after a fall, the robot lying where it fell.)
-      if (!s.runs_after_halt() || s.time() + 1e-9 >= s.halt().time + o.after_halt) break;
-    } else if (o.cycles > 0 && s.phi() - s.start_phi() >= o.cycles) {
-      break;
+  sim::Run::Hooks hooks;
+  // --telemetry-rate: the rows on the control ticks that are multiples of its period.
+  hooks.telemetry = [&](const sim::TelemetryRow& r) {
+    if (telemetry.is_open()) telemetry.write(r);
+  };
+  hooks.walk = [&](const sim::TelemetryRow& r) { frame_sink(r, false); };
+  hooks.stop = [] { return cli::StopSignals::requested(); };
+  hooks.on_tick = [&] {
+    if (!tty) return;
+    const int pct = static_cast<int>(100.0 * s.time() / t_end);
+    if (pct != last_pct) {
+      std::fprintf(stderr, "\r[%-40s] %3d%%  t = %.1f s", std::string(static_cast<std::size_t>(std::clamp(pct, 0, 100) * 40 / 100), '#').c_str(), pct, s.time());
+      last_pct = pct;
     }
-    const double t_tick = s.time();
-    const bool walking = !s.halt().halted;  // a halted brain broadcasts no more commands
-    s.gait_tick(schedule.at(t_tick), sink);
-    if (walking) scaling.add(t_tick, s.gait_state().input_scale);
-    if (tty) {
-      const int pct = static_cast<int>(100.0 * s.time() / t_end);
-      if (pct != last_pct) {
-        std::fprintf(stderr, "\r[%-40s] %3d%%  t = %.1f s", std::string(static_cast<std::size_t>(std::clamp(pct, 0, 100) * 40 / 100), '#').c_str(), pct, s.time());
-        last_pct = pct;
-      }
-    }
-  }
+  };
+  run->set_hooks(std::move(hooks));
+  if (tty && !s.bring_up_plan().empty()) std::fprintf(stderr, "%s\n", s.bring_up_plan().c_str());
+  run->bring_up();
+  if (!o.quiet && !s.bring_up_summary().empty()) std::fprintf(stderr, "%s\n", s.bring_up_summary().c_str());
+  run->run(schedule, t_end, o.cycles);
   if (tty) std::fprintf(stderr, "\n");
   const bool interrupted = cli::StopSignals::requested();
   if (interrupted)
     std::fprintf(stderr, "hexplorer-sim: %s at t = %.2f s: closing the outputs up to here (a second signal "
                  "removes them and ends at once)\n", signal_name(cli::StopSignals::signal()), s.time());
   const gait::BrainModel& brain = s.gait_models().brain;
-  // The gait's limit: β ≥ β_min (3.12) ⇔ √(v_x² + v_z²) + |ω_y| r_max ≤ U_max (1/β_min − 1).
-  const double speed_limit = brain.u_max * (1.0 / brain.beta_min - 1.0);
+  const sim::CommandScaling& scaling = run->scaling();
   if (scaling.ticks > 0)
     std::fprintf(stderr, "hexplorer-sim: command at t = %.2f s scaled by %.3g to the gait's limit (β ≥ %g: "
                  "√(vx² + vz²) + |ωy|·%.3f m ≤ %.3g m/s); %ld gait ticks scaled, down to %.3g\n",
-                 scaling.first_t, scaling.first_scale, brain.beta_min, brain.r_max, speed_limit, scaling.ticks,
+                 scaling.first_t, scaling.first_scale, brain.beta_min, brain.r_max, run->speed_limit(), scaling.ticks,
                  scaling.min_scale);
   if (rendering && have_prev) frame_sink(prev_row, true);
   if (!render_error.empty()) return fail("video: " + render_error);
@@ -327,33 +247,15 @@ int main(int argc, char** argv) {
                    renderer.gl_renderer().c_str());
     }
   }
-  const sim::WalkMetrics m = metrics.result();
+  const sim::WalkMetrics m = run->metrics();
   const sim::Halt& h = s.halt();
   if (!o.telemetry_path.empty() && !telemetry.close(&why)) return fail(why);
   if (!o.report_path.empty()) {
-    std::string extra = fmt::format(
-        R"({{"backend":"{}","margin":"{}","foothold":"{}","cwv_scale":{},"step_height":{},"transfer":"{}","signed_period":{})",
-        o.backend, o.margin, o.foothold, o.cwv_scale, options.gait.step_height,
-        options.gait.transfer.shape == gait::TransferShape::kStages ? "stages" : "overlapped",
-        o.signed_period ? "true" : "false");
-    for (const sim::ReportField& f : s.report_fields()) extra += fmt::format(R"(,"{}":{})", f.key, f.json);
-    extra += fmt::format(R"(,"telemetry_rate_hz":{})", o.telemetry_rate);
-    extra += fmt::format(R"(,"interrupted":{},"interrupted_at":{},"interrupted_by":{})", interrupted ? "true" : "false",
-                         interrupted ? sim::json_number(s.time()) : "null",
-                         interrupted ? sim::json_string(signal_name(cli::StopSignals::signal())) : "null");
-    extra += fmt::format(R"(,"command_scaled":{{"ticks":{},"first_t":{},"first_scale":{},"min_scale":{},)"
-                         R"("beta_min":{},"speed_limit_mps":{}}})",
-                         scaling.ticks, sim::json_number(scaling.first_t), sim::json_number(scaling.first_scale),
-                         sim::json_number(scaling.min_scale), sim::json_number(brain.beta_min),
-                         sim::json_number(speed_limit));
-    extra += "}";
-    if (!sim::write_report(o.report_path, m, s.fell(), h.halted, h.time, h.reason, h.leg, extra, &why))
-      return fail(why);
+    sim::Interruption stop;
+    if (interrupted) stop = {true, s.time(), signal_name(cli::StopSignals::signal())};
+    if (!run->write_report(o.report_path, stop, &why)) return fail(why);
   }
-  if (!o.plots_dir.empty()) {
-    const std::string title = fmt::format("{} backend, margin {}, foothold {}", o.backend, o.margin, o.foothold);
-    if (!sim::write_gait_plots(o.plots_dir, rows, s.robot(), title, &why)) return fail(why);
-  }
+  if (!o.plots_dir.empty() && !run->write_plots(o.plots_dir, &why)) return fail(why);
   if (!o.quiet)
     std::fprintf(summary, "t = %.2f s  distance %.4f m  rotation %.4f rad  cycles %.2f  S_M min %.3f mean %.3f%s\n",
                  m.duration, m.distance_m, m.rotation_rad, m.cycles, m.min_stability_margin,

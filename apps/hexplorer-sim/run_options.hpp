@@ -10,14 +10,13 @@
 #include <CLI/CLI.hpp>
 
 #include "hexplorer/control/leg_fault_policy.hpp"
-#include "hexplorer/sim/fault_injection.hpp"
-#include "hexplorer/sim/world.hpp"
+#include "hexplorer/sim/run_options.hpp"
 #include "record_log.hpp"
 
 namespace hexplorer::sim_app {
 
 /// The control rate of every backend [Hz]: one telemetry row per control tick (SPEC §2).
-inline constexpr int kControlRateHz = 100;
+inline constexpr int kControlRateHz = sim::kControlRateHz;
 
 struct Snapshot {
   double t = 0.0;  ///< [s] on the walk's time line
@@ -25,45 +24,31 @@ struct Snapshot {
   bool done = false;
 };
 
-struct SimOptions {
+/// The run's options (sim::RunOptions: backend, gait, seed, faults, world, start, telemetry
+/// rate, after-halt) and the app's own.
+struct SimOptions : sim::RunOptions {
   std::string model_path;
-  std::string backend = "bullet";
   double vx = 0.0, vz = 0.0, wy = 0.0, heave = 0.0;  ///< constant command [m/s, m/s, rad/s, m]
   std::string commands_path, telemetry_path, report_path, plots_dir, video_path;
   double duration = 0.0;  ///< [s]; 0: not given
   int cycles = 0;         ///< 0: not given
-  std::string margin = "exact", foothold = "margin";
-  double cwv_scale = 0.95;
-  /// gait::GaitConfig::step_height [m]; 0: the backend's (Bullet: physics_gait_config's
-  /// 35 mm; the others: GaitConfig's 40 mm)
-  double step_height = 0.0;
-  /// The transfer's shape, "stages" or "overlapped"; "": the backend's (Bullet: overlapped,
-  /// the others: the thesis's stages)
-  std::string transfer;
-  bool signed_period = false, quiet = false, no_homing_telemetry = false;
+  bool quiet = false;
   /// Check the options, the model, the commands and the output paths, then exit 0 without
   /// simulating or writing anything.
   bool check = false;
   std::vector<std::string> fault_specs;
   std::string on_leg_fault_spec = "walk-on";
-  std::uint64_t seed = 1;
-  double u_max = 0.0;        ///< plant, Bullet [m/s]; 0: the backend's (Bullet 0.05, plant 0.025)
-  double after_halt = 0.5;   ///< [s]
   std::string size_spec = "1280x720";
   int fps = 30;
-  int telemetry_rate = kControlRateHz;  ///< telemetry rows per second [Hz], a divisor of kControlRateHz
   std::vector<std::string> snapshot_specs;
   RecordLogOptions rec;
   // The world (hexplorer/sim/world.hpp) and the start; given or not, by the option's count.
   double friction = 0.0, mass_scale = 1.0, drive_spread = 1.0, gravity = 0.0;
   std::string payload_spec, sensor_noise_spec, start_spec = "bringup";
-  // Made from the above by finish_options:
-  sim::WorldOptions world;
-  sim::Start start = sim::Start::kBringUp;
+  // Made from the above by finish_options: sim::RunOptions' world, start, faults and
+  // on_leg_fault, and
   int width = 0, height = 0;
   std::vector<Snapshot> snapshots;
-  std::vector<sim::PlantFault> faults;
-  control::LegFaultPolicy on_leg_fault = control::LegFaultPolicy::kWalkOn;
   bool backend_given = false;
 };
 

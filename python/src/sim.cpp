@@ -1,17 +1,15 @@
 // Simulations of every backend through the one sim::Simulation interface, made with the
 // options of hexplorer-sim (the same names, ranges and defaults: apps/hexplorer-sim/
-// run_options.hpp), run like hexplorer-sim runs them, so the same options give the same
-// telemetry and report.  Telemetry comes out as a dict of numpy columns (the CSV header's
+// run_options.hpp), run by the same sim::Run as hexplorer-sim (sim/run.hpp), so the same
+// options give the same telemetry and report.  Telemetry comes out as a dict of numpy columns (the CSV header's
 // names), the report as a dict, frames as numpy images, the walk as an MP4.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <utility>
 
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
@@ -19,14 +17,13 @@
 #include "bindings.hpp"
 #include "hexplorer/control/leg_fault_policy.hpp"
 #include "hexplorer/gait/gait_builder.hpp"
+#include "hexplorer/sim/backends.hpp"
 #include "hexplorer/sim/command_limits.hpp"
 #include "hexplorer/sim/command_schedule.hpp"
-#include "hexplorer/sim/gait_plots.hpp"
-#include "hexplorer/sim/kinematic_simulation.hpp"
-#include "hexplorer/sim/plant_simulation.hpp"
+#include "hexplorer/sim/run.hpp"
+#include "hexplorer/sim/run_options.hpp"
 #include "hexplorer/sim/simulation.hpp"
 #include "hexplorer/sim/telemetry.hpp"
-#include "hexplorer/sim/walk_metrics.hpp"
 #ifdef HEXPLORER_PY_BULLET
 #include "hexplorer/bullet/bullet_simulation.hpp"
 #endif
@@ -38,24 +35,15 @@
 namespace hexplorer::python {
 namespace {
 
-constexpr int kControlRateHz = 100;  // hexplorer-sim's control rate: one row per control tick
+using sim::kControlRateHz;
 
-struct Backend {
-  const char* name;
-  sim::SimulationFactory make;
-};
-constexpr Backend kBackends[] = {
-    {"kinematic", &sim::make_kinematic_simulation},
-    {"plant", &sim::make_plant_simulation},
+/// The backends of this build, by name.
+std::vector<sim::Backend> backends() {
+  std::vector<sim::Backend> b = sim::engine_free_backends();
 #ifdef HEXPLORER_PY_BULLET
-    {"bullet", &bullet::make_bullet_simulation},
+  b.push_back(bullet::bullet_backend());
 #endif
-};
-
-std::string backend_list() {
-  std::string s;
-  for (const Backend& b : kBackends) s += (s.empty() ? "" : ", ") + std::string(b.name);
-  return s;
+  return b;
 }
 
 /// A finite number in [lo, hi] for option `name`, or hexplorer.Error saying so.
@@ -69,27 +57,13 @@ double in_range(const std::string& name, double v, double lo, double hi, const c
   return v;
 }
 
-/// hexplorer-sim's options that shape a run (the option names without "--", '-' as '_').
-struct RunOptions {
-  std::string backend = "bullet";
-  std::string margin = "exact", foothold = "margin";
-  double cwv_scale = 0.95;
-  bool signed_period = false, no_homing_telemetry = false;
-  std::uint64_t seed = 1;
-  double u_max = 0.0, after_halt = 0.5;  ///< u_max, step_height 0: the backend's
-  double step_height = 0.0;
-  std::string transfer;  ///< "": the backend's
-  int telemetry_rate = kControlRateHz;
-  std::vector<sim::PlantFault> faults;
-  sim::SimulationOptions sim;
-};
-
 const char* const kOptionNames =
     "margin, foothold, cwv_scale, signed_period, seed, u_max, no_homing_telemetry, inject_fault, after_halt, "
     "telemetry_rate, friction, mass_scale, payload, drive_spread, sensor_noise, gravity, start, on_leg_fault, step_height, transfer";
 
-RunOptions parse_options(const std::string& backend, const nb::kwargs& kw) {
-  RunOptions o;
+/// hexplorer-sim's options that shape a run (the option names without "--", '-' as '_').
+sim::RunOptions parse_options(const std::string& backend, const nb::kwargs& kw) {
+  sim::RunOptions o;
   o.backend = backend;
   for (auto [key, value] : kw) {
     const std::string k = nb::cast<std::string>(key);
@@ -128,25 +102,25 @@ RunOptions parse_options(const std::string& backend, const nb::kwargs& kw) {
         o.faults.push_back(pf);
       }
     } else if (k == "friction") {
-      o.sim.world.friction = nb::cast<double>(value);
+      o.world.friction = nb::cast<double>(value);
     } else if (k == "mass_scale") {
-      o.sim.world.mass_scale = nb::cast<double>(value);
+      o.world.mass_scale = nb::cast<double>(value);
     } else if (k == "drive_spread") {
-      o.sim.world.drive_spread = nb::cast<double>(value);
+      o.world.drive_spread = nb::cast<double>(value);
     } else if (k == "gravity") {
-      o.sim.world.gravity = nb::cast<double>(value);
+      o.world.gravity = nb::cast<double>(value);
     } else if (k == "payload") {
       // hexplorer-sim's text "KG:X:Z"; the ranges are checked where the backend is made.
       sim::Payload p;
       std::string why;
       if (!sim::parse_payload(nb::cast<std::string>(value), p, &why)) throw Error(opt + ": " + why);
-      o.sim.world.payload = p;
+      o.world.payload = p;
     } else if (k == "sensor_noise") {
       // hexplorer-sim's text "JITTER[:BOUNCE_MS]".
       sim::SensorNoise n;
       std::string why;
       if (!sim::parse_sensor_noise(nb::cast<std::string>(value), n, &why)) throw Error(opt + ": " + why);
-      o.sim.world.sensor_noise = n;
+      o.world.sensor_noise = n;
     } else if (k == "step_height") {
       o.step_height = in_range(opt, nb::cast<double>(value), 0.02, 0.04, "m");
     } else if (k == "transfer") {
@@ -155,38 +129,15 @@ RunOptions parse_options(const std::string& backend, const nb::kwargs& kw) {
         throw Error(opt + ": wants stages or overlapped (got '" + o.transfer + "')");
     } else if (k == "on_leg_fault") {
       const std::string text = nb::cast<std::string>(value);
-      if (!control::parse_leg_fault_policy(text, o.sim.on_leg_fault))
+      if (!control::parse_leg_fault_policy(text, o.on_leg_fault))
         throw Error(opt + ": wants halt or walk-on (got '" + text + "')");
     } else if (k == "start") {
       const std::string text = nb::cast<std::string>(value);
-      if (!sim::parse_start(text, o.sim.start)) throw Error(opt + ": wants bringup or standing (got '" + text + "')");
+      if (!sim::parse_start(text, o.start)) throw Error(opt + ": wants bringup or standing (got '" + text + "')");
     } else {
       throw Error("unknown option '" + k + "' (the options: " + kOptionNames + ")");
     }
   }
-  // The backend's gait unless an option says otherwise, as hexplorer-sim: the physics walks
-  // at U_max = 5 cm/s with the overlapped transfer, the others the thesis's stages.
-  double backend_u_max = sim::PlantSimulationConfig{}.u_max;
-#ifdef HEXPLORER_PY_BULLET
-  if (backend == "bullet") {
-    o.sim.gait = bullet::physics_gait_config();
-    backend_u_max = bullet::BulletSimulationConfig{}.u_max;
-  }
-#endif
-  if (o.u_max <= 0.0) o.u_max = backend_u_max;
-  if (o.step_height > 0.0) o.sim.gait.step_height = o.step_height;
-  if (o.transfer == "stages") o.sim.gait.transfer = gait::TransferPlan{};
-  if (o.transfer == "overlapped") o.sim.gait.transfer = gait::overlapped_plan<double>();
-  if (!gait::parse_margin_method(o.margin, o.sim.gait.margin))
-    throw Error("option margin: wants first, quadratic or exact (got '" + o.margin + "')");
-  if (!gait::parse_foothold_method(o.foothold, o.sim.gait.foothold))
-    throw Error("option foothold: wants circle or margin (got '" + o.foothold + "')");
-  o.sim.gait.cwv_scale = o.cwv_scale;
-  o.sim.gait.signed_period = o.signed_period;
-  o.sim.seed = o.seed;
-  o.sim.u_max = o.u_max;
-  o.sim.homing_telemetry = !o.no_homing_telemetry;
-  o.sim.faults = o.faults;
   return o;
 }
 
@@ -202,70 +153,27 @@ void row_values(const sim::TelemetryRow& r, bool motors, std::vector<double>& v)
       v.insert(v.end(), {l.pwm[0], l.pwm[1], l.pwm[2], l.brake ? 1.0 : 0.0, static_cast<double>(l.fault)});
 }
 
-/// The gait ticks at which the brain scaled the command to the gait's limit (hexplorer-sim's
-/// report field command_scaled).
-struct CommandScaling {
-  long ticks = 0;
-  double first_t = std::numeric_limits<double>::quiet_NaN();
-  double first_scale = 1.0, min_scale = 1.0;
-  void add(double t, double scale) {
-    if (!(scale < 1.0)) return;
-    if (ticks++ == 0) first_t = t, first_scale = scale;
-    min_scale = std::min(min_scale, scale);
-  }
-};
-
-/// A simulation and what its run recorded.
+/// A simulation and what its run recorded: hexplorer-sim's run (sim/run.hpp), its telemetry
+/// kept in memory and the walk's rows kept for frames and plots.
 class Sim {
  public:
-  Sim(const RobotModel& robot, const std::string& backend, const nb::kwargs& kw) : o_(parse_options(backend, kw)) {
+  Sim(const RobotModel& robot, const std::string& backend, const nb::kwargs& kw) {
     std::string why;
-    for (const Backend& b : kBackends)
-      if (backend == b.name) s_ = b.make(robot, o_.sim, &why);
-    if (!s_ && why.empty()) throw Error("unknown backend '" + backend + "' (this build has: " + backend_list() + ")");
-    if (!s_) throw Error(why);
-    every_ = kControlRateHz / o_.telemetry_rate;
+    run_ = sim::Run::make(backends(), robot, parse_options(backend, kw), true, &why);
+    if (!run_) throw Error(why);
+    sim::Run::Hooks hooks;
+    hooks.telemetry = [this](const sim::TelemetryRow& r) { telemetry_.push_back(r); };
+    run_->set_hooks(std::move(hooks));
+    s_ = &run_->simulation();
   }
+  Sim(const Sim&) = delete;  // the run's telemetry hook holds `this`
+  Sim& operator=(const Sim&) = delete;
 
-  /// hexplorer-sim's sink: the telemetry at its rate (bring-up rows included), the walk's
-  /// rows (t ≥ 0) for the metrics, the video and the plots.
-  void sink(const sim::TelemetryRow& r) {
-    if (every_ == 1 || std::llround(r.t * kControlRateHz) % every_ == 0) telemetry_.push_back(r);
-    if (r.t < -1e-9) return;
-    metrics_.add(r);
-    walk_.push_back(r);
-  }
-
-  bool bring_up() {
-    if (brought_up_) return s_->walking();
-    brought_up_ = true;
-    const auto f = [this](const sim::TelemetryRow& r) { sink(r); };
-    s_->bring_up(f);
-    if (walk_.empty()) sink(s_->last_row());
-    return s_->walking();
-  }
-
+  bool bring_up() { return run_->bring_up(); }
   /// One gait period with command I (hexplorer-sim's loop body).
-  void gait_tick(const gait::BodyInputs& I) {
-    bring_up();
-    const double t = s_->time();
-    const bool walking = !s_->halt().halted;
-    s_->gait_tick(I, [this](const sim::TelemetryRow& r) { sink(r); });
-    if (walking) scaling_.add(t, s_->gait_state().input_scale);
-  }
-
+  void gait_tick(const gait::BodyInputs& I) { run_->gait_tick(I); }
   /// Runs until t_end [s] or `cycles` gait cycles, with hexplorer-sim's stopping rules.
-  void run(const sim::CommandSchedule& schedule, double t_end, int cycles) {
-    bring_up();
-    while (s_->time() + 1e-9 < t_end) {
-      if (s_->halt().halted) {
-        if (!s_->runs_after_halt() || s_->time() + 1e-9 >= s_->halt().time + o_.after_halt) break;
-      } else if (cycles > 0 && s_->phi() - s_->start_phi() >= cycles) {
-        break;
-      }
-      gait_tick(schedule.at(s_->time()));
-    }
-  }
+  void run(const sim::CommandSchedule& schedule, double t_end, int cycles) { run_->run(schedule, t_end, cycles); }
 
   nb::dict telemetry() const {
     const bool motors = s_->motor_telemetry();
@@ -292,45 +200,11 @@ class Sim {
   }
 
   /// The report hexplorer-sim writes (--report), as JSON text.
-  std::string report_json() const {
-    const sim::WalkMetrics m = metrics_.result();
-    const sim::Halt& h = s_->halt();
-    const gait::BrainModel& brain = s_->gait_models().brain;
-    const double speed_limit = brain.u_max * (1.0 / brain.beta_min - 1.0);
-    std::string extra = "{\"backend\":" + sim::json_string(o_.backend) + ",\"margin\":" + sim::json_string(o_.margin) +
-                        ",\"foothold\":" + sim::json_string(o_.foothold) +
-                        ",\"cwv_scale\":" + sim::json_number(o_.cwv_scale) +
-                        ",\"step_height\":" + sim::json_number(o_.sim.gait.step_height) + ",\"transfer\":" +
-                        (o_.sim.gait.transfer.shape == gait::TransferShape::kStages ? "\"stages\"" : "\"overlapped\"") +
-                        ",\"signed_period\":" + (o_.signed_period ? "true" : "false");
-    for (const sim::ReportField& f : s_->report_fields()) extra += ",\"" + f.key + "\":" + f.json;
-    extra += ",\"telemetry_rate_hz\":" + std::to_string(o_.telemetry_rate);
-    extra += ",\"interrupted\":false,\"interrupted_at\":null,\"interrupted_by\":null";
-    extra += ",\"command_scaled\":{\"ticks\":" + std::to_string(scaling_.ticks) +
-             ",\"first_t\":" + sim::json_number(scaling_.first_t) +
-             ",\"first_scale\":" + sim::json_number(scaling_.first_scale) +
-             ",\"min_scale\":" + sim::json_number(scaling_.min_scale) +
-             ",\"beta_min\":" + sim::json_number(brain.beta_min) +
-             ",\"speed_limit_mps\":" + sim::json_number(speed_limit) + "}}";
-    namespace fs = std::filesystem;
-    const fs::path tmp = fs::temp_directory_path() /
-                         ("hexplorer-report-" + std::to_string(reinterpret_cast<std::uintptr_t>(this)) + "-" +
-                          std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()) + ".json");
-    std::string why;
-    if (!sim::write_report(tmp.string(), m, s_->fell(), h.halted, h.time, h.reason, h.leg, extra, &why))
-      throw Error("report: " + why);
-    std::ifstream in(tmp);
-    std::stringstream text;
-    text << in.rdbuf();
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    return text.str();
-  }
+  std::string report_json() const { return run_->report_json(sim::Interruption{}); }
 
   void write_plots(const std::string& dir) const {
-    const std::string title = o_.backend + " backend, margin " + o_.margin + ", foothold " + o_.foothold;
     std::string why;
-    if (!sim::write_gait_plots(dir, walk_, s_->robot(), title, &why)) throw Error("plots: " + why);
+    if (!run_->write_plots(dir, &why)) throw Error("plots: " + why);
   }
 
 #ifdef HEXPLORER_PY_RENDER
@@ -340,7 +214,7 @@ class Sim {
       render::RenderOptions ro;
       ro.width = width;
       ro.height = height;
-      ro.title = "Hexplorer  " + o_.backend + " backend";
+      ro.title = "Hexplorer  " + options().backend + " backend";
       ro.feet = s_->has_ground() ? render::FootMarking::kContact : render::FootMarking::kGaitPhase;
       std::string why;
       if (!renderer_->init(s_->robot(), ro, &why)) {
@@ -351,13 +225,15 @@ class Sim {
     return *renderer_;
   }
 
+  const std::vector<sim::TelemetryRow>& walk() const { return run_->rows(); }
+
   /// The walk's row nearest t (the rows come at the control rate).
   const sim::TelemetryRow& row_at(double t) const {
-    if (walk_.empty()) throw Error("render: nothing has run yet (bring_up or run first)");
-    auto it = std::lower_bound(walk_.begin(), walk_.end(), t,
+    if (walk().empty()) throw Error("render: nothing has run yet (bring_up or run first)");
+    auto it = std::lower_bound(walk().begin(), walk().end(), t,
                                [](const sim::TelemetryRow& r, double x) { return r.t < x; });
-    if (it == walk_.end()) return walk_.back();
-    if (it != walk_.begin() && std::abs(std::prev(it)->t - t) <= std::abs(it->t - t)) return *std::prev(it);
+    if (it == walk().end()) return walk().back();
+    if (it != walk().begin() && std::abs(std::prev(it)->t - t) <= std::abs(it->t - t)) return *std::prev(it);
     return *it;
   }
 
@@ -368,7 +244,7 @@ class Sim {
     {
       nb::gil_scoped_release unlocked;
       render::Renderer& r = renderer(width, height);
-      if (!r.render(row_at(std::isnan(t) ? walk_.back().t : t), "", &why)) why = "render: " + why;
+      if (!r.render(row_at(std::isnan(t) ? walk().back().t : t), "", &why)) why = "render: " + why;
       else rgb = r.frame().to_rgb();
     }
     if (rgb.empty()) throw Error(why);
@@ -379,13 +255,13 @@ class Sim {
   void write_video(const std::string& path, int fps, int width, int height) {
     check_size(width, height, true);
     if (fps < 1 || fps > 240) throw Error("write_video: fps wants 1..240 (got " + std::to_string(fps) + ")");
-    if (walk_.empty()) throw Error("write_video: nothing has run yet");
+    if (walk().empty()) throw Error("write_video: nothing has run yet");
     std::string why;
     {
       nb::gil_scoped_release unlocked;
       render::Renderer& r = renderer(width, height);
       render::VideoEncoder enc;
-      const long frames = std::lround(walk_.back().t * fps);
+      const long frames = std::lround(walk().back().t * fps);
       if (enc.open(path, width, height, fps, &why)) {
         for (long k = 0; k < frames && why.empty(); ++k)
           if (!r.render(row_at(static_cast<double>(k) / fps), "", &why) || !enc.write(r.frame(), &why)) break;
@@ -403,17 +279,13 @@ class Sim {
 #endif
 
   sim::Simulation& s() { return *s_; }
-  const RunOptions& options() const { return o_; }
+  const sim::RunOptions& options() const { return run_->options(); }
   std::size_t rows() const { return telemetry_.size(); }
 
  private:
-  RunOptions o_;
-  std::unique_ptr<sim::Simulation> s_;
-  long every_ = 1;
-  bool brought_up_ = false;
-  std::vector<sim::TelemetryRow> telemetry_, walk_;
-  sim::WalkMetricsAccumulator metrics_;
-  CommandScaling scaling_;
+  std::unique_ptr<sim::Run> run_;
+  sim::Simulation* s_ = nullptr;
+  std::vector<sim::TelemetryRow> telemetry_;
 #ifdef HEXPLORER_PY_RENDER
   std::unique_ptr<render::Renderer> renderer_;
 #endif
@@ -447,9 +319,7 @@ sim::CommandSchedule schedule_of(nb::handle commands) {
 }  // namespace
 
 void bind_sim(nb::module_& m) {
-  std::vector<std::string> names;
-  for (const Backend& b : kBackends) names.emplace_back(b.name);
-  m.attr("backends") = names;
+  m.attr("backends") = sim::backend_names(backends());
   nb::class_<Sim>(m, "Simulation",
                   "A simulated robot, any backend (sim/simulation.hpp): kinematic (ideal joints, §4.2), plant (the "
                   "nodes on motor models, on a stand, §5.4) or bullet (the nodes on the drives in a Bullet multibody "

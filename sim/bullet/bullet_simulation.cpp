@@ -329,6 +329,10 @@ std::unique_ptr<sim::Simulation> make_bullet_simulation(const RobotModel& robot,
   return sim::make_node_simulation<BulletSimulation, BulletSimulationConfig>(robot, options, why);
 }
 
+sim::Backend bullet_backend() {
+  return sim::Backend{"bullet", &make_bullet_simulation, physics_gait_config(), BulletSimulationConfig{}.u_max};
+}
+
 void BulletSimulation::fill_row() {
   const BodyState b = world_->body();
   const control::BrainNodeState& brain = runtime_.brain();

@@ -34,3 +34,6 @@ hexplorer_test(test_standing_start SOURCES test_standing_start.cpp LIBS hexplore
 hexplorer_test(test_sim_world SOURCES test_sim_world.cpp LIBS hexplorer::bullet hexplorer::description LABELS sim)
 hexplorer_test(test_bullet_transfer SOURCES test_bullet_transfer.cpp
                LIBS hexplorer::bullet hexplorer::description LABELS sim)
+# A run made and driven as the app and the Python package do (backends, hooks, report).
+hexplorer_test(test_run SOURCES test_run.cpp
+               LIBS hexplorer::bullet hexplorer::description nlohmann_json::nlohmann_json LABELS unit)

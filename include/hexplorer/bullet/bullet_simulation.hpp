@@ -46,6 +46,7 @@
 #include "hexplorer/control/robot_runtime.hpp"
 #include "hexplorer/gait/gait_builder.hpp"
 #include "hexplorer/plant/plant.hpp"
+#include "hexplorer/sim/backends.hpp"
 #include "hexplorer/sim/fault_injection.hpp"
 #include "hexplorer/sim/halt.hpp"
 #include "hexplorer/sim/simulation.hpp"
@@ -216,5 +217,9 @@ class BulletSimulation final : public sim::Simulation {
 /// faults, world, start; the rest BulletSimulationConfig's defaults).
 std::unique_ptr<sim::Simulation> make_bullet_simulation(const RobotModel& robot, const sim::SimulationOptions& options,
                                                         std::string* why);
+
+/// The backend "bullet" (sim/backends.hpp): make_bullet_simulation, physics_gait_config and
+/// BulletSimulationConfig's U_max.
+sim::Backend bullet_backend();
 
 }  // namespace hexplorer::bullet

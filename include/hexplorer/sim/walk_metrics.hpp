@@ -49,7 +49,12 @@ class WalkMetricsAccumulator {
   WalkMetrics m_;
 };
 
-/// Writes the report JSON whole or not at all (cli::OutputFile: a regular file through a
+/// The report JSON text (two-space indents, a final newline): the metrics, the fall and the
+/// halt, with `extra` merged in (e.g. the run's options).
+std::string report_json(const WalkMetrics& m, bool fell, bool halted, double halt_time,
+                        const std::string& halt_reason, int halt_leg, const std::string& extra_json);
+
+/// Writes the report JSON (report_json) whole or not at all (cli::OutputFile: a regular file through a
 /// temporary renamed into place, a link's file under the link, a FIFO, device or "-"
 /// directly).  `extra` is merged in (e.g. the run's options).  False with `why` on an I/O
 /// error.
