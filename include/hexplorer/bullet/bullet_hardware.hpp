@@ -5,30 +5,24 @@
 /// check, the sensors of the plant's encoder and switch models) over the physics.  Each
 /// read and write first steps the whole world — plant drives and Bullet together, 1 ms at
 /// a time — up to its time; the plant is then already there, so the inner backend only
-/// samples or applies.  Six of them share one BulletWorld; legs ticked one after another
-/// at the same time step the world once.  The world and plant must outlive it.
+/// samples or applies.  The lifecycle calls go to the inner backend unchanged
+/// (hal::ForwardingLegHardware).  Six of them share one BulletWorld; legs ticked one after
+/// another at the same time step the world once.  The world and plant must outlive it.
 ///
 /// Real time: read and write allocate nothing and never throw.
 #include <array>
 
 #include "hexplorer/bullet/bullet_world.hpp"
-#include "hexplorer/hal/leg_hardware.hpp"
+#include "hexplorer/hal/forwarding_leg_hardware.hpp"
 #include "hexplorer/plant/plant.hpp"
 
 namespace hexplorer::bullet {
 
-class BulletLegHardware final : public hal::LegHardware {
+class BulletLegHardware final : public hal::ForwardingLegHardware {
  public:
   BulletLegHardware(BulletWorld& world, plant::Plant& plant, LegSlot leg) noexcept;
 
   const char* name() const noexcept override { return name_.data(); }
-  hal::CallbackReturn on_configure(hal::Reason& why) noexcept override { return inner_.on_configure(why); }
-  hal::CallbackReturn on_activate(hal::Reason& why) noexcept override { return inner_.on_activate(why); }
-  hal::CallbackReturn on_deactivate(hal::Reason& why) noexcept override { return inner_.on_deactivate(why); }
-  hal::CallbackReturn on_error(hal::LifecycleState previous, const hal::Reason& cause,
-                               hal::Reason& why) noexcept override {
-    return inner_.on_error(previous, cause, why);
-  }
   hal::ReturnType read(hal::Time time, hal::Duration period, hal::LegSensors& sensors,
                        hal::Reason& why) noexcept override;
   hal::ReturnType write(hal::Time time, hal::Duration period, const hal::LegCommands& commands,
