@@ -8,23 +8,19 @@
 #include <cmath>
 #include <cstdio>
 
+#include "fault_rig.hpp"
 #include "node_fixture.hpp"
 
 namespace hexplorer::control {
 namespace {
 
+using test::all_braked;
 using test::Rig;
 
 plant::PlantConfig stand_plant(std::uint64_t seed = 1) {
   plant::PlantConfig c;
   c.seed = seed;
   return c;  // random power-on pose
-}
-
-bool all_braked(const Rig& rig) {
-  for (LegSlot s : kLegSlots)
-    if (!rig.plant->brake_engaged(s)) return false;
-  return true;
 }
 
 TEST(BrainNode, HomesLegsOneAtATimeThenStandsAndWalks) {

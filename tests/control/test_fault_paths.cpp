@@ -19,31 +19,15 @@
 #include <optional>
 #include <utility>
 
+#include "fault_rig.hpp"
 #include "node_fixture.hpp"
-#include "sensor_hook.hpp"
 
 namespace hexplorer::control {
 namespace {
 
 using test::Rig;
-
+using test::run_until_all_braked;
 using test::SensorHook;
-
-bool all_braked(const Rig& rig) {
-  for (LegSlot s : kLegSlots)
-    if (!rig.plant->brake_engaged(s)) return false;
-  return true;
-}
-
-/// Steps until every motor is braked; the time of that [s] (−1 if not within `seconds`).
-double run_until_all_braked(Rig& rig, double seconds) {
-  double t = -1;
-  rig.run_until([&] {
-    if (all_braked(rig)) t = rig.now();
-    return t >= 0;
-  }, seconds);
-  return t;
-}
 
 void expect_halted_by(Rig& rig, LegNumber leg, FaultReason reason, FaultDetail detail) {
   const HaltReport& h = rig.brain.halt;
@@ -66,23 +50,13 @@ void expect_halted_by(Rig& rig, LegNumber leg, FaultReason reason, FaultDetail d
 TEST(FaultPaths, ContactLostInSupportHaltsTheRobot) {
   Rig rig;
   std::array<bool, 6> ground{true, true, true, true, true, true};
-  rig.make_hardware = [&](plant::Plant& p, LegSlot slot) -> std::unique_ptr<hal::LegHardware> {
-    return std::make_unique<SensorHook>(p, slot, [&](LegSlot k, hal::LegSensors& s) {
-      // The emulated ground: the switch is closed while the leg's gait has it in support.
-      const LegNodeState& st = rig.legs[k.index()]->state();
-      s.foot_contact = ground[k.index()] && st.mode == LegMode::kWalking && st.gait.phase.support;
-    });
-  };
-  LegNodeConfig lc;
-  lc.expect_ground_contact = true;
-  std::string why;
-  ASSERT_TRUE(rig.init({}, lc, &why)) << why;
-  ASSERT_TRUE(test::bring_up_walking(rig, 0.01));
+  test::emulate_ground(rig, ground);
+  const LegNodeConfig lc = test::expecting_ground();
+  ASSERT_TRUE(test::walking(rig, lc));
   // With the ground under every foot the walk runs clean (the check is quiet: 30 s, ≈ 4
   // support phases of every leg)...
   const double t_walk = rig.now();
-  rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 30.0);
-  ASSERT_EQ(rig.brain.mode, BrainMode::kWalking) << to_string(rig.brain.halt.reason) << " leg " << rig.brain.halt.leg;
+  ASSERT_TRUE(test::walks_on(rig, 30.0));
   // ...until leg 3's foot loses the ground in mid-support.
   ASSERT_TRUE(rig.run_until([&] {
     const LegNodeState& s = rig.leg(LegNumber(3)).state();
@@ -110,20 +84,11 @@ TEST(FaultPaths, ContactLostInSupportHaltsTheRobot) {
 TEST(FaultPaths, GroundLostUnderThreeNeighboursHaltsOnTheSupportBeforeTheSearchesRunOut) {
   Rig rig;
   std::array<bool, 6> ground{true, true, true, true, true, true};
-  rig.make_hardware = [&](plant::Plant& p, LegSlot slot) -> std::unique_ptr<hal::LegHardware> {
-    return std::make_unique<SensorHook>(p, slot, [&](LegSlot k, hal::LegSensors& s) {
-      const LegNodeState& st = rig.legs[k.index()]->state();
-      s.foot_contact = ground[k.index()] && st.mode == LegMode::kWalking && st.gait.phase.support;
-    });
-  };
-  LegNodeConfig lc;
-  lc.expect_ground_contact = true;
-  std::string why;
-  ASSERT_TRUE(rig.init({}, lc, &why)) << why;
-  ASSERT_TRUE(test::bring_up_walking(rig, 0.01));
+  test::emulate_ground(rig, ground);
+  const LegNodeConfig lc = test::expecting_ground();
+  ASSERT_TRUE(test::walking(rig, lc));
   rig.runtime.brain_model().config.expect_ground_contact = true;
-  rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 10.0);
-  ASSERT_EQ(rig.brain.mode, BrainMode::kWalking) << rig.runtime.halt_reason();
+  ASSERT_TRUE(test::walks_on(rig, 10.0));
   // Legs 1, 2, 3 lose the ground at once (a ledge under one side): the body axis is
   // outside the triangle of 4, 5, 6 whatever their stroke.
   for (int n : {1, 2, 3}) ground[LegNumber(n).slot().index()] = false;
@@ -188,11 +153,8 @@ TEST(FaultPaths, ImpossibleJointReadingsAreAKinematicsFault) {
       if (glitch && k == LegNumber(2).slot()) s.counts[0] += 100000;
     });
   };
-  std::string why;
-  ASSERT_TRUE(rig.init({}, {}, &why)) << why;
-  ASSERT_TRUE(test::bring_up_walking(rig, 0.01));
-  rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 2.0);
-  ASSERT_EQ(rig.brain.mode, BrainMode::kWalking);
+  ASSERT_TRUE(test::walking(rig));
+  ASSERT_TRUE(test::walks_on(rig, 2.0));
   glitch = true;
   const double t0 = rig.now();
   const double t_braked = run_until_all_braked(rig, 1.0);
@@ -214,11 +176,8 @@ TEST(FaultPaths, ImpossibleJointReadingsAreAKinematicsFault) {
 // a kinematics fault, reported, braked — not a NaN foot driving the joints.
 TEST(FaultPaths, NewtonThatDoesNotConvergeIsAKinematicsFault) {
   Rig rig;
-  std::string why;
-  ASSERT_TRUE(rig.init({}, {}, &why)) << why;
-  ASSERT_TRUE(test::bring_up_walking(rig, 0.01));
-  rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 1.0);
-  ASSERT_EQ(rig.brain.mode, BrainMode::kWalking);
+  ASSERT_TRUE(test::walking(rig));
+  ASSERT_TRUE(test::walks_on(rig, 1.0));
   LegNodeState& s = rig.leg(LegNumber(4)).state();
   s.kin.natural.vc = s.kin.natural.ve = s.kin.natural.wc = s.kin.natural.we = std::nan("");
   s.kin.has_previous = false;
@@ -247,11 +206,8 @@ class HeaveFault : public ::testing::TestWithParam<HeaveCase> {};
 TEST_P(HeaveFault, UnreachableTransferTargetsHaltTheRobot) {
   const HeaveCase& c = GetParam();
   Rig rig;
-  std::string why;
-  ASSERT_TRUE(rig.init({}, {}, &why)) << why;
-  ASSERT_TRUE(test::bring_up_walking(rig, 0.01));
-  rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 2.0);
-  ASSERT_EQ(rig.brain.mode, BrainMode::kWalking);
+  ASSERT_TRUE(test::walking(rig));
+  ASSERT_TRUE(test::walks_on(rig, 2.0));
   rig.input.heave = c.heave;
   double t_fault = -1;
   std::optional<LegNumber> leg;

@@ -16,9 +16,9 @@
 
 #include <LinearMath/btAlignedAllocator.h>
 
+#include "bullet_fixture.hpp"
 #include "hexplorer/bullet/bullet_simulation.hpp"
 #include "hexplorer/sim/command_schedule.hpp"
-#include "shipped_model.hpp"
 
 namespace {
 
@@ -30,29 +30,11 @@ void* counting_alloc(std::size_t n) {
 }
 void counting_free(void* p) { std::free(p); }
 
-/// A Bullet simulation brought up to walking (set-up, not counted).
-bool bring_up(hexplorer::bullet::BulletSimulation& sim, std::string* why) {
-  hexplorer::bullet::BulletSimulationConfig c;
-  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
-  c.homing_telemetry = false;
-  if (!sim.init(hexplorer::test::shipped_robot(), c, why)) return false;
-  if (!sim.bring_up(nullptr)) {
-    *why = sim.halt().reason;
-    return false;
-  }
-  return true;
-}
-
 TEST(BulletAllocations, WalkingControlTicksAllocateNothing) {
   btAlignedAllocSetCustom(counting_alloc, counting_free);
   hexplorer::test::g_counting = false;
   hexplorer::bullet::BulletSimulation sim;
-  hexplorer::bullet::BulletSimulationConfig c;
-  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
-  c.homing_telemetry = false;
-  std::string why;
-  ASSERT_TRUE(sim.init(hexplorer::test::shipped_robot(), c, &why)) << why;
-  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  ASSERT_TRUE(hexplorer::test::brought_up(sim, hexplorer::test::from_home()));
   ASSERT_GT(g_bullet_total.load(), 100) << "the hook does not see Bullet's allocations";
   // 2 cm/s: at the physics defaults' U_max = 5 cm/s, β = 0.71 (1 cm/s, β = 0.83, halts on a
   // lost contact: test_bullet_walk.cpp, config).
@@ -89,7 +71,7 @@ TEST(BulletAllocations, CrabbingAndTurningControlTicksAllocateNothing) {
   ASSERT_TRUE(hexplorer::sim::CommandSchedule::load_csv(HEXPLORER_SOURCE_DIR "/examples/scripted_walk.csv", script, &why))
       << why;
   hexplorer::bullet::BulletSimulation sim;
-  ASSERT_TRUE(bring_up(sim, &why)) << why;
+  ASSERT_TRUE(hexplorer::test::brought_up(sim, hexplorer::test::from_home()));  // set-up, not counted
   struct Pose {
     double x = 0.0, z = 0.0, yaw = 0.0;
   };

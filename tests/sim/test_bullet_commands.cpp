@@ -15,14 +15,13 @@
 #include <string>
 #include <vector>
 
+#include "bullet_fixture.hpp"
 #include "hexplorer/bullet/bullet_simulation.hpp"
-#include "shipped_model.hpp"
 
 namespace {
 
 using hexplorer::gait::BodyInputs;
 using hexplorer::bullet::BulletSimulation;
-using hexplorer::bullet::BulletSimulationConfig;
 using hexplorer::sim::TelemetryRow;
 
 struct Case {
@@ -41,15 +40,10 @@ struct Outcome {
 
 Outcome run(const Case& c) {
   BulletSimulation sim;
-  std::string why;
-  BulletSimulationConfig cfg;
-  cfg.plant.seed = 1;
-  cfg.homing_telemetry = false;
-  cfg.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
   Outcome o;
-  if (!sim.init(hexplorer::test::shipped_robot(), cfg, &why) || !sim.bring_up(nullptr)) {
+  if (const ::testing::AssertionResult up = hexplorer::test::brought_up(sim, hexplorer::test::from_home()); !up) {
     o.halted = true;
-    o.why = why.empty() ? sim.halt().reason : why;
+    o.why = up.message();
     return o;
   }
   while (sim.time() < c.seconds - 1e-9 && !sim.halt().halted)

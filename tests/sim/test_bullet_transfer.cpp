@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "bullet_fixture.hpp"
 #include "hexplorer/bullet/bullet_simulation.hpp"
 #include "hexplorer/gait/duty_factor.hpp"
 #include "shipped_model.hpp"
@@ -64,13 +65,7 @@ WalkStats walk(double speed, double heading_deg) {
   const double h = heading_deg * kPi / 180.0;
   const BodyInputs cmd{speed * std::cos(h), speed * std::sin(h), 0.0, 0.0};
   BulletSimulation sim;
-  BulletSimulationConfig c;  // the physics defaults
-  c.plant.seed = 1;
-  c.homing_telemetry = false;
-  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
-  std::string why;
-  EXPECT_TRUE(sim.init(robot(), c, &why)) << why;
-  EXPECT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  EXPECT_TRUE(hexplorer::test::brought_up(sim, hexplorer::test::from_home()));  // the physics defaults, seed 1
   const double u_max = sim.robot().u_max, r_max = sim.gait_models().r_max;
   WalkStats s;
   std::array<bool, 6> in_transfer{}, counted{}, had_target{};

@@ -32,9 +32,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "bullet_fixture.hpp"
 #include "hexplorer/bullet/bullet_simulation.hpp"
-#include "shipped_model.hpp"
 #include "hexplorer/sim/walk_metrics.hpp"
+#include "shipped_model.hpp"
 
 namespace {
 
@@ -72,9 +73,7 @@ void walk(BulletSimulation& sim, const BodyInputs& cmd, double seconds, std::vec
 
 TEST(BulletWalk, StandsAtTheCommandedHeightAfterHoming) {
   BulletSimulation sim;
-  std::string why;
-  ASSERT_TRUE(sim.init(robot(), config(), &why)) << why;  // random power-on pose: full homing
-  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  ASSERT_TRUE(hexplorer::test::brought_up(sim, config()));  // random power-on pose: full homing
   EXPECT_GT(sim.homing_time(), 6 * 10.0);  // six legs, each ≥ two hip sweeps of 60° at 0.1 rad/s
   std::vector<TelemetryRow> rows;
   walk(sim, BodyInputs{}, 2.0, rows);
@@ -106,12 +105,9 @@ TEST(BulletWalk, KinematicStandShortcutStandsLikeTheDynamicStand) {
   double bring_up[2];
   for (int k = 0; k < 2; ++k) {
     BulletSimulation sim;
-    std::string why;
-    BulletSimulationConfig c = config();
-    c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+    BulletSimulationConfig c = hexplorer::test::from_home(config());
     c.kinematic_stand = k == 0;
-    ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
-    ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+    ASSERT_TRUE(hexplorer::test::brought_up(sim, c));
     rows[k] = sim.last_row();
     bring_up[k] = sim.bring_up_time();
   }
@@ -128,11 +124,7 @@ TEST(BulletWalk, KinematicStandShortcutStandsLikeTheDynamicStand) {
 
 TEST(BulletWalk, ShortForwardWalkMovesTheBodyForwardWithoutFalling) {
   BulletSimulation sim;
-  std::string why;
-  BulletSimulationConfig c = config();
-  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;  // shorter homing
-  ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
-  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  ASSERT_TRUE(hexplorer::test::brought_up(sim, hexplorer::test::from_home(config())));  // shorter homing
   const double h0 = sim.last_row().body_y;
   std::vector<TelemetryRow> rows;
   walk(sim, BodyInputs{0.01, 0.0, 0.0, 0.0}, 3.0, rows);
@@ -179,11 +171,7 @@ TEST(BulletWalk, ShortForwardWalkMovesTheBodyForwardWithoutFalling) {
 
 std::vector<TelemetryRow> run(std::uint64_t seed) {
   BulletSimulation sim;
-  std::string why;
-  BulletSimulationConfig c = config(seed);
-  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
-  EXPECT_TRUE(sim.init(robot(), c, &why)) << why;
-  EXPECT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  EXPECT_TRUE(hexplorer::test::brought_up(sim, hexplorer::test::from_home(config(seed))));
   std::vector<TelemetryRow> rows;
   walk(sim, BodyInputs{0.01, 0.0, 0.0, 0.0}, 1.5, rows);
   return rows;
@@ -212,11 +200,7 @@ TEST(BulletWalk, DeterministicForAFixedSeed) {
 
 TEST(BulletWalk, FootPushedOffItsSupportSearchesThenTheBrainHaltsOnTheLostSupport) {
   BulletSimulation sim;
-  std::string why;
-  BulletSimulationConfig c = config();
-  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
-  ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
-  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  ASSERT_TRUE(hexplorer::test::brought_up(sim, hexplorer::test::from_home(config())));
   std::vector<TelemetryRow> rows;
   walk(sim, BodyInputs{}, 0.5, rows);
   ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
@@ -251,11 +235,8 @@ TEST(BulletWalk, FootPushedOffItsSupportSearchesThenTheBrainHaltsOnTheLostSuppor
 
 TEST(BulletWalk, TippedOverRobotIsDetectedAsFallen) {
   BulletSimulation sim;
-  std::string why;
-  BulletSimulationConfig c = config();
-  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
-  ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
-  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  const BulletSimulationConfig c = hexplorer::test::from_home(config());
+  ASSERT_TRUE(hexplorer::test::brought_up(sim, c));
   std::vector<TelemetryRow> rows;
   walk(sim, BodyInputs{}, 0.5, rows);
   ASSERT_FALSE(sim.fell());
@@ -287,11 +268,7 @@ struct EncoderDeath {
 };
 void kill_leg5_encoder_in_support(EncoderDeath& d, hexplorer::sim::PlantFaultKind kind, double lo, double hi,
                                   double by) {
-  std::string why;
-  BulletSimulationConfig c = config();
-  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
-  ASSERT_TRUE(d.sim.init(robot(), c, &why)) << why;
-  ASSERT_TRUE(d.sim.bring_up(nullptr)) << d.sim.halt().reason;
+  ASSERT_TRUE(hexplorer::test::brought_up(d.sim, hexplorer::test::from_home(config())));
   const BodyInputs cmd{0.01, 0.0, 0.0, 0.0};
   const auto sink = [&](const TelemetryRow& r) { d.rows.push_back(r); };
   walk(d.sim, cmd, 1.0, d.rows);
@@ -441,11 +418,7 @@ WalkSummary summarize(const std::vector<TelemetryRow>& rows) {
 TEST(BulletWalk, SixtySecondsForwardWalksItsMeasuredDistanceStraightWithMarginAndLittleSlip) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     BulletSimulation sim;
-    std::string why;
-    BulletSimulationConfig c = config(seed);
-    c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;  // shorter homing
-    ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
-    ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+    ASSERT_TRUE(hexplorer::test::brought_up(sim, hexplorer::test::from_home(config(seed))));  // shorter homing
     std::vector<TelemetryRow> rows;
     walk(sim, BodyInputs{0.01, 0.0, 0.0, 0.0}, 60.0, rows);
     const WalkSummary w = summarize(rows);
@@ -480,11 +453,7 @@ TEST(BulletWalk, SixtySecondsForwardWalksItsMeasuredDistanceStraightWithMarginAn
 TEST(BulletWalk, RotationInPlaceTurnsItsMeasuredShareOfTheCommandWithoutDrift) {
   for (std::uint64_t seed : {1u, 2u}) {
     BulletSimulation sim;
-    std::string why;
-    BulletSimulationConfig c = config(seed);
-    c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
-    ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
-    ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+    ASSERT_TRUE(hexplorer::test::brought_up(sim, hexplorer::test::from_home(config(seed))));
     std::vector<TelemetryRow> rows;
     walk(sim, BodyInputs{0.0, 0.0, 0.15, 0.0}, 30.0, rows);
     const WalkSummary w = summarize(rows);
@@ -506,11 +475,7 @@ TEST(BulletWalk, CrabAtSixHeadingsWalksItsMeasuredDistanceOnItsHeading) {
     const double heading = k * 3.14159265358979 / 3.0;
     const BodyInputs cmd{0.01 * std::cos(heading), 0.01 * std::sin(heading), 0.0, 0.0};
     BulletSimulation sim;
-    std::string why;
-    BulletSimulationConfig c = config(1);
-    c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
-    ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
-    ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+    ASSERT_TRUE(hexplorer::test::brought_up(sim, hexplorer::test::from_home(config(1))));
     std::vector<TelemetryRow> rows;
     walk(sim, cmd, 20.0, rows);
     const WalkSummary w = summarize(rows);
@@ -538,12 +503,9 @@ TEST(BulletWalk, CrabAtSixHeadingsWalksItsMeasuredDistanceOnItsHeading) {
 // scale: S_M 0.022, report slip 2.5 mm.  Wall time ≈ 3 s.
 TEST(BulletWalk, BackAndForthWithTheSignedPeriodRetracesWithoutFallOrHalt) {
   BulletSimulation sim;
-  std::string why;
-  BulletSimulationConfig c = config(1);
-  c.plant.initial_pose = hexplorer::plant::InitialPose::kHome;
+  BulletSimulationConfig c = hexplorer::test::from_home(config(1));
   c.gait.signed_period = true;
-  ASSERT_TRUE(sim.init(robot(), c, &why)) << why;
-  ASSERT_TRUE(sim.bring_up(nullptr)) << sim.halt().reason;
+  ASSERT_TRUE(hexplorer::test::brought_up(sim, c));
   std::vector<TelemetryRow> rows;
   const double t0 = sim.time();
   double phi_min = sim.phi(), phi_max = sim.phi();
