@@ -142,7 +142,7 @@ sim::RunOptions parse_options(const std::string& backend, const nb::kwargs& kw) 
 }
 
 /// The values of one telemetry row in the CSV header's order (sim/telemetry.hpp).
-void row_values(const sim::TelemetryRow& r, bool motors, std::vector<double>& v) {
+void row_values(const sim::TelemetryRow& r, bool motors, bool legs_active, std::vector<double>& v) {
   v.assign({r.t, r.phi, r.beta, r.alpha, r.body_x, r.body_y, r.body_z, r.body_yaw, r.stability_margin, r.cmd_vx,
             r.cmd_vz, r.cmd_wy});
   for (const sim::LegTelemetry& l : r.legs)
@@ -151,6 +151,7 @@ void row_values(const sim::TelemetryRow& r, bool motors, std::vector<double>& v)
   if (motors)
     for (const sim::LegTelemetry& l : r.legs)
       v.insert(v.end(), {l.pwm[0], l.pwm[1], l.pwm[2], l.brake ? 1.0 : 0.0, static_cast<double>(l.fault)});
+  if (legs_active) v.insert(v.end(), {static_cast<double>(r.legs_active), static_cast<double>(r.parked_leg)});
 }
 
 /// A simulation and what its run recorded: hexplorer-sim's run (sim/run.hpp), its telemetry
@@ -176,15 +177,15 @@ class Sim {
   void run(const sim::CommandSchedule& schedule, double t_end, int cycles) { run_->run(schedule, t_end, cycles); }
 
   nb::dict telemetry() const {
-    const bool motors = s_->motor_telemetry();
+    const bool motors = s_->motor_telemetry(), legs_active = s_->legs_active_telemetry();
     std::vector<std::string> names;
-    std::stringstream hs(sim::telemetry_header(motors));
+    std::stringstream hs(sim::telemetry_header(motors, legs_active));
     for (std::string n; std::getline(hs, n, ',');) names.push_back(n);
     const std::size_t rows = telemetry_.size(), cols = names.size();
     std::vector<std::vector<double>> c(cols, std::vector<double>(rows));
     std::vector<double> v;
     for (std::size_t k = 0; k < rows; ++k) {
-      row_values(telemetry_[k], motors, v);
+      row_values(telemetry_[k], motors, legs_active, v);
       for (std::size_t j = 0; j < cols; ++j) c[j][k] = v[j];
     }
     nb::dict d;
@@ -193,9 +194,9 @@ class Sim {
   }
 
   std::string telemetry_csv() const {
-    const bool motors = s_->motor_telemetry();
-    std::string s = sim::telemetry_header(motors) + "\n";
-    for (const sim::TelemetryRow& r : telemetry_) s += sim::telemetry_csv_row(r, motors) + "\n";
+    const bool motors = s_->motor_telemetry(), legs_active = s_->legs_active_telemetry();
+    std::string s = sim::telemetry_header(motors, legs_active) + "\n";
+    for (const sim::TelemetryRow& r : telemetry_) s += sim::telemetry_csv_row(r, motors, legs_active) + "\n";
     return s;
   }
 

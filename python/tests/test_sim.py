@@ -63,6 +63,18 @@ def test_a_bullet_run_with_a_schedule_a_fault_and_options_equals_hexplorer_sim(m
     assert sim.halted and report["halted"] and report["injected_faults"][0]["leg"] == 2
 
 
+def test_a_kinematic_run_on_five_legs_has_hexplorer_sims_legs_active_columns(model, tmp_path):
+    # A hip encoder dead at 1 s: the kinematic backend parks leg 2 (toward the five-leg
+    # gait); its telemetry has the legs_active and parked_leg columns (sim/telemetry.hpp).
+    csv, report = run_app(tmp_path, "--backend", "kinematic", "--duration", "6", "--vx", "0.01",
+                          "--inject-fault", "1:2:hip-encoder")
+    sim = hexplorer.Simulation(model, "kinematic", inject_fault="1:2:hip-encoder")
+    sim.run(6.0, hexplorer.BodyInputs(vx=0.01))
+    assert_same_run(sim, csv, report)
+    cols = sim.telemetry()
+    assert cols["parked_leg"][0] == 0 and cols["parked_leg"][-1] == 2
+
+
 def test_a_plant_world_and_a_standing_start_equal_hexplorer_sim(model, tmp_path):
     csv, report = run_app(tmp_path, "--backend", "plant", "--duration", "3", "--vx", "0.01", "--start", "standing",
                           "--drive-spread", "0.5", "--sensor-noise", "0.2:5", "--seed", "4")
