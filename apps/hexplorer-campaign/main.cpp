@@ -7,11 +7,13 @@
 //   hexplorer-campaign run-slice runs.jsonl --index K --count M --out DIR --results FILE
 //   hexplorer-campaign slurm runs.jsonl --out DIR [--partition P] [--max-parallel K] [--runs-per-task M]
 //                      [--time-limit S] [--mem MB] [--wait] [--dry-run]
-//   hexplorer-campaign summarize DIR [-o SUMMARY.md] [--plots DIR] [--worst N]
+//   hexplorer-campaign summarize DIR [-o SUMMARY.md] [--plots DIR] [--worst N] [--max-slip MM]
+//                      [--require-clean FRACTION]
 //   hexplorer-campaign compare DIR1 DIR2
 //
 // Exit status: 0 done (runs that fail are results, not errors); 1 the runner or a file
-// failed; 2 bad options or a bad manifest; 128 + signal when stopped by SIGINT/SIGTERM.
+// failed; 2 bad options or a bad manifest; 3 summarize: fewer clean runs than
+// --require-clean asks; 128 + signal when stopped by SIGINT/SIGTERM.
 #include <unistd.h>
 
 #include <algorithm>
@@ -275,6 +277,12 @@ int main(int argc, char** argv) {
   sum->add_option("--max-slip", max_slip_mm, "the clean rule's bound on the report's mean slip per step")
       ->capture_default_str()->check(cli::finite_in(0.0, 1000.0, "mm"));
 
+  double require_clean = 0.0;
+  sum->add_option("--require-clean", require_clean,
+                  "exit 3, listing the runs that are not clean, when fewer than this share of the runs are clean "
+                  "(1: every run; a folder without results never meets it)")
+      ->check(cli::finite_in(0.0, 1.0));
+
   CLI11_PARSE(app, argc, argv);
   std::string why;
 
@@ -375,5 +383,14 @@ int main(int argc, char** argv) {
     so.plots = plots;
   }
   if (!write_output(summary_path, "--output", campaign::summary_markdown(results, so), &why)) return fail(why, 1);
-  return 0;
+  if (sum->get_option("--require-clean")->count() == 0) return 0;
+  const campaign::CleanCount clean = campaign::count_clean(results.results, so.rule);
+  const bool met = clean.meets(require_clean);
+  std::fprintf(stderr, "hexplorer-campaign: %s: %d of %d runs clean (%.1f %%), %d asked (--require-clean %s)%s\n",
+               dir.c_str(), clean.clean, clean.runs, clean.runs > 0 ? 100.0 * clean.clean / clean.runs : 0.0,
+               clean.required(require_clean), campaign::format_number(require_clean).c_str(),
+               met ? "" : ": not met; the runs that are not clean:");
+  if (met) return 0;
+  for (const auto& [id, detail] : clean.not_clean) std::fprintf(stderr, "  %s: %s\n", id.c_str(), detail.c_str());
+  return 3;
 }

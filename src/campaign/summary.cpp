@@ -99,6 +99,27 @@ Outcome classify(const Result& r, std::string* detail, const CleanRule& rule) {
   return say(Outcome::kClean, "");
 }
 
+int CleanCount::required(double fraction) const {
+  // The 1e-9 keeps a product that is a whole number in exact arithmetic (0.99 · 500) whole.
+  return static_cast<int>(std::ceil(fraction * runs - 1e-9));
+}
+
+bool CleanCount::meets(double fraction) const { return runs > 0 && clean >= required(fraction); }
+
+CleanCount count_clean(const std::vector<Result>& results, const CleanRule& rule) {
+  CleanCount c;
+  for (const Result& r : results) {
+    ++c.runs;
+    std::string detail;
+    const Outcome o = classify(r, &detail, rule);
+    if (o == Outcome::kClean)
+      ++c.clean;
+    else
+      c.not_clean.emplace_back(r.id, std::string(outcome_name(o)) + (detail.empty() ? "" : ": " + detail));
+  }
+  return c;
+}
+
 CommandRow dominant_command(const Run& run) {
   if (run.commands.empty()) return CommandRow{};
   std::size_t best = 0;

@@ -90,9 +90,11 @@ std::vector<json> lines_of(const fs::path& p) {
   return out;
 }
 
-std::string run_line(const std::string& id, const std::string& backend = "kinematic", double duration = 3.0) {
+std::string run_line(const std::string& id, const std::string& backend = "kinematic", double duration = 3.0,
+                     int seed = 1) {
   return R"({"id":")" + id + R"(","backend":")" + backend + R"(","duration":)" + std::to_string(duration) +
-         R"(,"start":"bring-up","commands":{"vx":0.01,"vz":0,"wy":0,"heave":0},"world":{},"faults":[],"seed":1})" "\n";
+         R"(,"start":"bring-up","commands":{"vx":0.01,"vz":0,"wy":0,"heave":0},"world":{},"faults":[],"seed":)" +
+         std::to_string(seed) + "}\n";
 }
 
 /// A kinematic manifest of `n` random runs, constant commands and schedules both.
@@ -295,6 +297,46 @@ TEST(CampaignApp, SummaryHasTheTableThePlotsAndReplayLinesThatReproduceTheReport
     ++replayed;
   }
   EXPECT_EQ(replayed, 4) << md;
+  fs::remove_all(dir);
+}
+
+// A fake whose report is clean for seeds 1 and 2 and below the margin bound for seed 3.
+TEST(CampaignApp, RequireCleanExitsThreeWithTheRunsThatAreNotCleanWhenTheShareIsNotMet) {
+  const fs::path dir = temp_dir("require-clean");
+  const fs::path fake = script(dir, "walk.sh",
+                               "margin=0.2\n"
+                               "for a; do case $a in --seed=3) margin=-0.1;; esac; done\n"
+                               "for a; do case $a in --report=*) echo \"{\\\"min_stability_margin\\\":$margin,"
+                               "\\\"fell\\\":false,\\\"halted\\\":false}\" > \"${a#--report=}\";; esac; done\n");
+  std::string m;
+  const char* const ids[] = {"r1", "r2", "r3"};
+  for (int k = 0; k < 3; ++k) m += run_line(ids[k], "kinematic", 3.0, k + 1);
+  write(dir / "runs.jsonl", m);
+  const fs::path o = dir / "out";
+  std::string out;
+  ASSERT_EQ(campaign({"run", (dir / "runs.jsonl").string(), "--out", o.string(), "--jobs", "1", "--sim", fake.string()},
+                     out, dir),
+            0)
+      << out;
+  const auto summarize = [&](const std::string& share) {
+    return campaign({"summarize", o.string(), "-o", (dir / "summary.md").string(), "--require-clean", share}, out, dir);
+  };
+  EXPECT_EQ(summarize("0.66"), 0) << out;
+  EXPECT_NE(out.find("2 of 3 runs clean (66.7 %), 2 asked (--require-clean 0.66)\n"), std::string::npos) << out;
+  EXPECT_EQ(summarize("0.67"), 3) << out;
+  EXPECT_NE(out.find("  r3: marginal: min S_M -0.100 <= 0\n"), std::string::npos) << out;
+  EXPECT_EQ(out.find("  r1:"), std::string::npos) << out;
+  EXPECT_EQ(summarize("1"), 3) << out;
+  const int refused = summarize("1.5");  // CLI11's code for a refused value
+  EXPECT_TRUE(refused != 0 && refused != 3) << refused;
+  EXPECT_NE(out.find("--require-clean: 1.5 is outside [0, 1]"), std::string::npos) << out;
+  // A campaign without results meets no share.
+  fs::create_directories(dir / "empty");
+  write(dir / "empty" / "results.jsonl", "");
+  EXPECT_EQ(campaign({"summarize", (dir / "empty").string(), "-o", (dir / "e.md").string(), "--require-clean", "0"},
+                     out, dir),
+            3)
+      << out;
   fs::remove_all(dir);
 }
 

@@ -375,4 +375,35 @@ TEST(CampaignSummary, TheCleanRuleAsDocumented) {
   EXPECT_EQ(outcome("null", {Exit::Kind::kSignal, 6}), Outcome::kCrash);
 }
 
+TEST(CampaignSummary, TheCleanShareCountsByTheCleanRuleAndRoundsTheAskedCountUp) {
+  const auto result = [](const std::string& id, const std::string& report) {
+    Result r;
+    r.id = id;
+    r.run.backend = "bullet";
+    r.report_json = report;
+    r.report = report_facts(report);
+    return r;
+  };
+  const std::vector<Result> rs{result("a", R"({"min_stability_margin":0.2,"min_support_legs":3,"mean_support_slip_m":0.002})"),
+                               result("b", R"({"min_stability_margin":0.2,"mean_support_slip_m":0.0021})"),
+                               result("c", R"({"min_stability_margin":0.1})")};
+  const CleanCount c = count_clean(rs);
+  EXPECT_EQ(c.runs, 3);
+  EXPECT_EQ(c.clean, 2);
+  ASSERT_EQ(c.not_clean.size(), 1u);
+  EXPECT_EQ(c.not_clean[0].first, "b");
+  EXPECT_EQ(c.not_clean[0].second, "marginal: slip 2.10 mm a step (want <= 2.0 mm)");
+  EXPECT_TRUE(c.meets(2.0 / 3.0));
+  EXPECT_FALSE(c.meets(0.67));
+  EXPECT_FALSE(c.meets(1.0));
+  EXPECT_TRUE(c.meets(0.0));
+  // The rule's bounds are the caller's: with 3 mm a step, b is clean.
+  EXPECT_TRUE(count_clean(rs, CleanRule{.min_support_legs = 3, .max_mean_slip_m = 0.003}).meets(1.0));
+  // 99 % of 500 is 495 exactly, of 144 it is 143 (142.56 rounded up); nothing run meets nothing.
+  EXPECT_EQ((CleanCount{.runs = 500}).required(0.99), 495);
+  EXPECT_EQ((CleanCount{.runs = 144}).required(0.99), 143);
+  EXPECT_EQ((CleanCount{.runs = 144}).required(1.0), 144);
+  EXPECT_FALSE(CleanCount{}.meets(0.0));
+}
+
 }  // namespace

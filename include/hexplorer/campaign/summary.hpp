@@ -14,6 +14,7 @@
 /// docs/campaigns.md.
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hexplorer/campaign/results.hpp"
@@ -33,6 +34,19 @@ struct CleanRule {
 /// The outcome of `r`; `detail` says why it is not clean (the halt reason, the criterion a
 /// marginal run missed, the exit) or is "" for a clean run.
 Outcome classify(const Result& r, std::string* detail = nullptr, const CleanRule& rule = {});
+
+/// The clean runs of a campaign against a share it must reach (`summarize --require-clean`,
+/// the `slow` campaign tests): one rule for the tests and for whoever reads a summary.
+struct CleanCount {
+  int runs = 0, clean = 0;
+  std::vector<std::pair<std::string, std::string>> not_clean;  ///< (id, why not clean), in the results' order
+  /// The clean runs `fraction` ∈ [0, 1] of the runs asks for: ⌈fraction · runs⌉.
+  int required(double fraction) const;
+  /// At least required(fraction) runs clean, and at least one run: a campaign that ran
+  /// nothing shows nothing.
+  bool meets(double fraction) const;
+};
+CleanCount count_clean(const std::vector<Result>& results, const CleanRule& rule = {});
 
 /// The command in force longest over the run (the first such row on a tie): what a run is
 /// plotted and grouped by.
