@@ -1,7 +1,7 @@
 // hexplorer-campaign: many simulations and how the controller fares over them
 // (docs/campaigns.md).
 //
-//   hexplorer-campaign generate --kind random|grid [options] -o runs.jsonl
+//   hexplorer-campaign generate --kind random|grid|schedule [options] -o runs.jsonl
 //   hexplorer-campaign run runs.jsonl --out DIR [--jobs N] [--time-limit S] [--telemetry] [--sim PATH]
 //   hexplorer-campaign run-one runs.jsonl --id ID --out DIR [--results FILE]
 //   hexplorer-campaign run-slice runs.jsonl --index K --count M --out DIR --results FILE
@@ -142,9 +142,12 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   std::vector<std::string> world{"friction", "mass_scale", "payload", "drive_spread", "sensor_noise", "gravity"};
   std::string id_prefix;
-  auto* gen = app.add_subcommand("generate", "write a manifest: a grid of headings x speeds x yaw rates, or runs "
-                                             "drawn at random from --seed (docs/campaigns.md)");
-  gen->add_option("--kind", kind, "grid or random")->required()->check(CLI::IsMember({"grid", "random"}));
+  auto* gen = app.add_subcommand("generate", "write a manifest: a grid of headings x speeds x yaw rates, a grid of "
+                                             "heading changes and stops, or runs drawn at random from --seed "
+                                             "(docs/campaigns.md)");
+  gen->add_option("--kind", kind, "grid, schedule (every ordered pair of the grid's headings: the first, the "
+                                  "second, a stop, the first again, a quarter of the run each) or random")
+      ->required()->check(CLI::IsMember({"grid", "schedule", "random"}));
   gen->add_option("-o,--output", output, "the manifest to write (JSON Lines; - for standard output)")->required();
   gen->add_option("--backend", defaults.backend, "simulation backend of every run")
       ->capture_default_str()->check(CLI::IsMember(campaign::backends()));
@@ -155,19 +158,19 @@ int main(int argc, char** argv) {
   gen->add_option("--fault", defaults.faults, "T:LEG:KIND given to every run (repeatable; plant and bullet)");
   gen->add_option("--seed", seed, "grid: the seed of every run; random: the seed of the draws")
       ->capture_default_str()->check(cli::integer_in(0, std::numeric_limits<std::int64_t>::max()));
-  gen->add_option("--id-prefix", id_prefix, "ids are PREFIX + a zero-padded index (default grid- or random-)");
-  gen->add_option("--heading-step", grid.heading_step_deg, "grid: a heading every H degrees from 0")
+  gen->add_option("--id-prefix", id_prefix, "ids are PREFIX + a zero-padded index (default the kind and -)");
+  gen->add_option("--heading-step", grid.heading_step_deg, "grid, schedule: a heading every H degrees from 0")
       ->capture_default_str()->check(cli::finite_in(1.0, 360.0, "deg"));
-  gen->add_option("--speeds", grid.speeds, "grid: speeds, comma-separated")
+  gen->add_option("--speeds", grid.speeds, "grid, schedule: speeds, comma-separated")
       ->delimiter(',')->capture_default_str()->check(cli::finite_in(0.0, campaign::ranges::kSpeed.hi, "m/s"));
-  gen->add_option("--yaw-rates", grid.yaw_rates, "grid: yaw rates, comma-separated")
+  gen->add_option("--yaw-rates", grid.yaw_rates, "grid, schedule: yaw rates, comma-separated")
       ->delimiter(',')->capture_default_str()
       ->check(cli::finite_in(campaign::ranges::kYawRate.lo, campaign::ranges::kYawRate.hi, "rad/s"));
-  gen->add_option("--heave", grid.heave, "grid: body heave of every run")
+  gen->add_option("--heave", grid.heave, "grid, schedule: body heave of every run")
       ->capture_default_str()->check(cli::finite_in(campaign::ranges::kHeave.lo, campaign::ranges::kHeave.hi, "m"));
-  gen->add_option("--frictions", grid.frictions, "grid: world.friction values (default: not set)")
+  gen->add_option("--frictions", grid.frictions, "grid, schedule: world.friction values (default: not set)")
       ->delimiter(',')->check(cli::finite_in(campaign::ranges::kFriction.lo, campaign::ranges::kFriction.hi));
-  gen->add_option("--mass-scales", grid.mass_scales, "grid: world.mass_scale values (default: not set)")
+  gen->add_option("--mass-scales", grid.mass_scales, "grid, schedule: world.mass_scale values (default: not set)")
       ->delimiter(',')->check(cli::finite_in(campaign::ranges::kMassScale.lo, campaign::ranges::kMassScale.hi));
   gen->add_option("--runs", random.runs, "random: how many runs")
       ->capture_default_str()->check(cli::integer_in(1, 1000000));
@@ -290,11 +293,11 @@ int main(int argc, char** argv) {
     defaults.start = start == "standing" ? campaign::Start::kStanding : campaign::Start::kBringUp;
     std::vector<campaign::Run> runs;
     bool ok = false;
-    if (kind == "grid") {
+    if (kind == "grid" || kind == "schedule") {
       grid.run = defaults;
-      grid.run.id_prefix = id_prefix.empty() ? "grid-" : id_prefix;
+      grid.run.id_prefix = id_prefix.empty() ? kind + "-" : id_prefix;
       grid.seed = seed;
-      ok = campaign::generate_grid(grid, runs, &why);
+      ok = kind == "grid" ? campaign::generate_grid(grid, runs, &why) : campaign::generate_schedule_grid(grid, runs, &why);
     } else {
       random.run = defaults;
       random.run.id_prefix = id_prefix.empty() ? "random-" : id_prefix;

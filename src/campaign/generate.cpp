@@ -90,37 +90,82 @@ std::string manifest_text(const std::vector<Run>& runs) {
   return s;
 }
 
-bool generate_grid(const GridOptions& o, std::vector<Run>& out, std::string* why) {
-  const auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
-  if (!(o.heading_step_deg >= 1.0 && o.heading_step_deg <= 360.0))
-    return fail("the heading step must be in [1, 360] deg");
-  if (o.speeds.empty() || o.yaw_rates.empty()) return fail("the grid needs at least one speed and one yaw rate");
+namespace {
+
+/// The checks both grids share; "" when the options are good.
+std::string grid_error(const GridOptions& o) {
+  if (!(o.heading_step_deg >= 1.0 && o.heading_step_deg <= 360.0)) return "the heading step must be in [1, 360] deg";
+  if (o.speeds.empty() || o.yaw_rates.empty()) return "the grid needs at least one speed and one yaw rate";
   for (double s : o.speeds)
-    if (!(s >= 0.0 && s <= ranges::kSpeed.hi)) return fail("speed " + format_number(s) + " m/s is outside [0, " +
-                                                            format_number(ranges::kSpeed.hi) + "] m/s");
+    if (!(s >= 0.0 && s <= ranges::kSpeed.hi))
+      return "speed " + format_number(s) + " m/s is outside [0, " + format_number(ranges::kSpeed.hi) + "] m/s";
+  return std::string();
+}
+
+int heading_count(const GridOptions& o) { return static_cast<int>(std::ceil(360.0 / o.heading_step_deg - 1e-9)); }
+
+/// One run a (commands, friction, mass scale) for each of `commands`: the grid's worlds.
+void add_worlds(const GridOptions& o, const std::vector<CommandRow>& commands, std::vector<Run>& runs) {
   const std::vector<std::optional<double>> frictions =
       o.frictions.empty() ? std::vector<std::optional<double>>{std::nullopt}
                           : std::vector<std::optional<double>>(o.frictions.begin(), o.frictions.end());
   const std::vector<std::optional<double>> masses =
       o.mass_scales.empty() ? std::vector<std::optional<double>>{std::nullopt}
                             : std::vector<std::optional<double>>(o.mass_scales.begin(), o.mass_scales.end());
-  const int n_headings = static_cast<int>(std::ceil(360.0 / o.heading_step_deg - 1e-9));
+  for (const std::optional<double>& mu : frictions)
+    for (const std::optional<double>& m : masses) {
+      Run r = base_run(o.run);
+      r.seed = o.seed;
+      r.schedule = commands.size() > 1;
+      r.commands = commands;
+      r.world.friction = mu;
+      r.world.mass_scale = m;
+      runs.push_back(std::move(r));
+    }
+}
+
+}  // namespace
+
+bool generate_grid(const GridOptions& o, std::vector<Run>& out, std::string* why) {
+  if (const std::string e = grid_error(o); !e.empty()) {
+    if (why) *why = e;
+    return false;
+  }
   std::vector<Run> runs;
   for (double speed : o.speeds)
-    for (int h = 0; h < (speed == 0.0 ? 1 : n_headings); ++h)
-      for (double wy : o.yaw_rates)
-        for (const std::optional<double>& mu : frictions)
-          for (const std::optional<double>& m : masses) {
-            Run r = base_run(o.run);
-            r.seed = o.seed;
-            r.commands.push_back(heading_command(h * o.heading_step_deg, speed, wy, o.heave));
-            r.world.friction = mu;
-            r.world.mass_scale = m;
-            runs.push_back(std::move(r));
-          }
+    for (int h = 0; h < (speed == 0.0 ? 1 : heading_count(o)); ++h)
+      for (double wy : o.yaw_rates) add_worlds(o, {heading_command(h * o.heading_step_deg, speed, wy, o.heave)}, runs);
+  return finish(runs, o.run.id_prefix, out, why);
+}
+
+bool generate_schedule_grid(const GridOptions& o, std::vector<Run>& out, std::string* why) {
+  std::string e = grid_error(o);
+  for (double s : o.speeds)
+    if (e.empty() && s == 0.0) e = "a schedule grid changes heading: its speeds must be > 0 m/s";
+  if (e.empty() && heading_count(o) < 2) e = "a schedule grid needs at least two headings (a heading step below 360 deg)";
+  if (!e.empty()) {
+    if (why) *why = e;
+    return false;
+  }
+  const int n = heading_count(o);
+  const double quarter = o.run.duration / 4.0;
+  std::vector<Run> runs;
+  for (double speed : o.speeds)
+    for (int from = 0; from < n; ++from)
+      for (int to = 0; to < n; ++to) {
+        if (to == from) continue;
+        for (double wy : o.yaw_rates) {
+          CommandRow first = heading_command(from * o.heading_step_deg, speed, wy, o.heave);
+          CommandRow change = heading_command(to * o.heading_step_deg, speed, wy, o.heave);
+          CommandRow stop;
+          stop.heave = o.heave;
+          CommandRow again = first;
+          change.t = round_to(quarter, 0.01);
+          stop.t = round_to(2.0 * quarter, 0.01);
+          again.t = round_to(3.0 * quarter, 0.01);
+          add_worlds(o, {first, change, stop, again}, runs);
+        }
+      }
   return finish(runs, o.run.id_prefix, out, why);
 }
 

@@ -163,6 +163,43 @@ TEST(CampaignManifest, GridCoversEveryHeading) {
   }
 }
 
+TEST(CampaignManifest, ScheduleGridChangesBetweenEveryOrderedPairOfHeadingsStopsAndStartsAgain) {
+  GridOptions go;
+  go.heading_step_deg = 45.0;
+  go.speeds = {0.01, 0.05};
+  go.yaw_rates = {0.0};
+  go.run.duration = 40.0;
+  std::vector<campaign::Run> runs;
+  std::string why;
+  ASSERT_TRUE(generate_schedule_grid(go, runs, &why)) << why;
+  ASSERT_EQ(runs.size(), 2u * 8u * 7u);
+  std::set<std::tuple<long, long, long>> seen;  // (speed in mm/s, first heading, second heading) in whole degrees
+  for (const campaign::Run& r : runs) {
+    ASSERT_TRUE(r.schedule);
+    ASSERT_EQ(r.commands.size(), 4u) << run_to_json(r);
+    const std::vector<double> t{r.commands[0].t, r.commands[1].t, r.commands[2].t, r.commands[3].t};
+    EXPECT_EQ(t, (std::vector<double>{0.0, 10.0, 20.0, 30.0})) << run_to_json(r);
+    const CommandRow& stop = r.commands[2];
+    EXPECT_TRUE(stop.vx == 0.0 && stop.vz == 0.0 && stop.wy == 0.0) << run_to_json(r);
+    EXPECT_EQ(r.commands[3].vx, r.commands[0].vx);
+    EXPECT_EQ(r.commands[3].vz, r.commands[0].vz);
+    EXPECT_NEAR(speed(r.commands[0]), speed(r.commands[1]), 1e-6);
+    const long a = std::lround(heading_deg(r.commands[0])) % 360, b = std::lround(heading_deg(r.commands[1])) % 360;
+    EXPECT_NE(a, b);
+    seen.insert({std::lround(speed(r.commands[0]) * 1e3), a, b});
+    std::string e;
+    EXPECT_TRUE(validate_run(r, &e)) << e;
+  }
+  EXPECT_EQ(seen.size(), runs.size());  // every (speed, from, to) once
+  // A stop has no heading to change; one heading has no pair.
+  go.speeds = {0.0, 0.01};
+  EXPECT_FALSE(generate_schedule_grid(go, runs, &why));
+  EXPECT_EQ(why, "a schedule grid changes heading: its speeds must be > 0 m/s");
+  go.speeds = {0.01};
+  go.heading_step_deg = 360.0;
+  EXPECT_FALSE(generate_schedule_grid(go, runs, &why));
+}
+
 TEST(CampaignManifest, RandomIsDeterministicForASeed) {
   RandomOptions ro;
   ro.runs = 50;

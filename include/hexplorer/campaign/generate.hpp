@@ -39,6 +39,15 @@ struct GridOptions {
   std::vector<double> mass_scales;      ///< empty: not in the world
 };
 
+/// The grid's runs; false with the reason (an option outside its range, a bad fault).
+bool generate_grid(const GridOptions& options, std::vector<Run>& out, std::string* why);
+
+/// Abrupt heading changes and stops, as a grid (`--kind schedule`): for each speed (> 0),
+/// each ordered pair of headings (α, α') of the grid's headings with α ≠ α', each yaw rate,
+/// friction and mass scale, a schedule of four equal segments: α, then α' (the change), a
+/// stop, α again (the start from a stop).  The grid's options otherwise, seed included.
+bool generate_schedule_grid(const GridOptions& options, std::vector<Run>& out, std::string* why);
+
 /// The world fields a random manifest may vary (docs/campaigns.md), in manifest order.
 const std::vector<std::string>& world_field_names();
 
@@ -61,8 +70,6 @@ struct RandomOptions {
   std::vector<std::string> world{"friction", "mass_scale", "payload", "drive_spread", "sensor_noise", "gravity"};
 };
 
-/// The grid's runs; false with the reason (an option outside its range, a bad fault).
-bool generate_grid(const GridOptions& options, std::vector<Run>& out, std::string* why);
 /// The random runs; false with the reason.
 bool generate_random(const RandomOptions& options, std::vector<Run>& out, std::string* why);
 
