@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds, and runs every test suite:
-#   1. the Release build's full ctest run, every label: cluster starts a one-node Slurm from
-#      Debian's packages under the build tree, can boots qemu guests, python runs the Python
-#      package's pytest suite and examples (scripts/build.sh python is the release build with
-#      the package);
+#   1. the Release build's ctest run, every label but slow (the robust-walking campaigns and
+#      the main job's walk over seeds and worlds, an hour and more: `ctest --test-dir build
+#      -L slow`, docs/campaigns.md): cluster starts a one-node Slurm from Debian's packages
+#      under the build tree, can boots qemu guests, python runs the Python package's pytest
+#      suite and examples (scripts/build.sh python is the release build with the package);
 #   2. a Debug build with AddressSanitizer + UndefinedBehaviorSanitizer running the unit tests;
 #   3. the libFuzzer targets (clang) on the CAN frame decoder, the candump reader and the
 #      calibration log readers, a bounded smoke run each (label fuzz);
@@ -14,7 +15,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 jobs=${HEXPLORER_JOBS:-2}
 "$root/scripts/install-deps.sh"
 "$root/scripts/build.sh" python
-ctest --test-dir "$root/build" -j "$jobs" --output-on-failure --timeout 900
+ctest --test-dir "$root/build" -j "$jobs" -LE slow --output-on-failure --timeout 900
 "$root/scripts/build.sh" asan
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir "$root/build-asan" -j "$jobs" -L unit -E InstallAndConsume \
