@@ -34,3 +34,11 @@ hexplorer_test(test_standing_start SOURCES test_standing_start.cpp LIBS hexplore
 hexplorer_test(test_sim_world SOURCES test_sim_world.cpp LIBS hexplorer::bullet hexplorer::description LABELS sim)
 hexplorer_test(test_bullet_transfer SOURCES test_bullet_transfer.cpp
                LIBS hexplorer::bullet hexplorer::description LABELS sim)
+# The main job's walk on 32 seeds in the default world and at ±1 % gravity and friction
+# (label slow: 160 runs of the app, ≈ 2 s of CPU each; not run by CI).
+if(TARGET hexplorer-sim AND TARGET hexplorer::campaign)
+  hexplorer_test(test_main_job_walk SOURCES test_main_job_walk.cpp
+                 LIBS hexplorer::campaign hexplorer::sim hexplorer::bullet LABELS slow)
+  add_dependencies(test_main_job_walk hexplorer-sim)
+  target_compile_definitions(test_main_job_walk PRIVATE HEXPLORER_SIM_APP="$<TARGET_FILE:hexplorer-sim>")
+endif()
