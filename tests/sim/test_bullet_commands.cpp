@@ -1,10 +1,10 @@
-// The Bullet backend over the space of commands: crab headings every 15°, forward speeds
-// from 2 mm/s to past the gait's limit, rotation both ways and a combined motion.  Every
-// walk: no halt, no fall, S_M > 0 over the feet whose switch is closed and at least three
-// of them down in every row.  The grid holds the commands with a five-leg phase whose lone
-// transfer leg's opposite foot is in mid-support (W/9 of the weight, at the contact
-// switch's threshold; docs/simulation.md, "Commands walked"), which halt a leg node that
-// takes an open switch for a lost foot; the walks are short (10 s, the slowest speeds
+// The Bullet backend over the space of commands: crab headings every 15° at 1 cm/s and at
+// the gait's top speed, forward speeds from 2 mm/s, rotation both ways and a combined
+// motion.  Every walk: no halt, no fall, S_M > 0 over the feet whose switch is closed and at
+// least three of them down in every row.  The grid holds the commands with a five-leg phase
+// whose lone transfer leg's opposite foot is in mid-support (W/9 of the weight, at the
+// contact switch's threshold; docs/simulation.md, "Commands walked"), which halt a leg node
+// that takes an open switch for a lost foot; the walks are short (10 s, the slowest speeds
 // longer: their first light foot comes later) to keep the grid within CI's budget.
 #include <gtest/gtest.h>
 
@@ -69,7 +69,7 @@ Outcome run(const Case& c) {
 void expect_walks(const std::vector<Case>& cases) {
   for (const Case& c : cases) {
     const Outcome o = run(c);
-    std::printf("%-14s %5.1f s  min S_M %.3f  min feet %d%s%s\n", c.name.c_str(), o.time, o.min_margin, o.min_feet,
+    std::printf("%-24s %5.1f s  min S_M %.3f  min feet %d%s%s\n", c.name.c_str(), o.time, o.min_margin, o.min_feet,
                 o.halted ? "  halted: " : "", o.why.c_str());
     EXPECT_FALSE(o.halted) << c.name << ": " << o.why;
     EXPECT_FALSE(o.fell) << c.name;
@@ -87,8 +87,23 @@ TEST(BulletCommands, CrabEveryFifteenDegreesWalksWithoutHaltAndWithPositiveMargi
   expect_walks(cases);
 }
 
+/// Crab every 15° at `speed` for `seconds`.
+std::vector<Case> crab_grid(double speed, double seconds) {
+  std::vector<Case> cases;
+  for (int h = 0; h < 360; h += 15) {
+    const double a = h * std::numbers::pi / 180.0;
+    cases.push_back({"crab " + std::to_string(h) + " at " + std::to_string(speed),
+                     BodyInputs{speed * std::cos(a), speed * std::sin(a), 0.0, 0.0}, seconds});
+  }
+  return cases;
+}
+
+TEST(BulletCommands, CrabEveryFifteenDegreesAtTheGaitsTopSpeedWalks) {
+  // β ≥ ½ holds up to |v| = U_max (eq. 3.12, no turn): the fastest the brain walks unscaled.
+  expect_walks(crab_grid(BulletSimulationConfig{}.u_max, 10.0));
+}
+
 TEST(BulletCommands, ForwardFromTwoMillimetresPerSecondToTheGaitLimitWalks) {
-  // 0.03 m/s is past the limit of β ≥ ½ at U_max 2.5 cm/s: the brain scales it down.
   expect_walks({{"forward 0.002", BodyInputs{0.002, 0.0, 0.0, 0.0}, 20.0},
                 {"forward 0.005", BodyInputs{0.005, 0.0, 0.0, 0.0}, 12.0},
                 {"forward 0.015", BodyInputs{0.015, 0.0, 0.0, 0.0}, 10.0},
