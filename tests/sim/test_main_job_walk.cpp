@@ -119,7 +119,7 @@ TEST_P(MainJobWalk, IsCleanTravelsTheDocumentedDistanceAndTurnsWhatTheScriptAsks
   r.report = campaign::report_facts(r.report_json);
   ASSERT_TRUE(r.report.present) << cmd << "\n" << out;
   std::string why;
-  EXPECT_EQ(campaign::classify(r, &why), campaign::Outcome::kClean) << r.id << ": " << why << "\n" << cmd;
+  EXPECT_STREQ(campaign::outcome_name(campaign::classify(r, &why)), "clean") << r.id << ": " << why << "\n" << cmd;
 
   ASSERT_TRUE(r.report.distance_m && r.report.rotation_rad);
   EXPECT_GE(*r.report.distance_m, (1.0 - kTolerance) * kDocumentedDistanceLo) << r.id;
