@@ -78,15 +78,6 @@ void expect_walks(const std::vector<Case>& cases) {
   }
 }
 
-TEST(BulletCommands, CrabEveryFifteenDegreesWalksWithoutHaltAndWithPositiveMargin) {
-  std::vector<Case> cases;
-  for (int h = 0; h < 360; h += 15) {
-    const double a = h * std::numbers::pi / 180.0;
-    cases.push_back({"crab " + std::to_string(h), BodyInputs{0.01 * std::cos(a), 0.01 * std::sin(a), 0.0, 0.0}, 10.0});
-  }
-  expect_walks(cases);
-}
-
 /// Crab every 15° at `speed` for `seconds`.
 std::vector<Case> crab_grid(double speed, double seconds) {
   std::vector<Case> cases;
@@ -96,6 +87,10 @@ std::vector<Case> crab_grid(double speed, double seconds) {
                      BodyInputs{speed * std::cos(a), speed * std::sin(a), 0.0, 0.0}, seconds});
   }
   return cases;
+}
+
+TEST(BulletCommands, CrabEveryFifteenDegreesWalksWithoutHaltAndWithPositiveMargin) {
+  expect_walks(crab_grid(0.01, 10.0));
 }
 
 TEST(BulletCommands, CrabEveryFifteenDegreesAtTwoMillimetresPerSecondWalks) {
