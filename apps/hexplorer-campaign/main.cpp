@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
   gen->add_option("--start", start, "bring-up (homing, then standing up) or standing")
       ->capture_default_str()->check(CLI::IsMember({"bring-up", "standing"}));
   gen->add_option("--fault", defaults.faults, "T:LEG:KIND given to every run (repeatable; plant and bullet)");
-  gen->add_option("--seed", seed, "grid: the seed of every run; random: the seed of the draws")
+  gen->add_option("--seed", seed, "grid, schedule: the seed of every run; random: the seed of the draws")
       ->capture_default_str()->check(cli::integer_in(0, std::numeric_limits<std::int64_t>::max()));
   gen->add_option("--id-prefix", id_prefix, "ids are PREFIX + a zero-padded index (default the kind and -)");
   gen->add_option("--heading-step", grid.heading_step_deg, "grid, schedule: a heading every H degrees from 0")

@@ -1,8 +1,9 @@
 #pragma once
 /// \file generate.hpp
 /// Manifests made from a few numbers: a grid of headings × speeds × yaw rates (× frictions ×
-/// mass scales), or runs drawn at random in the documented ranges from one seed (not
-/// real-time; compiled: target hexplorer::campaign, src/campaign/generate.cpp).
+/// mass scales), a grid of abrupt changes between those headings with a stop, or runs drawn
+/// at random in the documented ranges from one seed (not real-time; compiled: target
+/// hexplorer::campaign, src/campaign/generate.cpp).
 ///
 /// The random draws use std::mt19937_64 (its output is fixed by the C++ standard) and turn its
 /// 64-bit words into numbers with this file's own arithmetic, so one seed gives the same
