@@ -163,6 +163,43 @@ TEST(CampaignManifest, GridCoversEveryHeading) {
   }
 }
 
+TEST(CampaignManifest, ScheduleGridChangesBetweenEveryOrderedPairOfHeadingsStopsAndStartsAgain) {
+  GridOptions go;
+  go.heading_step_deg = 45.0;
+  go.speeds = {0.01, 0.05};
+  go.yaw_rates = {0.0};
+  go.run.duration = 40.0;
+  std::vector<campaign::Run> runs;
+  std::string why;
+  ASSERT_TRUE(generate_schedule_grid(go, runs, &why)) << why;
+  ASSERT_EQ(runs.size(), 2u * 8u * 7u);
+  std::set<std::tuple<long, long, long>> seen;  // (speed in mm/s, first heading, second heading) in whole degrees
+  for (const campaign::Run& r : runs) {
+    ASSERT_TRUE(r.schedule);
+    ASSERT_EQ(r.commands.size(), 4u) << run_to_json(r);
+    const std::vector<double> t{r.commands[0].t, r.commands[1].t, r.commands[2].t, r.commands[3].t};
+    EXPECT_EQ(t, (std::vector<double>{0.0, 10.0, 20.0, 30.0})) << run_to_json(r);
+    const CommandRow& stop = r.commands[2];
+    EXPECT_TRUE(stop.vx == 0.0 && stop.vz == 0.0 && stop.wy == 0.0) << run_to_json(r);
+    EXPECT_EQ(r.commands[3].vx, r.commands[0].vx);
+    EXPECT_EQ(r.commands[3].vz, r.commands[0].vz);
+    EXPECT_NEAR(speed(r.commands[0]), speed(r.commands[1]), 1e-6);
+    const long a = std::lround(heading_deg(r.commands[0])) % 360, b = std::lround(heading_deg(r.commands[1])) % 360;
+    EXPECT_NE(a, b);
+    seen.insert({std::lround(speed(r.commands[0]) * 1e3), a, b});
+    std::string e;
+    EXPECT_TRUE(validate_run(r, &e)) << e;
+  }
+  EXPECT_EQ(seen.size(), runs.size());  // every (speed, from, to) once
+  // A stop has no heading to change; one heading has no pair.
+  go.speeds = {0.0, 0.01};
+  EXPECT_FALSE(generate_schedule_grid(go, runs, &why));
+  EXPECT_EQ(why, "a schedule grid changes heading: its speeds must be > 0 m/s");
+  go.speeds = {0.01};
+  go.heading_step_deg = 360.0;
+  EXPECT_FALSE(generate_schedule_grid(go, runs, &why));
+}
+
 TEST(CampaignManifest, RandomIsDeterministicForASeed) {
   RandomOptions ro;
   ro.runs = 50;
@@ -373,6 +410,37 @@ TEST(CampaignSummary, TheCleanRuleAsDocumented) {
   EXPECT_EQ(outcome(R"({"min_stability_margin":0.2,"interrupted":true})", {Exit::Kind::kCode, 130}), Outcome::kError);
   EXPECT_EQ(outcome("null", {Exit::Kind::kTimeout, 0}), Outcome::kTimeout);
   EXPECT_EQ(outcome("null", {Exit::Kind::kSignal, 6}), Outcome::kCrash);
+}
+
+TEST(CampaignSummary, TheCleanShareCountsByTheCleanRuleAndRoundsTheAskedCountUp) {
+  const auto result = [](const std::string& id, const std::string& report) {
+    Result r;
+    r.id = id;
+    r.run.backend = "bullet";
+    r.report_json = report;
+    r.report = report_facts(report);
+    return r;
+  };
+  const std::vector<Result> rs{result("a", R"({"min_stability_margin":0.2,"min_support_legs":3,"mean_support_slip_m":0.002})"),
+                               result("b", R"({"min_stability_margin":0.2,"mean_support_slip_m":0.0021})"),
+                               result("c", R"({"min_stability_margin":0.1})")};
+  const CleanCount c = count_clean(rs);
+  EXPECT_EQ(c.runs, 3);
+  EXPECT_EQ(c.clean, 2);
+  ASSERT_EQ(c.not_clean.size(), 1u);
+  EXPECT_EQ(c.not_clean[0].first, "b");
+  EXPECT_EQ(c.not_clean[0].second, "marginal: slip 2.10 mm a step (want <= 2.0 mm)");
+  EXPECT_TRUE(c.meets(2.0 / 3.0));
+  EXPECT_FALSE(c.meets(0.67));
+  EXPECT_FALSE(c.meets(1.0));
+  EXPECT_TRUE(c.meets(0.0));
+  // The rule's bounds are the caller's: with 3 mm a step, b is clean.
+  EXPECT_TRUE(count_clean(rs, CleanRule{.min_support_legs = 3, .max_mean_slip_m = 0.003}).meets(1.0));
+  // 99 % of 500 is 495 exactly, of 144 it is 143 (142.56 rounded up); nothing run meets nothing.
+  EXPECT_EQ((CleanCount{.runs = 500}).required(0.99), 495);
+  EXPECT_EQ((CleanCount{.runs = 144}).required(0.99), 143);
+  EXPECT_EQ((CleanCount{.runs = 144}).required(1.0), 144);
+  EXPECT_FALSE(CleanCount{}.meets(0.0));
 }
 
 }  // namespace
