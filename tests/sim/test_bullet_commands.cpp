@@ -22,6 +22,7 @@ namespace {
 
 using hexplorer::gait::BodyInputs;
 using hexplorer::bullet::BulletSimulation;
+using hexplorer::bullet::BulletSimulationConfig;
 using hexplorer::sim::TelemetryRow;
 
 struct Case {
