@@ -457,6 +457,38 @@ S extrapolated_transfer_phase(const LegGaitStateTpl<S>& st, S t) {
   return phi_T;
 }
 
+/// A support foot's velocity in {L}: eq. 3.26 plus §5.2.1's body-height loop as a vertical
+/// foot velocity, saturated at U_max so a leg that became a support leg before its foot
+/// reached the ground (φ jumped) lowers it at the transfer speed instead of slamming it down.
+template <typename S>
+Vec3<S> support_motion_velocity(const LegGaitModelTpl<S>& m, const LegGaitStateTpl<S>& st, const Vec3<S>& p_LegFoot) {
+  Vec3<S> v = support_foot_velocity(st.I, m.delta, m.rho, p_LegFoot);  // (3.26)
+  const S y_support = m.y_support - st.I.heave;  // heave raises the body
+  S vy = m.height_gain * (y_support - p_LegFoot(1));
+  if (value_of(vy) > value_of(m.max_height_rate)) vy = m.max_height_rate;
+  if (value_of(vy) < -value_of(m.max_height_rate)) vy = -m.max_height_rate;
+  v(1) += vy;
+  return v;
+}
+
+/// A lift-off that comes `t` seconds after the last broadcast instead of at it (a leg that
+/// held its foot in support past φ_L = β, the leg node's lift hold): the transfer starts
+/// afresh, at rest, from the foot where it is now and at the transfer phase φ has reached
+/// (eq. 3.23, extrapolated as the 100 Hz loop does), so the trajectory runs over what is
+/// left of the transfer, φ_T ∈ [φ_T now, touchdown_phase], exactly as for a lift-off a
+/// fraction of a tick past β.  Forward only (a reversed cycle retraces its last transfer).
+template <typename S>
+void leg_gait_delayed_lift_off(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S>& st, const Vec3<S>& p_LegFoot, S t) {
+  if (st.phase.support || st.direction < 0) return;
+  st.p_liftoff = p_LegFoot;
+  st.phi_T_start = extrapolated_transfer_phase(st, t);
+  st.phi_T_anchor = trajectory_phase(m, st, st.phi_T_start);
+  st.arrived = false;
+  const S y_support = m.y_support - st.I.heave, y_clear = m.y_clear - st.I.heave;
+  st.transfer_offset = p_LegFoot - transfer_target(m.transfer, st.phi_T_anchor, st.p_liftoff, st.foothold,
+                                                   y_support, y_clear);
+}
+
 /// The 100 Hz motion command of a leg, `t` seconds after the last broadcast, for its foot
 /// at p_LegFoot (from forward kinematics).
 template <typename S>
@@ -489,14 +521,7 @@ LegMotionCommandTpl<S> leg_motion_command(const LegGaitModelTpl<S>& m, const Leg
     c.planted = true;
   }
   if (c.support) {
-    c.v_LegFoot = support_foot_velocity(st.I, m.delta, m.rho, p_LegFoot);  // (3.26)
-    // §5.2.1: the body-height loop, as a vertical foot velocity.  Saturated at U_max so a
-    // leg that became a support leg before its foot reached the ground (φ jumped) lowers
-    // it at the transfer speed instead of slamming it down.
-    S vy = m.height_gain * (y_support - p_LegFoot(1));
-    if (value_of(vy) > value_of(m.max_height_rate)) vy = m.max_height_rate;
-    if (value_of(vy) < -value_of(m.max_height_rate)) vy = -m.max_height_rate;
-    c.v_LegFoot(1) += vy;
+    c.v_LegFoot = support_motion_velocity(m, st, p_LegFoot);
     return c;
   }
   c.phi_T = extrapolated_transfer_phase(st, t);
