@@ -36,6 +36,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "hexplorer/control/brain_lift_permit.hpp"
 #include "hexplorer/control/brain_support_watch.hpp"
 #include "hexplorer/control/messages.hpp"
 #include "hexplorer/control/transport.hpp"
@@ -83,6 +84,11 @@ struct BrainNodeConfig {
   /// few ticks a searching foot takes to close its switch, short against the ≈ 0.3 s a
   /// statically unstable body takes to tip onto a transfer foot.  Values tried: docs/tuning.md.
   double support_debounce = 0.1;
+  /// Walking on the ground: a leg may lift off only while the feet down without it (and
+  /// without the others about to lift) keep S_M above this (brain_lift_permit.hpp; the
+  /// mask rides on each tick's "send update").  Range [0, 0.5): 0.5 is a tripod's S_M on
+  /// its nominal footholds, the least a wave gait plans for.  Values tried: docs/tuning.md.
+  double lift_margin = 0.05;
 };
 
 struct BrainNodeModel {
@@ -122,6 +128,7 @@ struct BrainNodeState {
   hal::Time t_round{}, t_next_round{};
   std::array<double, 6> estimate{};
   std::array<bool, 6> got{};
+  std::array<bool, 6> holding{};  ///< the estimate came from a leg holding its lift-off
   std::array<int, 6> missed{};
   std::uint64_t rounds = 0, estimates_missed = 0;
   // Leg reports.
@@ -130,6 +137,7 @@ struct BrainNodeState {
   std::array<hal::Time, 6> last_heard{};
   HaltReport halt{};
   SupportWatchState support{};  ///< while walking on the ground (BrainNodeConfig::expect_ground_contact)
+  std::uint8_t lift_permit = kLiftPermitAll;  ///< the mask sent with this tick's "send update"
   hal::Time t_halt_sent{}, t_heartbeat{};
   std::uint32_t heartbeat_counter = 0;
 };
@@ -200,6 +208,14 @@ inline void halt(BrainNodeState& st, Transport& tx, int leg, FaultReason reason,
   send_halt(st, tx);
 }
 
+/// Walking on the ground: which legs may lift off, from the legs' last reports
+/// (brain_lift_permit.hpp); every leg elsewhere.
+inline std::uint8_t lift_permit(const BrainNodeModel& m, const BrainNodeState& st) noexcept {
+  if (!m.config.expect_ground_contact) return kLiftPermitAll;
+  const double w = lift_window(st.gait.beta, m.brain.max_transfer_step, m.brain.min_phase_cap);
+  return lift_permit_mask(m.legs, st.leg_state, st.gait.beta, w, m.config.lift_margin);
+}
+
 /// Walking on the ground: the support watch over the legs' last reports (all walking);
 /// a halt (kSupportLost, no leg) once the support has been lost for the debounce.
 inline void check_support(const BrainNodeModel& m, BrainNodeState& st, Transport& tx) noexcept {
@@ -230,6 +246,16 @@ inline void send_stand(BrainNodeState& st, Transport& tx) noexcept {
   st.t_sent = st.now;
 }
 
+/// A round in which a leg holds its lift-off (its estimate says so, leg_lift_hold.hpp) ends
+/// with φ no further than that leg's estimate — the φ it was given: §3.2 advances φ for an
+/// early touch-down and a leg at its boundary; a late one holds it, so the held leg's
+/// transfer and every leg's schedule wait together instead of squeezing the held transfer.
+inline void hold_phase(BrainNodeState& st) noexcept {
+  for (std::size_t k = 0; k < 6; ++k)
+    if (st.got[k] && st.holding[k] && (st.gait.direction > 0 ? st.estimate[k] < st.gait.phi : st.estimate[k] > st.gait.phi))
+      st.gait.phi = st.estimate[k];
+}
+
 inline void close_round(const BrainNodeModel& m, BrainNodeState& st, Transport& tx, int max_missed) noexcept {
   st.round_open = false;
   ++st.rounds;
@@ -243,6 +269,7 @@ inline void close_round(const BrainNodeModel& m, BrainNodeState& st, Transport& 
     }
   }
   gait::brain_collect(m.brain, st.gait, st.estimate, st.got);
+  hold_phase(st);
   for (LegNumber n : kLegNumbers)
     if (st.missed[n.slot().index()] >= max_missed) {
       halt(st, tx, n.value(), FaultReason::kLegSilent);
@@ -292,6 +319,7 @@ inline void drain(BrainNodeState& st, Transport& tx) noexcept {
     st.last_heard[i] = st.now;
     if (st.round_open && e.tick == st.round_tick) {  // a late answer to an old round: ignored
       st.estimate[i] = e.phi_estimate;
+      st.holding[i] = e.lift_hold;
       st.got[i] = true;
     }
   }
@@ -386,6 +414,8 @@ inline void brain_node_update(const BrainNodeModel& m, BrainNodeState& st, hal::
         if (st.mode == BrainMode::kWalking) {
           SendUpdateMsg su{};
           su.tick = static_cast<std::uint32_t>(st.ticks);
+          st.lift_permit = lift_permit(m, st);
+          su.lift_permit = st.lift_permit;
           send_message(tx, kBrainEndpoint, kAllLegs, su);
         }
       }
@@ -418,6 +448,7 @@ inline void brain_node_update(const BrainNodeModel& m, BrainNodeState& st, hal::
         st.round_tick = b.tick;
         st.t_round = now;
         st.got = {};
+        st.holding = {};
         st.t_next_round += hal::from_seconds(c.control_dt * c.control_per_gait);
       }
     }

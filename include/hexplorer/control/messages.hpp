@@ -6,7 +6,7 @@
 /// through `Transport` (transport.hpp) inside a `Message` envelope.
 ///
 ///   brain → legs   GaitBroadcastMsg {I, α, β, φ, dt, direction, tick}      10 Hz
-///                  SendUpdateMsg    "send update": reply with LegStateMsg
+///                  SendUpdateMsg    "send update": reply with LegStateMsg; which legs may lift off
 ///                  HomeCommandMsg   home this leg (§2.2.4), one leg at a time (§5.1)
 ///                  ModeChangeMsg    stand / walk / halt (safe halt) / reset E-stop latch
 ///                  HeartbeatMsg     the brain is alive (and its mode)
@@ -182,9 +182,20 @@ struct GaitBroadcastMsg {
   std::uint32_t tick;        ///< gait tick; the estimates answer it
 };
 
+/// Every leg may lift off (SendUpdateMsg::lift_permit): bit k for the leg in slot k (leg k + 1).
+inline constexpr std::uint8_t kLiftPermitAll = 0x3F;
+/// Whether `mask` lets leg `index` (1..6) lift off.
+constexpr bool lift_permitted(std::uint8_t mask, int index) noexcept {
+  return index >= 1 && index <= 6 && ((mask >> (index - 1)) & 1u) != 0;
+}
+
 struct SendUpdateMsg {
   static constexpr MessageKind kKind = MessageKind::kSendUpdate;
   std::uint32_t tick;  ///< echoed in the reply
+  /// Which legs may lift off now (bit k: the leg in slot k), from the feet the brain saw down
+  /// at its last tick (brain_lift_permit.hpp); a leg due to lift without its bit holds its
+  /// foot in support (leg_lift_hold.hpp).
+  std::uint8_t lift_permit = kLiftPermitAll;
 };
 
 struct HomeCommandMsg {
@@ -207,6 +218,9 @@ struct PhaseEstimateMsg {
   std::uint32_t tick;   ///< the broadcast it answers
   std::uint8_t leg;
   bool support;         ///< support (true) or transfer
+  /// The leg holds its lift-off (leg_lift_hold.hpp): φ_i is the broadcast φ, and the brain
+  /// advances φ no further this round.
+  bool lift_hold = false;
 };
 
 /// Switch bits of LegStateMsg::switches.
