@@ -106,6 +106,7 @@ inline void handle_messages(const LegNodeModel& m, LegNodeState& st, const hal::
   for (int k = 0; k < kMaxDrain; ++k) {
     SendUpdateMsg su{};
     if (!receive_message(tx, me, su)) break;
+    st.lift_permitted = lift_permitted(su.lift_permit, m.index);
     send_state(m, st, s, su.tick, tx);
   }
   for (int k = 0; k < kMaxDrain; ++k) {

@@ -26,6 +26,11 @@ inline constexpr double kMaxContactSearchDepth = 0.03;
 /// down at touch-down (§3.1.3); the height loop's saturation bounds the foot anyway.
 inline constexpr double kMaxContactSearchRate = 0.05;
 
+/// The longest lift hold a leg node accepts (LegNodeConfig::lift_hold_time) [s].
+inline constexpr double kMaxLiftHoldTime = 1.0;
+/// The furthest into its transfer a held leg may get (LegNodeConfig::lift_hold_phase).
+inline constexpr double kMaxLiftHoldPhase = 0.5;
+
 /// What a user chooses for a leg node (the rest comes from the robot and gait models).
 struct LegNodeConfig {
   double dt = 0.01;                  ///< control period [s] (100 Hz)
@@ -73,6 +78,16 @@ struct LegNodeConfig {
   /// hole, not a light foot).  Values tried: docs/tuning.md.
   double contact_search_rate = 0.02;
   double contact_search_depth = 0.01;
+  /// Lift hold (leg_lift_hold.hpp; walking on the ground): a leg due to lift off (φ_L past
+  /// β, eq. 3.21) whose bit in the brain's lift-permit mask is clear keeps its foot in
+  /// support until the bit is set, for at most `lift_hold_time` [s] and while φ_T ≤
+  /// `lift_hold_phase`; then it lifts anyway (the brain's support watch judges what
+  /// follows).  Range: time [0, 1] (0: no hold); phase [0, 0.5] (the brain counts a foot
+  /// down in the first half of its transfer as about to lift, brain_lift_permit.hpp; what
+  /// is left, ≥ 0.4 of the transfer before touchdown_phase, is the trajectory's).  Values
+  /// tried: docs/tuning.md.
+  double lift_hold_time = 0.3;
+  double lift_hold_phase = 0.3;
   // Brain link.
   double brain_timeout = 0.35;  ///< no broadcast this long while walking → halt [s]
   double fault_repeat = 0.1;    ///< fault report repeat period [s]
@@ -185,6 +200,12 @@ inline bool make_leg_node_model(const LegModel& leg, const gait::LegGaitModel& g
   if (!(cfg.contact_search_depth >= 0.0 && cfg.contact_search_depth <= kMaxContactSearchDepth))
     return fail("contact_search_depth " + std::to_string(cfg.contact_search_depth) + " m outside [0, " +
                 std::to_string(kMaxContactSearchDepth) + "]");
+  if (!(cfg.lift_hold_time >= 0.0 && cfg.lift_hold_time <= kMaxLiftHoldTime))
+    return fail("lift_hold_time " + std::to_string(cfg.lift_hold_time) + " s outside [0, " +
+                std::to_string(kMaxLiftHoldTime) + "]");
+  if (!(cfg.lift_hold_phase >= 0.0 && cfg.lift_hold_phase <= kMaxLiftHoldPhase))
+    return fail("lift_hold_phase " + std::to_string(cfg.lift_hold_phase) + " outside [0, " +
+                std::to_string(kMaxLiftHoldPhase) + "]");
   std::string w;
   if (!make_encoder_watch_model(encoder_watch_config(cfg), {leg.screw1, leg.screw2, leg.hip}, ff, cfg.motor_tau,
                                 m.watch, &w))

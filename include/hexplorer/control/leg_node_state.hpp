@@ -23,6 +23,17 @@ enum class HomingStage : std::uint8_t { kEStopReset, kScrews, kHipRetract, kHipP
 
 /// Mutable state of one leg node.  The encoder watch's state is its base, so the watch's
 /// fields read as the node's (`st.edge_reach_peak`).
+/// The lift holds of one leg: how many, how long, how many ran out of their bound.
+struct LiftHoldStats {
+  /// Upper edges of the duration bins [s]; the last bin is everything longer.
+  static constexpr std::array<double, 6> kBinEdges{0.01, 0.02, 0.05, 0.1, 0.2, 0.5};
+  std::uint32_t count = 0;    ///< lift-offs that held
+  std::uint32_t expired = 0;  ///< of those, released by a bound with the permit still clear
+  double total = 0.0;         ///< summed duration [s]
+  double longest = 0.0;       ///< [s]
+  std::array<std::uint32_t, kBinEdges.size() + 1> bins{};  ///< durations ≤ each edge, then longer
+};
+
 struct LegNodeState : EncoderWatchState {
   LegMode mode = LegMode::kUnhomed;
   // The fault (kFaulted) or the reason of a halt (kHalted).
@@ -82,6 +93,14 @@ struct LegNodeState : EncoderWatchState {
   /// Ground search: how far below the support height the foot's height target is [m]
   /// (LegNodeConfig::contact_search_depth; 0 outside a search).
   double search_depth = 0.0;
+  /// Lift hold (leg_lift_hold.hpp): the brain's last word on this leg's lift-off, whether
+  /// the leg is holding past its lift-off and for how long [s], and the tally.
+  bool lift_permitted = true;
+  bool lift_armed = false;          ///< a lift-off on schedule whose foot has not left the ground
+  bool lift_hold = false;           ///< ... held in support
+  bool lift_hold_expired = false;   ///< ... and a bound released it
+  double lift_hold_elapsed = 0.0;   ///< held so far since the lift-off on schedule [s]
+  LiftHoldStats lift_holds{};
   std::uint8_t prev_switches = 0;
   bool estop_seen = false;
   hal::LegCommands commands{};  ///< what the last update returned

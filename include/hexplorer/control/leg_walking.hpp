@@ -15,6 +15,8 @@
 ///  - late touch-down: a support that begins with the foot in the air (a squeezed transfer)
 ///    first puts it on its foothold at the support height under position control, until it
 ///    is down (contact, or at that height);
+///  - lift hold: a leg due to lift off without the brain's permit keeps its foot in support
+///    (leg_lift_hold.hpp), a bounded wait for the feet that must carry the body without it;
 ///  - transfer: the foot target → closed-form IK (kept `target_clearance` inside the joint
 ///    range) → position PI per joint.  At each broadcast the gait's transfer re-anchoring is
 ///    moved from the measured foot to the target this node was commanding (see
@@ -27,6 +29,7 @@
 
 #include "hexplorer/control/leg_faults.hpp"
 #include "hexplorer/control/leg_ground_search.hpp"
+#include "hexplorer/control/leg_lift_hold.hpp"
 #include "hexplorer/control/leg_node_model.hpp"
 #include "hexplorer/control/leg_node_state.hpp"
 #include "hexplorer/control/leg_position_control.hpp"
@@ -51,6 +54,8 @@ inline void start_walking(const LegNodeModel& m, LegNodeState& st) noexcept {
   position_pi_reset(st.ppi[2], st.q.theta3);
   st.no_contact_time = 0.0;
   st.search_depth = 0.0;
+  st.lift_armed = st.lift_hold = st.lift_hold_expired = false;
+  st.lift_hold_elapsed = 0.0;
 }
 
 /// Whether this tick is a late touch-down: a support that begins with the foot still in the
@@ -203,6 +208,12 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
   const double since = seconds_between(st.t_broadcast, st.now);
   st.gait.since_broadcast = since;
   const bool contact = s.foot_contact;
+  // A lift-off held for the brain's permit (leg_lift_hold.hpp): a support tick.
+  if (lift_hold_step(m, st, since, dt, contact)) {
+    st.motion = gait::LegMotionCommand{};
+    st.motion.v_LegFoot = gait::support_motion_velocity(m.gait, st.gait, st.kin.p_LegFoot);
+    return walking_support_step(m, st, contact, dt, tx);
+  }
   st.motion = gait::leg_motion_command(m.gait, st.gait, st.kin.p_LegFoot, since, contact);
   // A leg whose support begins while its foot is still in the air — more than the gait's
   // early-touch-down height above the ground — has a transfer to finish, not a ground point
@@ -234,7 +245,9 @@ inline void walking_broadcast_step(const LegNodeModel& m, LegNodeState& st, cons
   gb.direction = b.direction;
   gb.tick = b.tick;
   const bool was_transfer = !st.gait.phase.support && st.transfer_target_valid;
+  const bool was_support = !st.gait.started || st.gait.phase.support;
   const gait::LegGaitOutput o = gait::leg_gait_step(m.gait, st.gait, gb, st.kin.p_LegFoot, s.foot_contact);
+  lift_hold_at_broadcast(m, st, was_support);
   // Transfer re-anchoring on the COMMAND, not on the lagging foot.  The gait re-anchors its
   // transfer target (§5.2.2) at each broadcast to the foot it is given (leg_gait.hpp:
   // transfer_offset = foot − nominal).  With real drives the foot trails the target that
@@ -253,6 +266,13 @@ inline void walking_broadcast_step(const LegNodeModel& m, LegNodeState& st, cons
   e.tick = b.tick;
   e.leg = static_cast<std::uint8_t>(m.index);
   e.support = o.support;
+  // A held lift-off, and a foot that should be down by now but is not — its trajectory run
+  // to the foothold (φ_T ≥ touchdown_phase) or its support begun (late touch-down, §3.2) —
+  // ask φ to wait (leg_lift_hold.hpp): the broadcast φ, flagged.
+  if (st.lift_hold || landing_late(m, st, s.foot_contact)) {
+    e.phi_estimate = b.phi;
+    e.lift_hold = true;
+  }
   send_message(tx, me, kBrainEndpoint, e);
   ++st.estimates_sent;
 }
