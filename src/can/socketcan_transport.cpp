@@ -104,14 +104,14 @@ bool SocketCanTransport::send(const Message& m) noexcept {
     case MessageKind::kPhaseEstimate: {
       PhaseEstimateMsg e{};
       if (!unpack(m, e)) return false;
-      out(can::encode(can::PhaseEstimate{e.leg, static_cast<std::uint8_t>(e.tick & 0xFFu), e.phi_estimate, e.support}, f));
+      out(can::encode(can::PhaseEstimate{e.leg, static_cast<std::uint8_t>(e.tick & 0xFFu), e.phi_estimate, e.support, e.lift_hold}, f));
       break;
     }
     case MessageKind::kSendUpdate: {
       SendUpdateMsg u{};
       if (!unpack(m, u)) return false;
       const std::uint8_t target = m.dest == kAllLegs ? can::kAllLegsTarget : m.dest;
-      out(can::encode(can::SendUpdate{static_cast<std::uint8_t>(u.tick & 0xFFu), target}, f));
+      out(can::encode(can::SendUpdate{static_cast<std::uint8_t>(u.tick & 0xFFu), target, u.lift_permit}, f));
       sent_update_tick_ = u.tick;
       break;
     }
@@ -251,6 +251,7 @@ void SocketCanTransport::handle_from_brain(const can::MessageSpec& spec, const c
       if ((s = can::decode(f, u)) != can::Status::kOk) break;
       SendUpdateMsg m{};
       m.tick = rx_update_tick_ = unwrap_tick8(u.tick, rx_update_tick_);
+      m.lift_permit = u.lift_permit;
       const Message msg = pack(kBrainEndpoint, u.target == can::kAllLegsTarget ? kAllLegs : u.target, m);
       if (u.target == can::kAllLegsTarget) deliver_to_local_legs(msg);
       else deliver(u.target, msg);
@@ -304,6 +305,7 @@ void SocketCanTransport::handle_from_leg(const can::MessageSpec& spec, std::uint
       m.tick = unwrap_tick8(e.tick, sent_broadcast_tick_);
       m.leg = leg;
       m.support = e.support;
+      m.lift_hold = e.lift_hold;
       deliver(kBrainEndpoint, pack(leg, kBrainEndpoint, m));
       return;
     }

@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
   for (std::uint8_t leg = 1; leg <= 6; ++leg)
     encode(PhaseEstimate{leg, 1, 12.345 + 0.001 * leg, leg % 2 == 0}, f), frames.push_back(f);
   for (std::uint8_t k = 0; k < 10; ++k) {
-    encode(SendUpdate{k, kAllLegsTarget}, f), frames.push_back(f);
+    encode(SendUpdate{k, kAllLegsTarget, static_cast<std::uint8_t>(0x3F & ~(1u << (k % 6)))}, f), frames.push_back(f);
     for (std::uint8_t leg = 1; leg <= 6; ++leg) {
       encode(LegJoints{leg, 0.07 + 0.0001 * k, 0.065, 0.1 * (leg - 3.5), std::fmod(0.1 * k + 0.17 * leg, 1.0)}, f);
       frames.push_back(f);

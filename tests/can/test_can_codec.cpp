@@ -100,7 +100,8 @@ TEST(CanGolden, FaultLeg5) {
 
 TEST(CanGolden, BrainMessages) {
   EXPECT_EQ(encoded(ModeChange{2, 5, 10}), make(0x030, {0x02, 0x05, 0x0A}));  // halt, leg 5, leg silent
-  EXPECT_EQ(encoded(SendUpdate{3, kAllLegsTarget}), make(0x180, {0x03, 0x07}));
+  EXPECT_EQ(encoded(SendUpdate{3, kAllLegsTarget}), make(0x180, {0x03, 0x07, 0x3F}));  // every leg may lift
+  EXPECT_EQ(encoded(SendUpdate{3, kAllLegsTarget, 0x2D}), make(0x180, {0x03, 0x07, 0x2D}));  // legs 2, 5 hold
   EXPECT_EQ(encoded(HomeCommand{4}), make(0x300, {0x04}));
   EXPECT_EQ(encoded(Heartbeat{0, 0x1234, 2, 0}), make(0x700, {0x34, 0x12, 0x02, 0x00}));
 }
@@ -404,9 +405,9 @@ TEST(CanBusLoad, FrameTimesAndBudget) {
   EXPECT_EQ(frame_bits_worst(8), 135);
   EXPECT_EQ(frame_bits_worst(0), 55);
   EXPECT_EQ(frame_bits_worst(1), 65);
-  // docs/can-protocol.md: 186,900 bit/s worst case, 153,900 bit/s without stuff bits
-  EXPECT_DOUBLE_EQ(periodic_bits_per_second(true), 186900.0);
-  EXPECT_DOUBLE_EQ(periodic_bits_per_second(false), 153900.0);
+  // docs/can-protocol.md: 187,900 bit/s worst case, 154,700 bit/s without stuff bits
+  EXPECT_DOUBLE_EQ(periodic_bits_per_second(true), 187900.0);
+  EXPECT_DOUBLE_EQ(periodic_bits_per_second(false), 154700.0);
   EXPECT_LT(periodic_bus_load(true), 0.30);
   // Remote leg I/O (docs/can-protocol.md): 6 legs × 100 Hz × (IO_CMD 8 + IO_COUNTS 8 + IO_STATE
   // 3 bytes) = 6 × 100 × (135 + 135 + 85) worst-case bits
@@ -481,7 +482,7 @@ TEST(CanRealTime, EveryMessageEncodesAndDecodesWithoutAllocating) {
     both_ways(ga, ga2);
     PhaseEstimate pe{leg, tick, 0.25, true}, pe2;
     both_ways(pe, pe2);
-    SendUpdate su{tick, leg}, su2;
+    SendUpdate su{tick, leg, static_cast<std::uint8_t>(0x3F & ~(1u << (leg - 1)))}, su2;
     both_ways(su, su2);
     LegJoints lj{leg, 0.06, 0.07, 0.1, 0.5}, lj2;
     both_ways(lj, lj2);

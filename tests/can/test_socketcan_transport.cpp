@@ -112,7 +112,7 @@ TEST(SocketCanTransport, EveryMessageCrossesTheBus) {
   EXPECT_NEAR(e2.phi_estimate, e.phi_estimate, 1e-6);
 
   // send update to leg 3 only
-  SendUpdateMsg su{1234}, su2{};
+  SendUpdateMsg su{1234, 0x3B}, su2{};  // leg 3 may not lift
   ASSERT_TRUE(send_message(*brain, kBrainEndpoint, leg_endpoint(3), su));
   legs->pump(100ms);
   for (int leg = 1; leg <= 6; ++leg) {
@@ -120,6 +120,7 @@ TEST(SocketCanTransport, EveryMessageCrossesTheBus) {
     EXPECT_EQ(got, leg == 3) << "leg " << leg;
     if (got) {
       EXPECT_EQ(su2.tick % 256, 1234u % 256);
+      EXPECT_EQ(su2.lift_permit, 0x3B);
     }
   }
 

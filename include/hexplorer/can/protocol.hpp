@@ -119,10 +119,12 @@ inline constexpr SignalSpec kPhaseEstimate[] = {
     {"tick", 0, 8, false, K::kEnum, 1, 0, 0, 255, false, ""},
     {"phi", 8, 32, true, K::kPhase, kQ20, 0, -2048, 2047.99999904633, false, "cycle"},
     {"support", 40, 1, false, K::kEnum, 1, 0, 0, 1, false, ""},
+    {"lift_hold", 41, 1, false, K::kEnum, 1, 0, 0, 1, false, ""},
 };
 inline constexpr SignalSpec kSendUpdate[] = {
     {"tick", 0, 8, false, K::kEnum, 1, 0, 0, 255, false, ""},
     {"target", 8, 8, false, K::kEnum, 1, 0, 1, 7, false, ""},
+    {"lift_permit", 16, 6, false, K::kEnum, 1, 0, 0, 63, false, ""},
 };
 inline constexpr SignalSpec kLegJoints[] = {
     {"L1", 0, 16, false, K::kScaled, 2e-06, 0, 0, 0.131068, true, "m"},  // 0xFFFF: n/a
@@ -194,7 +196,7 @@ inline constexpr std::array<MessageSpec, kNumMessages> kMessages{{
      signals::count(signals::kGaitAux)},
     {MessageId::kPhaseEstimate, "PHASE_EST", 0x110, 1, 6, 6, 10, 10, signals::kPhaseEstimate,
      signals::count(signals::kPhaseEstimate)},
-    {MessageId::kSendUpdate, "SEND_UPDATE", 0x180, 0, 0, 2, 100, 100, signals::kSendUpdate,
+    {MessageId::kSendUpdate, "SEND_UPDATE", 0x180, 0, 0, 3, 100, 100, signals::kSendUpdate,
      signals::count(signals::kSendUpdate)},
     {MessageId::kLegJoints, "LEG_JOINTS", 0x200, 1, 6, 8, 100, 100, signals::kLegJoints,
      signals::count(signals::kLegJoints)},
@@ -313,9 +315,11 @@ struct GaitPhase { std::uint8_t tick = 0; double phi = 0, beta = 0; bool reverse
 /// GAIT_AUX (brain → legs, 10 Hz): α (3.2, wrapped to [−π, π)), heave, gait period.
 struct GaitAux { std::uint8_t tick = 0; double alpha = 0, heave = 0, dt = 0; };
 /// PHASE_ESTn (leg → brain, 10 Hz): φ_i for the broadcast `tick` (§5.1).
-struct PhaseEstimate { std::uint8_t leg = 1, tick = 0; double phi = 0; bool support = false; };
-/// SEND_UPDATE (brain → legs, 100 Hz): "send update" to leg `target` (1..6, 7: all).
-struct SendUpdate { std::uint8_t tick = 0, target = kAllLegsTarget; };
+/// `lift_hold`: the leg holds its lift-off and asks φ to wait (leg_lift_hold.hpp).
+struct PhaseEstimate { std::uint8_t leg = 1, tick = 0; double phi = 0; bool support = false, lift_hold = false; };
+/// SEND_UPDATE (brain → legs, 100 Hz): "send update" to leg `target` (1..6, 7: all), with
+/// the legs that may lift off (bit k: leg k + 1; brain_lift_permit.hpp).
+struct SendUpdate { std::uint8_t tick = 0, target = kAllLegsTarget, lift_permit = 0x3F; };
 /// LEG_JOINTSn (leg → brain, 100 Hz): screws, hip, φ_Li.  NaN: not available (unhomed).
 struct LegJoints { std::uint8_t leg = 1; double L1 = 0, L2 = 0, theta3 = 0, phi_L = 0; };
 /// LEG_FOOTn (leg → brain, 100 Hz): foot in {L_i}; completes the state of the LEG_JOINTSn
@@ -503,7 +507,7 @@ inline Status decode(const Frame& f, GaitAux& m) noexcept {
 }
 
 inline Status encode(const PhaseEstimate& m, Frame& f) noexcept {
-  const double v[] = {detail::u(m.tick), m.phi, detail::b(m.support)};
+  const double v[] = {detail::u(m.tick), m.phi, detail::b(m.support), detail::b(m.lift_hold)};
   return encode_values(spec(MessageId::kPhaseEstimate), m.leg, v, f);
 }
 inline Status decode(const Frame& f, PhaseEstimate& m) noexcept {
@@ -511,12 +515,12 @@ inline Status decode(const Frame& f, PhaseEstimate& m) noexcept {
   std::uint8_t node = 0;
   const Status s = detail::decode_as(MessageId::kPhaseEstimate, f, node, v);
   if (s != Status::kOk) return s;
-  m = {node, detail::to<std::uint8_t>(v[0]), v[1], v[2] != 0};
+  m = {node, detail::to<std::uint8_t>(v[0]), v[1], v[2] != 0, v[3] != 0};
   return s;
 }
 
 inline Status encode(const SendUpdate& m, Frame& f) noexcept {
-  const double v[] = {detail::u(m.tick), detail::u(m.target)};
+  const double v[] = {detail::u(m.tick), detail::u(m.target), detail::u(m.lift_permit)};
   return encode_values(spec(MessageId::kSendUpdate), kBrainNode, v, f);
 }
 inline Status decode(const Frame& f, SendUpdate& m) noexcept {
@@ -524,7 +528,7 @@ inline Status decode(const Frame& f, SendUpdate& m) noexcept {
   std::uint8_t node = 0;
   const Status s = detail::decode_as(MessageId::kSendUpdate, f, node, v);
   if (s != Status::kOk) return s;
-  m = {detail::to<std::uint8_t>(v[0]), detail::to<std::uint8_t>(v[1])};
+  m = {detail::to<std::uint8_t>(v[0]), detail::to<std::uint8_t>(v[1]), detail::to<std::uint8_t>(v[2])};
   return s;
 }
 
