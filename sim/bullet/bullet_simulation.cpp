@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "hexplorer/sim/body_motion.hpp"
 #include "hexplorer/sim/standing_start.hpp"
@@ -309,6 +310,19 @@ std::vector<sim::ReportField> BulletSimulation::report_fields() const {
   f.push_back({"chain_rms_screw_error", fmt::format("{}", fidelity_.rms_screw_error)});
   f.push_back({"chain_max_hip_error", fmt::format("{}", fidelity_.max_hip_error)});
   f.push_back({"chain_max_foot_error", fmt::format("{}", fidelity_.max_foot_error)});
+  // The lift holds of all six legs (leg_lift_hold.hpp): how many, how long, the bound's.
+  control::LiftHoldStats h;
+  for (LegNumber n : kLegNumbers) {
+    const control::LiftHoldStats& l = runtime_.leg(n).state().lift_holds;
+    h.count += l.count;
+    h.expired += l.expired;
+    h.total += l.total;
+    h.longest = std::max(h.longest, l.longest);
+    for (std::size_t b = 0; b < h.bins.size(); ++b) h.bins[b] += l.bins[b];
+  }
+  f.push_back({"lift_hold", fmt::format(R"({{"count":{},"expired":{},"total_s":{},"longest_s":{},"bin_edges_s":[{}],"bins":[{}]}})",
+                                        h.count, h.expired, sim::json_number(h.total), sim::json_number(h.longest),
+                                        fmt::join(control::LiftHoldStats::kBinEdges, ","), fmt::join(h.bins, ","))});
   return f;
 }
 
