@@ -95,13 +95,15 @@ TEST(LiftPermit, TheWindowIsOneRoundsLargestAdvance) {
 
 // ------------------------------------------------------------------ the leg's hold
 
-/// A leg node on the ground (holds enabled at the defaults: 0.3 s, φ_T 0.3) whose gait step
-/// has just made it a transfer leg at φ = 0.72, β = 0.7 (φ_T = 1/15), φ frozen (rate 0).
+/// A leg node on the ground, holds enabled (0.3 s, φ_T 0.3), whose gait step has just made
+/// it a transfer leg at φ = 0.72, β = 0.7 (φ_T = 1/15), φ frozen (rate 0).
 struct HeldLeg {
   LegNodeModel m;
   LegNodeState st;
   HeldLeg() {
     m.config.expect_ground_contact = true;
+    m.config.lift_hold_time = 0.3;
+    m.config.lift_hold_phase = 0.3;
     st.mode = LegMode::kWalking;
     st.gait.started = st.gait.started_beta = true;
     st.gait.beta = 0.7;
@@ -219,6 +221,7 @@ TEST(LiftHold, ABroadcastBackInSupportEndsTheHoldWithoutALift) {
 TEST(LiftHold, ALateTouchDownAsksPhiToWaitUntilItsFootIsDown) {
   LegNodeModel m;
   m.config.expect_ground_contact = true;
+  m.config.lift_hold_time = 0.3;
   LegNodeState st;
   st.mode = LegMode::kWalking;
   st.gait.phase = gait::calc_leg_phase_state(0.02, 0.0, 0.7);  // support has begun
@@ -241,6 +244,9 @@ TEST(LiftHold, ALateTouchDownAsksPhiToWaitUntilItsFootIsDown) {
   st.gait.arrived = false;
   st.gait.phase = gait::calc_leg_phase_state(0.02, 0.0, 0.7);
   m.config.expect_ground_contact = false;  // on a stand
+  EXPECT_FALSE(landing_late(m, st, false));
+  m.config.expect_ground_contact = true;
+  m.config.lift_hold_time = 0.0;  // the hold off (the default)
   EXPECT_FALSE(landing_late(m, st, false));
 }
 

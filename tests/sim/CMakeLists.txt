@@ -34,3 +34,5 @@ hexplorer_test(test_standing_start SOURCES test_standing_start.cpp LIBS hexplore
 hexplorer_test(test_sim_world SOURCES test_sim_world.cpp LIBS hexplorer::bullet hexplorer::description LABELS sim)
 hexplorer_test(test_bullet_transfer SOURCES test_bullet_transfer.cpp
                LIBS hexplorer::bullet hexplorer::description LABELS sim)
+hexplorer_test(test_bullet_lift_hold SOURCES test_bullet_lift_hold.cpp
+               LIBS hexplorer::bullet hexplorer::description LABELS sim)

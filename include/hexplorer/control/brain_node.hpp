@@ -269,7 +269,7 @@ inline void close_round(const BrainNodeModel& m, BrainNodeState& st, Transport& 
     }
   }
   gait::brain_collect(m.brain, st.gait, st.estimate, st.got);
-  hold_phase(st);
+  if (m.config.expect_ground_contact) hold_phase(st);  // walking on the ground, as the permit
   for (LegNumber n : kLegNumbers)
     if (st.missed[n.slot().index()] >= max_missed) {
       halt(st, tx, n.value(), FaultReason::kLegSilent);

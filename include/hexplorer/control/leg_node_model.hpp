@@ -82,11 +82,13 @@ struct LegNodeConfig {
   /// β, eq. 3.21) whose bit in the brain's lift-permit mask is clear keeps its foot in
   /// support until the bit is set, for at most `lift_hold_time` [s] and while φ_T ≤
   /// `lift_hold_phase`; then it lifts anyway (the brain's support watch judges what
-  /// follows).  Range: time [0, 1] (0: no hold); phase [0, 0.5] (the brain counts a foot
-  /// down in the first half of its transfer as about to lift, brain_lift_permit.hpp; what
-  /// is left, ≥ 0.4 of the transfer before touchdown_phase, is the trajectory's).  Values
-  /// tried: docs/tuning.md.
-  double lift_hold_time = 0.3;
+  /// follows).  Range: time [0, 1] (0: no hold, the default: on the physics the hold
+  /// removes most hand-over dips at 2 cm/s but halts more walks and slows them, see
+  /// docs/campaigns.md, "The lift hold"; 0.3 s is the bound measured there); phase [0, 0.5]
+  /// (the brain counts a foot down in the first half of its transfer as about to lift,
+  /// brain_lift_permit.hpp; what is left, ≥ 0.4 of the transfer before touchdown_phase, is
+  /// the trajectory's).  Values tried: docs/tuning.md.
+  double lift_hold_time = 0.0;
   double lift_hold_phase = 0.3;
   // Brain link.
   double brain_timeout = 0.35;  ///< no broadcast this long while walking → halt [s]
