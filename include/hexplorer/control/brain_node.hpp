@@ -31,6 +31,11 @@
 /// legs brake on their tick after that: ≤ 2 control periods (20 ms) after the faulting
 /// leg's tick.  `BrainNodeState::halt` names the leg, the reason and the joint.
 ///
+/// Walking on the ground the brain also watches the support (brain_support_watch.hpp) and
+/// sends each tick which legs may lift off (brain_lift_permit.hpp; the leg's half:
+/// leg_lift_hold.hpp); a round in which a leg holds its lift-off advances φ no further than
+/// that leg's estimate (hold_phase).
+///
 /// Real-time safe: no allocation, no exceptions, no locks, bounded loops.
 #include <array>
 #include <cstdint>

@@ -10,7 +10,7 @@
 ///                  HomeCommandMsg   home this leg (§2.2.4), one leg at a time (§5.1)
 ///                  ModeChangeMsg    stand / walk / halt (safe halt) / reset E-stop latch
 ///                  HeartbeatMsg     the brain is alive (and its mode)
-///   legs → brain   PhaseEstimateMsg φ_i for broadcast `tick` (§5.1)
+///   legs → brain   PhaseEstimateMsg φ_i for broadcast `tick` (§5.1); whether the leg holds its lift-off
 ///                  LegStateMsg      joints, foot, support/transfer, switches, mode
 ///                  HomeResultMsg    success, or the fault, with the homing figures
 ///                  EStopMsg         the E-stop line / latch changed
