@@ -45,3 +45,5 @@ if(TARGET hexplorer-sim AND TARGET hexplorer::campaign)
   add_dependencies(test_main_job_walk hexplorer-sim)
   target_compile_definitions(test_main_job_walk PRIVATE HEXPLORER_SIM_APP="$<TARGET_FILE:hexplorer-sim>")
 endif()
+hexplorer_test(test_bullet_lift_hold SOURCES test_bullet_lift_hold.cpp
+               LIBS hexplorer::bullet hexplorer::description LABELS sim)
