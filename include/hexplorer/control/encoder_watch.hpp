@@ -108,11 +108,13 @@ struct EncoderWatchConfig {
   /// --sensor-noise jitter).
   std::array<double, 3> jitter_counts{0.0, 0.0, 0.0};
   /// Load allowance of a LOADED leg: the largest load {L1 [N], L2 [N], hip [N m]} a drive
-  /// may carry beyond what its map holds.  A self-locking drive's load only resists, so it
-  /// slows the drive by at most load × max_speed / max_force (the motor's speed–torque line)
-  /// and never reverses it: the least speed of a driven joint is the map's speed less that,
-  /// not less than zero.  Larger costs latency for a dead encoder in a loaded leg; 0: the
-  /// map bounds the speed.  Unused on a stand (no contact).
+  /// may take on beyond the load it was last seen to carry (the load observer: the map's
+  /// speed less the speed it ran at between its last two edges).  A self-locking drive's
+  /// load only resists, so it slows the drive by at most load × max_speed / max_force (the
+  /// motor's speed–torque line) and never reverses it: the least speed of a driven joint is
+  /// the map's speed less the observed load's share and that, not less than zero.  Larger
+  /// costs latency for a dead encoder in a loaded leg; 0: the map and the observed load
+  /// bound the speed.  Unused on a stand (no contact).
   std::array<double, 3> load{80.0, 80.0, 2.0};
 };
 
@@ -120,8 +122,9 @@ struct EncoderWatchConfig {
 struct EncoderWatchModel {
   std::array<double, 3> resolution{};  ///< joint units per count
   std::array<double, 3> backlash{};    ///< [joint units]
-  /// The slowest a loaded drive can be below its map's speed: load × max_speed /
-  /// max_force [unit/s] (the speed–torque line; viscous friction only makes it less).
+  /// The most a loaded drive can slow below its map's speed, beyond the load it was last
+  /// seen to carry, before its next edge: load × max_speed / max_force [unit/s] (the
+  /// speed–torque line; viscous friction only makes it less).
   std::array<double, 3> load_speed{};
   /// The no-load speed v_nl of each drive [unit/s]: u·v_nl bounds its speed at duty u under
   /// any friction, the least inside a backlash gap.
@@ -151,6 +154,10 @@ struct EncoderWatchState {
   std::array<std::int32_t, 3> anchor{};
   std::array<std::int8_t, 3> anchor_way{};
   bool contact_prev = false;  ///< the foot's contact switch at the last tick (a loaded leg)
+  // The load observer of a loaded leg: the map's speed through the lag τ_m and its travel
+  // since the bounds last restarted, the time since then, and the speed the load was seen
+  // to take off the map at the last edge along the motion (≥ 0; 0 unloaded).
+  std::array<double, 3> map_speed{}, map_travel{}, since_restart{}, load_deficit{};
 };
 
 /// Which rule judged a joint's encoder dead.
@@ -247,9 +254,11 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
     const FeedforwardMap& ff = m.feedforward[j];
     const double u = applied.pwm[j];
     const double v_map = feedforward_velocity(ff, u);
-    // Loaded, the drive runs anywhere between the map's speed and that less the speed its
-    // largest load takes off (toward zero, never past it: the load only resists).
-    const double slow = loaded ? m.load_speed[j] : 0.0;
+    // Loaded, the drive runs anywhere between the map's speed and that less the speed the
+    // load it was last seen to carry takes off and the speed a further `load` takes off
+    // (toward zero, never past it: the load only resists).
+    if (!loaded) st.load_deficit[j] = 0.0;
+    const double slow = loaded ? m.load_speed[j] + st.load_deficit[j] : 0.0;
     const double v_slow = v_map > 0.0 ? std::fmax(v_map - slow, 0.0) : std::fmin(v_map + slow, 0.0);
     // (a) The edge watch: bounds of the joint's velocity and of its travel since the last
     // edge over the period just ended.
@@ -282,6 +291,11 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
       bound(st.v_hi[j], hi_target, false, dS_hi);
       st.travel_lo[j] += dS_lo;
       st.travel_hi[j] += dS_hi;
+      // The load observer's prediction: the map's speed through the lag (exact integral).
+      const double v0 = st.map_speed[j];
+      st.map_travel[j] += v_map * dt + (v0 - v_map) * tau * (1.0 - e);
+      st.map_speed[j] = v_map + (v0 - v_map) * e;
+      st.since_restart[j] += dt;
     } else {
       // Braked: the bounds restart, and so does the side of the backlash the motor is on.
       // Held by the brake, the joint is free inside its gap (the body's weight, the other
@@ -289,6 +303,7 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
       // next edge is due only beyond the gap either way, as before any edge.
       st.v_lo[j] = st.v_hi[j] = 0.0;
       st.travel_lo[j] = st.travel_hi[j] = 0.0;
+      st.map_speed[j] = st.map_travel[j] = st.since_restart[j] = 0.0;
       st.edge_dir[j] = 0;
       // Nothing before the brake proves a direction or anchors a toggle either.
       st.band_lo[j] = st.band_hi[j] = s.counts[j];
@@ -304,6 +319,7 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
       const double proof = 1.0 + 2.0 * m.config.jitter_counts[j];
       const std::int8_t way = dc > 0 ? 1 : -1;
       const std::int32_t r = s.counts[j];
+      const bool along = st.edge_dir[j] == way;  // on the way the last edge went
       bool proven = false;
       if (st.edge_dir[j] == 0) {
         st.band_lo[j] = std::min(st.band_lo[j], r);
@@ -326,6 +342,17 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
       const bool toggle = st.anchor_way[j] != 0 && (st.anchor_way[j] > 0 ? r >= a - 1 && r <= a : r >= a && r <= a + 1);
       restarted = proven || !toggle;
       if (restarted) {
+        // The load observer: between the last restart and this edge, along the way the
+        // joint was going, it moved |dc| counts (the boundaries, up to 2J of jitter) while
+        // the map, driven alike, said map_travel: the shortfall over the time is the speed
+        // its load takes off the map now (eq. of the speed–torque line: ΔF·v_nl/F_s).
+        if (loaded && driven && along && st.since_restart[j] > 0.0) {
+          const double moved = (static_cast<double>(dc > 0 ? dc : -dc) + 2.0 * m.config.jitter_counts[j]) * m.resolution[j];
+          const double shortfall = way * st.map_travel[j] - moved;
+          st.load_deficit[j] = std::fmax(shortfall, 0.0) / st.since_restart[j];
+        }
+        st.map_travel[j] = 0.0;
+        st.since_restart[j] = 0.0;
         st.anchor[j] = r;
         st.anchor_way[j] = way;
         st.travel_lo[j] = dc > 0 ? 0.0 : std::fmin(dS_lo, 0.0);
