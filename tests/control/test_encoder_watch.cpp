@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <iterator>
 #include <random>
 #include <string>
@@ -420,6 +421,92 @@ TEST(EncoderWatch, LoadedStalledScrewPastTheLoadAllowanceFaults) {
   EXPECT_LT(unloaded, expected);
   for (int k = 1; k < unloaded; ++k) ASSERT_FALSE(u.step().dead()) << k;
   EXPECT_TRUE(u.step().dead());
+}
+
+/// A loaded joint held back by a load that takes `deficit(t)` off its map speed `v_map`
+/// (more than its allowance), the PWM fixed for 2 s, then wound up to the map speed
+/// `v_wound` (what a PI does when its joint lags); the encoder frozen at the wind-up when
+/// `dead`.  The ticks from the wind-up to the verdict, −1 for none within 1 s.
+struct LoadedCrawl {
+  std::size_t j = kHip;
+  double v_map = 0.3, load_end = 0.25, v_wound = 0.6;  // [unit/s]
+  bool dead = false;
+  int run(Bench& b, std::string* fault) const {
+    LiveJoint joint;
+    if (j == kHip) {
+      joint.res = kHipRes;
+      joint.backlash = kHipBacklash;
+    }
+    joint.motor = joint.axle = 0.5 * joint.res;
+    b.s.foot_contact = true;
+    b.drive(j, v_map);
+    b.s.counts[j] = joint.count();
+    b.step();
+    std::int32_t frozen = 0;
+    for (int t = 1; t <= 300; ++t) {
+      const bool wound = t > 200;
+      if (t == 201) {
+        b.drive(j, v_wound);
+        frozen = b.s.counts[j];
+      }
+      // The load builds up over the first second (a 60th of the allowance per hip edge at
+      // the crawl), then holds.
+      const double load = load_end * std::fmin(t * kDt, 1.0);
+      joint.advance(std::fmax(b.map_speed(j) - load, 0.0), false, kDt);
+      b.s.counts[j] = dead && wound ? frozen : joint.count();
+      const EncoderVerdict v = b.step();
+      if (v.dead()) {
+        if (fault != nullptr)
+          *fault = "tick " + std::to_string(t) + ": joint " + std::to_string(v.joint) + " rule " +
+                   std::to_string(static_cast<int>(v.rule));
+        return wound ? t - 200 : -(1000 + t);
+      }
+    }
+    return -1;
+  }
+};
+
+TEST(EncoderWatch, LoadedJointCrawlingUnderALoadPastItsAllowanceIsNotFlagged) {
+  // The hip's load takes 0.25 rad/s off its 0.3 rad/s map speed: it crawls at 0.05 rad/s
+  // (an edge every 62 ms), 2.5 × past its 0.1 rad/s allowance; then its PI winds the PWM up
+  // to a map speed of 0.6 rad/s and it runs at 0.35.  L1 likewise at 30 mm/s, 29.95 mm/s
+  // off (crawling at 0.05 mm/s, an edge every 22 ms, 1.9 × past its 16 mm/s allowance),
+  // then 60 mm/s.  The load observer
+  // takes what the load was seen to take off the map between the edges; the allowance
+  // covers only its growth before the next.
+  Bench b;
+  ASSERT_GT(0.25, 2.0 * b.m.load_speed[kHip]);
+  ASSERT_GT(0.02995, 1.5 * b.m.load_speed[kL1]);
+  for (const LoadedCrawl c : {LoadedCrawl{}, LoadedCrawl{kL1, 0.03, 0.02995, 0.06}}) {
+    Bench fresh;
+    std::string fault;
+    EXPECT_EQ(c.run(fresh, &fault), -1) << kJointNames[c.j] << ": " << fault;
+  }
+}
+
+TEST(EncoderWatch, DeadEncoderUnderTheSameLoadedDriveIsFlagged) {
+  // The crawls above, the encoder frozen as the PI winds up.  The least speed is then the
+  // wound map speed less the observed deficit (≈ the load's 0.25 rad/s, 30 mm/s) and the
+  // allowance: about 0.25 rad/s (the hip), 14 mm/s (L1), approached through τ_m = 50 ms from
+  // the crawl, so the hip's 1.2 counts (3.7 mrad) take some 50 ms, L1's 20 counts (22 µm)
+  // some 20 ms: told within the thesis's 100 ms for both, and not before the least speed
+  // with no load at all (the wound map's less the allowance) could have run the allowance.
+  const std::size_t joints[] = {kHip, kL1};
+  const LoadedCrawl crawls[] = {LoadedCrawl{kHip, 0.3, 0.25, 0.6, true}, LoadedCrawl{kL1, 0.03, 0.02995, 0.06, true}};
+  for (std::size_t k = 0; k < 2; ++k) {
+    Bench b;
+    std::string fault;
+    const int ticks = crawls[k].run(b, &fault);
+    const std::size_t j = joints[k];
+    const double n_res = EncoderWatchConfig{}.edge_counts[j] * b.m.resolution[j];
+    const int earliest =
+        first_tick([&](int t) { return lag_travel(crawls[k].v_wound - b.m.load_speed[j], t * kDt) > n_res; });
+    EXPECT_GE(ticks, earliest) << kJointNames[j] << ": " << fault;
+    EXPECT_LE(ticks, 10) << kJointNames[j] << ": " << fault;
+    std::printf("%s: told %d ms after the freeze (earliest possible %d ms)\n", kJointNames[j], 10 * ticks,
+                10 * earliest);
+    EXPECT_NE(fault.find("joint " + std::to_string(j) + " rule 1"), std::string::npos) << fault;
+  }
 }
 
 /// The stall rule's predicted travel after k driven periods at map speed v: the speed
