@@ -53,12 +53,18 @@
 ///      drive's friction and (on the ground) its standing load, not the load of the moment,
 ///      and a self-locking drive's load only resists: it slows the drive by at most
 ///      ΔF·v_nl/F_s (the speed–torque line, F_s = max_force, v_nl = max_speed; viscous
-///      friction only makes it less) and never reverses it.  So v_lo's target also takes
-///      v_slow = the map's speed moved toward zero by that (`load_speed`, from `load`), not
-///      past it (v_hi's likewise for reverse motion): a bound on the speed rather than a
-///      longer horizon, which would blunt the rule for unloaded joints too.  The price: in a
-///      loaded leg a dead encoder is told only once the PI has wound the PWM past the
-///      largest load.
+///      friction only makes it less) and never reverses it.  The load of the moment is seen
+///      in the counts while they move: the LOAD OBSERVER takes, at each edge along the way
+///      the joint was going, the shortfall of its travel since the bounds last restarted
+///      (|dc| + 2J counts) behind the map's (its speed through τ_m, integrated exactly) over
+///      that time: d = the speed the load takes off the map now (≥ 0; 0 unloaded).  Between
+///      edges the load may still grow, by at most `load` (ΔF·v_nl/F_s = `load_speed`).  So
+///      v_lo's target also takes v_slow = the map's speed moved toward zero by d +
+///      `load_speed`, not past it (v_hi's likewise for reverse motion): a bound on the speed
+///      rather than a longer horizon, which would blunt the rule for unloaded joints too.
+///      A dead count shows no edge, so d stays what the load took off while it was live.
+///      The price: in a loaded leg a dead encoder is told only once the PI has wound the PWM
+///      past the load it last carried and the allowance.
 ///      Latency ≈ n·(1 + 2J)·res/|v| past the last edge, judged at the control ticks; after
 ///      a reversal add the gap and the deceleration.  No rule on the edges can beat res/|v| (a live
 ///      encoder is silent that long), so a hip slower than ≈ 0.045 rad/s cannot be judged

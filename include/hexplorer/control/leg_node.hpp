@@ -31,9 +31,10 @@
 ///    ≈ n·res/|v|; (b) a stall rule for any speed (driven above the dead zone for
 ///    `encoder_stall_time`, or the map's open-loop travel past backlash + a margin).  In a
 ///    LOADED leg (its foot's contact switch closed) both take the map's speed less what the
-///    largest load a self-locking drive may carry (`edge_watch_load`) takes off it: a loaded
-///    screw or hip legitimately stalls at a PWM its map says moves it, and no rule on the
-///    counts can tell that stall from a dead encoder until the PWM beats the load;
+///    load the joint was last seen to carry (the watch's load observer, from its edges) and
+///    a further `edge_watch_load` take off it: a loaded screw or hip legitimately stalls at
+///    a PWM its map says moves it, and no rule on the counts can tell that stall from a
+///    dead encoder until the PWM beats the load;
 ///  - kinematics (kKinematics, with a FaultDetail): a joint reading more than
 ///    `reading_margin` outside its range (impossible: the hard stops are closer), Newton not
 ///    converging (the readings do not assemble), a singular Jacobian, an IK target outside

@@ -110,8 +110,9 @@ struct LegNodeModel {
   gait::LegGaitModel gait;
   std::array<double, 3> resolution{};  ///< joint units per count {L1, L2, hip}
   std::array<double, 3> backlash{};
-  /// The slowest a loaded drive can be below its map's speed: edge_watch_load × max_speed /
-  /// max_force [unit/s] (the speed–torque line; viscous friction only makes it less).
+  /// The most a loaded drive can slow below its map's speed beyond the load it was last
+  /// seen to carry: edge_watch_load × max_speed / max_force [unit/s] (the speed–torque
+  /// line; viscous friction only makes it less).
   std::array<double, 3> load_speed{};
   std::array<VelocityPiModel, 3> velocity{};
   std::array<PositionPiModel, 3> position{};
