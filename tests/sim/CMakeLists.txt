@@ -34,3 +34,5 @@ hexplorer_test(test_standing_start SOURCES test_standing_start.cpp LIBS hexplore
 hexplorer_test(test_sim_world SOURCES test_sim_world.cpp LIBS hexplorer::bullet hexplorer::description LABELS sim)
 hexplorer_test(test_bullet_transfer SOURCES test_bullet_transfer.cpp
                LIBS hexplorer::bullet hexplorer::description LABELS sim)
+# The support feet's slip over a small grid of commands, on the physics defaults.
+hexplorer_test(test_bullet_slip SOURCES test_bullet_slip.cpp LIBS hexplorer::bullet hexplorer::description LABELS sim)
