@@ -49,3 +49,5 @@ if(TARGET hexplorer-sim AND TARGET hexplorer::campaign)
 endif()
 hexplorer_test(test_bullet_lift_hold SOURCES test_bullet_lift_hold.cpp
                LIBS hexplorer::bullet hexplorer::description LABELS sim)
+# The support feet's slip over a small grid of commands, on the physics defaults.
+hexplorer_test(test_bullet_slip SOURCES test_bullet_slip.cpp LIBS hexplorer::bullet hexplorer::description LABELS sim)
