@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "hexplorer/sim/body_motion.hpp"
+#include "hexplorer/sim/node_degraded.hpp"
 #include "hexplorer/sim/standing_start.hpp"
 #include "hexplorer/gait/stability_margin.hpp"
 
@@ -50,6 +51,7 @@ bool PlantSimulation::init(const RobotModel& robot, const PlantSimulationConfig&
   // The watch is told its encoders' jitter (the plant's sensor model), as a robot's
   // configuration states it for its own.
   rc.leg.edge_watch_jitter.fill(config_.plant.encoder_jitter);
+  rc.leg.transition_speed = robot_.u_max;  // the five-leg transition's steps move as the gait's transfers
   rc.brain = config.brain;
   rc.hardware = [this](LegSlot slot) { return std::make_unique<plant::PlantLegHardware>(*plant_, slot); };
   rc.feedforward = [this](LegSlot slot) { return plant::ideal_feedforward(*plant_, slot); };
@@ -146,9 +148,19 @@ void PlantSimulation::gait_tick(const gait::BodyInputs& raw,
 }
 
 std::vector<ReportField> PlantSimulation::report_fields() const {
-  return node_report_fields(config_.plant.seed, config_.u_max, homing_time_, bring_up_time_, first_fault_time(),
-                            all_braked_time(), config_.faults,
-                            world_json(config_.world_settings, kPlantWorld, WorldDefaults{}, config_.start));
+  std::vector<ReportField> f =
+      node_report_fields(config_.plant.seed, config_.u_max, homing_time_, bring_up_time_, first_fault_time(),
+                         all_braked_time(), config_.faults,
+                         world_json(config_.world_settings, kPlantWorld, WorldDefaults{}, config_.start));
+  if (legs_active_telemetry())
+    for (ReportField& d :
+         node_degraded_report_fields(runtime_.brain(), config_.brain.on_leg_fault, hal::to_seconds(t_walk0_)))
+      f.push_back(std::move(d));
+  return f;
+}
+
+bool PlantSimulation::legs_active_telemetry() const {
+  return node_legs_active_telemetry(config_.faults, config_.brain.on_leg_fault);
 }
 
 std::string PlantSimulation::bring_up_plan() const {
@@ -182,6 +194,7 @@ void PlantSimulation::fill_row() {
   row_.cmd_vx = brain.gait.commanded.vx;
   row_.cmd_vz = brain.gait.commanded.vz;
   row_.cmd_wy = brain.gait.commanded.wy;
+  node_degraded_row(brain, row_);
   BodyPose X;
   X.height = y_body;
   std::array<gait::GroundPoint<double>, 6> feet{};
@@ -214,12 +227,13 @@ void PlantSimulation::fill_row() {
     l.theta3 = q.theta3;
     l.foot_W = world_from_body(X, body_from_leg(leg, robot_.rho, truth_kin_[k].p_LegFoot));
     l.contact = plant_->sense(i).foot_contact;
-    l.support = s.gait.phase.support;
+    l.support = node_leg_support(s);
     l.phase = s.gait.phase.phi_L;
     const hal::LegCommands& c = plant_->commands(i);
     l.brake = plant_->brake_engaged(i);
     for (std::size_t j = 0; j < 3; ++j) l.pwm[j] = l.brake ? 0.0 : c.pwm[j];
-    const bool own = s.mode == control::LegMode::kFaulted ||
+    const bool own = s.mode == control::LegMode::kFaulted || s.mode == control::LegMode::kParking ||
+                     s.mode == control::LegMode::kParked ||
                      (s.mode == control::LegMode::kHalted && s.fault != control::FaultReason::kNone);
     l.fault = own ? static_cast<int>(s.fault) : 0;
     feet[k] = gait::GroundPoint<double>(l.foot_W.x(), l.foot_W.z());

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "hexplorer/sim/body_motion.hpp"
+#include "hexplorer/sim/node_degraded.hpp"
 #include "hexplorer/sim/standing_start.hpp"
 #include "hexplorer/gait/stability_margin.hpp"
 
@@ -109,6 +110,7 @@ bool BulletSimulation::init(const RobotModel& robot, const BulletSimulationConfi
   // The watch is told its encoders' jitter (the plant's sensor model), as a robot's
   // configuration states it for its own.
   rc.leg.edge_watch_jitter.fill(config_.plant.encoder_jitter);
+  rc.leg.transition_speed = robot_.u_max;  // the five-leg transition's steps move as the gait's transfers
   rc.brain = config.brain;
   rc.hardware = [this](LegSlot slot) { return std::make_unique<BulletLegHardware>(*world_, *plant_, slot); };
   // On the stand the drives are unloaded: the unloaded map; on the ground the chosen one.
@@ -309,7 +311,15 @@ std::vector<sim::ReportField> BulletSimulation::report_fields() const {
   f.push_back({"chain_rms_screw_error", fmt::format("{}", fidelity_.rms_screw_error)});
   f.push_back({"chain_max_hip_error", fmt::format("{}", fidelity_.max_hip_error)});
   f.push_back({"chain_max_foot_error", fmt::format("{}", fidelity_.max_foot_error)});
+  if (legs_active_telemetry())
+    for (sim::ReportField& d :
+         sim::node_degraded_report_fields(runtime_.brain(), config_.brain.on_leg_fault, hal::to_seconds(t_walk0_)))
+      f.push_back(std::move(d));
   return f;
+}
+
+bool BulletSimulation::legs_active_telemetry() const {
+  return sim::node_legs_active_telemetry(config_.faults, config_.brain.on_leg_fault);
 }
 
 std::string BulletSimulation::bring_up_plan() const {
@@ -343,6 +353,7 @@ void BulletSimulation::fill_row() {
   row_.cmd_vx = brain.gait.commanded.vx;
   row_.cmd_vz = brain.gait.commanded.vz;
   row_.cmd_wy = brain.gait.commanded.wy;
+  sim::node_degraded_row(brain, row_);
   std::array<gait::GroundPoint<double>, 6> feet{};
   std::array<bool, 6> contact{};
   const bool consecutive = t_ - t_fk_ == kPeriod;
@@ -382,12 +393,13 @@ void BulletSimulation::fill_row() {
     l.theta3 = q.theta3;
     l.foot_W = world_->foot_W(i);
     l.contact = world_->foot_contact(i);
-    l.support = st.gait.phase.support;
+    l.support = sim::node_leg_support(st);
     l.phase = st.gait.phase.phi_L;
     const hal::LegCommands& c = plant_->commands(i);
     l.brake = plant_->brake_engaged(i);
     for (std::size_t j = 0; j < 3; ++j) l.pwm[j] = l.brake ? 0.0 : c.pwm[j];
-    const bool own = st.mode == control::LegMode::kFaulted ||
+    const bool own = st.mode == control::LegMode::kFaulted || st.mode == control::LegMode::kParking ||
+                     st.mode == control::LegMode::kParked ||
                      (st.mode == control::LegMode::kHalted && st.fault != control::FaultReason::kNone);
     l.fault = own ? static_cast<int>(st.fault) : 0;
     feet[k] = gait::GroundPoint<double>(l.foot_W.x(), l.foot_W.z());

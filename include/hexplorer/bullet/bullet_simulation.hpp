@@ -166,6 +166,8 @@ class BulletSimulation final : public sim::Simulation {
   const gait::GaitModels& gait_models() const override { return gait_; }
   const gait::BrainState& gait_state() const override { return runtime_.brain().gait; }
   bool motor_telemetry() const override { return true; }
+  /// With walk-on and a hip-encoder fault: the brain may park a leg (node_degraded.hpp).
+  bool legs_active_telemetry() const override;
   bool has_ground() const override { return true; }
   /// The plant's fields (sim::node_report_fields, with the world), fall_time, fall_reason,
   /// standing_height_expected and the chain fidelity (chain_*).

@@ -33,10 +33,15 @@
 ///
 /// Real-time safe: no allocation, no exceptions, no locks, bounded loops.
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 
+#include "hexplorer/control/brain_five_leg_guard.hpp"
 #include "hexplorer/control/brain_support_watch.hpp"
+#include "hexplorer/control/leg_fault_policy.hpp"
+#include "hexplorer/control/leg_transition.hpp"
 #include "hexplorer/control/messages.hpp"
 #include "hexplorer/control/transport.hpp"
 #include "hexplorer/gait/brain.hpp"
@@ -45,7 +50,7 @@
 
 namespace hexplorer::control {
 
-enum class BrainMode : std::uint8_t { kIdle = 0, kHoming, kStanding, kReady, kWalking, kHalted };
+enum class BrainMode : std::uint8_t { kIdle = 0, kHoming, kStanding, kReady, kWalking, kHalted, kDegrading };
 
 constexpr const char* to_string(BrainMode m) noexcept {
   switch (m) {
@@ -55,6 +60,7 @@ constexpr const char* to_string(BrainMode m) noexcept {
     case BrainMode::kReady: return "ready";
     case BrainMode::kWalking: return "walking";
     case BrainMode::kHalted: return "halted";
+    case BrainMode::kDegrading: return "changing to five legs";
   }
   return "?";
 }
@@ -83,12 +89,36 @@ struct BrainNodeConfig {
   /// few ticks a searching foot takes to close its switch, short against the ≈ 0.3 s a
   /// statically unstable body takes to tip onto a transfer foot.  Values tried: docs/tuning.md.
   double support_debounce = 0.1;
+  /// A leg fault that leaves the leg able to lift (liftable_fault) while walking: halt, or
+  /// park the leg and walk on five (the transition below; needs BrainNodeModel::five_leg).
+  /// The library's default halts (a runtime builds the five-leg models only when asked);
+  /// the apps default to walk-on.
+  LegFaultPolicy on_leg_fault = LegFaultPolicy::kHalt;
+  /// The transition's lift-offs (each step, the park) need the feet staying down to leave
+  /// S_M at least this (FiveLegConfig::margin_threshold).
+  double transition_margin = 0.02;
+  /// The longest one stage of the transition (the pause, one step, the park) may take [s].
+  double transition_timeout = 15.0;
+  /// The five-leg walk's lift-off guard (brain_five_leg_guard.hpp): a lift needs S_M of the
+  /// feet staying down at least this, else the body sways first, at `sway_speed` [m/s] for
+  /// at most `sway_length` [m]; a lift still at S_M ≤ 0 after that halts.  Values tried:
+  /// docs/tuning.md.
+  double five_leg_lift_margin = 0.08;
+  double sway_speed = 0.02;
+  double sway_length = 0.03;
+};
+
+/// The five-leg gait with one leg parked, as the brain needs it (gait::FiveLegPlan).
+struct BrainFiveLeg {
+  bool valid = false;
+  gait::BrainModel brain;  ///< β ≥ 0.82, β before the governor
 };
 
 struct BrainNodeModel {
   gait::BrainModel brain;
   BrainNodeConfig config;
   BrainLegFrames legs{};  ///< for the support watch (brain_leg_frames)
+  std::array<BrainFiveLeg, 6> five_leg{};  ///< [parked − 1]; none valid: every fault halts
 };
 
 /// Why and when the robot halted.
@@ -102,7 +132,12 @@ struct HaltReport {
   double value = 0.0;                   ///< the leg's figure (FaultMsg::value); kSupportLost: S_M
   FaultDetail detail = FaultDetail::kNone;  ///< FaultMsg::detail
   int feet_down = 0;                    ///< kSupportLost: the feet down at the halt
+  int parked_leg = 0;                   ///< the leg parked (or being parked) before, 0: none
+  double parked_since = 0.0;            ///< brain time of that leg's fault [s]
 };
+
+/// The brain's stage of the five-leg transition (BrainMode::kDegrading).
+enum class DegradeStage : std::uint8_t { kPausing, kStepping, kParking };
 
 struct BrainNodeState {
   BrainMode mode = BrainMode::kIdle;
@@ -132,6 +167,22 @@ struct BrainNodeState {
   SupportWatchState support{};  ///< while walking on the ground (BrainNodeConfig::expect_ground_contact)
   hal::Time t_halt_sent{}, t_heartbeat{};
   std::uint32_t heartbeat_counter = 0;
+  // The five-leg transition and walk.
+  int parked_leg = 0;          ///< 1..6 from a liftable fault under walk-on; 0: six legs
+  bool five_legs = false;      ///< walking on the five-leg gait
+  DegradeStage degrade = DegradeStage::kPausing;
+  int step_index = 0;          ///< the place in the step order (0..5)
+  bool step_sent = false, step_seen = false;
+  hal::Time t_stage{}, t_request{};
+  double degraded_since = std::numeric_limits<double>::quiet_NaN();   ///< brain time of the fault [s]
+  double five_legs_since = std::numeric_limits<double>::quiet_NaN();  ///< brain time of the resumed walk [s]
+  double transition_min_margin = std::numeric_limits<double>::infinity();  ///< smallest S_M at its lift-offs
+  int five_sense = 1;          ///< the five-leg ring's sense σ (the legs take it from the same heading)
+  double guard_phi = 0.0;      ///< φ of the last five-leg broadcast
+  int sway_leg = 0;            ///< the leg a sway makes room to lift (0: none)
+  double sway_dir_x = 0.0, sway_dir_z = 0.0, sway_left = 0.0;
+  int sways = 0;
+  double walk_min_lift_margin = std::numeric_limits<double>::infinity();  ///< five-leg walk: smallest lift S_M
 };
 
 inline void brain_node_reset(const BrainNodeModel& m, BrainNodeState& st) noexcept {
@@ -195,6 +246,8 @@ inline void halt(BrainNodeState& st, Transport& tx, int leg, FaultReason reason,
   st.halt.time = hal::to_seconds(st.now);
   st.halt.leg_time = leg_time;
   st.halt.value = value;
+  st.halt.parked_leg = st.parked_leg;
+  st.halt.parked_since = st.parked_leg != 0 ? st.degraded_since : 0.0;
   st.round_open = false;
   enter(st, BrainMode::kHalted);
   send_halt(st, tx);
@@ -205,11 +258,235 @@ inline void halt(BrainNodeState& st, Transport& tx, int leg, FaultReason reason,
 inline void check_support(const BrainNodeModel& m, BrainNodeState& st, Transport& tx) noexcept {
   if (!m.config.expect_ground_contact) return;
   for (const LegStateMsg& r : st.leg_state)
-    if (r.mode != LegMode::kWalking) return;  // not every leg on the walk yet (or one stopped: its own report halts)
+    if (r.mode != LegMode::kWalking && r.leg != st.parked_leg)
+      return;  // not every leg on the walk yet (or one stopped: its own report halts)
   const SupportView v = support_view(m.legs, st.leg_state);
   if (support_watch_step(st.support, v, m.config.control_dt, m.config.support_debounce)) {
     halt(st, tx, 0, FaultReason::kSupportLost, kNoJoint, 0.0, v.margin);
     st.halt.feet_down = v.feet_down;
+  }
+}
+
+// ------------------------------------------------------------- the five-leg transition
+// (docs/gait.md "Walking on five legs", the node backends).  Under walk-on, a liftable fault
+// of leg g while walking on six legs: the gait stops (every leg PAUSED, its foot down), the
+// five others step one at a time onto their five-leg start footholds c'_j (the gap's
+// neighbours first; the faulty foot, if down, still bears load: its screws self-lock and its
+// hip is braked), g parks, and the walk resumes on the five-leg gait of g.  Before each lift
+// the feet staying down must leave S_M ≥ transition_margin, else the robot halts naming the
+// leg.  A second fault halts, naming both legs (HaltReport::parked_leg).
+
+/// The gait model the brain walks with: the six-leg one, or the five-leg one of the parked leg.
+inline const gait::BrainModel& active_brain(const BrainNodeModel& m, const BrainNodeState& st) noexcept {
+  if (st.five_legs && st.parked_leg >= 1 && st.parked_leg <= 6)
+    return m.five_leg[static_cast<std::size_t>(st.parked_leg - 1)].brain;
+  return m.brain;
+}
+
+inline void send_transition(BrainNodeState& st, Transport& tx, ModeRequest request, int leg) noexcept {
+  ModeChangeMsg mc{};
+  mc.request = request;
+  mc.leg = static_cast<std::uint8_t>(leg);
+  mc.reason = FaultReason::kNone;
+  send_message(tx, kBrainEndpoint, kAllLegs, mc);
+  st.t_request = st.now;
+}
+
+/// S_M of the feet the brain sees down, but leg `without` (0: none).
+inline SupportView support_without(const BrainNodeModel& m, const BrainNodeState& st, int without) noexcept {
+  std::array<LegStateMsg, 6> r = st.leg_state;
+  if (without >= 1 && without <= 6) r[static_cast<std::size_t>(without - 1)].support = false;
+  return support_view(m.legs, r);
+}
+
+inline void on_leg_fault(const BrainNodeModel& m, BrainNodeState& st, Transport& tx, LegNumber n,
+                         const FaultMsg& f) noexcept {
+  const bool lifts = liftable_fault(f.reason, f.joint);
+  if (st.parked_leg != 0 && n.value() == st.parked_leg) {
+    // The parked leg: the repeats of its fault; once it walks on five, any later fault of
+    // its own changes nothing (it is braked clear of the ground).
+    if (lifts || st.five_legs) return;
+  }
+  const BrainFiveLeg& plan = m.five_leg[n.slot().index()];
+  if (st.mode == BrainMode::kWalking && st.parked_leg == 0 && lifts &&
+      m.config.on_leg_fault == LegFaultPolicy::kWalkOn && plan.valid) {
+    st.parked_leg = n.value();
+    st.five_sense = gait::five_leg_ring_sense(st.gait.alpha, n.value());
+    st.degraded_since = hal::to_seconds(st.now);
+    st.round_open = false;
+    st.degrade = DegradeStage::kPausing;
+    st.t_stage = st.now;
+    enter(st, BrainMode::kDegrading);
+    send_transition(st, tx, ModeRequest::kPause, n.value());
+    return;
+  }
+  halt(st, tx, n.value(), f.reason, f.joint, f.time, f.value, f.detail);
+}
+
+/// The five-leg walk begins: every leg down, the last of the sequence has just touched down
+/// and the first lifts next (gait::kFiveLegStartPhase); β at once at least the five-leg
+/// floor (its rate limit guards transfer legs a rising β would turn into support legs, and
+/// here every leg is in support); the command filter restarts from rest.
+inline void resume_on_five(BrainNodeState& st) noexcept {
+  st.five_legs = true;
+  st.gait.phi = std::floor(st.gait.phi) + 1.0 + gait::kFiveLegStartPhase;
+  st.gait.beta = std::fmax(st.gait.beta, gait::kFiveLegDutyFactorFloor);
+  st.gait.commanded = gait::BodyInputs{};
+  st.five_legs_since = hal::to_seconds(st.now);
+  st.guard_phi = st.gait.phi;
+  enter(st, BrainMode::kWalking);
+  st.t_next_round = st.now;
+  st.missed = {};
+  st.last_heard.fill(st.now);
+  st.support = SupportWatchState{};
+}
+
+/// The five-leg walk's lift-off guard on the round's broadcast `b` against the last one's φ
+/// (brain_five_leg_guard.hpp): false when it halted the robot.
+inline bool five_leg_guard(const BrainNodeModel& m, BrainNodeState& st, Transport& tx, gait::GaitBroadcast& b) noexcept {
+  const BrainNodeConfig& c = m.config;
+  const int g = st.parked_leg;
+  const double phi_before = st.guard_phi;
+  st.guard_phi = b.phi;
+  if (!(b.phi > phi_before)) return true;
+  for (int j = 1; j <= 6; ++j) {
+    if (j == g) continue;
+    const double psi = gait::five_leg_relative_phase<double>(j, g, st.five_sense);
+    const double before = gait::leg_phase(phi_before, psi), after = gait::leg_phase(b.phi, psi);
+    if (!(before <= b.beta && (after > b.beta || after < before))) continue;
+    // Leg j lifts with this broadcast: its transfer lasts (1 − β) of a cycle at the phase
+    // rate granted, the COM travelling with the command meanwhile.
+    const double rate = (b.phi - phi_before) / b.dt;
+    const double t_transfer = rate > 0.0 ? (1.0 - b.beta) / rate : 0.0;
+    const double sm = guard_lift_margin(m.legs, st.leg_state, j, b.I.vx * t_transfer, b.I.vz * t_transfer);
+    if (sm >= c.five_leg_lift_margin || (st.sway_leg == j && st.sway_left <= 0.0 && sm > 0.0)) {
+      st.walk_min_lift_margin = std::fmin(st.walk_min_lift_margin, sm);
+      if (st.sway_leg == j) st.sway_leg = 0;
+      return true;
+    }
+    if (st.sway_leg == j && st.sway_left <= 0.0) {
+      halt(st, tx, j, FaultReason::kSupportLost, kNoJoint, 0.0, sm);
+      return false;
+    }
+    if (st.sway_leg != j) {
+      if (!guard_sway_direction(m.legs, st.leg_state, j, st.sway_dir_x, st.sway_dir_z)) {
+        halt(st, tx, j, FaultReason::kSupportLost, kNoJoint, 0.0, sm);
+        return false;
+      }
+      st.sway_leg = j;
+      st.sway_left = c.sway_length;
+      ++st.sways;
+    }
+    // The lift waits: φ holds, the body sways this round.
+    const double step = std::fmin(c.sway_speed * b.dt, st.sway_left);
+    st.sway_left -= step;
+    b.phi = phi_before;
+    st.gait.phi = phi_before;
+    st.guard_phi = phi_before;
+    b.I.vx = st.sway_dir_x * step / b.dt;
+    b.I.vz = st.sway_dir_z * step / b.dt;
+    b.I.wy = 0.0;
+    return true;
+  }
+  return true;
+}
+
+/// One brain tick of the transition.
+inline void degrade_step(const BrainNodeModel& m, BrainNodeState& st, Transport& tx) noexcept {
+  const BrainNodeConfig& c = m.config;
+  const int g = st.parked_leg;
+  const double resend = c.control_dt * c.control_per_gait;
+  SendUpdateMsg su{};
+  su.tick = static_cast<std::uint32_t>(st.ticks);
+  send_message(tx, kBrainEndpoint, kAllLegs, su);
+  if (since(st.t_stage, st.now) > c.transition_timeout) {
+    int late = g;
+    if (st.degrade == DegradeStage::kPausing) {
+      for (LegNumber n : kLegNumbers) {
+        const LegStateMsg& r = st.leg_state[n.slot().index()];
+        if (!(r.mode == LegMode::kPaused && r.support)) {
+          late = n.value();
+          break;
+        }
+      }
+    } else if (st.degrade == DegradeStage::kStepping && st.step_index < 5) {
+      late = (g + (st.step_index == 0 ? 0 : st.step_index == 1 ? 4 : st.step_index - 1)) % 6 + 1;
+    }
+    halt(st, tx, late, FaultReason::kLegNoAnswer);
+    return;
+  }
+  // The gap's neighbours first, then round the ring.
+  const std::array<int, 5> order{g % 6 + 1, (g + 4) % 6 + 1, (g + 1) % 6 + 1, (g + 2) % 6 + 1, (g + 3) % 6 + 1};
+  switch (st.degrade) {
+    case DegradeStage::kPausing: {
+      bool all = true;
+      for (LegNumber n : kLegNumbers) {
+        const LegStateMsg& r = st.leg_state[n.slot().index()];
+        if (!(r.mode == LegMode::kPaused && r.support)) all = false;  // the faulty leg too: its screws lower it
+      }
+      if (!all) {
+        if (since(st.t_request, st.now) >= resend - 1e-9) send_transition(st, tx, ModeRequest::kPause, g);
+        break;
+      }
+      st.degrade = DegradeStage::kStepping;
+      st.step_index = 0;
+      st.step_sent = st.step_seen = false;
+      st.t_stage = st.now;
+      [[fallthrough]];
+    }
+    case DegradeStage::kStepping: {
+      // Every healthy leg steps (its start foothold depends on its place in the five-leg
+      // sequence and the command: leg_transition.hpp, five_leg_start_foothold).
+      if (st.step_index < 5 && !st.step_sent) {
+        const int j = order[static_cast<std::size_t>(st.step_index)];
+        const SupportView v = support_without(m, st, j);
+        st.transition_min_margin = std::fmin(st.transition_min_margin, v.margin);
+        if (!(v.margin >= c.transition_margin) || v.feet_down < 3) {
+          halt(st, tx, j, FaultReason::kSupportLost, kNoJoint, 0.0, v.margin);
+          st.halt.feet_down = v.feet_down;
+          return;
+        }
+        send_transition(st, tx, ModeRequest::kStep, j);
+        st.step_sent = true;
+        st.step_seen = false;
+        st.t_stage = st.now;
+      }
+      if (st.step_sent) {
+        const int j = order[static_cast<std::size_t>(st.step_index)];
+        const LegStateMsg& r = st.leg_state[static_cast<std::size_t>(j - 1)];
+        if (r.mode == LegMode::kStepping) st.step_seen = true;
+        if (st.step_seen && r.mode == LegMode::kPaused && r.support) {
+          st.step_sent = false;
+          ++st.step_index;
+          st.t_stage = st.now;
+        } else if (!st.step_seen && since(st.t_request, st.now) >= resend - 1e-9) {
+          send_transition(st, tx, ModeRequest::kStep, j);  // idempotent: a lost frame is not fatal
+        }
+        break;
+      }
+      // Every foot on its start foothold: park the faulty leg, five feet down.
+      const SupportView v = support_without(m, st, g);
+      st.transition_min_margin = std::fmin(st.transition_min_margin, v.margin);
+      if (!(v.margin >= c.transition_margin) || v.feet_down < 3) {
+        halt(st, tx, g, FaultReason::kSupportLost, kNoJoint, 0.0, v.margin);
+        st.halt.feet_down = v.feet_down;
+        return;
+      }
+      st.degrade = DegradeStage::kParking;
+      st.t_stage = st.now;
+      send_transition(st, tx, ModeRequest::kPark, g);
+      break;
+    }
+    case DegradeStage::kParking: {
+      const LegStateMsg& r = st.leg_state[static_cast<std::size_t>(g - 1)];
+      if (r.mode == LegMode::kParked) {
+        resume_on_five(st);
+        break;
+      }
+      if (r.mode != LegMode::kParking && since(st.t_request, st.now) >= resend - 1e-9)
+        send_transition(st, tx, ModeRequest::kPark, g);
+      break;
+    }
   }
 }
 
@@ -235,14 +512,14 @@ inline void close_round(const BrainNodeModel& m, BrainNodeState& st, Transport& 
   ++st.rounds;
   for (LegSlot s : kLegSlots) {
     const std::size_t k = s.index();
-    if (st.got[k]) {
+    if (st.got[k] || s.number().value() == st.parked_leg) {
       st.missed[k] = 0;
     } else {
       ++st.missed[k];
       ++st.estimates_missed;
     }
   }
-  gait::brain_collect(m.brain, st.gait, st.estimate, st.got);
+  gait::brain_collect(active_brain(m, st), st.gait, st.estimate, st.got);
   for (LegNumber n : kLegNumbers)
     if (st.missed[n.slot().index()] >= max_missed) {
       halt(st, tx, n.value(), FaultReason::kLegSilent);
@@ -250,14 +527,14 @@ inline void close_round(const BrainNodeModel& m, BrainNodeState& st, Transport& 
     }
 }
 
-inline void drain(BrainNodeState& st, Transport& tx) noexcept {
+inline void drain(const BrainNodeModel& m, BrainNodeState& st, Transport& tx) noexcept {
   constexpr int kMaxDrain = 64;  // bounded: ≥ 6 legs × the queue capacity
   for (int k = 0; k < kMaxDrain; ++k) {
     FaultMsg f{};
     if (!receive_message(tx, kBrainEndpoint, f)) break;
     if (const std::optional<LegNumber> n = leg_number(f.leg)) {
       st.last_heard[n->slot().index()] = st.now;
-      halt(st, tx, n->value(), f.reason, f.joint, f.time, f.value, f.detail);
+      on_leg_fault(m, st, tx, *n, f);
     }
   }
   for (int k = 0; k < kMaxDrain; ++k) {
@@ -321,7 +598,7 @@ inline void brain_node_update(const BrainNodeModel& m, BrainNodeState& st, hal::
   }
   st.now = now;
   ++st.ticks;
-  drain(st, tx);
+  drain(m, st, tx);
 
   switch (st.mode) {
     case BrainMode::kIdle:
@@ -379,7 +656,7 @@ inline void brain_node_update(const BrainNodeModel& m, BrainNodeState& st, hal::
       check_support(m, st, tx);
       if (st.mode == BrainMode::kWalking && c.silent_timeout > 0.0) {
         for (LegNumber n : kLegNumbers)
-          if (since(st.last_heard[n.slot().index()], now) > c.silent_timeout + 1e-9) {
+          if (n.value() != st.parked_leg && since(st.last_heard[n.slot().index()], now) > c.silent_timeout + 1e-9) {
             halt(st, tx, n.value(), FaultReason::kLegSilent);
             break;
           }
@@ -393,6 +670,9 @@ inline void brain_node_update(const BrainNodeModel& m, BrainNodeState& st, hal::
     case BrainMode::kHalted:
       if (since(st.t_halt_sent, now) >= c.halt_resend - 1e-9) send_halt(st, tx);
       break;
+    case BrainMode::kDegrading:
+      degrade_step(m, st, tx);
+      break;
   }
 
   if (st.mode == BrainMode::kWalking) {
@@ -401,7 +681,10 @@ inline void brain_node_update(const BrainNodeModel& m, BrainNodeState& st, hal::
     if (st.mode == BrainMode::kWalking && now >= st.t_next_round) {
       if (st.round_open) close_round(m, st, tx, c.max_missed_rounds);  // deadline ≥ period
       if (st.mode == BrainMode::kWalking) {
-        const gait::GaitBroadcast b = gait::brain_step(m.brain, st.gait, raw);
+        gait::GaitBroadcast b = gait::brain_step(active_brain(m, st), st.gait, raw);
+        // Walking on five legs, the lift-off guard may hold φ and sway the body, or halt (the
+        // legs take the halt before this broadcast: it comes first in their queues).
+        if (st.five_legs) five_leg_guard(m, st, tx, b);
         GaitBroadcastMsg g{};
         g.vx = b.I.vx;
         g.vz = b.I.vz;

@@ -48,6 +48,12 @@ inline double ground_search_height_rate(double gain, double max_rate, double y_s
 /// transfer foot not yet lifted off is; elsewhere (on a stand, or without a search) the
 /// gait's support phase.
 inline bool reported_support(const LegNodeModel& m, const LegNodeState& st, bool contact) noexcept {
+  // The five-leg transition (leg_transition.hpp): a paused or stepping foot is down once it
+  // has landed (on the ground: its switch held closed) and is braked there — a braked foot
+  // on the ground carries the body when it leans that way, though its switch may flicker
+  // under a light load; a parking or parked one never.
+  if (st.mode == LegMode::kPaused || st.mode == LegMode::kStepping) return st.transition_down;
+  if (st.mode == LegMode::kParking || st.mode == LegMode::kParked) return false;
   return st.mode == LegMode::kWalking && ground_search_enabled(m.config) ? contact : st.gait.phase.support;
 }
 

@@ -50,6 +50,7 @@
 /// transport); `LegNode` wraps it with the HAL read/write.  Real-time safe: no allocation,
 /// no exceptions, no locks, bounded loops (message drains are bounded by the queue
 /// capacity).  `make_leg_node_model` runs at configuration and may allocate.
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -62,6 +63,7 @@
 #include "hexplorer/control/leg_node_state.hpp"
 #include "hexplorer/control/leg_position_control.hpp"
 #include "hexplorer/control/leg_standing.hpp"
+#include "hexplorer/control/leg_transition.hpp"
 #include "hexplorer/control/leg_walking.hpp"
 #include "hexplorer/control/messages.hpp"
 #include "hexplorer/control/transport.hpp"
@@ -94,6 +96,11 @@ inline void handle_messages(const LegNodeModel& m, LegNodeState& st, const hal::
       case ModeRequest::kEStopReset:
         extra.estop_reset = true;
         break;
+      case ModeRequest::kPause:
+      case ModeRequest::kStep:
+      case ModeRequest::kPark:
+        transition_request(m, st, mc);
+        break;
     }
   }
   for (int k = 0; k < kMaxDrain; ++k) {
@@ -121,7 +128,9 @@ inline void handle_messages(const LegNodeModel& m, LegNodeState& st, const hal::
     have = true;
   }
   if (!have) return;
-  if (st.mode == LegMode::kReady) start_walking(m, st);
+  st.last_alpha = b.alpha;
+  // A paused leg walks on with the broadcast (the five-leg gait: LegNode picks the model).
+  if (st.mode == LegMode::kReady || st.mode == LegMode::kPaused) start_walking(m, st);
   if (st.mode != LegMode::kWalking) return;
   walking_broadcast_step(m, st, s, b, tx);
 }
@@ -151,8 +160,9 @@ inline hal::LegCommands leg_node_update(const LegNodeModel& m, LegNodeState& st,
   for (std::size_t j = 0; j < 3; ++j)
     st.v_meas[j] = edge_kalman_step(m.estimator[j], st.estimator[j], t_s, static_cast<std::int64_t>(s.counts[j]));
 
-  // The encoder watch judges the period just ended, driven by the previous commands.
-  if (st.mode != LegMode::kFaulted) {
+  // The encoder watch judges the period just ended, driven by the previous commands.  Not
+  // on the faulty leg of the five-leg transition: its hip encoder is the dead one.
+  if (st.mode != LegMode::kFaulted && !hip_dead(m, st)) {
     const EncoderVerdict v = encoder_watch_step(m.watch, st, s, st.commands, st.v_reference, dt, c.encoder_watch);
     if (v.dead()) leg_node_fault(m, st, tx, FaultReason::kEncoder, static_cast<std::uint8_t>(v.joint), v.value);
   }
@@ -161,7 +171,8 @@ inline hal::LegCommands leg_node_update(const LegNodeModel& m, LegNodeState& st,
   // start).
   if (st.homed) {
     joints_from_counts(m, st, s);
-    const bool used = st.mode == LegMode::kStanding || st.mode == LegMode::kWalking || st.mode == LegMode::kReady;
+    const bool used = st.mode == LegMode::kStanding || st.mode == LegMode::kWalking || st.mode == LegMode::kReady ||
+                      transition_mode(st.mode);
     if (readings_plausible(m, st, used, tx)) {
       const FkResult fk = forward_kinematics(m.geometry, st.q, st.kin, c.fk);
       if (!fk.converged() && used)
@@ -172,6 +183,7 @@ inline hal::LegCommands leg_node_update(const LegNodeModel& m, LegNodeState& st,
   hal::LegCommands extra;  // flags requested by messages (E-stop reset)
   extra.brake = true;
   if (st.mode != LegMode::kFaulted) handle_messages(m, st, s, tx, extra);
+  else faulted_messages(m, st, tx);
 
   // Safety checks.
   check_switches(m, st, s, tx);
@@ -185,6 +197,10 @@ inline hal::LegCommands leg_node_update(const LegNodeModel& m, LegNodeState& st,
     case LegMode::kHoming: cmd = homing_step(m, st, s, tx); break;
     case LegMode::kStanding: cmd = standing_step(m, st, s, tx); break;
     case LegMode::kWalking: cmd = walking_step(m, st, s, dt, tx); break;
+    case LegMode::kPaused:
+    case LegMode::kStepping:
+    case LegMode::kParking:
+    case LegMode::kParked: cmd = transition_step(m, st, s, dt); break;
     default: break;  // unhomed, homed, ready, halted, faulted: braked
   }
   if (st.mode == LegMode::kFaulted || st.mode == LegMode::kHalted) cmd = braked();
@@ -221,14 +237,37 @@ class LegNode {
   /// One cycle at `now` (`period` since the last).  A failed read or write faults the leg
   /// (kHardware); the component's own error handling has braked the backend by then.
   void tick(hal::Time now, hal::Duration period) noexcept {
+    const LegNodeModel& m = active_model();
     if (hw_->read(now, period, sensors_) != hal::ReturnType::kOk) {
       state_.now = now;
-      leg_node_fault(*model_, state_, *tx_, FaultReason::kHardware);
+      leg_node_fault(m, state_, *tx_, FaultReason::kHardware);
       return;
     }
-    const hal::LegCommands cmd = leg_node_update(*model_, state_, sensors_, now, *tx_);
+    const hal::LegCommands cmd = leg_node_update(m, state_, sensors_, now, *tx_);
     if (hw_->write(now, period, cmd) != hal::ReturnType::kOk)
-      leg_node_fault(*model_, state_, *tx_, FaultReason::kHardware);
+      leg_node_fault(m, state_, *tx_, FaultReason::kHardware);
+  }
+
+  /// This leg's gait model with leg `parked` (1..6) out and ring sense σ = ±1 (the
+  /// five-leg plan's, parked_sense σ): from a pause for that leg on the node runs on its
+  /// model with this gait (leg_transition.hpp).  Not set: that pause keeps the six-leg gait.
+  /// Not real time; between ticks.
+  void set_five_leg_gait(int parked, int sense, const gait::LegGaitModel& gait) noexcept {
+    if (parked < 1 || parked > 6) return;
+    const std::size_t g = static_cast<std::size_t>(parked - 1), si = sense < 0 ? 1 : 0;
+    five_gait_[g][si] = gait;
+    five_set_[g][si] = true;
+  }
+  /// The model the node runs on now: its model, with the five-leg gait of its pause (a copy
+  /// made each tick, so a model changed between steps carries over; no allocation).
+  const LegNodeModel& active_model() noexcept {
+    const int g = state_.parked_leg;
+    if (g < 1 || g > 6) return *model_;
+    const std::size_t gi = static_cast<std::size_t>(g - 1), si = state_.parked_sense < 0 ? 1 : 0;
+    if (!five_set_[gi][si]) return *model_;
+    five_model_ = *model_;
+    five_model_.gait = five_gait_[gi][si];
+    return five_model_;
   }
 
   /// A node that has not ticked, on a leg standing at its start pose: reads the sensors at
@@ -248,6 +287,9 @@ class LegNode {
   const LegNodeModel* model_;
   hal::LegHardwareComponent* hw_;
   Transport* tx_;
+  std::array<std::array<gait::LegGaitModel, 2>, 6> five_gait_{};  ///< [parked − 1][σ < 0]
+  std::array<std::array<bool, 2>, 6> five_set_{};
+  LegNodeModel five_model_{};
   LegNodeState state_{};
   hal::LegSensors sensors_{};
 };

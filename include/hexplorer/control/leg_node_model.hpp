@@ -75,6 +75,11 @@ struct LegNodeConfig {
   double contact_search_depth = 0.01;
   // Brain link.
   double brain_timeout = 0.35;  ///< no broadcast this long while walking → halt [s]
+  /// The five-leg transition (leg_transition.hpp): the foot speed U of its steps (peak
+  /// 2.5 U, as the gait's transfers peak at 2.5 U_max) and of the park [m/s] — the gait's
+  /// U_max (the sims set it) — and how long a move may overrun before the leg stops it [s].
+  double transition_speed = 0.025;
+  double transition_timeout = 2.0;
   double fault_repeat = 0.1;    ///< fault report repeat period [s]
   double heartbeat_period = 0.1;
   // Support position feedback: the foot tracks the integral of eq. 3.26 from where the
@@ -185,6 +190,9 @@ inline bool make_leg_node_model(const LegModel& leg, const gait::LegGaitModel& g
   if (!(cfg.contact_search_depth >= 0.0 && cfg.contact_search_depth <= kMaxContactSearchDepth))
     return fail("contact_search_depth " + std::to_string(cfg.contact_search_depth) + " m outside [0, " +
                 std::to_string(kMaxContactSearchDepth) + "]");
+  if (!(cfg.transition_speed > 0.0 && cfg.transition_speed <= 0.1) || !(cfg.transition_timeout > 0.0))
+    return fail("transition_speed " + std::to_string(cfg.transition_speed) +
+                " m/s outside (0, 0.1], or transition_timeout not positive");
   std::string w;
   if (!make_encoder_watch_model(encoder_watch_config(cfg), {leg.screw1, leg.screw2, leg.hip}, ff, cfg.motor_tau,
                                 m.watch, &w))

@@ -87,6 +87,17 @@ struct LegNodeState : EncoderWatchState {
   hal::LegCommands commands{};  ///< what the last update returned
   std::uint32_t heartbeat_counter = 0;
   std::uint64_t ticks = 0;
+
+  // The five-leg transition (leg_transition.hpp).
+  double last_alpha = 0.0;  ///< α of the last broadcast [rad]
+  int parked_leg = 0;       ///< the leg the gait walks without (0: six legs); picks the model (LegNode)
+  int parked_sense = 1;     ///< the five-leg ring's sense σ for that leg
+  bool transition_down = false;  ///< paused or stepping: the foot is down, braked
+  double transition_contact_time = 0.0;  ///< how long its contact switch has been closed [s]
+  Vec3<double> transition_from = Vec3<double>::Zero(), transition_via = Vec3<double>::Zero(),
+               transition_to = Vec3<double>::Zero();  ///< the move's path, {L} [m]
+  double transition_s = 0.0;         ///< its progress (stepping: [0, 1]; parking: metres)
+  double transition_duration = 0.0;  ///< a step's duration [s]
 };
 
 namespace detail_node {

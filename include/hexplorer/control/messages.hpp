@@ -8,7 +8,8 @@
 ///   brain → legs   GaitBroadcastMsg {I, α, β, φ, dt, direction, tick}      10 Hz
 ///                  SendUpdateMsg    "send update": reply with LegStateMsg
 ///                  HomeCommandMsg   home this leg (§2.2.4), one leg at a time (§5.1)
-///                  ModeChangeMsg    stand / walk / halt (safe halt) / reset E-stop latch
+///                  ModeChangeMsg    stand / walk / halt (safe halt) / reset E-stop latch /
+///                                   the five-leg transition's pause, step and park
 ///                  HeartbeatMsg     the brain is alive (and its mode)
 ///   legs → brain   PhaseEstimateMsg φ_i for broadcast `tick` (§5.1)
 ///                  LegStateMsg      joints, foot, support/transfer, switches, mode
@@ -145,6 +146,11 @@ enum class LegMode : std::uint8_t {
   kWalking,      ///< the gait: support velocity / transfer position control
   kHalted,       ///< safe halt (brain's order, or the brain fell silent): braked
   kFaulted,      ///< a fault of this leg: braked, no phase estimates, fault reported
+  // The five-leg transition (leg_transition.hpp; docs/gait.md "Walking on five legs").
+  kPaused,       ///< the gait stopped: the foot down (a transfer foot lowered), braked
+  kStepping,     ///< a transition step onto the five-leg start foothold (position control)
+  kParking,      ///< the faulty leg lifting clear with its screws, the hip still
+  kParked,       ///< the faulty leg held clear of the ground, braked
 };
 
 constexpr const char* to_string(LegMode m) noexcept {
@@ -157,6 +163,10 @@ constexpr const char* to_string(LegMode m) noexcept {
     case LegMode::kWalking: return "walking";
     case LegMode::kHalted: return "halted";
     case LegMode::kFaulted: return "faulted";
+    case LegMode::kPaused: return "paused";
+    case LegMode::kStepping: return "stepping";
+    case LegMode::kParking: return "parking";
+    case LegMode::kParked: return "parked";
   }
   return "?";
 }
@@ -167,6 +177,10 @@ enum class ModeRequest : std::uint8_t {
   kWalk = 1,      ///< ready → follow the broadcasts (a broadcast also starts it)
   kHalt = 2,      ///< safe halt: brake every motor now (support feet hold: the screws self-lock)
   kEStopReset = 3,  ///< reset the E-stop latch (honoured by the HAL only with the line inactive)
+  /// The five-leg transition (`leg`: the faulty leg, whose gait the others take up):
+  kPause = 4,     ///< walking → stop the gait, every foot down, braked
+  kStep = 5,      ///< `leg` steps onto its five-leg start foothold, then pauses again
+  kPark = 6,      ///< `leg` (faulted, able to lift) lifts clear with its screws and holds
 };
 
 // ------------------------------------------------------------------ brain → legs

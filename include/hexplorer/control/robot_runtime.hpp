@@ -46,6 +46,7 @@
 #include "hexplorer/control/leg_node.hpp"
 #include "hexplorer/control/messages.hpp"
 #include "hexplorer/control/transport.hpp"
+#include "hexplorer/gait/five_leg_models.hpp"
 #include "hexplorer/gait/gait_builder.hpp"
 #include "hexplorer/hal/leg_hardware.hpp"
 #include "hexplorer/hal/leg_hardware_component.hpp"
@@ -77,12 +78,14 @@ struct RobotRuntimeConfig {
   /// Whether leg slot `slot`'s motors are held (commanded brake or E-stop latch), for
   /// `all_braked_time`.  Unset: what the leg node last commanded and sensed.
   std::function<bool(LegSlot slot)> braked;
+  /// The five-leg gaits (make_five_leg_plans), built when brain.on_leg_fault is walk-on.
+  gait::FiveLegConfig five_leg{};
 };
 
 /// The halt in words: "leg L: reason[: detail][, joint J][ (figure V)]", or for a loss of
 /// support "brain: reason: S_M M over the N feet down" / "...: N feet down".  Not real time.
 inline std::string describe_halt(const HaltReport& h) {
-  if (h.reason == FaultReason::kSupportLost) {
+  if (h.reason == FaultReason::kSupportLost && h.leg == 0) {
     char why[160];
     if (h.feet_down < 3)
       std::snprintf(why, sizeof why, "brain: %s: %d feet down", to_string(h.reason), h.feet_down);
@@ -100,6 +103,17 @@ inline std::string describe_halt(const HaltReport& h) {
     char figure[48];
     std::snprintf(figure, sizeof figure, " (figure %.3g)", h.value);
     s += figure;
+  }
+  if (h.reason == FaultReason::kSupportLost) {  // a lift the five-leg transition refused
+    char figure[64];
+    std::snprintf(figure, sizeof figure, ": lifting it would leave S_M %.3f", h.value);
+    s += figure;
+  }
+  if (h.parked_leg != 0) {
+    char parked[96];
+    std::snprintf(parked, sizeof parked, " (leg %d parked after its hip-encoder fault %.2f s before)", h.parked_leg,
+                  h.time - h.parked_since);
+    s += h.parked_leg == h.leg ? std::string(" while changing to five legs") : std::string(parked);
   }
   return s;
 }
@@ -150,6 +164,11 @@ class RobotRuntime {
     brain_model_.brain = gait_.brain;
     brain_model_.config = config.brain;
     brain_model_.legs = brain_leg_frames(gait_.legs, gait_.r_max);
+    brain_model_.five_leg = {};
+    if (config.brain.on_leg_fault == LegFaultPolicy::kWalkOn) {
+      std::string e;
+      if (!make_five_leg_models(&e)) return fail(0, e);
+    }
     brain_node_reset(brain_model_, brain_);
     brain_enabled_ = config.brain_enabled;
     leg_enabled_.fill(true);
@@ -265,6 +284,34 @@ class RobotRuntime {
 
  private:
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  /// The five-leg plans: each leg's gait in each plan and ring sense (the nodes switch to
+  /// one at a pause: LegNode::set_five_leg_gait), the brain's part of each plan.  Not real
+  /// time.
+  bool make_five_leg_models(std::string* why) {
+    std::array<gait::FiveLegPlan, 6> plans{};
+    std::string e;
+    if (!gait::make_five_leg_plans(robot_, gait_, config_.five_leg, plans, &e)) {
+      if (why != nullptr) *why = e;
+      return false;
+    }
+    for (LegSlot s : kLegSlots) {
+      const std::size_t k = s.index();
+      for (std::size_t g = 0; g < 6; ++g)
+        for (int sense : {1, -1}) {
+          gait::LegGaitModel gm = plans[g].models.legs[k];
+          gm.parked_sense = sense;
+          legs_[k]->set_five_leg_gait(static_cast<int>(g) + 1, sense, gm);
+        }
+    }
+    for (std::size_t g = 0; g < 6; ++g) {
+      BrainFiveLeg& b = brain_model_.five_leg[g];
+      b.valid = true;
+      b.brain = plans[g].models.brain;
+    }
+    brain_model_.config.transition_margin = config_.five_leg.margin_threshold;
+    return true;
+  }
+
   bool braked(LegSlot s) const noexcept {
     if (config_.braked) return config_.braked(s);
     const LegNode& l = *legs_[s.index()];

@@ -143,6 +143,8 @@ class PlantSimulation final : public Simulation {
   const gait::GaitModels& gait_models() const override { return gait_; }
   const gait::BrainState& gait_state() const override { return runtime_.brain().gait; }
   bool motor_telemetry() const override { return true; }
+  /// With walk-on and a hip-encoder fault: the brain may park a leg (node_degraded.hpp).
+  bool legs_active_telemetry() const override;
   bool has_ground() const override { return false; }
   /// seed, u_max, homing_time, bring_up_time, first_fault_time, all_braked_time,
   /// injected_faults, world (world_json).

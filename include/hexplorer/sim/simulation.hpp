@@ -97,8 +97,9 @@ struct SimulationOptions {
   double u_max = 0.025;            ///< plant, bullet: transfer-foot speed U_max [m/s]
   bool homing_telemetry = true;    ///< plant, bullet: pass the bring-up rows (t < 0)
   std::vector<PlantFault> faults;  ///< kinematic, plant, bullet
-  /// kinematic: a fault that leaves the leg able to lift parks it and walks on five legs
-  /// (walk-on) or halts (halt); plant, bullet: they halt.
+  /// A fault that leaves the leg able to lift parks it and walks on five legs (walk-on) or
+  /// halts (halt); kinematic: its own transition, plant and bullet: the brain's
+  /// (brain_node.hpp, BrainNodeConfig::on_leg_fault).
   control::LegFaultPolicy on_leg_fault = control::LegFaultPolicy::kWalkOn;
   WorldOptions world;              ///< what the backend honours of it (world.hpp); it refuses the rest
   Start start = Start::kBringUp;   ///< plant, bullet (kinematic: it starts standing either way)
@@ -119,6 +120,7 @@ std::unique_ptr<Simulation> make_node_simulation(const RobotModel& robot, const 
   c.u_max = options.u_max;
   c.homing_telemetry = options.homing_telemetry;
   c.faults = options.faults;
+  c.brain.on_leg_fault = options.on_leg_fault;
   c.world_settings = options.world;
   c.start = options.start;
   auto s = std::make_unique<Sim>();
