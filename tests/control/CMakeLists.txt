@@ -21,3 +21,5 @@ hexplorer_test(test_fault_paths SOURCES test_fault_paths.cpp
   LIBS hexplorer::plant hexplorer::description hexplorer::gait LABELS unit)
 hexplorer_test(test_robot_runtime SOURCES test_robot_runtime.cpp
   LIBS hexplorer::plant hexplorer::description hexplorer::gait LABELS unit)
+hexplorer_test(test_five_leg_transition SOURCES test_five_leg_transition.cpp
+  LIBS hexplorer::plant hexplorer::description hexplorer::gait LABELS unit)

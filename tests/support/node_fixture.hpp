@@ -70,6 +70,8 @@ struct Rig {
   /// Optional: run each step at time t before the legs tick, and after (a remote-I/O board
   /// samples before the legs read and applies their commands after they write).
   std::function<void(hal::Time)> before_legs, after_legs;
+  /// The brain's configuration (the five-leg policy: on_leg_fault).
+  control::BrainNodeConfig brain_config{};
 
   /// Builds everything; false with the reason.
   bool init(const plant::PlantConfig& pc = {}, const control::LegNodeConfig& lc = {},
@@ -87,6 +89,8 @@ struct Rig {
     plant->set_on_stand();
     control::RobotRuntimeConfig rc;
     rc.leg = lc;
+    rc.leg.transition_speed = u_max;
+    rc.brain = brain_config;
     rc.transport = tx.get();
     rc.hardware = [this](LegSlot slot) {
       return make_hardware ? make_hardware(*plant, slot) : std::make_unique<plant::PlantLegHardware>(*plant, slot);

@@ -179,6 +179,8 @@ struct BrainNodeState {
   double transition_min_margin = std::numeric_limits<double>::infinity();  ///< smallest S_M at its lift-offs
   int five_sense = 1;          ///< the five-leg ring's sense σ (the legs take it from the same heading)
   double guard_phi = 0.0;      ///< φ of the last five-leg broadcast
+  double guard_rate = 0.0;     ///< its smoothed rate [1/s]
+  int lift_wait = 0;           ///< rounds a lift has waited for the other feet
   int sway_leg = 0;            ///< the leg a sway makes room to lift (0: none)
   double sway_dir_x = 0.0, sway_dir_z = 0.0, sway_left = 0.0;
   int sways = 0;
@@ -349,15 +351,33 @@ inline bool five_leg_guard(const BrainNodeModel& m, BrainNodeState& st, Transpor
   const double phi_before = st.guard_phi;
   st.guard_phi = b.phi;
   if (!(b.phi > phi_before)) return true;
+  // The phase rate, smoothed over the rounds (a single round's step can be a sliver, or a
+  // leg's jump to its boundary).
+  const double rate_now = (b.phi - phi_before) / b.dt;
+  st.guard_rate = st.guard_rate > 0.0 ? 0.8 * st.guard_rate + 0.2 * rate_now : rate_now;
   for (int j = 1; j <= 6; ++j) {
     if (j == g) continue;
     const double psi = gait::five_leg_relative_phase<double>(j, g, st.five_sense);
     const double before = gait::leg_phase(phi_before, psi), after = gait::leg_phase(b.phi, psi);
     if (!(before <= b.beta && (after > b.beta || after < before))) continue;
-    // Leg j lifts with this broadcast: its transfer lasts (1 − β) of a cycle at the phase
-    // rate granted, the COM travelling with the command meanwhile.
-    const double rate = (b.phi - phi_before) / b.dt;
-    const double t_transfer = rate > 0.0 ? (1.0 - b.beta) / rate : 0.0;
+    // Leg j lifts with this broadcast.  A foot still coming down (or reported so a round
+    // late) lands first: the lift waits, φ held, the body still — at most kMaxLiftWait rounds.
+    constexpr int kMaxLiftWait = 20;  // 2 s: the height loop lowers a late foot 10 cm in it
+    if (guard_feet(m.legs, st.leg_state, j).count < 4) {
+      if (++st.lift_wait > kMaxLiftWait) {
+        halt(st, tx, j, FaultReason::kSupportLost, kNoJoint, 0.0, 0.0);
+        return false;
+      }
+      b.phi = phi_before;
+      st.gait.phi = phi_before;
+      st.guard_phi = phi_before;
+      b.I.vx = b.I.vz = b.I.wy = 0.0;
+      return true;
+    }
+    st.lift_wait = 0;
+    // Its transfer lasts (1 − β) of a cycle at the phase rate, the COM travelling with the
+    // command meanwhile.
+    const double t_transfer = st.guard_rate > 0.0 ? (1.0 - b.beta) / st.guard_rate : 0.0;
     const double sm = guard_lift_margin(m.legs, st.leg_state, j, b.I.vx * t_transfer, b.I.vz * t_transfer);
     if (sm >= c.five_leg_lift_margin || (st.sway_leg == j && st.sway_left <= 0.0 && sm > 0.0)) {
       st.walk_min_lift_margin = std::fmin(st.walk_min_lift_margin, sm);
