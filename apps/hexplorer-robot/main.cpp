@@ -41,6 +41,8 @@
 
 #include "hexplorer/sim/command_schedule.hpp"
 #include "hexplorer/control/brain_node.hpp"
+#include "hexplorer/control/robot_runtime.hpp"
+#include "hexplorer/gait/five_leg_models.hpp"
 #include "hexplorer/gait/gait_builder.hpp"
 #include "hexplorer/description/robot_description.hpp"
 #include "hexplorer/can/socketcan_transport.hpp"
@@ -76,6 +78,7 @@ int main(int argc, char** argv) {
   cli::StopSignals::install();
   CLI::App app{"Hexplorer robot: the brain over SocketCAN"};
   std::string iface, commands_path, record_path, report_path, model_path = HEXPLORER_DEFAULT_MODEL;
+  std::string on_leg_fault_spec = "walk-on";
   double vx = 0.0, vz = 0.0, wy = 0.0, heave = 0.0, duration = 0.0, bring_up_timeout = 400.0;
   double u_max = 0.025, time_scale = 1.0;
   int priority = 80;
@@ -105,6 +108,10 @@ int main(int argc, char** argv) {
   app.add_option("--model", model_path, "robot description (URDF)")->check(CLI::ExistingFile);
   app.add_option("--u-max", u_max, "transfer-foot speed U_max of the gait [m/s] (the leg boards must agree)")
       ->check(finite_in(1e-3, sim::kMaxTransferSpeed, "m/s"))->capture_default_str();
+  app.add_option("--on-leg-fault", on_leg_fault_spec,
+                 "a fault that leaves the leg able to lift (a dead hip encoder) parks the leg and walks on five "
+                 "legs (walk-on) or halts (halt); every other fault halts")
+      ->check(CLI::IsMember({"halt", "walk-on"}))->capture_default_str();
   app.add_option("--time-scale", time_scale, "tests: the bring-up runs K times faster (legnode the same)")
       ->check(finite_in(1.0, 20.0))->capture_default_str();
   app.add_option("--priority", priority, "SCHED_FIFO priority")->check(integer_in(1, 99))->capture_default_str();
@@ -148,6 +155,14 @@ int main(int argc, char** argv) {
   }
   control::BrainNodeModel model;
   model.brain = gait.brain;
+  if (!control::parse_leg_fault_policy(on_leg_fault_spec, model.config.on_leg_fault))
+    return fail("--on-leg-fault wants halt or walk-on (got '" + on_leg_fault_spec + "')");
+  if (model.config.on_leg_fault == control::LegFaultPolicy::kWalkOn) {
+    std::array<gait::FiveLegPlan, 6> plans{};
+    const gait::FiveLegConfig five;
+    if (!gait::make_five_leg_plans(robot, gait, five, plans, &why)) return fail(why);
+    control::set_brain_five_leg(plans, five, model);
+  }
   model.legs = control::brain_leg_frames(gait.legs, gait.r_max);
   control::BrainNodeState brain;
   control::brain_node_reset(model, brain);

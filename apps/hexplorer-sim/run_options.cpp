@@ -112,9 +112,9 @@ void add_options(CLI::App& app, SimOptions& o, const std::vector<std::string>& b
                  "T:LEG:KIND, T seconds after the walk starts, LEG 1..6, KIND hip-encoder, "
                  "screw-encoder, l2-encoder, estop, estop-wire or silent (repeatable)");
   app.add_option("--on-leg-fault", o.on_leg_fault_spec,
-                 "kinematic: a fault that leaves the leg able to lift (hip-encoder) parks the leg and walks on "
-                 "five legs (walk-on, the default) or halts (halt); every other fault halts.  plant, bullet: "
-                 "they halt")
+                 "a fault that leaves the leg able to lift (hip-encoder) parks the leg and walks on five legs "
+                 "(walk-on, the default) or halts (halt); every other fault halts (kinematic: its own transition; "
+                 "plant, bullet: the brain's, docs/gait.md)")
       ->check(CLI::IsMember({"halt", "walk-on"}));
   app.add_option("--seed", o.seed, "plant: seed of the drive parameters and the power-on pose")
       ->check(integer_in(0, std::numeric_limits<std::int64_t>::max()));

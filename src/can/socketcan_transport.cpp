@@ -405,7 +405,7 @@ void SocketCanTransport::handle_from_leg(const can::MessageSpec& spec, std::uint
       m.source = leg;
       m.mode = h.mode;
       m.fault = enum_of<FaultReason>(h.fault);
-      if (h.mode <= static_cast<std::uint8_t>(LegMode::kFaulted)) p.mode = static_cast<LegMode>(h.mode);
+      if (h.mode <= static_cast<std::uint8_t>(LegMode::kParked)) p.mode = static_cast<LegMode>(h.mode);
       p.fault = m.fault;
       deliver(kBrainEndpoint, pack(leg, kBrainEndpoint, m));
       return;

@@ -20,6 +20,8 @@ hexplorer_test(test_bullet_walk SOURCES test_bullet_walk.cpp
                LIBS hexplorer::bullet hexplorer::description nlohmann_json::nlohmann_json LABELS sim)
 hexplorer_test(test_bullet_commands SOURCES test_bullet_commands.cpp
                LIBS hexplorer::bullet hexplorer::description LABELS sim)
+hexplorer_test(test_node_five_legs SOURCES test_node_five_legs.cpp
+               LIBS hexplorer::bullet hexplorer::sim hexplorer::description LABELS sim)
 if(TARGET hexplorer-sim)
   add_dependencies(test_bullet_walk hexplorer-sim)
   target_compile_definitions(test_bullet_walk PRIVATE HEXPLORER_SIM_APP="$<TARGET_FILE:hexplorer-sim>")

@@ -65,13 +65,13 @@ inline constexpr SignalSpec kEStop[] = {
 inline constexpr SignalSpec kFault[] = {
     {"reason", 0, 4, false, K::kEnum, 1, 0, 0, 12, false, ""},
     {"joint", 8, 4, false, K::kEnum, 1, 0, 0, 2, true, ""},  // 15: none
-    {"mode", 12, 4, false, K::kEnum, 1, 0, 0, 7, false, ""},
+    {"mode", 12, 4, false, K::kEnum, 1, 0, 0, 11, false, ""},  // control::LegMode
     {"value", 16, 32, false, K::kFloat32, 1, 0, -3.4e38, 3.4e38, false, ""},
     {"time", 48, 16, false, K::kScaled, 0.001, 0, 0, 65.535, false, "s"},
     {"detail", 4, 4, false, K::kEnum, 1, 0, 0, 6, false, ""},  // control::FaultDetail (kKinematics)
 };
 inline constexpr SignalSpec kModeChange[] = {
-    {"request", 0, 8, false, K::kEnum, 1, 0, 0, 3, false, ""},
+    {"request", 0, 8, false, K::kEnum, 1, 0, 0, 6, false, ""},  // control::ModeRequest
     {"leg", 8, 8, false, K::kEnum, 1, 0, 0, 6, false, ""},
     {"reason", 16, 8, false, K::kEnum, 1, 0, 0, 12, false, ""},
 };
@@ -304,7 +304,8 @@ struct Fault {
   double time = 0;  ///< [s]
   std::uint8_t detail = 0;  ///< which computation failed (control::FaultDetail), for kKinematics
 };
-/// MODE_CHANGE (brain → legs): stand/walk/halt/E-stop reset; the leg at fault and why.
+/// MODE_CHANGE (brain → legs): stand/walk/halt/E-stop reset, the five-leg transition's
+/// pause/step/park; the leg at fault (or to step, to park) and why.
 struct ModeChange { std::uint8_t request = 0, leg = 0, reason = 0; };
 /// GAIT_INPUT (brain → legs, 10 Hz): the filtered input I (eq. 3.1), horizontal part.
 struct GaitInput { std::uint8_t tick = 0; double vx = 0, vz = 0, wy = 0; };

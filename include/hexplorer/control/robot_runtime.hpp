@@ -78,7 +78,8 @@ struct RobotRuntimeConfig {
   /// Whether leg slot `slot`'s motors are held (commanded brake or E-stop latch), for
   /// `all_braked_time`.  Unset: what the leg node last commanded and sensed.
   std::function<bool(LegSlot slot)> braked;
-  /// The five-leg gaits (make_five_leg_plans), built when brain.on_leg_fault is walk-on.
+  /// The five-leg gaits (make_five_leg_plans), built when brain.on_leg_fault is walk-on or
+  /// the runtime is legs only.
   gait::FiveLegConfig five_leg{};
 };
 
@@ -116,6 +117,17 @@ inline std::string describe_halt(const HaltReport& h) {
     s += h.parked_leg == h.leg ? std::string(" while changing to five legs") : std::string(parked);
   }
   return s;
+}
+
+/// The brain's part of the five-leg plans (BrainNodeModel::five_leg) and the guard's
+/// margin, from `plans` (gait::make_five_leg_plans).  Not real time.
+inline void set_brain_five_leg(const std::array<gait::FiveLegPlan, 6>& plans, const gait::FiveLegConfig& c,
+                               BrainNodeModel& model) {
+  for (std::size_t g = 0; g < 6; ++g) {
+    model.five_leg[g].valid = true;
+    model.five_leg[g].brain = plans[g].models.brain;
+  }
+  model.config.transition_margin = c.margin_threshold;
 }
 
 class RobotRuntime {
@@ -165,7 +177,9 @@ class RobotRuntime {
     brain_model_.config = config.brain;
     brain_model_.legs = brain_leg_frames(gait_.legs, gait_.r_max);
     brain_model_.five_leg = {};
-    if (config.brain.on_leg_fault == LegFaultPolicy::kWalkOn) {
+    // The legs take the five-leg gaits whenever the brain may order them (walk-on; a
+    // legs-only runtime: the brain across the bus decides).
+    if (config.brain.on_leg_fault == LegFaultPolicy::kWalkOn || !config.brain_enabled) {
       std::string e;
       if (!make_five_leg_models(&e)) return fail(0, e);
     }
@@ -303,12 +317,7 @@ class RobotRuntime {
           legs_[k]->set_five_leg_gait(static_cast<int>(g) + 1, sense, gm);
         }
     }
-    for (std::size_t g = 0; g < 6; ++g) {
-      BrainFiveLeg& b = brain_model_.five_leg[g];
-      b.valid = true;
-      b.brain = plans[g].models.brain;
-    }
-    brain_model_.config.transition_margin = config_.five_leg.margin_threshold;
+    set_brain_five_leg(plans, config_.five_leg, brain_model_);
     return true;
   }
 

@@ -1,0 +1,128 @@
+// The five-leg degraded mode of the backends that run the nodes (control/leg_transition.hpp,
+// the brain's transition and five-leg guard; docs/gait.md "Walking on five legs", the node
+// backends): a hip encoder dies at 20 s of a 60 s walk from a standing start.
+//  - plant (legs swimming on the stand: S_M and the feet are the gait's, there is no body to
+//    travel): one fault per command kind — forward, crab, rotation — walks the rest of the
+//    run on five legs without a halt, S_M > 0 and ≥ 3 feet throughout, the parked leg never
+//    in support again; a second fault on five legs halts naming both legs;
+//  - Bullet: what holds there (docs/gait.md): the transition completes and the robot does not
+//    fall; the parked leg never touches the ground again.  (Its five-leg walk does not keep
+//    S_M > 0 yet: the far feet unload when a neighbour of the gap lifts.)
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hexplorer/bullet/bullet_simulation.hpp"
+#include "hexplorer/sim/plant_simulation.hpp"
+#include "shipped_model.hpp"
+
+namespace {
+
+using namespace hexplorer;
+using sim::PlantFault;
+using sim::PlantFaultKind;
+using sim::TelemetryRow;
+
+struct WalkRun {
+  std::vector<TelemetryRow> rows;
+  sim::Halt halt;
+  bool fell = false;
+  std::string report;  ///< the report fields, "key=value;" each
+};
+
+PlantFault hip(double t, int leg) { return PlantFault{t, LegNumber(leg), PlantFaultKind::kHipEncoder}; }
+
+WalkRun walk(sim::SimulationFactory make, sim::SimulationOptions o, const gait::BodyInputs& cmd, double duration) {
+  o.start = sim::Start::kStanding;
+  std::string why;
+  WalkRun r;
+  const std::unique_ptr<sim::Simulation> s = make(test::shipped_robot(), o, &why);
+  if (!s) {
+    ADD_FAILURE() << why;
+    return r;
+  }
+  const auto sink = [&](const TelemetryRow& row) {
+    if (row.t >= 0.0) r.rows.push_back(row);
+  };
+  while (s->time() + 1e-9 < duration && !s->halt().halted && !s->fell()) s->gait_tick(cmd, sink);
+  r.halt = s->halt();
+  r.fell = s->fell();
+  for (const sim::ReportField& f : s->report_fields()) r.report += f.key + "=" + f.json + ";";
+  return r;
+}
+
+/// The first row walking on five legs (legs_active 5), or null.
+const TelemetryRow* five_from(const WalkRun& r) {
+  for (const TelemetryRow& row : r.rows)
+    if (row.legs_active == 5) return &row;
+  return nullptr;
+}
+
+struct Case {
+  const char* name;
+  gait::BodyInputs I;
+  int leg;
+};
+
+TEST(NodeFiveLegs, OnThePlantOneFaultPerCommandKindWalksOnFiveLegsWithAMarginAndThreeFeet) {
+  const Case cases[] = {{"forward", {0.01, 0.0, 0.0, 0.0}, 2},
+                        {"crab 90 deg", {0.0, 0.01, 0.0, 0.0}, 5},
+                        {"rotation", {0.0, 0.0, 0.05, 0.0}, 3}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    sim::SimulationOptions o;
+    o.faults = {hip(20.0, c.leg)};
+    const WalkRun r = walk(&sim::make_plant_simulation, o, c.I, 60.0);
+    EXPECT_FALSE(r.halt.halted) << r.halt.reason;
+    const TelemetryRow* five = five_from(r);
+    ASSERT_NE(five, nullptr) << "never walked on five legs";
+    EXPECT_LT(five->t, 50.0);
+    double sm = 1e9;
+    int feet = 6;
+    for (const TelemetryRow& row : r.rows) {
+      sm = std::min(sm, row.stability_margin);
+      int n = 0;
+      for (const sim::LegTelemetry& l : row.legs) n += l.support;
+      feet = std::min(feet, n);
+      if (row.t >= five->t) {
+        EXPECT_EQ(row.parked_leg, c.leg);
+        EXPECT_FALSE(row.legs[static_cast<std::size_t>(c.leg - 1)].support) << "t = " << row.t;
+      }
+    }
+    EXPECT_GT(sm, 0.0);
+    EXPECT_GE(feet, 3);
+    EXPECT_NE(r.report.find("legs_active=5;"), std::string::npos) << r.report;
+    EXPECT_NE(r.report.find("\"kind\":\"hip-encoder\""), std::string::npos) << r.report;
+  }
+}
+
+TEST(NodeFiveLegs, OnThePlantASecondFaultOnFiveLegsHaltsNamingBothLegs) {
+  sim::SimulationOptions o;
+  o.faults = {hip(20.0, 5), hip(50.0, 2)};
+  const WalkRun r = walk(&sim::make_plant_simulation, o, gait::BodyInputs{0.0, 0.01, 0.0, 0.0}, 60.0);
+  ASSERT_NE(five_from(r), nullptr);
+  ASSERT_TRUE(r.halt.halted);
+  EXPECT_NE(r.halt.reason.find("leg 2: "), std::string::npos) << r.halt.reason;
+  EXPECT_NE(r.halt.reason.find("leg 5 parked"), std::string::npos) << r.halt.reason;
+}
+
+TEST(NodeFiveLegs, OnBulletTheTransitionCompletesWithoutAFallAndTheParkedFootStaysUp) {
+  sim::SimulationOptions o;
+  o.gait = bullet::physics_gait_config();
+  o.u_max = bullet::BulletSimulationConfig{}.u_max;
+  o.faults = {hip(20.0, 5)};
+  const WalkRun r = walk(&bullet::make_bullet_simulation, o, gait::BodyInputs{0.01, 0.0, 0.0, 0.0}, 40.0);
+  EXPECT_FALSE(r.fell);
+  const TelemetryRow* five = five_from(r);
+  ASSERT_NE(five, nullptr) << r.halt.reason;
+  EXPECT_LT(five->t, 32.0) << "the transition at U_max 5 cm/s: measured 8.1-9.5 s";
+  for (const TelemetryRow& row : r.rows)
+    if (row.t >= five->t) {
+      EXPECT_FALSE(row.legs[4].contact) << "t = " << row.t;
+    }
+}
+
+}  // namespace
