@@ -6,6 +6,8 @@
 ///     IDLE --home--> HOMING (legs one at a time, §5.1) --all homed--> STANDING (all legs to
 ///     the start pose) --all ready--> READY --walk--> WALKING
 ///     any mode --a leg fault report, a silent leg, no answer--> HALTED (terminal)
+///     WALKING --a dead hip encoder, walk-on--> DEGRADING (pause, steps, park: the five-leg
+///     transition below) --leg parked--> WALKING on five legs --a second fault--> HALTED
 ///
 /// A gait round n (one "gait cycle" here: the 10 Hz broadcast → collect iteration, NOT a
 /// kinematic cycle of φ, which lasts seconds to minutes at walking speeds):
