@@ -270,7 +270,8 @@ TEST(CanRange, EnumsOutsideTheirSetAreErrors) {
   const Frame before = f;
   EXPECT_EQ(encode(Fault{1, 13, 0, 0, 0.0F, 0.0}, f), Status::kInvalidValue);  // no reason 13
   EXPECT_EQ(encode(Fault{1, 0, 3, 0, 0.0F, 0.0}, f), Status::kInvalidValue);   // no joint 3
-  EXPECT_EQ(encode(ModeChange{4, 0, 0}, f), Status::kInvalidValue);
+  EXPECT_EQ(encode(ModeChange{7, 0, 0}, f), Status::kInvalidValue);  // requests 0–6 (6: park)
+  EXPECT_EQ(encode(Fault{1, 0, 0, 12, 0.0F, 0.0}, f), Status::kInvalidValue);  // leg modes 0–11 (11: parked)
   EXPECT_EQ(encode(SendUpdate{0, 0}, f), Status::kInvalidValue);
   EXPECT_EQ(encode(HomeCommand{7}, f), Status::kInvalidValue);
   EXPECT_EQ(encode(EStop{0, true, true}, f), Status::kInvalidValue);  // leg 0 is the brain
@@ -282,7 +283,9 @@ TEST(CanRange, EnumsOutsideTheirSetAreErrors) {
   EXPECT_EQ(decode(make(0x021, {0x0D, 0x00, 0, 0, 0, 0, 0, 0}), fault), Status::kBadValue);  // reason 13
   EXPECT_EQ(decode(make(0x021, {0x00, 0x03, 0, 0, 0, 0, 0, 0}), fault), Status::kBadValue);  // joint 3
   ModeChange mc;
-  EXPECT_EQ(decode(make(0x030, {0x04, 0x00, 0x00}), mc), Status::kBadValue);
+  EXPECT_EQ(decode(make(0x030, {0x07, 0x00, 0x00}), mc), Status::kBadValue);
+  EXPECT_EQ(decode(make(0x030, {0x06, 0x05, 0x00}), mc), Status::kOk);  // park leg 5
+  EXPECT_EQ(mc.request, 6);
 }
 
 TEST(CanRange, PhaseWrapsModulo4096CyclesAndUnwraps) {

@@ -60,8 +60,10 @@ fs::path binary_dir();
 std::string fmt_cmd(const fs::path& app, double t_inject, const fs::path& dir) {
   char t[32];
   std::snprintf(t, sizeof t, "%.2f", t_inject);
+  // --on-leg-fault halt: the library's default, which the simulation above runs on (the app's
+  // default, walk-on, parks the leg instead).
   return app.string() + " --backend plant --vx 0.01 --duration " + std::to_string(t_inject + 3.0) + " --inject-fault " +
-         t + ":5:hip-encoder --telemetry " + (dir / "telemetry.csv").string() + " --report " +
+         t + ":5:hip-encoder --on-leg-fault halt --telemetry " + (dir / "telemetry.csv").string() + " --report " +
          (dir / "report.json").string() + " --quiet";
 }
 #endif
