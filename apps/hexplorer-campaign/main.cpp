@@ -1,17 +1,19 @@
 // hexplorer-campaign: many simulations and how the controller fares over them
 // (docs/campaigns.md).
 //
-//   hexplorer-campaign generate --kind random|grid [options] -o runs.jsonl
+//   hexplorer-campaign generate --kind random|grid|schedule [options] -o runs.jsonl
 //   hexplorer-campaign run runs.jsonl --out DIR [--jobs N] [--time-limit S] [--telemetry] [--sim PATH]
 //   hexplorer-campaign run-one runs.jsonl --id ID --out DIR [--results FILE]
 //   hexplorer-campaign run-slice runs.jsonl --index K --count M --out DIR --results FILE
 //   hexplorer-campaign slurm runs.jsonl --out DIR [--partition P] [--max-parallel K] [--runs-per-task M]
 //                      [--time-limit S] [--mem MB] [--wait] [--dry-run]
-//   hexplorer-campaign summarize DIR [-o SUMMARY.md] [--plots DIR] [--worst N]
+//   hexplorer-campaign summarize DIR [-o SUMMARY.md] [--plots DIR] [--worst N] [--max-slip MM]
+//                      [--require-clean FRACTION]
 //   hexplorer-campaign compare DIR1 DIR2
 //
 // Exit status: 0 done (runs that fail are results, not errors); 1 the runner or a file
-// failed; 2 bad options or a bad manifest; 128 + signal when stopped by SIGINT/SIGTERM.
+// failed; 2 bad options or a bad manifest; 3 summarize: fewer clean runs than
+// --require-clean asks; 128 + signal when stopped by SIGINT/SIGTERM.
 #include <unistd.h>
 
 #include <algorithm>
@@ -140,9 +142,12 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   std::vector<std::string> world{"friction", "mass_scale", "payload", "drive_spread", "sensor_noise", "gravity"};
   std::string id_prefix;
-  auto* gen = app.add_subcommand("generate", "write a manifest: a grid of headings x speeds x yaw rates, or runs "
-                                             "drawn at random from --seed (docs/campaigns.md)");
-  gen->add_option("--kind", kind, "grid or random")->required()->check(CLI::IsMember({"grid", "random"}));
+  auto* gen = app.add_subcommand("generate", "write a manifest: a grid of headings x speeds x yaw rates, a grid of "
+                                             "heading changes and stops, or runs drawn at random from --seed "
+                                             "(docs/campaigns.md)");
+  gen->add_option("--kind", kind, "grid, schedule (every ordered pair of the grid's headings: the first, the "
+                                  "second, a stop, the first again, a quarter of the run each) or random")
+      ->required()->check(CLI::IsMember({"grid", "schedule", "random"}));
   gen->add_option("-o,--output", output, "the manifest to write (JSON Lines; - for standard output)")->required();
   gen->add_option("--backend", defaults.backend, "simulation backend of every run")
       ->capture_default_str()->check(CLI::IsMember(campaign::backends()));
@@ -151,21 +156,21 @@ int main(int argc, char** argv) {
   gen->add_option("--start", start, "bring-up (homing, then standing up) or standing")
       ->capture_default_str()->check(CLI::IsMember({"bring-up", "standing"}));
   gen->add_option("--fault", defaults.faults, "T:LEG:KIND given to every run (repeatable; plant and bullet)");
-  gen->add_option("--seed", seed, "grid: the seed of every run; random: the seed of the draws")
+  gen->add_option("--seed", seed, "grid, schedule: the seed of every run; random: the seed of the draws")
       ->capture_default_str()->check(cli::integer_in(0, std::numeric_limits<std::int64_t>::max()));
-  gen->add_option("--id-prefix", id_prefix, "ids are PREFIX + a zero-padded index (default grid- or random-)");
-  gen->add_option("--heading-step", grid.heading_step_deg, "grid: a heading every H degrees from 0")
+  gen->add_option("--id-prefix", id_prefix, "ids are PREFIX + a zero-padded index (default the kind and -)");
+  gen->add_option("--heading-step", grid.heading_step_deg, "grid, schedule: a heading every H degrees from 0")
       ->capture_default_str()->check(cli::finite_in(1.0, 360.0, "deg"));
-  gen->add_option("--speeds", grid.speeds, "grid: speeds, comma-separated")
+  gen->add_option("--speeds", grid.speeds, "grid, schedule: speeds, comma-separated")
       ->delimiter(',')->capture_default_str()->check(cli::finite_in(0.0, campaign::ranges::kSpeed.hi, "m/s"));
-  gen->add_option("--yaw-rates", grid.yaw_rates, "grid: yaw rates, comma-separated")
+  gen->add_option("--yaw-rates", grid.yaw_rates, "grid, schedule: yaw rates, comma-separated")
       ->delimiter(',')->capture_default_str()
       ->check(cli::finite_in(campaign::ranges::kYawRate.lo, campaign::ranges::kYawRate.hi, "rad/s"));
-  gen->add_option("--heave", grid.heave, "grid: body heave of every run")
+  gen->add_option("--heave", grid.heave, "grid, schedule: body heave of every run")
       ->capture_default_str()->check(cli::finite_in(campaign::ranges::kHeave.lo, campaign::ranges::kHeave.hi, "m"));
-  gen->add_option("--frictions", grid.frictions, "grid: world.friction values (default: not set)")
+  gen->add_option("--frictions", grid.frictions, "grid, schedule: world.friction values (default: not set)")
       ->delimiter(',')->check(cli::finite_in(campaign::ranges::kFriction.lo, campaign::ranges::kFriction.hi));
-  gen->add_option("--mass-scales", grid.mass_scales, "grid: world.mass_scale values (default: not set)")
+  gen->add_option("--mass-scales", grid.mass_scales, "grid, schedule: world.mass_scale values (default: not set)")
       ->delimiter(',')->check(cli::finite_in(campaign::ranges::kMassScale.lo, campaign::ranges::kMassScale.hi));
   gen->add_option("--runs", random.runs, "random: how many runs")
       ->capture_default_str()->check(cli::integer_in(1, 1000000));
@@ -275,6 +280,12 @@ int main(int argc, char** argv) {
   sum->add_option("--max-slip", max_slip_mm, "the clean rule's bound on the report's mean slip per step")
       ->capture_default_str()->check(cli::finite_in(0.0, 1000.0, "mm"));
 
+  double require_clean = 0.0;
+  sum->add_option("--require-clean", require_clean,
+                  "exit 3, listing the runs that are not clean, when fewer than this share of the runs are clean "
+                  "(1: every run; a folder without results never meets it)")
+      ->check(cli::finite_in(0.0, 1.0));
+
   CLI11_PARSE(app, argc, argv);
   std::string why;
 
@@ -282,11 +293,11 @@ int main(int argc, char** argv) {
     defaults.start = start == "standing" ? campaign::Start::kStanding : campaign::Start::kBringUp;
     std::vector<campaign::Run> runs;
     bool ok = false;
-    if (kind == "grid") {
+    if (kind == "grid" || kind == "schedule") {
       grid.run = defaults;
-      grid.run.id_prefix = id_prefix.empty() ? "grid-" : id_prefix;
+      grid.run.id_prefix = id_prefix.empty() ? kind + "-" : id_prefix;
       grid.seed = seed;
-      ok = campaign::generate_grid(grid, runs, &why);
+      ok = kind == "grid" ? campaign::generate_grid(grid, runs, &why) : campaign::generate_schedule_grid(grid, runs, &why);
     } else {
       random.run = defaults;
       random.run.id_prefix = id_prefix.empty() ? "random-" : id_prefix;
@@ -375,5 +386,14 @@ int main(int argc, char** argv) {
     so.plots = plots;
   }
   if (!write_output(summary_path, "--output", campaign::summary_markdown(results, so), &why)) return fail(why, 1);
-  return 0;
+  if (sum->get_option("--require-clean")->count() == 0) return 0;
+  const campaign::CleanCount clean = campaign::count_clean(results.results, so.rule);
+  const bool met = clean.meets(require_clean);
+  std::fprintf(stderr, "hexplorer-campaign: %s: %d of %d runs clean (%.1f %%), %d asked (--require-clean %s)%s\n",
+               dir.c_str(), clean.clean, clean.runs, clean.runs > 0 ? 100.0 * clean.clean / clean.runs : 0.0,
+               clean.required(require_clean), campaign::format_number(require_clean).c_str(),
+               met ? "" : ": not met; the runs that are not clean:");
+  if (met) return 0;
+  for (const auto& [id, detail] : clean.not_clean) std::fprintf(stderr, "  %s: %s\n", id.c_str(), detail.c_str());
+  return 3;
 }
