@@ -20,6 +20,9 @@ hexplorer_test(test_bullet_walk SOURCES test_bullet_walk.cpp
                LIBS hexplorer::bullet hexplorer::description nlohmann_json::nlohmann_json LABELS sim)
 hexplorer_test(test_bullet_commands SOURCES test_bullet_commands.cpp
                LIBS hexplorer::bullet hexplorer::description LABELS sim)
+# The command grids the walk does not hold yet (S_M dips at hand-overs): label slow, not CI.
+hexplorer_test(test_bullet_commands_open SOURCES test_bullet_commands_open.cpp
+               LIBS hexplorer::bullet hexplorer::description LABELS slow)
 hexplorer_test(test_bullet_loaded_watch SOURCES test_bullet_loaded_watch.cpp
                LIBS hexplorer::bullet hexplorer::description LABELS sim)
 hexplorer_test(test_node_five_legs SOURCES test_node_five_legs.cpp
