@@ -69,11 +69,15 @@ void draw_overlay(cairo_surface_t* surface, const RenderOptions& opt, const sim:
   const char* not_bearing = words.not_bearing;
   const char* polygon = words.polygon;
   const char* com = "projected COM";
-  cairo_text_extents_t e1, e2, e3, e4;
+  // A parked leg (walking on five legs) is drawn in its own colour: named once one is.
+  const bool parked = row.parked_leg != 0;
+  const char* parked_words = "parked leg";
+  cairo_text_extents_t e1, e2, e3, e4, e5{};
   cairo_text_extents(cr, bearing, &e1);
   cairo_text_extents(cr, not_bearing, &e2);
   cairo_text_extents(cr, polygon, &e3);
   cairo_text_extents(cr, com, &e4);
+  if (parked) cairo_text_extents(cr, parked_words, &e5);
   const double sw = 1.6 * fs;  // swatch and gap
   const double total = 4 * sw + e1.x_advance + e2.x_advance + e3.x_advance + e4.x_advance + 3 * fs;
   cairo_set_source_rgba(cr, 1.0, 1.0, 1.0, 0.7);
@@ -110,6 +114,21 @@ void draw_overlay(cairo_surface_t* surface, const RenderOptions& opt, const sim:
   cairo_fill(cr);
   x += sw;
   label(com, e4);
+  if (parked) {  // its own row above the legend: the row below fills a 1280-pixel frame
+    const double py = ly - 1.5 * lh - 0.5 * pad;
+    cairo_set_source_rgba(cr, 1.0, 1.0, 1.0, 0.7);
+    cairo_rectangle(cr, lx, py, sw + e5.x_advance + 2 * pad, 1.5 * lh);
+    cairo_fill(cr);
+    x = lx + pad;
+    const double pcy = py + 0.75 * lh;
+    cairo_set_source_rgb(cr, kParkedLeg.r, kParkedLeg.g, kParkedLeg.b);
+    cairo_rectangle(cr, x, pcy - 0.2 * fs, fs, 0.4 * fs);
+    cairo_fill(cr);
+    x += sw;
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    cairo_move_to(cr, x, pcy + 0.35 * fs);
+    cairo_show_text(cr, parked_words);
+  }
   cairo_destroy(cr);
   cairo_surface_flush(surface);
 }
