@@ -6,7 +6,9 @@
 //    run on five legs without a halt, S_M > 0 and ≥ 3 feet throughout, the parked leg never
 //    in support again; a second fault on five legs halts naming both legs;
 //  - Bullet: what holds there (docs/gait.md): the transition completes and the robot does not
-//    fall; the parked leg never touches the ground again.  (Its five-leg walk does not keep
+//    fall; the parked leg never touches the ground again; walking on five legs the gait
+//    keeps four legs in support (one transfer at a time, β ≥ 0.82), and a walk that loses its
+//    support ends in the brain's safe halt, not a fall.  (Its five-leg walk does not keep
 //    S_M > 0 yet: the far feet unload when a neighbour of the gap lifts.)
 #include <gtest/gtest.h>
 
@@ -123,6 +125,37 @@ TEST(NodeFiveLegs, OnBulletTheTransitionCompletesWithoutAFallAndTheParkedFootSta
     if (row.t >= five->t) {
       EXPECT_FALSE(row.legs[4].contact) << "t = " << row.t;
     }
+}
+
+TEST(NodeFiveLegs, OnBulletTheFiveLegWalkKeepsFourLegsInSupportAndEndsInASafeHaltIfAny) {
+  // Legs 2 and 5 × forward and rotation: the cases of docs/gait.md "On the node backends".
+  const Case cases[] = {{"forward, leg 5", {0.01, 0.0, 0.0, 0.0}, 5},
+                        {"forward, leg 2", {0.01, 0.0, 0.0, 0.0}, 2},
+                        {"rotation, leg 5", {0.0, 0.0, 0.05, 0.0}, 5},
+                        {"rotation, leg 2", {0.0, 0.0, 0.05, 0.0}, 2}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    sim::SimulationOptions o;
+    o.gait = bullet::physics_gait_config();
+    o.u_max = bullet::BulletSimulationConfig{}.u_max;
+    o.faults = {hip(20.0, c.leg)};
+    const WalkRun r = walk(&bullet::make_bullet_simulation, o, c.I, 60.0);
+    EXPECT_FALSE(r.fell);
+    const TelemetryRow* five = five_from(r);
+    ASSERT_NE(five, nullptr) << r.halt.reason;
+    EXPECT_LT(five->t, 32.0) << "measured 28.1-30.3 s";
+    for (const TelemetryRow& row : r.rows) {
+      if (row.t < five->t) continue;
+      int in_support = 0;
+      for (const sim::LegTelemetry& l : row.legs) in_support += l.support;
+      EXPECT_GE(in_support, 4) << "t = " << row.t;
+      EXPECT_FALSE(row.legs[static_cast<std::size_t>(c.leg - 1)].contact) << "t = " << row.t;
+    }
+    if (r.halt.halted) {
+      EXPECT_NE(r.halt.reason.find("support lost"), std::string::npos) << r.halt.reason;
+      EXPECT_GT(r.halt.time, five->t) << r.halt.reason;
+    }
+  }
 }
 
 }  // namespace
