@@ -8,8 +8,9 @@
 //  - Bullet: what holds there (docs/gait.md): the transition completes and the robot does not
 //    fall; the parked leg never touches the ground again; walking on five legs the gait
 //    keeps four legs in support (one transfer at a time, β ≥ 0.82), and a walk that loses its
-//    support ends in the brain's safe halt, not a fall.  (Its five-leg walk does not keep
-//    S_M > 0 yet: the far feet unload when a neighbour of the gap lifts.)
+//    support ends in the brain's safe halt, not a fall; walking forward with leg 2 or 5
+//    parked it walks to the end.  (Its five-leg walk does not keep S_M > 0 yet, and covers a
+//    fifth of six legs' distance: the far feet unload when a neighbour of the gap lifts.)
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -155,6 +156,30 @@ TEST(NodeFiveLegs, OnBulletTheFiveLegWalkKeepsFourLegsInSupportAndEndsInASafeHal
       EXPECT_NE(r.halt.reason.find("support lost"), std::string::npos) << r.halt.reason;
       EXPECT_GT(r.halt.time, five->t) << r.halt.reason;
     }
+  }
+}
+
+TEST(NodeFiveLegs, OnBulletAForwardWalkWithLeg2Or5ParkedWalksToTheEnd) {
+  // The lift guard's margin on the physics (bullet::physics_brain_config): measured, seeds
+  // 1-3, no halt and 0.071-0.089 m from the fault to the end (six legs: 0.40 m).
+  for (int leg : {2, 5}) {
+    SCOPED_TRACE("leg " + std::to_string(leg));
+    sim::SimulationOptions o;
+    o.gait = bullet::physics_gait_config();
+    o.u_max = bullet::BulletSimulationConfig{}.u_max;
+    o.faults = {hip(20.0, leg)};
+    const WalkRun r = walk(&bullet::make_bullet_simulation, o, gait::BodyInputs{0.01, 0.0, 0.0, 0.0}, 60.0);
+    EXPECT_FALSE(r.halt.halted) << r.halt.reason;
+    ASSERT_NE(five_from(r), nullptr);
+    const TelemetryRow* at_fault = nullptr;
+    for (const TelemetryRow& row : r.rows)
+      if (row.t >= 20.0) {
+        at_fault = &row;
+        break;
+      }
+    ASSERT_NE(at_fault, nullptr);
+    const TelemetryRow& end = r.rows.back();
+    EXPECT_GT(std::hypot(end.body_x - at_fault->body_x, end.body_z - at_fault->body_z), 0.04);
   }
 }
 

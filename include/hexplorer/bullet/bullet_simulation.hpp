@@ -66,6 +66,18 @@ inline gait::GaitConfig physics_gait_config() {
   return g;
 }
 
+/// The brain on the physics: the library's defaults but for the five-leg lift guard's margin
+/// (BrainNodeConfig::five_leg_lift_margin), 0.2 instead of 0.08.  The guard's S_M puts the
+/// centre of mass on the body axis; on five legs the legs (two thirds of the mass) and the
+/// parked leg hold it about 7 mm toward the gap, and the far feet of a four-foot support
+/// need load enough to keep their contact switches closed (docs/gait.md, "On the node
+/// backends"; values tried: docs/tuning.md).
+inline control::BrainNodeConfig physics_brain_config() {
+  control::BrainNodeConfig b;
+  b.five_leg_lift_margin = 0.2;
+  return b;
+}
+
 struct BulletSimulationConfig {
   gait::GaitConfig gait = physics_gait_config();
   /// Seed, drive parameter ranges and power-on pose.  `support_load` is ignored: the
@@ -74,7 +86,7 @@ struct BulletSimulationConfig {
   /// The library's defaults: the encoder watch's load allowance (LegNodeConfig::
   /// edge_watch_load) covers the drives the physics loads.
   control::LegNodeConfig leg{};
-  control::BrainNodeConfig brain{};
+  control::BrainNodeConfig brain = physics_brain_config();
   BulletWorldConfig world{};
   /// Transfer-foot speed U_max for the gait (eq. 3.12) [m/s]; ≤ 0 keeps the robot model's.
   /// The thesis's 5 cm/s (§3.1.3), with physics_gait_config's transfer.
