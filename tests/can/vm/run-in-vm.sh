@@ -162,11 +162,20 @@ outpath=$(cat /out/path)
 say() { echo "$*"; echo "$*" >>/out/init.log; }
 up() { cut -d' ' -f1 /proc/uptime; }
 mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144,ro,cache=loose hostroot /host || { say "init: cannot mount the host's /"; reboot -f; }
-mount -o bind /out "/host$outpath" || { say "init: cannot bind the out share at $outpath"; reboot -f; }
 mount -t proc proc /host/proc
 mount -t sysfs sys /host/sys
 mount -t devtmpfs dev /host/dev
-[ -f /out/tmpfs ] && mount -t tmpfs tmp /host/tmp
+# /tmp is a tmpfs (FIFOs, sockets, writes); a command living under the host's /tmp keeps
+# that tree, bound back in from the host's read-only root.
+keep=$(cat /out/tmpkeep 2>/dev/null)
+if [ -n "$keep" ]; then
+  mkdir -p /keep && mount -o bind "/host/tmp/$keep" /keep || { say "init: cannot keep /tmp/$keep"; reboot -f; }
+fi
+mount -t tmpfs tmp /host/tmp
+if [ -n "$keep" ]; then
+  mkdir -p "/host/tmp/$keep" && mount -o bind /keep "/host/tmp/$keep" || { say "init: cannot bind /tmp/$keep back"; reboot -f; }
+fi
+mount -o bind /out "/host$outpath" || { say "init: cannot bind the out share at $outpath"; reboot -f; }
 for i in 0 1; do
   ip link add dev vcan$i type vcan && ip link set vcan$i up || say "init: cannot bring up vcan$i"
 done
@@ -203,8 +212,13 @@ find "$state_dir" -maxdepth 1 -name 'run.*' -mmin +60 -exec rm -rf {} + 2>/dev/n
 out=$(mktemp -d "$state_dir/run.XXXXXX")
 chmod 777 "$out"
 echo "$out" >"$out/path"
-# /tmp in the guest is a tmpfs unless the command lives under the host's /tmp
-case "$cwd $1" in *"/tmp/"*|/tmp*) ;; *) touch "$out/tmpfs" ;; esac
+# /tmp in the guest is a tmpfs; the top folder under the host's /tmp that holds the working
+# directory, the command or the out share is bound back into it.
+tmp_keep=
+for p in "$cwd" "$1" "$out"; do
+  case "$p" in /tmp/?*) [ -n "$tmp_keep" ] || { tmp_keep=${p#/tmp/}; tmp_keep=${tmp_keep%%/*}; } ;; esac
+done
+[ -z "$tmp_keep" ] || printf '%s\n' "$tmp_keep" >"$out/tmpkeep"
 {
   echo "cd $(printf '%q' "$cwd") || exit 125"
   echo "export PATH=$(printf '%q' "/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin") HOME=/tmp LANG=C.UTF-8"
