@@ -3,8 +3,6 @@
 // feed-forward maps.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 
 #include "control_fixture.hpp"
@@ -168,61 +166,6 @@ TEST(PositionPi, HoldsAndReengages) {
   EXPECT_EQ(o.pwm, 0.0);
 }
 
-TEST(PositionPi, CreepingTargetNearTheRangeEndDoesNotWalkTheJointOntoIt) {
-  // A target 0.3 mm inside the lower end that moves on by less than a period's setpoint
-  // travel each period (the setpoint lands on it every period or every other), with the
-  // joint 0.19 mm above the end: over target speeds 0.5-15 mm/s and both map errors the
-  // joint never reaches the end, and it ends above its start (it follows the target).
-  const double lo = 0.059, hi = 0.102;
-  for (const MapCase& c : kMaps)
-    for (double speed : {0.0005, 0.001, 0.002, 0.003, 0.005, 0.007, 0.01, 0.015}) {
-      test::JointPlant p = test::screw_plant();
-      PositionPiModel m = screw_model(test::mis_calibrated(p, c.gain_error, c.dead_zone_error));
-      m.a_max = 0.5;  // the leg nodes' screw setting: a landing's τ_m a_max is 20 mm/s
-      m.range_min = lo;
-      m.range_max = hi;
-      p.q = lo + 1.9e-4;
-      PositionPiState st;
-      position_pi_reset(st, p.q);
-      double lowest = p.q;
-      for (int k = 0; k < 200; ++k) {
-        const double target = lo + 3e-4 + speed * k * m.dt;
-        const double q_meas = (std::floor(p.q / 1.1e-6) + 0.5) * 1.1e-6;
-        const PositionPiOutput o = position_pi_step(m, st, target, q_meas);
-        for (int s = 0; s < 10; ++s) {
-          p.step(o.pwm, m.dt / 10.0);
-          lowest = std::min(lowest, p.q);
-        }
-      }
-      EXPECT_GT(lowest, lo) << c.name << ", target at " << speed << " m/s";
-      EXPECT_GT(p.q, lo + 1.9e-4) << c.name << ", target at " << speed << " m/s";
-    }
-}
-
-TEST(PositionPi, JointPastTheTargetIsNotDrivenTowardTheRangeEndBeyondItsStop) {
-  // The joint 0.1-1.3 mm past the target toward the lower end, the setpoint still coming
-  // down from 1-5 mm above the target at 5-20 mm/s: the command toward the end stays within
-  // min(sqrt(2 a_max D), k_p D) of the distance D to the end.
-  const test::JointPlant p = test::screw_plant();
-  PositionPiModel m = screw_model(p.true_map());
-  m.range_min = 0.059;
-  m.range_max = 0.102;
-  const double target = m.range_min + 1.5e-3;
-  for (double past : {1e-4, 5e-4, 1e-3, 1.3e-3})
-    for (double above : {1e-3, 3e-3, 5e-3})
-      for (double r_dot : {-0.005, -0.01, -0.02}) {
-        PositionPiState st;
-        position_pi_reset(st, target + above);
-        st.arrived = false;
-        st.r_dot = r_dot;
-        const double q = target - past;
-        const PositionPiOutput o = position_pi_step(m, st, target, q);
-        const double dist = q - m.range_min;
-        const double env = std::min(std::sqrt(2.0 * m.a_max * dist), m.kp * dist);
-        EXPECT_GE(o.v_command, -env - 1e-12) << past << " past, setpoint " << above << " above at " << r_dot;
-      }
-}
-
 TEST(PositionPi, ValidationNamesTheProblem) {
   const test::JointPlant p = test::screw_plant();
   PositionPiModel m = screw_model(p.true_map());
@@ -235,11 +178,6 @@ TEST(PositionPi, ValidationNamesTheProblem) {
   m.feedforward.forward.speed[1] = 0.0;
   EXPECT_FALSE(is_valid_position_pi(m, &why));
   EXPECT_NE(why.find("feed-forward"), std::string::npos);
-  m = screw_model(p.true_map());
-  m.range_min = 0.1;
-  m.range_max = 0.05;
-  EXPECT_FALSE(is_valid_position_pi(m, &why));
-  EXPECT_NE(why.find("range_min"), std::string::npos);
 }
 
 TEST(PositionPi, FloatInstantiation) {

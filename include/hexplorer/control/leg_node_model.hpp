@@ -199,8 +199,6 @@ inline bool make_leg_node_model(const LegModel& leg, const gait::LegGaitModel& g
     p.integral_band = cfg.position_integral_band[j];
     p.integral_limit = cfg.position_integral_limit[j];
     p.dt = cfg.dt;
-    p.range_min = j == 0 ? leg.geometry.L1_min : j == 1 ? leg.geometry.L2_min : leg.geometry.theta3_min;
-    p.range_max = j == 0 ? leg.geometry.L1_max : j == 1 ? leg.geometry.L2_max : leg.geometry.theta3_max;
     if (!is_valid_position_pi(p, &w)) return fail(std::string(kJointNames[j]) + " position PI: " + w);
     m.estimator[j] = make_edge_kalman(m.resolution[j], cfg.dt, cfg.estimator_psd[j]);
   }

@@ -26,18 +26,6 @@
 ///     is within `integral_band` of the target; it is reset when the error changes sign and
 ///     bounded by `integral_limit`.  It removes the stall short of the target that a map
 ///     with too small a dead zone leaves, without the wind-up that drives a plain PI past it.
-///  6. The ends of the joint's range [range_min, range_max], where its switches sit (§5.2.2:
-///     an overshoot there trips the E-stop).  Two terms can command a joint beyond its target:
-///     (i) the τ_m r̈ term at a landing of the setpoint on the target: it reads as a
-///     deceleration only when the setpoint was braking in the period before; a landing that
-///     follows a speed-up (a target that moves on by less than a period's travel, landed on
-///     every other period) is a truncation of the profile and gets r̈ = 0, else its
-///     alternating ±τ_m a_max, clipped by 5 only toward the target, walks the joint away from
-///     it; (ii) ṙ of a setpoint still approaching the target from the far side of a joint
-///     that runs ahead of it, past the target: such a command toward the range end behind
-///     the joint is held to the envelope of 5 on the distance D to that end,
-///     |v_cmd| ≤ min(√(2 a_max D), k_p D), 0 at or beyond it — the critically damped stop
-///     short of the end.
 ///  4. Arrival: once r = target, |target − q| ≤ tolerance and the joint's coast (its last
 ///     measured speed × τ_m) would not carry it past the target, the output is 0 (the screws and
 ///     the hip gearbox are not back-drivable, so the joint stays); it re-engages only when
@@ -47,7 +35,6 @@
 /// Model apart from state; templated on S; real-time safe: no allocation, no exceptions,
 /// no loops beyond the ≤ 16-knot map lookup.
 #include <cmath>
-#include <limits>
 #include <string>
 
 #include "hexplorer/control/feedforward_map.hpp"
@@ -67,9 +54,6 @@ struct PositionPiModelTpl {
   S motor_tau = S(0);           ///< the joint's velocity time constant τ_m [s], for the τ_m r̈ term
   S tolerance = S(5e-5);        ///< arrival tolerance [unit]
   S dt = S(0.01);               ///< control period [s]
-  /// The joint's range [unit]: its switches sit on the ends (envelope 6); ±∞ for none.
-  S range_min = S(-std::numeric_limits<double>::infinity());
-  S range_max = S(std::numeric_limits<double>::infinity());
 };
 using PositionPiModel = PositionPiModelTpl<double>;
 
@@ -77,7 +61,6 @@ template <typename S>
 struct PositionPiStateTpl {
   S target{0};       ///< the target being approached [unit]
   S r{0}, r_dot{0};  ///< shaped setpoint [unit], [unit/s]
-  S r_ddot_prev{0};  ///< the setpoint's r̈ in the previous period [unit/s²] (landing check)
   S integral{0};     ///< I [unit/s]
   S last_error{0};   ///< target − q at the previous step (sign changes reset I)
   S q_prev{0};       ///< the previous measurement (for the coast check at arrival)
@@ -96,7 +79,7 @@ struct PositionPiOutputTpl {
 using PositionPiOutput = PositionPiOutputTpl<double>;
 
 /// Configuration-time check: valid map; kp, v_max, a_max, tolerance, dt > 0; ki, band,
-/// limit ≥ 0; v_max < the map's full-PWM speed in both directions; range_min < range_max.
+/// limit ≥ 0; v_max < the map's full-PWM speed in both directions.
 template <typename S>
 bool is_valid_position_pi(const PositionPiModelTpl<S>& m, std::string* why = nullptr) {
   auto fail = [&](const std::string& e) {
@@ -111,9 +94,6 @@ bool is_valid_position_pi(const PositionPiModelTpl<S>& m, std::string* why = nul
     return fail("kp, v_max, a_max, tolerance and dt must be finite and > 0");
   if (!nonneg(m.ki) || !nonneg(m.integral_band) || !nonneg(m.integral_limit) || !nonneg(m.motor_tau))
     return fail("ki, integral_band, integral_limit and motor_tau must be finite and >= 0");
-  if (std::isnan(value_of(m.range_min)) || std::isnan(value_of(m.range_max)) ||
-      !(value_of(m.range_min) < value_of(m.range_max)))
-    return fail("range_min must be below range_max (±inf for an open end)");
   if (!(value_of(m.v_max) < value_of(feedforward_max_speed(m.feedforward))))
     return fail("v_max must be below the map's speed at |PWM| = 1 (headroom for the loop)");
   return true;
@@ -125,7 +105,6 @@ void position_pi_reset(PositionPiStateTpl<S>& st, const S& q) noexcept {
   st.target = q;
   st.r = q;
   st.r_dot = S(0);
-  st.r_ddot_prev = S(0);
   st.integral = S(0);
   st.last_error = S(0);
   st.q_prev = q;
@@ -200,11 +179,6 @@ PositionPiOutputTpl<S> position_pi_step(const PositionPiModelTpl<S>& m, Position
   S r_ddot = (st.r_dot - r_dot_prev) / m.dt;
   if (value_of(r_ddot) > value_of(m.a_max)) r_ddot = m.a_max;
   if (value_of(r_ddot) < -value_of(m.a_max)) r_ddot = -m.a_max;
-  // 6(i): a landing is a deceleration only after a period of braking.
-  const bool landed = setpoint_done && value_of(r_dot_prev) != 0.0;
-  const bool was_braking = value_of(st.r_ddot_prev) * value_of(r_dot_prev) < 0.0;
-  if (landed && !was_braking) r_ddot = S(0);
-  st.r_ddot_prev = r_ddot;
 
   // 3. Integrator near the target only; reset on a sign change of the error.
   const S e_target = st.target - q;
@@ -248,21 +222,6 @@ PositionPiOutputTpl<S> position_pi_step(const PositionPiModelTpl<S>& m, Position
     if (value_of(env) < 0.0) env = S(0);
     if (value_of(v_cmd) > value_of(env)) v_cmd = env;
     if (value_of(v_cmd) < -value_of(env)) v_cmd = -env;
-  }
-  // 6(ii): a joint past the target is not driven on toward the range end behind it by a
-  // setpoint still approaching from the other side, beyond the envelope of 5 on the distance
-  // to that end.
-  const bool beyond = value_of(v_cmd) != 0.0 && (value_of(v_cmd) > 0.0) != (et > 0.0);
-  if (beyond && value_of(S(st.r_dot * v_cmd)) > 0.0) {
-    const bool up = value_of(v_cmd) > 0.0;
-    const S dist = up ? S(m.range_max - q) : S(q - m.range_min);
-    S env = S(0);
-    if (value_of(dist) > 0.0) {
-      env = sqrt(S(2) * m.a_max * dist);
-      if (value_of(S(m.kp * dist)) < value_of(env)) env = m.kp * dist;
-    }
-    if (up && value_of(v_cmd) > value_of(env)) v_cmd = env;
-    if (!up && value_of(v_cmd) < -value_of(env)) v_cmd = -env;
   }
   const S v_lim = feedforward_max_speed(m.feedforward);
   if (value_of(v_cmd) > value_of(v_lim)) v_cmd = v_lim;
