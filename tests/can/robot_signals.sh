@@ -48,7 +48,10 @@ grep -vqE '^\([0-9]+\.[0-9]{6}\) [a-z0-9]+ [0-9A-F]{3}#[0-9A-F]*$' "$out/sigint.
 # 2. Two SIGTERMs: the second ends it at once and removes what it was writing.
 start robot-sigterm2 "$robot" --can "$iface" --duration 4 --bring-up-timeout 20 --no-rt \
   --record "$out/sigterm2.log" --report "$out/sigterm2.json"
-sleep 0.5
+# Both signals well before the robot ends by itself: with no leg board on the bus its brain
+# halts at ≈ 1 s and it exits 0.3 s later; on a loaded host a longer wait here let the second
+# signal arrive after the outputs were complete.
+sleep 0.1
 kill -TERM "$pid"
 sleep 0.05   # the first is handled (the halt takes 0.3 s more), so the second does not merge with it
 kill -TERM "$pid"
