@@ -273,8 +273,14 @@ int main(int argc, char** argv) {
         control::detail_brain::halt(brain, tx, 0, control::FaultReason::kNone);  // the end of the walk
       }
       if (brain.mode == control::BrainMode::kHalted) t_end = t;
-    } else if (t - t_end >= 0.3) {
-      break;  // the halt went out three times (halt_resend 0.1 s)
+    } else {
+      // A signal during the last halt resends restarts them: the halt goes out three times
+      // after it, and a second signal finds the outputs still being written.
+      if (!interrupted && cli::StopSignals::requested()) {
+        interrupted = true;
+        t_end = t;
+      }
+      if (t - t_end >= 0.3) break;  // the halt went out three times (halt_resend 0.1 s)
     }
   }
   const double t_stop = hal::to_seconds(robot_time());

@@ -45,17 +45,20 @@ grep -q " 030#02" "$out/sigint.log" || { echo "FAIL: no halt (MODE_CHANGE 030#02
 grep -vqE '^\([0-9]+\.[0-9]{6}\) [a-z0-9]+ [0-9A-F]{3}#[0-9A-F]*$' "$out/sigint.log" &&
   { echo "FAIL: a recording line is not a candump line"; fail=1; }
 
-# 2. Two SIGTERMs: the second ends it at once and removes what it was writing.
+# 2. Two SIGTERMs: the second ends it at once and removes what it was writing.  The leg
+# boards are on the bus, so the robot is homing them (seconds) and does not end by itself
+# before the signals: without them its brain halts within about a second and the robot exits
+# 0.3 s later, a race with the signals on a loaded host.
+start legnode-homing "$legnode" --can "$iface" --no-rt
+legnode_pid=$pid
 start robot-sigterm2 "$robot" --can "$iface" --duration 4 --bring-up-timeout 20 --no-rt \
   --record "$out/sigterm2.log" --report "$out/sigterm2.json"
-# Both signals well before the robot ends by itself: with no leg board on the bus its brain
-# halts at ≈ 1 s and it exits 0.3 s later; on a loaded host a longer wait here let the second
-# signal arrive after the outputs were complete.
 sleep 0.1
 kill -TERM "$pid"
 sleep 0.05   # the first is handled (the halt takes 0.3 s more), so the second does not merge with it
 kill -TERM "$pid"
 wait "$pid"; rc=$?
+kill -TERM "$legnode_pid"; wait "$legnode_pid"
 echo "--- robot, two SIGTERMs: exit $rc"; cat "$out/robot-sigterm2.txt"
 [ "$rc" -eq 143 ] || { echo "FAIL: expected exit status 143"; fail=1; }
 [ -e "$out/sigterm2.log" ] && { echo "FAIL: a recording was left"; fail=1; }
