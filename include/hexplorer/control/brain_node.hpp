@@ -324,6 +324,18 @@ inline SupportView support_without(const BrainNodeModel& m, const BrainNodeState
   return support_view(m.legs, r);
 }
 
+/// A transition lift-off of leg `leg` (a step, the park) needs the feet staying down to keep
+/// S_M ≥ transition_margin with three of them; else the brain halts for that leg.  True when
+/// the lift may go ahead.
+inline bool transition_lift_allowed(const BrainNodeModel& m, BrainNodeState& st, Transport& tx, int leg) noexcept {
+  const SupportView v = support_without(m, st, leg);
+  st.transition_min_margin = std::fmin(st.transition_min_margin, v.margin);
+  if (v.margin >= m.config.transition_margin && v.feet_down >= 3) return true;
+  halt(st, tx, leg, FaultReason::kSupportLost, kNoJoint, 0.0, v.margin);
+  st.halt.feet_down = v.feet_down;
+  return false;
+}
+
 inline void on_leg_fault(const BrainNodeModel& m, BrainNodeState& st, Transport& tx, LegNumber n,
                          const FaultMsg& f) noexcept {
   const bool lifts = liftable_fault(f.reason, f.joint);
@@ -482,13 +494,7 @@ inline void degrade_step(const BrainNodeModel& m, BrainNodeState& st, Transport&
       // sequence and the command: leg_transition.hpp, five_leg_start_foothold).
       if (st.step_index < 5 && !st.step_sent) {
         const int j = order[static_cast<std::size_t>(st.step_index)];
-        const SupportView v = support_without(m, st, j);
-        st.transition_min_margin = std::fmin(st.transition_min_margin, v.margin);
-        if (!(v.margin >= c.transition_margin) || v.feet_down < 3) {
-          halt(st, tx, j, FaultReason::kSupportLost, kNoJoint, 0.0, v.margin);
-          st.halt.feet_down = v.feet_down;
-          return;
-        }
+        if (!transition_lift_allowed(m, st, tx, j)) return;
         send_transition(st, tx, ModeRequest::kStep, j);
         st.step_sent = true;
         st.step_seen = false;
@@ -508,13 +514,7 @@ inline void degrade_step(const BrainNodeModel& m, BrainNodeState& st, Transport&
         break;
       }
       // Every foot on its start foothold: park the faulty leg, five feet down.
-      const SupportView v = support_without(m, st, g);
-      st.transition_min_margin = std::fmin(st.transition_min_margin, v.margin);
-      if (!(v.margin >= c.transition_margin) || v.feet_down < 3) {
-        halt(st, tx, g, FaultReason::kSupportLost, kNoJoint, 0.0, v.margin);
-        st.halt.feet_down = v.feet_down;
-        return;
-      }
+      if (!transition_lift_allowed(m, st, tx, g)) return;
       st.degrade = DegradeStage::kParking;
       st.t_stage = st.now;
       send_transition(st, tx, ModeRequest::kPark, g);
