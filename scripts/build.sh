@@ -4,7 +4,7 @@
 # release → build/ (Release, tests and benchmarks); python → build/ with the Python package
 # and its tests as well (HEXPLORER_WITH_PYTHON; the virtualenv of scripts/python-venv.sh in
 # build/python-venv); asan → build-asan/ (Debug with AddressSanitizer and
-# UndefinedBehaviorSanitizer, tests only); fuzz → build-fuzz/ (clang, the libFuzzer targets
+# UndefinedBehaviorSanitizer, the unit tests only); fuzz → build-fuzz/ (clang, the libFuzzer targets
 # of tests/fuzz/ only).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -28,5 +28,8 @@ case "$kind" in
     exit 0 ;;
   *) echo "build.sh: unknown build kind '$kind' (release|python|asan|fuzz)" >&2; exit 2 ;;
 esac
-dir="$root/build"; [ "$kind" = asan ] && dir="$root/build-asan"
-cmake --build "$dir" -j "$jobs"
+if [ "$kind" = asan ]; then
+  cmake --build "$root/build-asan" -j "$jobs" --target hexplorer_unit_tests
+else
+  cmake --build "$root/build" -j "$jobs"
+fi

@@ -13,13 +13,15 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 jobs=${HEXPLORER_JOBS:-2}
-"$root/scripts/install-deps.sh"
-"$root/scripts/build.sh" python
-ctest --test-dir "$root/build" -j "$jobs" -LE slow --output-on-failure --timeout 900
-"$root/scripts/build.sh" asan
+# Each stage's wall time goes to the log: CI's budget is 25 minutes on 2 cores.
+stage() { local t=$SECONDS; "$@"; echo "test.sh: ${*:1:3} took $((SECONDS - t)) s (total $SECONDS s)"; }
+stage "$root/scripts/install-deps.sh"
+stage "$root/scripts/build.sh" python
+stage ctest --test-dir "$root/build" -j "$jobs" -LE slow --output-on-failure --timeout 900
+stage "$root/scripts/build.sh" asan
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir "$root/build-asan" -j "$jobs" -L unit -E InstallAndConsume \
+  stage ctest --test-dir "$root/build-asan" -j "$jobs" -L unit -E InstallAndConsume \
   --output-on-failure --timeout 900
-"$root/scripts/build.sh" fuzz
-ctest --test-dir "$root/build-fuzz" -L fuzz --output-on-failure --timeout 900
-"$root/scripts/check-pip-install.sh"
+stage "$root/scripts/build.sh" fuzz
+stage ctest --test-dir "$root/build-fuzz" -L fuzz --output-on-failure --timeout 900
+stage "$root/scripts/check-pip-install.sh"

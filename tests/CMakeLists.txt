@@ -1,11 +1,18 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The unit tests' executables alone: the sanitizer build makes and runs only these
+# (scripts/build.sh asan), not the simulations it would not run.
+add_custom_target(hexplorer_unit_tests)
+
 # hexplorer_test(<name> SOURCES <files…> [LIBS <targets…>] LABELS <labels…>)
 # One executable per test file; ctest sees each TEST() through gtest_discover_tests.
 function(hexplorer_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
+  if("unit" IN_LIST T_LABELS)
+    add_dependencies(hexplorer_unit_tests ${name})
+  endif()
   hexplorer_warnings(${name})
   # Tests that count allocations replace the global operator new/delete with malloc/free;
   # GCC 12 at -O1+ then flags gtest's own new/delete pairs as mismatched (a false positive).
