@@ -43,6 +43,7 @@ target_compile_options(test_socketcan_bus PRIVATE -Wno-mismatched-new-delete)  #
 add_test(NAME SocketCanHost
   COMMAND test_socketcan_bus --gtest_filter=SocketCanOpen.*:SocketCanErrorFrame.*)
 set_tests_properties(SocketCanHost PROPERTIES LABELS "unit;can" TIMEOUT 60)
+add_dependencies(hexplorer_unit_tests test_socketcan_bus)
 add_test(NAME SocketCanBusInVm
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout 150
     -- $<TARGET_FILE:test_socketcan_bus>)
@@ -77,6 +78,7 @@ function(hexplorer_bus_test name host_test host_filter vm_test vm_filter vm_time
   target_compile_definitions(${name} PRIVATE HEXPLORER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME ${host_test} COMMAND ${name} --gtest_filter=${host_filter})
   set_tests_properties(${host_test} PROPERTIES LABELS "unit;can" TIMEOUT 300)
+  add_dependencies(hexplorer_unit_tests ${name})
   add_test(NAME ${vm_test}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vm/run-in-vm.sh --state-dir ${CMAKE_BINARY_DIR}/can-vm --timeout ${vm_timeout}
       -- $<TARGET_FILE:${name}> --gtest_filter=${vm_filter})
