@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "hexplorer/gait/five_leg_phase.hpp"
 #include "hexplorer/sim/gait_plots.hpp"
 
 namespace hexplorer::sim {
@@ -32,7 +33,9 @@ Run::Run(std::unique_ptr<Simulation> s, const RunOptions& o, const gait::GaitCon
       gait_(gait),
       row_sink_([this](const TelemetryRow& r) { sink(r); }),
       keep_rows_(keep_rows),
-      every_(kControlRateHz / o.telemetry_rate) {}
+      every_(kControlRateHz / o.telemetry_rate),
+      beta_min_(s_->gait_models().brain.beta_min),
+      u_max_(s_->gait_models().brain.u_max) {}
 
 // The telemetry on the ticks that are multiples of `every_` (bring-up rows included); the
 // walk's rows from t = 0 on, the first of them the metrics' reference.
@@ -58,7 +61,7 @@ void Run::gait_tick(const gait::BodyInputs& command) {
   const double t = s_->time();
   const bool walking = !s_->halt().halted;  // a halted brain broadcasts no more commands
   s_->gait_tick(command, row_sink_);
-  if (walking) scaling_.add(t, s_->gait_state().input_scale);
+  if (walking) (s_->last_row().legs_active == 5 ? five_leg_scaling_ : scaling_).add(t, s_->gait_state().input_scale);
 }
 
 void Run::run(const CommandSchedule& schedule, double t_end, int cycles) {
@@ -77,13 +80,11 @@ void Run::run(const CommandSchedule& schedule, double t_end, int cycles) {
   }
 }
 
-double Run::speed_limit() const {
-  const gait::BrainModel& brain = s_->gait_models().brain;
-  return brain.u_max * (1.0 / brain.beta_min - 1.0);
-}
+double Run::speed_limit() const { return u_max_ * (1.0 / beta_min_ - 1.0); }
+
+double Run::five_leg_speed_limit() const { return u_max_ * (1.0 / gait::kFiveLegDutyFactorFloor - 1.0); }
 
 std::string Run::report_fields(const Interruption& i) const {
-  const gait::BrainModel& brain = s_->gait_models().brain;
   std::string extra = fmt::format(
       R"({{"backend":{},"margin":{},"foothold":{},"cwv_scale":{},"step_height":{},"transfer":"{}","signed_period":{})",
       json_string(o_.backend), json_string(o_.margin), json_string(o_.foothold), json_number(o_.cwv_scale),
@@ -93,10 +94,13 @@ std::string Run::report_fields(const Interruption& i) const {
   extra += fmt::format(R"(,"telemetry_rate_hz":{})", o_.telemetry_rate);
   extra += fmt::format(R"(,"interrupted":{},"interrupted_at":{},"interrupted_by":{})", i.interrupted ? "true" : "false",
                        i.interrupted ? json_number(i.at) : "null", i.interrupted ? json_string(i.by) : "null");
-  extra += fmt::format(R"(,"command_scaled":{{"ticks":{},"first_t":{},"first_scale":{},"min_scale":{},)"
-                       R"("beta_min":{},"speed_limit_mps":{}}})",
-                       scaling_.ticks, json_number(scaling_.first_t), json_number(scaling_.first_scale),
-                       json_number(scaling_.min_scale), json_number(brain.beta_min), json_number(speed_limit()));
+  const auto scaled = [](const CommandScaling& c, double beta_min, double limit, const std::string& more) {
+    return fmt::format(R"({{"ticks":{},"first_t":{},"first_scale":{},"min_scale":{},"beta_min":{},"speed_limit_mps":{}{}}})",
+                       c.ticks, json_number(c.first_t), json_number(c.first_scale), json_number(c.min_scale),
+                       json_number(beta_min), json_number(limit), more);
+  };
+  const std::string five = scaled(five_leg_scaling_, gait::kFiveLegDutyFactorFloor, five_leg_speed_limit(), "");
+  extra += R"(,"command_scaled":)" + scaled(scaling_, beta_min_, speed_limit(), R"(,"five_legs":)" + five);
   return extra + "}";
 }
 

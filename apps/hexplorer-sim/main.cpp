@@ -36,6 +36,7 @@
 #include "hexplorer/bullet/bullet_simulation.hpp"
 #include "hexplorer/cli/stop_signals.hpp"
 #include "hexplorer/description/robot_description.hpp"
+#include "hexplorer/gait/five_leg_phase.hpp"
 #include "hexplorer/gait/gait_builder.hpp"
 #include "hexplorer/render/png_writer.hpp"
 #include "hexplorer/render/renderer.hpp"
@@ -220,8 +221,14 @@ int main(int argc, char** argv) {
   if (scaling.ticks > 0)
     std::fprintf(stderr, "hexplorer-sim: command at t = %.2f s scaled by %.3g to the gait's limit (β ≥ %g: "
                  "√(vx² + vz²) + |ωy|·%.3f m ≤ %.3g m/s); %ld gait ticks scaled, down to %.3g\n",
-                 scaling.first_t, scaling.first_scale, brain.beta_min, brain.r_max, run->speed_limit(), scaling.ticks,
+                 scaling.first_t, scaling.first_scale, run->beta_min(), brain.r_max, run->speed_limit(), scaling.ticks,
                  scaling.min_scale);
+  const sim::CommandScaling& five = run->five_leg_scaling();
+  if (five.ticks > 0)
+    std::fprintf(stderr, "hexplorer-sim: command on five legs at t = %.2f s scaled by %.3g to the five-leg gait's "
+                 "limit (β ≥ %g: √(vx² + vz²) + |ωy|·%.3f m ≤ %.3g m/s); %ld gait ticks scaled, down to %.3g\n",
+                 five.first_t, five.first_scale, gait::kFiveLegDutyFactorFloor, brain.r_max, run->five_leg_speed_limit(),
+                 five.ticks, five.min_scale);
   if (rendering && have_prev) frame_sink(prev_row, true);
   if (!render_error.empty()) return fail("video: " + render_error);
   for (const sim_app::Snapshot& sn : snapshots) {

@@ -141,6 +141,38 @@ TEST(AppOptions, ACommandBeyondTheGaitsLimitIsScaledToItAndTheRunSaysSoOnce) {
   EXPECT_EQ(nlohmann::json::parse(slurp(d / "r.json"))["command_scaled"]["ticks"], 0);
 }
 
+TEST(AppOptions, OnFiveLegsACommandBeyondTheFiveLegLimitIsScaledToThatLimitAndSaidSoApart) {
+  TempDir d("scaled5");
+  std::string out, err;
+  // 2 cm/s is within six legs' limit (5 cm/s) but beyond five legs' (β ≥ 0.82:
+  // U_max (1/0.82 − 1) ≈ 1.1 cm/s); leg 5's hip encoder dies at 2 s and it is parked.
+  ASSERT_EQ(run_app(kSim, {"--backend", "kinematic", "--vx", "0.02", "--duration", "30", "--inject-fault",
+                           "2:5:hip-encoder", "--report", (d / "r.json").string(), "--quiet"},
+                    d.dir, out, err),
+            0)
+      << err;
+  EXPECT_EQ(err.find("to the gait's limit"), std::string::npos) << err;
+  std::size_t said = 0;
+  for (std::size_t at = err.find("scaled by"); at != std::string::npos; at = err.find("scaled by", at + 1)) ++said;
+  EXPECT_EQ(said, 1u) << err;
+  EXPECT_NE(err.find("on five legs at t = "), std::string::npos) << err;
+  EXPECT_NE(err.find("to the five-leg gait's limit (β ≥ 0.82"), std::string::npos) << err;
+  const nlohmann::json r = nlohmann::json::parse(slurp(d / "r.json"));
+  const nlohmann::json& six = r["command_scaled"];
+  EXPECT_EQ(six["ticks"].get<long>(), 0);
+  EXPECT_DOUBLE_EQ(six["beta_min"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(six["speed_limit_mps"].get<double>(), 0.05);
+  const nlohmann::json& five = six["five_legs"];
+  const double limit = 0.05 * (1.0 / 0.82 - 1.0);
+  EXPECT_NEAR(five["speed_limit_mps"].get<double>(), limit, 1e-12);
+  EXPECT_NEAR(five["beta_min"].get<double>(), 0.82, 1e-12);
+  // Scaled from the five-leg walk's start (after the fault and the ≈ 10 s transition) on.
+  EXPECT_GT(five["ticks"].get<long>(), 100);
+  EXPECT_GT(five["first_t"].get<double>(), 2.0);
+  EXPECT_GT(five["min_scale"].get<double>(), limit / 0.02 * 0.9);
+  EXPECT_LT(five["min_scale"].get<double>(), limit / 0.02 * 1.01);
+}
+
 TEST(AppOptions, TelemetryRateKeepsEveryNthRowAndLeavesTheReportAsItWas) {
   TempDir d("rate");
   std::string out, err;

@@ -78,9 +78,14 @@ class Run {
   const RunOptions& options() const { return o_; }
   const std::vector<TelemetryRow>& rows() const { return rows_; }
   WalkMetrics metrics() const { return metrics_.result(); }
+  /// The ticks scaled on six legs (to β_min of the gait's brain) and on five (to the
+  /// five-leg floor, gait::kFiveLegDutyFactorFloor), each against its own limit.
   const CommandScaling& scaling() const { return scaling_; }
+  const CommandScaling& five_leg_scaling() const { return five_leg_scaling_; }
   /// The gait's limit: β ≥ β_min (3.12) ⇔ √(v_x² + v_z²) + |ω_y| r_max ≤ U_max (1/β_min − 1) [m/s].
+  double beta_min() const { return beta_min_; }  ///< the six-leg gait's β_min
   double speed_limit() const;
+  double five_leg_speed_limit() const;
 
   /// The report (walk_metrics.hpp) with this run's fields, as JSON text.
   std::string report_json(const Interruption& interruption) const;
@@ -105,6 +110,10 @@ class Run {
   std::vector<TelemetryRow> rows_;
   WalkMetricsAccumulator metrics_;
   CommandScaling scaling_;
+  CommandScaling five_leg_scaling_;
+  /// The six-leg gait's β_min and U_max, taken at the start: a backend's gait_models() are
+  /// the five-leg ones once it walks on five.
+  double beta_min_ = 0.5, u_max_ = 0.0;
 };
 
 }  // namespace hexplorer::sim
