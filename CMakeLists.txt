@@ -67,7 +67,7 @@ if(HEXPLORER_SANITIZE)
   # -O1 keeps a Debug build with sanitizers fast enough for CI (the brute-force tests)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1)
   # Line tables only (after the Debug build's -g, so they win): the sanitizers' reports keep
-  # their file:line frames, and full debug info took ~40 % of this build's compile time.
+  # their file:line frames without the compile time of full debug info (CI's budget).
   add_compile_options(-g1)
   # GCC 12 with the sanitizers' instrumentation at -O1 reports std::regex's own std::function
   # members as maybe-uninitialized (a false positive inside libstdc++); the Release build
