@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "hexplorer/gait/duty_factor.hpp"
 #include "hexplorer/gait/five_leg_phase.hpp"
 #include "hexplorer/sim/gait_plots.hpp"
 
@@ -80,9 +81,9 @@ void Run::run(const CommandSchedule& schedule, double t_end, int cycles) {
   }
 }
 
-double Run::speed_limit() const { return u_max_ * (1.0 / beta_min_ - 1.0); }
+double Run::speed_limit() const { return gait::support_speed_limit(u_max_, beta_min_); }
 
-double Run::five_leg_speed_limit() const { return u_max_ * (1.0 / gait::kFiveLegDutyFactorFloor - 1.0); }
+double Run::five_leg_speed_limit() const { return gait::support_speed_limit(u_max_, gait::kFiveLegDutyFactorFloor); }
 
 std::string Run::report_fields(const Interruption& i) const {
   std::string extra = fmt::format(

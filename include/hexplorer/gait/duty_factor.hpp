@@ -42,6 +42,13 @@ S duty_factor(const S& v_x, const S& v_z, const S& omega_y, const S& r_max,
   return u_max / (support_foot_speed_bound(v_x, v_z, omega_y, r_max) + u_max);  // (3.12)
 }
 
+/// The largest worst-case support-foot speed |v_av| at which eq. 3.12 still gives β_min:
+/// U_max (1/β_min − 1) [m/s].  Precondition: β_min ∈ (0, 1].
+template <typename S>
+S support_speed_limit(const S& u_max, const S& beta_min) noexcept {
+  return u_max * (S(1) / beta_min - S(1));
+}
+
 /// The factor k ∈ (0, 1] by which to scale the whole input I(t) = {v_x, v_z, ω_y} so that
 /// eq. 3.12 gives at least β_min (β = β_min ⇔ k |v_av| = U_max (1/β_min − 1)).
 /// Returns 1 when the input already satisfies it.  Precondition: β_min ∈ (0, 1).
@@ -50,7 +57,7 @@ S input_scale_for_duty_factor(const S& v_x, const S& v_z, const S& omega_y,
                               const S& r_max, const S& u_max,
                               const S& beta_min = kMinStaticDutyFactor<S>) noexcept {
   const S v_av = support_foot_speed_bound(v_x, v_z, omega_y, r_max);
-  const S v_allowed = u_max * (S(1) / beta_min - S(1));
+  const S v_allowed = support_speed_limit(u_max, beta_min);
   if (value_of(v_av) <= value_of(v_allowed)) return S(1);
   return v_allowed / v_av;
 }
