@@ -217,18 +217,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hexplorer-sim: %s at t = %.2f s: closing the outputs up to here (a second signal "
                  "removes them and ends at once)\n", signal_name(cli::StopSignals::signal()), s.time());
   const gait::BrainModel& brain = s.gait_models().brain;
-  const sim::CommandScaling& scaling = run->scaling();
-  if (scaling.ticks > 0)
-    std::fprintf(stderr, "hexplorer-sim: command at t = %.2f s scaled by %.3g to the gait's limit (β ≥ %g: "
+  // Six legs' scaled ticks and the five-leg walk's, each against its own limit (sim::Run).
+  const auto say_scaled = [&brain](const sim::CommandScaling& c, const char* on, const char* gait_name,
+                                   double beta_min, double limit) {
+    if (c.ticks == 0) return;
+    std::fprintf(stderr, "hexplorer-sim: command%s at t = %.2f s scaled by %.3g to the %s limit (β ≥ %g: "
                  "√(vx² + vz²) + |ωy|·%.3f m ≤ %.3g m/s); %ld gait ticks scaled, down to %.3g\n",
-                 scaling.first_t, scaling.first_scale, run->beta_min(), brain.r_max, run->speed_limit(), scaling.ticks,
-                 scaling.min_scale);
-  const sim::CommandScaling& five = run->five_leg_scaling();
-  if (five.ticks > 0)
-    std::fprintf(stderr, "hexplorer-sim: command on five legs at t = %.2f s scaled by %.3g to the five-leg gait's "
-                 "limit (β ≥ %g: √(vx² + vz²) + |ωy|·%.3f m ≤ %.3g m/s); %ld gait ticks scaled, down to %.3g\n",
-                 five.first_t, five.first_scale, gait::kFiveLegDutyFactorFloor, brain.r_max, run->five_leg_speed_limit(),
-                 five.ticks, five.min_scale);
+                 on, c.first_t, c.first_scale, gait_name, beta_min, brain.r_max, limit, c.ticks, c.min_scale);
+  };
+  say_scaled(run->scaling(), "", "gait's", run->beta_min(), run->speed_limit());
+  say_scaled(run->five_leg_scaling(), " on five legs", "five-leg gait's", gait::kFiveLegDutyFactorFloor,
+             run->five_leg_speed_limit());
   if (rendering && have_prev) frame_sink(prev_row, true);
   if (!render_error.empty()) return fail("video: " + render_error);
   for (const sim_app::Snapshot& sn : snapshots) {
