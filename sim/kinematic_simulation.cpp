@@ -242,6 +242,7 @@ void KinematicSimulation::fill_row() {
     l.phase = legs_[k].phase.phi_L;
     l.foot_W = foot_world(k);
     l.contact = l.foot_W.y() <= kContactTolerance;
+    l.grounded = l.contact;
     l.L1 = q_[k].L1;
     l.L2 = q_[k].L2;
     l.theta3 = q_[k].theta3;
@@ -255,6 +256,7 @@ void KinematicSimulation::fill_row() {
   const gait::SupportPolygon<double> poly = gait::support_polygon(feet, support);
   row_.stability_margin = gait::stability_margin(
       poly, gait::GroundPoint<double>(pose_.x, pose_.z), foothold_radius_);
+  row_.ground_margin = row_.stability_margin;
 }
 
 }  // namespace hexplorer::sim

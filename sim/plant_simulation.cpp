@@ -227,6 +227,7 @@ void PlantSimulation::fill_row() {
     l.theta3 = q.theta3;
     l.foot_W = world_from_body(X, body_from_leg(leg, robot_.rho, truth_kin_[k].p_LegFoot));
     l.contact = plant_->sense(i).foot_contact;
+    l.grounded = l.contact;
     l.support = node_leg_support(s);
     l.phase = s.gait.phase.phi_L;
     const hal::LegCommands& c = plant_->commands(i);
@@ -241,6 +242,7 @@ void PlantSimulation::fill_row() {
   }
   const gait::SupportPolygon<double> poly = gait::support_polygon(feet, support);
   row_.stability_margin = gait::stability_margin(poly, gait::GroundPoint<double>(0.0, 0.0), gait_.r_max);
+  row_.ground_margin = row_.stability_margin;
 }
 
 }  // namespace hexplorer::sim

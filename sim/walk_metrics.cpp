@@ -30,14 +30,16 @@ void WalkMetricsAccumulator::add(const TelemetryRow& r) {
   m_.duration = r.t;
   m_.net_displacement_m = std::hypot(r.body_x - x0_, r.body_z - z0_);
   m_.min_stability_margin = std::min(m_.min_stability_margin, r.stability_margin);
+  m_.min_ground_margin = std::min(m_.min_ground_margin, r.ground_margin);
   sm_sum_ += r.stability_margin;
   ++rows_;
-  int n_support = 0;
+  int n_support = 0, n_grounded = 0;
   for (std::size_t i = 0; i < 6; ++i) {
     const LegTelemetry& l = r.legs[i];
     const LegTelemetry& lp = prev_.legs[i];
     if (l.support) ++support_rows_[i];
     if (l.contact) ++n_support;  // feet bearing load
+    if (l.grounded) ++n_grounded;
     const double speed = dt > 0 ? (l.foot_W - lp.foot_W).norm() / dt : 0.0;
     if (l.support != lp.support) m_.max_switch_foot_speed = std::max(m_.max_switch_foot_speed, speed);
     if (!l.support && !lp.support) m_.max_transfer_foot_speed = std::max(m_.max_transfer_foot_speed, speed);
@@ -63,6 +65,7 @@ void WalkMetricsAccumulator::add(const TelemetryRow& r) {
     in_support_[i] = bearing;
   }
   m_.min_support_legs = std::min(m_.min_support_legs, n_support);
+  m_.min_grounded_legs = std::min(m_.min_grounded_legs, n_grounded);
   prev_ = r;
 }
 
@@ -74,6 +77,7 @@ WalkMetrics WalkMetricsAccumulator::result() const {
       m.support_fraction[i] = static_cast<double>(support_rows_[i]) / static_cast<double>(rows_);
   } else {
     m.min_stability_margin = 0.0;
+    m.min_ground_margin = 0.0;
   }
   // Support phases still open at the end count for the worst slip too.
   for (std::size_t i = 0; i < 6; ++i)
@@ -92,6 +96,8 @@ std::string report_json(const WalkMetrics& m, bool fell, bool halted, double hal
   j["duration_s"] = m.duration;
   j["min_stability_margin"] = m.min_stability_margin;
   j["mean_stability_margin"] = m.mean_stability_margin;
+  j["min_ground_stability_margin"] = m.min_ground_margin;
+  j["min_grounded_legs"] = m.min_grounded_legs;
   j["fell"] = fell;
   j["halted"] = halted;
   j["halt_time"] = halted ? nlohmann::json(halt_time) : nlohmann::json(nullptr);

@@ -8,7 +8,7 @@
 //   hexplorer-campaign slurm runs.jsonl --out DIR [--partition P] [--max-parallel K] [--runs-per-task M]
 //                      [--time-limit S] [--mem MB] [--wait] [--dry-run]
 //   hexplorer-campaign summarize DIR [-o SUMMARY.md] [--plots DIR] [--worst N] [--max-slip MM]
-//                      [--require-clean FRACTION]
+//                      [--margin-over grounded|switches] [--require-clean FRACTION]
 //   hexplorer-campaign compare DIR1 DIR2
 //
 // Exit status: 0 done (runs that fail are results, not errors); 1 the runner or a file
@@ -279,6 +279,11 @@ int main(int argc, char** argv) {
   double max_slip_mm = 2.0;
   sum->add_option("--max-slip", max_slip_mm, "the clean rule's bound on the report's mean slip per step")
       ->capture_default_str()->check(cli::finite_in(0.0, 1000.0, "mm"));
+  std::string margin_over = "grounded";
+  sum->add_option("--margin-over", margin_over,
+                  "the feet the clean rule's S_M and feet-down count: grounded (those the ground carries, where the "
+                  "report has them; else the switches') or switches (the closed contact switches)")
+      ->capture_default_str()->check(CLI::IsMember({"grounded", "switches"}));
 
   double require_clean = 0.0;
   sum->add_option("--require-clean", require_clean,
@@ -377,6 +382,7 @@ int main(int argc, char** argv) {
   so.campaign_dir = absolute_dir(dir);
   so.worst = worst;
   so.rule.max_mean_slip_m = max_slip_mm * 1e-3;
+  so.rule.over_switches = margin_over == "switches";
   if (!plots_dir.empty()) {
     std::vector<campaign::PlotLink> plots;
     if (!campaign::write_summary_plots(results.results, plots_dir, plots, &why, so.rule)) return fail(why, 1);

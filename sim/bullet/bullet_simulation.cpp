@@ -373,7 +373,7 @@ void BulletSimulation::fill_row() {
   row_.cmd_wy = brain.gait.commanded.wy;
   sim::node_degraded_row(brain, row_);
   std::array<gait::GroundPoint<double>, 6> feet{};
-  std::array<bool, 6> contact{};
+  std::array<bool, 6> contact{}, grounded{};
   const bool consecutive = t_ - t_fk_ == kPeriod;
   t_fk_ = t_;
   for (LegSlot i : kLegSlots) {
@@ -411,6 +411,10 @@ void BulletSimulation::fill_row() {
     l.theta3 = q.theta3;
     l.foot_W = world_->foot_W(i);
     l.contact = world_->foot_contact(i);
+    // Grounded: the ground pushes the foot up by more than twice its own weight (a foot
+    // that only rests carries itself, not the robot).
+    const double foot_weight = leg.foot_link.mass * config_.world.mass_scale * config_.world.gravity;
+    l.grounded = world_->foot_ground_force(i).y() > 2.0 * foot_weight;
     l.support = sim::node_leg_support(st);
     l.phase = st.gait.phase.phi_L;
     const hal::LegCommands& c = plant_->commands(i);
@@ -422,12 +426,15 @@ void BulletSimulation::fill_row() {
     l.fault = own ? static_cast<int>(st.fault) : 0;
     feet[k] = gait::GroundPoint<double>(l.foot_W.x(), l.foot_W.z());
     contact[k] = l.contact;
+    grounded[k] = l.grounded;
   }
   if (fidelity_.samples > 0)
     fidelity_.rms_screw_error = std::sqrt(screw_sq_sum_ / (2.0 * static_cast<double>(fidelity_.samples)));
   const Eigen::Vector3d com = world_->com_W();
   const gait::SupportPolygon<double> poly = gait::support_polygon(feet, contact);
   row_.stability_margin = gait::stability_margin(poly, gait::GroundPoint<double>(com.x(), com.z()), gait_.r_max);
+  row_.ground_margin = gait::stability_margin(gait::support_polygon(feet, grounded),
+                                              gait::GroundPoint<double>(com.x(), com.z()), gait_.r_max);
 }
 
 }  // namespace hexplorer::bullet

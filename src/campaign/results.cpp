@@ -55,6 +55,8 @@ ReportFacts report_facts(const std::string& report_json) {
   f.mean_support_slip_m = number_at(j, "mean_support_slip_m");
   f.max_support_slip_m = number_at(j, "max_support_slip_m");
   if (const auto legs = number_at(j, "min_support_legs")) f.min_support_legs = static_cast<int>(*legs);
+  f.min_ground_stability_margin = number_at(j, "min_ground_stability_margin");
+  if (const auto legs = number_at(j, "min_grounded_legs")) f.min_grounded_legs = static_cast<int>(*legs);
   return f;
 }
 

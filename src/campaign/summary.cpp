@@ -57,7 +57,15 @@ std::string exit_detail(const Result& r) {
   return "exit " + std::to_string(r.exit.value);
 }
 
+bool by_ground(const ReportFacts& f, const CleanRule& rule) {
+  return !rule.over_switches && f.min_ground_stability_margin && f.min_grounded_legs;
+}
+
 }  // namespace
+
+const std::optional<double>& rule_margin(const ReportFacts& f, const CleanRule& rule) {
+  return by_ground(f, rule) ? f.min_ground_stability_margin : f.min_stability_margin;
+}
 
 const char* outcome_name(Outcome o) {
   switch (o) {
@@ -86,13 +94,16 @@ Outcome classify(const Result& r, std::string* detail, const CleanRule& rule) {
     return say(Outcome::kHalted, f.halt_reason + (f.halt_time ? " at t = " + fixed(*f.halt_time, 2) + " s" : ""));
   if (r.exit.value != 0 || !f.present || f.interrupted)
     return say(Outcome::kError, exit_detail(r) + (!f.present ? ", no report" : f.interrupted ? ", interrupted" : ""));
-  if (!f.min_stability_margin || !(*f.min_stability_margin > 0.0))
-    return say(Outcome::kMarginal, "min S_M " + opt_fixed(f.min_stability_margin, 3) + " <= 0");
+  const bool grounded = by_ground(f, rule);
+  const std::optional<double>& margin = rule_margin(f, rule);
+  const std::optional<int>& feet = grounded ? f.min_grounded_legs : f.min_support_legs;
+  const std::string over = grounded ? " (grounded feet)" : " (closed switches)";
+  if (!margin || !(*margin > 0.0)) return say(Outcome::kMarginal, "min S_M " + opt_fixed(margin, 3) + " <= 0" + over);
   // The plant backend holds the body on a stand: no foot touches a ground, none can slip.
   const bool ground = r.run.backend != "plant";
-  if (ground && f.min_support_legs && *f.min_support_legs < rule.min_support_legs)
-    return say(Outcome::kMarginal, std::to_string(*f.min_support_legs) + " feet down at a tick (want >= " +
-                                       std::to_string(rule.min_support_legs) + ")");
+  if (ground && feet && *feet < rule.min_support_legs)
+    return say(Outcome::kMarginal, std::to_string(*feet) + " feet down at a tick (want >= " +
+                                       std::to_string(rule.min_support_legs) + ")" + over);
   if (ground && f.mean_support_slip_m && *f.mean_support_slip_m > rule.max_mean_slip_m)
     return say(Outcome::kMarginal, "slip " + fixed(*f.mean_support_slip_m * 1e3, 2) + " mm a step (want <= " +
                                        fixed(rule.max_mean_slip_m * 1e3, 1) + " mm)");
@@ -197,8 +208,10 @@ GroupStats group_stats(const std::string& name, const std::vector<const Result*>
       case Outcome::kError: ++g.error; break;
     }
     const ReportFacts& f = r->report;
+    if (const std::optional<double>& m = rule_margin(f, rule))
+      g.min_stability_margin = std::min(g.min_stability_margin.value_or(*m), *m);
     if (f.min_stability_margin)
-      g.min_stability_margin = std::min(g.min_stability_margin.value_or(*f.min_stability_margin), *f.min_stability_margin);
+      g.min_switch_margin = std::min(g.min_switch_margin.value_or(*f.min_stability_margin), *f.min_stability_margin);
     if (f.mean_support_slip_m) {
       slip_sum += *f.mean_support_slip_m;
       ++slips;
@@ -233,8 +246,14 @@ std::string summary_markdown(const CampaignResults& c, const SummaryOptions& o) 
   md += "A run is **clean** when its process exited 0, its report says it neither fell nor halted, its smallest "
         "stability margin S_M was above 0, and, where the report carries them and the robot walks on a ground (not the "
         "plant backend's stand), at least " +
-        std::to_string(rule.min_support_legs) + " feet were down at every tick (`min_support_legs`) and the feet "
-        "slipped at most " + fixed(rule.max_mean_slip_m * 1e3, 1) + " mm a step on average (`mean_support_slip_m`). "
+        std::to_string(rule.min_support_legs) + " feet were down at every tick and the feet slipped at most " +
+        fixed(rule.max_mean_slip_m * 1e3, 1) + " mm a step on average (`mean_support_slip_m`). " +
+        (rule.over_switches
+             ? std::string("S_M and the feet down are over the closed contact switches (`min_stability_margin`, "
+                           "`min_support_legs`). ")
+             : std::string("S_M and the feet down are over the feet the ground carries (`min_ground_stability_margin`, "
+                           "`min_grounded_legs`) where the report has them, else over the closed contact switches; "
+                           "the table's last S_M column is the switches' for every run. ")) +
         "*Marginal*: exit 0, "
         "no fall or halt, but one of those bounds missed. *Timeout*: killed at the time limit. *Crash*: ended by "
         "a signal. *Error*: any other exit, no report, or interrupted (2, or 100–114 from its option parser: the "
@@ -254,13 +273,13 @@ std::string summary_markdown(const CampaignResults& c, const SummaryOptions& o) 
       for (const auto& [name, rs] : *m) groups.push_back(group_stats(name, rs, rule));
   md += "## Outcomes\n\n";
   md += "| group | runs | clean | marginal | halted | fell | timeout | crash | error | min S_M | mean slip per step [mm] "
-        "| mean distance [m] |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "| mean distance [m] | min S_M, switches |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const GroupStats& g : groups)
     md += "| " + g.name + " | " + std::to_string(g.runs) + " | " + std::to_string(g.clean) + " | " +
           std::to_string(g.marginal) + " | " + std::to_string(g.halted) + " | " + std::to_string(g.fell) + " | " +
           std::to_string(g.timeout) + " | " + std::to_string(g.crash) + " | " + std::to_string(g.error) + " | " +
           opt_fixed(g.min_stability_margin, 3) + " | " + opt_fixed(g.mean_slip_m, 3, 1e3) + " | " +
-          opt_fixed(g.mean_distance_m, 3) + " |\n";
+          opt_fixed(g.mean_distance_m, 3) + " | " + opt_fixed(g.min_switch_margin, 3) + " |\n";
   md += "\n";
 
   std::map<std::string, std::vector<std::string>> halts;
@@ -302,7 +321,7 @@ std::string summary_markdown(const CampaignResults& c, const SummaryOptions& o) 
     row.o = classify(r, &row.detail, rule);
     rows.push_back(row);
   }
-  const auto margin = [](const Row& x) { return x.r->report.min_stability_margin.value_or(1e9); };
+  const auto margin = [&](const Row& x) { return rule_margin(x.r->report, rule).value_or(1e9); };
   std::vector<Row> bad;
   for (const Row& x : rows)
     if (x.o != Outcome::kClean) bad.push_back(x);
@@ -312,7 +331,7 @@ std::string summary_markdown(const CampaignResults& c, const SummaryOptions& o) 
   });
   std::vector<Row> low;
   for (const Row& x : rows)
-    if (x.r->report.min_stability_margin) low.push_back(x);
+    if (rule_margin(x.r->report, rule)) low.push_back(x);
   std::stable_sort(low.begin(), low.end(), [&](const Row& a, const Row& b) { return margin(a) < margin(b); });
   const std::size_t n_worst = static_cast<std::size_t>(std::max(0, o.worst));
   if (bad.size() > n_worst) bad.resize(n_worst);
@@ -335,7 +354,7 @@ std::string summary_markdown(const CampaignResults& c, const SummaryOptions& o) 
         if (!said.empty()) why += ": " + said;
       }
       md += "| " + x.r->id + " | " + outcome_name(x.o) + " | " + cell(why) + " | " +
-            opt_fixed(x.r->report.min_stability_margin, 3) + " | " + describe(x) + " |\n";
+            opt_fixed(rule_margin(x.r->report, rule), 3) + " | " + describe(x) + " |\n";
     }
     md += "\n";
   }
@@ -345,7 +364,7 @@ std::string summary_markdown(const CampaignResults& c, const SummaryOptions& o) 
   } else {
     md += "| id | min S_M | outcome | run |\n|---|---|---|---|\n";
     for (const Row& x : low)
-      md += "| " + x.r->id + " | " + opt_fixed(x.r->report.min_stability_margin, 3) + " | " + outcome_name(x.o) +
+      md += "| " + x.r->id + " | " + opt_fixed(rule_margin(x.r->report, rule), 3) + " | " + outcome_name(x.o) +
             " | " + describe(x) + " |\n";
     md += "\n";
   }
@@ -356,7 +375,7 @@ std::string summary_markdown(const CampaignResults& c, const SummaryOptions& o) 
     for (const Row& x : *list) {
       if (!listed.insert(x.r->id).second) continue;
       md += "# " + x.r->id + ": " + outcome_name(x.o) + (x.detail.empty() ? "" : " (" + x.detail + ")") + ", min S_M " +
-            opt_fixed(x.r->report.min_stability_margin, 3) + "\n" + replay_line(*x.r, o.campaign_dir) + "\n";
+            opt_fixed(rule_margin(x.r->report, rule), 3) + "\n" + replay_line(*x.r, o.campaign_dir) + "\n";
     }
   md += "```\n";
   if (!o.plots.empty()) {

@@ -91,7 +91,7 @@ bool write_summary_plots(const std::vector<Result>& results, const std::string& 
     const CommandRow c = dominant_command(r.run);
     hs.add(o, heading_deg(c), speed(c));
     top_speed = std::max(top_speed, speed(c));
-    const auto& sm = r.report.min_stability_margin;
+    const std::optional<double>& sm = rule_margin(r.report, rule);
     if (sm) hm.add(o, heading_deg(c), *sm);
     if (r.run.world.friction) {
       fw.add(o, *r.run.world.friction, r.run.world.mass_scale.value_or(1.0));

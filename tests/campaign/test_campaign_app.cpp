@@ -324,12 +324,21 @@ TEST(CampaignApp, RequireCleanExitsThreeWithTheRunsThatAreNotCleanWhenTheShareIs
   EXPECT_EQ(summarize("0.66"), 0) << out;
   EXPECT_NE(out.find("2 of 3 runs clean (66.7 %), 2 asked (--require-clean 0.66)\n"), std::string::npos) << out;
   EXPECT_EQ(summarize("0.67"), 3) << out;
-  EXPECT_NE(out.find("  r3: marginal: min S_M -0.100 <= 0\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("  r3: marginal: min S_M -0.100 <= 0 (closed switches)\n"), std::string::npos) << out;
   EXPECT_EQ(out.find("  r1:"), std::string::npos) << out;
   EXPECT_EQ(summarize("1"), 3) << out;
   const int refused = summarize("1.5");  // CLI11's code for a refused value
   EXPECT_TRUE(refused != 0 && refused != 3) << refused;
   EXPECT_NE(out.find("--require-clean: 1.5 is outside [0, 1]"), std::string::npos) << out;
+  // The feet the rule counts: grounded (the default) or switches; nothing else.
+  EXPECT_EQ(campaign({"summarize", o.string(), "-o", (dir / "summary.md").string(), "--margin-over", "switches",
+                      "--require-clean", "0.66"},
+                     out, dir),
+            0)
+      << out;
+  const int unknown = campaign({"summarize", o.string(), "--margin-over", "feet"}, out, dir);
+  EXPECT_TRUE(unknown != 0 && unknown != 3) << unknown;
+  EXPECT_NE(out.find("--margin-over: feet not in {grounded,switches}"), std::string::npos) << out;
   // A campaign without results meets no share.
   fs::create_directories(dir / "empty");
   write(dir / "empty" / "results.jsonl", "");

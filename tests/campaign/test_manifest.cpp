@@ -412,6 +412,36 @@ TEST(CampaignSummary, TheCleanRuleAsDocumented) {
   EXPECT_EQ(outcome("null", {Exit::Kind::kSignal, 6}), Outcome::kCrash);
 }
 
+TEST(CampaignSummary, SMAndFeetDownAreTheGroundedFeetsWhereTheReportHasThemElseTheSwitches) {
+  Result r;
+  r.id = "a";
+  r.run.backend = "bullet";
+  const auto judged = [&](const std::string& report, const CleanRule& rule, std::string* why = nullptr) {
+    r.report = report_facts(report);
+    return classify(r, why, rule);
+  };
+  const CleanRule grounded{}, switches{.over_switches = true};
+  // A foot carrying the robot lightly with its switch open: the switches' S_M dips, the robot's does not.
+  const std::string light = R"({"min_stability_margin":-0.01,"min_support_legs":3,"min_ground_stability_margin":0.38,"min_grounded_legs":4})";
+  EXPECT_EQ(judged(light, grounded), Outcome::kClean);
+  std::string why;
+  EXPECT_EQ(judged(light, switches, &why), Outcome::kMarginal);
+  EXPECT_EQ(why, "min S_M -0.010 <= 0 (closed switches)");
+  EXPECT_EQ(*rule_margin(r.report, grounded), 0.38);
+  EXPECT_EQ(*rule_margin(r.report, switches), -0.01);
+  // The robot's own dip and its own missing tripod count whatever the switches say.
+  EXPECT_EQ(judged(R"({"min_stability_margin":0.3,"min_ground_stability_margin":-0.002,"min_grounded_legs":3})", grounded, &why),
+            Outcome::kMarginal);
+  EXPECT_EQ(why, "min S_M -0.002 <= 0 (grounded feet)");
+  EXPECT_EQ(judged(R"({"min_stability_margin":0.3,"min_support_legs":4,"min_ground_stability_margin":0.3,"min_grounded_legs":2})", grounded, &why),
+            Outcome::kMarginal);
+  EXPECT_EQ(why, "2 feet down at a tick (want >= 3) (grounded feet)");
+  // A report without the grounded keys (an older run) is judged by its switches.
+  EXPECT_EQ(judged(R"({"min_stability_margin":-0.01,"min_support_legs":3})", grounded, &why), Outcome::kMarginal);
+  EXPECT_EQ(why, "min S_M -0.010 <= 0 (closed switches)");
+  EXPECT_FALSE(rule_margin(report_facts(R"({"min_ground_stability_margin":0.2})"), grounded));
+}
+
 TEST(CampaignSummary, TheCleanShareCountsByTheCleanRuleAndRoundsTheAskedCountUp) {
   const auto result = [](const std::string& id, const std::string& report) {
     Result r;

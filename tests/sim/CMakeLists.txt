@@ -20,9 +20,6 @@ hexplorer_test(test_bullet_walk SOURCES test_bullet_walk.cpp
                LIBS hexplorer::bullet hexplorer::description nlohmann_json::nlohmann_json LABELS sim)
 hexplorer_test(test_bullet_commands SOURCES test_bullet_commands.cpp
                LIBS hexplorer::bullet hexplorer::description LABELS sim)
-# The command grids the walk does not hold yet (S_M dips at hand-overs): label slow, not CI.
-hexplorer_test(test_bullet_commands_open SOURCES test_bullet_commands_open.cpp
-               LIBS hexplorer::bullet hexplorer::description LABELS slow)
 hexplorer_test(test_bullet_loaded_watch SOURCES test_bullet_loaded_watch.cpp
                LIBS hexplorer::bullet hexplorer::description LABELS sim)
 hexplorer_test(test_node_five_legs SOURCES test_node_five_legs.cpp
@@ -37,6 +34,7 @@ hexplorer_test(test_bullet_allocations SOURCES test_bullet_allocations.cpp
                LIBS hexplorer::bullet hexplorer::description PkgConfig::BULLET_FOR_TESTS LABELS sim)
 # The standing start against a bring-up, on the plant and on Bullet.
 hexplorer_test(test_standing_start SOURCES test_standing_start.cpp LIBS hexplorer::bullet hexplorer::description LABELS sim)
+hexplorer_test(test_bullet_grounded SOURCES test_bullet_grounded.cpp LIBS hexplorer::bullet hexplorer::description LABELS sim)
 # The world settings where the plant and Bullet apply them.
 hexplorer_test(test_sim_world SOURCES test_sim_world.cpp LIBS hexplorer::bullet hexplorer::description LABELS sim)
 hexplorer_test(test_bullet_transfer SOURCES test_bullet_transfer.cpp

@@ -1,12 +1,12 @@
-// The Bullet backend over the space of commands: crab headings every 15° at 1 cm/s and the
-// gait's top speed, forward speeds from 2 mm/s, rotation both ways alone and while crabbing
-// (the grids it does not hold yet: test_bullet_commands_open.cpp).  Every walk: no halt, no
-// fall, S_M > 0 over the feet whose switch is closed and at least three of them down in
-// every row.  The grid holds the commands with a five-leg phase whose lone transfer leg's
-// opposite foot is in mid-support (W/9 of the weight, at the contact switch's threshold;
-// docs/simulation.md, "Commands walked"), which halt a leg node that takes an open switch
-// for a lost foot; the walks are short (10 s, the slowest speeds longer: their first light
-// foot comes later) to keep the grid within CI's budget.
+// The Bullet backend over the space of commands: crab headings every 15° at 2 mm/s, 1 cm/s
+// and the gait's top speed, forward speeds from 2 mm/s, rotation both ways alone and while
+// crabbing (the turn campaign's commands).  Every walk: no halt, no fall, S_M > 0 over the
+// grounded feet and at least three of them in every row (bullet_command_walks.hpp).  The
+// grid holds the commands with a five-leg phase whose lone transfer leg's opposite foot is
+// in mid-support (W/9 of the weight, at the contact switch's threshold; docs/simulation.md,
+// "Commands walked"), which halt a leg node that takes an open switch for a lost foot; the
+// walks are short (10 s, the slowest speeds longer: their first light foot comes later) to
+// keep the grid within CI's budget.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -45,6 +45,26 @@ TEST(BulletCommands, RotationBothWaysAndACombinedMotionWalk) {
   expect_walks({{"yaw +0.1", BodyInputs{0.0, 0.0, 0.1, 0.0}, 10.0},
                 {"yaw -0.1", BodyInputs{0.0, 0.0, -0.1, 0.0}, 10.0},
                 {"135 deg, -0.1", BodyInputs{-0.00707, 0.00707, -0.1, 0.0}, 10.0}});
+}
+
+TEST(BulletCommands, CrabEveryFifteenDegreesAtTwoMillimetresPerSecondWalks) {
+  // As slow as the campaigns go; 20 s, as forward above: the first light foot comes late.
+  expect_walks(crab_grid(0.002, 20.0));
+}
+
+TEST(BulletCommands, TurnsBothWaysAloneAndWhileCrabbingOnFourHeadingsWalk) {
+  // The turn campaign's commands (docs/campaigns.md), 10 s each: ±0.05 and ±0.15 rad/s in
+  // place and with 1 cm/s on 0°, 90°, 180° and 270°.
+  std::vector<Case> cases;
+  for (const double wy : {-0.15, -0.05, 0.05, 0.15}) {
+    cases.push_back({"yaw " + std::to_string(wy), BodyInputs{0.0, 0.0, wy, 0.0}, 10.0});
+    for (int h = 0; h < 360; h += 90) {
+      const double a = h * std::numbers::pi / 180.0;
+      cases.push_back({"crab " + std::to_string(h) + " yaw " + std::to_string(wy),
+                       BodyInputs{0.01 * std::cos(a), 0.01 * std::sin(a), wy, 0.0}, 10.0});
+    }
+  }
+  expect_walks(cases);
 }
 
 }  // namespace

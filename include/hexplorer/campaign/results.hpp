@@ -34,6 +34,10 @@ struct ReportFacts {
   std::optional<double> distance_m, rotation_rad, cycles;
   std::optional<double> mean_support_slip_m, max_support_slip_m;
   std::optional<int> min_support_legs;
+  /// The same over the feet the ground carries, whatever their switches read (Bullet's
+  /// truth; the other backends' reports copy the switches').
+  std::optional<double> min_ground_stability_margin;
+  std::optional<int> min_grounded_legs;
 };
 
 /// Reads the facts from a report's JSON text; `present` false when it is not a JSON object.

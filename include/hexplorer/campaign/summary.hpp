@@ -7,11 +7,14 @@
 /// A run is clean when its process exited 0, its report says it neither fell nor halted, its
 /// smallest stability margin S_M was above 0, and — where the report carries the keys and
 /// the robot walks on a ground (every backend but plant, whose body is on a stand) — at
-/// least 3 feet were down at every control tick (`min_support_legs`) and the feet slipped at
-/// most 2 mm a step on average (`mean_support_slip_m`).  A tripod is the fewest feet a
-/// statically stable gait stands on (thesis §3.1.4); a foot that slides further is no longer
-/// where the foothold selection put it.  What these bounds make of real runs:
-/// docs/campaigns.md.
+/// least 3 feet were down at every control tick and the feet slipped at most 2 mm a step on
+/// average (`mean_support_slip_m`).  A tripod is the fewest feet a statically stable gait
+/// stands on (thesis §3.1.4); a foot that slides further is no longer where the foothold
+/// selection put it.  S_M and the feet down are the robot's: over the feet the ground
+/// carries (`min_ground_stability_margin`, `min_grounded_legs`), where the report has them;
+/// a foot's switch closes only at 7.5 N, so the switches' figures (`min_stability_margin`,
+/// `min_support_legs`, CleanRule::over_switches) also drop a foot that carries the robot
+/// lightly.  What these bounds make of real runs: docs/campaigns.md.
 #include <optional>
 #include <string>
 #include <utility>
@@ -28,8 +31,14 @@ const char* outcome_name(Outcome o);
 /// The clean rule's bounds.
 struct CleanRule {
   int min_support_legs = 3;
+  /// S_M and the feet down over the closed switches instead of the grounded feet.
+  bool over_switches = false;
   double max_mean_slip_m = 0.002;  ///< [m] a step, against the report's mean_support_slip_m
 };
+
+/// The least S_M the rule judges a run by: over the grounded feet where the report has it
+/// (and the rule does not ask for the switches'), else over the closed switches.
+const std::optional<double>& rule_margin(const ReportFacts& f, const CleanRule& rule);
 
 /// The outcome of `r`; `detail` says why it is not clean (the halt reason, the criterion a
 /// marginal run missed, the exit) or is "" for a clean run.
@@ -69,7 +78,8 @@ bool load_campaign_results(const std::string& dir, CampaignResults& out, std::st
 struct GroupStats {
   std::string name;
   int runs = 0, clean = 0, marginal = 0, halted = 0, fell = 0, timeout = 0, crash = 0, error = 0;
-  std::optional<double> min_stability_margin;  ///< smallest over the runs with a report
+  std::optional<double> min_stability_margin;  ///< smallest of the rule's S_M over the runs with a report
+  std::optional<double> min_switch_margin;     ///< smallest S_M over the closed switches
   std::optional<double> mean_slip_m;           ///< mean over runs of mean_support_slip_m
   std::optional<double> mean_distance_m;
   double wall_s = 0.0, cpu_s = 0.0;            ///< totals

@@ -31,12 +31,20 @@ struct LegTelemetry {
   std::array<double, 3> pwm{};                 ///< motor duties in [−1, 1]
   bool brake = false;
   int fault = 0;
+  /// The foot on the ground, from the backend's truth rather than the switch (Bullet: the
+  /// ground pushes it up by more than twice the foot's own weight); the kinematic and plant
+  /// backends, whose feet are where their switches say, copy `contact`.  Not a CSV column.
+  bool grounded = true;
 };
 
 struct TelemetryRow {
   double t = 0.0, phi = 0.0, beta = 1.0, alpha = 0.0;
   double body_x = 0.0, body_y = 0.0, body_z = 0.0, body_yaw = 0.0;
   double stability_margin = 0.0;
+  /// S_M over the grounded feet (LegTelemetry::grounded) about the true centre of mass;
+  /// the backends without a truth apart from their switches copy `stability_margin`.
+  /// Not a CSV column.
+  double ground_margin = 0.0;
   double cmd_vx = 0.0, cmd_vz = 0.0, cmd_wy = 0.0;  ///< filtered command
   std::array<LegTelemetry, 6> legs{};
   int legs_active = 6;  ///< legs the gait walks on (5 in the five-leg gait)

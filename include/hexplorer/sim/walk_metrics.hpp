@@ -16,6 +16,10 @@ struct WalkMetrics {
   double cycles = 0.0;          ///< gait cycles completed (φ − φ0)
   double min_stability_margin = 1e9;
   double mean_stability_margin = 0.0;
+  /// The least S_M and the fewest feet over the grounded feet (TelemetryRow::ground_margin,
+  /// LegTelemetry::grounded): the robot's static stability, whatever its switches read.
+  double min_ground_margin = 1e9;
+  int min_grounded_legs = 6;
   double duration = 0.0;        ///< simulated time [s]
   // --- quality measures ---
   double max_support_slip = 0.0;   ///< worst horizontal drift of a foot in one stance [m]
