@@ -630,19 +630,22 @@ TEST(BulletApp, ScriptedWalkWithHeadingChangeAndCombinedMotion) {
     EXPECT_EQ(r["backend"], "bullet");
     EXPECT_EQ(r["fell"], false) << "seed " << seed;
     EXPECT_EQ(r["halted"], false) << "seed " << seed << ": " << r["halt_reason"];
-    // S_M over the feet whose switch is closed: a hand-over after the abrupt heading change
-    // at 55 s can leave a light foot's switch open for a tick or two (docs/simulation.md,
-    // "Limits"), so S_M < 0 is allowed for less than the brain's support debounce, and
-    // not deeper than twice the worst of seeds 1–32 (−0.019).
+    // The robot's support (the grounded feet): S_M > 0 on at least three feet throughout.
+    // Over the closed switches a hand-over after the abrupt heading change at 55 s can
+    // leave a light foot's switch open for a tick or two (docs/simulation.md, "Limits"):
+    // S_M < 0 there is allowed for less than the brain's support debounce, which the brain
+    // waits out before it calls a support lost.
+    EXPECT_GT(r["min_ground_stability_margin"].get<double>(), 0.0) << "seed " << seed;
+    EXPECT_GE(r["min_grounded_legs"].get<int>(), 3) << "seed " << seed;
     const double unstable = longest_negative_margin(dir / "t.csv");
     EXPECT_LT(unstable, control::BrainNodeConfig{}.support_debounce) << "seed " << seed;
-    EXPECT_GT(r["min_stability_margin"].get<double>(), -0.04) << "seed " << seed;
     EXPECT_GE(r["min_support_legs"].get<int>(), 3) << "seed " << seed;
     EXPECT_GT(r["distance_m"].get<double>(), 0.5) << "seed " << seed;    // the script asks ≈ 1.2 m of travel
     EXPECT_GT(r["rotation_rad"].get<double>(), 0.5) << "seed " << seed;  // and turns
-    std::printf("scripted walk on bullet, seed %d: %.3f m, %.3f rad, min S_M %.3f (below 0 for %.2f s at most), "
-                "min feet %d, mean slip %.2f mm\n",
+    std::printf("scripted walk on bullet, seed %d: %.3f m, %.3f rad, min S_M %.3f on %d grounded feet; over the "
+                "switches %.3f (below 0 for %.2f s at most) on %d; mean slip %.2f mm\n",
                 seed, r["distance_m"].get<double>(), r["rotation_rad"].get<double>(),
+                r["min_ground_stability_margin"].get<double>(), r["min_grounded_legs"].get<int>(),
                 r["min_stability_margin"].get<double>(), unstable, r["min_support_legs"].get<int>(),
                 1e3 * r["mean_support_slip_m"].get<double>());
   }
