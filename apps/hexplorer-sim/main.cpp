@@ -263,9 +263,12 @@ int main(int argc, char** argv) {
   }
   if (!o.plots_dir.empty() && !run->write_plots(o.plots_dir, &why)) return fail(why);
   if (!o.quiet)
-    std::fprintf(summary, "t = %.2f s  distance %.4f m  rotation %.4f rad  cycles %.2f  S_M min %.3f mean %.3f%s\n",
+    std::fprintf(summary,
+                 "t = %.2f s  distance %.4f m  rotation %.4f rad  cycles %.2f  S_M min %.3f mean %.3f over the "
+                 "closed switches, min %.3f over the grounded feet (at least %d)%s\n",
                  m.duration, m.distance_m, m.rotation_rad, m.cycles, m.min_stability_margin,
-                 m.mean_stability_margin, h.halted ? ("  HALTED: " + h.reason).c_str() : "");
+                 m.mean_stability_margin, m.min_ground_margin, m.min_grounded_legs,
+                 h.halted ? ("  HALTED: " + h.reason).c_str() : "");
   if (s.fell())
     std::fprintf(stderr, "hexplorer-sim: the robot FELL at t = %.2f s: %s\n", s.fall_time(), s.fall_reason().c_str());
   if (interrupted) return cli::StopSignals::exit_code();
