@@ -431,10 +431,9 @@ void BulletSimulation::fill_row() {
   if (fidelity_.samples > 0)
     fidelity_.rms_screw_error = std::sqrt(screw_sq_sum_ / (2.0 * static_cast<double>(fidelity_.samples)));
   const Eigen::Vector3d com = world_->com_W();
-  const gait::SupportPolygon<double> poly = gait::support_polygon(feet, contact);
-  row_.stability_margin = gait::stability_margin(poly, gait::GroundPoint<double>(com.x(), com.z()), gait_.r_max);
-  row_.ground_margin = gait::stability_margin(gait::support_polygon(feet, grounded),
-                                              gait::GroundPoint<double>(com.x(), com.z()), gait_.r_max);
+  const gait::GroundPoint<double> com_ground(com.x(), com.z());
+  row_.stability_margin = gait::stability_margin(gait::support_polygon(feet, contact), com_ground, gait_.r_max);
+  row_.ground_margin = gait::stability_margin(gait::support_polygon(feet, grounded), com_ground, gait_.r_max);
 }
 
 }  // namespace hexplorer::bullet

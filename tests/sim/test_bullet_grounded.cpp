@@ -2,7 +2,7 @@
 // by more than twice its own weight, whatever its switch reads (the switch closes only at
 // 5 N of preload plus 1 mm of spring, 7.5 N), and the ground S_M is over the grounded feet.
 // Over crab walks at 2 cm/s on headings where the switches' S_M dips through a hand-over
-// (docs/campaigns.md, "Over the grounded feet"), at every control tick:
+// (docs/simulation.md, "Commands walked": the BulletCommands paragraph), at every control tick:
 //  - a closed switch is a grounded foot (its spring carries ≥ 7.5 N, the ground under it);
 //  - a foot whose sphere is more than 2 mm above the ground is not grounded;
 //  - the ground S_M is at least the switches' (its polygon holds theirs);
@@ -22,7 +22,6 @@
 #include "hexplorer/bullet/bullet_simulation.hpp"
 #include "hexplorer/sim/backends.hpp"
 #include "hexplorer/sim/simulation.hpp"
-#include "hexplorer/sim/standing_start.hpp"
 #include "shipped_model.hpp"
 
 namespace hexplorer {

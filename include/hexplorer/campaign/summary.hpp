@@ -12,9 +12,9 @@
 /// stands on (thesis §3.1.4); a foot that slides further is no longer where the foothold
 /// selection put it.  S_M and the feet down are the robot's: over the feet the ground
 /// carries (`min_ground_stability_margin`, `min_grounded_legs`), where the report has them;
-/// a foot's switch closes only at 7.5 N, so the switches' figures (`min_stability_margin`,
-/// `min_support_legs`, CleanRule::over_switches) also drop a foot that carries the robot
-/// lightly.  What these bounds make of real runs: docs/campaigns.md.
+/// the shipped foot's switch closes only at 7.5 N, so the switches' figures
+/// (`min_stability_margin`, `min_support_legs`, CleanRule::over_switches) also drop a foot
+/// that carries the robot lightly.  What these bounds make of real runs: docs/campaigns.md.
 #include <optional>
 #include <string>
 #include <utility>
