@@ -3,6 +3,8 @@
 // feed-forward maps.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "control_fixture.hpp"
@@ -164,6 +166,46 @@ TEST(PositionPi, HoldsAndReengages) {
   // A non-finite measurement stops the joint.
   o = position_pi_step(m, st, 0.08, std::nan(""));
   EXPECT_EQ(o.pwm, 0.0);
+}
+
+// A target moving at 10 mm/s for 1.5 s, then still: the lag behind it once the setpoint has
+// caught up (t ≥ 0.5 s), and the overshoot after it stops (its rate then 0).  Measured, exact
+// map: fed the rate at most 0.037 mm behind, without it 1.90 mm (v/k_p = 2 mm); past the
+// stopped target 0.14 mm fed the rate (the coast: v τ_m = 0.4 mm at most), 0.012 mm without.
+struct Tracking {
+  double lag = 0.0, overshoot = 0.0;
+};
+Tracking track_ramp(bool feed_rate) {
+  test::JointPlant p = test::screw_plant();
+  const PositionPiModel m = screw_model(p.true_map());
+  PositionPiState st;
+  p.q = 0.07;
+  position_pi_reset(st, p.q);
+  const double v = 0.01;
+  Tracking r;
+  for (int k = 0; k < 300; ++k) {
+    const double t = k * m.dt;
+    const bool moving = t < 1.5;
+    const double target = 0.07 + v * std::min(t, 1.5);
+    const double q_meas = (std::floor(p.q / 1.1e-6) + 0.5) * 1.1e-6;
+    const PositionPiOutput o = position_pi_step(m, st, target, q_meas, feed_rate && moving ? v : 0.0);
+    EXPECT_LE(std::fabs(o.pwm), 1.0);
+    for (int s = 0; s < 10; ++s) p.step(o.pwm, m.dt / 10.0);
+    if (moving && t >= 0.5) r.lag = std::max(r.lag, target - p.q);
+    if (!moving) r.overshoot = std::max(r.overshoot, p.q - (0.07 + 1.5 * v));
+  }
+  return r;
+}
+
+TEST(PositionPi, FedTheTargetsRateItTracksAMovingTargetInsteadOfTrailingIt) {
+  const Tracking fed = track_ramp(true), plain = track_ramp(false);
+  std::printf("moving target at 10 mm/s: lag %.4f mm fed its rate, %.4f mm without; past the stopped target "
+              "%.4f / %.4f mm\n",
+              1e3 * fed.lag, 1e3 * plain.lag, 1e3 * fed.overshoot, 1e3 * plain.overshoot);
+  EXPECT_GT(plain.lag, 0.0015);  // v / k_p = 2 mm: the envelope's first-order lag
+  EXPECT_LT(fed.lag, 0.075e-3);   // twice the measured 0.037 mm
+  // Past the target once it stops: less than the joint's coast at the rate (v τ_m = 0.4 mm).
+  EXPECT_LT(fed.overshoot, 0.3e-3);
 }
 
 TEST(PositionPi, ValidationNamesTheProblem) {

@@ -26,14 +26,15 @@ inline JointCoords inside_clearance(const LegNodeModel& m, JointCoords q) noexce
   return q;
 }
 
-/// Position control of the three joints toward `target`; true when all have arrived.
+/// Position control of the three joints toward `target`, moving at `target_rate` [unit/s]
+/// (position_pi_step; zero for a fixed target); true when all have arrived.
 inline bool position_step(const LegNodeModel& m, LegNodeState& st, const JointCoords& target,
-                          hal::LegCommands& cmd) noexcept {
+                          hal::LegCommands& cmd, const std::array<double, 3>& target_rate = {}) noexcept {
   const double t[3] = {target.L1, target.L2, target.theta3};
   const double q[3] = {st.q.L1, st.q.L2, st.q.theta3};
   bool arrived = true;
   for (std::size_t j = 0; j < 3; ++j) {
-    const PositionPiOutput o = position_pi_step(m.position[j], st.ppi[j], t[j], q[j]);
+    const PositionPiOutput o = position_pi_step(m.position[j], st.ppi[j], t[j], q[j], target_rate[j]);
     cmd.pwm[j] = o.pwm;
     st.v_reference[j] = o.v_command;
     arrived = arrived && o.arrived;

@@ -114,14 +114,28 @@ void position_pi_reset(PositionPiStateTpl<S>& st, const S& q) noexcept {
 
 /// One control period: target [unit] and measured position q [unit] → PWM.
 /// A non-finite target or q stops the joint (PWM 0) and leaves the state alone.
+///
+/// `target_rate` [unit/s]: how fast the target itself moves (a late touch-down's landing
+/// point carried with the ground; 0 for a fixed target, as in standing and homing).  A moving target is tracked, not approached:
+/// the setpoint's braking curve and the braking envelope hold for the motion RELATIVE to
+/// the target (ṙ = target_rate + the approach speed, |v_cmd − target_rate| ≤ the
+/// envelope), a setpoint that lands on the target moves on with it, and there is no
+/// arrival while it moves.  Without it the envelope's k_p |e| makes the joint a first-order
+/// lag of 1/k_p (0.2 s) behind a moving target (a landing foot would meet the ground far
+/// below the ground's speed).  The caller bounds the rate (it is fed forward as given, up
+/// to v_max).
 template <typename S>
 PositionPiOutputTpl<S> position_pi_step(const PositionPiModelTpl<S>& m, PositionPiStateTpl<S>& st,
-                                        const S& target, const S& q) noexcept {
+                                        const S& target, const S& q, const S& target_rate = S(0)) noexcept {
   using std::sqrt;
   PositionPiOutputTpl<S> out;
   if (!hexplorer::detail::finite_value(target) || !hexplorer::detail::finite_value(q)) return out;
   if (!st.primed) position_pi_reset(st, q);
   const double tol = value_of(m.tolerance);
+  const bool tracking = value_of(target_rate) != 0.0;
+  S rate = target_rate;
+  if (value_of(rate) > value_of(m.v_max)) rate = m.v_max;
+  if (value_of(rate) < -value_of(m.v_max)) rate = -m.v_max;
 
   // Re-engage on a new target or when pushed off an arrived target.
   if (hexplorer::detail::abs_value(S(target - st.target)) > tol) {
@@ -157,6 +171,11 @@ PositionPiOutputTpl<S> position_pi_step(const PositionPiModelTpl<S>& m, Position
     S v_des = sqrt(S(2) * m.a_max * dist);
     if (value_of(v_des) > value_of(m.v_max)) v_des = m.v_max;
     if (dv < 0.0) v_des = -v_des;
+    if (tracking) {
+      v_des += rate;
+      if (value_of(v_des) > value_of(m.v_max)) v_des = m.v_max;
+      if (value_of(v_des) < -value_of(m.v_max)) v_des = -m.v_max;
+    }
     const S dv_max = m.a_max * m.dt;
     S change = v_des - st.r_dot;
     if (value_of(change) > value_of(dv_max)) change = dv_max;
@@ -166,12 +185,12 @@ PositionPiOutputTpl<S> position_pi_step(const PositionPiModelTpl<S>& m, Position
     const double after = value_of(S(st.target - r_next));
     if ((dv > 0.0 && after <= 0.0) || (dv < 0.0 && after >= 0.0)) {  // would pass: land on it
       st.r = st.target;
-      st.r_dot = S(0);
+      st.r_dot = tracking ? rate : S(0);  // (and move on with a moving target)
     } else {
       st.r = r_next;
     }
   } else {
-    st.r_dot = S(0);
+    st.r_dot = tracking ? rate : S(0);
   }
   const bool setpoint_done = value_of(st.r) == value_of(st.target);
   // r̈ of this step, bounded by a_max (the landing on the target is a jump of less than
@@ -199,7 +218,7 @@ PositionPiOutputTpl<S> position_pi_step(const PositionPiModelTpl<S>& m, Position
   st.q_prev = q;
   const double coast = step_toward > 0.0 ? step_toward / value_of(m.dt) * value_of(m.motor_tau) : 0.0;
   const bool passes_next = step_toward >= std::fabs(et);  // would pass within a period anyway
-  if (setpoint_done && std::fabs(et) <= tol && (coast <= std::fabs(et) || passes_next)) {
+  if (!tracking && setpoint_done && std::fabs(et) <= tol && (coast <= std::fabs(et) || passes_next)) {
     st.arrived = true;
     st.integral = S(0);
     out.r = st.r;
@@ -213,16 +232,19 @@ PositionPiOutputTpl<S> position_pi_step(const PositionPiModelTpl<S>& m, Position
   // min(√(2 a_max |e|), k_p |e|) + |I|.  A map that drives the joint faster than it says (too
   // large a dead zone, too small a gain) lets the joint run ahead of r; the envelope still
   // brings it to rest at the target along a critically damped (k_p τ_m ≤ 1/4) approach.
-  if ((value_of(v_cmd) > 0.0) == (et > 0.0)) {
+  // (Relative to a moving target: the envelope bounds v_cmd − target_rate.)
+  S v_rel = tracking ? S(v_cmd - rate) : v_cmd;
+  if ((value_of(v_rel) > 0.0) == (et > 0.0)) {
     using std::fabs;
     const S dist = et > 0.0 ? e_target : S(-e_target);
     S env = sqrt(S(2) * m.a_max * dist);
     if (value_of(S(m.kp * dist)) < value_of(env)) env = m.kp * dist;
     env += et > 0.0 ? st.integral : S(-st.integral);
     if (value_of(env) < 0.0) env = S(0);
-    if (value_of(v_cmd) > value_of(env)) v_cmd = env;
-    if (value_of(v_cmd) < -value_of(env)) v_cmd = -env;
+    if (value_of(v_rel) > value_of(env)) v_rel = env;
+    if (value_of(v_rel) < -value_of(env)) v_rel = -env;
   }
+  v_cmd = tracking ? S(rate + v_rel) : v_rel;
   const S v_lim = feedforward_max_speed(m.feedforward);
   if (value_of(v_cmd) > value_of(v_lim)) v_cmd = v_lim;
   if (value_of(v_cmd) < -value_of(v_lim)) v_cmd = -v_lim;
