@@ -24,3 +24,5 @@ hexplorer_test(test_robot_runtime SOURCES test_robot_runtime.cpp
   LIBS hexplorer::plant hexplorer::description hexplorer::gait LABELS unit)
 hexplorer_test(test_five_leg_transition SOURCES test_five_leg_transition.cpp
   LIBS hexplorer::plant hexplorer::description hexplorer::gait LABELS unit)
+hexplorer_test(test_lift_unload SOURCES test_lift_unload.cpp
+  LIBS hexplorer::plant hexplorer::description hexplorer::gait LABELS unit)

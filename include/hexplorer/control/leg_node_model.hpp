@@ -30,6 +30,11 @@ inline constexpr double kMaxContactSearchRate = 0.05;
 inline constexpr double kMaxLiftHoldTime = 1.0;
 /// The furthest into its transfer a held leg may get (LegNodeConfig::lift_hold_phase).
 inline constexpr double kMaxLiftHoldPhase = 0.5;
+/// The fastest lift-off unload (LegNodeConfig::lift_unload_rate) [m/s]: U_max, the height
+/// loop's cap; the longest [s]; the furthest into the transfer it may run.
+inline constexpr double kMaxLiftUnloadRate = 0.05;
+inline constexpr double kMaxLiftUnloadTime = 1.0;
+inline constexpr double kMaxLiftUnloadPhase = 0.5;
 
 /// What a user chooses for a leg node (the rest comes from the robot and gait models).
 struct LegNodeConfig {
@@ -90,6 +95,20 @@ struct LegNodeConfig {
   /// the trajectory's).  Values tried: docs/tuning.md.
   double lift_hold_time = 0.0;
   double lift_hold_phase = 0.3;
+  /// Lift-off unload (leg_lift_unload.hpp; walking on the ground): a lift-off whose foot's
+  /// switch is closed first rises at `lift_unload_rate` [m/s] under the support step's
+  /// velocity control, moving with the ground, until the switch opens — for at most
+  /// `lift_unload_time` [s] and while φ_T ≤ `lift_unload_phase`.  Range: rate [0, 0.05]
+  /// (0: off; U_max, the height loop's cap); time [0, 1]; phase [0, 0.5] (as the lift
+  /// hold's).  Values tried: docs/tuning.md.
+  double lift_unload_rate = 0.05;
+  double lift_unload_time = 0.3;
+  double lift_unload_phase = 0.3;
+  /// The lift-off unload and the late touch-down carried with the ground run only at
+  /// β ≥ `ground_carry_min_beta` (leg_lift_unload.hpp: near the gait's limit the transfer has
+  /// no time to spare).  Range [0.5, 1] (β's own range at U_max; 1: only standing).  0.65:
+  /// |v| + |ω| r ≤ 0.54 U_max.  Values tried: docs/tuning.md.
+  double ground_carry_min_beta = 0.65;
   // Brain link.
   double brain_timeout = 0.35;  ///< no broadcast this long while walking → halt [s]
   /// The five-leg transition (leg_transition.hpp): the foot speed U of its steps (peak
@@ -214,6 +233,17 @@ inline bool make_leg_node_model(const LegModel& leg, const gait::LegGaitModel& g
   if (!(cfg.lift_hold_phase >= 0.0 && cfg.lift_hold_phase <= kMaxLiftHoldPhase))
     return fail("lift_hold_phase " + std::to_string(cfg.lift_hold_phase) + " outside [0, " +
                 std::to_string(kMaxLiftHoldPhase) + "]");
+  if (!(cfg.lift_unload_rate >= 0.0 && cfg.lift_unload_rate <= kMaxLiftUnloadRate))
+    return fail("lift_unload_rate " + std::to_string(cfg.lift_unload_rate) + " m/s outside [0, " +
+                std::to_string(kMaxLiftUnloadRate) + "]");
+  if (!(cfg.lift_unload_time >= 0.0 && cfg.lift_unload_time <= kMaxLiftUnloadTime))
+    return fail("lift_unload_time " + std::to_string(cfg.lift_unload_time) + " s outside [0, " +
+                std::to_string(kMaxLiftUnloadTime) + "]");
+  if (!(cfg.lift_unload_phase >= 0.0 && cfg.lift_unload_phase <= kMaxLiftUnloadPhase))
+    return fail("lift_unload_phase " + std::to_string(cfg.lift_unload_phase) + " outside [0, " +
+                std::to_string(kMaxLiftUnloadPhase) + "]");
+  if (!(cfg.ground_carry_min_beta >= 0.5 && cfg.ground_carry_min_beta <= 1.0))
+    return fail("ground_carry_min_beta " + std::to_string(cfg.ground_carry_min_beta) + " outside [0.5, 1]");
   if (!(cfg.transition_speed > 0.0 && cfg.transition_speed <= 0.1) || !(cfg.transition_timeout > 0.0))
     return fail("transition_speed " + std::to_string(cfg.transition_speed) +
                 " m/s outside (0, 0.1], or transition_timeout not positive");

@@ -76,6 +76,13 @@ struct LegNodeState : EncoderWatchState {
   Vec3<double> v_LegFoot_cmd = Vec3<double>::Zero();  ///< the foot velocity commanded this tick
   Vec3<double> qdot_ref = Vec3<double>::Zero();
   JointCoords q_target{};
+  /// Late touch-down (leg_walking.hpp): whether the last walking tick was one, and its
+  /// target, the foothold carried with the ground since the support began, {L} [m].
+  bool late_touchdown_active = false;
+  Vec3<double> p_late = Vec3<double>::Zero();
+  /// Lift-off unload (leg_lift_unload.hpp): the foot is unloading, for how long [s].
+  bool unloading = false;
+  double unload_elapsed = 0.0;
   bool transfer_target_valid = false;  ///< the last walking tick commanded a transfer target (motion.p_target)
 
   // Gait.

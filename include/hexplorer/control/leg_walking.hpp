@@ -13,8 +13,11 @@
 ///    a foot there whose contact switch is open searches down for the ground
 ///    (leg_ground_search.hpp);
 ///  - late touch-down: a support that begins with the foot in the air (a squeezed transfer)
-///    first puts it on its foothold at the support height under position control, until it
-///    is down (contact, or at that height);
+///    first puts it on its foothold at the support height under position control — the
+///    foothold carried with the ground from the tick the support began (eq. 3.26), its rate
+///    fed to the joints' position loops — until it is down (contact, or at that height);
+///  - lift-off unload: a lift-off whose foot's switch is closed first rises under the
+///    support step, moving with the ground, until the switch opens (leg_lift_unload.hpp);
 ///  - lift hold: a leg due to lift off without the brain's permit keeps its foot in support
 ///    (leg_lift_hold.hpp), a bounded wait for the feet that must carry the body without it;
 ///  - transfer: the foot target → closed-form IK (kept `target_clearance` inside the joint
@@ -30,6 +33,7 @@
 #include "hexplorer/control/leg_faults.hpp"
 #include "hexplorer/control/leg_ground_search.hpp"
 #include "hexplorer/control/leg_lift_hold.hpp"
+#include "hexplorer/control/leg_lift_unload.hpp"
 #include "hexplorer/control/leg_node_model.hpp"
 #include "hexplorer/control/leg_node_state.hpp"
 #include "hexplorer/control/leg_position_control.hpp"
@@ -56,6 +60,7 @@ inline void start_walking(const LegNodeModel& m, LegNodeState& st) noexcept {
   st.search_depth = 0.0;
   st.lift_armed = st.lift_hold = st.lift_hold_expired = false;
   st.lift_hold_elapsed = 0.0;
+  st.unloading = st.late_touchdown_active = false;
 }
 
 /// Whether this tick is a late touch-down: a support that begins with the foot still in the
@@ -65,18 +70,40 @@ inline bool late_touchdown(const LegNodeModel& m, const LegNodeState& st, bool c
          !contact && st.kin.p_LegFoot(1) > m.gait.y_support - st.gait.I.heave + m.gait.early_touchdown_height;
 }
 
-/// Late touch-down, one tick: position control onto the foothold at the support height.
-inline hal::LegCommands walking_late_touchdown_step(const LegNodeModel& m, LegNodeState& st) noexcept {
+/// Late touch-down, one tick: position control onto the foothold at the support height,
+/// the foothold moving with the ground.  A foot that lands at rest in {L} is dragged over the
+/// ground until the support step's drives reach the support velocity (their lag τ_m: U τ_m,
+/// 2.5 mm at 5 cm/s); carried along eq. 3.26 from the tick the support began (midpoint
+/// rule), with the target's rate J⁻¹ v (eq. 4.20) fed to the position loops so they track
+/// it instead of trailing it by 1/k_p, the foot meets the ground already moving with it.
+/// Only where the transfer has time to spare (ground_carry); elsewhere the foothold is held.
+inline hal::LegCommands walking_late_touchdown_step(const LegNodeModel& m, LegNodeState& st, double dt) noexcept {
   hal::LegCommands cmd;
   cmd.brake = false;
   st.no_contact_time = 0.0;
-  const Vec3<double> p_end(st.gait.foothold(0), m.gait.y_support - st.gait.I.heave, st.gait.foothold(1));
+  const gait::BodyInputs& I = st.gait.I;
+  Vec3<double> v = Vec3<double>::Zero();
+  if (!st.late_touchdown_active) {
+    st.late_touchdown_active = true;
+    st.p_late = Vec3<double>(st.gait.foothold(0), 0.0, st.gait.foothold(1));
+  } else if (ground_carry(m.config, st.gait)) {
+    v = gait::support_foot_velocity(I, m.gait.delta, m.gait.rho, st.p_late);
+    v(1) = 0.0;
+    Vec3<double> p_mid = st.p_late + 0.5 * dt * v;
+    Vec3<double> v_mid = gait::support_foot_velocity(I, m.gait.delta, m.gait.rho, p_mid);
+    v_mid(1) = 0.0;
+    st.p_late += dt * v_mid;
+  }
+  const Vec3<double> p_end(st.p_late(0), m.gait.y_support - I.heave, st.p_late(2));
   JointCoords qt = st.q_target;
   const IkStatus ik = inverse_kinematics(m.geometry, p_end, qt, st.q.theta3);
   if (ik == IkStatus::kOk || ik == IkStatus::kOutsideLimits) {
     st.q_target = inside_clearance(m, qt);
   }
-  position_step(m, st, st.q_target, cmd);
+  std::array<double, 3> rate{};
+  if (joint_velocities(m.geometry, st.kin, v, st.qdot_ref) != JacobianStatus::kSingular)
+    for (std::size_t j = 0; j < 3; ++j) rate[j] = st.qdot_ref(static_cast<Eigen::Index>(j));
+  position_step(m, st, st.q_target, cmd, rate);
   return cmd;
 }
 
@@ -173,6 +200,7 @@ inline hal::LegCommands walking_transfer_step(const LegNodeModel& m, LegNodeStat
   st.no_contact_time = 0.0;
   st.search_depth = 0.0;  // lifted: the next support searches afresh
   st.transfer_target_valid = true;
+  st.late_touchdown_active = false;
   JointCoords qt = st.q_target;
   const IkStatus ik = inverse_kinematics(m.geometry, st.motion.p_target, qt, st.q.theta3);
   if (ik == IkStatus::kUnreachable || ik == IkStatus::kInvalidInput) {
@@ -214,6 +242,8 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
     st.motion.v_LegFoot = gait::support_motion_velocity(m.gait, st.gait, st.kin.p_LegFoot);
     return walking_support_step(m, st, contact, dt, tx);
   }
+  // A lift-off unloading its foot (leg_lift_unload.hpp): a support tick.
+  if (lift_unload_step(m, st, since, dt, contact)) return walking_support_step(m, st, contact, dt, tx);
   st.motion = gait::leg_motion_command(m.gait, st.gait, st.kin.p_LegFoot, since, contact);
   // A leg whose support begins while its foot is still in the air — more than the gait's
   // early-touch-down height above the ground — has a transfer to finish, not a ground point
@@ -226,7 +256,7 @@ inline hal::LegCommands walking_step(const LegNodeModel& m, LegNodeState& st, co
   // support reference then starts where it landed.  Contact ends it too: a foot on ground
   // higher than planned is down, and position control on a fixed joint target would drag
   // it along the ground as the body moves.
-  if (late_touchdown(m, st, contact)) return walking_late_touchdown_step(m, st);
+  if (late_touchdown(m, st, contact)) return walking_late_touchdown_step(m, st, dt);
   if (st.motion.support) return walking_support_step(m, st, contact, dt, tx);
   return walking_transfer_step(m, st, tx);
 }
@@ -248,6 +278,7 @@ inline void walking_broadcast_step(const LegNodeModel& m, LegNodeState& st, cons
   const bool was_support = !st.gait.started || st.gait.phase.support;
   const gait::LegGaitOutput o = gait::leg_gait_step(m.gait, st.gait, gb, st.kin.p_LegFoot, s.foot_contact);
   lift_hold_at_broadcast(m, st, was_support);
+  lift_unload_at_broadcast(m, st, was_support, s.foot_contact);
   // Transfer re-anchoring on the COMMAND, not on the lagging foot.  The gait re-anchors its
   // transfer target (§5.2.2) at each broadcast to the foot it is given (leg_gait.hpp:
   // transfer_offset = foot − nominal).  With real drives the foot trails the target that

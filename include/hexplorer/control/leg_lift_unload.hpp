@@ -1,0 +1,81 @@
+#pragma once
+/// \file leg_lift_unload.hpp
+/// The lift-off's unload (thesis §3.2, §5.2.1–§5.2.2; walking on the ground).  A foot carries
+/// its share of the body on the foot spring (the contact switch's preload and stiffness,
+/// robot description): under a third of the robot's weight the spring is compressed by
+/// about a centimetre, and the foot stays on the ground, loaded, until its leg has risen
+/// that far.  The transfer trajectory starts at rest in {L} (§5.2.2: x, z held at the
+/// lift-off point while the foot rises), so meanwhile the foot holds the body fixed to the
+/// ground: the body stops, and the feet that have just taken over slide under their support
+/// stroke.  So a lift-off on schedule (φ_L passing β, eq. 3.21) whose foot's switch is closed
+/// first unloads the foot: the leg stays under the support step's velocity control — eq. 3.26
+/// at its ground point with the support's position feedback, so the foot moves with the
+/// ground — and the foot rises at `lift_unload_rate` until its switch opens; the transfer
+/// then starts from where the foot is, at the transfer phase φ has reached
+/// (gait::leg_gait_delayed_lift_off).  Bounded: at most `lift_unload_time`, and while φ_T ≤
+/// `lift_unload_phase` (the rest of the transfer must still bring the foot to its foothold);
+/// run out, the transfer starts from the foot anyway.  Not on a stand (no ground), nor in a
+/// reversed cycle, nor for a lift-off held for the brain's permit (leg_lift_hold.hpp: the
+/// hold restarts the transfer from the foot itself).
+///
+/// Only where the transfer has time to spare (ground_carry, with the late touch-down's
+/// landing carried with the ground, leg_walking.hpp): the unload takes up to
+/// `lift_unload_time` and U × that much extra travel out of the transfer, and a landing
+/// carried with the ground lands behind its foothold; near the gait's limit (β → ½, eq. 3.12)
+/// the transfers already run the screws at their position loops' cap, the next strokes come
+/// out short, φ races and the speed governor slows the body (docs/tuning.md).
+/// Real-time safe.
+#include "hexplorer/control/leg_node_model.hpp"
+#include "hexplorer/control/leg_node_state.hpp"
+#include "hexplorer/gait/leg_gait.hpp"
+
+namespace hexplorer::control::detail_node {
+
+/// Whether a foot is matched to the ground's speed at lift-off (the unload) and at a late
+/// touch-down (the carried landing): walking on the ground, at β ≥ `ground_carry_min_beta`.
+inline bool ground_carry(const LegNodeConfig& c, const gait::LegGaitState& g) noexcept {
+  return c.expect_ground_contact && !(g.beta < c.ground_carry_min_beta);
+}
+
+/// Whether lift-offs unload at all.
+inline bool lift_unload_enabled(const LegNodeConfig& c) noexcept {
+  return c.expect_ground_contact && c.lift_unload_rate > 0.0 && c.lift_unload_time > 0.0;
+}
+
+/// At a broadcast, after the gait step and the lift hold's: a lift-off on schedule
+/// (`was_support`, a support leg before it, a transfer leg now, forward) with the foot's
+/// switch closed (`contact`), not held, where the foot is matched to the ground, starts the
+/// unload; a broadcast that makes the leg a support leg again, or reverses the cycle, ends it.
+inline void lift_unload_at_broadcast(const LegNodeModel& m, LegNodeState& st, bool was_support, bool contact) noexcept {
+  const gait::LegGaitState& g = st.gait;
+  if (st.unloading && (g.phase.support || g.direction < 0)) st.unloading = false;
+  if (st.unloading || !lift_unload_enabled(m.config) || !ground_carry(m.config, g) || st.lift_hold || !contact)
+    return;
+  if (was_support && !g.phase.support && g.direction > 0) {
+    st.unloading = true;
+    st.unload_elapsed = 0.0;
+  }
+}
+
+/// One walking tick of an unloading foot, `since` seconds after the last broadcast, with the
+/// foot's switch `contact`: true while it unloads — `st.motion` is then the support tick's
+/// (the rise in y; the support step keeps x, z on the ground point) — false once it is over
+/// (the transfer restarted from the foot) or there is none.
+inline bool lift_unload_step(const LegNodeModel& m, LegNodeState& st, double since, double dt, bool contact) noexcept {
+  if (!st.unloading) return false;
+  const gait::LegGaitState& g = st.gait;
+  const double phi_T = gait::extrapolated_transfer_phase(g, since);
+  if (!contact || g.phase.support || g.direction < 0 || st.unload_elapsed + dt > m.config.lift_unload_time + 1e-9 ||
+      phi_T > m.config.lift_unload_phase) {
+    st.unloading = false;
+    gait::leg_gait_delayed_lift_off(m.gait, st.gait, st.kin.p_LegFoot, since);  // (none in support or reversed)
+    return false;
+  }
+  st.unload_elapsed += dt;
+  st.search_depth = 0.0;  // lifting: the support's ground search is over
+  st.motion = gait::LegMotionCommand{};
+  st.motion.v_LegFoot = Vec3<double>(0.0, m.config.lift_unload_rate, 0.0);
+  return true;
+}
+
+}  // namespace hexplorer::control::detail_node
