@@ -1,12 +1,14 @@
 // The lift hold on the physics (include/hexplorer/control/leg_lift_hold.hpp,
 // brain_lift_permit.hpp; off by default, on here at lift_hold_time 0.3 s), at the speed where
-// the hand-overs dip: crab at 2 cm/s every 45°, the physics defaults (U_max 5 cm/s, the
-// overlapped transfer), standing start, seed 1, 15 s.  Without the hold a leg lifts off on
-// schedule while the foot taking over has not closed its switch: measured, S_M over the
-// switches −0.374 at 45° and 315° (three neighbouring feet down), ≤ 0.001 at 90°, 135°, 225°
-// and 270°, 0.363–0.369 at 0° and 180°.  With it: no fall, no halt, four feet down at every
-// tick and S_M 0.303–0.388 on all eight, with 4–11 holds a walk (0–3 run out).  Asserted:
-// S_M > 0.15 and ≥ 3 feet on every heading.  Wall time ≈ 1–2 s a walk.
+// the hand-overs dipped: crab at 2 cm/s every 45°, the physics defaults (U_max 5 cm/s, the
+// overlapped transfer, the lift-off unload), standing start, seed 1, 15 s.  S_M and the feet
+// over the grounded feet (the ground pushing a foot up: BulletSimulation), the switches'
+// printed beside.  Measured with the hold: no fall, no halt, S_M 0.326–0.392 on 4 grounded
+// feet on all eight (the switches' 0.004–0.392, 3–4 closed), 2–9 holds a walk (0–4 run out);
+// without it 0.357–0.413 on 4 (the switches' −0.006–0.411: the lift-off unload keeps the
+// lifting foot on the ground, moving with it, until its switch opens, which removed the
+// hand-over dips the hold was for, docs/campaigns.md).  Asserted: S_M > 0.15 and ≥ 3 feet
+// on every heading.  Wall time ≈ 1–2 s a walk.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -32,6 +34,8 @@ struct Walk {
   std::string why;
   double min_margin = 1.0;
   int min_feet = 6;
+  double min_ground_margin = 1.0;
+  int min_grounded = 6;
   unsigned holds = 0, expired = 0;
 };
 
@@ -55,6 +59,10 @@ Walk crab(double heading_deg) {
       int feet = 0;
       for (const auto& l : r.legs) feet += l.contact ? 1 : 0;
       w.min_feet = std::min(w.min_feet, feet);
+      w.min_ground_margin = std::min(w.min_ground_margin, r.ground_margin);
+      int grounded = 0;
+      for (const auto& l : r.legs) grounded += l.grounded ? 1 : 0;
+      w.min_grounded = std::min(w.min_grounded, grounded);
     });
   }
   for (hexplorer::LegNumber n : kLegNumbers) {
@@ -64,20 +72,21 @@ Walk crab(double heading_deg) {
   w.halted = sim.halt().halted;
   w.fell = sim.fell();
   w.why = w.halted ? sim.halt().reason : sim.fall_reason();
-  std::printf("crab 2 cm/s at %3.0f deg: %.1f s%s%s, min S_M %.3f, min feet %d, %u lift holds (%u run out)\n",
+  std::printf("crab 2 cm/s at %3.0f deg: %.1f s%s%s, min S_M %.3f, min feet %d (grounded: %.3f, %d), %u lift holds "
+              "(%u run out)\n",
               heading_deg, sim.time(), w.halted || w.fell ? ": " : "", w.why.c_str(), w.min_margin, w.min_feet,
-              w.holds, w.expired);
+              w.min_ground_margin, w.min_grounded, w.holds, w.expired);
   return w;
 }
 
-TEST(BulletLiftHold, CrabAtTwoCentimetresASecondKeepsSMPositiveAndThreeFeetOnEveryHeading) {
+TEST(BulletLiftHold, CrabAtTwoCentimetresASecondKeepsSMPositiveOnThreeGroundedFeetOnEveryHeading) {
   for (int k = 0; k < 8; ++k) {
     const double heading = 45.0 * k;
     const Walk w = crab(heading);
     EXPECT_FALSE(w.fell) << heading << " deg: " << w.why;
     EXPECT_FALSE(w.halted) << heading << " deg: " << w.why;
-    EXPECT_GE(w.min_feet, 3) << heading << " deg";
-    EXPECT_GT(w.min_margin, 0.15) << heading << " deg";  // 0.303–0.388 measured; −0.374 without the hold
+    EXPECT_GE(w.min_grounded, 3) << heading << " deg";
+    EXPECT_GT(w.min_ground_margin, 0.15) << heading << " deg";  // 0.326–0.392 measured
   }
 }
 
