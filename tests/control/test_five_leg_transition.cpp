@@ -10,6 +10,7 @@
 #include <cmath>
 #include <string>
 
+#include "hexplorer/control/leg_node.hpp"
 #include "hexplorer/control/leg_transition.hpp"
 #include "hexplorer/control/robot_runtime.hpp"
 #include "node_fixture.hpp"
@@ -129,6 +130,39 @@ TEST(FiveLegTransition, ASecondFaultOnFiveLegsHaltsNamingBothLegs) {
       if (!rig.plant->brake_engaged(s)) return false;
     return true;
   }, 1.0));
+}
+
+// A faulty leg pauses on the brain's order with a broadcast still queued from before the
+// brain heard of its fault: that broadcast must not start it walking (a leg walking alone on
+// the six-leg gait gets no broadcast while the others step, and halts on the brain's timeout).
+TEST(FiveLegTransition, APausedFaultyLegIgnoresTheBroadcastsQueuedWhileItWasFaulted) {
+  Rig rig;
+  std::string why;
+  ASSERT_TRUE(rig.init({}, {}, &why)) << why;
+  const LegNodeModel& m = rig.leg_models[2];
+  LegNodeState st;
+  st.mode = LegMode::kFaulted;
+  st.fault = FaultReason::kEncoder;
+  st.fault_joint = 2;  // the hip: a fault that leaves the leg able to lift
+  st.q = m.q_start;
+  ASSERT_TRUE(forward_kinematics(m.geometry, st.q, st.kin, m.config.fk).converged());
+  InProcessTransport tx;
+  GaitBroadcastMsg b{};
+  b.beta = 0.7;
+  b.dt = 0.1;
+  b.direction = 1;
+  b.tick = 42;
+  ASSERT_TRUE(send_message(tx, kBrainEndpoint, kAllLegs, b));
+  ModeChangeMsg pause{};
+  pause.request = ModeRequest::kPause;
+  pause.leg = 3;
+  ASSERT_TRUE(send_message(tx, kBrainEndpoint, kAllLegs, pause));
+  detail_node::faulted_messages(m, st, tx);
+  ASSERT_EQ(st.mode, LegMode::kPaused);
+  hal::LegSensors s{};
+  hal::LegCommands extra{};
+  detail_node::handle_messages(m, st, s, tx, extra);
+  EXPECT_EQ(st.mode, LegMode::kPaused);
 }
 
 TEST(FiveLegTransition, OnlyADeadHipEncoderLeavesTheLegAbleToLift) {

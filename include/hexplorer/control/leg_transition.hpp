@@ -246,6 +246,13 @@ inline void faulted_messages(const LegNodeModel& m, LegNodeState& st, Transport&
     if (mc.leg != m.index) continue;
     if (mc.request == ModeRequest::kPause) {
       start_pause(m, st, m.index);
+      // The broadcasts queued while it was FAULTED were sent before the brain heard of the
+      // fault (it broadcasts none while the gait is paused): dropped, or the first would
+      // start this paused leg walking on the six-leg gait alone.
+      for (int j = 0; j < kMaxDrain; ++j) {
+        GaitBroadcastMsg b{};
+        if (!receive_message(tx, me, b)) break;
+      }
       return;
     }
     if (mc.request == ModeRequest::kPark) {
