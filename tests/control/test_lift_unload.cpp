@@ -3,8 +3,8 @@
 // then the transfer starts from the foot at the phase φ has reached; the time and phase
 // bounds end it the same way; no unload on a stand, switched off, with the switch already
 // open, mid-transfer, reversed, while the lift hold holds, or below the ground-carry β; a
-// broadcast back in support ends it without a lift; its settings are refused out of range,
-// naming the field.  And in the leg node: an unloading leg is under velocity control, its
+// broadcast back in support ends it without a lift; none on five legs; its settings are
+// refused out of range, naming the field.  And in the leg node: an unloading leg is under velocity control, its
 // foot commanded up at the rate and along eq. 3.26; the late touch-down's target moves with
 // the ground only at the ground-carry β (the position loops track a moving target:
 // test_position_pi.cpp).
@@ -127,19 +127,19 @@ TEST(LiftUnload, ABroadcastBackInSupportEndsItWithoutALift) {
   EXPECT_EQ(h.st.gait.p_liftoff, liftoff);
 }
 
-TEST(LiftUnload, GroundCarryOnlyWalkingOnTheGroundFromItsBeta) {
-  LegNodeConfig c;
-  c.expect_ground_contact = true;
-  c.ground_carry_min_beta = 0.65;
-  gait::LegGaitState g;
-  g.beta = 0.65;
-  EXPECT_TRUE(ground_carry(c, g));
-  g.beta = 0.6499;
-  EXPECT_FALSE(ground_carry(c, g));
-  g.beta = 1.0;
-  EXPECT_TRUE(ground_carry(c, g));
-  c.expect_ground_contact = false;
-  EXPECT_FALSE(ground_carry(c, g));
+TEST(LiftUnload, GroundCarryOnlyWalkingOnTheGroundOnSixLegsFromItsBeta) {
+  LiftingLeg h;
+  h.st.gait.beta = 0.65;
+  EXPECT_TRUE(ground_carry(h.m, h.st));
+  h.st.gait.beta = 0.6499;
+  EXPECT_FALSE(ground_carry(h.m, h.st));
+  h.st.gait.beta = 1.0;
+  EXPECT_TRUE(ground_carry(h.m, h.st));
+  h.m.gait.parked_leg = 4;  // the five-leg walk's model
+  EXPECT_FALSE(ground_carry(h.m, h.st));
+  h.m.gait.parked_leg = 0;
+  h.m.config.expect_ground_contact = false;
+  EXPECT_FALSE(ground_carry(h.m, h.st));
 }
 
 // Its settings outside their ranges (rate [0, 0.05] m/s, time [0, 1] s, phase [0, 0.5],

@@ -32,9 +32,11 @@
 namespace hexplorer::control::detail_node {
 
 /// Whether a foot is matched to the ground's speed at lift-off (the unload) and at a late
-/// touch-down (the carried landing): walking on the ground, at β ≥ `ground_carry_min_beta`.
-inline bool ground_carry(const LegNodeConfig& c, const gait::LegGaitState& g) noexcept {
-  return c.expect_ground_contact && !(g.beta < c.ground_carry_min_beta);
+/// touch-down (the carried landing): walking on the ground on six legs, at β ≥
+/// `ground_carry_min_beta`.  Not on five legs (the five-leg gait's strokes and guard were
+/// measured without it, and with it more of its walks halt: docs/tuning.md).
+inline bool ground_carry(const LegNodeModel& m, const LegNodeState& st) noexcept {
+  return m.config.expect_ground_contact && m.gait.parked_leg == 0 && !(st.gait.beta < m.config.ground_carry_min_beta);
 }
 
 /// Whether lift-offs unload at all.
@@ -49,7 +51,7 @@ inline bool lift_unload_enabled(const LegNodeConfig& c) noexcept {
 inline void lift_unload_at_broadcast(const LegNodeModel& m, LegNodeState& st, bool was_support, bool contact) noexcept {
   const gait::LegGaitState& g = st.gait;
   if (st.unloading && (g.phase.support || g.direction < 0)) st.unloading = false;
-  if (st.unloading || !lift_unload_enabled(m.config) || !ground_carry(m.config, g) || st.lift_hold || !contact)
+  if (st.unloading || !lift_unload_enabled(m.config) || !ground_carry(m, st) || st.lift_hold || !contact)
     return;
   if (was_support && !g.phase.support && g.direction > 0) {
     st.unloading = true;

@@ -86,7 +86,7 @@ inline hal::LegCommands walking_late_touchdown_step(const LegNodeModel& m, LegNo
   if (!st.late_touchdown_active) {
     st.late_touchdown_active = true;
     st.p_late = Vec3<double>(st.gait.foothold(0), 0.0, st.gait.foothold(1));
-  } else if (ground_carry(m.config, st.gait)) {
+  } else if (ground_carry(m, st)) {
     v = gait::support_foot_velocity(I, m.gait.delta, m.gait.rho, st.p_late);
     v(1) = 0.0;
     Vec3<double> p_mid = st.p_late + 0.5 * dt * v;
