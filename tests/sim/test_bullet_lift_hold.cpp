@@ -5,9 +5,9 @@
 // over the grounded feet (the ground pushing a foot up: BulletSimulation), the switches'
 // printed beside.  Measured with the hold: no fall, no halt, S_M 0.326–0.392 on 4 grounded
 // feet on all eight (the switches' 0.004–0.392, 3–4 closed), 2–9 holds a walk (0–4 run out);
-// without it 0.357–0.413 on 4 (the switches' −0.006–0.411: the lift-off unload keeps the
-// lifting foot on the ground, moving with it, until its switch opens, which removed the
-// hand-over dips the hold was for, docs/campaigns.md).  Asserted: S_M > 0.15 and ≥ 3 feet
+// without it 0.357–0.413 on 4 (the switches' −0.006–0.411: with the lift-off unload the
+// lifting foot stays on the ground, moving with it, until its switch opens, and the deep
+// hand-over dips the hold is for do not occur at these headings, docs/campaigns.md).  Asserted: S_M > 0.15 and ≥ 3 feet
 // on every heading.  Wall time ≈ 1–2 s a walk.
 #include <gtest/gtest.h>
 
