@@ -14,6 +14,7 @@
 #include "hexplorer/control/brain_lift_permit.hpp"
 #include "hexplorer/control/brain_node.hpp"
 #include "hexplorer/control/leg_lift_hold.hpp"
+#include "lift_off_fixture.hpp"
 
 namespace hexplorer::control {
 namespace {
@@ -101,15 +102,9 @@ struct HeldLeg {
   LegNodeModel m;
   LegNodeState st;
   HeldLeg() {
-    m.config.expect_ground_contact = true;
+    test::just_lifted_off(m, st);
     m.config.lift_hold_time = 0.3;
     m.config.lift_hold_phase = 0.3;
-    st.mode = LegMode::kWalking;
-    st.gait.started = st.gait.started_beta = true;
-    st.gait.beta = 0.7;
-    st.gait.phi = 0.72;
-    st.gait.phase = gait::calc_leg_phase_state(0.72, 0.0, 0.7);
-    st.kin.p_LegFoot = Vec3<double>(0.11, -0.245, 0.02);
     st.lift_permitted = false;
   }
 };

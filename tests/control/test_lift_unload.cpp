@@ -16,6 +16,7 @@
 
 #include "hexplorer/control/leg_lift_unload.hpp"
 #include "hexplorer/control/leg_walking.hpp"
+#include "lift_off_fixture.hpp"
 #include "node_fixture.hpp"
 
 namespace hexplorer::control {
@@ -29,17 +30,11 @@ struct LiftingLeg {
   LegNodeModel m;
   LegNodeState st;
   LiftingLeg() {
-    m.config.expect_ground_contact = true;
+    test::just_lifted_off(m, st);
     m.config.lift_unload_rate = 0.05;
     m.config.lift_unload_time = 0.3;
     m.config.lift_unload_phase = 0.3;
     m.config.ground_carry_min_beta = 0.65;
-    st.mode = LegMode::kWalking;
-    st.gait.started = st.gait.started_beta = true;
-    st.gait.beta = 0.7;
-    st.gait.phi = 0.72;
-    st.gait.phase = gait::calc_leg_phase_state(0.72, 0.0, 0.7);
-    st.kin.p_LegFoot = Vec3<double>(0.11, -0.245, 0.02);
   }
 };
 
