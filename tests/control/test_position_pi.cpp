@@ -170,8 +170,8 @@ TEST(PositionPi, HoldsAndReengages) {
 
 // A target moving at 10 mm/s for 1.5 s, then still: the lag behind it once the setpoint has
 // caught up (t ≥ 0.5 s), and the overshoot after it stops (its rate then 0).  Measured, exact
-// map: fed the rate at most 0.037 mm behind, without it 1.90 mm (v/k_p = 2 mm); past the
-// stopped target 0.14 mm fed the rate (the coast: v τ_m = 0.4 mm at most), 0.012 mm without.
+// map: fed the rate under 0.05 µm behind, without it 1.90 mm (v/k_p = 2 mm); past the
+// stopped target 0.19 mm fed the rate (the coast: v τ_m = 0.4 mm at most), 0.012 mm without.
 struct Tracking {
   double lag = 0.0, overshoot = 0.0;
 };
@@ -197,13 +197,43 @@ Tracking track_ramp(bool feed_rate) {
   return r;
 }
 
+// The hip: its tolerance (1.5 counts, 4.7 mrad) is several periods of a slow target's motion
+// (0.05 rad/s: 0.5 mrad a period).  Fed the rate it tracks from an arrived start; the quantized
+// encoder (3.1 mrad a count) sets the floor of the lag.
+double track_hip_ramp(bool feed_rate, double rate_fed) {
+  test::JointPlant p = test::hip_plant();
+  const PositionPiModel m = hip_model(p.true_map());
+  PositionPiState st;
+  p.q = 0.1;
+  position_pi_reset(st, p.q);
+  const double v = 0.05;
+  double lag = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    const double t = k * m.dt;
+    const double target = 0.1 + v * t;
+    const double q_meas = (std::floor(p.q / 0.0031) + 0.5) * 0.0031;
+    const PositionPiOutput o = position_pi_step(m, st, target, q_meas, feed_rate ? rate_fed : 0.0);
+    for (int s = 0; s < 10; ++s) p.step(o.pwm, m.dt / 10.0);
+    if (t >= 1.0) lag = std::max(lag, std::fabs(target - p.q));
+  }
+  return lag;
+}
+
+TEST(PositionPi, FedTheTargetsRateACoarseJointTracksATargetMovingLessThanItsToleranceAPeriod) {
+  const double fed = track_hip_ramp(true, 0.05), plain = track_hip_ramp(false, 0.0);
+  std::printf("hip target at 0.05 rad/s: lag %.2f mrad fed its rate, %.2f mrad without\n", 1e3 * fed, 1e3 * plain);
+  EXPECT_LT(fed, 0.6e-3);  // twice the measured 0.28 mrad (18.97 without the rate)
+  // A non-finite rate is a still target: the same as no rate.
+  EXPECT_EQ(track_hip_ramp(true, std::nan("")), plain);
+}
+
 TEST(PositionPi, FedTheTargetsRateItTracksAMovingTargetInsteadOfTrailingIt) {
   const Tracking fed = track_ramp(true), plain = track_ramp(false);
   std::printf("moving target at 10 mm/s: lag %.4f mm fed its rate, %.4f mm without; past the stopped target "
               "%.4f / %.4f mm\n",
               1e3 * fed.lag, 1e3 * plain.lag, 1e3 * fed.overshoot, 1e3 * plain.overshoot);
   EXPECT_GT(plain.lag, 0.0015);  // v / k_p = 2 mm: the envelope's first-order lag
-  EXPECT_LT(fed.lag, 0.075e-3);   // twice the measured 0.037 mm
+  EXPECT_LT(fed.lag, 0.01e-3);    // measured under 0.05 µm (10 µm: 9 counts)
   // Past the target once it stops: less than the joint's coast at the rate (v τ_m = 0.4 mm).
   EXPECT_LT(fed.overshoot, 0.3e-3);
 }

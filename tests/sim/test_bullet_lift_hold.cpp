@@ -1,14 +1,15 @@
 // The lift hold on the physics (include/hexplorer/control/leg_lift_hold.hpp,
 // brain_lift_permit.hpp; off by default, on here at lift_hold_time 0.3 s), at the speed where
-// the hand-overs dipped: crab at 2 cm/s every 45°, the physics defaults (U_max 5 cm/s, the
-// overlapped transfer, the lift-off unload), standing start, seed 1, 15 s.  S_M and the feet
-// over the grounded feet (the ground pushing a foot up: BulletSimulation), the switches'
-// printed beside.  Measured with the hold: no fall, no halt, S_M 0.326–0.392 on 4 grounded
-// feet on all eight (the switches' 0.004–0.392, 3–4 closed), 2–9 holds a walk (0–4 run out);
-// without it 0.357–0.413 on 4 (the switches' −0.006–0.411: with the lift-off unload the
-// lifting foot stays on the ground, moving with it, until its switch opens, and the deep
-// hand-over dips the hold is for do not occur at these headings, docs/campaigns.md).  Asserted: S_M > 0.15 and ≥ 3 feet
-// on every heading.  Wall time ≈ 1–2 s a walk.
+// the hand-overs dip without the lift-off unload: crab at 2 cm/s every 45°, the physics
+// defaults (U_max 5 cm/s, the overlapped transfer, the lift-off unload), standing start, seed
+// 1, 15 s.  S_M and the feet over the grounded feet (the ground pushing a foot up:
+// BulletSimulation), the switches' printed beside.  Measured with the hold: no fall, no halt,
+// S_M 0.326–0.392 on 4 grounded feet on all eight (the switches' 0.004–0.392, 3–4 closed),
+// 2–9 holds a walk (0–4 run out); without it 0.357–0.413 on 4 (the switches' −0.006–0.411:
+// with the lift-off unload the lifting foot stays on the ground, moving with it, until its
+// switch opens, and the deep hand-over dips the hold is for do not occur at these headings,
+// docs/campaigns.md).  Asserted: no fall, no halt, S_M > 0.19 (the least measured less twice
+// the spread) and ≥ 3 grounded feet on every heading.  Wall time ≈ 1–2 s a walk.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -86,7 +87,7 @@ TEST(BulletLiftHold, CrabAtTwoCentimetresASecondKeepsSMPositiveOnThreeGroundedFe
     EXPECT_FALSE(w.fell) << heading << " deg: " << w.why;
     EXPECT_FALSE(w.halted) << heading << " deg: " << w.why;
     EXPECT_GE(w.min_grounded, 3) << heading << " deg";
-    EXPECT_GT(w.min_ground_margin, 0.15) << heading << " deg";  // 0.326–0.392 measured
+    EXPECT_GT(w.min_ground_margin, 0.19) << heading << " deg";  // 0.326–0.392 measured
   }
 }
 

@@ -33,8 +33,8 @@ namespace hexplorer::control::detail_node {
 
 /// Whether a foot is matched to the ground's speed at lift-off (the unload) and at a late
 /// touch-down (the carried landing): walking on the ground on six legs, at β ≥
-/// `ground_carry_min_beta`.  Not on five legs (the five-leg gait's strokes and guard were
-/// measured without it, and with it more of its walks halt: docs/tuning.md).
+/// `ground_carry_min_beta`.  Not on five legs: more of the five-leg walks halt with it
+/// (docs/tuning.md).
 inline bool ground_carry(const LegNodeModel& m, const LegNodeState& st) noexcept {
   return m.config.expect_ground_contact && m.gait.parked_leg == 0 && !(st.gait.beta < m.config.ground_carry_min_beta);
 }

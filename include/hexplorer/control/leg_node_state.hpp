@@ -76,8 +76,9 @@ struct LegNodeState : EncoderWatchState {
   Vec3<double> v_LegFoot_cmd = Vec3<double>::Zero();  ///< the foot velocity commanded this tick
   Vec3<double> qdot_ref = Vec3<double>::Zero();
   JointCoords q_target{};
-  /// Late touch-down (leg_walking.hpp): whether the last walking tick was one, and its
-  /// target, the foothold carried with the ground since the support began, {L} [m].
+  /// Late touch-down (leg_walking.hpp): whether one has begun since the last transfer tick
+  /// (the flag is cleared there and when the walk starts), and its target, the foothold
+  /// carried with the ground since the support began, {L} [m].
   bool late_touchdown_active = false;
   Vec3<double> p_late = Vec3<double>::Zero();
   /// Lift-off unload (leg_lift_unload.hpp): the foot is unloading, for how long [s].

@@ -73,9 +73,10 @@ inline void start_pause(const LegNodeModel& m, LegNodeState& st, int g) noexcept
   st.parked_sense = gait::five_leg_ring_sense(st.last_alpha, g);
   const bool faulty = g == m.index;
   const bool down = st.motion.support && (st.velocity_controlled || !st.transfer_target_valid);
-  // A healthy transfer foot comes down below its target; the faulty one below where it is
-  // (a vertical move keeps the foot in the leg's plane: the hip stays still).
-  const Vec3<double> above = faulty ? st.kin.p_LegFoot : st.motion.p_target;
+  // A healthy transfer foot comes down below its target — a late touch-down's is its landing
+  // point, the support command carrying no transfer target — the faulty one below where it
+  // is (a vertical move keeps the foot in the leg's plane: the hip stays still).
+  const Vec3<double> above = faulty ? st.kin.p_LegFoot : st.late_touchdown_active ? st.p_late : st.motion.p_target;
   st.transition_from = st.kin.p_LegFoot;
   st.transition_to = down ? st.kin.p_LegFoot : Vec3<double>(above(0), m.gait.y_support - st.gait.I.heave, above(2));
   st.transition_down = down;

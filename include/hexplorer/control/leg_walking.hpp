@@ -73,23 +73,23 @@ inline bool late_touchdown(const LegNodeModel& m, const LegNodeState& st, bool c
 /// Late touch-down, one tick: position control onto the foothold at the support height,
 /// the foothold moving with the ground.  A foot that lands at rest in {L} is dragged over the
 /// ground until the support step's drives reach the support velocity (their lag τ_m: U τ_m,
-/// 2.5 mm at 5 cm/s); carried along eq. 3.26 from the tick the support began (midpoint
-/// rule), with the target's rate J⁻¹ v (eq. 4.20) fed to the position loops so they track
-/// it instead of trailing it by 1/k_p, the foot meets the ground already moving with it.
-/// Only where the transfer has time to spare (ground_carry); elsewhere the foothold is held.
+/// 1.35 mm at 2.7 cm/s); carried along eq. 3.26 from the tick the support began (midpoint
+/// rule), with its rate fed to the position loops so they track it instead of trailing it
+/// by 1/k_p, the foot meets the ground already moving with it.  Only where the transfer has time to spare
+/// (ground_carry); elsewhere the foothold is held.
 inline hal::LegCommands walking_late_touchdown_step(const LegNodeModel& m, LegNodeState& st, double dt) noexcept {
   hal::LegCommands cmd;
   cmd.brake = false;
   st.no_contact_time = 0.0;
   const gait::BodyInputs& I = st.gait.I;
-  Vec3<double> v = Vec3<double>::Zero();
+  const bool carried = st.late_touchdown_active && ground_carry(m, st) && dt > 0.0;
   if (!st.late_touchdown_active) {
     st.late_touchdown_active = true;
     st.p_late = Vec3<double>(st.gait.foothold(0), 0.0, st.gait.foothold(1));
-  } else if (ground_carry(m, st)) {
-    v = gait::support_foot_velocity(I, m.gait.delta, m.gait.rho, st.p_late);
+  } else if (carried) {
+    Vec3<double> v = gait::support_foot_velocity(I, m.gait.delta, m.gait.rho, st.p_late);
     v(1) = 0.0;
-    Vec3<double> p_mid = st.p_late + 0.5 * dt * v;
+    const Vec3<double> p_mid = st.p_late + 0.5 * dt * v;
     Vec3<double> v_mid = gait::support_foot_velocity(I, m.gait.delta, m.gait.rho, p_mid);
     v_mid(1) = 0.0;
     st.p_late += dt * v_mid;
@@ -97,12 +97,17 @@ inline hal::LegCommands walking_late_touchdown_step(const LegNodeModel& m, LegNo
   const Vec3<double> p_end(st.p_late(0), m.gait.y_support - I.heave, st.p_late(2));
   JointCoords qt = st.q_target;
   const IkStatus ik = inverse_kinematics(m.geometry, p_end, qt, st.q.theta3);
-  if (ik == IkStatus::kOk || ik == IkStatus::kOutsideLimits) {
-    st.q_target = inside_clearance(m, qt);
-  }
+  const bool reached = ik == IkStatus::kOk || ik == IkStatus::kOutsideLimits;
+  if (reached) st.q_target = inside_clearance(m, qt);
+  // The target's rate: J⁻¹ v at the foot (eq. 4.20), v the carried point's (eq. 3.26); none
+  // where the Jacobian is singular or the target unreachable (a fixed target then).
   std::array<double, 3> rate{};
-  if (joint_velocities(m.geometry, st.kin, v, st.qdot_ref) != JacobianStatus::kSingular)
-    for (std::size_t j = 0; j < 3; ++j) rate[j] = st.qdot_ref(static_cast<Eigen::Index>(j));
+  if (carried && reached) {
+    Vec3<double> v = gait::support_foot_velocity(I, m.gait.delta, m.gait.rho, st.p_late);
+    v(1) = 0.0;
+    if (joint_velocities(m.geometry, st.kin, v, st.qdot_ref) != JacobianStatus::kSingular)
+      for (std::size_t j = 0; j < 3; ++j) rate[j] = st.qdot_ref(static_cast<Eigen::Index>(j));
+  }
   position_step(m, st, st.q_target, cmd, rate);
   return cmd;
 }

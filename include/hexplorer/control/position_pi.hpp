@@ -122,8 +122,8 @@ void position_pi_reset(PositionPiStateTpl<S>& st, const S& q) noexcept {
 /// envelope), a setpoint that lands on the target moves on with it, and there is no
 /// arrival while it moves.  Without it the envelope's k_p |e| makes the joint a first-order
 /// lag of 1/k_p (0.2 s) behind a moving target (a landing foot would meet the ground far
-/// below the ground's speed).  The caller bounds the rate (it is fed forward as given, up
-/// to v_max).
+/// below the ground's speed).  The rate is fed forward as given, up to v_max; a non-finite
+/// one counts as 0.
 template <typename S>
 PositionPiOutputTpl<S> position_pi_step(const PositionPiModelTpl<S>& m, PositionPiStateTpl<S>& st,
                                         const S& target, const S& q, const S& target_rate = S(0)) noexcept {
@@ -132,13 +132,24 @@ PositionPiOutputTpl<S> position_pi_step(const PositionPiModelTpl<S>& m, Position
   if (!hexplorer::detail::finite_value(target) || !hexplorer::detail::finite_value(q)) return out;
   if (!st.primed) position_pi_reset(st, q);
   const double tol = value_of(m.tolerance);
-  const bool tracking = value_of(target_rate) != 0.0;
-  S rate = target_rate;
+  // (A non-finite rate is a still target.)
+  const bool tracking = hexplorer::detail::finite_value(target_rate) && value_of(target_rate) != 0.0;
+  S rate = tracking ? target_rate : S(0);
   if (value_of(rate) > value_of(m.v_max)) rate = m.v_max;
   if (value_of(rate) < -value_of(m.v_max)) rate = -m.v_max;
 
-  // Re-engage on a new target or when pushed off an arrived target.
-  if (hexplorer::detail::abs_value(S(target - st.target)) > tol) {
+  // Re-engage on a new target or when pushed off an arrived target.  A moving target is
+  // taken every period and keeps the loop engaged: on a coarse joint (the hip's tolerance is
+  // several periods of its motion) it would otherwise stay latched, the P term pulling
+  // against the fed rate.
+  if (tracking) {
+    if (st.arrived) {  // start the profile from where the joint is, at rest
+      st.r = q;
+      st.r_dot = S(0);
+    }
+    st.target = target;
+    st.arrived = false;
+  } else if (hexplorer::detail::abs_value(S(target - st.target)) > tol) {
     if (st.arrived) {  // start the profile from where the joint is, at rest
       st.r = q;
       st.r_dot = S(0);
