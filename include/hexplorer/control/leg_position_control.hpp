@@ -26,8 +26,28 @@ inline JointCoords inside_clearance(const LegNodeModel& m, JointCoords q) noexce
   return q;
 }
 
+/// The joint-range guard of position control: a velocity command toward the nearer end of
+/// joint j's range is bounded so that the joint, coasting its motor lag from its measured
+/// speed, stops half the target clearance inside that end:
+///     v_cmd ≥ (lo + cl/2 − (q + v_meas τ_m)) / τ_m,   v_cmd ≤ (hi − cl/2 − (q + v_meas τ_m)) / τ_m.
+/// Why: the position loop brakes onto its TARGET only.  A joint that runs ahead of a moving
+/// target (the drive faster than its map says, a setpoint carried past a target that turned
+/// back) is past it, moving away, and nothing slows it before the switch on the range end
+/// (a fault); a bound on the distance alone (d/τ_m) lets a joint at speed coast past it.
+/// Inactive unless the joint's predicted stop is within cl/2 + |v_cmd| τ_m of an end.
+inline double range_guarded_velocity(const LegNodeModel& m, const LegNodeState& st, std::size_t j, double q,
+                                     double v_cmd) noexcept {
+  const LegGeometry& g = m.geometry;
+  const double lo[3] = {g.L1_min, g.L2_min, g.theta3_min}, hi[3] = {g.L1_max, g.L2_max, g.theta3_max};
+  const double half = 0.5 * m.config.target_clearance[j];
+  const double tau = m.config.motor_tau;
+  const double stop = q + st.v_meas[j] * tau;
+  return std::fmin(std::fmax(v_cmd, (lo[j] + half - stop) / tau), (hi[j] - half - stop) / tau);
+}
+
 /// Position control of the three joints toward `target`, moving at `target_rate` [unit/s]
-/// (position_pi_step; zero for a fixed target); true when all have arrived.
+/// (position_pi_step; zero for a fixed target), each command range-guarded
+/// (range_guarded_velocity); true when all have arrived.
 inline bool position_step(const LegNodeModel& m, LegNodeState& st, const JointCoords& target,
                           hal::LegCommands& cmd, const std::array<double, 3>& target_rate = {}) noexcept {
   const double t[3] = {target.L1, target.L2, target.theta3};
@@ -37,6 +57,14 @@ inline bool position_step(const LegNodeModel& m, LegNodeState& st, const JointCo
     const PositionPiOutput o = position_pi_step(m.position[j], st.ppi[j], t[j], q[j], target_rate[j]);
     cmd.pwm[j] = o.pwm;
     st.v_reference[j] = o.v_command;
+    if (!o.arrived && std::isfinite(st.v_meas[j])) {
+      const double v = range_guarded_velocity(m, st, j, q[j], o.v_command);
+      if (v != o.v_command) {
+        const double v_lim = feedforward_max_speed(m.position[j].feedforward);
+        st.v_reference[j] = std::fmin(std::fmax(v, -v_lim), v_lim);
+        cmd.pwm[j] = feedforward_pwm(m.position[j].feedforward, st.v_reference[j]);
+      }
+    }
     arrived = arrived && o.arrived;
   }
   return arrived;

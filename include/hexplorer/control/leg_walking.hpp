@@ -21,7 +21,8 @@
 ///  - lift hold: a leg due to lift off without the brain's permit keeps its foot in support
 ///    (leg_lift_hold.hpp), a bounded wait for the feet that must carry the body without it;
 ///  - transfer: the foot target → closed-form IK (kept `target_clearance` inside the joint
-///    range) → position PI per joint.  At each broadcast the gait's transfer re-anchoring is
+///    range) → position PI per joint, its command range-guarded (a joint stops inside its
+///    range whatever its target does: leg_position_control.hpp).  At each broadcast the gait's transfer re-anchoring is
 ///    moved from the measured foot to the target this node was commanding (see
 ///    walking_broadcast_step), so a trailing foot does not pull its own target back.
 /// Real-time safe.
