@@ -77,6 +77,76 @@ TEST(Brain, HeadingTurnsNoFasterThanTheAlphaLimit) {
   EXPECT_LT(angle_between(last, 5 * kPi / 6), 1e-6) << "8 s after the step the heading is the new one";
 }
 
+/// A collect in which φ advances by `dphi` (the legs walking).
+void walking_collect(const BrainModel& m, BrainState& st, double dphi) {
+  std::array<double, 6> est{};
+  est.fill(st.phi + dphi);
+  hexplorer::gait::brain_collect(m, st, est, kAll);
+}
+
+TEST(Brain, AStopWithLegsMidCycleKeepsTheirSequenceThroughTheFiltersOvershoot) {
+  // Walking at 2.6 cm/s toward −90° (β ≈ 0.66, φ advancing), then a stop: the filter's
+  // ≈ 4 % overshoot carries the command through zero and backwards, which from rest would
+  // give α the opposite heading at once.  With legs mid-transfer α turns no faster than
+  // its limit, every tick of the stop, and a leg is in transfer throughout.
+  const BrainModel m = model();
+  BrainState st;
+  const BodyInputs walk{0.0, -0.026, 0.0, 0.0};
+  hexplorer::gait::brain_reset(m, st, walk);
+  for (int k = 0; k < 100; ++k) {
+    hexplorer::gait::brain_step(m, st, walk);
+    walking_collect(m, st, 0.013);
+  }
+  ASSERT_LT(angle_between(st.alpha, -kPi / 2), 1e-9);
+  ASSERT_LT(st.beta, 0.7);
+  double last = st.alpha, worst = 0.0, least_speed = 1.0, reverse = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    ASSERT_TRUE(hexplorer::gait::leg_in_transfer(st.phi, st.alpha, st.beta)) << "tick " << k;
+    const auto b = hexplorer::gait::brain_step(m, st, BodyInputs{});
+    worst = std::max(worst, angle_between(b.alpha, last));
+    last = b.alpha;
+    least_speed = std::min(least_speed, std::hypot(b.I.vx, b.I.vz));
+    reverse = std::max(reverse, st.filtered.vz);  // the filter's overshoot past the stop
+    walking_collect(m, st, 0.0005);
+  }
+  EXPECT_GT(reverse, m.speed_deadband) << "the filter's overshoot does not pass the deadband: no case";
+  EXPECT_LE(worst, m.max_alpha_rate * m.dt + 1e-12);
+}
+
+TEST(Brain, AfterAStopLongEnoughForEveryLegToStandAHeadingIsTakenAsItComes) {
+  // The same stop held until β reaches 1 (every leg in support): a new heading at +90° is
+  // α's at once, as from the reset.
+  const BrainModel m = model();
+  BrainState st;
+  const BodyInputs walk{0.0, -0.026, 0.0, 0.0};
+  hexplorer::gait::brain_reset(m, st, walk);
+  for (int k = 0; k < 100; ++k) {
+    hexplorer::gait::brain_step(m, st, walk);
+    walking_collect(m, st, 0.013);
+  }
+  int ticks = 0;
+  while (st.beta < 1.0 && ticks < 1000) {
+    hexplorer::gait::brain_step(m, st, BodyInputs{});
+    idle_collect(m, st);
+    ++ticks;
+  }
+  ASSERT_EQ(st.beta, 1.0) << "β did not reach 1 in " << ticks << " ticks";
+  EXPECT_FALSE(hexplorer::gait::leg_in_transfer(st.phi, st.alpha, st.beta));
+  for (int k = 0; k < 100; ++k) {  // the filter's residue dies out
+    hexplorer::gait::brain_step(m, st, BodyInputs{});
+    idle_collect(m, st);
+  }
+  const BodyInputs raw{0.0, 0.01, 0.0, 0.0};
+  for (int k = 0; k < 5; ++k) {
+    const auto b = hexplorer::gait::brain_step(m, st, raw);
+    if (std::hypot(b.I.vx, b.I.vz) > m.speed_deadband) {
+      EXPECT_LT(angle_between(b.alpha, kPi / 2), 1e-9) << "tick " << k;
+      EXPECT_LT(angle_between(heading_of(b.I), kPi / 2), 1e-9) << "tick " << k;
+    }
+    idle_collect(m, st);
+  }
+}
+
 TEST(Brain, PureRotationHoldsAlphaThroughTheFiltersResidue) {
   // After a translation stops and a yaw rate starts, the filter's decaying residue in v_x,
   // v_z is inside the dead band: α does not follow its sign.

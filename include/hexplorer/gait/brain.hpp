@@ -21,6 +21,8 @@
 #include "hexplorer/gait/duty_factor.hpp"
 #include "hexplorer/gait/leg_numbering.hpp"
 #include "hexplorer/gait/modulo.hpp"
+#include "hexplorer/gait/phase.hpp"
+#include "hexplorer/gait/relative_phase.hpp"
 #include "hexplorer/gait/support_velocity.hpp"
 
 namespace hexplorer::gait {
@@ -103,6 +105,7 @@ struct BrainStateTpl {
   S alpha{};                       ///< last crab angle (held at standstill)
   S heading{};                     ///< heading of the last translation that defined one
   bool heading_valid = false;      ///< the last command's translation defined a heading
+  bool heading_set = false;        ///< `heading` holds a heading (one was defined since the reset)
   S beta{1};
   int direction = 1;
   std::uint32_t tick = 0;
@@ -121,17 +124,33 @@ void brain_reset(const BrainModelTpl<S>& m, BrainStateTpl<S>& st, const BodyInpu
   st.phi = phi0;
 }
 
+/// Whether some leg is in transfer at kinematic phase φ, crab angle α and duty factor β:
+/// φ_Li = [φ − ψ_i(α, β)] mod 1 > β for some i (eqs. 3.18, 3.20, 3.21).
+template <typename S>
+bool leg_in_transfer(const S& phi, const S& alpha, const S& beta) noexcept {
+  const std::array<S, kNumGaitLegs> psi = relative_phases(alpha, beta);
+  for (const S& p : psi)
+    if (!is_support(leg_phase(phi, p), beta)) return true;
+  return false;
+}
+
 /// The first half of a gait tick: filter the raw command, compute α and β, and return
 /// the broadcast.  `raw` is the supervisory input I(t) for this tick.
 template <typename S>
 GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
                                const BodyInputsTpl<S>& raw) {
-  // From rest (nothing moved the body last tick) α is taken as it comes: there is no
-  // sequence to keep.
-  const bool from_rest =
-      st.tick == 0 ||
+  // From rest α is taken as it comes: there is no sequence to keep.  At rest means at the
+  // start, or nothing moved the body last tick AND no leg is mid-transfer at the last
+  // broadcast's φ, α, β (eqs. 3.18, 3.20, 3.21).  After a stop with β < 1 the legs stand
+  // mid-cycle: a new α would re-map ψ_i at once, throwing feet in the air into support and
+  // support feet into transfer together (the input filter overshoots a stop by ≈ 4 %
+  // backwards, enough to reverse the heading); the sequence in flight turns instead, α and
+  // the translation's heading at `max_alpha_rate` as while moving.
+  const bool still =
       !(value_of(support_foot_speed_bound(st.commanded.vx, st.commanded.vz, st.commanded.wy, m.r_max)) >
         value_of(m.speed_deadband));
+  const bool in_flight = st.tick > 0 && leg_in_transfer(st.phi, st.alpha, st.beta);
+  const bool from_rest = st.tick == 0 || (still && !in_flight);
   const std::array<S, 4> x{raw.vx, raw.vz, raw.wy, raw.heave};
   const std::array<S, 4> y = butterworth_step(m.input_filter, st.filter, x);
   st.filtered = BodyInputsTpl<S>{y[0], y[1], y[2], y[3]};
@@ -156,7 +175,8 @@ GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
                              value_of(speed) > value_of(m.heading_yaw_fraction) * yaw_speed;
   if (heading_valid) {
     S h = crab_angle(I.vx, I.vz);
-    if (!m.signed_period && st.heading_valid && value_of(m.max_alpha_rate) > 0.0) {
+    if (!m.signed_period && (st.heading_valid || (in_flight && st.heading_set)) &&
+        value_of(m.max_alpha_rate) > 0.0) {
       S d = h - st.heading;  // shortest way round
       if (value_of(d) > kPi<double>) d -= S(2 * kPi<double>);
       if (value_of(d) < -kPi<double>) d += S(2 * kPi<double>);
@@ -170,6 +190,7 @@ GaitBroadcastTpl<S> brain_step(const BrainModelTpl<S>& m, BrainStateTpl<S>& st,
       }
     }
     st.heading = h;
+    st.heading_set = true;
   }
   st.heading_valid = heading_valid;
   // The speed governor's scale from the last collect: when the legs asked φ to run faster
