@@ -84,12 +84,8 @@ void walking_collect(const BrainModel& m, BrainState& st, double dphi) {
   hexplorer::gait::brain_collect(m, st, est, kAll);
 }
 
-TEST(Brain, AStopWithLegsMidCycleKeepsTheirSequenceThroughTheFiltersOvershoot) {
-  // Walking at 2.6 cm/s toward −90° (β ≈ 0.66, φ advancing), then a stop: the filter's
-  // ≈ 4 % overshoot carries the command through zero and backwards, which from rest would
-  // give α the opposite heading at once.  With legs mid-transfer α turns no faster than
-  // its limit, every tick of the stop, and a leg is in transfer throughout.
-  const BrainModel m = model();
+/// The brain after 10 s of walking at 2.6 cm/s toward −90° (β ≈ 0.66, φ advancing).
+BrainState walking_south(const BrainModel& m) {
   BrainState st;
   const BodyInputs walk{0.0, -0.026, 0.0, 0.0};
   hexplorer::gait::brain_reset(m, st, walk);
@@ -97,6 +93,16 @@ TEST(Brain, AStopWithLegsMidCycleKeepsTheirSequenceThroughTheFiltersOvershoot) {
     hexplorer::gait::brain_step(m, st, walk);
     walking_collect(m, st, 0.013);
   }
+  return st;
+}
+
+TEST(Brain, AStopWithLegsMidCycleKeepsTheirSequenceThroughTheFiltersOvershoot) {
+  // Walking at 2.6 cm/s toward −90° (β ≈ 0.66, φ advancing), then a stop: the filter's
+  // ≈ 4 % overshoot carries the command through zero and backwards, which from rest would
+  // give α the opposite heading at once.  With legs mid-transfer α turns no faster than
+  // its limit, every tick of the stop, and a leg is in transfer throughout.
+  const BrainModel m = model();
+  BrainState st = walking_south(m);
   ASSERT_LT(angle_between(st.alpha, -kPi / 2), 1e-9);
   ASSERT_LT(st.beta, 0.7);
   double last = st.alpha, worst = 0.0, least_speed = 1.0, reverse = 0.0;
@@ -117,13 +123,7 @@ TEST(Brain, AfterAStopLongEnoughForEveryLegToStandAHeadingIsTakenAsItComes) {
   // The same stop held until β reaches 1 (every leg in support): a new heading at +90° is
   // α's at once, as from the reset.
   const BrainModel m = model();
-  BrainState st;
-  const BodyInputs walk{0.0, -0.026, 0.0, 0.0};
-  hexplorer::gait::brain_reset(m, st, walk);
-  for (int k = 0; k < 100; ++k) {
-    hexplorer::gait::brain_step(m, st, walk);
-    walking_collect(m, st, 0.013);
-  }
+  BrainState st = walking_south(m);
   int ticks = 0;
   while (st.beta < 1.0 && ticks < 1000) {
     hexplorer::gait::brain_step(m, st, BodyInputs{});
