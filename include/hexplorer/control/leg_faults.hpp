@@ -3,6 +3,7 @@
 /// How a leg node faults (`leg_node_fault`: brake, report, stop the phase estimates) and the
 /// checks that fault or halt it outside the modes' own logic: implausible joint readings,
 /// the E-stop latch and the limit switches, a silent brain.  Real-time safe.
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -49,7 +50,7 @@ inline bool readings_plausible(const LegNodeModel& m, LegNodeState& st, bool use
   const LegNodeConfig& c = m.config;
   const LegGeometry& g = m.geometry;
   const double q[3] = {st.q.L1, st.q.L2, st.q.theta3};
-  const double lo[3] = {g.L1_min, g.L2_min, g.theta3_min}, hi[3] = {g.L1_max, g.L2_max, g.theta3_max};
+  const std::array<double, 3> lo = joint_lower_limits(g), hi = joint_upper_limits(g);
   bool plausible = true;
   for (std::size_t j = 0; j < 3 && plausible; ++j) {
     const double excess = std::fmax(lo[j] - q[j], q[j] - hi[j]);

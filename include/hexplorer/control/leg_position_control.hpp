@@ -38,7 +38,7 @@ inline JointCoords inside_clearance(const LegNodeModel& m, JointCoords q) noexce
 inline double range_guarded_velocity(const LegNodeModel& m, const LegNodeState& st, std::size_t j, double q,
                                      double v_cmd) noexcept {
   const LegGeometry& g = m.geometry;
-  const double lo[3] = {g.L1_min, g.L2_min, g.theta3_min}, hi[3] = {g.L1_max, g.L2_max, g.theta3_max};
+  const std::array<double, 3> lo = joint_lower_limits(g), hi = joint_upper_limits(g);
   const double half = 0.5 * m.config.target_clearance[j];
   const double tau = m.config.motor_tau;
   const double stop = q + st.v_meas[j] * tau;

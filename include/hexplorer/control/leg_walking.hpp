@@ -163,7 +163,7 @@ inline hal::LegCommands walking_support_step(const LegNodeModel& m, LegNodeState
     const LegGeometry& g = m.geometry;
     const std::array<double, 3>& cl = m.config.target_clearance;
     const double q[3] = {st.q.L1, st.q.L2, st.q.theta3};
-    const double lo[3] = {g.L1_min, g.L2_min, g.theta3_min}, hi[3] = {g.L1_max, g.L2_max, g.theta3_max};
+    const std::array<double, 3> lo = joint_lower_limits(g), hi = joint_upper_limits(g);
     const double tau = m.config.motor_tau;
     for (std::size_t j = 0; j < 3; ++j) {
       double& r = st.qdot_ref(static_cast<Eigen::Index>(j));
@@ -220,7 +220,7 @@ inline hal::LegCommands walking_transfer_step(const LegNodeModel& m, LegNodeStat
     // would drive the joint onto its switch): a fault naming the joint and the excess.
     const LegGeometry& g = m.geometry;
     const double q[3] = {qt.L1, qt.L2, qt.theta3};
-    const double lo[3] = {g.L1_min, g.L2_min, g.theta3_min}, hi[3] = {g.L1_max, g.L2_max, g.theta3_max};
+    const std::array<double, 3> lo = joint_lower_limits(g), hi = joint_upper_limits(g);
     for (std::size_t j = 0; j < 3; ++j) {
       const double excess = std::fmax(lo[j] - q[j], q[j] - hi[j]);
       if (excess > m.config.ik_limit_tolerance[j]) {

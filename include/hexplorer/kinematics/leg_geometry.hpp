@@ -14,6 +14,8 @@
 ///    θ1 is the angle of m − pivot, θ2 the angle of e − c;
 ///  - the foot sits R2 from m, perpendicular to the coupler, below it.
 /// All lengths in metres, angles in radians.
+#include <array>
+
 #include "hexplorer/kinematics/scalar.hpp"
 
 namespace hexplorer {
@@ -60,6 +62,16 @@ struct LegGeometryTpl {
     return g;
   }
 };
+
+/// The joint ranges' lower and upper ends in joint order {L1, L2, θ3} [m, m, rad].
+template <typename S>
+std::array<S, 3> joint_lower_limits(const LegGeometryTpl<S>& g) noexcept {
+  return {g.L1_min, g.L2_min, g.theta3_min};
+}
+template <typename S>
+std::array<S, 3> joint_upper_limits(const LegGeometryTpl<S>& g) noexcept {
+  return {g.L1_max, g.L2_max, g.theta3_max};
+}
 
 using LegGeometry = LegGeometryTpl<double>;
 using LegGeometryf = LegGeometryTpl<float>;
