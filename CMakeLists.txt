@@ -72,7 +72,7 @@ if(HEXPLORER_SANITIZE)
   # GCC 12 with the sanitizers' instrumentation at -O1 reports std::regex's own std::function
   # members as maybe-uninitialized (a false positive inside libstdc++); the Release build
   # keeps the warning.
-  add_compile_options(-Wno-maybe-uninitialized)
+  add_compile_options($<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

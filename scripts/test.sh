@@ -5,7 +5,7 @@
 #      -L slow`, docs/campaigns.md): cluster starts a one-node Slurm from Debian's packages
 #      under the build tree, can boots qemu guests, python runs the Python package's pytest
 #      suite and examples (scripts/build.sh python is the release build with the package);
-#   2. a Debug build with AddressSanitizer + UndefinedBehaviorSanitizer running the unit tests;
+#   2. a Debug build (clang) with AddressSanitizer + UndefinedBehaviorSanitizer running the unit tests;
 #   3. the libFuzzer targets (clang) on the CAN frame decoder, the candump reader and the
 #      calibration log readers, a bounded smoke run each (label fuzz);
 #   4. `pip install .` into a fresh virtualenv, and the pytest suite and the examples against

@@ -212,9 +212,9 @@ TEST(Architecture, EachPartIsOneTarget) {
   for (const Part& p : parts())
     if (calls[p.name] != 1)
       bad.push_back(p.name + ": " + std::to_string(calls[p.name]) + " hexplorer_add_part() calls (want 1)");
-  for (const auto& [name, n] : calls)
-    if (std::none_of(parts().begin(), parts().end(), [&](const Part& p) { return p.name == name; }))
-      bad.push_back(name + ": a target that is not a part of docs/architecture.md");
+  for (const auto& call : calls)
+    if (std::none_of(parts().begin(), parts().end(), [&](const Part& p) { return p.name == call.first; }))
+      bad.push_back(call.first + ": a target that is not a part of docs/architecture.md");
   EXPECT_TRUE(bad.empty()) << join(bad);
 }
 

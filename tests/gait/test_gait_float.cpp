@@ -43,6 +43,7 @@ Drift run_float_beside_double(const BodyInputs& cmd, double seconds, int leg) {
   Vec3<float> foot_f = foot[k1].cast<float>();
   gait::leg_gait_reset(mf, sf, foot_f);
   const auto contact = [](double y, double y_support) { return y <= y_support + 1e-4; };
+  const auto contact_f = [&] { return contact(static_cast<double>(foot_f(1)), static_cast<double>(mf.y_support)); };
   Drift d;
   const int gait_ticks = static_cast<int>(std::lround(seconds / g.brain.dt));
   for (int n = 0; n < gait_ticks; ++n) {
@@ -55,7 +56,7 @@ Drift run_float_beside_double(const BodyInputs& cmd, double seconds, int leg) {
       valid[k] = true;
     }
     const gait::LegGaitOutputTpl<float> of =
-        gait::leg_gait_step(mf, sf, gait::gait_cast<float>(b), foot_f, contact(foot_f(1), mf.y_support));
+        gait::leg_gait_step(mf, sf, gait::gait_cast<float>(b), foot_f, contact_f());
     d.max_phi = std::max(d.max_phi, std::abs(static_cast<double>(of.phi_estimate) - est[k1]));
     gait::brain_collect(g.brain, bs, est, valid);
     for (int c = 0; c < 10; ++c) {
@@ -66,7 +67,7 @@ Drift run_float_beside_double(const BodyInputs& cmd, double seconds, int leg) {
         foot[k] = mc.support ? Vec3<double>(foot[k] + 0.01 * mc.v_LegFoot) : mc.p_target;
       }
       const gait::LegMotionCommandTpl<float> mcf =
-          gait::leg_motion_command(mf, sf, foot_f, static_cast<float>(t), contact(foot_f(1), mf.y_support));
+          gait::leg_motion_command(mf, sf, foot_f, static_cast<float>(t), contact_f());
       foot_f = mcf.support ? Vec3<float>(foot_f + 0.01f * mcf.v_LegFoot) : mcf.p_target;
       d.max_foot = std::max(d.max_foot, (foot_f.cast<double>() - foot[k1]).norm());
       ++d.ticks;

@@ -274,7 +274,7 @@ TEST(TransferTrajectory, FloatInstantiation) {
     const float s = static_cast<float>(k) / 20.0f;
     const Vec3<float> p = transfer_target(plan, s, lo, f, -0.245f, -0.22f);
     const Vec3<float> v = transfer_target_rate(plan, s, lo, f, -0.245f, -0.22f);
-    const Vec3<double> pd = kStroke.at(s), vd = kStroke.rate(s);
+    const Vec3<double> pd = kStroke.at(static_cast<double>(s)), vd = kStroke.rate(static_cast<double>(s));
     EXPECT_NEAR((p.cast<double>() - pd).norm(), 0.0, 1e-7) << s;
     EXPECT_NEAR((v.cast<double>() - vd).norm(), 0.0, 1e-6) << s;
   }

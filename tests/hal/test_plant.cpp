@@ -337,7 +337,7 @@ TEST(PlantSwitches, DrivenScrewMeetsItsSwitchAtLmin) {
   const LegSlot leg(5);
   const JointParams& jp = p->params(leg, Joint::kL2);
   p->set_commands(leg, only(Joint::kL2, -0.8));
-  double at = NAN;
+  double at = std::nan("");
   for (int ms = 0; ms < 3000; ++ms) {
     run(*p, leg, 0.001);
     if (p->sense(leg).screw_under_travel[1]) {
@@ -542,7 +542,7 @@ TEST(PlantHal, LifecycleOverThePlant) {
   EXPECT_GT(p->truth(LegSlot(1), Joint::kL1).position, q0 + 1e-3);
   EXPECT_EQ(leg.statistics().cycles, 11u);
   // A NaN duty is the controller's bug: ERROR → on_error brakes → UNCONFIGURED.
-  c.pwm[2] = NAN;
+  c.pwm[2] = std::nan("");
   EXPECT_EQ(leg.write(t0 + 110ms, 10ms, c), hal::ReturnType::kError);
   EXPECT_EQ(leg.state(), hal::LifecycleState::kUnconfigured);
   EXPECT_NE(leg.last_error().find("non-finite PWM duty on hip"), std::string::npos);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "leg_fixture.hpp"
@@ -160,7 +161,7 @@ TEST(ForwardKinematics, InvalidInputIsReportedAndNoNaNLeaves) {
   const Eigen::Vector3d good = st.p_LegFoot;
   for (const JointCoords& bad : {JointCoords{std::nan(""), 0.05, 0.0},
                                  JointCoords{0.05, -0.01, 0.0},
-                                 JointCoords{0.05, 0.05, INFINITY}}) {
+                                 JointCoords{0.05, 0.05, std::numeric_limits<double>::infinity()}}) {
     const FkResult r = forward_kinematics(g, bad, st);
     EXPECT_EQ(r.status, FkStatus::kInvalidInput);
     EXPECT_FALSE(st.valid);

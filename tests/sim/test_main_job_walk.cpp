@@ -128,8 +128,8 @@ TEST_P(MainJobWalk, IsCleanTravelsTheDocumentedDistanceAndTurnsWhatTheScriptAsks
   EXPECT_NEAR(*r.report.rotation_rad, asked, kTolerance * asked) << r.id;
   std::printf("%s: %s, %.3f m, %.3f rad (asked %.3f), min S_M %.3f, min feet %d, mean slip %.2f mm\n", r.id.c_str(),
               why.empty() ? "clean" : why.c_str(), *r.report.distance_m, *r.report.rotation_rad, asked,
-              r.report.min_stability_margin.value_or(NAN), r.report.min_support_legs.value_or(-1),
-              1e3 * r.report.mean_support_slip_m.value_or(NAN));
+              r.report.min_stability_margin.value_or(std::nan("")), r.report.min_support_legs.value_or(-1),
+              1e3 * r.report.mean_support_slip_m.value_or(std::nan("")));
   std::error_code ec;
   fs::remove_all(dir, ec);
 }
