@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "temp_files.hpp"
 
 namespace {
 
@@ -290,8 +291,7 @@ TEST(Architecture, NoLibraryAppOrBenchIncludesTestsOrApps) {
 TEST(Architecture, TheCheckRejectsAForbiddenInclude) {
   // The checker itself: a controller header that includes a backend, and a core header that
   // includes Bullet, are reported.
-  const fs::path dir = fs::temp_directory_path() / "hexplorer_architecture_probe";
-  fs::create_directories(dir);
+  const fs::path dir = hexplorer::test::fresh_temp_dir("hexplorer-architecture", "probe");
   const fs::path f = dir / "probe.hpp";
   {
     std::ofstream out(f);

@@ -10,17 +10,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "temp_files.hpp"
+
 namespace calib_test {
 
 namespace fs = std::filesystem;
 
-inline fs::path temp_dir(const char* name) {
-  const fs::path d = fs::temp_directory_path() / (std::string("hexplorer-calib-") + name + "-" +
-                                                   std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+inline fs::path temp_dir(const char* name) { return hexplorer::test::fresh_temp_dir("hexplorer-calib", name); }
 
 inline void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 

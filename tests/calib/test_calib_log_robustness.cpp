@@ -10,6 +10,7 @@
 
 #include "hexplorer/calib/logs.hpp"
 #include "hexplorer/description/robot_description.hpp"
+#include "temp_files.hpp"
 
 using namespace hexplorer;
 using namespace hexplorer::calib;
@@ -99,8 +100,7 @@ TEST(CalibLogRobustness, CandumpFramesStampedTogetherAreATickApart) {
 }
 
 TEST(CalibLogRobustness, FilesReadLineByLineGiveTheTextsSamples) {
-  const std::filesystem::path d = std::filesystem::temp_directory_path() / "hexplorer-calib-lines";
-  std::filesystem::create_directories(d);
+  const std::filesystem::path d = hexplorer::test::fresh_temp_dir("hexplorer-calib", "lines");
   // CRLF, comments, blank lines and no newline at the end.
   const std::string geo =
       "# probe run\r\nt,leg,L1,L2,theta3,foot_x,foot_y,foot_z\r\n0,2,0.07,0.06,0.1,0.15,-0.24,0.01\r\n\r\n"

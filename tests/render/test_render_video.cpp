@@ -33,6 +33,7 @@ extern "C" {
 #include "hexplorer/render/video_encoder.hpp"
 #include "mp4_boxes.hpp"
 #include "shipped_model.hpp"
+#include "temp_files.hpp"
 
 namespace {
 
@@ -76,8 +77,7 @@ const TelemetryRow& row_at(double t) {
 }
 
 fs::path temp_path(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("hexplorer-render-" + std::to_string(getpid()));
-  fs::create_directories(dir);
+  static const fs::path dir = hexplorer::test::fresh_temp_dir("hexplorer-render", "video");
   return dir / name;
 }
 

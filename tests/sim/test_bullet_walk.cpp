@@ -36,6 +36,7 @@
 #include "hexplorer/bullet/bullet_simulation.hpp"
 #include "hexplorer/sim/walk_metrics.hpp"
 #include "shipped_model.hpp"
+#include "temp_files.hpp"
 
 namespace {
 
@@ -558,8 +559,7 @@ void run_app_for_report(const std::string& cmd, const std::filesystem::path& rep
 // a report with the fall fields, exit 0 for a clean run.
 TEST(BulletApp, HexplorerSimBackendBulletWritesTelemetryAndReport) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("hexplorer_bullet_app_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = hexplorer::test::fresh_temp_dir("hexplorer-bullet", "app");
   const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --backend bullet --vx 0.01 --duration 2 --seed 3" +
                           " --u-max 0.025 --transfer stages --step-height 0.04" +  // as config() above
                           " --no-homing-telemetry --telemetry " + (dir / "t.csv").string() + " --report " +
@@ -616,8 +616,7 @@ double longest_negative_margin(const std::filesystem::path& csv) {
 
 TEST(BulletApp, ScriptedWalkWithHeadingChangeAndCombinedMotion) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("hexplorer_bullet_script_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = hexplorer::test::fresh_temp_dir("hexplorer-bullet", "script");
   for (int seed : {1, 2, 3}) {
     const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --commands " + HEXPLORER_SOURCE_DIR +
                             "/examples/scripted_walk.csv --duration 60 --seed " + std::to_string(seed) +

@@ -28,8 +28,8 @@ namespace fs = std::filesystem;
 using namespace hexplorer;
 
 /// The distance the walk travels on the defaults (`distance_m`, the body's path length),
-/// seeds 1–8: docs/simulation.md, "Where it does not walk yet" (1.70–1.79 m).
-constexpr double kDocumentedDistanceLo = 1.70, kDocumentedDistanceHi = 1.79;  // [m]
+/// over the 160 walks below: docs/simulation.md, "Where it does not walk yet".
+constexpr double kDocumentedDistanceLo = 1.41, kDocumentedDistanceHi = 1.67;  // [m]
 constexpr double kTolerance = 0.10;
 
 const std::string kScript = std::string(HEXPLORER_SOURCE_DIR) + "/examples/scripted_walk.csv";

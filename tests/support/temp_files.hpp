@@ -1,21 +1,62 @@
 #pragma once
 // Tests that write files: a fresh folder under the system's temporary folder, and a file's
-// whole text.
+// whole text.  The folders are removed when the test program ends, unless a test failed:
+// then they are kept for a look and the program says where.
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <string>
+#include <system_error>
+#include <vector>
+
+#include <gtest/gtest.h>
 
 namespace hexplorer::test {
 
-/// <tmp>/<prefix>-<name>-<pid>, emptied and made.
+namespace detail_temp {
+/// The folders fresh_temp_dir made in this program.
+class Made {
+ public:
+  void add(const std::filesystem::path& d) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    dirs_.push_back(d);
+  }
+  ~Made() {
+    const ::testing::UnitTest* u = ::testing::UnitTest::GetInstance();
+    const bool keep = u != nullptr && u->failed_test_count() > 0;
+    for (const std::filesystem::path& d : dirs_) {
+      if (keep) {
+        std::fprintf(stderr, "kept for a look (a test failed): %s\n", d.c_str());
+      } else {
+        std::error_code ec;
+        std::filesystem::remove_all(d, ec);
+      }
+    }
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::filesystem::path> dirs_;
+};
+
+inline Made& made() {
+  static Made m;
+  return m;
+}
+}  // namespace detail_temp
+
+/// <tmp>/<prefix>-<name>-<pid>, emptied and made; removed when the program ends (kept if a
+/// test failed).
 inline std::filesystem::path fresh_temp_dir(const std::string& prefix, const std::string& name) {
   const std::filesystem::path d =
       std::filesystem::temp_directory_path() / (prefix + "-" + name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
+  detail_temp::made().add(d);
   return d;
 }
 
