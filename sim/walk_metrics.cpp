@@ -1,6 +1,7 @@
 #include "hexplorer/sim/walk_metrics.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include <nlohmann/json.hpp>
 
@@ -25,7 +26,9 @@ void WalkMetricsAccumulator::add(const TelemetryRow& r) {
   }
   const double dt = r.t - prev_.t;
   m_.distance_m += std::hypot(r.body_x - prev_.body_x, r.body_z - prev_.body_z);
-  m_.rotation_rad += std::abs(r.body_yaw - prev_.body_yaw);
+  // The yaw turned since the last row: a backend's yaw may be an angle in (−π, π]
+  // (Bullet's), so the change is taken the short way round.
+  m_.rotation_rad += std::abs(std::remainder(r.body_yaw - prev_.body_yaw, 2.0 * std::numbers::pi));
   m_.cycles = r.phi - phi0_;
   m_.duration = r.t;
   m_.net_displacement_m = std::hypot(r.body_x - x0_, r.body_z - z0_);

@@ -2,6 +2,7 @@
 hexplorer_test(test_live_input SOURCES test_live_input.cpp LIBS hexplorer::sim LABELS unit)
 # Closed-loop tests of the simulation backends (label: sim).
 hexplorer_test(test_command_schedule SOURCES test_command_schedule.cpp LIBS hexplorer::sim LABELS unit robustness)
+hexplorer_test(test_walk_metrics SOURCES test_walk_metrics.cpp LIBS hexplorer::sim LABELS unit)
 hexplorer_test(test_kinematic_walk SOURCES test_kinematic_walk.cpp LIBS hexplorer::sim hexplorer::description LABELS sim)
 hexplorer_test(test_kinematic_five_legs SOURCES test_kinematic_five_legs.cpp LIBS hexplorer::sim hexplorer::description LABELS sim)
 hexplorer_test(test_plant_walk SOURCES test_plant_walk.cpp LIBS hexplorer::sim hexplorer::description hexplorer::plot LABELS sim)
