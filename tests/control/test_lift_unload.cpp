@@ -2,7 +2,8 @@
 // switch closed unloads — a support tick rising at the unload rate — until the switch opens,
 // then the transfer starts from the foot at the phase φ has reached; the time and phase
 // bounds end it the same way; no unload on a stand, switched off, with the switch already
-// open, mid-transfer, reversed, while the lift hold holds, or below the ground-carry β; a
+// open, mid-transfer, reversed, while the lift hold holds, or below the ground-carry β (that of
+// the command's translation: a turn keeps it); a
 // broadcast back in support ends it without a lift; none on five legs; its settings are
 // refused out of range, naming the field.  And in the leg node: an unloading leg is under velocity control, its
 // foot commanded up at the rate and along eq. 3.26; the late touch-down's target moves with
@@ -134,6 +135,34 @@ TEST(LiftUnload, GroundCarryOnlyWalkingOnTheGroundOnSixLegsFromItsBeta) {
   EXPECT_FALSE(ground_carry(h.m, h.st));
   h.m.gait.parked_leg = 0;
   h.m.config.expect_ground_contact = false;
+  EXPECT_FALSE(ground_carry(h.m, h.st));
+}
+
+TEST(LiftUnload, GroundCarryTakesTheTranslationsDutyFactorSoATurnNearTheLimitKeepsIt) {
+  // Eq. 3.12 with U_max 5 cm/s and this leg's workspace centre as the turn's radius: a
+  // command of 2 cm/s and 0.1 rad/s has β = U/(U + |v| + |ω| r) < 0.65, its translation alone
+  // U/(U + |v|) = 0.714 ≥ 0.65: the foot is carried; the same β from a translation is not.
+  LiftingLeg h;
+  // A leg whose workspace centre is 0.28 m from the body axis (the shipped foothold circle's
+  // radius): the hip ρ = 0.12 m out, the centre 0.16 m beyond it on the leg's axis.
+  h.m.gait.rho = 0.12;
+  h.m.gait.centre = Vec2<double>(0.16, 0.0);
+  const double U = 0.05, v = 0.02, w = 0.1, r = 0.28;
+  h.st.gait.I = gait::BodyInputs{v, 0.0, w, 0.0};
+  h.st.gait.beta = U / (U + v + w * r);
+  ASSERT_LT(h.st.gait.beta, 0.65);
+  EXPECT_NEAR(translation_duty_factor(h.m, h.st), U / (U + v), 1e-12);
+  EXPECT_TRUE(ground_carry(h.m, h.st));
+  h.st.gait.I = gait::BodyInputs{0.0, v + w * r, 0.0, 0.0};  // a translation, the same β
+  EXPECT_DOUBLE_EQ(translation_duty_factor(h.m, h.st), h.st.gait.beta);
+  EXPECT_FALSE(ground_carry(h.m, h.st));
+  h.st.gait.I = gait::BodyInputs{0.0, 0.0, -0.15, 0.0};  // a turn in place at β 0.55
+  h.st.gait.beta = 0.55;
+  EXPECT_DOUBLE_EQ(translation_duty_factor(h.m, h.st), 1.0);
+  EXPECT_TRUE(ground_carry(h.m, h.st));
+  h.st.gait.I = gait::BodyInputs{0.04, 0.0, -0.15, 0.0};  // its translation alone 0.556 < 0.65
+  h.st.gait.beta = U / (U + 0.04 + 0.15 * r);
+  EXPECT_NEAR(translation_duty_factor(h.m, h.st), U / (U + 0.04), 1e-12);
   EXPECT_FALSE(ground_carry(h.m, h.st));
 }
 

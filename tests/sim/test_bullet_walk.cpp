@@ -466,7 +466,7 @@ TEST(BulletWalk, RotationInPlaceTurnsItsMeasuredShareOfTheCommandWithoutDrift) {
     ASSERT_FALSE(sim.halt().halted) << sim.halt().reason;
     EXPECT_GT(w.min_margin, 0.389);  // 0.399–0.404
     ASSERT_GT(w.ideal_yaw, 0.5);
-    EXPECT_NEAR(w.dyaw / w.ideal_yaw, 0.981, 0.008);  // 0.977–0.985
+    EXPECT_NEAR(w.dyaw / w.ideal_yaw, 1.004, 0.004);  // 1.0040–1.0045
     EXPECT_LT(std::hypot(w.dx, w.dz), 0.0035);         // in place: ≤ 1.7 mm
   }
 }

@@ -25,18 +25,37 @@
 /// the transfers already run the screws at their position loops' cap, the next strokes come
 /// out short, φ races and the speed governor slows the body (docs/tuning.md).
 /// Real-time safe.
+#include <cmath>
+
 #include "hexplorer/control/leg_node_model.hpp"
 #include "hexplorer/control/leg_node_state.hpp"
 #include "hexplorer/gait/leg_gait.hpp"
 
 namespace hexplorer::control::detail_node {
 
+/// The duty factor the broadcast's translation alone gives: eq. 3.12, 1/β − 1 = u/U_max with
+/// u = |v| + |ω| r_max, taken with the turn's share of u left out (r at this leg's workspace
+/// centre), so it follows the broadcast β's own rate limit.  A pure translation's is β.
+inline double translation_duty_factor(const LegNodeModel& m, const LegNodeState& st) noexcept {
+  const gait::LegGaitState& g = st.gait;
+  const double beta = g.beta;
+  const double v = std::hypot(g.I.vx, g.I.vz);
+  const double r = std::hypot(m.gait.rho + m.gait.centre(0), m.gait.centre(1));
+  const double turn = std::fabs(g.I.wy) * r;
+  if (!(turn > 0.0) || !(beta > 0.0) || !(beta < 1.0)) return beta;
+  return 1.0 / (1.0 + (1.0 / beta - 1.0) * v / (v + turn));
+}
+
 /// Whether a foot is matched to the ground's speed at lift-off (the unload) and at a late
-/// touch-down (the carried landing): walking on the ground on six legs, at β ≥
-/// `ground_carry_min_beta`.  Not on five legs: more of the five-leg walks halt with it
-/// (docs/tuning.md).
+/// touch-down (the carried landing): walking on the ground on six legs, with the
+/// translation's duty factor ≥ `ground_carry_min_beta`.  The translation's, not the whole
+/// command's: near the gait's limit in translation the transfers have no time to spare
+/// (every foot's stroke is the command's), while a turn's strokes shrink toward the axis and
+/// its feet slip most at lift-off (docs/tuning.md).  Not on five legs: more of the five-leg
+/// walks halt with it.
 inline bool ground_carry(const LegNodeModel& m, const LegNodeState& st) noexcept {
-  return m.config.expect_ground_contact && m.gait.parked_leg == 0 && !(st.gait.beta < m.config.ground_carry_min_beta);
+  return m.config.expect_ground_contact && m.gait.parked_leg == 0 &&
+         !(translation_duty_factor(m, st) < m.config.ground_carry_min_beta);
 }
 
 /// Whether lift-offs unload at all.
