@@ -73,17 +73,23 @@ def main():
     sm.set_xlabel("t [s]")
     sm.grid(alpha=0.3)
     fig.text(0.01, 0.01, f"distance {report['distance_m']:.3f} m, rotation {report['rotation_rad']:.3f} rad, "
-             f"S_M min {report['min_stability_margin']:.3f} mean {report['mean_stability_margin']:.3f}"
+             f"S_M over the contact switches min {report['min_stability_margin']:.3f} mean "
+             f"{report['mean_stability_margin']:.3f}, on the grounded feet min "
+             f"{report['min_ground_stability_margin']:.3f}"
              + ("   FELL" if report["fell"] else ""), fontsize=9)
     fig.tight_layout(rect=(0, 0.03, 1, 1))
     os.makedirs(args.out, exist_ok=True)
     fig.savefig(os.path.join(args.out, "walk.png"), dpi=110)
     print(f"{args.backend}: {t[-1]:.1f} s, distance {report['distance_m']:.3f} m, rotation "
-          f"{report['rotation_rad']:.3f} rad, S_M min {report['min_stability_margin']:.3f}, fell {report['fell']}")
+          f"{report['rotation_rad']:.3f} rad, S_M min {report['min_ground_stability_margin']:.3f} on the grounded "
+          f"feet ({report['min_stability_margin']:.3f} over the contact switches), fell {report['fell']}")
     if args.snapshot and "render" in hexplorer.parts:
         plt.imsave(os.path.join(args.out, "walk_frame.png"), sim.snapshot(width=640, height=360))
-    # the walk must walk: forward most of the way, on at least three feet by the margin
-    return 0 if report["distance_m"] > 0.1 and not report["fell"] and report["min_stability_margin"] > 0 else 1
+    # the walk must walk: forward most of the way, the centre of mass inside the polygon of
+    # the feet the ground carries (the campaigns' rule; a contact switch opens below a tenth
+    # of the weight, so the switches' margin dips at every hand-over: docs/campaigns.md)
+    ok = report["distance_m"] > 0.1 and not report["fell"] and report["min_ground_stability_margin"] > 0
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":
