@@ -18,7 +18,7 @@ case "$kind" in
     cmake -S "$root" -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHEXPLORER_WITH_PYTHON=ON \
       -DPython_EXECUTABLE="$py" ;;
   asan)
-    # clang: its sanitizer build of the unit tests takes a fifth less time than GCC's, and
+    # clang: its sanitizer build of the unit tests is quicker than GCC's (CI's budget), and
     # the tests then build warning-free with both compilers.
     cmake -S "$root" -B "$root/build-asan" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
       -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
