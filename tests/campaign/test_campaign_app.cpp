@@ -149,7 +149,6 @@ TEST(CampaignApp, SixKinematicRunsTwoAtATimeGiveSixResultsAndARerunSkipsThemAll)
   ASSERT_EQ(campaign({"run", m.string(), "--out", o.string()}, out, dir), 0) << out;
   EXPECT_EQ(lines_of(o / "results.jsonl").size(), 6u);
   EXPECT_NE(out.find("1 results ran other settings than the manifest now gives"), std::string::npos) << out;
-  fs::remove_all(dir);
 }
 
 /// One run "x" on the fake simulation `body` (a shell script) with `extra` options: its result.
@@ -175,7 +174,6 @@ TEST(CampaignApp, AHungRunIsKilledAtItsTimeLimitAndRecordedAsTimeout) {
   EXPECT_GE(r["wall_s"].get<double>(), 0.5);
   EXPECT_TRUE(r["report"].is_null());
   EXPECT_EQ(read(dir / "out" / "x" / "stderr.txt"), "started\n");
-  fs::remove_all(dir);
 }
 
 TEST(CampaignApp, ARunThatIgnoresSigtermIsKilledTwoSecondsLater) {
@@ -184,7 +182,6 @@ TEST(CampaignApp, ARunThatIgnoresSigtermIsKilledTwoSecondsLater) {
   EXPECT_EQ(r["exit"], "timeout");
   EXPECT_GE(r["wall_s"].get<double>(), 2.2);
   EXPECT_LT(r["wall_s"].get<double>(), 4.0);
-  fs::remove_all(dir);
 }
 
 TEST(CampaignApp, ACrashingRunIsRecordedWithItsSignal) {
@@ -193,7 +190,6 @@ TEST(CampaignApp, ACrashingRunIsRecordedWithItsSignal) {
   EXPECT_EQ(r["exit"], "signal 11");
   EXPECT_TRUE(r["report"].is_null());
   EXPECT_EQ(read(dir / "out" / "x" / "stderr.txt"), "about to crash\n");
-  fs::remove_all(dir);
 }
 
 TEST(CampaignApp, RunSliceAndRunOneRunTheirRunsWithTheManifestsArguments) {
@@ -250,7 +246,6 @@ TEST(CampaignApp, RunSliceAndRunOneRunTheirRunsWithTheManifestsArguments) {
   EXPECT_EQ(campaign({"run", (dir / "bad.jsonl").string(), "--out", (dir / "bad").string()}, out, dir), 2);
   EXPECT_NE(out.find("bad.jsonl:2: field 'world.friction': 1.5 is outside [0.3, 1.2]"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir / "bad"));
-  fs::remove_all(dir);
 }
 
 TEST(CampaignApp, SummaryHasTheTableThePlotsAndReplayLinesThatReproduceTheReports) {
@@ -297,7 +292,6 @@ TEST(CampaignApp, SummaryHasTheTableThePlotsAndReplayLinesThatReproduceTheReport
     ++replayed;
   }
   EXPECT_EQ(replayed, 4) << md;
-  fs::remove_all(dir);
 }
 
 // A fake whose report is clean for seeds 1 and 2 and below the margin bound for seed 3.
@@ -346,7 +340,6 @@ TEST(CampaignApp, RequireCleanExitsThreeWithTheRunsThatAreNotCleanWhenTheShareIs
                      out, dir),
             3)
       << out;
-  fs::remove_all(dir);
 }
 
 TEST(CampaignApp, SigintStopsLaunchingAndLetsTheRunningRunFinish) {
@@ -368,7 +361,6 @@ TEST(CampaignApp, SigintStopsLaunchingAndLetsTheRunningRunFinish) {
   EXPECT_EQ(results[0]["exit"], 0);
   EXPECT_TRUE(results[0]["report"].is_object());
   EXPECT_FALSE(fs::exists(dir / "out" / "s1"));
-  fs::remove_all(dir);
 }
 
 TEST(CampaignApp, ASecondSignalEndsTheRunningRunsAtOnce) {
@@ -404,7 +396,6 @@ TEST(CampaignApp, ASecondSignalEndsTheRunningRunsAtOnce) {
   EXPECT_FALSE(fs::exists(dir / "out" / "c"));
   const std::string results = fs::exists(dir / "out" / "results.jsonl") ? read(dir / "out" / "results.jsonl") : "";
   EXPECT_TRUE(results.empty()) << results;
-  fs::remove_all(dir);
 }
 
 TEST(CampaignApp, ARunSignalledAlongWithTheCampaignGetsNoResultAndRunsAgainOnResume) {
@@ -442,14 +433,12 @@ TEST(CampaignApp, ARunSignalledAlongWithTheCampaignGetsNoResultAndRunsAgainOnRes
     EXPECT_EQ(r["exit"], 0) << r.dump();
   }
   EXPECT_EQ(ids, (std::set<std::string>{"a", "b"}));
-  fs::remove_all(dir);
 }
 
 TEST(CampaignApp, ARunThatEndsWithASignalsStatusOnItsOwnIsARecordedResult) {
   const fs::path dir = temp_dir("own-143");
   const json r = fake_run(dir, "exit 143\n");
   EXPECT_EQ(r["exit"], 143) << r.dump();
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -136,7 +136,6 @@ TEST(Slurm, ATaskRunsItsSliceWithTheLocalRunnersCodeAndRecordsItsExit) {
   EXPECT_EQ(s2.tasks, 3);
   EXPECT_EQ(s2.runs_per_task, 10);
   EXPECT_EQ(next_submission_number(out.string()), 2);
-  fs::remove_all(dir);
 }
 
 TEST(Slurm, FailedTasksAreTheOnesWithoutExitZeroOrWithRunsLackingAResult) {
@@ -170,7 +169,6 @@ TEST(Slurm, FailedTasksAreTheOnesWithoutExitZeroOrWithRunsLackingAResult) {
             "task 1 (Slurm job 77_1): exit 143; 6 of its 10 runs have no result; log " + (sub / "task-1.log").string());
   EXPECT_NE(failed_task_line(s, t[2]).find("task 2 (Slurm job 77_2): no exit recorded"), std::string::npos);
   EXPECT_NE(failed_task_line(s, t[2]).find("(none written)"), std::string::npos);
-  fs::remove_all(dir);
 }
 
 TEST(Slurm, TheJobIdIsTheLeadingNumberOfSbatchsParsableAnswer) {

@@ -136,8 +136,6 @@ TEST_P(MainJobWalk, IsCleanAndTravelsAndTurnsItsDocumentedFigures) {
               why.empty() ? "clean" : why.c_str(), *r.report.distance_m, *r.report.rotation_rad, asked,
               r.report.min_stability_margin.value_or(std::nan("")), r.report.min_support_legs.value_or(-1),
               1e3 * r.report.mean_support_slip_m.value_or(std::nan("")));
-  std::error_code ec;
-  fs::remove_all(dir, ec);
 }
 
 INSTANTIATE_TEST_SUITE_P(SeedsAndWorlds, MainJobWalk, ::testing::ValuesIn(walks()));
