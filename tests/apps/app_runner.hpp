@@ -18,23 +18,19 @@
 #include <thread>
 #include <vector>
 
+#include "temp_files.hpp"
+
 extern char** environ;
 
 namespace hexplorer::test {
 
 namespace fs = std::filesystem;
 
-/// A fresh directory under /tmp, removed with everything in it.
+/// A fresh directory under the temporary folder (fresh_temp_dir: removed when the program
+/// ends, kept if a test failed).
 struct TempDir {
   fs::path dir;
-  explicit TempDir(const std::string& tag) {
-    std::string tmpl = "/tmp/hexplorer_" + tag + "_XXXXXX";
-    dir = mkdtemp(tmpl.data());
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
+  explicit TempDir(const std::string& tag) : dir(fresh_temp_dir("hexplorer-app", tag)) {}
   fs::path operator/(const std::string& name) const { return dir / name; }
 };
 

@@ -12,19 +12,16 @@
 #include <thread>
 
 #include "hexplorer/cli/output_file.hpp"
+#include "temp_files.hpp"
 
 namespace hexplorer::cli {
 namespace {
 
 namespace fs = std::filesystem;
 
+/// A fresh folder (fresh_temp_dir: removed when the program ends, kept if a test failed).
 struct TempDir {
-  fs::path dir;
-  TempDir() {
-    char tmpl[] = "/tmp/hexplorer_output_XXXXXX";
-    dir = mkdtemp(tmpl);
-  }
-  ~TempDir() { fs::remove_all(dir); }
+  fs::path dir = hexplorer::test::fresh_temp_dir("hexplorer-output", "file");
 };
 
 std::string read(const fs::path& p) {

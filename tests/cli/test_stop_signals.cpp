@@ -14,6 +14,7 @@
 
 #include "hexplorer/cli/output_file.hpp"
 #include "hexplorer/cli/stop_signals.hpp"
+#include "temp_files.hpp"
 
 namespace hexplorer::cli {
 namespace {
@@ -46,8 +47,7 @@ TEST(StopSignals, TheFirstSignalAsksForAStopWithItsExitCode) {
 }
 
 TEST(StopSignals, ASecondSignalRemovesThePartialFilesAndExitsAtOnce) {
-  char tmpl[] = "/tmp/hexplorer_signal_XXXXXX";
-  const fs::path dir = mkdtemp(tmpl);
+  const fs::path dir = hexplorer::test::fresh_temp_dir("hexplorer-signal", "partial");
   const fs::path out = dir / "walk.csv";
   const int rc = in_child([&] {
     StopSignals::install();
@@ -64,7 +64,6 @@ TEST(StopSignals, ASecondSignalRemovesThePartialFilesAndExitsAtOnce) {
   EXPECT_EQ(rc, 128 + SIGTERM);
   EXPECT_FALSE(fs::exists(out.string() + ".partial"));
   EXPECT_FALSE(fs::exists(out));
-  fs::remove_all(dir);
 }
 
 }  // namespace

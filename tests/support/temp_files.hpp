@@ -2,6 +2,7 @@
 // Tests that write files: a fresh folder under the system's temporary folder, and a file's
 // whole text.  The folders are removed when the test program ends, unless a test failed:
 // then they are kept for a look and the program says where.
+#include <stdlib.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -49,13 +50,16 @@ inline Made& made() {
 }
 }  // namespace detail_temp
 
-/// <tmp>/<prefix>-<name>-<pid>, emptied and made; removed when the program ends (kept if a
-/// test failed).
+/// A new folder <tmp>/<prefix>-<name>-XXXXXX (mkdtemp: unique, also for one name asked twice
+/// or by programs running at once); removed when the program ends (kept if a test failed).
+/// Fails the test (and returns an empty path) when the folder cannot be made.
 inline std::filesystem::path fresh_temp_dir(const std::string& prefix, const std::string& name) {
-  const std::filesystem::path d =
-      std::filesystem::temp_directory_path() / (prefix + "-" + name + "-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
+  std::string tmpl = (std::filesystem::temp_directory_path() / (prefix + "-" + name + "-XXXXXX")).string();
+  if (::mkdtemp(tmpl.data()) == nullptr) {
+    ADD_FAILURE() << "cannot make a temporary folder " << tmpl;
+    return {};
+  }
+  const std::filesystem::path d = tmpl;
   detail_temp::made().add(d);
   return d;
 }
