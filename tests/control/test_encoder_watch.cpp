@@ -63,6 +63,7 @@ struct Bench {
   hal::LegCommands applied;
   std::array<double, 3> v_ref{};
   bool armed = true;
+  bool position_controlled = false;  ///< the commands came from a position loop (the breakaway band applies)
   Bench() {
     s.estop_latched = false;
     s.estop_line = false;
@@ -74,7 +75,7 @@ struct Bench {
     v_ref[j] = v;
   }
   double map_speed(std::size_t j) const { return feedforward_velocity(m.feedforward[j], applied.pwm[j]); }
-  EncoderVerdict step() { return encoder_watch_step(m, st, s, applied, v_ref, kDt, armed); }
+  EncoderVerdict step() { return encoder_watch_step(m, st, s, applied, v_ref, position_controlled, kDt, armed); }
 };
 
 /// The travel of a first-order lag with time constant τ that starts at rest toward the
@@ -322,13 +323,17 @@ EncoderVerdict silence_after_edges(Bench& b, std::size_t j, double v, int silent
 
 TEST(EncoderWatch, EdgeAllowanceBoundaryJustUnderAndJustOver) {
   // Four silent periods at speed v past the last edge are 4 v dt of travel; the allowance
-  // is n·res.  The speeds that put those four periods 1 % under and 1 % over it:
-  const EncoderWatchConfig c;
+  // is n·res.  The speeds that put those four periods 1 % under and 1 % over it (the
+  // screw's, 0.55 mm/s, lie inside its breakaway band: the band is set to 0 here, its own
+  // rule is tested below):
+  EncoderWatchConfig c;
+  c.edge_duty_margin = {0.0, 0.0, 0.0};
   for (std::size_t j : {kL1, kHip}) {
     const double res = j == kHip ? kHipRes : kScrewRes;
     const double v_edge = c.edge_counts[j] * res / (4.0 * kDt);
     {
       Bench b;
+      b.m = make_model(c);
       const EncoderVerdict v = silence_after_edges(b, j, 0.99 * v_edge, 4);
       EXPECT_FALSE(v.dead()) << kJointNames[j] << ": 1 % under the allowance";
       EXPECT_NEAR(b.st.edge_reach_peak[j], 0.99 * c.edge_counts[j], 1e-6);
@@ -338,12 +343,58 @@ TEST(EncoderWatch, EdgeAllowanceBoundaryJustUnderAndJustOver) {
     }
     {
       Bench b;
+      b.m = make_model(c);
       const EncoderVerdict v = silence_after_edges(b, j, 1.01 * v_edge, 4);
       ASSERT_TRUE(v.dead()) << kJointNames[j] << ": 1 % over the allowance";
       EXPECT_EQ(v.rule, EncoderRule::kEdge);
       EXPECT_EQ(v.joint, j);
       EXPECT_NEAR(v.value, 4.0 * 1.01 * v_edge * kDt, 1e-9 * res);
     }
+  }
+}
+
+TEST(EncoderWatch, AScrewStandingStillInsideItsBreakawayBandIsNotJudgedDeadPastItItIs) {
+  // A screw driven by its position loop at a PWM 0.05 past its map's dead-zone edge (inside
+  // a 0.10 band; the map says 5 mm/s) that stops, live — its own breakaway above the map's —
+  // is not judged, however long it stands; the stall rule counts that PWM as not driven
+  // either.  With the band at 0 the same stop is judged at the first silent tick past the
+  // allowance, at a PWM 0.15 past the edge it is judged with the band too, and so it is
+  // under velocity control (a support stroke), where the band does not apply.
+  auto stands = [](double pwm_past_edge, double band, bool position_loop = true) {
+    EncoderWatchConfig c;
+    c.edge_duty_margin = {band, band, 0.0};
+    Bench b;
+    b.m = make_model(c);
+    b.position_controlled = position_loop;
+    b.applied.pwm[kL1] = 0.1 + pwm_past_edge;
+    b.v_ref[kL1] = b.map_speed(kL1);
+    b.step();
+    for (int t = 0; t < 50; ++t) {  // creeping: an edge every tick
+      b.s.counts[kL1] += 1;
+      if (b.step().dead()) return -1;
+    }
+    for (int t = 1; t <= 200; ++t)  // then still for 2 s, PWM unchanged
+      if (b.step().dead()) return t;
+    return 0;
+  };
+  EXPECT_EQ(stands(0.05, 0.10), 0);
+  // 5 mm/s is 45 counts a period: past the 20-count allowance in the first silent one.
+  EXPECT_EQ(stands(0.05, 0.0), 1);
+  EXPECT_EQ(stands(0.15, 0.10), 1);
+  EXPECT_EQ(stands(0.05, 0.10, false), 1);
+}
+
+TEST(EncoderWatch, ABreakawayBandOutsideZeroToOneDutyIsRefused) {
+  for (double band : {-0.01, 1.5, std::nan("")}) {
+    EncoderWatchConfig c;
+    c.edge_duty_margin[1] = band;
+    EncoderWatchModel m;
+    std::string why;
+    const ActuatorModel screw{.counts_per_unit = 1.0 / kScrewRes, .max_speed = 0.08, .max_force = 400.0};
+    LegFeedforward ff;
+    ff.joint = {linear_map(0.1), linear_map(0.1), linear_map(1.0)};
+    EXPECT_FALSE(make_encoder_watch_model(c, {screw, screw, screw}, ff, kTau, m, &why)) << band;
+    EXPECT_NE(why.find("L2: edge_duty_margin must be in [0, 1] duty"), std::string::npos) << why;
   }
 }
 

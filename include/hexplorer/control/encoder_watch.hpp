@@ -65,6 +65,14 @@
 ///      A dead count shows no edge, so d stays what the load took off while it was live.
 ///      The price: in a loaded leg a dead encoder is told only once the PI has wound the PWM
 ///      past the load it last carried and the allowance.
+///      BREAKAWAY BAND: under a position loop (a transfer target), a PWM less than
+///      `edge_duty_margin` past the map's dead-zone edge bounds the joint's slow side by 0,
+///      not by the map: a screw creeping onto its target there stops, live, when its own
+///      breakaway lies above the map's edge (static friction, the hanging leg's weight), with
+///      its PWM unchanged, as a dead count would look.  A dead encoder there is told once the
+///      loop has wound its PWM past the band.  (The stall rule's prediction P takes the band
+///      too.)  Not under velocity control (a support stroke): there the PI tracks a rate and
+///      a slow support screw is told within its count bound.
 ///      Latency ≈ n·(1 + 2J)·res/|v| past the last edge, judged at the control ticks; after
 ///      a reversal add the gap and the deceleration.  No rule on the edges can beat res/|v| (a live
 ///      encoder is silent that long), so a hip slower than ≈ 0.045 rad/s cannot be judged
@@ -122,6 +130,13 @@ struct EncoderWatchConfig {
   /// costs latency for a dead encoder in a loaded leg; 0: the map and the observed load
   /// bound the speed.  Unused on a stand (no contact).
   std::array<double, 3> load{80.0, 80.0, 2.0};
+  /// Edge watch: the breakaway band {L1, L2, hip} [duty], under a position loop only.  A PWM
+  /// less than this past the map's dead-zone edge is not taken to move the drive (the slow
+  /// side of its bounds is 0): a live screw creeping onto a transfer target stops there when
+  /// its own breakaway lies above the map's (static friction, the leg's weight).  0.03 on
+  /// the screws: the creeps that stopped on the physics were 0.005–0.024 past the edge
+  /// (docs/tuning.md).  0 on the hip: its encoder is the one the thesis lost.
+  std::array<double, 3> edge_duty_margin{0.03, 0.03, 0.0};
 };
 
 /// Immutable model of the watch over one leg's three joints {L1, L2, hip}.
@@ -216,6 +231,8 @@ inline bool make_encoder_watch_model(const EncoderWatchConfig& cfg, const std::a
     if (!nonneg(cfg.margin_counts[j])) return fail(joint + "margin_counts must be finite and >= 0");
     if (!nonneg(cfg.edge_counts[j])) return fail(joint + "edge_counts must be finite and >= 0");
     if (!nonneg(cfg.load[j])) return fail(joint + "load must be finite and >= 0");
+    if (!(cfg.edge_duty_margin[j] >= 0.0 && cfg.edge_duty_margin[j] <= 1.0))
+      return fail(joint + "edge_duty_margin must be in [0, 1] duty");
     if (!(cfg.jitter_counts[j] >= 0.0 && cfg.jitter_counts[j] <= 1.0))
       return fail(joint + "jitter_counts must be in [0, 1] counts");
     std::string w;
@@ -238,12 +255,13 @@ inline void encoder_watch_reset(EncoderWatchState& st) noexcept { st = EncoderWa
 /// The watch over the period `dt` just ended.  `s`: the sensors read now; `applied`: the
 /// commands of that period (a released brake drives the joints unless the E-stop latch
 /// holds them); `v_reference`: the joint velocities the controller asked for over it
-/// [unit/s] (0 when braked).  With `armed` the first joint judged dead ends the step (its
+/// [unit/s] (0 when braked); `position_controlled`: they came from the joints' position loops
+/// (a transfer target: the breakaway band applies).  With `armed` the first joint judged dead ends the step (its
 /// verdict returned, the state left as at the verdict); unarmed the watch keeps its bounds,
 /// timers and peak and returns no verdict.  Real-time safe.
 inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatchState& st, const hal::LegSensors& s,
                                          const hal::LegCommands& applied, const std::array<double, 3>& v_reference,
-                                         double dt, bool armed) noexcept {
+                                         bool position_controlled, double dt, bool armed) noexcept {
   // Loaded over some of the period: its foot's contact switch closed now or at its start.
   const bool loaded = s.foot_contact || st.contact_prev;
   st.contact_prev = s.foot_contact;
@@ -266,6 +284,10 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
     if (!loaded) st.load_deficit[j] = 0.0;
     const double slow = loaded ? m.load_speed[j] + st.load_deficit[j] : 0.0;
     const double v_slow = v_map > 0.0 ? std::fmax(v_map - slow, 0.0) : std::fmin(v_map + slow, 0.0);
+    // The breakaway band: under a position loop, a PWM less than `edge_duty_margin` past the
+    // map's dead-zone edge need not move the drive.
+    const double edge = u >= 0.0 ? ff.forward.duty[0] : ff.reverse.duty[0];
+    const bool moves = !position_controlled || std::fabs(u) >= edge + m.config.edge_duty_margin[j];
     // (a) The edge watch: bounds of the joint's velocity and of its travel since the last
     // edge over the period just ended.
     const std::int32_t dc = s.counts[j] - st.last_count[j];
@@ -277,10 +299,13 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
       // speed–torque line without friction) the way its PWM points.  That widens only the
       // fast side of the bounds, in the PWM's direction.
       const double v_free = m.backlash[j] > 0.0 ? u * m.free_speed[j] : 0.0;
+      // Inside the breakaway band the drive may stand still: the slow side targets 0 there.
+      const double slow_fwd = moves ? std::fmin(v_map, v_slow) : 0.0;  // the slow side, u ≥ 0
+      const double slow_rev = moves ? std::fmax(v_map, v_slow) : 0.0;  // the slow side, u < 0
       const double lo_target = std::fmin(std::fmin(v_ref, std::fmin(v_free, 0.0) < 0.0 ? v_free : v_ref),
-                                         std::fmin(v_map, v_slow));
+                                         u >= 0.0 ? slow_fwd : std::fmin(v_map, v_slow));
       const double hi_target = std::fmax(std::fmax(v_ref, std::fmax(v_free, 0.0) > 0.0 ? v_free : v_ref),
-                                         std::fmax(v_map, v_slow));
+                                         u < 0.0 ? slow_rev : std::fmax(v_map, v_slow));
       // v_lo rises toward its target no faster than the slowest lag and drops at once;
       // v_hi falls no faster than the slowest lag and rises at once (exact integrals of
       // the first-order lag over the period).
@@ -386,11 +411,11 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
     const double d0 = u >= 0.0 ? ff.forward.duty[0] : ff.reverse.duty[0];
     // Loaded, only a PWM that moves the drive under its largest load counts (v_slow ≠ 0).
     if (std::fabs(u) >= d0 + m.config.duty_margin && v_slow != 0.0) st.driven_time[j] += dt;
-    // The predicted speed follows the map (loaded: less its largest load) through the motor
-    // lag τ_m.
+    // The predicted speed follows the map (loaded: less its largest load; 0 inside the
+    // breakaway band) through the motor lag τ_m.
     const double a = dt / (m.motor_tau + dt);
     // Signed: a PWM that dithers across zero moves the joint back and forth in one cell.
-    st.predicted_speed[j] += a * (v_slow - st.predicted_speed[j]);
+    st.predicted_speed[j] += a * ((moves ? v_slow : 0.0) - st.predicted_speed[j]);
     st.predicted_travel[j] += st.predicted_speed[j] * dt;
     const double travel = std::fabs(st.predicted_travel[j]);
     // No edge is due before the motor has crossed the backlash gap (the hip encoder is on

@@ -165,7 +165,10 @@ inline hal::LegCommands leg_node_update(const LegNodeModel& m, LegNodeState& st,
   // The encoder watch judges the period just ended, driven by the previous commands.  Not
   // on the faulty leg of the five-leg transition: its hip encoder is the dead one.
   if (st.mode != LegMode::kFaulted && !hip_dead(m, st)) {
-    const EncoderVerdict v = encoder_watch_step(m.watch, st, s, st.commands, st.v_reference, dt, c.encoder_watch);
+    // (The breakaway band for the walking legs' position loops: transfer targets.)
+    const bool position_loop = st.mode == LegMode::kWalking && !st.velocity_controlled;
+    const EncoderVerdict v =
+        encoder_watch_step(m.watch, st, s, st.commands, st.v_reference, position_loop, dt, c.encoder_watch);
     if (v.dead()) leg_node_fault(m, st, tx, FaultReason::kEncoder, static_cast<std::uint8_t>(v.joint), v.value);
   }
 

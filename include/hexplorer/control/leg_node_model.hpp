@@ -53,6 +53,7 @@ struct LegNodeConfig {
   std::array<double, 3> edge_watch_counts = EncoderWatchConfig{}.edge_counts;        ///< EncoderWatchConfig::edge_counts
   std::array<double, 3> edge_watch_load = EncoderWatchConfig{}.load;                 ///< EncoderWatchConfig::load
   std::array<double, 3> edge_watch_jitter = EncoderWatchConfig{}.jitter_counts;     ///< EncoderWatchConfig::jitter_counts
+  std::array<double, 3> edge_watch_duty_margin = EncoderWatchConfig{}.edge_duty_margin;  ///< EncoderWatchConfig::edge_duty_margin
   bool encoder_watch = true;  ///< false: the watch runs but faults nothing (read at every tick)
   /// A transfer target's IK beyond a joint limit by more than this is a fault (kIkJointLimit);
   /// less is rounding on the CWV boundary and is clamped {L1 [m], L2 [m], hip [rad]}.
@@ -174,6 +175,7 @@ inline EncoderWatchConfig encoder_watch_config(const LegNodeConfig& c) noexcept 
   w.edge_counts = c.edge_watch_counts;
   w.load = c.edge_watch_load;
   w.jitter_counts = c.edge_watch_jitter;
+  w.edge_duty_margin = c.edge_watch_duty_margin;
   return w;
 }
 
