@@ -51,6 +51,13 @@ if(TARGET hexplorer-sim AND TARGET hexplorer::campaign)
   add_dependencies(test_main_job_walk hexplorer-sim)
   target_compile_definitions(test_main_job_walk PRIVATE HEXPLORER_SIM_APP="$<TARGET_FILE:hexplorer-sim>")
 endif()
+# The heading-change campaign's two schedules whose stops halted at 5 cm/s (two 60 s runs of
+# the app, ≈ 4.5 s of CPU each).
+if(TARGET hexplorer-sim)
+  hexplorer_test(test_bullet_stops SOURCES test_bullet_stops.cpp LIBS nlohmann_json::nlohmann_json LABELS sim)
+  add_dependencies(test_bullet_stops hexplorer-sim)
+  target_compile_definitions(test_bullet_stops PRIVATE HEXPLORER_SIM_APP="$<TARGET_FILE:hexplorer-sim>")
+endif()
 hexplorer_test(test_bullet_lift_hold SOURCES test_bullet_lift_hold.cpp
                LIBS hexplorer::bullet hexplorer::description LABELS sim)
 # The support feet's slip over a small grid of commands, on the physics defaults.
