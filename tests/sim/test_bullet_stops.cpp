@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "shell_command.hpp"
 #include "temp_files.hpp"
 
 namespace {
@@ -32,13 +33,9 @@ void expect_walks_through_its_stop(const Schedule& sc) {
   const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --backend=bullet --duration=60 --commands=" +
                           (dir / "commands.csv").string() + " --seed=1 --start=standing --report=" +
                           (dir / "report.json").string() + " --quiet 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
   std::string out;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int status = ::pclose(p);
-  ASSERT_TRUE(WIFEXITED(status)) << cmd << "\n" << out;
+  const int status = hexplorer::test::run_shell(cmd, out);
+  ASSERT_TRUE(status != -1 && WIFEXITED(status)) << cmd << "\n" << out;
   const nlohmann::json r = nlohmann::json::parse(hexplorer::test::read_text(dir / "report.json"), nullptr, false);
   ASSERT_TRUE(r.is_object()) << cmd << "\n" << out;
   EXPECT_EQ(WEXITSTATUS(status), 0) << sc.name << ": " << out;

@@ -21,6 +21,7 @@
 #include "hexplorer/campaign/results.hpp"
 #include "hexplorer/campaign/summary.hpp"
 #include "hexplorer/sim/command_schedule.hpp"
+#include "shell_command.hpp"
 #include "temp_files.hpp"
 
 namespace {
@@ -107,13 +108,9 @@ TEST_P(MainJobWalk, IsCleanAndTravelsAndTurnsItsDocumentedFigures) {
   const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --commands " + kScript + " --duration 60 --seed " +
                           std::to_string(seed) + world_options(world) + " --report " + (dir / "report.json").string() +
                           " --quiet 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
   std::string out;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int status = ::pclose(p);
-  ASSERT_TRUE(WIFEXITED(status)) << cmd << "\n" << out;
+  const int status = hexplorer::test::run_shell(cmd, out);
+  ASSERT_TRUE(status != -1 && WIFEXITED(status)) << cmd << "\n" << out;
 
   campaign::Result r;
   r.id = "seed " + std::to_string(seed) + ", " + world_name(world);
