@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "app_runner.hpp"
+#include "calib_app.hpp"
 #include "calib_fixtures.hpp"
 #include "hexplorer/calib/feedforward_file.hpp"
 
@@ -23,8 +23,8 @@ TEST(CalibrateApp, GeometryEndToEnd) {
   spec.samples = 3000;
   write(d / "geo.csv", calib::format_geometry_csv(geometry_log(nominal.legs[0], t, 1, rng, spec)));
   std::string out;
-  ASSERT_EQ(run("geometry " + (d / "geo.csv").string() + " --model " + kModel + " -o " + (d / "cal.urdf").string(),
-                out, d), 0) << out;
+  ASSERT_EQ(run({"geometry", (d / "geo.csv").string(), "--model", kModel, "-o", (d / "cal.urdf").string()}, out, d), 0)
+      << out;
   EXPECT_NE(out.find("parameter       before        after"), std::string::npos) << out;
   const description::LoadResult back = description::load_robot_model((d / "cal.urdf").string());
   ASSERT_TRUE(back) << back.error.message();
@@ -50,7 +50,7 @@ TEST(CalibrateApp, PwmMapEndToEnd) {
   const auto log = record_open_loop(*p, LegNumber(2).slot(), control::Joint::kL2, {0.1, 0.2, 0.4, 0.6, 0.8, 1.0}, 0.01, 2.0);
   write(d / "run.csv", calib::format_joint_run_csv(log));
   std::string out;
-  ASSERT_EQ(run("pwm-map " + (d / "run.csv").string() + " -o " + (d / "ff.yaml").string(), out, d), 0) << out;
+  ASSERT_EQ(run({"pwm-map", (d / "run.csv").string(), "-o", (d / "ff.yaml").string()}, out, d), 0) << out;
   EXPECT_NE(out.find("leg 2 L2 (trace)"), std::string::npos) << out;
   control::RobotFeedforward ff{};
   std::string why;
@@ -64,14 +64,13 @@ TEST(CalibrateApp, BadInputClearErrorNoOutput) {
   const fs::path d = temp_dir("bad");
   write(d / "bad.csv", "t,leg,pwm,count,joint\n0,1,0.5,0,L1\n0.01,8,0.5,3,L1\n");
   std::string out;
-  EXPECT_EQ(run("pwm-map " + (d / "bad.csv").string() + " -o " + (d / "ff.yaml").string(), out, d), 1);
+  EXPECT_EQ(run({"pwm-map", (d / "bad.csv").string(), "-o", (d / "ff.yaml").string()}, out, d), 1);
   EXPECT_NE(out.find((d / "bad.csv").string() + ":3: field 'leg': unknown leg '8' (legs are 1..6)"), std::string::npos)
       << out;
   EXPECT_FALSE(fs::exists(d / "ff.yaml"));
 
   write(d / "geo.csv", "t,leg,L1,L2,theta3,foot_x\n");
-  EXPECT_EQ(run("geometry " + (d / "geo.csv").string() + " --model " + kModel + " -o " + (d / "o.urdf").string(), out,
-                d), 1);
+  EXPECT_EQ(run({"geometry", (d / "geo.csv").string(), "--model", kModel, "-o", (d / "o.urdf").string()}, out, d), 1);
   EXPECT_NE(out.find("missing columns foot_y, foot_z"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(d / "o.urdf"));
 
@@ -84,12 +83,11 @@ TEST(CalibrateApp, BadInputClearErrorNoOutput) {
   spec.move_L2 = false;
   spec.include_home = false;
   write(d / "flat.csv", calib::format_geometry_csv(geometry_log(nominal.legs[0], t, 1, rng, spec)));
-  EXPECT_EQ(run("geometry " + (d / "flat.csv").string() + " --model " + kModel + " -o " + (d / "o.urdf").string(),
-                out, d), 1);
+  EXPECT_EQ(run({"geometry", (d / "flat.csv").string(), "--model", kModel, "-o", (d / "o.urdf").string()}, out, d), 1);
   EXPECT_NE(out.find("too little excitation"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(d / "o.urdf"));
-  EXPECT_EQ(run("geometry " + (d / "flat.csv").string() + " --model " + kModel + " --fix R9 -o " +
-                (d / "o.urdf").string(), out, d), 1);
+  EXPECT_EQ(run({"geometry", (d / "flat.csv").string(), "--model", kModel, "--fix", "R9", "-o",
+                 (d / "o.urdf").string()}, out, d), 1);
   EXPECT_NE(out.find("--fix: unknown parameter 'R9'"), std::string::npos) << out;
   fs::remove_all(d);
 }
@@ -101,11 +99,13 @@ TEST(CalibrateApp, BadInputClearErrorNoOutput) {
 TEST(CalibrateApp, SimRecordedGeometryRunRecoversTheTruth) {
   const fs::path d = temp_dir("simgeo");
   std::string out;
-  ASSERT_EQ(run_sim("--record-log " + (d / "geo.csv").string() + " --log-kind geometry --legs 2 --perturb-mm 2 "
-                    "--perturb-counts 80,80,5 --samples 20000 --seed 5 --truth " + (d / "truth.urdf").string(), out, d),
+  ASSERT_EQ(run_sim({"--record-log", (d / "geo.csv").string(), "--log-kind", "geometry", "--legs", "2", "--perturb-mm",
+                     "2", "--perturb-counts", "80,80,5", "--samples", "20000", "--seed", "5", "--truth",
+                     (d / "truth.urdf").string()},
+                    out, d),
             0) << out;
-  ASSERT_EQ(run("geometry " + (d / "geo.csv").string() + " --model " + kModel + " -o " + (d / "cal.urdf").string() +
-                " --no-plots", out, d), 0) << out;
+  ASSERT_EQ(run({"geometry", (d / "geo.csv").string(), "--model", kModel, "-o", (d / "cal.urdf").string(),
+                 "--no-plots"}, out, d), 0) << out;
   const description::LoadResult truth = description::load_robot_model((d / "truth.urdf").string());
   const description::LoadResult cal = description::load_robot_model((d / "cal.urdf").string());
   const RobotModel nominal = load_nominal();
@@ -132,7 +132,8 @@ TEST(CalibrateApp, SimRecordedGeometryRunRecoversTheTruth) {
 TEST(CalibrateApp, SimRecordedCandumpJointRunGivesThePlantsMap) {
   const fs::path d = temp_dir("simpwm");
   std::string out;
-  ASSERT_EQ(run_sim("--record-log " + (d / "runs.log").string() + " --legs 4 --joints L2 --seed 8", out, d), 0) << out;
+  ASSERT_EQ(run_sim({"--record-log", (d / "runs.log").string(), "--legs", "4", "--joints", "L2", "--seed", "8"}, out,
+                    d), 0) << out;
   EXPECT_NE(out.find("candump"), std::string::npos) << out;
   {
     std::ifstream f(d / "runs.log");
@@ -140,7 +141,7 @@ TEST(CalibrateApp, SimRecordedCandumpJointRunGivesThePlantsMap) {
     std::getline(f, first);
     EXPECT_NE(first.find(" can0 344#"), std::string::npos) << first;  // JOINT_RUN_LEG4
   }
-  ASSERT_EQ(run("pwm-map " + (d / "runs.log").string() + " -o " + (d / "ff.yaml").string() + " --no-plots", out, d), 0)
+  ASSERT_EQ(run({"pwm-map", (d / "runs.log").string(), "-o", (d / "ff.yaml").string(), "--no-plots"}, out, d), 0)
       << out;
   control::RobotFeedforward ff{};
   std::string why;
@@ -166,18 +167,17 @@ TEST(CalibrateApp, SimRecordedCandumpJointRunGivesThePlantsMap) {
 TEST(CalibrateApp, SimRecordLogBadRequestsWriteNothing) {
   const fs::path d = temp_dir("simbad");
   std::string out;
-  EXPECT_EQ(run_sim("--record-log " + (d / "geo.log").string() + " --log-kind geometry", out, d), 2);
+  EXPECT_EQ(run_sim({"--record-log", (d / "geo.log").string(), "--log-kind", "geometry"}, out, d), 2);
   EXPECT_NE(out.find("not on the CAN bus; write it as CSV"), std::string::npos) << out;
-  EXPECT_EQ(run_sim("--record-log " + (d / "r.csv").string() + " --legs 7", out, d), 2);
+  EXPECT_EQ(run_sim({"--record-log", (d / "r.csv").string(), "--legs", "7"}, out, d), 2);
   EXPECT_NE(out.find("--legs: unknown leg 7 (legs are 1..6)"), std::string::npos) << out;
-  EXPECT_EQ(run_sim("--record-log " + (d / "r.csv").string() + " --backend bullet", out, d), 2);
+  EXPECT_EQ(run_sim({"--record-log", (d / "r.csv").string(), "--backend", "bullet"}, out, d), 2);
   EXPECT_NE(out.find("records on the plant backend"), std::string::npos) << out;
-  EXPECT_EQ(run_sim("--record-log " + (d / "r.csv").string() + " --joints L3", out, d), 2);
+  EXPECT_EQ(run_sim({"--record-log", (d / "r.csv").string(), "--joints", "L3"}, out, d), 2);
   EXPECT_NE(out.find("--joints: unknown joint 'L3'"), std::string::npos) << out;
-  // Nothing but the test's own capture of the app's output is left in the directory.
+  // Nothing is left in the directory (run_app removes its capture of the app's output).
   std::vector<std::string> left;
-  for (const auto& e : fs::directory_iterator(d))
-    if (e.path().filename() != "sim.out") left.push_back(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(d)) left.push_back(e.path().filename().string());
   EXPECT_TRUE(left.empty()) << left.front();
   fs::remove_all(d);
 }

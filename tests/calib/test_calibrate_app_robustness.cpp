@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "app_runner.hpp"
+#include "calib_app.hpp"
 #include "calib_fixtures.hpp"
 
 using namespace hexplorer;
@@ -15,13 +15,12 @@ using namespace calib_test;
 
 namespace {
 
-/// Nothing but the test's own capture and its input logs is left in `d`.
+/// Nothing but the test's input logs is left in `d` (run_app removes its capture of the app's
+/// output).
 std::vector<std::string> written(const fs::path& d) {
   std::vector<std::string> left;
-  for (const auto& e : fs::directory_iterator(d)) {
-    const std::string n = e.path().filename().string();
-    if (n != "app.out" && e.path().extension() != ".csv") left.push_back(n);
-  }
+  for (const auto& e : fs::directory_iterator(d))
+    if (e.path().extension() != ".csv") left.push_back(e.path().filename().string());
   return left;
 }
 
@@ -52,8 +51,8 @@ TEST(CalibrateAppRobustness, GeometryThatDoesNotFitWritesNothing) {
   for (const auto& [name, log] : logs) {
     write(d / name, calib::format_geometry_csv(*log));
     std::string out;
-    EXPECT_EQ(run("geometry " + (d / name).string() + " --model " + kModel + " -o " + (d / "cal.urdf").string(), out,
-                  d), 1) << name << "\n" << out;
+    EXPECT_EQ(run({"geometry", (d / name).string(), "--model", kModel, "-o", (d / "cal.urdf").string()}, out, d), 1)
+        << name << "\n" << out;
     EXPECT_TRUE(has(out, "hexplorer-calibrate: error: leg 1: the fit is refused")) << name << "\n" << out;
     EXPECT_TRUE(has(out, "foot RMS ")) << name << "\n" << out;
     EXPECT_FALSE(fs::exists(d / "cal.urdf")) << name;
@@ -63,8 +62,8 @@ TEST(CalibrateAppRobustness, GeometryThatDoesNotFitWritesNothing) {
   // The good log from which they were made is accepted.
   write(d / "good.csv", calib::format_geometry_csv(good));
   std::string out;
-  EXPECT_EQ(run("geometry " + (d / "good.csv").string() + " --model " + kModel + " -o " + (d / "cal.urdf").string() +
-                " --no-plots", out, d), 0) << out;
+  EXPECT_EQ(run({"geometry", (d / "good.csv").string(), "--model", kModel, "-o", (d / "cal.urdf").string(),
+                 "--no-plots"}, out, d), 0) << out;
   EXPECT_TRUE(fs::exists(d / "cal.urdf"));
   fs::remove_all(d);
 }
@@ -74,11 +73,11 @@ TEST(CalibrateAppRobustness, ANoiseStatedTenTimesTooSmallRefusesTheFitAndTheHelp
   write(d / "good.csv", calib::format_geometry_csv(good_geometry(62)));
   std::string out;
   // Stated ten times too small, the log's 0.1 mm noise is no fit.
-  EXPECT_EQ(run("geometry " + (d / "good.csv").string() + " --model " + kModel + " -o " + (d / "cal.urdf").string() +
-                " --noise 1e-5", out, d), 1) << out;
+  EXPECT_EQ(run({"geometry", (d / "good.csv").string(), "--model", kModel, "-o", (d / "cal.urdf").string(), "--noise",
+                 "1e-5"}, out, d), 1) << out;
   EXPECT_TRUE(has(out, "the most that 0.0100 mm of measurement noise per axis (--noise)")) << out;
   EXPECT_FALSE(fs::exists(d / "cal.urdf"));
-  EXPECT_EQ(run("geometry --help", out, d), 0);
+  EXPECT_EQ(run({"geometry", "--help"}, out, d), 0);
   EXPECT_TRUE(has(out, "--noise")) << out;
   EXPECT_TRUE(has(out, "--max-samples")) << out;
   EXPECT_TRUE(has(out, "a log holds at most 10000000 rows")) << out;
@@ -89,8 +88,8 @@ TEST(CalibrateAppRobustness, AboveTheCeilingANoteAndAnEvenlySpacedFit) {
   const fs::path d = temp_dir("geo-ceiling");
   write(d / "good.csv", calib::format_geometry_csv(good_geometry(63)));
   std::string out;
-  EXPECT_EQ(run("geometry " + (d / "good.csv").string() + " --model " + kModel + " -o " + (d / "cal.urdf").string() +
-                " --no-plots --max-samples 500", out, d), 0) << out;
+  EXPECT_EQ(run({"geometry", (d / "good.csv").string(), "--model", kModel, "-o", (d / "cal.urdf").string(),
+                 "--no-plots", "--max-samples", "500"}, out, d), 0) << out;
   EXPECT_TRUE(has(out, "hexplorer-calibrate: note: leg 1: 1000 samples, above the ceiling of 500 a leg: fitting an "
                        "evenly spaced 500 of them (--max-samples)")) << out;
   EXPECT_TRUE(fs::exists(d / "cal.urdf"));
@@ -104,7 +103,7 @@ TEST(CalibrateAppRobustness, EncoderJumpIsAMalformedRowAndWritesNothing) {
   log[k].count += 2000000;  // one row's count two million off
   write(d / "run.csv", calib::format_joint_run_csv(log));
   std::string out;
-  EXPECT_EQ(run("pwm-map " + (d / "run.csv").string() + " -o " + (d / "ff.yaml").string(), out, d), 1) << out;
+  EXPECT_EQ(run({"pwm-map", (d / "run.csv").string(), "-o", (d / "ff.yaml").string()}, out, d), 1) << out;
   const std::string where = (d / "run.csv").string() + ":" + std::to_string(k + 2) + ": field 'count': encoder step of ";
   EXPECT_TRUE(has(out, where)) << out;
   EXPECT_TRUE(has(out, "counts in 0.01 s since line " + std::to_string(k + 1) + " (leg 2 L2): more than the drive can "
@@ -114,7 +113,7 @@ TEST(CalibrateAppRobustness, EncoderJumpIsAMalformedRowAndWritesNothing) {
   std::string text, why;
   ASSERT_TRUE(calib::format_joint_run_candump(log, text, &why)) << why;
   write(d / "run.log.csv", text);  // (.csv: kept out of written())
-  EXPECT_EQ(run("pwm-map " + (d / "run.log.csv").string() + " -o " + (d / "ff.yaml").string(), out, d), 1) << out;
+  EXPECT_EQ(run({"pwm-map", (d / "run.log.csv").string(), "-o", (d / "ff.yaml").string()}, out, d), 1) << out;
   EXPECT_TRUE(has(out, (d / "run.log.csv").string() + ":" + std::to_string(k + 1) +
                            ": JOINT_RUN_LEG2: encoder step of ")) << out;
   EXPECT_FALSE(fs::exists(d / "ff.yaml"));
@@ -128,7 +127,7 @@ TEST(CalibrateAppRobustness, KnotWithoutDataWritesNothing) {
   write(d / "run.csv", calib::format_joint_run_csv(
                            record_on_stand(load_nominal(), LegNumber(2).slot(), control::Joint::kL2, {0.1, 0.2, 0.3, 0.4, 0.5}, 0.01)));
   std::string out;
-  EXPECT_EQ(run("pwm-map " + (d / "run.csv").string() + " -o " + (d / "ff.yaml").string(), out, d), 1) << out;
+  EXPECT_EQ(run({"pwm-map", (d / "run.csv").string(), "-o", (d / "ff.yaml").string()}, out, d), 1) << out;
   EXPECT_TRUE(has(out, "hexplorer-calibrate: error: leg 2 L2: the map is refused")) << out;
   EXPECT_TRUE(has(out, "forward knot 5 (|duty| 1): support 0 observations, at least 0.5 needed")) << out;
   EXPECT_FALSE(fs::exists(d / "ff.yaml"));

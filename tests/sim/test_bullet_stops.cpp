@@ -6,16 +6,15 @@
 // live, below its own breakaway (docs/tuning.md).  Each walk must end its minute without a
 // halt or a fall, with S_M > 0 over the grounded feet and at least three of them.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
-#include "shell_command.hpp"
+#include "app_runner.hpp"
 #include "temp_files.hpp"
 
 namespace {
@@ -30,15 +29,14 @@ struct Schedule {
 void expect_walks_through_its_stop(const Schedule& sc) {
   const fs::path dir = hexplorer::test::fresh_temp_dir("hexplorer-bullet-stops", sc.name);
   { std::ofstream(dir / "commands.csv") << sc.csv; }
-  const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --backend=bullet --duration=60 --commands=" +
-                          (dir / "commands.csv").string() + " --seed=1 --start=standing --report=" +
-                          (dir / "report.json").string() + " --quiet 2>&1";
-  std::string out;
-  const int status = hexplorer::test::run_shell(cmd, out);
-  ASSERT_TRUE(status != -1 && WIFEXITED(status)) << cmd << "\n" << out;
+  const std::vector<std::string> args{"--backend=bullet", "--duration=60", "--commands=" + (dir / "commands.csv").string(),
+                                      "--seed=1",          "--start=standing", "--report=" + (dir / "report.json").string(),
+                                      "--quiet"};
+  std::string out, err;
+  const int status = hexplorer::test::run_app(HEXPLORER_SIM_APP, args, dir, out, err);
   const nlohmann::json r = nlohmann::json::parse(hexplorer::test::read_text(dir / "report.json"), nullptr, false);
-  ASSERT_TRUE(r.is_object()) << cmd << "\n" << out;
-  EXPECT_EQ(WEXITSTATUS(status), 0) << sc.name << ": " << out;
+  ASSERT_TRUE(r.is_object()) << sc.name << " (status " << status << ")\n" << err;
+  EXPECT_EQ(status, 0) << sc.name << ": " << err;
   EXPECT_FALSE(r.value("halted", true)) << sc.name << ": " << r.value("halt_reason", std::string());
   EXPECT_FALSE(r.value("fell", true)) << sc.name;
   EXPECT_GT(r.value("min_ground_stability_margin", 0.0), 0.0) << sc.name;

@@ -7,7 +7,6 @@
 // what the script asks, within ±10 %.  One run a test (label slow: 160 runs of ≈ 2 s of CPU
 // and 5–6 s of wall time each; docs/campaigns.md, "The campaigns as tests").
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -21,7 +20,7 @@
 #include "hexplorer/campaign/results.hpp"
 #include "hexplorer/campaign/summary.hpp"
 #include "hexplorer/sim/command_schedule.hpp"
-#include "shell_command.hpp"
+#include "app_runner.hpp"
 #include "temp_files.hpp"
 
 namespace {
@@ -71,17 +70,21 @@ std::string world_name(World w) {
 }
 
 /// hexplorer-sim's world options for `w`: ±1 % of Bullet's default gravity and foot friction.
-std::string world_options(World w) {
+std::vector<std::string> world_options(World w) {
   const bullet::BulletWorldConfig d;
-  char buf[96] = "";
+  const auto option = [](const char* name, double value) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", value);
+    return std::vector<std::string>{name, buf};
+  };
   switch (w) {
     case World::kDefault: break;
-    case World::kGravityLow: std::snprintf(buf, sizeof buf, " --gravity %.6g", 0.99 * d.gravity); break;
-    case World::kGravityHigh: std::snprintf(buf, sizeof buf, " --gravity %.6g", 1.01 * d.gravity); break;
-    case World::kFrictionLow: std::snprintf(buf, sizeof buf, " --friction %.6g", 0.99 * d.foot_friction); break;
-    case World::kFrictionHigh: std::snprintf(buf, sizeof buf, " --friction %.6g", 1.01 * d.foot_friction); break;
+    case World::kGravityLow: return option("--gravity", 0.99 * d.gravity);
+    case World::kGravityHigh: return option("--gravity", 1.01 * d.gravity);
+    case World::kFrictionLow: return option("--friction", 0.99 * d.foot_friction);
+    case World::kFrictionHigh: return option("--friction", 1.01 * d.foot_friction);
   }
-  return buf;
+  return {};
 }
 
 struct Walk {
@@ -105,20 +108,23 @@ class MainJobWalk : public ::testing::TestWithParam<Walk> {};
 TEST_P(MainJobWalk, IsCleanAndTravelsAndTurnsItsDocumentedFigures) {
   const auto [seed, world] = GetParam();
   const fs::path dir = test::fresh_temp_dir("hexplorer-main-job-walk", std::to_string(seed) + world_name(world));
-  const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --commands " + kScript + " --duration 60 --seed " +
-                          std::to_string(seed) + world_options(world) + " --report " + (dir / "report.json").string() +
-                          " --quiet 2>&1";
-  std::string out;
-  const int status = hexplorer::test::run_shell(cmd, out);
-  ASSERT_TRUE(status != -1 && WIFEXITED(status)) << cmd << "\n" << out;
+  std::vector<std::string> args{"--commands", kScript, "--duration", "60", "--seed", std::to_string(seed)};
+  const std::vector<std::string> world_args = world_options(world);
+  args.insert(args.end(), world_args.begin(), world_args.end());
+  args.insert(args.end(), {"--report", (dir / "report.json").string(), "--quiet"});
+  std::string cmd = HEXPLORER_SIM_APP;
+  for (const std::string& a : args) cmd += " " + a;
+  std::string out, err;
+  const int status = test::run_app(HEXPLORER_SIM_APP, args, dir, out, err);
+  ASSERT_TRUE(status >= 0 && status < 1000) << cmd << "\n" << err;
 
   campaign::Result r;
   r.id = "seed " + std::to_string(seed) + ", " + world_name(world);
   r.run.backend = "bullet";
-  r.exit.value = WEXITSTATUS(status);
+  r.exit.value = status;
   r.report_json = test::read_text(dir / "report.json");
   r.report = campaign::report_facts(r.report_json);
-  ASSERT_TRUE(r.report.present) << cmd << "\n" << out;
+  ASSERT_TRUE(r.report.present) << cmd << "\n" << err;
   std::string why;
   EXPECT_STREQ(campaign::outcome_name(campaign::classify(r, &why)), "clean") << r.id << ": " << why << "\n" << cmd;
 

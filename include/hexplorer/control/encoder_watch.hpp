@@ -133,9 +133,9 @@ struct EncoderWatchConfig {
   /// Edge watch: the breakaway band {L1, L2, hip} [duty], under a position loop only.  A PWM
   /// less than this past the map's dead-zone edge is not taken to move the drive (the slow
   /// side of its bounds is 0): a live screw creeping onto a transfer target stops there when
-  /// its own breakaway lies above the map's (static friction, the leg's weight).  0.03 on
-  /// the screws: the creeps that stopped on the physics were 0.005–0.024 past the edge
-  /// (docs/tuning.md).  0 on the hip: its encoder is the one the thesis lost.
+  /// its own breakaway lies above the map's (static friction, the leg's weight); the band
+  /// covers the creeps measured on the physics (docs/tuning.md).  0 on the hip: its encoder
+  /// is the one the thesis lost (§5.4), told at its count bound.
   std::array<double, 3> edge_duty_margin{0.03, 0.03, 0.0};
 };
 
@@ -299,13 +299,12 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
       // speed–torque line without friction) the way its PWM points.  That widens only the
       // fast side of the bounds, in the PWM's direction.
       const double v_free = m.backlash[j] > 0.0 ? u * m.free_speed[j] : 0.0;
-      // Inside the breakaway band the drive may stand still: the slow side targets 0 there.
-      const double slow_fwd = moves ? std::fmin(v_map, v_slow) : 0.0;  // the slow side, u ≥ 0
-      const double slow_rev = moves ? std::fmax(v_map, v_slow) : 0.0;  // the slow side, u < 0
-      const double lo_target = std::fmin(std::fmin(v_ref, std::fmin(v_free, 0.0) < 0.0 ? v_free : v_ref),
-                                         u >= 0.0 ? slow_fwd : std::fmin(v_map, v_slow));
-      const double hi_target = std::fmax(std::fmax(v_ref, std::fmax(v_free, 0.0) > 0.0 ? v_free : v_ref),
-                                         u < 0.0 ? slow_rev : std::fmax(v_map, v_slow));
+      // The map's two sides; inside the breakaway band the drive may stand still, so the
+      // slow side (the lower for u ≥ 0, the upper for u < 0) is 0 there.
+      const double map_lo = u >= 0.0 && !moves ? 0.0 : std::fmin(v_map, v_slow);
+      const double map_hi = u < 0.0 && !moves ? 0.0 : std::fmax(v_map, v_slow);
+      const double lo_target = std::fmin(std::fmin(v_ref, std::fmin(v_free, 0.0) < 0.0 ? v_free : v_ref), map_lo);
+      const double hi_target = std::fmax(std::fmax(v_ref, std::fmax(v_free, 0.0) > 0.0 ? v_free : v_ref), map_hi);
       // v_lo rises toward its target no faster than the slowest lag and drops at once;
       // v_hi falls no faster than the slowest lag and rises at once (exact integrals of
       // the first-order lag over the period).
@@ -408,9 +407,8 @@ inline EncoderVerdict encoder_watch_step(const EncoderWatchModel& m, EncoderWatc
       if (!driven) st.predicted_speed[j] = 0.0;
       continue;
     }
-    const double d0 = u >= 0.0 ? ff.forward.duty[0] : ff.reverse.duty[0];
     // Loaded, only a PWM that moves the drive under its largest load counts (v_slow ≠ 0).
-    if (std::fabs(u) >= d0 + m.config.duty_margin && v_slow != 0.0) st.driven_time[j] += dt;
+    if (std::fabs(u) >= edge + m.config.duty_margin && v_slow != 0.0) st.driven_time[j] += dt;
     // The predicted speed follows the map (loaded: less its largest load; 0 inside the
     // breakaway band) through the motor lag τ_m.
     const double a = dt / (m.motor_tau + dt);
