@@ -16,6 +16,11 @@ bool node_legs_active_telemetry(const std::vector<PlantFault>& faults, control::
   return false;
 }
 
+bool node_degraded_reported(const std::vector<PlantFault>& faults, control::LegFaultPolicy policy,
+                            const control::BrainNodeState& brain) {
+  return node_legs_active_telemetry(faults, policy) || brain.parked_leg != 0;
+}
+
 bool node_leg_support(const control::LegNodeState& st) {
   if (st.mode == control::LegMode::kPaused || st.mode == control::LegMode::kStepping) return st.transition_down;
   if (st.mode == control::LegMode::kParking || st.mode == control::LegMode::kParked) return false;

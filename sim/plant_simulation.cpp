@@ -152,7 +152,7 @@ std::vector<ReportField> PlantSimulation::report_fields() const {
       node_report_fields(config_.plant.seed, config_.u_max, homing_time_, bring_up_time_, first_fault_time(),
                          all_braked_time(), config_.faults,
                          world_json(config_.world_settings, kPlantWorld, WorldDefaults{}, config_.start));
-  if (legs_active_telemetry())
+  if (node_degraded_reported(config_.faults, config_.brain.on_leg_fault, runtime_.brain()))
     for (ReportField& d :
          node_degraded_report_fields(runtime_.brain(), config_.brain.on_leg_fault, hal::to_seconds(t_walk0_)))
       f.push_back(std::move(d));

@@ -325,7 +325,7 @@ std::vector<sim::ReportField> BulletSimulation::report_fields() const {
   f.push_back({"lift_hold", fmt::format(R"({{"count":{},"expired":{},"total_s":{},"longest_s":{},"bin_edges_s":[{}],"bins":[{}]}})",
                                         h.count, h.expired, sim::json_number(h.total), sim::json_number(h.longest),
                                         fmt::join(control::LiftHoldStats::kBinEdges, ","), fmt::join(h.bins, ","))});
-  if (legs_active_telemetry())
+  if (sim::node_degraded_reported(config_.faults, config_.brain.on_leg_fault, runtime_.brain()))
     for (sim::ReportField& d :
          sim::node_degraded_report_fields(runtime_.brain(), config_.brain.on_leg_fault, hal::to_seconds(t_walk0_)))
       f.push_back(std::move(d));

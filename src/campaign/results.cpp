@@ -57,6 +57,9 @@ ReportFacts report_facts(const std::string& report_json) {
   if (const auto legs = number_at(j, "min_support_legs")) f.min_support_legs = static_cast<int>(*legs);
   f.min_ground_stability_margin = number_at(j, "min_ground_stability_margin");
   if (const auto legs = number_at(j, "min_grounded_legs")) f.min_grounded_legs = static_cast<int>(*legs);
+  f.first_fault_time = number_at(j, "first_fault_time");
+  if (const auto it = j.find("injected_faults"); it != j.end() && it->is_array())
+    f.injected_faults = static_cast<int>(it->size());
   return f;
 }
 

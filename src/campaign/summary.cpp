@@ -94,6 +94,10 @@ Outcome classify(const Result& r, std::string* detail, const CleanRule& rule) {
     return say(Outcome::kHalted, f.halt_reason + (f.halt_time ? " at t = " + fixed(*f.halt_time, 2) + " s" : ""));
   if (r.exit.value != 0 || !f.present || f.interrupted)
     return say(Outcome::kError, exit_detail(r) + (!f.present ? ", no report" : f.interrupted ? ", interrupted" : ""));
+  // A leg fault the run did not inject is a verdict of the robot's own watches: a false one,
+  // or a drive the world overloads; the walk may go on (a parked leg, on five), never clean.
+  if (f.first_fault_time && f.injected_faults && *f.injected_faults == 0)
+    return say(Outcome::kMarginal, "a leg fault told at t = " + fixed(*f.first_fault_time, 2) + " s, none injected");
   const bool grounded = by_ground(f, rule);
   const std::optional<double>& margin = rule_margin(f, rule);
   const std::optional<int>& feet = grounded ? f.min_grounded_legs : f.min_support_legs;

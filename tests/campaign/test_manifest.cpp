@@ -399,6 +399,16 @@ TEST(CampaignSummary, TheCleanRuleAsDocumented) {
   EXPECT_EQ(outcome(R"({"min_stability_margin":0.2,"mean_support_slip_m":0.0021})"), Outcome::kMarginal);
   EXPECT_EQ(outcome(R"({"min_stability_margin":0.2,"halted":true,"halt_reason":"x"})", {Exit::Kind::kCode, 1}),
             Outcome::kHalted);
+  // A fault told that the run did not inject (the robot parked a leg and walked on five): not
+  // clean; one it injected is the run's subject, and no fault at all is the usual walk.
+  std::string told;
+  r.exit = {};
+  r.report = report_facts(R"({"min_stability_margin":0.2,"first_fault_time":18.57,"injected_faults":[]})");
+  EXPECT_EQ(classify(r, &told), Outcome::kMarginal);
+  EXPECT_EQ(told, "a leg fault told at t = 18.57 s, none injected");
+  EXPECT_EQ(outcome(R"({"min_stability_margin":0.2,"first_fault_time":20.1,"injected_faults":["20:5:hip-encoder"]})"),
+            Outcome::kClean);
+  EXPECT_EQ(outcome(R"({"min_stability_margin":0.2,"first_fault_time":null,"injected_faults":[]})"), Outcome::kClean);
   EXPECT_EQ(outcome(R"({"min_stability_margin":0.2,"fell":true,"halted":true})", {Exit::Kind::kCode, 1}),
             Outcome::kFell);
   // On the plant's stand no foot is down and none slips: the feet and slip bounds do not apply.

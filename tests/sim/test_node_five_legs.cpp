@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "hexplorer/bullet/bullet_simulation.hpp"
+#include "hexplorer/sim/node_degraded.hpp"
 #include "hexplorer/sim/plant_simulation.hpp"
 #include "shipped_model.hpp"
 
@@ -181,6 +182,31 @@ TEST(NodeFiveLegs, OnBulletAForwardWalkWithLeg2Or5ParkedWalksToTheEnd) {
     const TelemetryRow& end = r.rows.back();
     EXPECT_GT(std::hypot(end.body_x - at_fault->body_x, end.body_z - at_fault->body_z), 0.04);
   }
+}
+
+// The report's degraded fields: with a hip-encoder fault injected under walk-on, and in any
+// run whose brain parked a leg — a fault its own watch found is reported as an injected one is
+// (the leg, the kind, the time on the walk's line), not left out.
+TEST(NodeDegradedReport, AParkedLegIsReportedWhetherItsFaultWasInjectedOrFound) {
+  control::BrainNodeState brain;
+  const std::vector<PlantFault> none, injected{{20.0, LegNumber(5), PlantFaultKind::kHipEncoder}};
+  EXPECT_FALSE(sim::node_degraded_reported(none, control::LegFaultPolicy::kWalkOn, brain));
+  EXPECT_TRUE(sim::node_degraded_reported(injected, control::LegFaultPolicy::kWalkOn, brain));
+  EXPECT_FALSE(sim::node_degraded_reported(injected, control::LegFaultPolicy::kHalt, brain));
+  brain.parked_leg = 4;
+  brain.five_legs = true;
+  brain.degraded_since = 30.5;
+  brain.five_legs_since = 40.0;
+  EXPECT_TRUE(sim::node_degraded_reported(none, control::LegFaultPolicy::kWalkOn, brain));
+  std::string fault, active;
+  for (const sim::ReportField& f : sim::node_degraded_report_fields(brain, control::LegFaultPolicy::kWalkOn, 10.0)) {
+    if (f.key == "degraded_fault") fault = f.json;
+    if (f.key == "legs_active") active = f.json;
+  }
+  EXPECT_EQ(active, "5");
+  EXPECT_NE(fault.find("\"leg\":4"), std::string::npos) << fault;
+  EXPECT_NE(fault.find("\"kind\":\"hip-encoder\""), std::string::npos) << fault;
+  EXPECT_NE(fault.find("\"time\":20.5"), std::string::npos) << fault;
 }
 
 }  // namespace

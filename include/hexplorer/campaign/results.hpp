@@ -38,6 +38,10 @@ struct ReportFacts {
   /// truth; the other backends' reports copy the switches').
   std::optional<double> min_ground_stability_margin;
   std::optional<int> min_grounded_legs;
+  /// When the brain was first told of a leg fault [s] (`first_fault_time`; none: no fault),
+  /// and how many faults the run injected (the length of `injected_faults`; none: no key).
+  std::optional<double> first_fault_time;
+  std::optional<int> injected_faults;
 };
 
 /// Reads the facts from a report's JSON text; `present` false when it is not a JSON object.

@@ -20,6 +20,12 @@ namespace hexplorer::sim {
 /// the leg lift (a hip encoder).
 bool node_legs_active_telemetry(const std::vector<PlantFault>& faults, control::LegFaultPolicy policy);
 
+/// Whether a run's report has the degraded mode's fields (node_degraded_report_fields): the
+/// runs with those columns, and any run in which the brain parked a leg — a fault it was told
+/// of, injected or not, is never left out of the report.
+bool node_degraded_reported(const std::vector<PlantFault>& faults, control::LegFaultPolicy policy,
+                            const control::BrainNodeState& brain);
+
 /// A leg node's support for the telemetry: the gait's support phase while walking, its foot
 /// down in the transition (paused, stepping), never once parking or parked.
 bool node_leg_support(const control::LegNodeState& st);
