@@ -199,6 +199,23 @@ TEST(LiftUnload, SettingsOutsideTheirRangesAreRefusedNamingTheField) {
   }
 }
 
+// The lift-off lead's setting [0, 1] s (the unload time's own range) is refused outside it,
+// naming the field; the ends are accepted.
+TEST(LiftUnload, ALeadOutsideItsRangeIsRefusedNamingTheField) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const double lead : {-0.01, 1.01, nan, 0.0, 1.0}) {
+    test::Rig rig;
+    LegNodeConfig lc;
+    lc.lift_unload_lead = lead;
+    std::string why;
+    const bool ok = lead >= 0.0 && lead <= 1.0;
+    EXPECT_EQ(rig.init({}, lc, &why), ok) << lead << ": " << why;
+    if (!ok) {
+      EXPECT_NE(why.find("lift_unload_lead"), std::string::npos) << why;
+    }
+  }
+}
+
 // ------------------------------------------------------------------ in the leg node
 
 /// Leg 1's node model from the shipped robot (the rig's), walking on the ground, its gait
@@ -227,6 +244,55 @@ struct WalkingLeg {
     st.p_support_ref = st.kin.p_LegFoot;
   }
 };
+
+// The lead a leg's gait step is given: the setting times the share of the support motion
+// (eq. 3.26 at the workspace centre) across the leg's plane, z in {L}, times the turn's share
+// of the foot speed — nearly the whole setting in a turn on the spot, half of it where a turn
+// and a translation move the foot equally fast, none in a translation — and 0 where lift-offs
+// do not unload (below the ground-carry β, on a stand, or the lead set to 0).
+TEST(LiftUnload, TheLiftOffLeadIsTheLeadTimesTheShareAcrossTheLegsPlaneAndTheTurnsShare) {
+  const auto share_across = [](const WalkingLeg& w) {
+    const Vec3<double> c(w.m.gait.centre(0), w.m.gait.y_support, w.m.gait.centre(1));
+    const Vec3<double> v = gait::support_foot_velocity(w.st.gait.I, w.m.gait.delta, w.m.gait.rho, c);
+    return std::fabs(v(2)) / std::hypot(v(0), v(2));
+  };
+  WalkingLeg turn;
+  turn.st.gait.I = gait::BodyInputs{0.0, 0.0, 0.1, 0.0};
+  EXPECT_NEAR(turn.m.config.lift_unload_lead, 0.2, 1e-12);  // the shipped setting
+  EXPECT_GT(share_across(turn), 0.95);
+  EXPECT_NEAR(liftoff_lead(turn.m, turn.st), 0.2 * share_across(turn), 1e-12);
+  // A turn and a translation with equal foot speeds at the centre: the turn's share is ½.
+  WalkingLeg both;
+  const double r = std::hypot(both.m.gait.rho + both.m.gait.centre(0), both.m.gait.centre(1));
+  both.st.gait.I = gait::BodyInputs{0.1 * r, 0.0, 0.1, 0.0};
+  EXPECT_NEAR(liftoff_lead(both.m, both.st), 0.2 * share_across(both) * 0.5, 1e-12);
+  // A translation, even one moving the foot straight across the leg's plane: no lead.
+  WalkingLeg across;
+  const Vec3<double> c(across.m.gait.centre(0), across.m.gait.y_support, across.m.gait.centre(1));
+  const Vec3<double> v1 = gait::support_foot_velocity(gait::BodyInputs{0.01, 0.0, 0.0, 0.0}, across.m.gait.delta,
+                                                      across.m.gait.rho, c);
+  const Vec3<double> v2 = gait::support_foot_velocity(gait::BodyInputs{0.0, 0.01, 0.0, 0.0}, across.m.gait.delta,
+                                                      across.m.gait.rho, c);
+  // The body translation whose foot velocity has no x in {L}: a v1 + b v2 with a v1(0) + b v2(0) = 0.
+  const double a = v2(0), b = -v1(0), n = std::hypot(a, b);
+  across.st.gait.I = gait::BodyInputs{0.01 * a / n, 0.01 * b / n, 0.0, 0.0};
+  EXPECT_NEAR(share_across(across), 1.0, 1e-9);
+  EXPECT_EQ(liftoff_lead(across.m, across.st), 0.0);
+  // Where lift-offs do not unload, no lead.
+  WalkingLeg fast;
+  fast.st.gait.I = gait::BodyInputs{0.01, 0.0, 0.05, 0.0};
+  fast.st.gait.beta = 0.2;  // the translation's duty factor below the ground-carry β (0.65)
+  ASSERT_LT(translation_duty_factor(fast.m, fast.st), 0.65);
+  EXPECT_EQ(liftoff_lead(fast.m, fast.st), 0.0);
+  WalkingLeg stand;
+  stand.st.gait.I = turn.st.gait.I;
+  stand.m.config.expect_ground_contact = false;
+  EXPECT_EQ(liftoff_lead(stand.m, stand.st), 0.0);
+  WalkingLeg off;
+  off.st.gait.I = turn.st.gait.I;
+  off.m.config.lift_unload_lead = 0.0;
+  EXPECT_EQ(liftoff_lead(off.m, off.st), 0.0);
+}
 
 TEST(LiftUnload, AnUnloadingLegIsVelocityControlledUpAtTheRateAndAlongTheGround) {
   WalkingLeg w;

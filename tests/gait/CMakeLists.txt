@@ -15,4 +15,5 @@ hexplorer_test(test_transfer_stages SOURCES test_transfer_stages.cpp LABELS unit
 hexplorer_test(test_gait_tick_allocations SOURCES test_gait_tick_allocations.cpp LIBS hexplorer::gait hexplorer::description LABELS unit)
 hexplorer_test(test_brain SOURCES test_brain.cpp LABELS unit)
 hexplorer_test(test_gait_float SOURCES test_gait_float.cpp LIBS hexplorer::gait hexplorer::description LABELS unit)
+hexplorer_test(test_liftoff_lead SOURCES test_liftoff_lead.cpp LIBS hexplorer::gait hexplorer::description LABELS unit)
 hexplorer_test(test_five_leg_gait SOURCES test_five_leg_gait.cpp LIBS hexplorer::gait hexplorer::description LABELS unit)

@@ -32,8 +32,8 @@ using namespace hexplorer;
 /// and the yaw it turns (`rotation_rad`), over the 160 walks below: docs/simulation.md,
 /// "Where it does not walk yet".  The turn at 0.15 rad/s comes out short of the script's
 /// (its feet unload at lift-off, which the speed governor pays for).
-constexpr double kDocumentedDistanceLo = 1.46, kDocumentedDistanceHi = 1.70;  // [m]
-constexpr double kDocumentedRotationLo = 1.43, kDocumentedRotationHi = 2.07;  // [rad]
+constexpr double kDocumentedDistanceLo = 1.42, kDocumentedDistanceHi = 1.62;  // [m]
+constexpr double kDocumentedRotationLo = 1.26, kDocumentedRotationHi = 1.89;  // [rad]
 constexpr double kTolerance = 0.10;
 
 const std::string kScript = std::string(HEXPLORER_SOURCE_DIR) + "/examples/scripted_walk.csv";

@@ -63,6 +63,29 @@ inline bool lift_unload_enabled(const LegNodeConfig& c) noexcept {
   return c.expect_ground_contact && c.lift_unload_rate > 0.0 && c.lift_unload_time > 0.0;
 }
 
+/// How early a support foot lifts off (gait::leg_gait_step's `liftoff_lead`) [s]: where lift-offs
+/// unload, `lift_unload_lead` times the share of the support motion across the leg's plane
+/// (|v_z| / |v| at the workspace centre, eq. 3.26 in {L}) times the turn's share of the foot
+/// speed (|ω| r / (|v| + |ω| r), r at the workspace centre).  The unload moves the foot with the
+/// ground past the CWV's boundary, where the support ended.  Across the leg's plane that
+/// boundary is the hip's range, and the position loops keep the hip `target_clearance` inside
+/// it, a few millimetres at the foot past the CWV: a foot that unloads there meets the hip's
+/// end, stops while the ground moves on, and is dragged until it leaves.  In a turn every foot
+/// lifts there; lifting off that much earlier leaves the unload its room.  Not in a
+/// translation, where only the legs moving across their planes would gain and the walks
+/// measured did not (docs/tuning.md).
+inline double liftoff_lead(const LegNodeModel& m, const LegNodeState& st) noexcept {
+  if (!(m.config.lift_unload_lead > 0.0) || !lift_unload_enabled(m.config) || !ground_carry(m, st)) return 0.0;
+  const gait::BodyInputs& I = st.gait.I;
+  const double r = std::hypot(m.gait.rho + m.gait.centre(0), m.gait.centre(1));
+  const double turn = std::fabs(I.wy) * r, translation = std::hypot(I.vx, I.vz);
+  const Vec2<double> v = gait::foot_velocity_at(gait::foot_motion(I, m.gait.delta, m.gait.rho), m.gait.centre);
+  const double speed = v.norm();
+  if (!(turn > 0.0) || !(speed > 0.0)) return 0.0;
+  const double turn_share = turn / (translation + turn);
+  return turn_share * m.config.lift_unload_lead * std::fabs(v(1)) / speed;
+}
+
 /// At a broadcast, after the gait step and the lift hold's: a lift-off on schedule
 /// (`was_support`, a support leg before it, a transfer leg now, forward) with the foot's
 /// switch closed (`contact`), not held, where the foot is matched to the ground, starts the

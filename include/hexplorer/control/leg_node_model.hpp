@@ -105,6 +105,11 @@ struct LegNodeConfig {
   double lift_unload_rate = 0.05;
   double lift_unload_time = 0.3;
   double lift_unload_phase = 0.3;
+  /// ... and in a turn the support ends up to `lift_unload_lead` [s] before the CWV's
+  /// boundary, so that the unload has room to follow the ground (leg_lift_unload.hpp,
+  /// liftoff_lead).  Range [0, 1] (the unload time's;
+  /// 0: at the boundary).  Values tried: docs/tuning.md.
+  double lift_unload_lead = 0.2;
   /// The lift-off unload and the late touch-down carried with the ground run only at
   /// β ≥ `ground_carry_min_beta` (leg_lift_unload.hpp: near the gait's limit the transfer has
   /// no time to spare).  Range [0.5, 1] (β's own range at U_max; 1: only standing).  0.65:
@@ -244,6 +249,9 @@ inline bool make_leg_node_model(const LegModel& leg, const gait::LegGaitModel& g
   if (!(cfg.lift_unload_phase >= 0.0 && cfg.lift_unload_phase <= kMaxLiftUnloadPhase))
     return fail("lift_unload_phase " + std::to_string(cfg.lift_unload_phase) + " outside [0, " +
                 std::to_string(kMaxLiftUnloadPhase) + "]");
+  if (!(cfg.lift_unload_lead >= 0.0 && cfg.lift_unload_lead <= kMaxLiftUnloadTime))
+    return fail("lift_unload_lead " + std::to_string(cfg.lift_unload_lead) + " s outside [0, " +
+                std::to_string(kMaxLiftUnloadTime) + "]");
   if (!(cfg.ground_carry_min_beta >= 0.5 && cfg.ground_carry_min_beta <= 1.0))
     return fail("ground_carry_min_beta " + std::to_string(cfg.ground_carry_min_beta) + " outside [0.5, 1]");
   if (!(cfg.transition_speed > 0.0 && cfg.transition_speed <= 0.1) || !(cfg.transition_timeout > 0.0))

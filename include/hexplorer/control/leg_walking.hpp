@@ -282,7 +282,8 @@ inline void walking_broadcast_step(const LegNodeModel& m, LegNodeState& st, cons
   gb.tick = b.tick;
   const bool was_transfer = !st.gait.phase.support && st.transfer_target_valid;
   const bool was_support = !st.gait.started || st.gait.phase.support;
-  const gait::LegGaitOutput o = gait::leg_gait_step(m.gait, st.gait, gb, st.kin.p_LegFoot, s.foot_contact);
+  const gait::LegGaitOutput o =
+      gait::leg_gait_step(m.gait, st.gait, gb, st.kin.p_LegFoot, s.foot_contact, liftoff_lead(m, st));
   lift_hold_at_broadcast(m, st, was_support);
   lift_unload_at_broadcast(m, st, was_support, s.foot_contact);
   // Transfer re-anchoring on the COMMAND, not on the lagging foot.  The gait re-anchors its

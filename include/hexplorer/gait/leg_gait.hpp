@@ -185,11 +185,15 @@ void leg_gait_reset(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S>& st, const V
 }
 
 /// The 10 Hz gait step of leg i on receipt of a broadcast (§5.1).  `p_LegFoot` is the
-/// foot from forward kinematics, `contact` the foot switch.
+/// foot from forward kinematics, `contact` the foot switch.  `liftoff_lead` [s]: a support
+/// foot lifts off this long before its temporal kinematic margin (3.27) runs out (the lead
+/// growing with the support's progress φ_S, below), so that a lift-off that still moves with
+/// the ground for a while (the node's unload) ends inside the CWV rather than at the joint
+/// ranges beyond it; 0: at the margin, as in §3.2.
 template <typename S>
 LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S>& st,
                                   const GaitBroadcastTpl<S>& b, const Vec3<S>& p_LegFoot,
-                                  bool contact) {
+                                  bool contact, S liftoff_lead = S(0)) {
   const bool had_broadcast = st.started;
   const bool was_support = st.started ? st.phase.support : true;
   // dφ/dt for the 100 Hz extrapolation, from consecutive broadcasts.  A jump of φ (some
@@ -281,7 +285,12 @@ LegGaitOutputTpl<S> leg_gait_step(const LegGaitModelTpl<S>& m, LegGaitStateTpl<S
     // (A margin within 1e-4 of a tick, 10 µs, counts as reaching it: with lift-offs on ticks
     // the margin sits on whole ticks in steady walking, and a floor without it decides those
     // ties by the last bits of the scalar — float and double a tick apart.)
-    const double n_ticks = mr.bounded ? std::floor(value_of(mr.t) / value_of(b.dt) + 1e-4) : 0.0;
+    // With a lead L, the margin less L φ_S: the lead grows with the support's progress, so the
+    // foot lifts off L before its boundary while a foot that began its support short of its
+    // foothold (within L of the boundary) is not asked to skip the support it has.
+    const double done = b.direction > 0 ? std::fmin(std::fmax(value_of(st.phase.phi_S), 0.0), 1.0) : 0.0;
+    const double t_lift = std::fmax(value_of(mr.t) - value_of(liftoff_lead) * done, 0.0);
+    const double n_ticks = mr.bounded ? std::floor(t_lift / value_of(b.dt) + 1e-4) : 0.0;
     if (mr.outside || !(value_of(remaining) > 0.0) || (mr.bounded && n_ticks < 2.0)) {
       // §3.2: at the boundary early → advance φ until this leg becomes a transfer leg
       // (backwards: until it has just touched down the other way round).
