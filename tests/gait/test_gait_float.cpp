@@ -29,49 +29,39 @@ struct Drift {
 };
 
 Drift run_float_beside_double(const BodyInputs& cmd, double seconds, int leg) {
-  const gait::GaitModels g = test::shipped_gait();
-  gait::BrainState bs;
-  std::array<gait::LegGaitState, 6> st{};
-  std::array<Vec3<double>, 6> foot{};
-  for (std::size_t k = 0; k < 6; ++k) {
-    foot[k] = Vec3<double>(g.legs[k].centre(0), g.legs[k].y_support, g.legs[k].centre(1));
-    gait::leg_gait_reset(g.legs[k], st[k], foot[k]);
-  }
+  test::IdealFeetGait w;
+  const gait::GaitModels& g = w.g;
   const std::size_t k1 = LegNumber(leg).slot().index();
   const gait::LegGaitModelTpl<float> mf = gait::gait_cast<float>(g.legs[k1]);
   gait::LegGaitStateTpl<float> sf;
-  Vec3<float> foot_f = foot[k1].cast<float>();
+  Vec3<float> foot_f = w.foot[k1].cast<float>();
   gait::leg_gait_reset(mf, sf, foot_f);
-  const auto contact = [](double y, double y_support) { return y <= y_support + 1e-4; };
-  const auto contact_f = [&] { return contact(static_cast<double>(foot_f(1)), static_cast<double>(mf.y_support)); };
+  const auto contact_f = [&] {
+    return test::IdealFeetGait::contact(static_cast<double>(foot_f(1)), static_cast<double>(mf.y_support));
+  };
   Drift d;
   const int gait_ticks = static_cast<int>(std::lround(seconds / g.brain.dt));
   for (int n = 0; n < gait_ticks; ++n) {
-    const gait::GaitBroadcast b = gait::brain_step(g.brain, bs, cmd);
+    const gait::GaitBroadcast b = gait::brain_step(g.brain, w.brain, cmd);
     std::array<double, 6> est{};
     std::array<bool, 6> valid{};
     for (std::size_t k = 0; k < 6; ++k) {
-      est[k] = gait::leg_gait_step(g.legs[k], st[k], b, foot[k], contact(foot[k](1), g.legs[k].y_support))
-                   .phi_estimate;
+      est[k] = gait::leg_gait_step(g.legs[k], w.st[k], b, w.foot[k], w.contact(k)).phi_estimate;
       valid[k] = true;
     }
     const gait::LegGaitOutputTpl<float> of =
         gait::leg_gait_step(mf, sf, gait::gait_cast<float>(b), foot_f, contact_f());
     d.max_phi = std::max(d.max_phi, std::abs(static_cast<double>(of.phi_estimate) - est[k1]));
-    gait::brain_collect(g.brain, bs, est, valid);
+    gait::brain_collect(g.brain, w.brain, est, valid);
     for (int c = 0; c < 10; ++c) {
       const double t = 0.01 * (c + 1);
-      for (std::size_t k = 0; k < 6; ++k) {
-        const gait::LegMotionCommand mc =
-            gait::leg_motion_command(g.legs[k], st[k], foot[k], t, contact(foot[k](1), g.legs[k].y_support));
-        foot[k] = mc.support ? Vec3<double>(foot[k] + 0.01 * mc.v_LegFoot) : mc.p_target;
-      }
+      w.move_feet(t);
       const gait::LegMotionCommandTpl<float> mcf =
           gait::leg_motion_command(mf, sf, foot_f, static_cast<float>(t), contact_f());
       foot_f = mcf.support ? Vec3<float>(foot_f + 0.01f * mcf.v_LegFoot) : mcf.p_target;
-      d.max_foot = std::max(d.max_foot, (foot_f.cast<double>() - foot[k1]).norm());
+      d.max_foot = std::max(d.max_foot, (foot_f.cast<double>() - w.foot[k1]).norm());
       ++d.ticks;
-      if (sf.phase.support != st[k1].phase.support) ++d.support_mismatch;
+      if (sf.phase.support != w.st[k1].phase.support) ++d.support_mismatch;
     }
   }
   return d;

@@ -24,31 +24,23 @@ struct LiftOffs {
 };
 
 LiftOffs walk(const BodyInputs& cmd, double lead, double seconds) {
-  const gait::GaitModels g = test::shipped_gait();
-  gait::BrainState bs;
-  std::array<gait::LegGaitState, 6> st{};
-  std::array<Vec3<double>, 6> foot{};
-  for (std::size_t k = 0; k < 6; ++k) {
-    foot[k] = Vec3<double>(g.legs[k].centre(0), g.legs[k].y_support, g.legs[k].centre(1));
-    gait::leg_gait_reset(g.legs[k], st[k], foot[k]);
-  }
-  const auto contact = [](double y, double y_support) { return y <= y_support + 1e-4; };
+  test::IdealFeetGait w;
+  const gait::GaitModels& g = w.g;
   LiftOffs out;
   const int ticks = static_cast<int>(std::lround(seconds / g.brain.dt));
   for (int n = 0; n < ticks; ++n) {
-    const gait::GaitBroadcast b = gait::brain_step(g.brain, bs, cmd);
+    const gait::GaitBroadcast b = gait::brain_step(g.brain, w.brain, cmd);
     std::array<double, 6> est{};
     std::array<bool, 6> valid{};
     for (std::size_t k = 0; k < 6; ++k) {
-      const bool was_support = !st[k].started || st[k].phase.support;
-      est[k] = gait::leg_gait_step(g.legs[k], st[k], b, foot[k], contact(foot[k](1), g.legs[k].y_support), lead)
-                   .phi_estimate;
+      const bool was_support = !w.st[k].started || w.st[k].phase.support;
+      est[k] = gait::leg_gait_step(g.legs[k], w.st[k], b, w.foot[k], w.contact(k), lead).phi_estimate;
       valid[k] = true;
       // Lift-offs of the walk (after the first 5 s: the start from rest lifts legs at will).
-      if (was_support && !st[k].phase.support && b.tick > 50) {
+      if (was_support && !w.st[k].phase.support && b.tick > 50) {
         const gait::LegGaitModel& m = g.legs[k];
         const gait::MarginResult r = gait::temporal_margin(m.margin, gait::foot_motion(b.I, m.delta, m.rho), m.cwv,
-                                                           Vec2<double>(foot[k](0), foot[k](2)), m.horizon,
+                                                           Vec2<double>(w.foot[k](0), w.foot[k](2)), m.horizon,
                                                            m.boundary_tolerance);
         if (r.bounded && !r.outside) {
           ++out.count;
@@ -56,15 +48,8 @@ LiftOffs walk(const BodyInputs& cmd, double lead, double seconds) {
         }
       }
     }
-    gait::brain_collect(g.brain, bs, est, valid);
-    for (int c = 0; c < 10; ++c) {
-      const double t = 0.01 * (c + 1);
-      for (std::size_t k = 0; k < 6; ++k) {
-        const gait::LegMotionCommand mc =
-            gait::leg_motion_command(g.legs[k], st[k], foot[k], t, contact(foot[k](1), g.legs[k].y_support));
-        foot[k] = mc.support ? Vec3<double>(foot[k] + 0.01 * mc.v_LegFoot) : mc.p_target;
-      }
-    }
+    gait::brain_collect(g.brain, w.brain, est, valid);
+    for (int c = 0; c < 10; ++c) w.move_feet(0.01 * (c + 1));
   }
   return out;
 }
