@@ -107,8 +107,8 @@ struct LegNodeConfig {
   double lift_unload_phase = 0.3;
   /// ... and in a turn the support ends up to `lift_unload_lead` [s] before the CWV's
   /// boundary, so that the unload has room to follow the ground (leg_lift_unload.hpp,
-  /// liftoff_lead).  Range [0, 1] (the unload time's;
-  /// 0: at the boundary).  Values tried: docs/tuning.md.
+  /// liftoff_lead).  Range [0, 1] (the unload time's; 0: at the boundary).  Values tried:
+  /// docs/tuning.md.
   double lift_unload_lead = 0.2;
   /// The lift-off unload and the late touch-down carried with the ground run only at
   /// β ≥ `ground_carry_min_beta` (leg_lift_unload.hpp: near the gait's limit the transfer has
