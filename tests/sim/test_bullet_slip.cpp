@@ -3,10 +3,10 @@
 // stance from the foot's switch closing to its opening, the foot's horizontal drift from its
 // touch-down point) over a small grid of commands — crab at 0°, 90° and 210° at 2 mm/s,
 // 1 and 5 cm/s, and turning on the spot at 0.1 rad/s — stays within the bounds measured for
-// it (docs/campaigns.md, "Support slip").  Measured: 2 mm/s 1.21, 1.20, 1.09 mm; 1 cm/s 1.65,
-// 1.10, 1.12 mm (the lift-off unload and the carried landing, β ≥ 0.65); 5 cm/s 4.23, 4.74,
-// 4.82 mm; the turn 3.77 mm (β 0.61: neither).  30 s a walk, ≈ 2 s wall each (≈ 20 s in all,
-// one core).
+// it (docs/campaigns.md, "Support slip").  Measured: 2 mm/s 1.10, 1.14, 1.30 mm; 1 cm/s 1.59,
+// 1.09, 1.14 mm (the lift-off unload and the carried landing, β ≥ 0.65); 5 cm/s 3.82, 4.05,
+// 4.48 mm; the turn 1.63 mm (unloaded, carried, and lifted off early enough for the unload:
+// docs/gait.md).  30 s a walk, ≈ 2 s wall each (≈ 20 s in all, one core).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -68,10 +68,11 @@ TEST(BulletSlip, SupportFeetSlipWithinTheMeasuredBoundsAcrossHeadingsSpeedsAndTu
   };
   // Bounds: each class's largest figure over the 24 headings of the 15° crab grid plus twice
   // its spread there (docs/campaigns.md, "Support slip": 2 mm/s 1.51 mm + 2 × 0.18, 1 cm/s
-  // 1.78 + 2 × 0.19; 5 cm/s, from the 30° grid, 4.64 + 2 × 0.35); the turn: 3.77 mm plus the
-  // 5 cm/s class's allowance.  Every slow-class figure is under the clean rule's 2 mm a
-  // step; at 5 cm/s and in the turn the bounds are a guard that the slip does not grow.
-  const double k2mm = 1.9e-3, k1cm = 2.2e-3, k5cm = 5.35e-3, kTurn = 4.5e-3;
+  // 1.78 + 2 × 0.19; 5 cm/s, from the 30° grid, 4.64 + 2 × 0.35); the turn: the clean rule's
+  // 2 mm a step (1.63 measured; the turns campaign's ±0.05 and ±0.15 rad/s walks 1.23–1.82 mm).
+  // Every slow-class figure and the turn's are under the clean rule's 2 mm a step; at 5 cm/s
+  // the bound is a guard that the slip does not grow.
+  const double k2mm = 1.9e-3, k1cm = 2.2e-3, k5cm = 5.35e-3, kTurn = 2.0e-3;
   const Case cases[] = {
       {"2 mm/s at 0 deg", crab(0.002, 0.0), k2mm},   {"2 mm/s at 90 deg", crab(0.002, 90.0), k2mm},
       {"2 mm/s at 210 deg", crab(0.002, 210.0), k2mm}, {"1 cm/s at 0 deg", crab(0.01, 0.0), k1cm},
