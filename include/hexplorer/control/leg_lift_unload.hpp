@@ -33,17 +33,24 @@
 
 namespace hexplorer::control::detail_node {
 
+/// The broadcast's support-foot speed at this leg's workspace centre, in its two parts: the
+/// translation's |v| and the turn's |ω| r, r the centre's distance from the body axis.
+struct FootSpeedParts {
+  double translation = 0.0, turn = 0.0;
+};
+inline FootSpeedParts foot_speed_parts(const LegNodeModel& m, const gait::BodyInputs& I) noexcept {
+  const double r = std::hypot(m.gait.rho + m.gait.centre(0), m.gait.centre(1));
+  return {std::hypot(I.vx, I.vz), std::fabs(I.wy) * r};
+}
+
 /// The duty factor the broadcast's translation alone gives: eq. 3.12, 1/β − 1 = u/U_max with
 /// u = |v| + |ω| r_max, taken with the turn's share of u left out (r at this leg's workspace
 /// centre), so it follows the broadcast β's own rate limit.  A pure translation's is β.
 inline double translation_duty_factor(const LegNodeModel& m, const LegNodeState& st) noexcept {
-  const gait::LegGaitState& g = st.gait;
-  const double beta = g.beta;
-  const double v = std::hypot(g.I.vx, g.I.vz);
-  const double r = std::hypot(m.gait.rho + m.gait.centre(0), m.gait.centre(1));
-  const double turn = std::fabs(g.I.wy) * r;
-  if (!(turn > 0.0) || !(beta > 0.0) || !(beta < 1.0)) return beta;
-  return 1.0 / (1.0 + (1.0 / beta - 1.0) * v / (v + turn));
+  const double beta = st.gait.beta;
+  const FootSpeedParts u = foot_speed_parts(m, st.gait.I);
+  if (!(u.turn > 0.0) || !(beta > 0.0) || !(beta < 1.0)) return beta;
+  return 1.0 / (1.0 + (1.0 / beta - 1.0) * u.translation / (u.translation + u.turn));
 }
 
 /// Whether a foot is matched to the ground's speed at lift-off (the unload) and at a late
@@ -77,12 +84,11 @@ inline bool lift_unload_enabled(const LegNodeConfig& c) noexcept {
 inline double liftoff_lead(const LegNodeModel& m, const LegNodeState& st) noexcept {
   if (!(m.config.lift_unload_lead > 0.0) || !lift_unload_enabled(m.config) || !ground_carry(m, st)) return 0.0;
   const gait::BodyInputs& I = st.gait.I;
-  const double r = std::hypot(m.gait.rho + m.gait.centre(0), m.gait.centre(1));
-  const double turn = std::fabs(I.wy) * r, translation = std::hypot(I.vx, I.vz);
+  const FootSpeedParts u = foot_speed_parts(m, I);
   const Vec2<double> v = gait::foot_velocity_at(gait::foot_motion(I, m.gait.delta, m.gait.rho), m.gait.centre);
   const double speed = v.norm();
-  if (!(turn > 0.0) || !(speed > 0.0)) return 0.0;
-  const double turn_share = turn / (translation + turn);
+  if (!(u.turn > 0.0) || !(speed > 0.0)) return 0.0;
+  const double turn_share = u.turn / (u.translation + u.turn);
   return turn_share * m.config.lift_unload_lead * std::fabs(v(1)) / speed;
 }
 
