@@ -123,7 +123,7 @@ TEST(AppOptions, ACommandBeyondTheGaitsLimitIsScaledToItAndTheRunSaysSoOnce) {
   for (std::size_t at = err.find("scaled by"); at != std::string::npos; at = err.find("scaled by", at + 1)) ++said;
   EXPECT_EQ(said, 1u) << err;
   EXPECT_NE(err.find("to the gait's limit (β ≥ 0.5"), std::string::npos) << err;
-  const nlohmann::json r = nlohmann::json::parse(slurp(d / "r.json"));
+  const nlohmann::json r = nlohmann::json::parse(read_text(d / "r.json"));
   const nlohmann::json& c = r["command_scaled"];
   EXPECT_GT(c["ticks"].get<long>(), 50);
   EXPECT_GE(c["first_t"].get<double>(), 0.0);
@@ -138,7 +138,7 @@ TEST(AppOptions, ACommandBeyondTheGaitsLimitIsScaledToItAndTheRunSaysSoOnce) {
   ASSERT_EQ(run_app(kSim, {"--backend", "kinematic", "--vx", "0.02", "--duration", "3", "--report",
                            (d / "r.json").string(), "--quiet"}, d.dir, out, err), 0) << err;
   EXPECT_EQ(err.find("scaled"), std::string::npos) << err;
-  EXPECT_EQ(nlohmann::json::parse(slurp(d / "r.json"))["command_scaled"]["ticks"], 0);
+  EXPECT_EQ(nlohmann::json::parse(read_text(d / "r.json"))["command_scaled"]["ticks"], 0);
 }
 
 TEST(AppOptions, OnFiveLegsACommandBeyondTheFiveLegLimitIsScaledToThatLimitAndSaidSoApart) {
@@ -157,7 +157,7 @@ TEST(AppOptions, OnFiveLegsACommandBeyondTheFiveLegLimitIsScaledToThatLimitAndSa
   EXPECT_EQ(said, 1u) << err;
   EXPECT_NE(err.find("on five legs at t = "), std::string::npos) << err;
   EXPECT_NE(err.find("to the five-leg gait's limit (β ≥ 0.82"), std::string::npos) << err;
-  const nlohmann::json r = nlohmann::json::parse(slurp(d / "r.json"));
+  const nlohmann::json r = nlohmann::json::parse(read_text(d / "r.json"));
   const nlohmann::json& six = r["command_scaled"];
   EXPECT_EQ(six["ticks"].get<long>(), 0);
   EXPECT_DOUBLE_EQ(six["beta_min"].get<double>(), 0.5);
@@ -184,7 +184,7 @@ TEST(AppOptions, TelemetryRateKeepsEveryNthRowAndLeavesTheReportAsItWas) {
                              "--telemetry-rate", "10"});
   ASSERT_EQ(run_app(kSim, full, d.dir, out, err), 0) << err;
   ASSERT_EQ(run_app(kSim, tenth, d.dir, out, err), 0) << err;
-  std::istringstream a(slurp(d / "100.csv")), b(slurp(d / "10.csv"));
+  std::istringstream a(read_text(d / "100.csv")), b(read_text(d / "10.csv"));
   std::string la, lb;
   std::getline(a, la);
   std::getline(b, lb);
@@ -195,7 +195,7 @@ TEST(AppOptions, TelemetryRateKeepsEveryNthRowAndLeavesTheReportAsItWas) {
   while (std::getline(b, lb)) kept.push_back(lb);
   EXPECT_EQ(kept.size(), 31u);  // t = 0, 0.1, … 3 s
   EXPECT_EQ(kept, every_tenth);
-  nlohmann::json ra = nlohmann::json::parse(slurp(d / "100.json")), rb = nlohmann::json::parse(slurp(d / "10.json"));
+  nlohmann::json ra = nlohmann::json::parse(read_text(d / "100.json")), rb = nlohmann::json::parse(read_text(d / "10.json"));
   EXPECT_EQ(ra["telemetry_rate_hz"], 100);
   EXPECT_EQ(rb["telemetry_rate_hz"], 10);
   ra.erase("telemetry_rate_hz");

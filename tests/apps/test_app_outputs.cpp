@@ -30,7 +30,7 @@ class FifoReader {
  public:
   explicit FifoReader(const fs::path& path) : path_(path) {
     ok_ = mkfifo(path.c_str(), 0600) == 0;
-    if (ok_) reader_ = std::thread([this] { bytes_ = slurp(path_); });
+    if (ok_) reader_ = std::thread([this] { bytes_ = read_text(path_); });
   }
   ~FifoReader() { finish(); }
   bool ok() const { return ok_; }
@@ -66,8 +66,8 @@ TEST(AppOutputs, AReportToASymlinkKeepsTheLinkAndReplacesTheFileItNames) {
   ASSERT_EQ(run_app(kSim, {"--backend", "kinematic", "--vx", "0.02", "--duration", "1", "--report",
                            (d / "r.json").string(), "--quiet"}, d.dir, out, err), 0) << err;
   EXPECT_TRUE(fs::is_symlink(d / "r.json"));
-  const nlohmann::json r = nlohmann::json::parse(slurp(d / "real" / "r.json"), nullptr, false);
-  ASSERT_TRUE(r.is_object()) << slurp(d / "real" / "r.json");
+  const nlohmann::json r = nlohmann::json::parse(read_text(d / "real" / "r.json"), nullptr, false);
+  ASSERT_TRUE(r.is_object()) << read_text(d / "real" / "r.json");
   EXPECT_EQ(r["interrupted"], false);
   EXPECT_EQ(files_ending(d.dir, ".partial"), std::vector<std::string>{});
 }
@@ -175,7 +175,7 @@ TEST(AppOutputs, TablesWritesThroughALinkAndRefusesAnEmptyOut) {
   std::string out, err;
   ASSERT_EQ(run_app(kTables, {"--out", (d / "results.md").string()}, d.dir, out, err), 0) << err;
   EXPECT_TRUE(fs::is_symlink(d / "results.md"));
-  EXPECT_EQ(slurp(d / "real.md").rfind("# ", 0), 0u);
+  EXPECT_EQ(read_text(d / "real.md").rfind("# ", 0), 0u);
   EXPECT_EQ(run_app(kTables, {"--out", ""}, d.dir, out, err), 2);
   EXPECT_NE(err.find("--out ''"), std::string::npos) << err;
   EXPECT_EQ(files_ending(d.dir, ".partial"), std::vector<std::string>{});

@@ -64,8 +64,8 @@ TEST(CalibrateAppSignals, ASignalWhileALogIsReadEndsWith128PlusItAndWritesNothin
       ASSERT_EQ(::write(fd, c.head.data(), c.head.size()), static_cast<ssize_t>(c.head.size()));
       app.signal(c.signal);  // pending before the end of the log can be seen
       ::close(fd);
-      EXPECT_EQ(app.status(60.0), 128 + c.signal) << c.name << ": " << slurp(d / ".stderr");
-      const std::string err = slurp(d / ".stderr");
+      EXPECT_EQ(app.status(60.0), 128 + c.signal) << c.name << ": " << read_text(d / ".stderr");
+      const std::string err = read_text(d / ".stderr");
       EXPECT_NE(err.find("hexplorer-calibrate: interrupted: nothing written"), std::string::npos) << c.name << ": " << err;
       std::vector<std::string> left;
       for (const auto& e : fs::directory_iterator(d.dir)) {
@@ -74,7 +74,7 @@ TEST(CalibrateAppSignals, ASignalWhileALogIsReadEndsWith128PlusItAndWritesNothin
       }
       EXPECT_TRUE(left.empty()) << c.name << ": " << left.front();
       if (existing) {
-        EXPECT_EQ(slurp(d / "out"), "the output of an earlier run\n") << c.name;
+        EXPECT_EQ(read_text(d / "out"), "the output of an earlier run\n") << c.name;
       }
     }
   }

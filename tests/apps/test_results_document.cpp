@@ -29,14 +29,14 @@ std::string generate(const TempDir& d) {
   std::string out, err;
   const int rc = run_app(kTables, {"--out", (d / "results.md").string()}, d.dir, out, err, 120.0);
   EXPECT_EQ(rc, 0) << err;
-  return slurp(d / "results.md");
+  return read_text(d / "results.md");
 }
 
 TEST(ResultsDocument, TheCommittedResultsAreWhatHexplorerTablesWritesToday) {
   TempDir d("results");
   const std::string now = generate(d);
   ASSERT_FALSE(now.empty());
-  const std::string committed = slurp(kCommitted);
+  const std::string committed = read_text(kCommitted);
   if (now == committed) return;
   const std::vector<std::string> a = lines_of(committed), b = lines_of(now);
   std::size_t k = 0;

@@ -51,14 +51,14 @@ TEST(SimAppSignals, ASigintStopsAtTheNextTickAndLeavesEveryOutputWholeAndPlayabl
              std::to_string(fps), "--plots", (d / "plots").string(), "--quiet"},
             d / "out.txt", d / "err.txt");
   ASSERT_TRUE(app.started());
-  ASSERT_TRUE(wait_for_bytes(d / "t.csv.partial", 100000, 120.0)) << slurp(d / "err.txt");
+  ASSERT_TRUE(wait_for_bytes(d / "t.csv.partial", 100000, 120.0)) << read_text(d / "err.txt");
   app.signal(SIGINT);
-  EXPECT_EQ(app.status(60.0), 130) << slurp(d / "err.txt");
-  const std::string err = slurp(d / "err.txt");
+  EXPECT_EQ(app.status(60.0), 130) << read_text(d / "err.txt");
+  const std::string err = read_text(d / "err.txt");
   EXPECT_NE(err.find("SIGINT at t = "), std::string::npos) << err;
 
   // Telemetry: whole lines, each with the header's fields.
-  const std::string csv = slurp(d / "t.csv");
+  const std::string csv = read_text(d / "t.csv");
   ASSERT_FALSE(csv.empty());
   EXPECT_EQ(csv.back(), '\n');
   std::istringstream lines(csv);
@@ -75,8 +75,8 @@ TEST(SimAppSignals, ASigintStopsAtTheNextTickAndLeavesEveryOutputWholeAndPlayabl
   const double last_t = std::stod(last.substr(0, last.find(',')));
 
   // The report: interrupted, at the time the telemetry reached.
-  const nlohmann::json r = nlohmann::json::parse(slurp(d / "r.json"), nullptr, false);
-  ASSERT_TRUE(r.is_object()) << slurp(d / "r.json");
+  const nlohmann::json r = nlohmann::json::parse(read_text(d / "r.json"), nullptr, false);
+  ASSERT_TRUE(r.is_object()) << read_text(d / "r.json");
   EXPECT_EQ(r["interrupted"], true);
   EXPECT_EQ(r["interrupted_by"], "SIGINT");
   ASSERT_TRUE(r["interrupted_at"].is_number());
@@ -87,7 +87,7 @@ TEST(SimAppSignals, ASigintStopsAtTheNextTickAndLeavesEveryOutputWholeAndPlayabl
 
   // The video: its index (moov) in place before the media, every frame decodes, one frame
   // per 1/fps up to the stop.
-  const std::vector<std::string> boxes = mp4_top_level_boxes(slurp(d / "v.mp4"));
+  const std::vector<std::string> boxes = mp4_top_level_boxes(read_text(d / "v.mp4"));
   ASSERT_FALSE(boxes.empty()) << "the MP4's boxes do not tile the file";
   const auto moov = std::find(boxes.begin(), boxes.end(), "moov"), mdat = std::find(boxes.begin(), boxes.end(), "mdat");
   ASSERT_NE(moov, boxes.end());
@@ -112,14 +112,14 @@ TEST(SimAppSignals, ASigtermStopsTheRunWithExitStatus143AndAReportThatSaysSo) {
              "--report", (d / "r.json").string(), "--quiet"},
             d / "out.txt", d / "err.txt");
   ASSERT_TRUE(app.started());
-  ASSERT_TRUE(wait_for_bytes(d / "t.csv.partial", 50000, 120.0)) << slurp(d / "err.txt");
+  ASSERT_TRUE(wait_for_bytes(d / "t.csv.partial", 50000, 120.0)) << read_text(d / "err.txt");
   app.signal(SIGTERM);
-  EXPECT_EQ(app.status(60.0), 143) << slurp(d / "err.txt");
-  const nlohmann::json r = nlohmann::json::parse(slurp(d / "r.json"), nullptr, false);
+  EXPECT_EQ(app.status(60.0), 143) << read_text(d / "err.txt");
+  const nlohmann::json r = nlohmann::json::parse(read_text(d / "r.json"), nullptr, false);
   ASSERT_TRUE(r.is_object());
   EXPECT_EQ(r["interrupted"], true);
   EXPECT_EQ(r["interrupted_by"], "SIGTERM");
-  EXPECT_EQ(slurp(d / "t.csv").back(), '\n');
+  EXPECT_EQ(read_text(d / "t.csv").back(), '\n');
   EXPECT_EQ(files_ending(d.dir, ".partial"), std::vector<std::string>{});
 }
 
@@ -132,7 +132,7 @@ TEST(SimAppSignals, ASecondSigtermEndsAtOnceAndLeavesNoFileBehind) {
             d / "out.txt", d / "err.txt");
   ASSERT_TRUE(app.started());
   // Walking (the bring-up's rows are left out): its telemetry and video frames are being written.
-  ASSERT_TRUE(wait_for_bytes(d / "t.csv.partial", 100000, 300.0)) << slurp(d / "err.txt");
+  ASSERT_TRUE(wait_for_bytes(d / "t.csv.partial", 100000, 300.0)) << read_text(d / "err.txt");
   // Two SIGTERMs, both pending before the first is handled (the process stopped meanwhile),
   // that cannot merge into one: the first to the main thread, the second to the process.
   ASSERT_TRUE(app.stop());
@@ -142,7 +142,7 @@ TEST(SimAppSignals, ASecondSigtermEndsAtOnceAndLeavesNoFileBehind) {
   // At once: without the graceful close, which would leave the files checked below (the
   // bound is only against a hang: a loaded machine schedules the exit seconds late).
   const auto t1 = std::chrono::steady_clock::now();
-  EXPECT_EQ(app.status(30.0), 143) << slurp(d / "err.txt");
+  EXPECT_EQ(app.status(30.0), 143) << read_text(d / "err.txt");
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 20.0);
   EXPECT_EQ(files_ending(d.dir, ".partial"), std::vector<std::string>{});
   for (const char* f : {"t.csv", "r.json", "v.mp4", "plots/gait_diagram.png"}) EXPECT_FALSE(fs::exists(d / f)) << f;

@@ -103,7 +103,7 @@ TEST(SimWorldOptions, TheReportSaysTheWorldTheRunUsed) {
                     d.dir, out, err, 300.0),
             0)
       << err;
-  const nlohmann::json b = nlohmann::json::parse(slurp(d / "b.json"))["world"];
+  const nlohmann::json b = nlohmann::json::parse(read_text(d / "b.json"))["world"];
   EXPECT_EQ(b["friction"], 0.55);
   EXPECT_EQ(b["mass_scale"], 1.0);  // the defaults where none was given
   EXPECT_EQ(b["payload"], nlohmann::json::parse("[1.25,0.02,-0.03]"));
@@ -116,7 +116,7 @@ TEST(SimWorldOptions, TheReportSaysTheWorldTheRunUsed) {
                     d.dir, out, err, 300.0),
             0)
       << err;
-  const nlohmann::json p = nlohmann::json::parse(slurp(d / "p.json"))["world"];
+  const nlohmann::json p = nlohmann::json::parse(read_text(d / "p.json"))["world"];
   EXPECT_TRUE(p["friction"].is_null() && p["mass_scale"].is_null() && p["payload"].is_null() && p["gravity"].is_null())
       << p.dump();
   EXPECT_EQ(p["drive_spread"], 0.0);
@@ -127,7 +127,7 @@ TEST(SimWorldOptions, TheReportSaysTheWorldTheRunUsed) {
                     d.dir, out, err),
             0)
       << err;
-  const nlohmann::json k = nlohmann::json::parse(slurp(d / "k.json"))["world"];
+  const nlohmann::json k = nlohmann::json::parse(read_text(d / "k.json"))["world"];
   EXPECT_TRUE(k["drive_spread"].is_null() && k["friction"].is_null()) << k.dump();
   EXPECT_EQ(k["start"], "bringup");
 }

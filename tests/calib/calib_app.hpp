@@ -18,24 +18,13 @@ inline fs::path temp_dir(const char* name) { return hexplorer::test::fresh_temp_
 
 inline void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
-inline std::string read(const fs::path& p) { return hexplorer::test::slurp(p); }
-
-/// Runs `exe` with `args` (scratch files in `dir`, removed after); returns its exit status
-/// (1000 + a signal that ended it, -1 if it did not start or end), its stdout followed by its
-/// stderr in `out`.
-inline int run_exe(const char* exe, const std::vector<std::string>& args, std::string& out, const fs::path& dir) {
-  std::string err;
-  const int rc = hexplorer::test::run_app(exe, args, dir, out, err);
-  out += err;
-  return rc;
-}
-
-/// hexplorer-calibrate, and hexplorer-sim.
+/// hexplorer-calibrate, and hexplorer-sim, with `args` (scratch files in `dir`, removed after):
+/// the exit status (run_app's), the standard output followed by the standard error in `out`.
 inline int run(const std::vector<std::string>& args, std::string& out, const fs::path& dir) {
-  return run_exe(HEXPLORER_CALIBRATE_EXE, args, out, dir);
+  return hexplorer::test::run_app(HEXPLORER_CALIBRATE_EXE, args, dir, out);
 }
 inline int run_sim(const std::vector<std::string>& args, std::string& out, const fs::path& dir) {
-  return run_exe(HEXPLORER_SIM_EXE, args, out, dir);
+  return hexplorer::test::run_app(HEXPLORER_SIM_EXE, args, dir, out);
 }
 
 inline const std::string kModel = std::string(HEXPLORER_SOURCE_DIR) + "/models/hexplorer.urdf";

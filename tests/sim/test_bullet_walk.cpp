@@ -29,13 +29,12 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "bullet_fixture.hpp"
 #include "hexplorer/bullet/bullet_simulation.hpp"
 #include "hexplorer/sim/walk_metrics.hpp"
 #include "shipped_model.hpp"
+#include "app_runner.hpp"
 #include "temp_files.hpp"
 
 namespace {
@@ -540,18 +539,15 @@ TEST(BulletWalk, BackAndForthWithTheSignedPeriodRetracesWithoutFallOrHalt) {
 }
 
 #ifdef HEXPLORER_SIM_APP
-/// Runs `cmd` (the app, its output to the pipe); it must exit 0, and `report` its JSON.
-void run_app_for_report(const std::string& cmd, const std::filesystem::path& report, nlohmann::json& r) {
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
+/// Runs the app with `args` (run_app, scratch files in `dir`); it must exit 0, and `report`
+/// its JSON.
+void run_app_for_report(const std::vector<std::string>& args, const std::filesystem::path& dir,
+                        const std::filesystem::path& report, nlohmann::json& r) {
   std::string out;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) out += buf;
-  const int st = pclose(p);
-  ASSERT_TRUE(WIFEXITED(st)) << out;
-  EXPECT_EQ(WEXITSTATUS(st), 0) << out;
-  std::ifstream rf(report);
-  r = nlohmann::json::parse(rf, nullptr, false);
+  const int status = hexplorer::test::run_app(HEXPLORER_SIM_APP, args, dir, out);
+  ASSERT_TRUE(status >= 0 && status < 1000) << status << "\n" << out;
+  EXPECT_EQ(status, 0) << out;
+  r = nlohmann::json::parse(hexplorer::test::read_text(report), nullptr, false);
   ASSERT_FALSE(r.is_discarded()) << "report is not JSON";
 }
 
@@ -560,12 +556,12 @@ void run_app_for_report(const std::string& cmd, const std::filesystem::path& rep
 TEST(BulletApp, HexplorerSimBackendBulletWritesTelemetryAndReport) {
   namespace fs = std::filesystem;
   const fs::path dir = hexplorer::test::fresh_temp_dir("hexplorer-bullet", "app");
-  const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --backend bullet --vx 0.01 --duration 2 --seed 3" +
-                          " --u-max 0.025 --transfer stages --step-height 0.04" +  // as config() above
-                          " --no-homing-telemetry --telemetry " + (dir / "t.csv").string() + " --report " +
-                          (dir / "r.json").string() + " --quiet 2>&1";
+  const std::vector<std::string> args{"--backend", "bullet", "--vx", "0.01", "--duration", "2", "--seed", "3",
+                                      "--u-max", "0.025", "--transfer", "stages", "--step-height", "0.04",  // as config()
+                                      "--no-homing-telemetry", "--telemetry", (dir / "t.csv").string(), "--report",
+                                      (dir / "r.json").string(), "--quiet"};
   nlohmann::json r;
-  run_app_for_report(cmd, dir / "r.json", r);
+  run_app_for_report(args, dir, dir / "r.json", r);
   if (HasFatalFailure()) return;
   EXPECT_EQ(r["backend"], "bullet");
   EXPECT_EQ(r["fell"], false);
@@ -618,13 +614,14 @@ TEST(BulletApp, ScriptedWalkWithHeadingChangeAndCombinedMotion) {
   namespace fs = std::filesystem;
   const fs::path dir = hexplorer::test::fresh_temp_dir("hexplorer-bullet", "script");
   for (int seed : {1, 2, 3}) {
-    const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --commands " + HEXPLORER_SOURCE_DIR +
-                            "/examples/scripted_walk.csv --duration 60 --seed " + std::to_string(seed) +
-                            " --u-max 0.025 --transfer stages --step-height 0.04" +  // as config() above
-                            " --report " + (dir / "r.json").string() + " --telemetry " + (dir / "t.csv").string() +
-                            " --quiet 2>&1";  // no --backend: bullet is the default
+    // No --backend: bullet is the default.
+    const std::vector<std::string> args{"--commands", std::string(HEXPLORER_SOURCE_DIR) + "/examples/scripted_walk.csv",
+                                        "--duration", "60", "--seed", std::to_string(seed),
+                                        "--u-max", "0.025", "--transfer", "stages", "--step-height", "0.04",  // as config()
+                                        "--report", (dir / "r.json").string(), "--telemetry", (dir / "t.csv").string(),
+                                        "--quiet"};
     nlohmann::json r;
-    run_app_for_report(cmd, dir / "r.json", r);
+    run_app_for_report(args, dir, dir / "r.json", r);
     if (HasFatalFailure()) return;
     EXPECT_EQ(r["backend"], "bullet");
     EXPECT_EQ(r["fell"], false) << "seed " << seed;

@@ -24,14 +24,14 @@
 #include <string>
 #include <vector>
 
-#include <sys/wait.h>
-
 #include "hexplorer/sim/body_motion.hpp"
 #include "hexplorer/plot/plot.hpp"
 #include "hexplorer/description/robot_description.hpp"
 #include "hexplorer/sim/kinematic_simulation.hpp"
 #include "hexplorer/sim/plant_simulation.hpp"
+#include "app_runner.hpp"
 #include "shipped_model.hpp"
+#include "temp_files.hpp"
 
 namespace {
 
@@ -57,14 +57,14 @@ std::string fmt_name(const char* name) { return std::string("plant_swim_foot1_")
 
 fs::path binary_dir();
 #ifdef HEXPLORER_SIM_APP
-std::string fmt_cmd(const fs::path& app, double t_inject, const fs::path& dir) {
+std::vector<std::string> fault_args(double t_inject, const fs::path& dir) {
   char t[32];
   std::snprintf(t, sizeof t, "%.2f", t_inject);
   // --on-leg-fault halt: the library's default, which the simulation above runs on (the app's
   // default, walk-on, parks the leg instead).
-  return app.string() + " --backend plant --vx 0.01 --duration " + std::to_string(t_inject + 3.0) + " --inject-fault " +
-         t + ":5:hip-encoder --on-leg-fault halt --telemetry " + (dir / "telemetry.csv").string() + " --report " +
-         (dir / "report.json").string() + " --quiet";
+  return {"--backend", "plant", "--vx", "0.01", "--duration", std::to_string(t_inject + 3.0), "--inject-fault",
+          std::string(t) + ":5:hip-encoder", "--on-leg-fault", "halt", "--telemetry", (dir / "telemetry.csv").string(),
+          "--report", (dir / "report.json").string(), "--quiet"};
 }
 #endif
 
@@ -381,24 +381,11 @@ fs::path sim_app() { return fs::path(HEXPLORER_SIM_APP); }
 #endif
 
 #ifdef HEXPLORER_SIM_APP
-/// Runs a shell command; its exit status (−1 if it did not exit normally) and stderr+stdout.
-int run(const std::string& cmd, std::string& output) {
-  output.clear();
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return -1;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p)) output += buf;
-  const int st = pclose(p);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-#endif
-
-#ifdef HEXPLORER_SIM_APP
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
+/// Runs the app with `args` (run_app, scratch files in a fresh folder); its exit status
+/// and its stdout followed by its stderr.
+int run(const std::vector<std::string>& args, std::string& output) {
+  return hexplorer::test::run_app(HEXPLORER_SIM_APP, args, hexplorer::test::fresh_temp_dir("hexplorer-plant", "app"),
+                                  output);
 }
 #endif
 
@@ -465,10 +452,9 @@ TEST(PlantFault, LegFiveHipEncoderDiesInSupportSafeHaltWithin100ms) {
   const fs::path dir = binary_dir() / "plant_fault_leg5";
   fs::create_directories(dir);
   std::string out;
-  const std::string cmdline = fmt_cmd(app, t_inject, dir);
-  const int rc = run(cmdline, out);
-  EXPECT_EQ(rc, 1) << cmdline << "\n" << out;
-  const std::string report = slurp(dir / "report.json");
+  const int rc = run(fault_args(t_inject, dir), out);
+  EXPECT_EQ(rc, 1) << out;
+  const std::string report = hexplorer::test::read_text(dir / "report.json");
   EXPECT_NE(report.find("\"halted\": true"), std::string::npos) << report;
   EXPECT_NE(report.find("\"halt_time\""), std::string::npos);
   EXPECT_NE(report.find("leg 5: encoder"), std::string::npos) << report;
@@ -535,11 +521,11 @@ TEST(PlantFault, InjectFaultSyntaxErrorsAreClear) {
   const fs::path app = sim_app();
   ASSERT_TRUE(fs::exists(app)) << app;
   std::string out;
-  EXPECT_EQ(run(app.string() + " --backend plant --duration 1 --inject-fault 1:9:estop", out), 2) << out;
+  EXPECT_EQ(run({"--backend", "plant", "--duration", "1", "--inject-fault", "1:9:estop"}, out), 2) << out;
   EXPECT_NE(out.find("not in 1..6"), std::string::npos) << out;
-  EXPECT_EQ(run(app.string() + " --backend plant --duration 1 --inject-fault 1:5:wheel", out), 2) << out;
+  EXPECT_EQ(run({"--backend", "plant", "--duration", "1", "--inject-fault", "1:5:wheel"}, out), 2) << out;
   EXPECT_NE(out.find("unknown kind 'wheel'"), std::string::npos) << out;
-  EXPECT_EQ(run(app.string() + " --backend kinematic --duration 1 --on-leg-fault sideways", out), 2) << out;
+  EXPECT_EQ(run({"--backend", "kinematic", "--duration", "1", "--on-leg-fault", "sideways"}, out), 2) << out;
   EXPECT_NE(out.find("--on-leg-fault: sideways not in {halt,walk-on}"), std::string::npos) << out;
 #endif
 }

@@ -12,8 +12,6 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -33,13 +31,6 @@ struct TempDir {
   explicit TempDir(const std::string& tag) : dir(fresh_temp_dir("hexplorer-app", tag)) {}
   fs::path operator/(const std::string& name) const { return dir / name; }
 };
-
-inline std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// The files in `dir` whose names end in `suffix`.
 inline std::vector<std::string> files_ending(const fs::path& dir, const std::string& suffix) {
@@ -130,10 +121,20 @@ inline int run_app(const std::string& exe, const std::vector<std::string>& args,
     Child c(exe, args, o, e);
     rc = c.started() ? c.status(timeout_s) : -1;
   }
-  out = slurp(o);
-  err = slurp(e);
+  out = read_text(o);
+  err = read_text(e);
   fs::remove(o);
   fs::remove(e);
+  return rc;
+}
+
+/// run_app with its standard output followed by its standard error in `out` (the tests that
+/// look for a message wherever the app printed it).
+inline int run_app(const std::string& exe, const std::vector<std::string>& args, const fs::path& scratch,
+                   std::string& out, double timeout_s = 300.0) {
+  std::string err;
+  const int rc = run_app(exe, args, scratch, out, err, timeout_s);
+  out += err;
   return rc;
 }
 

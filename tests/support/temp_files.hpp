@@ -64,9 +64,9 @@ inline std::filesystem::path fresh_temp_dir(const std::string& prefix, const std
   return d;
 }
 
-/// The file's text ("" when it cannot be read).
+/// The file's contents, byte for byte ("" when it cannot be read).
 inline std::string read_text(const std::filesystem::path& p) {
-  std::ifstream f(p);
+  std::ifstream f(p, std::ios::binary);
   std::ostringstream s;
   s << f.rdbuf();
   return s.str();
