@@ -69,6 +69,8 @@ void WalkMetricsAccumulator::add(const TelemetryRow& r) {
   }
   m_.min_support_legs = std::min(m_.min_support_legs, n_support);
   m_.min_grounded_legs = std::min(m_.min_grounded_legs, n_grounded);
+  // Without static support: fewer than 3 grounded feet, or the centre of mass not inside them.
+  if (n_grounded < 3 || !(r.ground_margin > 0.0)) m_.unsupported_time += dt;
   prev_ = r;
 }
 
@@ -101,6 +103,7 @@ std::string report_json(const WalkMetrics& m, bool fell, bool halted, double hal
   j["mean_stability_margin"] = m.mean_stability_margin;
   j["min_ground_stability_margin"] = m.min_ground_margin;
   j["min_grounded_legs"] = m.min_grounded_legs;
+  j["unsupported_time_s"] = m.unsupported_time;
   j["fell"] = fell;
   j["halted"] = halted;
   j["halt_time"] = halted ? nlohmann::json(halt_time) : nlohmann::json(nullptr);

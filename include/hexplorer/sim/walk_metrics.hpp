@@ -20,6 +20,9 @@ struct WalkMetrics {
   /// LegTelemetry::grounded): the robot's static stability, whatever its switches read.
   double min_ground_margin = 1e9;
   int min_grounded_legs = 6;
+  /// How long the grounded feet left the robot without static support: fewer than 3 of
+  /// them, or S_M ≤ 0 over them [s].
+  double unsupported_time = 0.0;
   double duration = 0.0;        ///< simulated time [s]
   // --- quality measures ---
   double max_support_slip = 0.0;   ///< worst horizontal drift of a foot in one stance [m]
