@@ -5,7 +5,8 @@ hexplorer_test(test_velocity_estimator SOURCES test_velocity_estimator.cpp LABEL
 hexplorer_test(test_position_pi SOURCES test_position_pi.cpp LABELS unit)
 hexplorer_test(test_encoder_watch SOURCES test_encoder_watch.cpp LABELS unit)
 hexplorer_test(test_body_height SOURCES test_body_height.cpp LABELS unit)
-hexplorer_test(test_ground_search SOURCES test_ground_search.cpp LABELS unit)
+hexplorer_test(test_ground_search SOURCES test_ground_search.cpp
+  LIBS hexplorer::plant hexplorer::description hexplorer::gait LABELS unit)
 hexplorer_test(test_lift_hold SOURCES test_lift_hold.cpp LABELS unit)
 hexplorer_test(test_range_guard SOURCES test_range_guard.cpp LABELS unit)
 hexplorer_test(test_control_allocations SOURCES test_control_allocations.cpp

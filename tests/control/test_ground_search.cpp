@@ -1,16 +1,20 @@
 // The ground search of a foot that should be down (leg_ground_search.hpp) and the brain's
 // support watch (brain_support_watch.hpp), rule by rule: the depth grows at the rate while
 // the switch is open and is held once it closes, never past the configured depth; a search
-// is exhausted only at that depth; a searching foot is not reported down; S_M over the feet
+// is exhausted only at that depth; a searching foot is not reported down; on five legs a foot
+// that bore load and goes light holds and counts as down for its hold; S_M over the feet
 // reported down, and a halt only once the support has been lost for the debounce.
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <string>
 
 #include "hexplorer/control/brain_support_watch.hpp"
 #include "hexplorer/control/leg_ground_search.hpp"
+#include "node_fixture.hpp"
 
 namespace hexplorer::control {
 namespace {
@@ -95,6 +99,93 @@ TEST(GroundSearch, ASearchingFootIsNotReportedDown) {
   m.config.expect_ground_contact = false;
   st.gait.phase.support = true;
   EXPECT_TRUE(reported_support(m, st, false));
+}
+
+// ------------------------------------------------- a light foot of the five-leg walk
+
+/// A walking support leg of the five-leg gait (leg `parked` out; 0: six legs), its hold 1 s.
+struct LightFootLeg {
+  LegNodeModel m;
+  LegNodeState st;
+  explicit LightFootLeg(int parked) {
+    m.config = searching();
+    m.config.light_foot_hold = 1.0;
+    m.gait.parked_leg = parked;
+    st.mode = LegMode::kWalking;
+    st.gait.phase.support = true;
+  }
+  /// One 10 ms tick of the support step's rule: the light-foot verdict, else the search.
+  bool tick(bool contact) {
+    const bool light = light_foot_step(m, st, contact, 0.01);
+    if (!light) st.search_depth = ground_search_step(m.config, st.search_depth, contact, 0.01);
+    return light;
+  }
+};
+
+TEST(LightFoot, OnFiveLegsAFootThatBoreLoadHoldsItsHeightAndCountsAsDownForTheHold) {
+  LightFootLeg leg(5);
+  for (int k = 0; k < 20; ++k) leg.tick(true);  // landed and loaded
+  for (int k = 1; k <= 100; ++k) {
+    EXPECT_TRUE(leg.tick(false)) << "tick " << k;
+    EXPECT_EQ(leg.st.search_depth, 0.0) << "tick " << k;
+    EXPECT_TRUE(reported_support(leg.m, leg.st, false)) << "tick " << k;
+  }
+  // Past the hold: it searches as on six legs, and a searching foot is not down.
+  EXPECT_FALSE(leg.tick(false));
+  EXPECT_GT(leg.st.search_depth, 0.0);
+  EXPECT_FALSE(reported_support(leg.m, leg.st, false));
+}
+
+TEST(LightFoot, EachClosingOfTheSwitchStartsTheHoldAfresh) {
+  LightFootLeg leg(2);
+  leg.tick(true);
+  for (int k = 0; k < 90; ++k) EXPECT_TRUE(leg.tick(false));
+  leg.tick(true);
+  for (int k = 0; k < 90; ++k) EXPECT_TRUE(leg.tick(false));
+  EXPECT_EQ(leg.st.search_depth, 0.0);
+}
+
+TEST(LightFoot, AFootThatHasNotBorneLoadInThisStanceSearchesAtOnce) {
+  // A late touch-down or a hole: the switch never closed since the foot came down.
+  LightFootLeg leg(5);
+  EXPECT_FALSE(leg.tick(false));
+  EXPECT_NEAR(leg.st.search_depth, 0.0002, 1e-12);
+  EXPECT_FALSE(reported_support(leg.m, leg.st, false));
+}
+
+TEST(LightFoot, OnSixLegsAnOpenSwitchSearchesAtOnce) {
+  LightFootLeg leg(0);
+  leg.tick(true);
+  EXPECT_FALSE(leg.tick(false));
+  EXPECT_NEAR(leg.st.search_depth, 0.0002, 1e-12);
+  EXPECT_FALSE(reported_support(leg.m, leg.st, false));
+}
+
+TEST(LightFoot, AHoldOfZeroSearchesAtOnceAndATransferFootIsNeverLight) {
+  LightFootLeg leg(5);
+  leg.m.config.light_foot_hold = 0.0;
+  leg.tick(true);
+  EXPECT_FALSE(leg.tick(false));
+  EXPECT_GT(leg.st.search_depth, 0.0);
+  LightFootLeg air(5);
+  air.tick(true);
+  air.st.gait.phase.support = false;  // lifted off: its switch opening is the lift
+  EXPECT_FALSE(reported_support(air.m, air.st, false));
+}
+
+TEST(LightFoot, AHoldOutsideItsRangeIsRefusedNamingTheField) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const double hold : {-0.01, 5.01, nan, 0.0, 5.0}) {
+    test::Rig rig;
+    LegNodeConfig lc;
+    lc.light_foot_hold = hold;
+    std::string why;
+    const bool ok = hold >= 0.0 && hold <= 5.0;
+    EXPECT_EQ(rig.init({}, lc, &why), ok) << hold << ": " << why;
+    if (!ok) {
+      EXPECT_NE(why.find("light_foot_hold"), std::string::npos) << why;
+    }
+  }
 }
 
 // ------------------------------------------------------------------ the brain's watch

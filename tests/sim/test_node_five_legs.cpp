@@ -9,8 +9,11 @@
 //    fall; the parked leg never touches the ground again; walking on five legs the gait
 //    keeps four legs in support (one transfer at a time, β ≥ 0.82), and a walk that loses its
 //    support ends in the brain's safe halt, not a fall; walking forward with leg 2 or 5
-//    parked it walks to the end.  (Its five-leg walk does not keep S_M > 0 yet, and covers a
-//    fifth of six legs' distance: the far feet unload when a neighbour of the gap lifts.)
+//    parked it walks to the end; the crab walks that halted when the far feet, light while a
+//    neighbour of the gap is lifted, searched for the ground walk to the end with those feet
+//    holding their height, the grounded feet leaving the body without static support for
+//    moments only.  (Its five-leg walk does not keep S_M > 0 throughout yet, and makes almost
+//    no headway with the gap ahead: docs/gait.md.)
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,6 +22,7 @@
 #include <vector>
 
 #include "hexplorer/bullet/bullet_simulation.hpp"
+#include "hexplorer/sim/walk_metrics.hpp"
 #include "hexplorer/sim/node_degraded.hpp"
 #include "hexplorer/sim/plant_simulation.hpp"
 #include "shipped_model.hpp"
@@ -181,6 +185,36 @@ TEST(NodeFiveLegs, OnBulletAForwardWalkWithLeg2Or5ParkedWalksToTheEnd) {
     ASSERT_NE(at_fault, nullptr);
     const TelemetryRow& end = r.rows.back();
     EXPECT_GT(std::hypot(end.body_x - at_fault->body_x, end.body_z - at_fault->body_z), 0.04);
+  }
+}
+
+TEST(NodeFiveLegs, OnBulletTheCrabWalksWhoseFarFeetGoLightWalkToTheEnd) {
+  // Crab 45° with leg 1 parked, 90° with leg 2, 135° with leg 3 (seed 1): with the far feet
+  // searching at once all three halted on lost support 16-22 s after the fault.  Measured with
+  // the light foot: no halt, 0.16, 0.04 and 0.17 s without static support (at most 0.37 s in
+  // 168 five-leg runs, docs/gait.md).
+  const Case cases[] = {{"crab 45, leg 1", {0.007071, 0.007071, 0.0, 0.0}, 1},
+                        {"crab 90, leg 2", {0.0, 0.01, 0.0, 0.0}, 2},
+                        {"crab 135, leg 3", {-0.007071, 0.007071, 0.0, 0.0}, 3}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    sim::SimulationOptions o;
+    o.gait = bullet::physics_gait_config();
+    o.u_max = bullet::BulletSimulationConfig{}.u_max;
+    o.faults = {hip(20.0, c.leg)};
+    const WalkRun r = walk(&bullet::make_bullet_simulation, o, c.I, 60.0);
+    EXPECT_FALSE(r.halt.halted) << r.halt.reason;
+    EXPECT_FALSE(r.fell);
+    const TelemetryRow* five = five_from(r);
+    ASSERT_NE(five, nullptr) << r.halt.reason;
+    sim::WalkMetricsAccumulator acc;
+    for (const TelemetryRow& row : r.rows) {
+      if (row.t < five->t) continue;
+      acc.add(row);
+      EXPECT_FALSE(row.legs[static_cast<std::size_t>(c.leg - 1)].contact) << "t = " << row.t;
+    }
+    EXPECT_LE(acc.result().unsupported_time, 0.4);
+    EXPECT_GE(r.rows.back().t, 60.0 - 0.02);
   }
 }
 

@@ -43,6 +43,28 @@ inline double ground_search_height_rate(double gain, double max_rate, double y_s
   return std::fmax(-max_rate, std::fmin(max_rate, vy));
 }
 
+/// A light foot of the five-leg walk.  With a leg parked, when a neighbour of the gap is in
+/// transfer the four feet down are the other neighbour and the leg beyond the lifted one —
+/// their feet on a line close to the centre of mass — and the two far feet, which together
+/// bear only W·D/L (D the centre of mass's distance from that line, L theirs), less than
+/// their switches need.  A far foot that searched would push its side up about the line and
+/// tip the body toward the gap: its load is set by D, not by how hard it pushes.  So a
+/// support foot whose switch opens after it has closed in this stance holds its height and
+/// counts as down for up to `light_foot_hold`; one that has not closed (a late touch-down, a
+/// hole) or stays open longer searches as on six legs.  True while the foot is such a light foot.
+inline bool light_foot_step(const LegNodeModel& m, LegNodeState& st, bool contact, double dt) noexcept {
+  st.light_foot = false;
+  if (contact) {
+    st.stance_loaded = true;
+    st.light_time = 0.0;
+    return false;
+  }
+  if (m.gait.parked_leg == 0 || !st.stance_loaded || st.light_time + dt > m.config.light_foot_hold + 1e-9) return false;
+  st.light_time += dt;
+  st.light_foot = true;
+  return true;
+}
+
 /// What the leg reports as its support (LegStateMsg::support): walking where it searches,
 /// whether its foot is down — its switch closed: a foot searching for the ground is not, a
 /// transfer foot not yet lifted off is; elsewhere (on a stand, or without a search) the
@@ -54,7 +76,9 @@ inline bool reported_support(const LegNodeModel& m, const LegNodeState& st, bool
   // under a light load; a parking or parked one never.
   if (st.mode == LegMode::kPaused || st.mode == LegMode::kStepping) return st.transition_down;
   if (st.mode == LegMode::kParking || st.mode == LegMode::kParked) return false;
-  return st.mode == LegMode::kWalking && ground_search_enabled(m.config) ? contact : st.gait.phase.support;
+  if (st.mode == LegMode::kWalking && ground_search_enabled(m.config))
+    return contact || (st.light_foot && st.gait.phase.support);
+  return st.gait.phase.support;
 }
 
 }  // namespace hexplorer::control::detail_node

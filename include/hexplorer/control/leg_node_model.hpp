@@ -84,6 +84,10 @@ struct LegNodeConfig {
   /// hole, not a light foot).  Values tried: docs/tuning.md.
   double contact_search_rate = 0.02;
   double contact_search_depth = 0.01;
+  /// A light foot of the five-leg walk (leg_ground_search.hpp): a support foot whose switch
+  /// opens after it has closed in this stance holds its height and counts as down for up to
+  /// this long [s] before it searches.  Range [0, 5] (0: it searches at once).
+  double light_foot_hold = 1.0;
   /// Lift hold (leg_lift_hold.hpp; walking on the ground): a leg due to lift off (φ_L past
   /// β, eq. 3.21) whose bit in the brain's lift-permit mask is clear keeps its foot in
   /// support until the bit is set, for at most `lift_hold_time` [s] and while φ_T ≤
@@ -234,6 +238,8 @@ inline bool make_leg_node_model(const LegModel& leg, const gait::LegGaitModel& g
   if (!(cfg.contact_search_depth >= 0.0 && cfg.contact_search_depth <= kMaxContactSearchDepth))
     return fail("contact_search_depth " + std::to_string(cfg.contact_search_depth) + " m outside [0, " +
                 std::to_string(kMaxContactSearchDepth) + "]");
+  if (!(cfg.light_foot_hold >= 0.0 && cfg.light_foot_hold <= 5.0))
+    return fail("light_foot_hold " + std::to_string(cfg.light_foot_hold) + " s outside [0, 5]");
   if (!(cfg.lift_hold_time >= 0.0 && cfg.lift_hold_time <= kMaxLiftHoldTime))
     return fail("lift_hold_time " + std::to_string(cfg.lift_hold_time) + " s outside [0, " +
                 std::to_string(kMaxLiftHoldTime) + "]");

@@ -101,6 +101,11 @@ struct LegNodeState : EncoderWatchState {
   /// Ground search: how far below the support height the foot's height target is [m]
   /// (LegNodeConfig::contact_search_depth; 0 outside a search).
   double search_depth = 0.0;
+  /// A light foot of the five-leg walk (leg_ground_search.hpp): whether the switch has closed
+  /// in this stance, how long it has been open since [s], and the last tick's verdict.
+  bool stance_loaded = false;
+  double light_time = 0.0;
+  bool light_foot = false;
   /// Lift hold (leg_lift_hold.hpp): the brain's last word on this leg's lift-off, whether
   /// the leg is holding past its lift-off and for how long [s], and the tally.
   bool lift_permitted = true;
