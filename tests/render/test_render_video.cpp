@@ -24,6 +24,7 @@ extern "C" {
 
 #include <Eigen/Geometry>
 
+#include "app_runner.hpp"
 #include "hexplorer/description/robot_description.hpp"
 #include "hexplorer/sim/body_motion.hpp"
 #include "hexplorer/sim/kinematic_simulation.hpp"
@@ -43,6 +44,7 @@ using hexplorer::render::Image;
 using hexplorer::render::RenderOptions;
 using hexplorer::render::Renderer;
 using hexplorer::sim::TelemetryRow;
+using hexplorer::test::run_app;
 
 constexpr int kW = 320, kH = 240, kFps = 30;
 constexpr double kSeconds = 3.0;
@@ -643,27 +645,40 @@ TEST(SnapshotTest, PngHasTheFrameSize) {
 
 #ifdef HEXPLORER_SIM_APP
 TEST(SnapshotTest, SimAppWritesVideoAndSnapshot) {
-  const std::string video = temp_path("app.mp4").string(), png = temp_path("app.png").string();
-  const std::string cmd = std::string(HEXPLORER_SIM_APP) + " --backend kinematic --vx 0.02 --duration 2" +
-                          " --size 320x240 --fps 25 --video " + video + " --snapshot 1.5:" + png + " --quiet";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const fs::path video = temp_path("app.mp4"), png = temp_path("app.png");
+  const fs::path scratch = video.parent_path();
+  const std::string app = HEXPLORER_SIM_APP;
+  std::string out;
+  ASSERT_EQ(run_app(app, {"--backend", "kinematic", "--vx", "0.02", "--duration", "2", "--size", "320x240", "--fps", "25",
+                          "--video", video.string(), "--snapshot", "1.5:" + png.string(), "--quiet"},
+                    scratch, out),
+            0)
+      << out;
   int w = 0, h = 0;
-  ASSERT_TRUE(png_size(png, w, h));
+  ASSERT_TRUE(png_size(png.string(), w, h));
   EXPECT_EQ(w, 320);
   EXPECT_EQ(h, 240);
-  const VideoProbe p = probe(video);
+  const VideoProbe p = probe(video.string());
   ASSERT_TRUE(p.error.empty()) << p.error;
   EXPECT_EQ(p.codec, AV_CODEC_ID_H264);
   EXPECT_EQ(p.width, 320);
   EXPECT_EQ(p.height, 240);
   EXPECT_EQ(p.decoded, 50);  // duration × fps
-  // A bad size and a snapshot after the end are refused.
-  EXPECT_NE(std::system((std::string(HEXPLORER_SIM_APP) + " --backend kinematic --vx 0.02 --duration 1 --size 321x240 --video " +
-                         video + " --quiet 2>/dev/null").c_str()), 0);
-  EXPECT_NE(std::system((std::string(HEXPLORER_SIM_APP) + " --backend kinematic --vx 0.02 --duration 1 --size 64x48 --snapshot 5:" +
-                         png + " --quiet 2>/dev/null").c_str()), 0);
   fs::remove(video);
   fs::remove(png);
+  // A bad size and a snapshot after the end are refused, naming the option, and leave no file.
+  EXPECT_EQ(run_app(app, {"--backend", "kinematic", "--vx", "0.02", "--duration", "1", "--size", "321x240", "--video",
+                          video.string(), "--quiet"},
+                    scratch, out),
+            2);
+  EXPECT_NE(out.find("--size"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(video));
+  EXPECT_EQ(run_app(app, {"--backend", "kinematic", "--vx", "0.02", "--duration", "1", "--size", "64x48", "--snapshot",
+                          "5:" + png.string(), "--quiet"},
+                    scratch, out),
+            2);
+  EXPECT_NE(out.find("--snapshot"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(png));
 }
 #endif
 
