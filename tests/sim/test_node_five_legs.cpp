@@ -69,6 +69,16 @@ const TelemetryRow* five_from(const WalkRun& r) {
   return nullptr;
 }
 
+/// A Bullet walk from a standing start with the physics' gait and U_max, leg `leg`'s hip
+/// encoder dead at 20 s.
+WalkRun bullet_walk(const gait::BodyInputs& cmd, int leg, double duration) {
+  sim::SimulationOptions o;
+  o.gait = bullet::physics_gait_config();
+  o.u_max = bullet::BulletSimulationConfig{}.u_max;
+  o.faults = {hip(20.0, leg)};
+  return walk(&bullet::make_bullet_simulation, o, cmd, duration);
+}
+
 struct Case {
   const char* name;
   gait::BodyInputs I;
@@ -118,11 +128,7 @@ TEST(NodeFiveLegs, OnThePlantASecondFaultOnFiveLegsHaltsNamingBothLegs) {
 }
 
 TEST(NodeFiveLegs, OnBulletTheTransitionCompletesWithoutAFallAndTheParkedFootStaysUp) {
-  sim::SimulationOptions o;
-  o.gait = bullet::physics_gait_config();
-  o.u_max = bullet::BulletSimulationConfig{}.u_max;
-  o.faults = {hip(20.0, 5)};
-  const WalkRun r = walk(&bullet::make_bullet_simulation, o, gait::BodyInputs{0.01, 0.0, 0.0, 0.0}, 40.0);
+  const WalkRun r = bullet_walk(gait::BodyInputs{0.01, 0.0, 0.0, 0.0}, 5, 40.0);
   EXPECT_FALSE(r.fell);
   const TelemetryRow* five = five_from(r);
   ASSERT_NE(five, nullptr) << r.halt.reason;
@@ -141,11 +147,7 @@ TEST(NodeFiveLegs, OnBulletTheFiveLegWalkKeepsFourLegsInSupportAndEndsInASafeHal
                         {"rotation, leg 2", {0.0, 0.0, 0.05, 0.0}, 2}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
-    sim::SimulationOptions o;
-    o.gait = bullet::physics_gait_config();
-    o.u_max = bullet::BulletSimulationConfig{}.u_max;
-    o.faults = {hip(20.0, c.leg)};
-    const WalkRun r = walk(&bullet::make_bullet_simulation, o, c.I, 60.0);
+    const WalkRun r = bullet_walk(c.I, c.leg, 60.0);
     EXPECT_FALSE(r.fell);
     const TelemetryRow* five = five_from(r);
     ASSERT_NE(five, nullptr) << r.halt.reason;
@@ -169,11 +171,7 @@ TEST(NodeFiveLegs, OnBulletAForwardWalkWithLeg2Or5ParkedWalksToTheEnd) {
   // 1-3, no halt and 0.071-0.089 m from the fault to the end (six legs: 0.40 m).
   for (int leg : {2, 5}) {
     SCOPED_TRACE("leg " + std::to_string(leg));
-    sim::SimulationOptions o;
-    o.gait = bullet::physics_gait_config();
-    o.u_max = bullet::BulletSimulationConfig{}.u_max;
-    o.faults = {hip(20.0, leg)};
-    const WalkRun r = walk(&bullet::make_bullet_simulation, o, gait::BodyInputs{0.01, 0.0, 0.0, 0.0}, 60.0);
+    const WalkRun r = bullet_walk(gait::BodyInputs{0.01, 0.0, 0.0, 0.0}, leg, 60.0);
     EXPECT_FALSE(r.halt.halted) << r.halt.reason;
     ASSERT_NE(five_from(r), nullptr);
     const TelemetryRow* at_fault = nullptr;
@@ -198,11 +196,7 @@ TEST(NodeFiveLegs, OnBulletTheCrabWalksWhoseFarFeetGoLightWalkToTheEnd) {
                         {"crab 135, leg 3", {-0.007071, 0.007071, 0.0, 0.0}, 3}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
-    sim::SimulationOptions o;
-    o.gait = bullet::physics_gait_config();
-    o.u_max = bullet::BulletSimulationConfig{}.u_max;
-    o.faults = {hip(20.0, c.leg)};
-    const WalkRun r = walk(&bullet::make_bullet_simulation, o, c.I, 60.0);
+    const WalkRun r = bullet_walk(c.I, c.leg, 60.0);
     EXPECT_FALSE(r.halt.halted) << r.halt.reason;
     EXPECT_FALSE(r.fell);
     const TelemetryRow* five = five_from(r);
