@@ -114,11 +114,10 @@ struct LightFootLeg {
     st.mode = LegMode::kWalking;
     st.gait.phase.support = true;
   }
-  /// One 10 ms tick of the support step's rule: the light-foot verdict, else the search.
+  /// One 10 ms tick of the support step's rule (support_ground_step); whether the foot is light.
   bool tick(bool contact) {
-    const bool light = light_foot_step(m, st, contact, 0.01);
-    if (!light) st.search_depth = ground_search_step(m.config, st.search_depth, contact, 0.01);
-    return light;
+    support_ground_step(m, st, contact, 0.01);
+    return st.light_foot;
   }
 };
 
@@ -180,7 +179,7 @@ TEST(LightFoot, AHoldOutsideItsRangeIsRefusedNamingTheField) {
     LegNodeConfig lc;
     lc.light_foot_hold = hold;
     std::string why;
-    const bool ok = hold >= 0.0 && hold <= 5.0;
+    const bool ok = hold >= 0.0 && hold <= kMaxLightFootHold;
     EXPECT_EQ(rig.init({}, lc, &why), ok) << hold << ": " << why;
     if (!ok) {
       EXPECT_NE(why.find("light_foot_hold"), std::string::npos) << why;

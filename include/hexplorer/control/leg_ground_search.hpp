@@ -65,6 +65,19 @@ inline bool light_foot_step(const LegNodeModel& m, LegNodeState& st, bool contac
   return true;
 }
 
+/// One tick of a foot that should be down: a light foot of the five-leg walk holds its depth,
+/// any other searches (ground_search_step).
+inline void support_ground_step(const LegNodeModel& m, LegNodeState& st, bool contact, double dt) noexcept {
+  if (!light_foot_step(m, st, contact, dt)) st.search_depth = ground_search_step(m.config, st.search_depth, contact, dt);
+}
+
+/// A stance's search and light-foot record cleared: the next support searches afresh.
+inline void clear_ground_search(LegNodeState& st) noexcept {
+  st.search_depth = 0.0;
+  st.stance_loaded = st.light_foot = false;
+  st.light_time = 0.0;
+}
+
 /// What the leg reports as its support (LegStateMsg::support): walking where it searches,
 /// whether its foot is down — its switch closed: a foot searching for the ground is not, a
 /// transfer foot not yet lifted off is; elsewhere (on a stand, or without a search) the

@@ -26,6 +26,8 @@ inline constexpr double kMaxContactSearchDepth = 0.03;
 /// down at touch-down (§3.1.3); the height loop's saturation bounds the foot anyway.
 inline constexpr double kMaxContactSearchRate = 0.05;
 
+/// The longest light-foot hold a leg node accepts (LegNodeConfig::light_foot_hold) [s].
+inline constexpr double kMaxLightFootHold = 5.0;
 /// The longest lift hold a leg node accepts (LegNodeConfig::lift_hold_time) [s].
 inline constexpr double kMaxLiftHoldTime = 1.0;
 /// The furthest into its transfer a held leg may get (LegNodeConfig::lift_hold_phase).
@@ -238,8 +240,9 @@ inline bool make_leg_node_model(const LegModel& leg, const gait::LegGaitModel& g
   if (!(cfg.contact_search_depth >= 0.0 && cfg.contact_search_depth <= kMaxContactSearchDepth))
     return fail("contact_search_depth " + std::to_string(cfg.contact_search_depth) + " m outside [0, " +
                 std::to_string(kMaxContactSearchDepth) + "]");
-  if (!(cfg.light_foot_hold >= 0.0 && cfg.light_foot_hold <= 5.0))
-    return fail("light_foot_hold " + std::to_string(cfg.light_foot_hold) + " s outside [0, 5]");
+  if (!(cfg.light_foot_hold >= 0.0 && cfg.light_foot_hold <= kMaxLightFootHold))
+    return fail("light_foot_hold " + std::to_string(cfg.light_foot_hold) + " s outside [0, " +
+                std::to_string(kMaxLightFootHold) + "]");
   if (!(cfg.lift_hold_time >= 0.0 && cfg.lift_hold_time <= kMaxLiftHoldTime))
     return fail("lift_hold_time " + std::to_string(cfg.lift_hold_time) + " s outside [0, " +
                 std::to_string(kMaxLiftHoldTime) + "]");

@@ -58,9 +58,7 @@ inline void start_walking(const LegNodeModel& m, LegNodeState& st) noexcept {
   position_pi_reset(st.ppi[1], st.q.L2);
   position_pi_reset(st.ppi[2], st.q.theta3);
   st.no_contact_time = 0.0;
-  st.search_depth = 0.0;
-  st.stance_loaded = st.light_foot = false;
-  st.light_time = 0.0;
+  clear_ground_search(st);
   st.lift_armed = st.lift_hold = st.lift_hold_expired = false;
   st.lift_hold_elapsed = 0.0;
   st.unloading = st.late_touchdown_active = false;
@@ -143,8 +141,7 @@ inline hal::LegCommands walking_support_step(const LegNodeModel& m, LegNodeState
   // Ground search (§3.2): a foot that should be down — in support, or planted on its
   // foothold before it (late touch-down) — with its switch open has the height loop's
   // target lowered by the depth searched so far; the depth is held once it is loaded.
-  if (!light_foot_step(m, st, contact, dt))
-    st.search_depth = ground_search_step(m.config, st.search_depth, contact, dt);
+  support_ground_step(m, st, contact, dt);
   if (st.search_depth > 0.0)
     st.v_LegFoot_cmd(1) = ground_search_height_rate(m.gait.height_gain, m.gait.max_height_rate,
                                                     m.gait.y_support - I.heave, st.search_depth, st.kin.p_LegFoot(1));
@@ -207,9 +204,7 @@ inline hal::LegCommands walking_transfer_step(const LegNodeModel& m, LegNodeStat
   }
   st.velocity_controlled = false;
   st.no_contact_time = 0.0;
-  st.search_depth = 0.0;  // lifted: the next support searches afresh
-  st.stance_loaded = st.light_foot = false;
-  st.light_time = 0.0;
+  clear_ground_search(st);  // lifted: the next support searches afresh
   st.transfer_target_valid = true;
   st.late_touchdown_active = false;
   JointCoords qt = st.q_target;
