@@ -154,7 +154,9 @@ bool SocketCanTransport::send(const Message& m) noexcept {
     case MessageKind::kModeChange: {
       ModeChangeMsg c{};
       if (!unpack(m, c)) return false;
-      out(can::encode(can::ModeChange{static_cast<std::uint8_t>(c.request), c.leg, static_cast<std::uint8_t>(c.reason)}, f));
+      out(can::encode(can::ModeChange{static_cast<std::uint8_t>(c.request), c.leg, static_cast<std::uint8_t>(c.reason),
+                                      static_cast<std::uint8_t>(c.tick & 0xFFu)},
+                      f));
       break;
     }
     case MessageKind::kHeartbeat: {
@@ -272,6 +274,7 @@ void SocketCanTransport::handle_from_brain(const can::MessageSpec& spec, const c
       m.request = static_cast<ModeRequest>(c.request);
       m.leg = c.leg;
       m.reason = static_cast<FaultReason>(c.reason);
+      m.tick = unwrap_tick8(c.tick, rx_broadcast_tick_);
       deliver_to_local_legs(pack(kBrainEndpoint, kAllLegs, m));
       return;
     }

@@ -99,7 +99,8 @@ TEST(CanGolden, FaultLeg5) {
 }
 
 TEST(CanGolden, BrainMessages) {
-  EXPECT_EQ(encoded(ModeChange{2, 5, 10}), make(0x030, {0x02, 0x05, 0x0A}));  // halt, leg 5, leg silent
+  // halt, leg 5, leg silent, the next broadcast tick 0x12A (its low 8 bits)
+  EXPECT_EQ(encoded(ModeChange{2, 5, 10, 0x2A}), make(0x030, {0x02, 0x05, 0x0A, 0x2A}));
   EXPECT_EQ(encoded(SendUpdate{3, kAllLegsTarget}), make(0x180, {0x03, 0x07, 0x3F}));  // every leg may lift
   EXPECT_EQ(encoded(SendUpdate{3, kAllLegsTarget, 0x2D}), make(0x180, {0x03, 0x07, 0x2D}));  // legs 2, 5 hold
   EXPECT_EQ(encoded(HomeCommand{4}), make(0x300, {0x04}));
@@ -284,9 +285,12 @@ TEST(CanRange, EnumsOutsideTheirSetAreErrors) {
   EXPECT_EQ(decode(make(0x021, {0x0D, 0x00, 0, 0, 0, 0, 0, 0}), fault), Status::kBadValue);  // reason 13
   EXPECT_EQ(decode(make(0x021, {0x00, 0x03, 0, 0, 0, 0, 0, 0}), fault), Status::kBadValue);  // joint 3
   ModeChange mc;
-  EXPECT_EQ(decode(make(0x030, {0x07, 0x00, 0x00}), mc), Status::kBadValue);
-  EXPECT_EQ(decode(make(0x030, {0x06, 0x05, 0x00}), mc), Status::kOk);  // park leg 5
+  EXPECT_EQ(decode(make(0x030, {0x07, 0x00, 0x00, 0x00}), mc), Status::kBadValue);
+  EXPECT_EQ(decode(make(0x030, {0x06, 0x05, 0x00, 0xFF}), mc), Status::kOk);  // park leg 5
   EXPECT_EQ(mc.request, 6);
+  EXPECT_EQ(mc.tick, 0xFF);
+  // the 3-byte frame without the tick is not this protocol's
+  EXPECT_EQ(decode(make(0x030, {0x06, 0x05, 0x00}), mc), Status::kBadLength);
 }
 
 TEST(CanRange, PhaseWrapsModulo4096CyclesAndUnwraps) {
@@ -469,7 +473,7 @@ TEST(CanRealTime, EveryMessageEncodesAndDecodesWithoutAllocating) {
     both_ways(es, es2);
     Fault fa{leg, 3, 1, 5, 0.25f, 1.5, 0}, fa2;
     both_ways(fa, fa2);
-    ModeChange mc{2, leg, 3}, mc2;
+    ModeChange mc{2, leg, 3, tick}, mc2;
     both_ways(mc, mc2);
     IoCommand ic{leg, {0.1, -0.2, 0.3}, false, false, tick}, ic2;
     both_ways(ic, ic2);

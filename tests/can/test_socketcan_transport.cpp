@@ -184,7 +184,7 @@ TEST(SocketCanTransport, EveryMessageCrossesTheBus) {
   EXPECT_EQ(fk2.reason, FaultReason::kKinematics);
   EXPECT_EQ(fk2.detail, FaultDetail::kIkJointLimit);  // the FAULT frame carries the detail
 
-  ModeChangeMsg mc{ModeRequest::kHalt, 5, FaultReason::kEncoder};
+  ModeChangeMsg mc{ModeRequest::kHalt, 5, FaultReason::kEncoder, 301};
   ASSERT_TRUE(send_message(*brain, kBrainEndpoint, kAllLegs, mc));
   for (int leg = 1; leg <= 6; ++leg) {
     ModeChangeMsg m2{};
@@ -192,6 +192,9 @@ TEST(SocketCanTransport, EveryMessageCrossesTheBus) {
     EXPECT_EQ(m2.request, ModeRequest::kHalt);
     EXPECT_EQ(m2.leg, 5);
     EXPECT_EQ(m2.reason, FaultReason::kEncoder);
+    // unwrapped next to the last broadcast the legs had: they count this brain's ticks from
+    // 44 (above), so its next tick, 301, is their 45
+    EXPECT_EQ(m2.tick, 45u);
   }
   HeartbeatMsg bh{65537, kBrainEndpoint, 4, FaultReason::kNone};
   ASSERT_TRUE(send_message(*brain, kBrainEndpoint, kAllLegs, bh));
@@ -276,6 +279,12 @@ TEST(SocketCanTransport, BroadcastTicksAndPhaseUnwrapOnTheLegSide) {
     EXPECT_EQ(b.tick, tick);
     EXPECT_NEAR(b.phi, g.phi, 1e-6) << "tick " << tick;
   }
+  // a mode change's tick (the next broadcast's) unwraps next to the last broadcast, 262
+  ModeChangeMsg pause{ModeRequest::kPause, 5, FaultReason::kNone, 263};
+  ASSERT_TRUE(send_message(*brain, kBrainEndpoint, kAllLegs, pause));
+  ModeChangeMsg back{};
+  ASSERT_TRUE(receive_message(*legs, leg_endpoint(1), back));
+  EXPECT_EQ(back.tick, 263u);
 }
 
 TEST(SocketCanTransport, LostPartsAndCorruptFramesAreDroppedAndCounted) {

@@ -132,6 +132,15 @@ TEST(FiveLegTransition, ASecondFaultOnFiveLegsHaltsNamingBothLegs) {
   }, 1.0));
 }
 
+GaitBroadcastMsg broadcast_with_tick(std::uint32_t tick) {
+  GaitBroadcastMsg b{};
+  b.beta = 0.7;
+  b.dt = 0.1;
+  b.direction = 1;
+  b.tick = tick;
+  return b;
+}
+
 // A faulty leg pauses on the brain's order with a broadcast still queued from before the
 // brain heard of its fault: that broadcast must not start it walking (a leg walking alone on
 // the six-leg gait gets no broadcast while the others step, and halts on the brain's timeout).
@@ -147,15 +156,11 @@ TEST(FiveLegTransition, APausedFaultyLegIgnoresTheBroadcastsQueuedWhileItWasFaul
   st.q = m.q_start;
   ASSERT_TRUE(forward_kinematics(m.geometry, st.q, st.kin, m.config.fk).converged());
   InProcessTransport tx;
-  GaitBroadcastMsg b{};
-  b.beta = 0.7;
-  b.dt = 0.1;
-  b.direction = 1;
-  b.tick = 42;
-  ASSERT_TRUE(send_message(tx, kBrainEndpoint, kAllLegs, b));
+  ASSERT_TRUE(send_message(tx, kBrainEndpoint, kAllLegs, broadcast_with_tick(42)));
   ModeChangeMsg pause{};
   pause.request = ModeRequest::kPause;
   pause.leg = 3;
+  pause.tick = 43;
   ASSERT_TRUE(send_message(tx, kBrainEndpoint, kAllLegs, pause));
   detail_node::faulted_messages(m, st, tx);
   ASSERT_EQ(st.mode, LegMode::kPaused);
@@ -163,6 +168,54 @@ TEST(FiveLegTransition, APausedFaultyLegIgnoresTheBroadcastsQueuedWhileItWasFaul
   hal::LegCommands extra{};
   detail_node::handle_messages(m, st, s, tx, extra);
   EXPECT_EQ(st.mode, LegMode::kPaused);
+  // one sent before the pause but read after it
+  ASSERT_TRUE(send_message(tx, kBrainEndpoint, kAllLegs, broadcast_with_tick(42)));
+  detail_node::handle_messages(m, st, s, tx, extra);
+  EXPECT_EQ(st.mode, LegMode::kPaused);
+}
+
+// A broadcast sent just before the pause can be read after it (a bus orders frames per kind
+// only; in one leg tick the mode changes are read first).  Walking on it would start the
+// paused leg on the six-leg gait in the middle of the transition.
+TEST(FiveLegTransition, APausedLegWalksOnNoBroadcastSentBeforeThePause) {
+  Rig rig;
+  std::string why;
+  ASSERT_TRUE(walking_rig(rig, LegFaultPolicy::kWalkOn, &why)) << why;
+  const std::uint32_t next = rig.brain.gait.tick;  // the tick the brain broadcasts next
+  for (LegNumber n : kLegNumbers) {
+    SCOPED_TRACE(n.value());
+    const LegNodeModel& m = rig.leg_models[n.slot().index()];
+    LegNodeState st = rig.leg(n).state();
+    ASSERT_EQ(st.mode, LegMode::kWalking);
+    hal::LegSensors s{};
+    hal::LegCommands extra{};
+    InProcessTransport tx;
+    // the pause and the broadcast before it, read in one tick
+    ASSERT_TRUE(send_message(tx, kBrainEndpoint, kAllLegs, broadcast_with_tick(next - 1)));
+    ASSERT_TRUE(send_message(tx, kBrainEndpoint, kAllLegs, ModeChangeMsg{ModeRequest::kPause, 5, FaultReason::kNone, next}));
+    detail_node::handle_messages(m, st, s, tx, extra);
+    EXPECT_EQ(st.mode, LegMode::kPaused);
+    // an older one read a tick later
+    ASSERT_TRUE(send_message(tx, kBrainEndpoint, kAllLegs, broadcast_with_tick(next - 3)));
+    detail_node::handle_messages(m, st, s, tx, extra);
+    EXPECT_EQ(st.mode, LegMode::kPaused);
+    // the walk on five resumes with the next tick
+    ASSERT_TRUE(send_message(tx, kBrainEndpoint, kAllLegs, broadcast_with_tick(next)));
+    detail_node::handle_messages(m, st, s, tx, extra);
+    EXPECT_EQ(st.mode, LegMode::kWalking);
+  }
+}
+
+TEST(FiveLegTransition, ThePauseTicksCompareAcrossTheWrap) {
+  LegNodeState st;
+  st.mode = LegMode::kParked;
+  st.pause_tick = 2;  // the brain's tick wrapped just before the pause
+  EXPECT_TRUE(detail_node::stale_broadcast(st, broadcast_with_tick(0xFFFFFFFFu)));
+  EXPECT_TRUE(detail_node::stale_broadcast(st, broadcast_with_tick(1)));
+  EXPECT_FALSE(detail_node::stale_broadcast(st, broadcast_with_tick(2)));
+  EXPECT_FALSE(detail_node::stale_broadcast(st, broadcast_with_tick(3)));
+  st.mode = LegMode::kWalking;  // outside the transition no broadcast is stale
+  EXPECT_FALSE(detail_node::stale_broadcast(st, broadcast_with_tick(1)));
 }
 
 TEST(FiveLegTransition, OnlyADeadHipEncoderLeavesTheLegAbleToLift) {

@@ -74,6 +74,7 @@ inline constexpr SignalSpec kModeChange[] = {
     {"request", 0, 8, false, K::kEnum, 1, 0, 0, 6, false, ""},  // control::ModeRequest
     {"leg", 8, 8, false, K::kEnum, 1, 0, 0, 6, false, ""},
     {"reason", 16, 8, false, K::kEnum, 1, 0, 0, 12, false, ""},
+    {"tick", 24, 8, false, K::kEnum, 1, 0, 0, 255, false, ""},  // the next broadcast's, low 8 bits
 };
 // Remote leg I/O (hexplorer/can/can_leg_io.hpp): a host running the leg nodes drives dumb leg boards.
 // IO_CMD's node is the ADDRESSED board (the host sends it); the others are the board's.
@@ -178,7 +179,7 @@ constexpr std::uint8_t count(const SignalSpec (&)[N]) noexcept { return static_c
 inline constexpr std::array<MessageSpec, kNumMessages> kMessages{{
     {MessageId::kEStop, "ESTOP", 0x010, 1, 6, 1, 0, 0, signals::kEStop, signals::count(signals::kEStop)},
     {MessageId::kFault, "FAULT", 0x020, 1, 6, 8, 0, 0, signals::kFault, signals::count(signals::kFault)},
-    {MessageId::kModeChange, "MODE_CHANGE", 0x030, 0, 0, 3, 0, 0, signals::kModeChange,
+    {MessageId::kModeChange, "MODE_CHANGE", 0x030, 0, 0, 4, 0, 0, signals::kModeChange,
      signals::count(signals::kModeChange)},
     // remote leg I/O: rate 0 in the walking budget — it replaces the gait traffic (a host
     // runs the nodes); its own budget is io_bits_per_second(), at the leg nodes' 100 Hz
@@ -307,8 +308,9 @@ struct Fault {
   std::uint8_t detail = 0;  ///< which computation failed (control::FaultDetail), for kKinematics
 };
 /// MODE_CHANGE (brain → legs): stand/walk/halt/E-stop reset, the five-leg transition's
-/// pause/step/park; the leg at fault (or to step, to park) and why.
-struct ModeChange { std::uint8_t request = 0, leg = 0, reason = 0; };
+/// pause/step/park; the leg at fault (or to step, to park) and why; the low 8 bits of the
+/// gait tick the brain broadcasts next (a leg in the transition takes no older broadcast).
+struct ModeChange { std::uint8_t request = 0, leg = 0, reason = 0, tick = 0; };
 /// GAIT_INPUT (brain → legs, 10 Hz): the filtered input I (eq. 3.1), horizontal part.
 struct GaitInput { std::uint8_t tick = 0; double vx = 0, vz = 0, wy = 0; };
 /// GAIT_PHASE (brain → legs, 10 Hz): φ (Q20, wraps modulo 4096 cycles), β (3.12), the sign.
@@ -415,7 +417,7 @@ inline Status decode(const Frame& f, Fault& m) noexcept {
 }
 
 inline Status encode(const ModeChange& m, Frame& f) noexcept {
-  const double v[] = {detail::u(m.request), detail::u(m.leg), detail::u(m.reason)};
+  const double v[] = {detail::u(m.request), detail::u(m.leg), detail::u(m.reason), detail::u(m.tick)};
   return encode_values(spec(MessageId::kModeChange), kBrainNode, v, f);
 }
 inline Status decode(const Frame& f, ModeChange& m) noexcept {
@@ -423,7 +425,8 @@ inline Status decode(const Frame& f, ModeChange& m) noexcept {
   std::uint8_t node = 0;
   const Status s = detail::decode_as(MessageId::kModeChange, f, node, v);
   if (s != Status::kOk) return s;
-  m = {detail::to<std::uint8_t>(v[0]), detail::to<std::uint8_t>(v[1]), detail::to<std::uint8_t>(v[2])};
+  m = {detail::to<std::uint8_t>(v[0]), detail::to<std::uint8_t>(v[1]), detail::to<std::uint8_t>(v[2]),
+       detail::to<std::uint8_t>(v[3])};
   return s;
 }
 

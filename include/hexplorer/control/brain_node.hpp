@@ -246,6 +246,7 @@ inline void send_halt(BrainNodeState& st, Transport& tx) noexcept {
   mc.request = ModeRequest::kHalt;
   mc.leg = static_cast<std::uint8_t>(st.halt.leg);
   mc.reason = st.halt.reason;
+  mc.tick = st.gait.tick;
   send_message(tx, kBrainEndpoint, kAllLegs, mc);
   st.t_halt_sent = st.now;
 }
@@ -313,6 +314,7 @@ inline void send_transition(BrainNodeState& st, Transport& tx, ModeRequest reque
   mc.request = request;
   mc.leg = static_cast<std::uint8_t>(leg);
   mc.reason = FaultReason::kNone;
+  mc.tick = st.gait.tick;
   send_message(tx, kBrainEndpoint, kAllLegs, mc);
   st.t_request = st.now;
 }
@@ -543,6 +545,7 @@ inline void send_home(BrainNodeState& st, Transport& tx) noexcept {
 inline void send_stand(BrainNodeState& st, Transport& tx) noexcept {
   ModeChangeMsg mc{};
   mc.request = ModeRequest::kStand;
+  mc.tick = st.gait.tick;
   send_message(tx, kBrainEndpoint, kAllLegs, mc);
   SendUpdateMsg su{};
   su.tick = static_cast<std::uint32_t>(st.ticks);

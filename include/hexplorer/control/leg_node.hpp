@@ -129,7 +129,7 @@ inline void handle_messages(const LegNodeModel& m, LegNodeState& st, const hal::
     b = x;  // only the newest matters
     have = true;
   }
-  if (!have) return;
+  if (!have || stale_broadcast(st, b)) return;
   st.last_alpha = b.alpha;
   // A paused leg walks on with the broadcast (the five-leg gait: LegNode picks the model).
   if (st.mode == LegMode::kReady || st.mode == LegMode::kPaused) start_walking(m, st);

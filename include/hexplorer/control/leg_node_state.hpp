@@ -124,6 +124,7 @@ struct LegNodeState : EncoderWatchState {
   double last_alpha = 0.0;  ///< α of the last broadcast [rad]
   int parked_leg = 0;       ///< the leg the gait walks without (0: six legs); picks the model (LegNode)
   int parked_sense = 1;     ///< the five-leg ring's sense σ for that leg
+  std::uint32_t pause_tick = 0;  ///< the pause's ModeChangeMsg::tick: older broadcasts are stale
   bool transition_down = false;  ///< paused or stepping: the foot is down, braked
   double transition_contact_time = 0.0;  ///< how long its contact switch has been closed [s]
   Vec3<double> transition_from = Vec3<double>::Zero(), transition_via = Vec3<double>::Zero(),

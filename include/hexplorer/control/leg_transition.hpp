@@ -67,9 +67,11 @@ inline void reset_position_loops(LegNodeState& st) noexcept {
 /// Whether this leg is the faulty one of the transition: its hip gets no duty.
 inline bool hip_dead(const LegNodeModel& m, const LegNodeState& st) noexcept { return st.parked_leg == m.index; }
 
-/// A walking leg (or the faulty one, FAULTED) told to pause for faulty leg `g` (1..6).
-inline void start_pause(const LegNodeModel& m, LegNodeState& st, int g) noexcept {
+/// A walking leg (or the faulty one, FAULTED) told to pause for faulty leg `g` (1..6) by a
+/// request whose next broadcast is `tick`.
+inline void start_pause(const LegNodeModel& m, LegNodeState& st, int g, std::uint32_t tick) noexcept {
   st.parked_leg = g;
+  st.pause_tick = tick;
   st.parked_sense = gait::five_leg_ring_sense(st.last_alpha, g);
   const bool faulty = g == m.index;
   const bool down = st.motion.support && (st.velocity_controlled || !st.transfer_target_valid);
@@ -109,6 +111,14 @@ inline Vec2<double> five_leg_start_foothold(const LegNodeModel& m, const LegNode
   const double phi_S = phi_L <= beta ? phi_L / beta : 1.0;
   const double f = 0.1 + 0.8 * phi_S;
   return c + uh * (-back.distance + f * (back.distance + fwd.distance));
+}
+
+/// A broadcast sent before the pause (its tick earlier than the pause's; the difference read
+/// modulo 2³², as the ticks wrap): a leg in the transition walks on none.  A bus orders frames
+/// per kind only, so one sent before the pause can reach the leg after it, and would start a
+/// paused leg — the faulty one too — walking on the six-leg gait.
+inline bool stale_broadcast(const LegNodeState& st, const GaitBroadcastMsg& b) noexcept {
+  return transition_mode(st.mode) && static_cast<std::int32_t>(b.tick - st.pause_tick) < 0;
 }
 
 /// A paused leg told to step onto its five-leg start foothold.
@@ -222,7 +232,7 @@ inline void transition_request(const LegNodeModel& m, LegNodeState& st, const Mo
   if (g < 1 || g > 6) return;
   switch (mc.request) {
     case ModeRequest::kPause:
-      if (st.mode == LegMode::kWalking) start_pause(m, st, g);
+      if (st.mode == LegMode::kWalking) start_pause(m, st, g, mc.tick);
       break;
     case ModeRequest::kStep:
       if (g == m.index && st.mode == LegMode::kPaused && st.transition_down && !hip_dead(m, st)) start_step(m, st);
@@ -246,14 +256,8 @@ inline void faulted_messages(const LegNodeModel& m, LegNodeState& st, Transport&
     if (!receive_message(tx, me, mc)) break;
     if (mc.leg != m.index) continue;
     if (mc.request == ModeRequest::kPause) {
-      start_pause(m, st, m.index);
-      // The broadcasts queued while it was FAULTED were sent before the brain heard of the
-      // fault (it broadcasts none while the gait is paused): dropped, or the first would
-      // start this paused leg walking on the six-leg gait alone.
-      for (int j = 0; j < kMaxDrain; ++j) {
-        GaitBroadcastMsg b{};
-        if (!receive_message(tx, me, b)) break;
-      }
+      // The broadcasts queued while it was FAULTED were sent before the pause: stale.
+      start_pause(m, st, m.index, mc.tick);
       return;
     }
     if (mc.request == ModeRequest::kPark) {

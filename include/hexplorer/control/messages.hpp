@@ -222,6 +222,9 @@ struct ModeChangeMsg {
   ModeRequest request;
   std::uint8_t leg;     ///< the leg at fault when halting (0: none)
   FaultReason reason;   ///< why, when halting
+  /// The gait tick of the brain's next broadcast: a broadcast with an earlier tick was sent
+  /// before this request, and a leg in the five-leg transition walks on none of those.
+  std::uint32_t tick = 0;
 };
 
 // ------------------------------------------------------------------ legs → brain
