@@ -8,7 +8,8 @@
 //    are dropped and counted;
 //  - the robot on the plant (body on a stand) homes, stands and walks with the brain and
 //    the six leg nodes exchanging only real frames, and a candump log of the session
-//    decodes frame by frame.
+//    decodes frame by frame;
+//  - a dead hip encoder parks its leg and the robot walks on five legs over real frames.
 //
 // SocketCanTransportUnwrap runs anywhere (ctest SocketCanHost-like entry).
 #include "allocation_counter.hpp"  // first: it switches Eigen's no-malloc check on
@@ -341,6 +342,7 @@ struct CanRig {
   BrainNodeState& brain = runtime.brain();
   gait::BodyInputs input{};
   hal::Time t{};
+  LegFaultPolicy on_leg_fault = LegFaultPolicy::kHalt;  ///< the brain's, set before init
 
   bool init(std::string* why) {
     brain_tx = open_transport(can::kBrainOnly);
@@ -357,6 +359,7 @@ struct CanRig {
     RobotRuntimeConfig rc;
     rc.transport = legs_tx.get();
     rc.brain_transport = brain_tx.get();
+    rc.brain.on_leg_fault = on_leg_fault;
     rc.hardware = [this](LegSlot slot) { return std::make_unique<plant::PlantLegHardware>(*plant, slot); };
     rc.feedforward = [this](LegSlot slot) { return test::plant_feedforward(*plant, slot); };
     if (!runtime.init(robot, gait, rc, why)) return false;
@@ -519,6 +522,45 @@ struct FaultInjector {
     return can::FrameFault::kCorrupt;
   }
 };
+
+// The five-leg transition over real frames (docs/can-protocol.md, "The five-leg transition on
+// the bus"): the brain's pause, steps and park are MODE_CHANGE frames, the legs' progress their
+// STATE replies, and the walk on five the ordinary gait frames.  Crab-wise, so the hip moves
+// in every stroke and its dead encoder is told within one.
+TEST(SocketCanTransport, ADeadHipEncoderParksItsLegAndTheRobotWalksOnFiveOverRealFrames) {
+  CanRig rig;
+  rig.on_leg_fault = LegFaultPolicy::kWalkOn;
+  std::string why;
+  ASSERT_TRUE(rig.init(&why)) << why;
+  rig.input = gait::BodyInputs{0.007, 0.007, 0.0, 0.0};
+  brain_node_request_home(rig.brain);
+  brain_node_request_walk(rig.brain);
+  ASSERT_TRUE(rig.run_until([&] { return rig.brain.mode == BrainMode::kWalking || rig.brain.mode == BrainMode::kHalted; },
+                            300.0));
+  ASSERT_EQ(rig.brain.mode, BrainMode::kWalking) << describe_halt(rig.brain.halt);
+  rig.run_until([] { return false; }, 5.0);
+  const LegNumber g(5);
+  rig.plant->inject_encoder_stuck(g.slot(), hal::Joint::kHip, true);
+  ASSERT_TRUE(rig.run_until([&] { return rig.brain.five_legs || rig.brain.mode == BrainMode::kHalted; }, 60.0))
+      << to_string(rig.brain.mode);
+  ASSERT_TRUE(rig.brain.five_legs) << describe_halt(rig.brain.halt);
+  EXPECT_EQ(rig.brain.parked_leg, 5);
+  const double phi0 = rig.brain.gait.phi;
+  ASSERT_FALSE(rig.run_until([&] { return rig.brain.mode != BrainMode::kWalking; }, 10.0)) << describe_halt(rig.brain.halt);
+  EXPECT_GT(rig.brain.gait.phi - phi0, 0.5) << "half a cycle of the five-leg gait in 10 s";
+  for (LegNumber n : kLegNumbers) {
+    const LegNodeState& st = rig.legs[n.slot().index()]->state();
+    if (n == g) {
+      EXPECT_EQ(st.mode, LegMode::kParked);
+      continue;
+    }
+    EXPECT_EQ(st.mode, LegMode::kWalking) << "leg " << n.value();
+    EXPECT_EQ(rig.legs[n.slot().index()]->active_model().gait.parked_leg, 5) << "leg " << n.value();
+  }
+  const auto& bs = rig.brain_tx->statistics();
+  const auto& ls = rig.legs_tx->statistics();
+  EXPECT_EQ(bs.decode_failures + ls.decode_failures + bs.incomplete + ls.incomplete, 0u);
+}
 
 // Faults and bad input: with 1 % of the frames dropped, duplicated or corrupted,
 // the robot keeps walking or halts safely with a reason — never a hang (the brain ends in
