@@ -1,4 +1,4 @@
-// Leg faults other than the encoder's, end to end on the plant rig (brain + six leg nodes,
+// Leg faults other than the encoder watch's, end to end on the plant rig (brain + six leg nodes,
 // legs swimming): the leg detects the fault, reports it with its reason, the brain halts
 // the robot and every motor brakes.
 //  - contact lost in support (with `expect_ground_contact`: the ground is emulated by a
@@ -8,15 +8,20 @@
 //    before their searches run out;
 //  - kinematics: the joint readings stop assembling (a burst of spurious encoder counts:
 //    Newton does not converge), a transfer target beyond a joint limit and one outside the
-//    workspace (a heave the clearance height cannot take), a non-finite target.
+//    workspace (a heave the clearance height cannot take), a non-finite target;
+//  - limit switches: the joint's fault with its count at the switch, the encoder's with the
+//    count away from it (a live hip run onto its switch on a frozen count halts as the hip's
+//    encoder, not walked on).
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
+#include <string>
 #include <utility>
 
 #include "fault_rig.hpp"
@@ -169,6 +174,94 @@ TEST(FaultPaths, ImpossibleJointReadingsAreAKinematicsFault) {
   std::printf("L1 count burst on leg 2: %s (%s, %.1f mm beyond the range), all braked %.0f ms later\n",
               to_string(rig.brain.halt.reason), to_string(rig.brain.halt.detail), 1e3 * rig.brain.halt.value,
               1e3 * (t_braked - t0));
+}
+
+// ------------------------------------------------------------------ limit switches
+
+// A limit switch sits at its joint's range end.  Reached with the count there, the joint ran
+// onto it (a limit-switch fault); reached with the count away from it, the count is wrong
+// (a frozen or slipped encoder whose live joint ran on: an encoder fault of that joint, the
+// distance as its figure).
+TEST(FaultPaths, ALimitSwitchIsTheJointsFaultOrTheEncodersByWhereTheCountIs) {
+  Rig rig;
+  ASSERT_TRUE(test::walking(rig));
+  const LegNodeModel& m = rig.leg_models[2];
+  const std::array<double, 3> lo = joint_lower_limits(m.geometry), hi = joint_upper_limits(m.geometry);
+  const std::array<double, 3>& tol = m.config.switch_count_tolerance;
+  struct Case {
+    std::uint8_t bits;
+    std::uint8_t joint;
+    double at;      ///< the count's value
+    bool encoder;   ///< the encoder's fault, else the switch's
+  };
+  const Case cases[] = {
+      {kSwitchHipOver, 2, hi[2] - 0.5 * tol[2], false},  {kSwitchHipOver, 2, hi[2] - 2.0 * tol[2], true},
+      {kSwitchHipUnder, 2, lo[2] + 0.5 * tol[2], false}, {kSwitchHipUnder, 2, lo[2] + 2.0 * tol[2], true},
+      {kSwitchHipOver, 2, lo[2], true},  // the count at the other end
+      {kSwitchL1Under, 0, lo[0] + 0.5 * tol[0], false},  {kSwitchL1Under, 0, lo[0] + 2.0 * tol[0], true},
+      {kSwitchL2Under, 1, lo[1] + 0.5 * tol[1], false},  {kSwitchL2Under, 1, lo[1] + 2.0 * tol[1], true},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(::testing::Message() << "switches " << int(c.bits) << ", count " << c.at);
+    LegNodeState st = rig.leg(LegNumber(3)).state();
+    ASSERT_EQ(st.mode, LegMode::kWalking);
+    double* q[3] = {&st.q.L1, &st.q.L2, &st.q.theta3};
+    *q[c.joint] = c.at;
+    InProcessTransport tx;
+    detail_node::limit_switch_fault(m, st, tx, c.bits);
+    ASSERT_EQ(st.mode, LegMode::kFaulted);
+    EXPECT_EQ(st.fault_joint, c.joint);
+    if (c.encoder) {
+      EXPECT_EQ(st.fault, FaultReason::kEncoder);
+      EXPECT_EQ(st.fault_detail, FaultDetail::kCountAwayFromSwitch);
+      const double end = c.bits == kSwitchHipOver ? hi[2] : lo[c.joint];
+      EXPECT_DOUBLE_EQ(st.fault_value, std::fabs(c.at - end));
+    } else {
+      EXPECT_EQ(st.fault, FaultReason::kLimitSwitch);
+    }
+  }
+}
+
+TEST(FaultPaths, ASwitchCountToleranceNotFiniteAndPositiveIsRefusedNamingTheJoint) {
+  const double nan = std::nan("");
+  for (std::size_t j = 0; j < 3; ++j)
+    for (double bad : {0.0, -1e-3, nan, std::numeric_limits<double>::infinity()}) {
+      Rig rig;
+      LegNodeConfig lc;
+      lc.switch_count_tolerance[j] = bad;
+      std::string why;
+      EXPECT_FALSE(rig.init({}, lc, &why)) << j << ": " << bad;
+      EXPECT_NE(why.find("switch_count_tolerance of " + std::string(kJointNames[j])), std::string::npos) << why;
+    }
+  Rig rig;
+  LegNodeConfig lc;
+  lc.switch_count_tolerance = {1e-6, 0.04, 1.0};
+  std::string why;
+  EXPECT_TRUE(rig.init({}, lc, &why)) << why;
+}
+
+// The five-leg walk's case: a dead hip encoder whose live hip runs onto its switch before
+// the encoder watch tells it (in a heavy world on Bullet the watch's load allowance lets a
+// slowly driven hip go on for seconds).  Told as the hip's encoder, not as a limit switch —
+// and halted, not walked on: the hip stands at its range's end.
+TEST(FaultPaths, AHipRunOntoItsSwitchWithItsCountFrozenHaltsAsTheHipEncoder) {
+  Rig rig;
+  rig.brain_config.on_leg_fault = LegFaultPolicy::kWalkOn;
+  bool at_switch = false;
+  rig.make_hardware = [&](plant::Plant& p, LegSlot slot) -> std::unique_ptr<hal::LegHardware> {
+    return std::make_unique<SensorHook>(p, slot, [&](LegSlot k, hal::LegSensors& s) {
+      if (at_switch && k == LegNumber(3).slot()) s.hip_over_travel = true;
+    });
+  };
+  ASSERT_TRUE(test::walking(rig));
+  ASSERT_TRUE(test::walks_on(rig, 2.0));
+  rig.plant->inject_encoder_stuck(LegNumber(3).slot(), hal::Joint::kHip, true);
+  at_switch = true;  // mid-range, the frozen count is far from the over-travel switch
+  ASSERT_GE(run_until_all_braked(rig, 1.0), 0.0);
+  expect_halted_by(rig, LegNumber(3), FaultReason::kEncoder, FaultDetail::kCountAwayFromSwitch);
+  EXPECT_EQ(rig.brain.halt.joint, 2);
+  EXPECT_EQ(rig.brain.parked_leg, 0) << "not walked on";
+  std::printf("%s\n", rig.runtime.halt_reason().c_str());
 }
 
 // The Newton backstop: a walking leg whose warm start has been corrupted (NaN natural

@@ -219,12 +219,15 @@ TEST(FiveLegTransition, ThePauseTicksCompareAcrossTheWrap) {
 }
 
 TEST(FiveLegTransition, OnlyADeadHipEncoderLeavesTheLegAbleToLift) {
-  EXPECT_TRUE(liftable_fault(FaultReason::kEncoder, 2));
-  EXPECT_FALSE(liftable_fault(FaultReason::kEncoder, 0));
-  EXPECT_FALSE(liftable_fault(FaultReason::kEncoder, 1));
-  EXPECT_FALSE(liftable_fault(FaultReason::kEStopLatched, kNoJoint));
-  EXPECT_FALSE(liftable_fault(FaultReason::kLimitSwitch, 2));
-  EXPECT_FALSE(liftable_fault(FaultReason::kLegSilent, kNoJoint));
+  constexpr FaultDetail none = FaultDetail::kNone;
+  EXPECT_TRUE(liftable_fault(FaultReason::kEncoder, 2, none));
+  EXPECT_FALSE(liftable_fault(FaultReason::kEncoder, 0, none));
+  EXPECT_FALSE(liftable_fault(FaultReason::kEncoder, 1, none));
+  EXPECT_FALSE(liftable_fault(FaultReason::kEStopLatched, kNoJoint, none));
+  EXPECT_FALSE(liftable_fault(FaultReason::kLimitSwitch, 2, none));
+  EXPECT_FALSE(liftable_fault(FaultReason::kLegSilent, kNoJoint, none));
+  // a hip encoder told by the hip's limit switch: the hip is at its range's end
+  EXPECT_FALSE(liftable_fault(FaultReason::kEncoder, 2, FaultDetail::kCountAwayFromSwitch));
 }
 
 }  // namespace

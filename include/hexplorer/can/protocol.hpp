@@ -68,7 +68,7 @@ inline constexpr SignalSpec kFault[] = {
     {"mode", 12, 4, false, K::kEnum, 1, 0, 0, 11, false, ""},  // control::LegMode
     {"value", 16, 32, false, K::kFloat32, 1, 0, -3.4e38, 3.4e38, false, ""},
     {"time", 48, 16, false, K::kScaled, 0.001, 0, 0, 65.535, false, "s"},
-    {"detail", 4, 4, false, K::kEnum, 1, 0, 0, 6, false, ""},  // control::FaultDetail (kKinematics)
+    {"detail", 4, 4, false, K::kEnum, 1, 0, 0, 7, false, ""},  // control::FaultDetail (kKinematics; kEncoder: 7)
 };
 inline constexpr SignalSpec kModeChange[] = {
     {"request", 0, 8, false, K::kEnum, 1, 0, 0, 6, false, ""},  // control::ModeRequest

@@ -340,7 +340,7 @@ inline bool transition_lift_allowed(const BrainNodeModel& m, BrainNodeState& st,
 
 inline void on_leg_fault(const BrainNodeModel& m, BrainNodeState& st, Transport& tx, LegNumber n,
                          const FaultMsg& f) noexcept {
-  const bool lifts = liftable_fault(f.reason, f.joint);
+  const bool lifts = liftable_fault(f.reason, f.joint, f.detail);
   if (st.parked_leg != 0 && n.value() == st.parked_leg) {
     // The parked leg: the repeats of its fault; once it walks on five, any later fault of
     // its own changes nothing (it is braked clear of the ground).

@@ -63,6 +63,25 @@ inline bool readings_plausible(const LegNodeModel& m, LegNodeState& st, bool use
   return plausible;
 }
 
+/// A limit switch reached (`bits`, one joint's): the joint's fault.  The switches sit at the
+/// range ends (an under-travel switch at the lower, the hip's over-travel one at the upper),
+/// so a count further than `switch_count_tolerance` from that end is the encoder's fault
+/// (kEncoder, kCountAwayFromSwitch, the distance as the figure), not the joint's: a frozen hip
+/// count whose live hip ran onto its switch must not read as a limit-switch fault.
+inline void limit_switch_fault(const LegNodeModel& m, LegNodeState& st, Transport& tx, std::uint8_t bits) noexcept {
+  const std::uint8_t j = joint_of_switches(bits);
+  if (j == kNoJoint) return;
+  const LegGeometry& g = m.geometry;
+  const double q[3] = {st.q.L1, st.q.L2, st.q.theta3};
+  const std::array<double, 3> lo = joint_lower_limits(g), hi = joint_upper_limits(g);
+  const bool upper = j == 2 && (bits & kSwitchHipOver) != 0;
+  const double away = std::fabs(q[j] - (upper ? hi[j] : lo[j]));
+  if (st.homed && away > m.config.switch_count_tolerance[j])
+    leg_node_fault(m, st, tx, FaultReason::kEncoder, j, away, FaultDetail::kCountAwayFromSwitch);
+  else
+    leg_node_fault(m, st, tx, FaultReason::kLimitSwitch, j);
+}
+
 /// The switches: the E-stop latch (reported on its rising edge; a fault outside the reset
 /// that starts homing) and the limit switches (any in READY/WALKING, one newly reached while
 /// STANDING).
@@ -81,9 +100,9 @@ inline void check_switches(const LegNodeModel& m, LegNodeState& st, const hal::L
     if (s.estop_latched && st.mode != LegMode::kUnhomed && !resetting)
       leg_node_fault(m, st, tx, FaultReason::kEStopLatched);
     else if ((st.mode == LegMode::kReady || st.mode == LegMode::kWalking) && limits != 0)
-      leg_node_fault(m, st, tx, FaultReason::kLimitSwitch, joint_of_switches(limits));
+      limit_switch_fault(m, st, tx, limits);
     else if (st.mode == LegMode::kStanding && (limits & ~st.prev_switches) != 0)
-      leg_node_fault(m, st, tx, FaultReason::kLimitSwitch, joint_of_switches(limits & ~st.prev_switches));
+      limit_switch_fault(m, st, tx, limits & ~st.prev_switches);
   }
   st.estop_seen = s.estop_latched;
   st.prev_switches = limits;

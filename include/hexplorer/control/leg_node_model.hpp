@@ -68,6 +68,12 @@ struct LegNodeConfig {
   /// stops sit 2 mm / 4° beyond the limits — so the reading is wrong: a fault
   /// (kReadingOutOfRange) before the kinematics use it {L1 [m], L2 [m], hip [rad]}.
   std::array<double, 3> reading_margin{3e-3, 3e-3, 0.08};
+  /// A limit switch sits at its joint's range end; one that closes with the joint's count
+  /// further than this from that end says the count is wrong, not the joint (a frozen or
+  /// slipped encoder, whose live joint ran on): an encoder fault of that joint
+  /// (kCountAwayFromSwitch), not a limit-switch fault {L1 [m], L2 [m], hip [rad]}.  Above the
+  /// switch's and the homing's spread (a count, the hip's 0.01 rad backlash); each finite and > 0.
+  std::array<double, 3> switch_count_tolerance{2e-3, 2e-3, 0.05};
   // Contact.
   bool expect_ground_contact = false;  ///< false on a stand ("swimming")
   double contact_debounce = 0.05;      ///< [s]
@@ -240,6 +246,10 @@ inline bool make_leg_node_model(const LegModel& leg, const gait::LegGaitModel& g
   if (!(cfg.contact_search_depth >= 0.0 && cfg.contact_search_depth <= kMaxContactSearchDepth))
     return fail("contact_search_depth " + std::to_string(cfg.contact_search_depth) + " m outside [0, " +
                 std::to_string(kMaxContactSearchDepth) + "]");
+  for (std::size_t j = 0; j < 3; ++j)
+    if (!(std::isfinite(cfg.switch_count_tolerance[j]) && cfg.switch_count_tolerance[j] > 0.0))
+      return fail(std::string("switch_count_tolerance of ") + kJointNames[j] + " " +
+                  std::to_string(cfg.switch_count_tolerance[j]) + " must be finite and > 0");
   if (!(cfg.light_foot_hold >= 0.0 && cfg.light_foot_hold <= kMaxLightFootHold))
     return fail("light_foot_hold " + std::to_string(cfg.light_foot_hold) + " s outside [0, " +
                 std::to_string(kMaxLightFootHold) + "]");

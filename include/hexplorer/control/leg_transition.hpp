@@ -45,10 +45,12 @@
 
 namespace hexplorer::control {
 
-/// Whether a fault leaves the leg able to lift: a dead hip encoder (the hip braked, the
-/// screws position-controlled from their own encoders).  Every other fault halts.
-constexpr bool liftable_fault(FaultReason reason, std::uint8_t joint) noexcept {
-  return reason == FaultReason::kEncoder && joint == 2;
+/// Whether a fault leaves the leg able to lift and walk on: a dead hip encoder (the hip
+/// braked, the screws position-controlled from their own encoders).  Not one told by the
+/// hip's limit switch (kCountAwayFromSwitch): that hip stands at its range's end, where the
+/// five-leg plans leave the neighbours no room from it.  Every other fault halts.
+constexpr bool liftable_fault(FaultReason reason, std::uint8_t joint, FaultDetail detail) noexcept {
+  return reason == FaultReason::kEncoder && joint == 2 && detail != FaultDetail::kCountAwayFromSwitch;
 }
 
 /// The transition modes (leg_transition.hpp).
@@ -248,7 +250,7 @@ inline void transition_request(const LegNodeModel& m, LegNodeState& st, const Mo
 /// brain's pause (its foot comes down, the screws alone) and park orders (the rest waits in
 /// its queues as before).
 inline void faulted_messages(const LegNodeModel& m, LegNodeState& st, Transport& tx) noexcept {
-  if (!liftable_fault(st.fault, st.fault_joint)) return;
+  if (!liftable_fault(st.fault, st.fault_joint, st.fault_detail)) return;
   const Endpoint me = leg_endpoint(m.index);
   constexpr int kMaxDrain = 16;
   for (int k = 0; k < kMaxDrain; ++k) {

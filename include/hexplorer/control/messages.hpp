@@ -115,6 +115,9 @@ enum class FaultDetail : std::uint8_t {
   kIkJointLimit = 4,      ///< the transfer target needs a joint beyond its range (more than the rounding slack)
   kIkInvalidTarget = 5,   ///< the transfer target is not finite (a corrupt input reached the gait)
   kReadingOutOfRange = 6, ///< a joint reading beyond the joint's mechanical range (a count glitch, a slipped encoder)
+  /// With kEncoder: a limit switch closed while the joint's count is away from it (the
+  /// count froze or slipped, the joint did not).
+  kCountAwayFromSwitch = 7,
 };
 
 constexpr const char* to_string(FaultDetail d) noexcept {
@@ -126,6 +129,7 @@ constexpr const char* to_string(FaultDetail d) noexcept {
     case FaultDetail::kIkJointLimit: return "transfer target beyond a joint limit";
     case FaultDetail::kIkInvalidTarget: return "transfer target not finite";
     case FaultDetail::kReadingOutOfRange: return "joint reading beyond its mechanical range";
+    case FaultDetail::kCountAwayFromSwitch: return "a limit switch reached with the count away from it";
   }
   return "?";
 }
@@ -286,7 +290,7 @@ struct FaultMsg {
   FaultReason reason;
   std::uint8_t joint;  ///< kNoJoint when not joint-specific
   LegMode mode;        ///< the mode the leg was in
-  FaultDetail detail;  ///< which computation, for kKinematics
+  FaultDetail detail;  ///< which computation, for kKinematics; for kEncoder, what told it
 };
 
 struct HeartbeatMsg {
