@@ -305,7 +305,7 @@ struct Fault {
   std::uint8_t leg = 1, reason = 0, joint = kNoJoint, mode = 0;
   float value = 0;  ///< a figure for the report (IEEE single: its unit depends on the reason)
   double time = 0;  ///< [s]
-  std::uint8_t detail = 0;  ///< which computation failed (control::FaultDetail), for kKinematics
+  std::uint8_t detail = 0;  ///< control::FaultDetail: which computation failed (kKinematics), or 7 (kEncoder told by a limit switch)
 };
 /// MODE_CHANGE (brain → legs): stand/walk/halt/E-stop reset, the five-leg transition's
 /// pause/step/park; the leg at fault (or to step, to park) and why; the low 8 bits of the

@@ -63,8 +63,8 @@ inline bool readings_plausible(const LegNodeModel& m, LegNodeState& st, bool use
   return plausible;
 }
 
-/// A limit switch reached (`bits`, one joint's): the joint's fault.  The switches sit at the
-/// range ends (an under-travel switch at the lower, the hip's over-travel one at the upper),
+/// The fault of a limit switch reached (`bits`: the first joint among them).  The switches
+/// sit at the range ends (an under-travel switch at the lower, the hip's over-travel one at the upper),
 /// so a count further than `switch_count_tolerance` from that end is the encoder's fault
 /// (kEncoder, kCountAwayFromSwitch, the distance as the figure), not the joint's: a frozen hip
 /// count whose live hip ran onto its switch must not read as a limit-switch fault.
