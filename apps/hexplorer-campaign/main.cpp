@@ -187,6 +187,10 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(cli::finite_in(0.0, 1.0));
   gen->add_option("--fault-share", random.fault_share, "random: share of runs with one random fault (plant, bullet)")
       ->capture_default_str()->check(cli::finite_in(0.0, 1.0));
+  gen->add_option("--fault-kinds", random.fault_kinds,
+                  "random: the kinds a drawn fault may be, each equally likely (hexplorer-sim's --inject-fault "
+                  "kinds), comma-separated")
+      ->delimiter(',')->capture_default_str()->check(CLI::IsMember(campaign::fault_kind_names()));
   gen->add_option("--world", world,
                   "random: the world fields drawn (in hexplorer-sim's ranges, only those the backend honours: "
                   "plant drive_spread and sensor_noise, kinematic none), comma-separated, or none")

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <numbers>
 #include <random>
+#include <string>
+#include <vector>
 
 namespace hexplorer::campaign {
 
@@ -68,15 +71,31 @@ class Draw {
   double uniform(double lo, double hi) { return lo + (hi - lo) * unit(); }
   /// A whole number in [0, n).
   std::uint64_t below(std::uint64_t n) { return rng_() % n; }
+  /// The next word itself.
+  std::uint64_t word() { return rng_(); }
   bool chance(double p) { return unit() < p; }
 
  private:
   std::mt19937_64 rng_;
 };
 
-const char* const kFaultKinds[] = {"hip-encoder", "screw-encoder", "l2-encoder", "estop", "estop-wire", "silent"};
+}  // namespace
+
+namespace {
+
+/// "a, b, c".
+std::string join_names(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
 
 }  // namespace
+
+const std::vector<std::string>& fault_kind_names() {
+  static const std::vector<std::string> kinds{"hip-encoder", "screw-encoder", "l2-encoder", "estop", "estop-wire", "silent"};
+  return kinds;
+}
 
 const std::vector<std::string>& world_field_names() {
   static const std::vector<std::string> n = {"friction", "mass_scale", "payload", "drive_spread", "sensor_noise",
@@ -185,6 +204,15 @@ bool generate_random(const RandomOptions& o, std::vector<Run>& out, std::string*
     if (!known) return fail("'" + f + "' is not a world field (friction, mass_scale, payload, drive_spread, "
                             "sensor_noise, gravity)");
   }
+  if (o.fault_kinds.empty()) return fail("the fault kinds: want at least one (" + join_names(fault_kind_names()) + ")");
+  for (std::size_t k = 0; k < o.fault_kinds.size(); ++k) {
+    const std::string& f = o.fault_kinds[k];
+    if (std::find(fault_kind_names().begin(), fault_kind_names().end(), f) == fault_kind_names().end())
+      return fail("'" + f + "' is not a fault kind (" + join_names(fault_kind_names()) + ")");
+    if (std::find(o.fault_kinds.begin(), o.fault_kinds.begin() + static_cast<std::ptrdiff_t>(k), f) !=
+        o.fault_kinds.begin() + static_cast<std::ptrdiff_t>(k))
+      return fail("the fault kinds name '" + f + "' twice");
+  }
   // Only what the backend honours (hexplorer-sim refuses the rest: sim/world.hpp).
   const sim::WorldSupport support = sim::world_support(o.run.backend);
   const auto varied = [&](const char* name) {
@@ -247,7 +275,8 @@ bool generate_random(const RandomOptions& o, std::vector<Run>& out, std::string*
     r.world = w;
     const double fault_t = round_to(d.uniform(0.0, o.run.duration), 0.1);
     const int leg = 1 + static_cast<int>(d.below(6));
-    const char* kind = kFaultKinds[d.below(6)];
+    // One word for the kind whatever the list: the default list's kind is the word mod 6.
+    const std::string& kind = o.fault_kinds[d.word() % o.fault_kinds.size()];
     if (d.chance(o.fault_share))
       r.faults.push_back(format_number(std::min(fault_t, o.run.duration)) + ":" + std::to_string(leg) + ":" + kind);
     runs.push_back(std::move(r));

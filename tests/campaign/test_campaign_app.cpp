@@ -112,6 +112,37 @@ fs::path kinematic_manifest(const fs::path& dir, int n, std::string& out) {
   return m;
 }
 
+// A fault-tolerance campaign: every drawn fault of the kinds named; a kind that is none, or
+// one named twice, refused with the option's name and no manifest written.
+TEST(CampaignApp, TheDrawnFaultsAreOfTheKindsNamedAndABadKindIsRefusedByName) {
+  const fs::path d = temp_dir("fault-kinds");
+  const fs::path m = d / "runs.jsonl";
+  std::string out;
+  ASSERT_EQ(campaign({"generate", "--kind", "random", "--runs", "20", "--fault-share", "1", "--fault-kinds",
+                      "hip-encoder,silent", "-o", m.string()},
+                     out, d),
+            0)
+      << out;
+  int hip = 0, silent = 0;
+  for (const json& r : lines_of(m)) {
+    ASSERT_EQ(r["faults"].size(), 1u) << r.dump();
+    const std::string f = r["faults"][0].get<std::string>();
+    hip += f.ends_with(":hip-encoder");
+    silent += f.ends_with(":silent");
+  }
+  EXPECT_EQ(hip + silent, 20);
+  EXPECT_GT(hip, 0);
+  EXPECT_GT(silent, 0);
+  for (const char* bad : {"hip-encoder,hip", "estop,estop", ""}) {
+    SCOPED_TRACE(bad);
+    const fs::path m2 = d / "bad.jsonl";
+    EXPECT_NE(campaign({"generate", "--kind", "random", "--runs", "3", std::string("--fault-kinds=") + bad, "-o", m2.string()}, out, d),
+              0);
+    EXPECT_TRUE(out.find("--fault-kinds") != std::string::npos || out.find("fault kinds") != std::string::npos) << out;
+    EXPECT_FALSE(fs::exists(m2));
+  }
+}
+
 TEST(CampaignApp, SixKinematicRunsTwoAtATimeGiveSixResultsAndARerunSkipsThemAll) {
   const fs::path dir = temp_dir("six");
   std::string out;

@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "hexplorer/campaign/command_line.hpp"
@@ -222,6 +223,57 @@ TEST(CampaignManifest, RandomIsDeterministicForASeed) {
     EXPECT_EQ(d[k].commands, a[k].commands);
     EXPECT_EQ(d[k].seed, a[k].seed);
     EXPECT_TRUE(d[k].world.empty());
+  }
+}
+
+// The fault kinds only choose the kind: the same draws give every run the same commands,
+// world, seed and its fault the same time and leg.
+TEST(CampaignManifest, RandomFaultKindsChangeOnlyTheKind) {
+  RandomOptions ro;
+  ro.runs = 60;
+  ro.seed = 77;
+  ro.fault_share = 1.0;
+  std::vector<campaign::Run> all, hip, two;
+  std::string why;
+  ASSERT_TRUE(generate_random(ro, all, &why)) << why;
+  ro.fault_kinds = {"hip-encoder"};
+  ASSERT_TRUE(generate_random(ro, hip, &why)) << why;
+  ro.fault_kinds = {"silent", "estop"};
+  ASSERT_TRUE(generate_random(ro, two, &why)) << why;
+  ASSERT_EQ(hip.size(), all.size());
+  ASSERT_EQ(two.size(), all.size());
+  const auto split = [](const std::string& f) {  // "T:LEG:KIND" → ("T:LEG", "KIND")
+    const std::size_t k = f.rfind(':');
+    return std::make_pair(f.substr(0, k), f.substr(k + 1));
+  };
+  std::set<std::string> kinds_all, kinds_two;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    SCOPED_TRACE(all[k].id);
+    ASSERT_EQ(all[k].faults.size(), 1u);
+    ASSERT_EQ(hip[k].faults.size(), 1u);
+    ASSERT_EQ(two[k].faults.size(), 1u);
+    EXPECT_EQ(split(hip[k].faults[0]).first, split(all[k].faults[0]).first);
+    EXPECT_EQ(split(two[k].faults[0]).first, split(all[k].faults[0]).first);
+    EXPECT_EQ(split(hip[k].faults[0]).second, "hip-encoder");
+    kinds_all.insert(split(all[k].faults[0]).second);
+    kinds_two.insert(split(two[k].faults[0]).second);
+    campaign::Run a = all[k], h = hip[k], t = two[k];  // all but the faults: the same runs
+    a.faults.clear();
+    h.faults.clear();
+    t.faults.clear();
+    EXPECT_EQ(run_to_json(h), run_to_json(a));
+    EXPECT_EQ(run_to_json(t), run_to_json(a));
+  }
+  EXPECT_EQ(kinds_all.size(), fault_kind_names().size()) << "60 runs draw every kind";
+  EXPECT_EQ(kinds_two, (std::set<std::string>{"estop", "silent"}));
+  // Refused: none, one not a kind, one twice.
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{}, std::vector<std::string>{"hip-encoder", "hip"},
+        std::vector<std::string>{"estop", "estop"}}) {
+    ro.fault_kinds = bad;
+    std::vector<campaign::Run> out;
+    EXPECT_FALSE(generate_random(ro, out, &why));
+    EXPECT_NE(why.find("fault kind"), std::string::npos) << why;
   }
 }
 

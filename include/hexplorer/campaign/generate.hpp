@@ -58,9 +58,10 @@ const std::vector<std::string>& world_field_names();
 /// constant command; headings uniform in whole degrees, speeds uniform in [speed_min,
 /// speed_max], a yaw rate uniform in ±yaw_rate_max with probability `rotation_share`; the
 /// world fields named in `world` that the backend honours, uniform in their manifest ranges
-/// (sensor noise present with probability ½); one random fault with probability `fault_share`.  Every value is drawn
-/// for every run whether it is used or not, so changing a share or the world list changes
-/// nothing else.
+/// (sensor noise present with probability ½); one random fault with probability `fault_share`,
+/// its kind one of `fault_kinds` (each equally likely).  Every value is drawn for every run
+/// whether it is used or not, so changing a share, the world list or the fault kinds changes
+/// nothing else (a fault's time and leg included).
 struct RandomOptions {
   RunDefaults run{.id_prefix = "random-"};
   std::uint64_t seed = 1;
@@ -69,7 +70,12 @@ struct RandomOptions {
   double yaw_rate_max = 0.1;                 ///< [rad/s]
   double rotation_share = 0.3, schedule_share = 0.5, fault_share = 0.0;
   std::vector<std::string> world{"friction", "mass_scale", "payload", "drive_spread", "sensor_noise", "gravity"};
+  /// The kinds a drawn fault may be (fault_kind_names(); hexplorer-sim's --inject-fault).
+  std::vector<std::string> fault_kinds{"hip-encoder", "screw-encoder", "l2-encoder", "estop", "estop-wire", "silent"};
 };
+
+/// The fault kinds a random manifest may draw, in the default order.
+const std::vector<std::string>& fault_kind_names();
 
 /// The random runs; false with the reason.
 bool generate_random(const RandomOptions& options, std::vector<Run>& out, std::string* why);
