@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "hexplorer/sim/fault_injection.hpp"
+
 namespace hexplorer::campaign {
 
 namespace {
@@ -93,7 +95,12 @@ std::string join_names(const std::vector<std::string>& names) {
 }  // namespace
 
 const std::vector<std::string>& fault_kind_names() {
-  static const std::vector<std::string> kinds{"hip-encoder", "screw-encoder", "l2-encoder", "estop", "estop-wire", "silent"};
+  static const std::vector<std::string> kinds = [] {
+    std::vector<std::string> k;
+    for (int i = 0; i <= static_cast<int>(sim::PlantFaultKind::kSilent); ++i)
+      k.emplace_back(sim::plant_fault_kind_name(static_cast<sim::PlantFaultKind>(i)));
+    return k;
+  }();
   return kinds;
 }
 

@@ -52,6 +52,10 @@ bool generate_schedule_grid(const GridOptions& options, std::vector<Run>& out, s
 /// The world fields a random manifest may vary (docs/campaigns.md), in manifest order.
 const std::vector<std::string>& world_field_names();
 
+/// The fault kinds a random manifest may draw: hexplorer-sim's --inject-fault kinds
+/// (sim::PlantFaultKind, in its order).
+const std::vector<std::string>& fault_kind_names();
+
 /// `runs` runs drawn from `seed`.  Each run: its own seed (1..10⁶); a schedule with
 /// probability `schedule_share` (2–5 segments of about equal length, each a stop with
 /// probability ¼ or a new heading and speed — abrupt changes, as a joystick gives), else one
@@ -70,12 +74,9 @@ struct RandomOptions {
   double yaw_rate_max = 0.1;                 ///< [rad/s]
   double rotation_share = 0.3, schedule_share = 0.5, fault_share = 0.0;
   std::vector<std::string> world{"friction", "mass_scale", "payload", "drive_spread", "sensor_noise", "gravity"};
-  /// The kinds a drawn fault may be (fault_kind_names(); hexplorer-sim's --inject-fault).
-  std::vector<std::string> fault_kinds{"hip-encoder", "screw-encoder", "l2-encoder", "estop", "estop-wire", "silent"};
+  /// The kinds a drawn fault may be (default every kind).
+  std::vector<std::string> fault_kinds = fault_kind_names();
 };
-
-/// The fault kinds a random manifest may draw, in the default order.
-const std::vector<std::string>& fault_kind_names();
 
 /// The random runs; false with the reason.
 bool generate_random(const RandomOptions& options, std::vector<Run>& out, std::string* why);
